@@ -1,0 +1,26 @@
+# Warnings for every mcbench target; errors too when MCB_WERROR is on (CI).
+function(mcb_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                                           -Wold-style-cast -Wcast-align -Woverloaded-virtual)
+  if(MCB_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+# mcb_add_test(name source... [LABELS l...]): one GoogleTest executable linked against the
+# engine, discovered test by test. Tests find the data root and the checkout through the
+# environment set here, exactly as a user's shell would.
+function(mcb_add_test name)
+  cmake_parse_arguments(ARG "" "" "LABELS;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE mcb::engine GTest::gtest_main GTest::gmock ${ARG_LIBS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/engine/src)
+  target_compile_definitions(${name} PRIVATE MCB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             MCB_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  mcb_warnings(${name})
+  set(labels unit)
+  if(ARG_LABELS)
+    set(labels ${ARG_LABELS})
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+endfunction()

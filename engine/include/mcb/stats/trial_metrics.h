@@ -1,0 +1,85 @@
+#pragma once
+// Per-trial metrics (DESIGN.md metric names) built from a trial's steps, and the rules for the
+// failure flags. One TrialMetricsBuilder per trial; it keeps only per-step errors (needed for
+// the per-trial p95), never the trajectory.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace mcb {
+
+struct StepRecord;
+
+enum class Metric : int {
+  kPositionRmse = 0,
+  kPositionMae,
+  kPositionP95,
+  kPositionMax,
+  kHeadingRmse,
+  kNeesMean,
+  kNeesIn95,
+  kNisMean,
+  kLost,
+  kConvergedStep,
+  kResamples,
+  kEssMean,
+  kRejectedFraction,
+  kCount
+};
+inline constexpr int kMetricCount = static_cast<int>(Metric::kCount);
+
+// "position_rmse", ... in enum order.
+std::string_view MetricName(Metric m);
+// kCount when unknown.
+Metric MetricFromName(std::string_view name);
+
+struct TrialOutcome {
+  std::array<double, kMetricCount> metrics;  // NaN where a metric does not apply
+  bool lost = false;
+  bool diverged = false;                     // non-finite estimate or covariance
+  bool error = false;
+  std::string error_message;
+  std::uint64_t steps = 0;
+  std::uint64_t particle_steps = 0;          // sum over steps of the particle count
+  double wall_s = 0.0;                       // set by the runner
+  std::vector<double> step_ns;               // filled only when the runner asks for step timing
+
+  TrialOutcome();
+  double Get(Metric m) const { return metrics[static_cast<int>(m)]; }
+};
+
+struct LostRule {
+  // A trial is lost when the mean position error over its last `tail_steps` steps with truth
+  // exceeds `threshold_m` (rail: 0.1 m; planar: 1.0 m).
+  double threshold_m = 1.0;
+  int tail_steps = 20;
+  // converged_step: the first step from which the position error stays below this to the end.
+  double converged_within_m = 0.5;
+};
+
+class TrialMetricsBuilder {
+ public:
+  explicit TrialMetricsBuilder(LostRule rule);
+  void Add(const StepRecord& r);
+  TrialOutcome Finish() const;
+
+ private:
+  LostRule rule_;
+  std::vector<double> position_errors_m_;
+  std::vector<std::uint64_t> truth_steps_;
+  double sq_pos_ = 0, abs_pos_ = 0, sq_heading_ = 0;
+  std::uint64_t n_heading_ = 0;
+  double nees_sum_ = 0;
+  std::uint64_t nees_n_ = 0, nees_in_ = 0;
+  double nis_sum_ = 0;
+  std::uint64_t nis_n_ = 0;
+  std::uint64_t resamples_ = 0, steps_ = 0, particle_steps_ = 0;
+  double ess_sum_ = 0;
+  std::uint64_t ess_n_ = 0;
+  std::uint64_t used_ = 0, rejected_ = 0;
+  bool diverged_ = false;
+};
+
+}  // namespace mcb

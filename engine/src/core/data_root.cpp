@@ -1,0 +1,109 @@
+#include "mcb/core/data_root.h"
+
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <system_error>
+
+namespace mcb {
+namespace fs = std::filesystem;
+
+namespace {
+
+// A file every complete data root has; `data/` in the checkout counts only if it holds it.
+constexpr const char* kProbeFile = "enmt482/rail/calibration.csv";
+
+bool IsInside(const fs::path& dir, const fs::path& p) {
+  auto d = dir.begin();
+  auto q = p.begin();
+  for (; d != dir.end(); ++d, ++q) {
+    if (q == p.end() || *d != *q) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+fs::path SourceDir() { return fs::path(MCB_SOURCE_DIR); }
+
+DataRoot::DataRoot(fs::path dir) {
+  std::error_code ec;
+  fs::path canonical = fs::weakly_canonical(dir, ec);
+  dir_ = ec ? dir : canonical;
+}
+
+Expected<DataRoot> DataRoot::Find(std::string_view flag) {
+  auto existing_dir = [](const fs::path& p, const std::string& origin) -> Expected<DataRoot> {
+    std::error_code ec;
+    if (!fs::is_directory(p, ec))
+      return InputError{origin, "data root '" + p.string() + "' is not a directory", "bad_data"};
+    return DataRoot(p);
+  };
+  if (!flag.empty()) return existing_dir(fs::path(flag), "--data");
+  if (const char* env = std::getenv("MCBENCH_DATA"); env != nullptr && *env != '\0')
+    return existing_dir(fs::path(env), "$MCBENCH_DATA");
+  std::error_code ec;
+  const fs::path in_checkout = SourceDir() / "data";
+  if (fs::exists(in_checkout / kProbeFile, ec)) return DataRoot(in_checkout);
+  const fs::path shared = SourceDir().parent_path() / "shared" / "data";
+  if (fs::is_directory(shared, ec)) return DataRoot(shared);
+  return InputError{"data root",
+                    "no data root found: pass --data DIR or set MCBENCH_DATA (looked in " +
+                        in_checkout.string() + " and " + shared.string() + ")",
+                    "bad_data"};
+}
+
+Expected<fs::path> DataRoot::ResolveFile(std::string_view relative, std::string_view where) const {
+  const std::string w(where);
+  const std::string rel(relative);
+  if (rel.empty()) return InputError{w, "path is empty; expected a file relative to the data root"};
+  const fs::path p(rel);
+  if (p.is_absolute())
+    return InputError{w, "path '" + rel + "' is absolute; expected a path relative to the data root"};
+  std::error_code ec;
+  const fs::path full = fs::weakly_canonical(dir_ / p, ec);
+  if (ec || !IsInside(dir_, full))
+    return InputError{w, "path '" + rel + "' leaves the data root " + dir_.string()};
+  if (!fs::exists(full, ec))
+    return InputError{w, "file '" + rel + "' not found under the data root " + dir_.string()};
+  if (!fs::is_regular_file(full, ec))
+    return InputError{w, "path '" + rel + "' is not a regular file"};
+  return full;
+}
+
+std::optional<InputError> DataRoot::VerifyAgainstManifest(const fs::path& file) const {
+  const fs::path manifest_path = SourceDir() / "data" / "manifest.json";
+  std::ifstream in(manifest_path);
+  if (!in) return std::nullopt;  // no manifest: nothing to check against
+  const nlohmann::json manifest = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (manifest.is_discarded() || !manifest.contains("files")) {
+    return InputError{manifest_path.string(), "manifest is not valid JSON with a 'files' list",
+                      "bad_data"};
+  }
+  std::error_code ec;
+  const fs::path rel = fs::relative(file, dir_, ec);
+  if (ec) return std::nullopt;
+  for (const auto& entry : manifest["files"]) {
+    if (entry.value("path", "") != rel.generic_string()) continue;
+    const auto expected_size = entry.value("size", std::uint64_t{0});
+    const auto size = fs::file_size(file, ec);
+    if (ec || size != expected_size) {
+      return InputError{file.string(),
+                        "size " + std::to_string(size) + " bytes differs from the manifest's " +
+                            std::to_string(expected_size) + " (data/manifest.json): wrong or " +
+                            "corrupt copy of " + rel.generic_string(),
+                        "bad_data"};
+    }
+    const auto sha = Sha256File(file);
+    if (!sha || *sha != entry.value("sha256", "")) {
+      return InputError{file.string(),
+                        "SHA-256 differs from the manifest's (data/manifest.json): wrong or "
+                        "corrupt copy of " + rel.generic_string(),
+                        "bad_data"};
+    }
+    return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+}  // namespace mcb

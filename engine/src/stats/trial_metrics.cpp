@@ -1,0 +1,130 @@
+// Metric definitions (DESIGN.md "Result"); NEES/NIS consistency after Bar-Shalom, Li and
+// Kirubarajan, "Estimation with Applications to Tracking and Navigation" (2001), 5.4.2.
+#include "mcb/stats/trial_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "mcb/runner/trial.h"
+#include "mcb/stats/chi_square.h"
+#include "mcb/stats/summary.h"
+
+namespace mcb {
+namespace {
+
+constexpr std::string_view kNames[kMetricCount] = {
+    "position_rmse", "position_mae", "position_p95", "position_max", "heading_rmse",
+    "nees_mean",     "nees_in95",    "nis_mean",     "lost",         "converged_step",
+    "resamples",     "ess_mean",     "rejected_fraction"};
+
+// Two-sided 95% chi-square bounds for dof 1..6, computed once (pure function of dof).
+struct Chi2Bounds {
+  double lo[7], hi[7];
+  Chi2Bounds() {
+    for (int d = 1; d <= 6; ++d) {
+      lo[d] = ChiSquareQuantile(0.025, d);
+      hi[d] = ChiSquareQuantile(0.975, d);
+    }
+  }
+};
+const Chi2Bounds& Bounds() {
+  static const Chi2Bounds b;
+  return b;
+}
+
+}  // namespace
+
+std::string_view MetricName(Metric m) { return kNames[static_cast<int>(m)]; }
+
+Metric MetricFromName(std::string_view name) {
+  for (int i = 0; i < kMetricCount; ++i)
+    if (kNames[i] == name) return static_cast<Metric>(i);
+  return Metric::kCount;
+}
+
+TrialOutcome::TrialOutcome() { metrics.fill(kNaN); }
+
+TrialMetricsBuilder::TrialMetricsBuilder(LostRule rule) : rule_(rule) {}
+
+void TrialMetricsBuilder::Add(const StepRecord& r) {
+  ++steps_;
+  particle_steps_ += static_cast<std::uint64_t>(std::max<std::int64_t>(r.particles, 0));
+  used_ += static_cast<std::uint64_t>(r.measurements_used);
+  rejected_ += static_cast<std::uint64_t>(r.measurements_rejected);
+  if (r.resampled) ++resamples_;
+  if (std::isfinite(r.ess)) {
+    ess_sum_ += r.ess;
+    ++ess_n_;
+  }
+  for (double e : r.estimate)
+    if (std::isinf(e)) diverged_ = true;
+  if (r.nis_dof > 0 && std::isfinite(r.nis)) {
+    nis_sum_ += r.nis;
+    nis_n_ += static_cast<std::uint64_t>(r.nis_dof);
+  }
+  if (!r.has_truth) return;
+  if (!std::isfinite(r.position_error_m)) {
+    diverged_ = true;
+    return;
+  }
+  position_errors_m_.push_back(r.position_error_m);
+  truth_steps_.push_back(r.step);
+  sq_pos_ += r.position_error_m * r.position_error_m;
+  abs_pos_ += r.position_error_m;
+  if (std::isfinite(r.heading_error_rad)) {
+    sq_heading_ += r.heading_error_rad * r.heading_error_rad;
+    ++n_heading_;
+  }
+  if (r.nees_dof >= 1 && r.nees_dof <= 6 && std::isfinite(r.nees)) {
+    nees_sum_ += r.nees / r.nees_dof;
+    ++nees_n_;
+    const auto& b = Bounds();
+    if (r.nees >= b.lo[r.nees_dof] && r.nees <= b.hi[r.nees_dof]) ++nees_in_;
+  }
+}
+
+TrialOutcome TrialMetricsBuilder::Finish() const {
+  TrialOutcome out;
+  out.steps = steps_;
+  out.particle_steps = particle_steps_;
+  out.diverged = diverged_;
+  auto set = [&](Metric m, double v) { out.metrics[static_cast<int>(m)] = v; };
+  if (particle_steps_ > 0) {
+    set(Metric::kResamples, static_cast<double>(resamples_));
+    if (ess_n_ > 0) set(Metric::kEssMean, ess_sum_ / static_cast<double>(ess_n_));
+  }
+  if (used_ + rejected_ > 0)
+    set(Metric::kRejectedFraction, static_cast<double>(rejected_) / static_cast<double>(used_ + rejected_));
+  if (nis_n_ > 0) set(Metric::kNisMean, nis_sum_ / static_cast<double>(nis_n_));
+  const std::size_t n = position_errors_m_.size();
+  if (n == 0) return out;
+  const double dn = static_cast<double>(n);
+  set(Metric::kPositionRmse, std::sqrt(sq_pos_ / dn));
+  set(Metric::kPositionMae, abs_pos_ / dn);
+  std::vector<double> sorted = position_errors_m_;
+  std::sort(sorted.begin(), sorted.end());
+  set(Metric::kPositionP95, PercentileSorted(sorted, 0.95));
+  set(Metric::kPositionMax, sorted.back());
+  if (n_heading_ > 0) set(Metric::kHeadingRmse, std::sqrt(sq_heading_ / static_cast<double>(n_heading_)));
+  if (nees_n_ > 0) {
+    set(Metric::kNeesMean, nees_sum_ / static_cast<double>(nees_n_));
+    set(Metric::kNeesIn95, static_cast<double>(nees_in_) / static_cast<double>(nees_n_));
+  }
+  // Lost: mean error over the last `tail_steps` steps with truth above the threshold.
+  const std::size_t tail = std::min<std::size_t>(n, static_cast<std::size_t>(std::max(1, rule_.tail_steps)));
+  double tail_sum = 0.0;
+  for (std::size_t i = n - tail; i < n; ++i) tail_sum += position_errors_m_[i];
+  out.lost = diverged_ || tail_sum / static_cast<double>(tail) > rule_.threshold_m;
+  set(Metric::kLost, out.lost ? 1.0 : 0.0);
+  // Converged step: first step after the last step whose error was at or above the bound.
+  std::size_t first_good = n;
+  for (std::size_t i = n; i-- > 0;) {
+    if (position_errors_m_[i] >= rule_.converged_within_m) break;
+    first_good = i;
+  }
+  if (first_good < n) set(Metric::kConvergedStep, static_cast<double>(truth_steps_[first_good]));
+  return out;
+}
+
+}  // namespace mcb

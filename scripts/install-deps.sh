@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs the Debian packages mcbench needs, only those that are missing.
+# Runs apt-get (update first) when root; otherwise prints the command to run.
+set -euo pipefail
+packages=(build-essential cmake pkg-config libeigen3-dev libtbb-dev nlohmann-json3-dev
+          libcpp-httplib-dev libgtest-dev libgmock-dev libbenchmark-dev libsqlite3-dev
+          python3-numpy)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+echo "install-deps: missing packages: ${missing[*]}"
+if [ "$(id -u)" -ne 0 ]; then
+  echo "install-deps: run as root: apt-get update && apt-get install -y ${missing[*]}" >&2
+  exit 1
+fi
+export DEBIAN_FRONTEND=noninteractive
+apt-get update
+apt-get install -y --no-install-recommends "${missing[@]}"

@@ -1,0 +1,2 @@
+#include "commands.h"
+namespace mcb::cli { int ScenariosCommand(int, char**, int) { return 1; } }

@@ -1,0 +1,10 @@
+#pragma once
+// One function per `mcbench` subcommand; argv[first..) are its arguments. Each returns the
+// process exit code (cli_args.h) and prints its own errors to stderr.
+namespace mcb::cli {
+
+int RunCommand(int argc, char** argv, int first);        // cli_run.cpp
+int CalibrateCommand(int argc, char** argv, int first);  // cli_calibrate.cpp
+int ScenariosCommand(int argc, char** argv, int first);  // cli_scenarios.cpp
+
+}  // namespace mcb::cli

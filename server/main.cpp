@@ -1,0 +1,38 @@
+// mcbench: Monte Carlo benchmarking of robot state estimators. One binary, subcommands.
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "cli_args.h"
+#include "commands.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: mcbench <command> [options]\n"
+    "\n"
+    "commands:\n"
+    "  run SPEC.json [-o result.json] [--csv trials.csv] [--data ROOT] [--threads N]\n"
+    "                          run a job locally; summary table on stdout\n"
+    "  calibrate [--data ROOT] [-o models.json]\n"
+    "                          fit the rail sensor and motion models; print a report\n"
+    "  scenarios [--json]      list the bundled scenarios\n"
+    "\n"
+    "exit codes: 0 success, 1 failure, 2 bad input (spec, arguments, data)\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace mcb::cli;
+  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0 ||
+      std::strcmp(argv[1], "help") == 0) {
+    std::fputs(kUsage, argc < 2 ? stderr : stdout);
+    return argc < 2 ? kExitBadInput : kExitOk;
+  }
+  const std::string command = argv[1];
+  if (command == "run") return RunCommand(argc, argv, 2);
+  if (command == "calibrate") return CalibrateCommand(argc, argv, 2);
+  if (command == "scenarios") return ScenariosCommand(argc, argv, 2);
+  std::fprintf(stderr, "mcbench: unknown command '%s'\n\n%s", command.c_str(), kUsage);
+  return kExitBadInput;
+}

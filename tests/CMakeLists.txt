@@ -1,0 +1,14 @@
+# Tests mirror engine/: tests/engine/<area>/<file>_test.cpp. Labels: unit (fast), statistical
+# (Monte Carlo checks, slower), e2e (whole runs over the recorded data, the CLI binary).
+mcb_add_test(mcb_core_tests
+  engine/core/random_test.cpp
+  engine/core/data_root_test.cpp
+  engine/io/csv_table_test.cpp
+  engine/spec/field_reader_test.cpp
+  engine/stats/summary_test.cpp
+  engine/stats/trial_metrics_test.cpp
+)
+
+include(rail.cmake)
+include(planar.cmake)
+include(runner.cmake)

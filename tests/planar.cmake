@@ -1,0 +1,1 @@
+# Planar robot tests (logs, particle filter, EKF, simulator).

@@ -1,0 +1,1 @@
+# Rail robot tests (models, calibration, EKF, simulator).

@@ -1,0 +1,1 @@
+# Runner, spec and CLI tests.
