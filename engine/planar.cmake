@@ -1,6 +1,7 @@
-# Planar robot (2-D): logs, beacon map, particle filter, EKF, simulator, sweep-point builder.
-add_library(mcb_planar STATIC
-  src/spec/planar_point.cpp
-)
+# Planar robot (2-D): logs, beacon map, simulator (planar_data.cmake) and particle filter, EKF,
+# sweep-point builder (planar_filters.cmake), in one component library.
+add_library(mcb_planar STATIC)
 mcb_engine_component(mcb_planar)
 target_link_libraries(mcb_planar PUBLIC mcb_core PRIVATE nlohmann_json::nlohmann_json)
+include(planar_data.cmake)
+include(planar_filters.cmake)

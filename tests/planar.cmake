@@ -1,1 +1,3 @@
-# Planar robot tests (logs, particle filter, EKF, simulator).
+# Planar robot tests: data/simulator (planar_data.cmake) and filters (planar_filters.cmake).
+include(planar_data.cmake)
+include(planar_filters.cmake)

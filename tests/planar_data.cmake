@@ -1,0 +1,1 @@
+# Planar data and simulator tests (mcb_planar_data_tests).

@@ -1,0 +1,1 @@
+# Planar filter tests (mcb_planar_filter_tests).
