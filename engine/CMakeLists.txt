@@ -30,6 +30,7 @@ include(planar.cmake)
 
 # Spec parsing, sweep expansion and the parallel Monte Carlo runner.
 add_library(mcb_runner STATIC
+  src/spec/sweep.cpp
   src/runner/scenario_catalog.cpp
   src/runner/job_spec.cpp
   src/runner/monte_carlo.cpp

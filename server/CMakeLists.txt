@@ -2,6 +2,7 @@
 add_executable(mcbench
   main.cpp
   cli_args.cpp
+  cli_common.cpp
   cli_run.cpp
   cli_calibrate.cpp
   cli_scenarios.cpp

@@ -1,1 +1,180 @@
-// (being written)
+// Job spec parsing, sweep expansion and point building (DESIGN.md "Job spec").
+#include "mcb/runner/job_spec.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "mcb/core/random.h"
+#include "spec/field_reader.h"
+#include "spec/point_builder.h"
+#include "spec/sweep.h"
+
+namespace mcb {
+namespace {
+
+using nlohmann::json;
+
+// nlohmann reports the byte offset of a syntax error; users want line and column.
+InputError SyntaxError(std::string_view text, const json::parse_error& e) {
+  std::size_t line = 1, column = 1;
+  const std::size_t end = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
+  for (std::size_t i = 0; i < end; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  std::string what = e.what();
+  // "[json.exception.parse_error.101] parse error at line 1, column 5: syntax error ..." -> tail
+  if (auto pos = what.find("syntax error"); pos != std::string::npos) what = what.substr(pos);
+  return InputError{"line " + std::to_string(line) + ", column " + std::to_string(column),
+                    "malformed JSON: " + what, "malformed_json"};
+}
+
+Expected<json> ResolveScenario(const json& spec, const ScenarioCatalog& catalog,
+                               std::string* recommended_filter) {
+  if (!spec.contains("scenario")) return InputError{"/scenario", "required field is missing"};
+  const json& s = spec["scenario"];
+  if (s.is_string()) {
+    const std::string name = s.get<std::string>();
+    const ScenarioEntry* entry = catalog.Find(name);
+    if (entry == nullptr) {
+      std::string msg = "unknown scenario \"" + name + "\"";
+      if (auto near = ClosestMatch(name, catalog.Names()); !near.empty())
+        msg += " (did you mean \"" + near + "\"?)";
+      msg += "; `mcbench scenarios` lists the bundled ones, or give an inline object";
+      return InputError{"/scenario", msg};
+    }
+    *recommended_filter = entry->recommended_filter_json;
+    return json::parse(entry->scenario_json);
+  }
+  if (!s.is_object())
+    return InputError{"/scenario", "expected a bundled scenario name or an object, got " +
+                                       JsonTypeName(s)};
+  return s;
+}
+
+Expected<TrialRunnerPtr> BuildPoint(const json& scenario, const json& filter,
+                                    const BuildContext& ctx) {
+  if (!scenario.contains("robot"))
+    return InputError{"/scenario/robot", "required field is missing; expected \"rail\" or \"planar\""};
+  const json& robot = scenario["robot"];
+  if (robot == "rail") return BuildRailPoint(scenario, filter, ctx);
+  if (robot == "planar") return BuildPlanarPoint(scenario, filter, ctx);
+  std::string msg = "unknown robot " + ShortDump(robot) + "; expected \"rail\" or \"planar\"";
+  if (robot.is_string())
+    if (auto near = ClosestMatch(robot.get<std::string>(), {"rail", "planar"}); !near.empty())
+      msg += " (did you mean \"" + near + "\"?)";
+  return InputError{"/scenario/robot", msg};
+}
+
+// An error inside a swept field is reported at the sweep parameter that set it.
+InputError AttributeToSweep(InputError err, const SweepPoint& point) {
+  for (const auto& [path, value] : point.params) {
+    std::string pointer = "/" + path;
+    std::replace(pointer.begin(), pointer.end(), '.', '/');
+    if (err.where == pointer || err.where.rfind(pointer + "/", 0) == 0) {
+      err.message = "swept value " + value + " of \"" + path + "\": " + err.message;
+      err.where = "/sweep/parameters/" + path;
+      return err;
+    }
+  }
+  return err;
+}
+
+}  // namespace
+
+Expected<JobPlan> PlanJob(std::string_view spec_text, const DataRoot& data,
+                          const ScenarioCatalog& catalog, const JobLimits& limits) {
+  if (spec_text.size() > limits.max_spec_bytes) {
+    return InputError{"", "spec is " + std::to_string(spec_text.size()) + " bytes; the limit is " +
+                              std::to_string(limits.max_spec_bytes), "too_large"};
+  }
+  json spec;
+  try {
+    spec = json::parse(spec_text);
+  } catch (const json::parse_error& e) {
+    return SyntaxError(spec_text, e);
+  }
+  JobPlan plan;
+  FieldReader root(spec, "");
+  std::int64_t version = 0;
+  root.Int("version", &version, 1, 1, /*required=*/true);
+  plan.name = "job";
+  root.String("name", &plan.name);
+  root.Int("trials", &plan.trials, 1, limits.max_trials);
+  root.Int("threads", &plan.threads, 1, limits.max_threads);
+  std::vector<std::string> metric_names;
+  root.StringList("metrics", &metric_names);
+  root.Accept("scenario");
+  root.Accept("filter");
+  root.Accept("sweep");
+  root.Accept("seed");
+  if (auto err = root.Finish()) return *err;
+  if (spec.contains("seed")) {
+    const json& s = spec["seed"];
+    if (!s.is_number_integer() || (s.is_number_integer() && !s.is_number_unsigned() && s.get<std::int64_t>() < 0))
+      return InputError{"/seed", "expected a non-negative integer, got " + JsonTypeName(s)};
+    plan.seed = s.get<std::uint64_t>();
+  }
+  if (metric_names.empty()) {
+    for (int m = 0; m < kMetricCount; ++m) plan.metrics.push_back(static_cast<Metric>(m));
+  } else {
+    std::vector<std::string> all;
+    for (int m = 0; m < kMetricCount; ++m) all.emplace_back(MetricName(static_cast<Metric>(m)));
+    for (std::size_t i = 0; i < metric_names.size(); ++i) {
+      const Metric m = MetricFromName(metric_names[i]);
+      if (m == Metric::kCount) {
+        std::string msg = "unknown metric \"" + metric_names[i] + "\"";
+        if (auto near = ClosestMatch(metric_names[i], all); !near.empty())
+          msg += " (did you mean \"" + near + "\"?)";
+        return InputError{"/metrics/" + std::to_string(i), msg};
+      }
+      if (std::find(plan.metrics.begin(), plan.metrics.end(), m) == plan.metrics.end())
+        plan.metrics.push_back(m);
+    }
+    std::sort(plan.metrics.begin(), plan.metrics.end());
+  }
+
+  std::string recommended_filter;
+  auto scenario = ResolveScenario(spec, catalog, &recommended_filter);
+  if (!scenario.ok()) return scenario.error();
+  json filter;
+  if (spec.contains("filter")) {
+    filter = spec["filter"];
+    if (!filter.is_object())
+      return InputError{"/filter", "expected an object, got " + JsonTypeName(filter)};
+  } else if (!recommended_filter.empty()) {
+    filter = json::parse(recommended_filter);
+  } else {
+    return InputError{"/filter", "required field is missing (this scenario recommends no filter)"};
+  }
+
+  auto points = ExpandSweep(spec, *scenario, filter, plan.seed, limits.max_points);
+  if (!points.ok()) return points.error();
+  if (static_cast<std::int64_t>(points->points.size()) * plan.trials > limits.max_total_trials) {
+    return InputError{"/trials", std::to_string(points->points.size()) + " points x " +
+                                     std::to_string(plan.trials) + " trials exceeds the limit of " +
+                                     std::to_string(limits.max_total_trials) + " trials per job",
+                      "too_large"};
+  }
+  plan.sweep_method = points->method;
+
+  DataCache cache;
+  const BuildContext ctx{data, cache};
+  plan.has_truth = true;
+  for (const SweepPoint& p : points->points) {
+    auto runner = BuildPoint(p.scenario, p.filter, ctx);
+    if (!runner.ok()) return AttributeToSweep(runner.error(), p);
+    plan.has_truth = plan.has_truth && (*runner)->has_truth();
+    plan.points.push_back(PointPlan{p.params, p.scenario.dump(), p.filter.dump(), *runner});
+  }
+  plan.spec_json = spec.dump();
+  return plan;
+}
+
+}  // namespace mcb

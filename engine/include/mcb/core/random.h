@@ -19,6 +19,7 @@ enum class Purpose : std::uint32_t {
   kFilter = 2,  // filter: particle noise, resampling, recovery
   kInit = 3,    // initial belief / initial particle set
   kData = 4,    // recorded-data perturbations (e.g. dropped sightings)
+  kSweep = 5,   // random / latin sweep sampling (trial index 0)
 };
 
 struct StreamKey {

@@ -44,7 +44,6 @@ struct TrialOutcome {
   std::uint64_t steps = 0;
   std::uint64_t particle_steps = 0;          // sum over steps of the particle count
   double wall_s = 0.0;                       // set by the runner
-  std::vector<double> step_ns;               // filled only when the runner asks for step timing
 
   TrialOutcome();
   double Get(Metric m) const { return metrics[static_cast<int>(m)]; }

@@ -1,0 +1,59 @@
+#pragma once
+// Job specs (DESIGN.md "Job spec", version 1) -> a validated, fully built JobPlan. Parsing is
+// all-or-nothing: the first bad field gives an InputError with its JSON pointer, the value and
+// the rule, and nothing runs. Building a plan also loads and fits every data file the points
+// need, so a plan that exists can run.
+//
+// Sweeps: `sweep.method` grid (cartesian product of `values` lists, first parameter slowest),
+// list (`points`: an array of {path: value} objects), random and latin (`samples` points from
+// {min, max, scale: linear|log}, drawn from the stream (seed, 0, kSweep); a range whose min and
+// max are both integers gives integers). A parameter is a dotted path into the spec's scenario
+// or filter ("filter.particles", "scenario.source.range_sigma"); a path the robot does not know
+// is rejected by its name.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "mcb/core/data_root.h"
+#include "mcb/core/input_error.h"
+#include "mcb/runner/scenario_catalog.h"
+#include "mcb/runner/trial.h"
+#include "mcb/stats/trial_metrics.h"
+
+namespace mcb {
+
+struct JobLimits {
+  std::int64_t max_trials = 1'000'000;         // per sweep point
+  std::int64_t max_points = 10'000;            // sweep points per job
+  std::int64_t max_total_trials = 10'000'000;  // points x trials
+  int max_threads = 256;
+  std::size_t max_spec_bytes = 1 << 20;
+};
+
+struct PointPlan {
+  // Swept parameter values of this point: dotted path -> the value as JSON text, in sweep order.
+  std::vector<std::pair<std::string, std::string>> params;
+  std::string scenario_json;  // the point's resolved scenario object
+  std::string filter_json;    // the point's filter object
+  std::shared_ptr<const TrialRunner> runner;
+};
+
+struct JobPlan {
+  std::string name;
+  std::uint64_t seed = 0;
+  std::int64_t trials = 1;
+  int threads = 0;                 // 0: the spec does not say (the runner's default applies)
+  std::vector<Metric> metrics;     // reported metrics, in enum order
+  std::string sweep_method;        // "" when the job has no sweep
+  std::vector<PointPlan> points;   // at least one
+  std::string spec_json;           // the submitted spec, normalised (sorted keys, compact)
+  bool has_truth = true;
+};
+
+Expected<JobPlan> PlanJob(std::string_view spec_text, const DataRoot& data,
+                          const ScenarioCatalog& catalog, const JobLimits& limits = {});
+
+}  // namespace mcb

@@ -1,0 +1,76 @@
+#include "cli_common.h"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace mcb::cli {
+
+std::optional<std::string> ReadFile(const std::string& path, std::string* error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    *error = "cannot read " + path + ": " + std::strerror(errno);
+    return std::nullopt;
+  }
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  return buf.str();
+}
+
+bool WriteFileAtomic(const std::string& path, const std::string& content, std::string* error) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) {
+      *error = "cannot write " + path + ": " + std::strerror(errno);
+      return false;
+    }
+    out << content;
+    if (!out.flush()) {
+      *error = "cannot write " + path + ": " + std::strerror(errno);
+      return false;
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    *error = "cannot write " + path + ": " + ec.message();
+    return false;
+  }
+  return true;
+}
+
+std::optional<long long> ParseIntOption(const std::string& name, const std::string& value,
+                                        long long min, long long max, std::string* error) {
+  char* end = nullptr;
+  errno = 0;
+  const long long v = std::strtoll(value.c_str(), &end, 10);
+  if (value.empty() || *end != '\0' || errno != 0 || v < min || v > max) {
+    *error = "option --" + name + " expects an integer from " + std::to_string(min) + " to " +
+             std::to_string(max) + ", got \"" + value + "\"";
+    return std::nullopt;
+  }
+  return v;
+}
+
+std::optional<DataRoot> LoadDataRoot(const std::string& flag, std::string* error) {
+  auto root = DataRoot::Find(flag);
+  if (!root.ok()) {
+    *error = Describe(root.error());
+    return std::nullopt;
+  }
+  return *root;
+}
+
+std::optional<ScenarioCatalog> LoadCatalog(std::string* error) {
+  auto catalog = ScenarioCatalog::Load(ScenarioCatalog::DefaultDir());
+  if (!catalog.ok()) {
+    *error = Describe(catalog.error());
+    return std::nullopt;
+  }
+  return *catalog;
+}
+
+}  // namespace mcb::cli

@@ -1,0 +1,22 @@
+#pragma once
+// Helpers the CLI subcommands share: reading files, writing outputs atomically, parsing
+// numeric options, loading the data root and scenario catalog with clear errors.
+#include <optional>
+#include <string>
+
+#include "mcb/core/data_root.h"
+#include "mcb/runner/scenario_catalog.h"
+
+namespace mcb::cli {
+
+// Whole file, or nullopt with *error set ("cannot read spec.json: No such file or directory").
+std::optional<std::string> ReadFile(const std::string& path, std::string* error);
+// Writes via a temporary file and rename, so a reader never sees half a file.
+bool WriteFileAtomic(const std::string& path, const std::string& content, std::string* error);
+// A positive integer option value in [min, max], or nullopt with *error naming the option.
+std::optional<long long> ParseIntOption(const std::string& name, const std::string& value,
+                                        long long min, long long max, std::string* error);
+std::optional<DataRoot> LoadDataRoot(const std::string& flag, std::string* error);
+std::optional<ScenarioCatalog> LoadCatalog(std::string* error);
+
+}  // namespace mcb::cli
