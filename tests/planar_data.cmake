@@ -1,1 +1,4 @@
 # Planar data and simulator tests (mcb_planar_data_tests).
+mcb_add_test(mcb_planar_data_tests
+  engine/io/planar_log_reader_test.cpp
+)
