@@ -94,21 +94,33 @@ JobResult RunJob(const JobPlan& plan, const RunOptions& options) {
 
   tbb::task_arena arena(threads);
   const auto job_start = Clock::now();
-  for (const PointPlan& point : plan.points) {
+  for (std::size_t point_index = 0; point_index < plan.points.size(); ++point_index) {
+    const PointPlan& point = plan.points[point_index];
     PointResult pr;
     pr.params = point.params;
     std::vector<TrialOutcome> outcomes(indices.size());
     std::vector<char> ran(indices.size(), 0);
+    if (options.completed != nullptr) {
+      for (std::size_t i = 0; i < indices.size(); ++i) {
+        auto it = options.completed->find({point_index, indices[i]});
+        if (it == options.completed->end()) continue;
+        outcomes[i] = it->second;
+        ran[i] = 1;
+        if (options.trials_done != nullptr) options.trials_done->fetch_add(1, std::memory_order_relaxed);
+      }
+    }
     const auto point_start = Clock::now();
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, indices.size(), 1),
                         [&](const tbb::blocked_range<std::size_t>& range) {
         for (std::size_t i = range.begin(); i != range.end(); ++i) {
+          if (ran[i]) continue;
           if (options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed)) return;
           const auto start = Clock::now();
           outcomes[i] = point.runner->Run(TrialContext{plan.seed, indices[i]}, nullptr);
           outcomes[i].wall_s = std::chrono::duration<double>(Clock::now() - start).count();
           ran[i] = 1;
+          if (options.on_trial) options.on_trial(point_index, indices[i], outcomes[i]);
           if (options.trials_done != nullptr) options.trials_done->fetch_add(1, std::memory_order_relaxed);
         }
       });

@@ -1,8 +1,10 @@
 #include "mcb/runner/result_json.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <limits>
 #include <sstream>
 
 namespace mcb {
@@ -41,7 +43,168 @@ ordered ParamsJson(const PointResult& p) {
   return j;
 }
 
+Expected<JobResult> ReadResult(const json& doc, const std::string& name) {
+  auto bad = [&](const std::string& where, const std::string& what) {
+    return InputError{name + ": " + where, what, "bad_result"};
+  };
+  if (!doc.is_object() || doc.value("version", 0) != 1)
+    return bad("/version", "not an mcbench result (expected \"version\": 1)");
+  if (!doc.contains("points") || !doc["points"].is_array()) return bad("/points", "missing points array");
+  if (!doc.contains("spec") || !doc["spec"].is_object()) return bad("/spec", "missing spec object");
+  JobResult r;
+  r.name = doc.value("name", "");
+  r.seed = doc.value("seed", std::uint64_t{0});
+  r.trials = doc.value("trials", std::int64_t{0});
+  if (doc.contains("sweep") && doc["sweep"].is_object()) r.sweep_method = doc["sweep"].value("method", "");
+  if (doc.contains("shard") && doc["shard"].is_object()) {
+    r.shard_index = doc["shard"].value("index", std::uint64_t{0});
+    r.shard_count = doc["shard"].value("count", std::uint64_t{1});
+  }
+  r.spec_json = doc["spec"].dump();
+  r.cancelled = doc.value("cancelled", false);
+  if (doc.contains("engine") && doc["engine"].is_object()) {
+    const json& e = doc["engine"];
+    r.engine = EngineInfo{e.value("version", ""), e.value("git_revision", ""), e.value("build_type", ""),
+                          e.value("compiler", ""), e.value("cpu", ""), e.value("threads", 0)};
+  }
+  std::vector<bool> seen(kMetricCount, false);
+  for (std::size_t i = 0; i < doc["points"].size(); ++i) {
+    const json& pj = doc["points"][i];
+    const std::string where = "/points/" + std::to_string(i);
+    if (!pj.is_object() || !pj.contains("per_trial") || !pj["per_trial"].is_object())
+      return bad(where + "/per_trial", "missing per-trial values");
+    const json& pt = pj["per_trial"];
+    if (!pt.contains("trial") || !pt["trial"].is_array()) return bad(where + "/per_trial/trial", "missing");
+    PointResult p;
+    if (pj.contains("params") && pj["params"].is_object())
+      for (const auto& [path, value] : pj["params"].items()) p.params.emplace_back(path, value.dump());
+    const std::size_t n = pt["trial"].size();
+    p.outcomes.resize(n);
+    for (std::size_t k = 0; k < n; ++k) p.trial_indices.push_back(pt["trial"][k].get<std::uint64_t>());
+    for (const auto& [key, arr] : pt.items()) {
+      if (key == "trial") continue;
+      if (!arr.is_array() || arr.size() != n)
+        return bad(where + "/per_trial/" + key, "expected an array of " + std::to_string(n) + " values");
+      for (std::size_t k = 0; k < n; ++k) {
+        const json& v = arr[k];
+        TrialOutcome& o = p.outcomes[k];
+        if (key == "lost") o.lost = v.get<int>() != 0;
+        else if (key == "diverged") o.diverged = v.get<int>() != 0;
+        else if (key == "error") {
+          o.error = v.is_string();
+          if (o.error) o.error_message = v.get<std::string>();
+        } else {
+          const Metric m = MetricFromName(key);
+          if (m == Metric::kCount) return bad(where + "/per_trial/" + key, "unknown metric");
+          seen[static_cast<int>(m)] = true;
+          o.metrics[static_cast<int>(m)] = v.is_number() ? v.get<double>() : kNaN;
+        }
+      }
+    }
+    if (pj.contains("timing") && pj["timing"].is_object()) {
+      p.timing.wall_s = pj["timing"].value("wall_s", 0.0);
+      p.timing.trials_per_s = pj["timing"].value("trials_per_s", 0.0);
+      p.timing.particle_steps_per_s = pj["timing"].value("particle_steps_per_s", 0.0);
+    }
+    r.points.push_back(std::move(p));
+  }
+  for (int m = 0; m < kMetricCount; ++m)
+    if (seen[m]) r.metrics.push_back(static_cast<Metric>(m));
+  if (doc.contains("timing") && doc["timing"].is_object()) r.wall_s = doc["timing"].value("wall_s", 0.0);
+  return r;
+}
+
 }  // namespace
+
+Expected<JobResult> ResultFromJson(std::string_view text, const std::string& display_name) {
+  json doc = json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (doc.is_discarded()) return InputError{display_name, "not valid JSON", "bad_result"};
+  try {
+    return ReadResult(doc, display_name);
+  } catch (const json::exception& e) {  // a value of the wrong type deep inside
+    return InputError{display_name, std::string("malformed result: ") + e.what(), "bad_result"};
+  }
+}
+
+Expected<JobResult> MergeShards(std::vector<JobResult> shards) {
+  if (shards.empty()) return InputError{"merge", "no shard results given"};
+  std::sort(shards.begin(), shards.end(),
+            [](const auto& a, const auto& b) { return a.shard_index < b.shard_index; });
+  const JobResult& first = shards.front();
+  if (shards.size() != first.shard_count) {
+    return InputError{"merge", "got " + std::to_string(shards.size()) + " shard results but the job was split into " +
+                                   std::to_string(first.shard_count)};
+  }
+  JobResult merged = first;
+  merged.shard_index = 0;
+  merged.shard_count = 1;
+  for (std::size_t s = 0; s < shards.size(); ++s) {
+    const JobResult& r = shards[s];
+    if (r.spec_json != first.spec_json) return InputError{"merge", "shard " + std::to_string(r.shard_index) + " ran a different spec"};
+    if (r.shard_count != first.shard_count || r.shard_index != s)
+      return InputError{"merge", "shard indices must be 0.." + std::to_string(first.shard_count - 1) + ", each once"};
+    if (r.points.size() != first.points.size()) return InputError{"merge", "shards have different point counts"};
+    if (r.cancelled) merged.cancelled = true;
+    merged.wall_s = std::max(merged.wall_s, r.wall_s);
+  }
+  for (int m = 0; m < kMetricCount; ++m) {  // union of the metrics that had values
+    const Metric metric = static_cast<Metric>(m);
+    bool any = false;
+    for (const auto& r : shards) any = any || std::find(r.metrics.begin(), r.metrics.end(), metric) != r.metrics.end();
+    if (any && std::find(merged.metrics.begin(), merged.metrics.end(), metric) == merged.metrics.end())
+      merged.metrics.push_back(metric);
+  }
+  std::sort(merged.metrics.begin(), merged.metrics.end());
+  for (std::size_t i = 0; i < merged.points.size(); ++i) {
+    std::vector<std::pair<std::uint64_t, const TrialOutcome*>> all;
+    for (const auto& r : shards)
+      for (std::size_t k = 0; k < r.points[i].outcomes.size(); ++k)
+        all.emplace_back(r.points[i].trial_indices[k], &r.points[i].outcomes[k]);
+    std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    PointResult& p = merged.points[i];
+    p.trial_indices.clear();
+    std::vector<TrialOutcome> outcomes;
+    for (const auto& [t, o] : all) {
+      p.trial_indices.push_back(t);
+      outcomes.push_back(*o);
+    }
+    p.outcomes = std::move(outcomes);
+  }
+  return merged;
+}
+
+std::string TrialOutcomeToJson(const TrialOutcome& o) {
+  json j;
+  json m = json::array();
+  for (double v : o.metrics) m.push_back(std::isfinite(v) ? json(v) : json(nullptr));
+  j["m"] = std::move(m);
+  j["lost"] = o.lost;
+  j["diverged"] = o.diverged;
+  if (o.error) j["error"] = o.error_message;
+  j["steps"] = o.steps;
+  j["particle_steps"] = o.particle_steps;
+  j["wall_s"] = o.wall_s;
+  return j.dump();
+}
+
+Expected<TrialOutcome> TrialOutcomeFromJson(std::string_view text) {
+  json j = json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("m") || !j["m"].is_array() ||
+      j["m"].size() != kMetricCount)
+    return InputError{"trial", "not a stored trial outcome", "bad_result"};
+  TrialOutcome o;
+  for (int i = 0; i < kMetricCount; ++i) o.metrics[i] = j["m"][i].is_number() ? j["m"][i].get<double>() : kNaN;
+  o.lost = j.value("lost", false);
+  o.diverged = j.value("diverged", false);
+  if (j.contains("error")) {
+    o.error = true;
+    o.error_message = j["error"].get<std::string>();
+  }
+  o.steps = j.value("steps", std::uint64_t{0});
+  o.particle_steps = j.value("particle_steps", std::uint64_t{0});
+  o.wall_s = j.value("wall_s", 0.0);
+  return o;
+}
 
 std::string ResultToJson(const JobResult& r) {
   ordered doc;
@@ -73,10 +236,15 @@ std::string ResultToJson(const JobResult& r) {
     }
     std::uint64_t lost = 0, diverged = 0, errors = 0;
     ordered error_messages = ordered::array();
+    ordered lost_flags = ordered::array(), diverged_flags = ordered::array(),
+            error_flags = ordered::array();
     for (std::size_t k = 0; k < p.outcomes.size(); ++k) {
       const auto& o = p.outcomes[k];
       lost += o.lost;
       diverged += o.diverged;
+      lost_flags.push_back(o.lost ? 1 : 0);
+      diverged_flags.push_back(o.diverged ? 1 : 0);
+      error_flags.push_back(o.error ? ordered(o.error_message) : ordered(nullptr));
       if (o.error) {
         ++errors;
         if (error_messages.size() < 10)
@@ -86,6 +254,9 @@ std::string ResultToJson(const JobResult& r) {
     pj["metrics"] = std::move(metrics);
     pj["failures"] = {{"lost", lost}, {"diverged", diverged}, {"errors", errors}};
     if (!error_messages.empty()) pj["errors"] = std::move(error_messages);
+    per_trial["lost"] = std::move(lost_flags);
+    per_trial["diverged"] = std::move(diverged_flags);
+    per_trial["error"] = std::move(error_flags);
     pj["per_trial"] = std::move(per_trial);
     const PointTiming& t = p.timing;
     pj["timing"] = {{"wall_s", t.wall_s},

@@ -5,6 +5,8 @@
 // A finished trial keeps only its metric values, never its trajectory.
 #include <atomic>
 #include <cstdint>
+#include <functional>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -22,6 +24,11 @@ struct RunOptions {
   std::uint64_t shard_count = 1;
   std::atomic<std::uint64_t>* trials_done = nullptr;  // progress, incremented per finished trial
   const std::atomic<bool>* cancel = nullptr;           // stops starting new trials when set
+  // Trials already done (e.g. restored from a store after a restart), keyed by
+  // (point index, trial index): reused as they are instead of being run again.
+  const std::map<std::pair<std::size_t, std::uint64_t>, TrialOutcome>* completed = nullptr;
+  // Called for every trial this run finishes, from worker threads, possibly concurrently.
+  std::function<void(std::size_t point, std::uint64_t trial, const TrialOutcome&)> on_trial;
 };
 
 struct PointTiming {
