@@ -1,1 +1,87 @@
+#include "mcb/stats/trial_metrics.h"
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mcb/runner/trial.h"
+
+namespace mcb {
+namespace {
+
+StepRecord Step(std::uint64_t k, double err, bool truth = true) {
+  StepRecord r;
+  r.step = k;
+  r.has_truth = truth;
+  r.position_error_m = truth ? err : kNaN;
+  return r;
+}
+
+TEST(TrialMetrics, PositionErrorsGiveRmseMaeAndMax) {
+  TrialMetricsBuilder b(LostRule{});
+  for (double e : {0.3, 0.4, 0.0, 1.2}) b.Add(Step(0, e));
+  b.Add(Step(9, 0.0, /*truth=*/false));  // no reference: left out
+  const TrialOutcome o = b.Finish();
+  EXPECT_NEAR(o.Get(Metric::kPositionRmse), std::sqrt((0.09 + 0.16 + 1.44) / 4), 1e-12);
+  EXPECT_NEAR(o.Get(Metric::kPositionMae), 1.9 / 4, 1e-12);
+  EXPECT_DOUBLE_EQ(o.Get(Metric::kPositionMax), 1.2);
+  EXPECT_EQ(o.steps, 5u);
+}
+
+TEST(TrialMetrics, NeesInsideBoundsCountsTheChiSquareInterval) {
+  TrialMetricsBuilder b(LostRule{});
+  // dof 1 bounds: [0.000982, 5.0239]. 3 of 4 inside.
+  for (double nees : {0.5, 4.9, 6.0, 0.01}) {
+    StepRecord r = Step(0, 0.1);
+    r.nees = nees;
+    r.nees_dof = 1;
+    b.Add(r);
+  }
+  const TrialOutcome o = b.Finish();
+  EXPECT_DOUBLE_EQ(o.Get(Metric::kNeesIn95), 0.75);
+  EXPECT_NEAR(o.Get(Metric::kNeesMean), (0.5 + 4.9 + 6.0 + 0.01) / 4, 1e-12);
+}
+
+TEST(TrialMetrics, LostWhenTheTailErrorExceedsTheThreshold) {
+  LostRule rule;
+  rule.threshold_m = 1.0;
+  rule.tail_steps = 2;
+  TrialMetricsBuilder lost(rule), fine(rule);
+  for (double e : {0.1, 0.1, 1.5, 1.5}) lost.Add(Step(0, e));
+  for (double e : {3.0, 3.0, 0.2, 0.2}) fine.Add(Step(0, e));
+  EXPECT_TRUE(lost.Finish().lost);
+  EXPECT_EQ(lost.Finish().Get(Metric::kLost), 1.0);
+  EXPECT_FALSE(fine.Finish().lost);
+}
+
+TEST(TrialMetrics, ConvergedStepIsWhereTheErrorStaysInsideTheBound) {
+  LostRule rule;
+  rule.converged_within_m = 0.5;
+  TrialMetricsBuilder b(rule);
+  const double errs[] = {5.0, 0.2, 0.9, 0.3, 0.1, 0.2};
+  for (std::uint64_t k = 0; k < 6; ++k) b.Add(Step(10 + k, errs[k]));
+  EXPECT_EQ(b.Finish().Get(Metric::kConvergedStep), 13.0);
+  TrialMetricsBuilder never(rule);
+  never.Add(Step(0, 2.0));
+  EXPECT_TRUE(std::isnan(never.Finish().Get(Metric::kConvergedStep)));
+}
+
+TEST(TrialMetrics, NonFiniteErrorMarksTheTrialDivergedAndLost) {
+  TrialMetricsBuilder b(LostRule{});
+  b.Add(Step(0, 0.1));
+  b.Add(Step(1, NAN));
+  const TrialOutcome o = b.Finish();
+  EXPECT_TRUE(o.diverged);
+  EXPECT_TRUE(o.lost);
+}
+
+TEST(MetricNames, RoundTripAndUnknownIsCount) {
+  for (int i = 0; i < kMetricCount; ++i) {
+    const auto m = static_cast<Metric>(i);
+    EXPECT_EQ(MetricFromName(MetricName(m)), m);
+  }
+  EXPECT_EQ(MetricFromName("position_rmsee"), Metric::kCount);
+}
+
+}  // namespace
+}  // namespace mcb
