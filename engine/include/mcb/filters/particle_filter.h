@@ -1,0 +1,112 @@
+#pragma once
+// Monte Carlo localisation of the planar robot against a beacon map (Thrun, Burgard & Fox,
+// Probabilistic Robotics, Table 8.2; augmented MCL Table 8.3; KLD-sampling, Fox 2003).
+// Particles are a struct of arrays (planar_particles.h); each step is Predict (motion model) then
+// Update (sightings -> weights, recovery, resampling when the effective sample size falls below
+// resample_threshold * N). Every random number comes from the Rng& passed in. Once sized, a step
+// allocates nothing (except when KLD-sampling changes the particle count).
+// Frames: map; units m, rad, s.
+#include <Eigen/Core>
+#include <array>
+#include <vector>
+
+#include "mcb/core/random.h"
+#include "mcb/filters/beacon_sensor_model.h"
+#include "mcb/filters/kld_sampling.h"
+#include "mcb/filters/planar_motion_model.h"
+#include "mcb/filters/planar_particles.h"
+#include "mcb/filters/recovery.h"
+#include "mcb/filters/resample.h"
+#include "mcb/models/planar_types.h"
+
+namespace mcb {
+
+class OccupancyGrid;
+
+enum class InitType { kPose, kGlobal };
+
+struct InitParams {
+  InitType type = InitType::kPose;
+  std::array<double, 3> sigma{0.1, 0.1, 0.05};  // pose init: m, m, rad around the first pose
+  double margin_m = 1.0;  // global init without a map: beacon bounds grown by this
+};
+
+struct ParticleFilterParams {
+  int particles = 1000;  // fixed count, or the maximum with KLD-sampling
+  MotionModelParams motion;
+  BeaconSensorParams sensor;
+  ResamplingScheme resampling = ResamplingScheme::kSystematic;
+  double resample_threshold = 0.5;  // resample when ESS < this * N
+  RecoveryParams recovery;
+  KldParams adaptive;
+  InitParams init;
+};
+
+// Where uniform poses come from (global init, uniform injection): the free cells of the grid
+// when there is one, else the rectangle [x_lo, x_hi] x [y_lo, y_hi]. Heading uniform.
+struct FreeSpace {
+  const OccupancyGrid* grid = nullptr;  // not owned; outlives the filter
+  double x_lo = 0.0, x_hi = 0.0, y_lo = 0.0, y_hi = 0.0;
+  Pose2 Sample(Rng& rng) const;
+};
+// The grid if given, else the beacons' bounding box grown by margin_m.
+FreeSpace MakeFreeSpace(const OccupancyGrid* grid, const BeaconMap& map, double margin_m);
+
+struct PoseBelief {
+  Pose2 mean;                       // weighted mean; heading: circular mean
+  Eigen::Matrix3d covariance;       // weighted, heading deviations wrapped about the mean
+};
+
+struct UpdateReport {
+  SightingCounts sightings;
+  double ess = 0.0;        // before resampling
+  bool resampled = false;
+  bool recovered = false;  // spread or injection acted
+};
+
+class PlanarParticleFilter {
+ public:
+  // `map` and the grid inside `free_space` must outlive the filter.
+  PlanarParticleFilter(const ParticleFilterParams& params, const BeaconMap& map,
+                       const Pose2& camera_in_base, const FreeSpace& free_space);
+
+  void InitAroundPose(const Pose2& pose, Rng& rng);
+  void InitGlobal(Rng& rng);
+  // Moves the particles from step `prev` to step `cur` (odometry and/or commands of prev).
+  // Returns true when the odometry was used (false: velocity model this step).
+  bool Predict(const PlanarStep& prev, const PlanarStep& cur, Rng& rng);
+  UpdateReport Update(const BeaconSighting* sightings, int count, Rng& rng);
+  PoseBelief Estimate();
+
+  const PlanarParticles& particles() const { return particles_; }
+  const Eigen::ArrayXd& weights() const { return weight_; }
+  const LikelihoodAverages& likelihood_averages() const { return averages_; }
+
+ private:
+  void EnsureTrig();
+  void Resample(Eigen::Index n_out, Rng& rng);
+  void ResampleKld(Rng& rng);
+  void Spread(const Pose2& around, Rng& rng);
+  void Inject(double probability, const BeaconSighting* sightings, int count, Rng& rng);
+  void ResetWeights();
+
+  ParticleFilterParams params_;
+  const BeaconMap& map_;
+  Pose2 camera_in_base_;
+  FreeSpace free_space_;
+  PlanarParticles particles_;
+  Eigen::ArrayXd weight_;               // normalised weights of the current particles
+  Eigen::ArrayXd heading_cos_, heading_sin_;
+  bool trig_valid_ = false;
+  Pose2 last_estimate_;
+  LikelihoodAverages averages_;
+  // Scratch.
+  MotionScratch motion_scratch_;
+  SensorScratch sensor_scratch_;
+  PlanarParticles gathered_;
+  std::vector<int> ancestors_;
+  Eigen::ArrayXd cumulative_;
+  KldBins bins_;
+};
+
+}  // namespace mcb

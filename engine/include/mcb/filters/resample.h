@@ -1,0 +1,34 @@
+#pragma once
+// Weight normalisation, effective sample size and the four classic resampling schemes
+// (Douc, Cappe & Moulines, "Comparison of resampling schemes for particle filtering", 2005).
+// All schemes are unbiased: the expected number of copies of particle i is n_out * w_i.
+// Systematic and stratified have lower variance than multinomial; residual lies in between.
+#include <Eigen/Core>
+#include <vector>
+
+#include "mcb/core/random.h"
+
+namespace mcb {
+
+enum class ResamplingScheme { kMultinomial, kStratified, kSystematic, kResidual };
+
+// weight = exp(log_weight - max) / sum. Returns the effective sample size 1 / sum(w^2), in
+// [1, n]. Non-finite log-weights (NaN, -inf) get weight 0; if every weight is 0 the weights are
+// set uniform. `weight` is resized to log_weight.size() (no allocation when already that size).
+double NormalizeWeights(const Eigen::ArrayXd& log_weight, Eigen::ArrayXd* weight);
+
+// Draws `n_out` ancestor indices from normalised weights `weight` (sum 1, all >= 0) into
+// `ancestors` (resized to n_out; its capacity is reused). Indices come out sorted for the
+// stratified, systematic and residual schemes, in draw order for multinomial.
+// `cumulative` is scratch (resized to weight.size()).
+void ResampleIndices(ResamplingScheme scheme, const Eigen::ArrayXd& weight, Eigen::Index n_out,
+                     Rng& rng, std::vector<int>* ancestors, Eigen::ArrayXd* cumulative);
+
+// One ancestor drawn i.i.d. from the cumulative weights (cumulative.tail(1) == 1): for
+// KLD-sampling, which needs draws in random order. O(log n).
+int DrawFromCumulative(const Eigen::ArrayXd& cumulative, Rng& rng);
+
+// cumulative[i] = w_0 + ... + w_i, with the last entry forced to exactly 1.
+void CumulativeWeights(const Eigen::ArrayXd& weight, Eigen::ArrayXd* cumulative);
+
+}  // namespace mcb
