@@ -35,6 +35,7 @@ add_library(mcb_runner STATIC
   src/runner/job_spec.cpp
   src/runner/monte_carlo.cpp
   src/runner/result_json.cpp
+  src/runner/trace.cpp
 )
 mcb_engine_component(mcb_runner)
 target_link_libraries(mcb_runner PUBLIC mcb_core mcb_rail mcb_planar

@@ -73,4 +73,18 @@ std::optional<ScenarioCatalog> LoadCatalog(std::string* error) {
   return *catalog;
 }
 
+std::optional<JobPlan> LoadPlan(const std::string& spec_path, const std::string& data_flag,
+                                std::string* error) {
+  auto text = ReadFile(spec_path, error);
+  auto data = text ? LoadDataRoot(data_flag, error) : std::nullopt;
+  auto catalog = data ? LoadCatalog(error) : std::nullopt;
+  if (!catalog) return std::nullopt;
+  auto plan = PlanJob(*text, *data, *catalog);
+  if (!plan.ok()) {
+    *error = "bad spec " + spec_path + ": " + Describe(plan.error());
+    return std::nullopt;
+  }
+  return std::move(*plan);
+}
+
 }  // namespace mcb::cli

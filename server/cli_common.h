@@ -5,6 +5,7 @@
 #include <string>
 
 #include "mcb/core/data_root.h"
+#include "mcb/runner/job_spec.h"
 #include "mcb/runner/scenario_catalog.h"
 
 namespace mcb::cli {
@@ -18,5 +19,9 @@ std::optional<long long> ParseIntOption(const std::string& name, const std::stri
                                         long long min, long long max, std::string* error);
 std::optional<DataRoot> LoadDataRoot(const std::string& flag, std::string* error);
 std::optional<ScenarioCatalog> LoadCatalog(std::string* error);
+// Reads SPEC.json, finds the data root and the catalog, and plans the job. On failure *error is
+// the one-line message ("bad spec spec.json: /filter/particles: ...") and the exit code is 2.
+std::optional<JobPlan> LoadPlan(const std::string& spec_path, const std::string& data_flag,
+                                std::string* error);
 
 }  // namespace mcb::cli

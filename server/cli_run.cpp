@@ -57,16 +57,31 @@ class ProgressBar {
   std::thread thread_;
 };
 
+// "K/N" with 0 <= K < N: this run does the trials whose index % N == K.
+bool ParseShard(const std::string& value, RunOptions* options, std::string* error) {
+  const auto slash = value.find('/');
+  std::string e1, e2;
+  auto k = slash == std::string::npos ? std::nullopt : ParseIntOption("shard", value.substr(0, slash), 0, 1 << 20, &e1);
+  auto n = slash == std::string::npos ? std::nullopt : ParseIntOption("shard", value.substr(slash + 1), 1, 1 << 20, &e2);
+  if (!k || !n || *k >= *n) {
+    *error = "option --shard expects K/N with 0 <= K < N (e.g. 0/4), got \"" + value + "\"";
+    return false;
+  }
+  options->shard_index = static_cast<std::uint64_t>(*k);
+  options->shard_count = static_cast<std::uint64_t>(*n);
+  return true;
+}
+
 }  // namespace
 
 int RunCommand(int argc, char** argv, int first) {
   std::string error;
   auto args = Args::Parse(argc, argv, first,
-                          {{"output", 'o'}, {"csv"}, {"data"}, {"threads"}, {"quiet", 'q', false}},
+                          {{"output", 'o'}, {"csv"}, {"data"}, {"threads"}, {"shard"}, {"quiet", 'q', false}},
                           &error);
   if (!args || args->positionals().size() != 1) {
     std::fprintf(stderr, "mcbench run: %s\nusage: mcbench run SPEC.json [-o result.json] [--csv "
-                         "trials.csv] [--data ROOT] [--threads N] [--quiet]\n",
+                         "trials.csv] [--data ROOT] [--threads N] [--shard K/N] [--quiet]\n",
                  args ? "expected exactly one SPEC.json" : error.c_str());
     return kExitBadInput;
   }
@@ -79,18 +94,13 @@ int RunCommand(int argc, char** argv, int first) {
     }
     options.threads = static_cast<int>(*t);
   }
-  const std::string spec_path = args->positionals()[0];
-  auto text = ReadFile(spec_path, &error);
-  auto data = text ? LoadDataRoot(args->Get("data"), &error) : std::nullopt;
-  auto catalog = data ? LoadCatalog(&error) : std::nullopt;
-  if (!catalog) {
+  if (args->Has("shard") && !ParseShard(args->Get("shard"), &options, &error)) {
     std::fprintf(stderr, "mcbench run: %s\n", error.c_str());
     return kExitBadInput;
   }
-  auto plan = PlanJob(*text, *data, *catalog);
-  if (!plan.ok()) {
-    std::fprintf(stderr, "mcbench run: bad spec %s: %s\n", spec_path.c_str(),
-                 Describe(plan.error()).c_str());
+  auto plan = LoadPlan(args->positionals()[0], args->Get("data"), &error);
+  if (!plan) {
+    std::fprintf(stderr, "mcbench run: %s\n", error.c_str());
     return kExitBadInput;
   }
   std::atomic<std::uint64_t> done{0};
@@ -98,7 +108,9 @@ int RunCommand(int argc, char** argv, int first) {
   JobResult result;
   {
     const bool show = !args->Has("quiet") && isatty(STDERR_FILENO);
-    const std::uint64_t total = static_cast<std::uint64_t>(plan->trials) * plan->points.size();
+    const std::uint64_t per_point = (static_cast<std::uint64_t>(plan->trials) - options.shard_index +
+                                     options.shard_count - 1) / options.shard_count;
+    const std::uint64_t total = per_point * plan->points.size();
     std::optional<ProgressBar> bar;
     if (show) bar.emplace(total, &done);
     result = RunJob(*plan, options);

@@ -1,0 +1,41 @@
+// `mcbench trace SPEC.json --trial K [--point P] -o trace.csv [--data ROOT]`
+#include <cstdio>
+
+#include "cli_args.h"
+#include "cli_common.h"
+#include "commands.h"
+#include "mcb/runner/trace.h"
+
+namespace mcb::cli {
+
+int TraceCommand(int argc, char** argv, int first) {
+  std::string error;
+  auto args = Args::Parse(argc, argv, first, {{"trial"}, {"point"}, {"output", 'o'}, {"data"}}, &error);
+  if (!args || args->positionals().size() != 1 || !args->Has("trial") || !args->Has("output")) {
+    std::fprintf(stderr, "mcbench trace: %s\nusage: mcbench trace SPEC.json --trial K [--point P] "
+                         "-o trace.csv [--data ROOT]\n",
+                 !args ? error.c_str()
+                       : args->positionals().size() != 1 ? "expected exactly one SPEC.json"
+                                                         : "--trial and -o are required");
+    return kExitBadInput;
+  }
+  auto trial = ParseIntOption("trial", args->Get("trial"), 0, (1LL << 62), &error);
+  auto point = trial ? ParseIntOption("point", args->Get("point", "0"), 0, (1LL << 62), &error) : std::nullopt;
+  auto plan = point ? LoadPlan(args->positionals()[0], args->Get("data"), &error) : std::nullopt;
+  if (!plan) {
+    std::fprintf(stderr, "mcbench trace: %s\n", error.c_str());
+    return kExitBadInput;
+  }
+  auto csv = TraceTrial(*plan, static_cast<std::size_t>(*point), static_cast<std::uint64_t>(*trial));
+  if (!csv.ok()) {
+    std::fprintf(stderr, "mcbench trace: %s\n", Describe(csv.error()).c_str());
+    return kExitBadInput;
+  }
+  if (!WriteFileAtomic(args->Get("output"), *csv, &error)) {
+    std::fprintf(stderr, "mcbench trace: %s\n", error.c_str());
+    return kExitFailure;
+  }
+  return kExitOk;
+}
+
+}  // namespace mcb::cli
