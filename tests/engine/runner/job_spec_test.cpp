@@ -1,0 +1,82 @@
+// Spec validation that needs no robot: the checks PlanJob makes before building any point.
+#include "mcb/runner/job_spec.h"
+
+#include <gtest/gtest.h>
+
+namespace mcb {
+namespace {
+
+class JobSpecTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto root = DataRoot::Find("");
+    ASSERT_TRUE(root.ok());
+    data_ = std::make_unique<DataRoot>(*root);
+    auto catalog = ScenarioCatalog::Load(ScenarioCatalog::DefaultDir());
+    ASSERT_TRUE(catalog.ok()) << Describe(catalog.error());
+    catalog_ = std::make_unique<ScenarioCatalog>(*catalog);
+  }
+  InputError Fails(const std::string& spec, JobLimits limits = {}) {
+    auto plan = PlanJob(spec, *data_, *catalog_, limits);
+    EXPECT_FALSE(plan.ok()) << spec;
+    return plan.ok() ? InputError{} : plan.error();
+  }
+  std::unique_ptr<DataRoot> data_;
+  std::unique_ptr<ScenarioCatalog> catalog_;
+};
+
+TEST_F(JobSpecTest, MalformedJsonGivesLineAndColumn) {
+  const InputError e = Fails("{\"version\": 1,\n  \"name\": x}");
+  EXPECT_EQ(e.where, "line 2, column 11");
+  EXPECT_EQ(e.code, "malformed_json");
+}
+
+TEST_F(JobSpecTest, VersionIsRequiredAndMustBeOne) {
+  EXPECT_EQ(Fails(R"({"scenario": "rail-training1"})").where, "/version");
+  const InputError e = Fails(R"({"version": 2, "scenario": "rail-training1"})");
+  EXPECT_EQ(e.where, "/version");
+  EXPECT_NE(e.message.find("value 2"), std::string::npos);
+}
+
+TEST_F(JobSpecTest, UnknownTopLevelFieldSuggestsTheKnownOne) {
+  const InputError e = Fails(R"({"version": 1, "trails": 10, "scenario": "rail-training1"})");
+  EXPECT_EQ(e.where, "/trails");
+  EXPECT_NE(e.message.find("did you mean \"trials\"?"), std::string::npos);
+}
+
+TEST_F(JobSpecTest, WrongTypesAndRangesNameTheField) {
+  EXPECT_EQ(Fails(R"({"version": 1, "trials": "ten", "scenario": "x"})").where, "/trials");
+  EXPECT_EQ(Fails(R"({"version": 1, "trials": 0, "scenario": "x"})").where, "/trials");
+  EXPECT_EQ(Fails(R"({"version": 1, "seed": -1, "scenario": "x", "filter": {}})").where, "/seed");
+  EXPECT_EQ(Fails(R"({"version": 1, "threads": 0, "scenario": "x"})").where, "/threads");
+  EXPECT_EQ(Fails(R"({"version": 1, "scenario": 5})").where, "/scenario");
+  EXPECT_EQ(Fails(R"({"version": 1, "metrics": ["position_rmse", "rmse_pos"], "scenario": "x"})").where,
+            "/metrics/1");
+}
+
+TEST_F(JobSpecTest, UnknownScenarioAndRobotAreRejectedByName) {
+  const InputError e = Fails(R"({"version": 1, "scenario": "no-such-scenario", "filter": {}})");
+  EXPECT_EQ(e.where, "/scenario");
+  EXPECT_NE(e.message.find("unknown scenario \"no-such-scenario\""), std::string::npos);
+  const InputError r = Fails(R"({"version": 1, "scenario": {"robot": "rial"}, "filter": {}})");
+  EXPECT_EQ(r.where, "/scenario/robot");
+  EXPECT_NE(r.message.find("did you mean \"rail\"?"), std::string::npos);
+  EXPECT_EQ(Fails(R"({"version": 1, "scenario": {"robot": "rail"}})").where, "/filter");
+}
+
+TEST_F(JobSpecTest, OversizedJobsAreRejectedWithTheLimitNamed) {
+  JobLimits limits;
+  limits.max_trials = 100;
+  const InputError e = Fails(R"({"version": 1, "trials": 101, "scenario": "x"})", limits);
+  EXPECT_NE(e.message.find("100"), std::string::npos);
+  limits.max_total_trials = 50;
+  limits.max_trials = 1000;
+  const InputError total = Fails(R"({"version": 1, "trials": 20, "scenario": {"robot": "rail"}, "filter": {},
+      "sweep": {"method": "grid", "parameters": {"filter.x": {"values": [1, 2, 3]}}}})", limits);
+  EXPECT_EQ(total.code, "too_large");
+  limits.max_spec_bytes = 10;
+  EXPECT_EQ(Fails(R"({"version": 1, "scenario": "x"})", limits).code, "too_large");
+}
+
+}  // namespace
+}  // namespace mcb
