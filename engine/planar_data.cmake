@@ -4,4 +4,9 @@ target_sources(mcb_planar PRIVATE
   src/io/beacon_map_reader.cpp
   src/io/occupancy_grid.cpp
   src/models/reference_cleaning.cpp
+  src/models/camera_offset.cpp
+  src/models/planar_noise_fit.cpp
+  src/sim/planar_simulator.cpp
+  src/sim/planar_sources.cpp
+  src/spec/planar_source_builder.cpp
 )
