@@ -1,0 +1,20 @@
+#pragma once
+// Robust statistics and outlier rules used by the calibration fits.
+#include <vector>
+
+namespace mcb {
+
+// Median of v (copied; empty -> NaN).
+double Median(std::vector<double> v);
+// 1.4826 * median(|v - median(v)|): a consistent estimate of a Gaussian's sigma.
+double MadSigma(const std::vector<double>& v);
+// Huber weight min(1, c / |u|) for a standardised residual u (Huber 1964; c = 1.345 gives 95%
+// efficiency at the Gaussian).
+double HuberWeight(double u, double c = 1.345);
+// Tukey's biweight (1 - (u/c)^2)^2 for |u| < c, else 0 (c = 4.685: 95% efficiency).
+double TukeyWeight(double u, double c = 4.685);
+// The report's rule (Iglewicz and Hoaglin 1993, "How to Detect and Handle Outliers"):
+// M_i = 0.6745 (e_i - median e) / median |e_i - median e|; inlier when |M_i| <= threshold.
+std::vector<bool> ModifiedZInliers(const std::vector<double>& e, double threshold = 3.5);
+
+}  // namespace mcb

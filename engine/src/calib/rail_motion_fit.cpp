@@ -1,0 +1,123 @@
+// Motion-model fit. The drift of an integrated Gauss-Markov (first-order) speed error with time
+// constant tau and stationary sigma over a horizon T is 2 sigma^2 tau^2 (T/tau - 1 + e^{-T/tau})
+// (Maybeck, "Stochastic Models, Estimation and Control" vol. 1 (1979), 4.11; Gelb, "Applied
+// Optimal Estimation" (1974), Table 3.8-1); white speed noise adds q T.
+#include "mcb/calib/rail_motion_fit.h"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <limits>
+
+namespace mcb {
+
+double DriftVariance(const std::vector<double>& r, int n) {
+  const std::size_t m = r.size();
+  if (n < 1 || static_cast<std::size_t>(n) >= m) return 0.0;
+  std::vector<double> cs(m + 1, 0.0);
+  for (std::size_t i = 0; i < m; ++i) cs[i + 1] = cs[i] + r[i];
+  double mean = 0.0, m2 = 0.0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i + static_cast<std::size_t>(n) <= m; ++i) {  // Welford
+    const double s = cs[i + static_cast<std::size_t>(n)] - cs[i];
+    ++count;
+    const double d = s - mean;
+    mean += d / static_cast<double>(count);
+    m2 += d * (s - mean);
+  }
+  return count > 1 ? m2 / static_cast<double>(count - 1) : 0.0;
+}
+
+Expected<RailMotionModel> FitRailMotion(const RailLog& log, const RailMotionFitOptions& options) {
+  if (!log.has_truth())
+    return InputError{log.name, "the motion model needs a run with a 'range' column (truth)",
+                      "bad_data"};
+  const std::size_t n = log.size();
+  RailMotionModel model;
+  model.kind = options.kind;
+  model.horizon_s = options.horizon_s;
+  std::vector<double> dx(n - 1), dt(n - 1);
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    dx[k] = log.range_m[k + 1] - log.range_m[k];
+    dt[k] = log.time_s[k + 1] - log.time_s[k];
+  }
+  const double mean_dt = (log.time_s.back() - log.time_s.front()) / static_cast<double>(n - 1);
+  auto residuals = [&](const RailMotionModel& m, double* sse) {
+    const std::vector<double> s = ModelledSpeeds(m, log.time_s, log.command_mps);
+    std::vector<double> r(n - 1);
+    *sse = 0.0;
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+      r[k] = dx[k] - s[k] * dt[k];
+      *sse += r[k] * r[k];
+    }
+    return r;
+  };
+  if (options.kind == RailMotionKind::kFitted) {
+    double best = std::numeric_limits<double>::infinity();
+    const int lags = static_cast<int>(std::round(options.max_lag_s / 0.01));
+    for (int i = 0; i <= lags; ++i) {
+      RailMotionModel m = model;
+      m.gain = 1.0;
+      m.lag_s = 0.01 * i;
+      const std::vector<double> s = ModelledSpeeds(m, log.time_s, log.command_mps);
+      double num = 0.0, den = 0.0;
+      for (std::size_t k = 0; k + 1 < n; ++k) {
+        num += dx[k] * s[k] * dt[k];
+        den += s[k] * dt[k] * s[k] * dt[k];
+      }
+      m.gain = den > 0 ? num / den : 1.0;
+      double sse = 0.0;
+      residuals(m, &sse);
+      if (sse < best) {
+        best = sse;
+        model.gain = m.gain;
+        model.lag_s = m.lag_s;
+      }
+    }
+  }
+  double sse = 0.0;
+  const std::vector<double> r = residuals(model, &sse);
+  double ss_speed = 0.0;
+  for (std::size_t k = 0; k + 1 < n; ++k) ss_speed += (r[k] / dt[k]) * (r[k] / dt[k]);
+  model.residual_rms_mps = std::sqrt(ss_speed / static_cast<double>(n - 1));
+  const int h = std::max(1, static_cast<int>(std::round(options.horizon_s / mean_dt)));
+  model.q_m2_per_s = std::max(1e-12, DriftVariance(r, h) / (h * mean_dt));
+
+  // Gauss-Markov fit to the drift curve: V(T) = q_w T + s2 * 2 tau^2 (T/tau - 1 + e^{-T/tau}),
+  // relative least squares, (q_w, s2) >= 0 linear given tau, tau on a log grid 0.05..60 s.
+  std::vector<double> T, V;
+  for (int m = 1; m <= 64 && static_cast<std::size_t>(m) * 4 < n; m = m < 4 ? m + 1 : m * 3 / 2) {
+    T.push_back(m * mean_dt);
+    V.push_back(DriftVariance(r, m));
+  }
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= 100; ++i) {
+    const double tau = 0.05 * std::pow(1200.0, i / 100.0);
+    Eigen::MatrixXd A(static_cast<Eigen::Index>(T.size()), 2);
+    Eigen::VectorXd b(static_cast<Eigen::Index>(T.size()));
+    for (std::size_t j = 0; j < T.size(); ++j) {
+      const double wj = V[j] > 0 ? 1.0 / V[j] : 0.0;
+      const auto row = static_cast<Eigen::Index>(j);
+      A(row, 0) = T[j] * wj;
+      A(row, 1) = 2 * tau * tau * (T[j] / tau - 1 + std::exp(-T[j] / tau)) * wj;
+      b(row) = V[j] * wj;
+    }
+    Eigen::Vector2d c = A.colPivHouseholderQr().solve(b);
+    if (c[0] < 0) {  // clamp one coefficient at zero and refit the other
+      c[0] = 0;
+      c[1] = std::max(0.0, A.col(1).dot(b) / A.col(1).squaredNorm());
+    } else if (c[1] < 0) {
+      c[1] = 0;
+      c[0] = std::max(0.0, A.col(0).dot(b) / A.col(0).squaredNorm());
+    }
+    const double res = (A * c - b).squaredNorm();
+    if (res < best) {
+      best = res;
+      model.gm_tau_s = tau;
+      model.q_white_m2_per_s = c[0];
+      model.gm_sigma_mps = std::sqrt(c[1]);
+    }
+  }
+  return model;
+}
+
+}  // namespace mcb
