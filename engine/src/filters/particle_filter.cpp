@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "mcb/core/angle.h"
+#include "mcb/filters/fast_math.h"
 #include "mcb/io/occupancy_grid.h"
 
 namespace mcb {
@@ -109,8 +110,11 @@ bool PlanarParticleFilter::Predict(const PlanarStep& prev, const PlanarStep& cur
 
 void PlanarParticleFilter::EnsureTrig() {
   if (trig_valid_) return;
-  heading_cos_ = particles_.heading_rad.cos();
-  heading_sin_ = particles_.heading_rad.sin();
+  const Eigen::Index n = particles_.size();
+  heading_cos_.resize(n);
+  heading_sin_.resize(n);
+  SinCos(particles_.heading_rad.data(), heading_sin_.data(), heading_cos_.data(),
+         static_cast<std::size_t>(n));
   trig_valid_ = true;
 }
 
@@ -141,6 +145,11 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
         inject_p = averages_.Update(w_avg, rec.alpha_slow, rec.alpha_fast, rec.max_injection);
       }
     }
+  }
+  if (report.sightings.weighed == 0 && !report.recovered) {
+    // Nothing weighed: the weights (normalised at the last update) are unchanged.
+    report.ess = 1.0 / weight_.square().sum();
+    return report;
   }
   report.ess = NormalizeWeights(particles_.log_weight, &weight_);
   const bool inject = inject_p * static_cast<double>(n) >= 1.0;
@@ -279,12 +288,20 @@ PoseBelief PlanarParticleFilter::Estimate() {
   b.mean.y_m = (w * particles_.y_m).sum();
   b.mean.heading_rad = std::atan2((w * heading_sin_).sum(), (w * heading_cos_).sum());
   // Covariance about the mean, heading deviations wrapped.
-  Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
-  for (Eigen::Index i = 0; i < particles_.size(); ++i) {
-    const Eigen::Vector3d d(particles_.x_m[i] - b.mean.x_m, particles_.y_m[i] - b.mean.y_m,
-                            AngleDiff(particles_.heading_rad[i], b.mean.heading_rad));
-    c.noalias() += w[i] * d * d.transpose();
-  }
+  Eigen::ArrayXd& dx = motion_scratch_.n1;
+  Eigen::ArrayXd& dy = motion_scratch_.n2;
+  Eigen::ArrayXd& dh = motion_scratch_.n3;
+  dx = particles_.x_m - b.mean.x_m;
+  dy = particles_.y_m - b.mean.y_m;
+  dh = particles_.heading_rad - b.mean.heading_rad;
+  WrapHeadings(dh);
+  Eigen::Matrix3d c;
+  c(0, 0) = (w * dx * dx).sum();
+  c(1, 1) = (w * dy * dy).sum();
+  c(2, 2) = (w * dh * dh).sum();
+  c(0, 1) = c(1, 0) = (w * dx * dy).sum();
+  c(0, 2) = c(2, 0) = (w * dx * dh).sum();
+  c(1, 2) = c(2, 1) = (w * dy * dh).sum();
   b.covariance = c;
   last_estimate_ = b.mean;
   return b;

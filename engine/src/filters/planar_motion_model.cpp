@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "mcb/core/angle.h"
+#include "mcb/filters/fast_math.h"
 
 namespace mcb {
 
@@ -25,8 +26,7 @@ double Sinc(double a) {
 // kernel of both models, on columns prepared by the caller.
 void MoveAlong(const Eigen::ArrayXd& heading1, const Eigen::ArrayXd& trans,
                const Eigen::ArrayXd& rot2, PlanarParticles& p, MotionScratch& s) {
-  s.c = heading1.cos();
-  s.s = heading1.sin();
+  SinCos(heading1.data(), s.s.data(), s.c.data(), static_cast<std::size_t>(heading1.size()));
   p.x_m += trans * s.c;
   p.y_m += trans * s.s;
   p.heading_rad = heading1 + rot2;
@@ -44,8 +44,10 @@ void MotionScratch::Resize(Eigen::Index n) {
 }
 
 void WrapHeadings(Eigen::ArrayXd& heading_rad) {
-  heading_rad -= kTwoPi * ((heading_rad + kPi) * (1.0 / kTwoPi)).floor();
-  // Rounding can leave exactly pi (or a hair below -pi); fold those back.
+  // a - 2 pi round(a / 2 pi), rounding by the 1.5 * 2^52 trick (vectorises without SSE4.1).
+  constexpr double kRoundMagic = 6755399441055744.0;
+  heading_rad -= kTwoPi * ((heading_rad * (1.0 / kTwoPi) + kRoundMagic) - kRoundMagic);
+  // That gives [-pi, pi]; fold pi (and any rounding spill) back into [-pi, pi).
   heading_rad = (heading_rad >= kPi).select(heading_rad - kTwoPi, heading_rad);
   heading_rad = (heading_rad < -kPi).select(heading_rad + kTwoPi, heading_rad);
 }
@@ -95,9 +97,9 @@ void SampleOdometryMotion(const OdometryIncrement& inc, const OdometryNoise& noi
   const double sd_t =
       std::sqrt(noise.alpha3 * t * t + noise.alpha4 * (r1 * r1 + r2 * r2)) + noise.trans_floor_m;
   const double sd_r2 = std::sqrt(noise.alpha1 * r2 * r2 + noise.alpha2 * t * t) + noise.rot_floor_rad;
-  rng.FillNormal(s.n1.data(), static_cast<std::size_t>(n));
-  rng.FillNormal(s.n2.data(), static_cast<std::size_t>(n));
-  rng.FillNormal(s.n3.data(), static_cast<std::size_t>(n));
+  FillStandardNormal(rng, s.n1.data(), static_cast<std::size_t>(n));
+  FillStandardNormal(rng, s.n2.data(), static_cast<std::size_t>(n));
+  FillStandardNormal(rng, s.n3.data(), static_cast<std::size_t>(n));
   s.heading1 = p.heading_rad + r1 + sd_r1 * s.n1;
   s.n2 = t + sd_t * s.n2;    // noisy translation
   s.n3 = r2 + sd_r2 * s.n3;  // noisy final rotation
@@ -111,9 +113,9 @@ void SampleVelocityMotion(double v, double w, double dt_s, const VelocityNoise& 
   const double sd_v = std::sqrt(noise.alpha1 * v * v + noise.alpha2 * w * w) + noise.v_floor_mps;
   const double sd_w = std::sqrt(noise.alpha3 * v * v + noise.alpha4 * w * w) + noise.w_floor_radps;
   const double sd_g = std::sqrt(noise.alpha5 * v * v + noise.alpha6 * w * w);
-  rng.FillNormal(s.n1.data(), static_cast<std::size_t>(n));
-  rng.FillNormal(s.n2.data(), static_cast<std::size_t>(n));
-  rng.FillNormal(s.n3.data(), static_cast<std::size_t>(n));
+  FillStandardNormal(rng, s.n1.data(), static_cast<std::size_t>(n));
+  FillStandardNormal(rng, s.n2.data(), static_cast<std::size_t>(n));
+  FillStandardNormal(rng, s.n3.data(), static_cast<std::size_t>(n));
   for (Eigen::Index i = 0; i < n; ++i) {
     const double v_i = v + sd_v * s.n1[i];
     const double half_turn = 0.5 * (w + sd_w * s.n2[i]) * dt_s;

@@ -22,7 +22,7 @@ double NormalizeWeights(const Eigen::ArrayXd& log_weight, Eigen::ArrayXd* weight
   }
   *weight = (log_weight - max_lw).exp();
   for (Eigen::Index i = 0; i < n; ++i)
-    if (!(log_weight[i] >= -INFINITY)) (*weight)[i] = 0.0;  // NaN
+    if (!(log_weight[i] > -INFINITY)) (*weight)[i] = 0.0;  // -inf or NaN
   const double sum = weight->sum();  // >= 1: the max particle has weight exp(0)
   *weight /= sum;
   return 1.0 / weight->square().sum();

@@ -24,8 +24,8 @@ enum class SightingWeighting {
 };
 
 struct BeaconSensorParams {
-  double range_sigma_m = 0.1;       // at 1 m (or at every range without growth)
-  double bearing_sigma_rad = 0.1;
+  double range_sigma_m = 0.07;      // at 1 m (or at every range without growth)
+  double bearing_sigma_rad = 0.05;
   double heading_sigma_rad = 0.3;   // beacon orientation term
   bool use_orientation = false;
   bool sigma_grows_with_range = true;

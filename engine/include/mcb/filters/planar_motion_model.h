@@ -28,9 +28,10 @@ struct OdometryIncrement {
 OdometryIncrement DecomposeOdometry(const Pose2& from, const Pose2& to);
 
 struct OdometryNoise {
-  double alpha1 = 0.0025;  // rad^2 of rotation noise per rad^2 of rotation
-  double alpha2 = 0.0025;  // rad^2 of rotation noise per m^2 of translation
-  double alpha3 = 0.0025;  // m^2 of translation noise per m^2 of translation
+  // Defaults tuned on the recorded lab run (ENMT482 planar data.csv), see planar_point.cpp.
+  double alpha1 = 0.0005;  // rad^2 of rotation noise per rad^2 of rotation
+  double alpha2 = 0.0005;  // rad^2 of rotation noise per m^2 of translation
+  double alpha3 = 0.0005;  // m^2 of translation noise per m^2 of translation
   double alpha4 = 0.0001;  // m^2 of translation noise per rad^2 of rotation
   double rot_floor_rad = 0.002;   // standard deviation added to each rotation every step
   double trans_floor_m = 0.002;   // standard deviation added to the translation every step

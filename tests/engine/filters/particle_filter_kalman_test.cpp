@@ -1,0 +1,111 @@
+// A linear-Gaussian 1-D case inside the planar filter: the robot drives along x with heading 0
+// and no rotation noise, and ranges a beacon on the x axis (range = 100 - x, Gaussian, no growth
+// with range), so the exact posterior is the Kalman filter's. The particle filter's mean and
+// variance must approach it as N grows.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "mcb/filters/particle_filter.h"
+
+namespace mcb {
+namespace {
+
+struct Moments {
+  std::vector<double> mean, var;
+};
+
+constexpr int kSteps = 60;
+constexpr double kQ = 0.2, kR = 0.5, kP0 = 1.0, kU = 0.1;
+
+std::vector<double> Ranges() {
+  Rng world = MakeStream(21, 0, Purpose::kWorld);
+  std::vector<double> z;
+  double x = 0.3;  // true start, drawn "from the prior"
+  for (int k = 0; k < kSteps; ++k) {
+    if (k > 0) x += kU + kQ * world.Normal();
+    z.push_back(100.0 - x + kR * world.Normal());
+  }
+  return z;
+}
+
+Moments Kalman(const std::vector<double>& z) {
+  Moments m;
+  double x = 0.0, P = kP0 * kP0;
+  for (int k = 0; k < kSteps; ++k) {
+    if (k > 0) {
+      x += kU;
+      P += kQ * kQ;
+    }
+    // z = 100 - x + v: H = -1.
+    const double S = P + kR * kR, K = -P / S;
+    x += K * (z[static_cast<std::size_t>(k)] - (100.0 - x));
+    P = (1.0 + K) * P;
+    m.mean.push_back(x);
+    m.var.push_back(P);
+  }
+  return m;
+}
+
+Moments Particles(const std::vector<double>& z, int n) {
+  ParticleFilterParams p;
+  p.particles = n;
+  p.motion.type = MotionModelType::kOdometry;
+  p.motion.odometry = {0.0, 0.0, 0.0, 0.0, 0.0, kQ};
+  p.sensor.range_sigma_m = kR;
+  p.sensor.bearing_sigma_rad = 1.0;  // bearing error is exactly 0 here
+  p.sensor.sigma_grows_with_range = false;
+  p.sensor.loglik_floor = -1e9;
+  p.sensor.max_range_m = 1000.0;
+  p.recovery.type = RecoveryType::kNone;
+  p.init.sigma = {kP0, 0.0, 0.0};
+  BeaconMap map;
+  map.beacons.push_back({0, {100.0, 0.0, 0.0}, Eigen::Matrix3d::Zero()});
+  PlanarParticleFilter pf(p, map, Pose2{}, MakeFreeSpace(nullptr, map, 1.0));
+  Rng init = MakeStream(22, static_cast<std::uint64_t>(n), Purpose::kInit);
+  Rng rng = MakeStream(22, static_cast<std::uint64_t>(n), Purpose::kFilter);
+  pf.InitAroundPose(Pose2{}, init);
+  Moments m;
+  PlanarStep prev;
+  for (int k = 0; k < kSteps; ++k) {
+    PlanarStep cur;
+    cur.time_s = k * 0.1;
+    cur.odom = {k * kU, 0.0, 0.0};
+    if (k > 0) pf.Predict(prev, cur, rng);
+    const BeaconSighting s{0, z[static_cast<std::size_t>(k)], 0.0, 0.0};
+    pf.Update(&s, 1, rng);
+    const PoseBelief b = pf.Estimate();
+    m.mean.push_back(b.mean.x_m);
+    m.var.push_back(b.covariance(0, 0));
+    prev = cur;
+  }
+  return m;
+}
+
+// Tolerances: with N = 100000 the Monte Carlo error of the mean is ~ sd / sqrt(N/2) ~ 0.5% of a
+// posterior standard deviation and that of the variance ~ sqrt(4/N) ~ 1%; 5% and 8% leave room
+// for the error accumulated over resamplings.
+TEST(ParticleFilterVsKalman, MeanAndVarianceConvergeToTheKalmanFilterAsNGrows) {
+  const std::vector<double> z = Ranges();
+  const Moments kf = Kalman(z);
+  double prev_err = INFINITY;
+  for (int n : {300, 3000, 100000}) {
+    const Moments pf = Particles(z, n);
+    double mean_err = 0, var_err = 0;
+    for (int k = 5; k < kSteps; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      mean_err = std::max(mean_err, std::abs(pf.mean[i] - kf.mean[i]) / std::sqrt(kf.var[i]));
+      var_err = std::max(var_err, std::abs(pf.var[i] / kf.var[i] - 1.0));
+    }
+    EXPECT_LT(mean_err + var_err, prev_err) << "N = " << n;
+    prev_err = mean_err + var_err;
+    if (n == 100000) {
+      EXPECT_LT(mean_err, 0.05);
+      EXPECT_LT(var_err, 0.08);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mcb
