@@ -31,11 +31,13 @@ include(planar.cmake)
 # Spec parsing, sweep expansion and the parallel Monte Carlo runner.
 add_library(mcb_runner STATIC
   src/spec/sweep.cpp
+  src/spec/sensitivity_design.cpp
   src/runner/scenario_catalog.cpp
   src/runner/job_spec.cpp
   src/runner/monte_carlo.cpp
   src/runner/result_json.cpp
   src/runner/trace.cpp
+  src/runner/comparison.cpp
 )
 mcb_engine_component(mcb_runner)
 target_link_libraries(mcb_runner PUBLIC mcb_core mcb_rail mcb_planar

@@ -88,6 +88,16 @@ InputError AttributeToSweep(InputError err, const SweepPoint& point) {
 
 }  // namespace
 
+Expected<SweepDesign> DesignOf(std::string_view spec_json) {
+  const json spec = json::parse(spec_json, nullptr, /*allow_exceptions=*/false);
+  if (spec.is_discarded()) return InputError{"spec", "not valid JSON"};
+  std::uint64_t seed = 0;
+  if (spec.contains("seed") && spec["seed"].is_number_unsigned()) seed = spec["seed"].get<std::uint64_t>();
+  auto e = ExpandSweep(spec, json::object(), json::object(), seed, std::numeric_limits<std::int64_t>::max());
+  if (!e.ok()) return e.error();
+  return e->design;
+}
+
 Expected<JobPlan> PlanJob(std::string_view spec_text, const DataRoot& data,
                           const ScenarioCatalog& catalog, const JobLimits& limits) {
   if (spec_text.size() > limits.max_spec_bytes) {
@@ -163,6 +173,7 @@ Expected<JobPlan> PlanJob(std::string_view spec_text, const DataRoot& data,
                       "too_large"};
   }
   plan.sweep_method = points->method;
+  plan.design = points->design;
 
   DataCache cache;
   const BuildContext ctx{data, cache};

@@ -83,6 +83,7 @@ JobResult RunJob(const JobPlan& plan, const RunOptions& options) {
   result.trials = plan.trials;
   result.metrics = plan.metrics;
   result.sweep_method = plan.sweep_method;
+  result.design = plan.design;
   result.spec_json = plan.spec_json;
   result.shard_index = options.shard_index;
   result.shard_count = options.shard_count;

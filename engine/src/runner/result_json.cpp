@@ -1,5 +1,8 @@
 #include "mcb/runner/result_json.h"
 
+#include "mcb/runner/comparison.h"
+#include "mcb/runner/job_spec.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -61,6 +64,11 @@ Expected<JobResult> ReadResult(const json& doc, const std::string& name) {
     r.shard_count = doc["shard"].value("count", std::uint64_t{1});
   }
   r.spec_json = doc["spec"].dump();
+  if (!r.sweep_method.empty()) {
+    auto design = DesignOf(r.spec_json);
+    if (!design.ok()) return bad("/spec/sweep", Describe(design.error()));
+    r.design = *design;
+  }
   r.cancelled = doc.value("cancelled", false);
   if (doc.contains("engine") && doc["engine"].is_object()) {
     const json& e = doc["engine"];
@@ -112,6 +120,44 @@ Expected<JobResult> ReadResult(const json& doc, const std::string& name) {
     if (seen[m]) r.metrics.push_back(static_cast<Metric>(m));
   if (doc.contains("timing") && doc["timing"].is_object()) r.wall_s = doc["timing"].value("wall_s", 0.0);
   return r;
+}
+
+ordered SensitivityJson(const JobResult& r) {
+  const SweepDesign& d = r.design;
+  ordered out = {{"method", r.sweep_method}};
+  ordered metrics = ordered::object();
+  if (r.sweep_method == "oat") {
+    out["center_point"] = d.reference;
+    for (Metric m : r.metrics) {
+      ordered per_param = ordered::object();
+      for (const auto& path : d.parameters) per_param[path] = ordered::array();
+      for (const auto& op : d.oat) {
+        if (op.point >= r.points.size() || d.reference >= r.points.size()) continue;
+        const PairedDifference diff = Paired(r.points[op.point], r.points[d.reference], m);
+        if (diff.n == 0) continue;
+        ordered value = ordered::parse(r.points[op.point].params[op.parameter].second);
+        per_param[d.parameters[op.parameter]].push_back(
+            {{"point", op.point}, {"value", value}, {"delta", Number(diff.mean)},
+             {"ci95", {Number(diff.ci95_lo), Number(diff.ci95_hi)}}, {"n", diff.n}});
+      }
+      metrics[std::string(MetricName(m))] = std::move(per_param);
+    }
+  } else {
+    out["trajectories"] = d.trajectories;
+    out["levels"] = d.levels;
+    for (Metric m : r.metrics) {
+      ordered per_param = ordered::object();
+      for (const MorrisEffect& e : Morris(r, d, m)) {
+        if (e.r == 0) continue;
+        per_param[d.parameters[e.parameter]] = {
+            {"mu", Number(e.mu)}, {"mu_star", Number(e.mu_star)}, {"sigma", Number(e.sigma)},
+            {"mu_star_ci95", {Number(e.mu_star_lo), Number(e.mu_star_hi)}}, {"r", e.r}};
+      }
+      if (!per_param.empty()) metrics[std::string(MetricName(m))] = std::move(per_param);
+    }
+  }
+  out["metrics"] = std::move(metrics);
+  return out;
 }
 
 }  // namespace
@@ -212,7 +258,9 @@ std::string ResultToJson(const JobResult& r) {
   doc["name"] = r.name;
   doc["seed"] = r.seed;
   doc["trials"] = r.trials;
-  doc["sweep"] = r.sweep_method.empty() ? ordered(nullptr) : ordered{{"method", r.sweep_method}};
+  doc["sweep"] = r.sweep_method.empty()
+                    ? ordered(nullptr)
+                    : ordered{{"method", r.sweep_method}, {"reference", r.design.reference}};
   if (r.shard_count > 1) doc["shard"] = {{"index", r.shard_index}, {"count", r.shard_count}};
   doc["spec"] = ordered::parse(r.spec_json);
   ordered points = ordered::array();
@@ -254,6 +302,17 @@ std::string ResultToJson(const JobResult& r) {
     pj["metrics"] = std::move(metrics);
     pj["failures"] = {{"lost", lost}, {"diverged", diverged}, {"errors", errors}};
     if (!error_messages.empty()) pj["errors"] = std::move(error_messages);
+    if (!r.sweep_method.empty() && r.points.size() > 1 && i != r.design.reference &&
+        r.design.reference < r.points.size()) {
+      ordered paired = {{"reference", r.design.reference}};
+      for (Metric m : r.metrics) {
+        const PairedDifference d = Paired(p, r.points[r.design.reference], m);
+        if (d.n == 0) continue;
+        paired[std::string(MetricName(m))] = {{"n", d.n}, {"mean", Number(d.mean)},
+                                              {"ci95", {Number(d.ci95_lo), Number(d.ci95_hi)}}};
+      }
+      pj["paired"] = std::move(paired);
+    }
     per_trial["lost"] = std::move(lost_flags);
     per_trial["diverged"] = std::move(diverged_flags);
     per_trial["error"] = std::move(error_flags);
@@ -267,6 +326,7 @@ std::string ResultToJson(const JobResult& r) {
     points.push_back(std::move(pj));
   }
   doc["points"] = std::move(points);
+  if (r.sweep_method == "oat" || r.sweep_method == "morris") doc["sensitivity"] = SensitivityJson(r);
   doc["cancelled"] = r.cancelled;
   doc["engine"] = {{"version", r.engine.version},     {"git_revision", r.engine.git_revision},
                    {"build_type", r.engine.build_type}, {"compiler", r.engine.compiler},

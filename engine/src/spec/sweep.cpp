@@ -9,25 +9,12 @@
 
 #include "mcb/core/random.h"
 #include "spec/field_reader.h"
+#include "spec/sweep_parameter.h"
 
 namespace mcb {
-namespace {
+namespace sweep_internal {
 
 using nlohmann::json;
-
-enum class Method { kGrid, kList, kRandom, kLatin };
-enum class Scale { kLinear, kLog };
-
-struct Parameter {
-  std::string path;
-  std::string pointer;  // /sweep/parameters/<path>
-  std::vector<json> values;  // explicit values (grid, or choices for random/latin)
-  bool has_range = false;
-  double min = 0, max = 0;
-  bool integer = false;
-  Scale scale = Scale::kLinear;
-  std::int64_t steps = 0;  // grid over a range
-};
 
 std::optional<InputError> CheckPath(const std::string& path, const std::string& pointer) {
   const bool scenario = path.rfind("scenario.", 0) == 0, filter = path.rfind("filter.", 0) == 0;
@@ -99,7 +86,7 @@ Expected<Parameter> ReadParameter(const std::string& path, const json& j, Method
     return InputError{p.pointer + "/min", "log scale needs min > 0, got " + Num(p.min)};
   p.integer = j["min"].is_number_integer() && j["max"].is_number_integer();
   p.has_range = true;
-  if (method == Method::kGrid) {
+  if (method == Method::kGrid || method == Method::kOat) {
     if (p.steps == 0)
       return InputError{p.pointer, "a grid over a range needs \"steps\" (>= 2); or give \"values\""};
     for (std::int64_t i = 0; i < p.steps; ++i) {
@@ -113,7 +100,19 @@ Expected<Parameter> ReadParameter(const std::string& path, const json& j, Method
   return p;
 }
 
-}  // namespace
+json LevelValue(const Parameter& p, double u) {
+  if (!p.values.empty()) {
+    const auto k = static_cast<std::size_t>(std::lround(u * static_cast<double>(p.values.size() - 1)));
+    return p.values[std::min(k, p.values.size() - 1)];
+  }
+  if (u >= 1.0) return p.integer ? json(static_cast<std::int64_t>(p.max)) : json(p.max);
+  return ValueAt(p, u);
+}
+
+}  // namespace sweep_internal
+
+using namespace sweep_internal;  // NOLINT: this file implements them
+using nlohmann::json;
 
 Expected<SweepExpansion> ExpandSweep(const json& spec, const json& scenario, const json& filter,
                                      std::uint64_t seed, std::int64_t max_points) {
@@ -126,14 +125,33 @@ Expected<SweepExpansion> ExpandSweep(const json& spec, const json& scenario, con
   FieldReader r(sweep, "/sweep");
   Method method = Method::kGrid;
   r.Enum("method", &method, {{"grid", Method::kGrid}, {"list", Method::kList},
-                             {"random", Method::kRandom}, {"latin", Method::kLatin}}, true);
+                             {"random", Method::kRandom}, {"latin", Method::kLatin},
+                             {"oat", Method::kOat}, {"morris", Method::kMorris}}, true);
   std::int64_t samples = 0;
   r.Int("samples", &samples, 1, max_points);
+  std::int64_t reference = 0;
+  r.Int("reference", &reference, 0, max_points - 1);
   r.Accept("parameters");
   r.Accept("points");
+  if (method == Method::kOat) r.Accept("center");
+  std::int64_t trajectories = 10, levels = 4;  // Morris (1991): r = 10 is a common minimum
+  if (method == Method::kMorris) {
+    r.Int("trajectories", &trajectories, 2, 10000);
+    r.Int("levels", &levels, 2, 1000);
+  }
   if (auto err = r.Finish()) return *err;
-  static constexpr const char* kNames[] = {"grid", "list", "random", "latin"};
+  static constexpr const char* kNames[] = {"grid", "list", "random", "latin", "oat", "morris"};
   out.method = kNames[static_cast<int>(method)];
+  out.design.method = out.method;
+  out.design.seed = seed;
+  auto finish = [&]() -> Expected<SweepExpansion> {
+    if (static_cast<std::size_t>(reference) >= out.points.size())
+      return InputError{"/sweep/reference", "reference point " + std::to_string(reference) +
+                                                " does not exist; the sweep has " +
+                                                std::to_string(out.points.size()) + " points"};
+    out.design.reference = static_cast<std::size_t>(reference);
+    return out;
+  };
 
   auto add_point = [&](std::vector<std::pair<const Parameter*, json>> values) -> std::optional<InputError> {
     SweepPoint p{{}, scenario, filter};
@@ -171,7 +189,7 @@ Expected<SweepExpansion> ExpandSweep(const json& spec, const json& scenario, con
       }
       if (auto err = add_point(std::move(values))) return *err;
     }
-    return out;
+    return finish();
   }
 
   const json* pj = r.Raw("parameters");
@@ -185,6 +203,21 @@ Expected<SweepExpansion> ExpandSweep(const json& spec, const json& scenario, con
     auto p = ReadParameter(path, value, method);
     if (!p.ok()) return p.error();
     params.push_back(std::move(*p));
+    out.design.parameters.push_back(path);
+  }
+  if (method == Method::kOat || method == Method::kMorris) {
+    if (r.Has("reference"))
+      return InputError{"/sweep/reference", "oat and morris compare against their own design points"};
+    if (r.Has("samples")) return InputError{"/sweep/samples", "\"samples\" goes with random or latin"};
+    const SweepPoint base{{}, scenario, filter};
+    auto e = method == Method::kOat ? ExpandOat(sweep, params, base, max_points)
+                                    : ExpandMorris(trajectories, levels, params, base, seed, max_points);
+    if (!e.ok()) return e.error();
+    e->method = out.method;
+    e->design.method = out.method;
+    e->design.parameters = out.design.parameters;
+    e->design.seed = seed;
+    return e;
   }
 
   if (method == Method::kGrid) {
@@ -206,7 +239,7 @@ Expected<SweepExpansion> ExpandSweep(const json& spec, const json& scenario, con
         index[k] = 0;
       }
     }
-    return out;
+    return finish();
   }
 
   if (samples == 0) return InputError{"/sweep/samples", "method \"" + out.method + "\" needs \"samples\""};
@@ -229,7 +262,7 @@ Expected<SweepExpansion> ExpandSweep(const json& spec, const json& scenario, con
     for (std::size_t k = 0; k < params.size(); ++k) values.emplace_back(&params[k], ValueAt(params[k], u[k][i]));
     if (auto err = add_point(std::move(values))) return *err;
   }
-  return out;
+  return finish();
 }
 
 }  // namespace mcb

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "mcb/core/input_error.h"
+#include "mcb/runner/sweep_design.h"
 
 namespace mcb {
 
@@ -21,6 +22,7 @@ struct SweepPoint {
 struct SweepExpansion {
   std::string method;  // "" for a job without a sweep
   std::vector<SweepPoint> points;
+  SweepDesign design;
 };
 
 Expected<SweepExpansion> ExpandSweep(const nlohmann::json& spec, const nlohmann::json& scenario,

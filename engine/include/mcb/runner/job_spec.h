@@ -9,7 +9,10 @@
 // {min, max, scale: linear|log}, drawn from the stream (seed, 0, kSweep); a range whose min and
 // max are both integers gives integers). A parameter is a dotted path into the spec's scenario
 // or filter ("filter.particles", "scenario.source.range_sigma"); a path the robot does not know
-// is rejected by its name.
+// is rejected by its name. `sweep.reference` (default 0) is the point paired differences are
+// taken against. Sensitivity: `oat` varies each parameter alone around `sweep.center` (point 0
+// is the center); `morris` runs `trajectories` (default 10) Morris trajectories on a grid of
+// `levels` (default 4) levels per parameter range (comparison.h has the statistics).
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -20,6 +23,7 @@
 #include "mcb/core/data_root.h"
 #include "mcb/core/input_error.h"
 #include "mcb/runner/scenario_catalog.h"
+#include "mcb/runner/sweep_design.h"
 #include "mcb/runner/trial.h"
 #include "mcb/stats/trial_metrics.h"
 
@@ -48,10 +52,15 @@ struct JobPlan {
   int threads = 0;                 // 0: the spec does not say (the runner's default applies)
   std::vector<Metric> metrics;     // reported metrics, in enum order
   std::string sweep_method;        // "" when the job has no sweep
+  SweepDesign design;              // how the points relate (reference, oat, morris)
   std::vector<PointPlan> points;   // at least one
   std::string spec_json;           // the submitted spec, normalised (sorted keys, compact)
   bool has_truth = true;
 };
+
+// The sweep design of a spec alone (no data loaded): what merging results needs to recompute
+// the comparison sections. Fails when the spec's sweep is invalid.
+Expected<SweepDesign> DesignOf(std::string_view spec_json);
 
 Expected<JobPlan> PlanJob(std::string_view spec_text, const DataRoot& data,
                           const ScenarioCatalog& catalog, const JobLimits& limits = {});

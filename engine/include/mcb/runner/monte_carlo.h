@@ -58,6 +58,7 @@ struct JobResult {
   std::int64_t trials = 0;        // trials per point in the whole job
   std::vector<Metric> metrics;
   std::string sweep_method;
+  SweepDesign design;
   std::string spec_json;
   std::uint64_t shard_index = 0, shard_count = 1;
   std::vector<PointResult> points;
