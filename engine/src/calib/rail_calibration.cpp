@@ -194,9 +194,9 @@ std::string RailCalibrationReport(const RailModels& models) {
   std::snprintf(buf, sizeof buf,
                 "Motion model (%s, from %s): speed = %.4f * u(t - %.2f s); speed error rms %.4f "
                 "m/s\n  filter process noise q = %.3g m^2/s (drift at %.2f s); simulation: "
-                "Gauss-Markov tau %.3g s, sigma %.3g m/s, white %.3g m^2/s\n",
+                "Gauss-Markov tau %.3g s, sigma %.3g m/s, white %.3g m^2/s; wall stop %.4f m; command-step speed error %.3g x |du|\n",
                 kind, models.motion_file.c_str(), mm.gain, mm.lag_s, mm.residual_rms_mps,
-                mm.q_m2_per_s, mm.horizon_s, mm.gm_tau_s, mm.gm_sigma_mps, mm.q_white_m2_per_s);
+                mm.q_m2_per_s, mm.horizon_s, mm.gm_tau_s, mm.gm_sigma_mps, mm.q_white_m2_per_s, mm.wall_stop_m, mm.step_sigma_per_mps);
   out += buf;
   return out;
 }

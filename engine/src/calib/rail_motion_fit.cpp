@@ -5,6 +5,7 @@
 #include "mcb/calib/rail_motion_fit.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -35,6 +36,7 @@ Expected<RailMotionModel> FitRailMotion(const RailLog& log, const RailMotionFitO
   RailMotionModel model;
   model.kind = options.kind;
   model.horizon_s = options.horizon_s;
+  model.wall_stop_m = *std::min_element(log.range_m.begin(), log.range_m.end());
   std::vector<double> dx(n - 1), dt(n - 1);
   for (std::size_t k = 0; k + 1 < n; ++k) {
     dx[k] = log.range_m[k + 1] - log.range_m[k];
@@ -117,6 +119,23 @@ Expected<RailMotionModel> FitRailMotion(const RailLog& log, const RailMotionFitO
       model.gm_sigma_mps = std::sqrt(c[1]);
     }
   }
+  // Command-step response error: mean speed residual over 0.5 s after each change of u.
+  const int w = std::max(1, static_cast<int>(std::round(0.5 / mean_dt)));
+  double num = 0.0, den = 0.0;
+  const double gm2 = model.gm_sigma_mps * model.gm_sigma_mps;
+  for (std::size_t k = 1; k + static_cast<std::size_t>(w) < n; ++k) {
+    const double du = log.command_mps[k] - log.command_mps[k - 1];
+    if (du == 0.0) continue;
+    double sum_r = 0.0, sum_t = 0.0;
+    for (int j = 0; j < w; ++j) {
+      sum_r += r[k + static_cast<std::size_t>(j)];
+      sum_t += dt[k + static_cast<std::size_t>(j)];
+    }
+    const double m = sum_r / sum_t;
+    num += m * m - gm2;
+    den += du * du;
+  }
+  model.step_sigma_per_mps = den > 0 && num > 0 ? std::sqrt(num / den) : 0.0;
   return model;
 }
 

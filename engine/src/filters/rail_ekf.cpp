@@ -34,27 +34,30 @@ UpdateResult RailUpdate(RailBelief* b, const RailSensorModel& model, double z, d
   return UpdateResult::kAccepted;
 }
 
-void BlueAccumulator::Add(const RailBelief& b, const RailSensorModel& model, double z,
-                          double offset_m, double gate_chi2) {
+UpdateResult BlueAccumulator::Add(const RailBelief& b, const RailSensorModel& model, double z,
+                                  double offset_m, double gate_chi2) {
+  const int call = calls++;
   const double xe = b.x_m - offset_m;
-  if (!std::isfinite(z) || !model.InRange(xe, RangeMargin(b, model))) return;
+  if (!std::isfinite(z) || !model.InRange(xe, RangeMargin(b, model))) return UpdateResult::kOutOfRange;
   if (!model.Plausible(z)) {
     ++implausible;
-    return;
+    return UpdateResult::kImplausible;
   }
   const double H = model.JacobianX(xe);
-  if (!(std::abs(H) > 1e-9)) return;
+  if (!(std::abs(H) > 1e-9)) return UpdateResult::kOutOfRange;
   const double sigma = model.Sigma(xe);
   const double xi = b.x_m + (z - model.Predict(xe)) / H;  // inverted reading at time t
   const double var = sigma * sigma / (H * H);
   const double d = xi - b.x_m;
   if (!(d * d / (b.P_m2 + var) <= gate_chi2)) {
     ++rejected;
-    return;
+    return UpdateResult::kRejected;
   }
   sum_w += 1.0 / var;
   sum_wx += xi / var;
   ++used;
+  accepted_mask |= 1u << call;
+  return UpdateResult::kAccepted;
 }
 
 bool BlueAccumulator::Apply(RailBelief* b, double gate_chi2, double* nis) const {

@@ -66,7 +66,25 @@ OccupancyGrid::OccupancyGrid(int width, int height, double resolution_m, double 
     if (cells_[i] == Cell::kFree) free_cells_.push_back(static_cast<std::uint32_t>(i));
 }
 
+OccupancyGrid OccupancyGrid::Placed(const Pose2& grid_in_map) const {
+  OccupancyGrid g = *this;
+  g.grid_in_map_ = grid_in_map;
+  g.placed_ = grid_in_map.x_m != 0.0 || grid_in_map.y_m != 0.0 || grid_in_map.heading_rad != 0.0;
+  return g;
+}
+
+OccupancyGrid::Cell OccupancyGrid::CellAt(int col, int row) const {
+  if (col < 0 || col >= width_ || row < 0 || row >= height_) return Cell::kUnknown;
+  return cells_[static_cast<std::size_t>(row) * static_cast<std::size_t>(width_) +
+                static_cast<std::size_t>(col)];
+}
+
 OccupancyGrid::Cell OccupancyGrid::At(double x_m, double y_m) const {
+  if (placed_) {
+    const Pose2 g = Between(grid_in_map_, Pose2{x_m, y_m, 0.0});
+    x_m = g.x_m;
+    y_m = g.y_m;
+  }
   const double cx = std::floor((x_m - origin_x_m_) / resolution_m_);
   const double cy = std::floor((y_m - origin_y_m_) / resolution_m_);
   if (!(cx >= 0.0 && cx < width_ && cy >= 0.0 && cy < height_)) return Cell::kUnknown;
@@ -77,7 +95,11 @@ OccupancyGrid::Cell OccupancyGrid::At(double x_m, double y_m) const {
 std::pair<double, double> OccupancyGrid::CellCentre(std::uint32_t index) const {
   const auto col = static_cast<int>(index % static_cast<std::uint32_t>(width_));
   const auto row = static_cast<int>(index / static_cast<std::uint32_t>(width_));
-  return {origin_x_m_ + (col + 0.5) * resolution_m_, origin_y_m_ + (row + 0.5) * resolution_m_};
+  const Pose2 g{origin_x_m_ + (col + 0.5) * resolution_m_, origin_y_m_ + (row + 0.5) * resolution_m_,
+                0.0};
+  if (!placed_) return {g.x_m, g.y_m};
+  const Pose2 m = Compose(grid_in_map_, g);
+  return {m.x_m, m.y_m};
 }
 
 double OccupancyGrid::free_area_m2() const {
@@ -87,10 +109,14 @@ double OccupancyGrid::free_area_m2() const {
 std::pair<double, double> OccupancyGrid::SampleFree(Rng& rng) const {
   MCB_ASSERT(!free_cells_.empty(), "SampleFree needs at least one free cell");
   const std::uint32_t index = free_cells_[rng.Below(free_cells_.size())];
-  const auto [x, y] = CellCentre(index);
-  // Stay strictly inside the cell so the point maps back to it.
-  const double half = 0.5 * resolution_m_ * (1.0 - 1e-9);
-  return {x + rng.Uniform(-half, half), y + rng.Uniform(-half, half)};
+  const auto col = static_cast<int>(index % static_cast<std::uint32_t>(width_));
+  const auto row = static_cast<int>(index / static_cast<std::uint32_t>(width_));
+  // Uniform inside the cell, strictly so that the point maps back to it.
+  const double fx = 1e-9 + (1.0 - 2e-9) * rng.Uniform(), fy = 1e-9 + (1.0 - 2e-9) * rng.Uniform();
+  const Pose2 g{origin_x_m_ + (col + fx) * resolution_m_, origin_y_m_ + (row + fy) * resolution_m_, 0.0};
+  if (!placed_) return {g.x_m, g.y_m};
+  const Pose2 m = Compose(grid_in_map_, g);
+  return {m.x_m, m.y_m};
 }
 
 Expected<OccupancyGrid> ReadOccupancyGrid(const std::filesystem::path& yaml_path,

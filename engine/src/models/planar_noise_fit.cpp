@@ -136,32 +136,33 @@ PlanarNoiseFit FitPlanarNoise(const PlanarRun& run, const BeaconMap& map,
     R[k] = R[k - 1] + u.rot1_rad * u.rot1_rad + u.rot2_rad * u.rot2_rad;
     T[k] = T[k - 1] + u.trans_m * u.trans_m;
   }
-  std::vector<std::size_t> windows;
-  std::size_t run_valid = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    run_valid = run.steps[k].reference_valid ? run_valid + 1 : 0;
-    if (run_valid > w) windows.push_back(k);
-  }
+  // Windows of w, 2w, 4w and 8w steps: the short ones pin the reference jitter (the regression
+  // constant), the long ones carry the odometry's own noise.
   struct Win { double along, len, dth_odom, dth_ref, R, T; };
   std::vector<Win> ws;
   double sum_along = 0.0, sum_len = 0.0, sum_rot_odom = 0.0, sum_rot_ref = 0.0;
-  for (std::size_t k : windows) {
-    const PlanarStep& a = run.steps[k - w];
-    const PlanarStep& b = run.steps[k];
-    const Pose2 ref = Between(a.reference, b.reference);
-    const Pose2 odo = Between(a.odom, b.odom);
-    Win x;
-    x.len = std::hypot(ref.x_m, ref.y_m);
-    x.along = x.len > 1e-9 ? (odo.x_m * ref.x_m + odo.y_m * ref.y_m) / x.len : 0.0;
-    x.dth_odom = odo.heading_rad;
-    x.dth_ref = ref.heading_rad;
-    x.R = R[k] - R[k - w];
-    x.T = T[k] - T[k - w];
-    ws.push_back(x);
-    if (x.len > 0.1) { sum_along += x.along; sum_len += x.len; }
-    if (std::abs(x.dth_ref) > 0.1) {
-      sum_rot_odom += x.dth_odom * (x.dth_ref > 0 ? 1.0 : -1.0);
-      sum_rot_ref += std::abs(x.dth_ref);
+  for (std::size_t len = w; len <= 8 * w; len *= 2) {
+    std::size_t run_valid = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      run_valid = run.steps[k].reference_valid ? run_valid + 1 : 0;
+      if (run_valid <= len) continue;
+      const PlanarStep& a = run.steps[k - len];
+      const PlanarStep& b = run.steps[k];
+      const Pose2 ref = Between(a.reference, b.reference);
+      const Pose2 odo = Between(a.odom, b.odom);
+      Win x;
+      x.len = std::hypot(ref.x_m, ref.y_m);
+      x.along = x.len > 1e-9 ? (odo.x_m * ref.x_m + odo.y_m * ref.y_m) / x.len : 0.0;
+      x.dth_odom = odo.heading_rad;
+      x.dth_ref = ref.heading_rad;
+      x.R = R[k] - R[k - len];
+      x.T = T[k] - T[k - len];
+      ws.push_back(x);
+      if (x.len > 0.1) { sum_along += x.along; sum_len += x.len; }
+      if (std::abs(x.dth_ref) > 0.1) {
+        sum_rot_odom += x.dth_odom * (x.dth_ref > 0 ? 1.0 : -1.0);
+        sum_rot_ref += std::abs(x.dth_ref);
+      }
     }
   }
   fit.odometry_windows = ws.size();

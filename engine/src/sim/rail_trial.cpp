@@ -3,6 +3,7 @@
 #include "mcb/sim/rail_trial.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "mcb/calib/delay.h"
@@ -111,19 +112,24 @@ TrialOutcome RailTrialRunner::Run(const TrialContext& context, StepSink* trace) 
   } else {
     noise.q_m2_per_s = cfg.motion.q_m2_per_s;
   }
-  int locked_out = 0;
+  noise.x_min_m = cfg.motion.wall_stop_m;
+  std::array<int, kRailSensorCount> gated_run{};  // consecutive gated-out readings per sensor
   StepRecord r;
   for (std::size_t k = 0; k < n; ++k) {
     if (k > 0) {
       const double dt = run.time_s[k] - run.time_s[k - 1];
       RailPredict(&b, filter_speed_[k - 1], dt, noise);
+      const double du = run.command_mps[k] - run.command_mps[k - 1];
+      if (du != 0.0) {  // the response to a command step is uncertain
+        const double v = cfg.motion.step_sigma_per_mps * du;
+        if (cfg.velocity_state) b.P11 += v * v; else b.P_m2 += v * v * 0.25;  // ~0.5 s of it
+      }
     }
     r = StepRecord{};
     r.step = k;
     r.time_s = run.time_s[k];
     r.nis = 0.0;
     BlueAccumulator blue;
-    int in_range = 0;
     for (std::size_t i = 0; i < n_sensors; ++i) {
       const RailSensorModel& m = *models[i];
       double z;
@@ -138,24 +144,31 @@ TrialOutcome RailTrialRunner::Run(const TrialContext& context, StepSink* trace) 
         z = run.of(cfg.sensors[i])[k];
       }
       if (cfg.fusion == RailFusion::kBlue) {
-        const int before = blue.used + blue.rejected;
-        const int implausible = blue.implausible;
-        blue.Add(b, m, z, offset_[i][k], cfg.gate_chi2);
-        in_range += blue.used + blue.rejected - before;
-        r.measurements_rejected += blue.implausible - implausible;
+        switch (blue.Add(b, m, z, offset_[i][k], cfg.gate_chi2)) {
+          case UpdateResult::kAccepted:  // provisionally; see Apply below
+            break;
+          case UpdateResult::kRejected:
+            ++gated_run[i];
+            break;
+          case UpdateResult::kImplausible:
+            ++r.measurements_rejected;
+            break;
+          case UpdateResult::kOutOfRange:
+            break;
+        }
         continue;
       }
       double nis = 0.0;
       switch (RailUpdate(&b, m, z, offset_[i][k], cfg.gate_chi2, &nis)) {
         case UpdateResult::kAccepted:
           ++r.measurements_used;
-          ++in_range;
+          gated_run[i] = 0;
           r.nis += nis;
           ++r.nis_dof;
           break;
         case UpdateResult::kRejected:
           ++r.measurements_rejected;
-          ++in_range;
+          ++gated_run[i];
           break;
         case UpdateResult::kImplausible:  // counted, but not a sign of lock-out
           ++r.measurements_rejected;
@@ -167,20 +180,26 @@ TrialOutcome RailTrialRunner::Run(const TrialContext& context, StepSink* trace) 
     if (cfg.fusion == RailFusion::kBlue) {
       double nis = 0.0;
       r.measurements_rejected += blue.rejected;
-      if (blue.Apply(&b, cfg.gate_chi2, &nis)) {
+      const bool applied = blue.Apply(&b, cfg.gate_chi2, &nis);
+      if (applied) {
         r.measurements_used = blue.used;
         r.nis = nis;
         r.nis_dof = 1;
       } else {
         r.measurements_rejected += blue.used;
       }
+      for (std::size_t i = 0; i < n_sensors; ++i)
+        if (blue.accepted_mask & (1u << i)) gated_run[i] = applied ? 0 : gated_run[i] + 1;
     }
-    // Lock-out recovery: every in-range reading gated out for several steps means the belief
-    // is too confident; widen it until readings are accepted again.
-    if (in_range > 0 && r.measurements_used == 0) {  // in_range: gated, not implausible
-      if (++locked_out >= cfg.lockout_steps) b.P_m2 *= cfg.lockout_inflation;
-    } else if (r.measurements_used > 0) {
-      locked_out = 0;
+    // Lock-out recovery: a sensor whose in-range, plausible readings were all gated out for
+    // lockout_steps steps in a row means the belief is too confident (with a 20% outlier rate
+    // that happens by chance about once per run, and costs one mild widening).
+    bool locked_out = false;
+    for (std::size_t i = 0; i < n_sensors; ++i) locked_out |= gated_run[i] >= cfg.lockout_steps;
+    if (locked_out) {
+      b.P_m2 *= cfg.lockout_inflation;
+      b.P01 *= cfg.lockout_inflation;
+      b.P11 *= cfg.lockout_inflation;
     }
     if (r.nis_dof == 0) r.nis = kNaN;
     r.estimate = {b.x_m, filter_speed_[k] + b.e_mps, kNaN};

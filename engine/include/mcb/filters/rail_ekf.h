@@ -11,6 +11,7 @@
 // where x' = x - offset is the position `delay` seconds ago (sensor delay compensation).
 // The velocity (speed-error) state follows the measured drift of the training run: its speed
 // error is correlated over seconds (Var[drift(T)]/T grows 10x from 1 to 50 steps).
+#include <algorithm>
 #include <cmath>
 
 #include "mcb/models/rail_sensor_model.h"
@@ -28,6 +29,7 @@ struct RailProcessNoise {
   bool velocity_state = false;
   double q_m2_per_s = 1e-4;            // position random walk (1 state) or q_w (2 states)
   double tau_s = 5.0, sigma_e_mps = 0.0;
+  double x_min_m = -1e9;               // the wall stop: the belief's mean is kept >= this
 };
 
 // kImplausible: the reading is outside the sensor's output span (RailSensorModel::Plausible).
@@ -35,13 +37,20 @@ enum class UpdateResult { kAccepted, kRejected, kOutOfRange, kImplausible };
 
 inline void RailPredict(RailBelief* b, double speed_mps, double dt_s, const RailProcessNoise& q) {
   if (!q.velocity_state) {
-    b->x_m += speed_mps * dt_s;
+    b->x_m = std::max(q.x_min_m, b->x_m + speed_mps * dt_s);
     b->P_m2 += q.q_m2_per_s * dt_s;
     return;
   }
   const double a = std::exp(-dt_s / q.tau_s);
+  // Projection onto the constraint x >= wall stop (Simon, "Kalman filtering with state
+  // constraints: a survey", IET Control Theory Appl. 4(8), 2010, estimate projection).
+  // At the stop the speed mismatch is the stop's, not a speed error: e is reset there.
   b->x_m += (speed_mps + b->e_mps) * dt_s;
   b->e_mps *= a;
+  if (b->x_m < q.x_min_m) {
+    b->x_m = q.x_min_m;
+    b->e_mps = 0.0;
+  }
   // F P F' with F = [1 dt; 0 a].
   const double p00 = b->P_m2 + 2 * dt_s * b->P01 + dt_s * dt_s * b->P11;
   const double p01 = a * (b->P01 + dt_s * b->P11);
@@ -70,8 +79,10 @@ UpdateResult RailUpdate(RailBelief* b, const RailSensorModel& model, double z, d
 struct BlueAccumulator {
   double sum_w = 0.0, sum_wx = 0.0;
   int used = 0, rejected = 0, implausible = 0;
+  unsigned accepted_mask = 0;  // bit i: the i-th Add() call was fused
+  int calls = 0;
   // Adds one reading (see above); out-of-range readings are ignored.
-  void Add(const RailBelief& b, const RailSensorModel& model, double z, double offset_m,
+  UpdateResult Add(const RailBelief& b, const RailSensorModel& model, double z, double offset_m,
            double gate_chi2);
   // Applies the fused reading; false when nothing was fused (or it was gated out).
   bool Apply(RailBelief* b, double gate_chi2, double* nis) const;

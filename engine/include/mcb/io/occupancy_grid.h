@@ -8,6 +8,10 @@
 // largest y); cell (col, row) covers x in [origin_x + col * res, origin_x + (col + 1) * res) and
 // y in [origin_y + (height - 1 - row) * res, ...). A non-zero origin yaw is rejected.
 //
+// The grid's own frame need not be the beacon map's: `grid_in_map` (identity unless set, e.g.
+// from models/grid_alignment.h) places it in the map frame. At/IsFree/CellCentre/SampleFree take
+// and return MAP-frame coordinates; origin_* and the cell indices are in the grid's frame.
+//
 // Bad input (missing key, bad number, image not P5, truncated pixels, image path leaving the
 // YAML's directory) returns an InputError naming the file (and line for YAML keys).
 #include <cstdint>
@@ -18,6 +22,7 @@
 
 #include "mcb/core/input_error.h"
 #include "mcb/core/random.h"
+#include "mcb/models/planar_types.h"
 
 namespace mcb {
 
@@ -34,6 +39,11 @@ class OccupancyGrid {
   double resolution_m() const { return resolution_m_; }
   double origin_x_m() const { return origin_x_m_; }
   double origin_y_m() const { return origin_y_m_; }
+  const Pose2& grid_in_map() const { return grid_in_map_; }
+  // A copy of this grid placed in the map frame at `grid_in_map`.
+  OccupancyGrid Placed(const Pose2& grid_in_map) const;
+  // The class of cell (col, row from the bottom); kUnknown outside.
+  Cell CellAt(int col, int row) const;
 
   // The class of the cell holding (x_m, y_m); kUnknown outside the grid.
   Cell At(double x_m, double y_m) const;
@@ -54,6 +64,8 @@ class OccupancyGrid {
   double resolution_m_, origin_x_m_, origin_y_m_;
   std::vector<Cell> cells_;
   std::vector<std::uint32_t> free_cells_;
+  Pose2 grid_in_map_;
+  bool placed_ = false;  // grid_in_map_ is not the identity
 };
 
 // Reads map.yaml and the image it names (relative to the YAML's directory).

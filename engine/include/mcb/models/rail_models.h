@@ -29,6 +29,13 @@ struct RailMotionModel {
   double residual_rms_mps = 0.0;   // RMS of measured - modelled speed (report)
   // Simulation: speed error e = Gauss-Markov(tau_s, sigma_mps) + white noise of density q_white.
   double gm_tau_s = 5.0, gm_sigma_mps = 0.0, q_white_m2_per_s = 0.0;
+  // The wall stop: the closest the robot came to the wall in the training run (its bumper
+  // touches the stop there; commands cannot push it closer).
+  double wall_stop_m = 0.0;
+  // Speed-error variance added at a command change du: (step_sigma_per_mps * du)^2 (m/s)^2.
+  // The robot's response to a step is not linear in u (overshoot, stiction): fitted from the
+  // mean speed residual over the half second after each change.
+  double step_sigma_per_mps = 0.0;
 };
 
 // The modelled speed s_k for every interval [t_k, t_{k+1}] of a command profile (the last
