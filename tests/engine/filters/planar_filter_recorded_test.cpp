@@ -3,7 +3,10 @@
 // the targets themselves (mean position RMSE over the trials vs the cleaned SLAM reference).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "mcb/core/data_cache.h"
@@ -93,19 +96,27 @@ TEST(PlanarParticleFilterRecorded, DefaultsHoldThroughAFalseOdometryJump) {
   EXPECT_EQ(s.lost, 0);
 }
 
-// Odometry-only motion (so the jump reaches the particles): augmented MCL re-localises from the
-// sightings after the jump; 400 steps later the error is back under 0.5 m.
+// Odometry-only motion (so the jump reaches the particles): 200 steps after a 2 m false jump,
+// augmented MCL has re-localised from the sightings (error < 0.3 m) while the filter without
+// recovery is still about a metre off (seed fixed; both are deterministic).
 TEST(PlanarParticleFilterRecorded, AugmentedRecoveryRelocalisesAfterATwoMetreOdometryJump) {
   const nlohmann::json jump = {{{"type", "odometry_jump"}, {"step", 1500}, {"dx_m", 2.0}}};
-  std::vector<double> errors;
-  const Summary s = RunTrials(
-      Scenario({}, jump),
-      {{"type", "particle"}, {"motion_model", "odometry"}, {"recovery", "augmented"}}, 1, &errors);
-  ASSERT_GT(errors.size(), 2000u);
-  EXPECT_EQ(s.lost, 0);
-  double worst_after = 0.0;
-  for (std::size_t k = 1900; k < errors.size(); ++k) worst_after = std::max(worst_after, errors[k]);
-  EXPECT_LT(worst_after, 1.0);
+  auto error_at_1700 = [&](const char* recovery, Summary* s) {
+    std::vector<double> errors;
+    *s = RunTrials(Scenario({}, jump),
+                   {{"type", "particle"}, {"motion_model", "odometry"}, {"recovery", recovery}}, 1,
+                   &errors);
+    EXPECT_GT(errors.size(), 1800u);
+    for (std::size_t k = 1700; k < errors.size(); ++k)
+      if (errors[k] >= 0.0) return errors[k];
+    return std::numeric_limits<double>::infinity();
+  };
+  Summary augmented, none;
+  const double e_augmented = error_at_1700("augmented", &augmented);
+  const double e_none = error_at_1700("none", &none);
+  EXPECT_LT(e_augmented, 0.3);
+  EXPECT_GT(e_none, 0.5);
+  EXPECT_EQ(augmented.lost, 0);
 }
 
 TEST(PlanarEkfRecorded, MeetsTheRmseTarget) {
@@ -119,6 +130,41 @@ TEST(PlanarParticleFilterRecorded, GlobalInitWith20000ParticlesConverges) {
       Scenario(), {{"type", "particle"}, {"particles", 20000}, {"init", {{"type", "global"}}}}, 2);
   EXPECT_EQ(s.converged, s.trials);
   EXPECT_EQ(s.lost, 0);
+}
+
+nlohmann::json LoadBundled(const std::string& file, nlohmann::json* recommended) {
+  std::ifstream in(std::string(MCB_SOURCE_DIR) + "/scenarios/" + file);
+  nlohmann::json j = nlohmann::json::parse(in);
+  *recommended = j["recommended_filter"];
+  j.erase("name");
+  j.erase("description");
+  j.erase("recommended_filter");
+  return j;
+}
+
+TEST(PlanarBundledScenarios, EveryPlanarScenarioBuildsWithItsRecommendedFilter) {
+  auto root = DataRoot::Find("");
+  ASSERT_TRUE(root.ok());
+  DataCache cache;
+  for (const char* f : {"lab_recorded.json", "lab_sim.json", "lab_global.json", "lab_kidnapped.json"}) {
+    nlohmann::json filter;
+    const nlohmann::json scenario = LoadBundled(f, &filter);
+    auto runner = BuildPlanarPoint(scenario, filter, BuildContext{*root, cache});
+    EXPECT_TRUE(runner.ok()) << f << ": " << (runner.ok() ? "" : Describe(runner.error()));
+  }
+}
+
+// Simulated world: the recommended particle filter tracks; after the kidnap (step 1500, ~17 m)
+// it re-localises within 200 steps and stays localised.
+TEST(PlanarBundledScenarios, SimulatedAndKidnappedRunsEndLocalised) {
+  nlohmann::json filter;
+  Summary s = RunTrials(LoadBundled("lab_sim.json", &filter), filter, 1);
+  EXPECT_EQ(s.lost, 0);
+  EXPECT_LT(s.mean_rmse, 0.2);
+  s = RunTrials(LoadBundled("lab_kidnapped.json", &filter), filter, 1);
+  EXPECT_EQ(s.lost, 0);
+  ASSERT_EQ(s.outcomes.size(), 1u);
+  EXPECT_LT(s.outcomes[0].Get(Metric::kConvergedStep), 1700.0);
 }
 
 }  // namespace
