@@ -5,6 +5,7 @@ target_sources(mcb_planar PRIVATE
   src/io/occupancy_grid.cpp
   src/models/reference_cleaning.cpp
   src/models/camera_offset.cpp
+  src/models/grid_alignment.cpp
   src/models/planar_noise_fit.cpp
   src/sim/planar_simulator.cpp
   src/sim/planar_sources.cpp

@@ -12,6 +12,7 @@
 #include "mcb/io/occupancy_grid.h"
 #include "mcb/io/planar_log_reader.h"
 #include "mcb/models/camera_offset.h"
+#include "mcb/models/grid_alignment.h"
 #include "mcb/models/planar_noise_fit.h"
 #include "sim/planar_sources.h"
 #include "spec/field_reader.h"
@@ -167,6 +168,10 @@ Expected<std::shared_ptr<const PlanarSource>> BuildPlanarSource(const nlohmann::
   s.String("beacons", &beacons_rel, /*required=*/true);
   s.String("map", &map_rel);
   s.DoubleList("camera", &camera, 3, -10.0, 10.0);
+  std::vector<double> map_pose;
+  s.DoubleList("map_pose", &map_pose, 3, -1e4, 1e4);
+  if (!map_pose.empty() && map_rel.empty())
+    s.Fail("map_pose", "map_pose places the occupancy grid; it needs \"map\"");
   if (type == Type::kRecorded) {
     s.Double("keep_sightings", &keep_sightings, 0.0, 1.0);
   } else {
@@ -192,12 +197,25 @@ Expected<std::shared_ptr<const PlanarSource>> BuildPlanarSource(const nlohmann::
   if (!beacons) return beacons.error();
   std::shared_ptr<const OccupancyGrid> grid;
   if (!map_rel.empty()) {
+    std::string grid_file;
     auto g = LoadCached<OccupancyGrid>(ctx, map_rel, "/scenario/source/map", "occupancy-grid",
                                        [](const std::filesystem::path& f, const std::string& name) {
                                          return ReadOccupancyGrid(f, name);
-                                       });
+                                       }, &grid_file);
     if (!g) return g.error();
-    grid = *g;
+    // The lab map is not in the beacon map's frame: place it under the run's reference path
+    // (once per job), unless the spec says where it is.
+    std::string key = "occupancy-grid-placed|" + grid_file + "|";
+    key += map_pose.empty() ? "aligned-to|" + run_file
+                            : Num(map_pose[0]) + "," + Num(map_pose[1]) + "," + Num(map_pose[2]);
+    auto placed = ctx.cache.GetOrBuild<OccupancyGrid>(
+        key, [&]() -> Expected<std::shared_ptr<const OccupancyGrid>> {
+          const Pose2 pose = map_pose.empty() ? AlignGridToPath(**g, **run).grid_in_map
+                                              : Pose2{map_pose[0], map_pose[1], WrapAngle(map_pose[2])};
+          return std::make_shared<const OccupancyGrid>((*g)->Placed(pose));
+        });
+    if (!placed) return placed.error();
+    grid = *placed;
   }
   const std::size_t steps = (*run)->steps.size();
   for (const auto& e : events) {

@@ -55,6 +55,14 @@ TEST_F(PlanarSourceBuilder, RecordedWithMapLoadsTheGrid) {
   ASSERT_NE((*src)->grid(), nullptr);
   EXPECT_EQ((*src)->grid()->width(), 800);
   EXPECT_EQ((*src)->grid()->height(), 544);
+  // The grid is placed in the beacon map's frame: the run starts in free space.
+  const auto run = (*src)->Generate(1, 0);
+  EXPECT_TRUE((*src)->grid()->IsFree(run->steps[0].reference.x_m, run->steps[0].reference.y_m));
+  json t = s;
+  t["source"]["map_pose"] = {0.0, 0.0, 0.0};  // the grid's own frame: the start is not free
+  auto unplaced = Build(t);
+  ASSERT_TRUE(unplaced.ok()) << Describe(unplaced.error());
+  EXPECT_FALSE((*unplaced)->grid()->IsFree(run->steps[0].reference.x_m, run->steps[0].reference.y_m));
 }
 
 TEST_F(PlanarSourceBuilder, KeepSightingsDropsAboutThatFractionPerTrial) {
