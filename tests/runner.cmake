@@ -3,3 +3,7 @@ mcb_add_test(mcb_runner_tests
   engine/spec/sweep_test.cpp
   engine/runner/job_spec_test.cpp
 )
+mcb_add_test(mcb_runner_e2e_tests
+  engine/runner/monte_carlo_test.cpp
+  LABELS e2e
+)

@@ -96,8 +96,7 @@ Expected<JobResult> ReadResult(const json& doc, const std::string& name) {
       for (std::size_t k = 0; k < n; ++k) {
         const json& v = arr[k];
         TrialOutcome& o = p.outcomes[k];
-        if (key == "lost") o.lost = v.get<int>() != 0;
-        else if (key == "diverged") o.diverged = v.get<int>() != 0;
+        if (key == "diverged") o.diverged = v.get<int>() != 0;
         else if (key == "error") {
           o.error = v.is_string();
           if (o.error) o.error_message = v.get<std::string>();
@@ -106,6 +105,7 @@ Expected<JobResult> ReadResult(const json& doc, const std::string& name) {
           if (m == Metric::kCount) return bad(where + "/per_trial/" + key, "unknown metric");
           seen[static_cast<int>(m)] = true;
           o.metrics[static_cast<int>(m)] = v.is_number() ? v.get<double>() : kNaN;
+          if (m == Metric::kLost) o.lost = v.is_number() && v.get<double>() != 0.0;
         }
       }
     }
@@ -284,13 +284,11 @@ std::string ResultToJson(const JobResult& r) {
     }
     std::uint64_t lost = 0, diverged = 0, errors = 0;
     ordered error_messages = ordered::array();
-    ordered lost_flags = ordered::array(), diverged_flags = ordered::array(),
-            error_flags = ordered::array();
+    ordered diverged_flags = ordered::array(), error_flags = ordered::array();
     for (std::size_t k = 0; k < p.outcomes.size(); ++k) {
       const auto& o = p.outcomes[k];
       lost += o.lost;
       diverged += o.diverged;
-      lost_flags.push_back(o.lost ? 1 : 0);
       diverged_flags.push_back(o.diverged ? 1 : 0);
       error_flags.push_back(o.error ? ordered(o.error_message) : ordered(nullptr));
       if (o.error) {
@@ -313,7 +311,6 @@ std::string ResultToJson(const JobResult& r) {
       }
       pj["paired"] = std::move(paired);
     }
-    per_trial["lost"] = std::move(lost_flags);
     per_trial["diverged"] = std::move(diverged_flags);
     per_trial["error"] = std::move(error_flags);
     pj["per_trial"] = std::move(per_trial);

@@ -6,8 +6,8 @@
 // Layout: {"version": 1, "name", "seed", "trials", "sweep": {"method"} | null, "spec": {...},
 //  "points": [{"index", "params": {path: value}, "trials", "metrics": {NAME: {n, mean, std,
 //  stderr, ci95: [lo, hi], min, p05, p50, p95, max}}, "failures": {lost, diverged, errors},
-//  "per_trial": {"trial": [...], "lost": [0|1], "diverged": [0|1], "error": [null|message],
-//  NAME: [...]}, "timing": {...}}], "cancelled", "engine": {...},
+//  "per_trial": {"trial": [...], "diverged": [0|1], "error": [null|message], NAME: [...]}
+//  (the per-trial "lost" metric is the lost flag), "timing": {...}}], "cancelled", "engine": {...},
 //  "timing": {...}}. Metrics with no value in any trial are left out; NaN is written as null.
 #include <string>
 #include <string_view>

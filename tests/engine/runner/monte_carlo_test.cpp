@@ -1,0 +1,164 @@
+// The determinism contract (DESIGN.md): same spec -> byte-identical results (timing and engine
+// metadata aside) on any thread count, on repeated runs, and when split into shards and merged;
+// trial k of every sweep point sees the same simulated world (common random numbers).
+#include "mcb/runner/monte_carlo.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "mcb/runner/result_json.h"
+#include "mcb/runner/trace.h"
+
+namespace mcb {
+namespace {
+
+// The result without the members that may differ between runs.
+std::string Deterministic(const std::string& result_json) {
+  nlohmann::json j = nlohmann::json::parse(result_json);
+  j.erase("timing");
+  j.erase("engine");
+  for (auto& p : j["points"]) p.erase("timing");
+  return j.dump();
+}
+
+class MonteCarloRunner : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto root = DataRoot::Find("");
+    ASSERT_TRUE(root.ok());
+    data_ = std::make_unique<DataRoot>(*root);
+    auto catalog = ScenarioCatalog::Load(ScenarioCatalog::DefaultDir());
+    ASSERT_TRUE(catalog.ok());
+    catalog_ = std::make_unique<ScenarioCatalog>(*catalog);
+  }
+  JobPlan Plan(const std::string& spec) {
+    auto plan = PlanJob(spec, *data_, *catalog_);
+    EXPECT_TRUE(plan.ok()) << Describe(plan.error());
+    return plan.ok() ? std::move(*plan) : JobPlan{};
+  }
+  std::string Run(const JobPlan& plan, int threads, std::uint64_t shard = 0, std::uint64_t of = 1) {
+    RunOptions o;
+    o.threads = threads;
+    o.shard_index = shard;
+    o.shard_count = of;
+    return ResultToJson(RunJob(plan, o));
+  }
+  std::unique_ptr<DataRoot> data_;
+  std::unique_ptr<ScenarioCatalog> catalog_;
+};
+
+const char* kRailSweep = R"({"version": 1, "name": "det", "scenario": "rail-sim", "trials": 12,
+  "seed": 99, "filter": {"type": "ekf", "sensors": ["sonar1", "ir3", "ir4"]},
+  "sweep": {"method": "grid", "parameters": {"filter.fusion": {"values": ["sequential", "blue"]}}}})";
+
+TEST_F(MonteCarloRunner, SameSeedGivesIdenticalResultsOnOneAndTwoThreads) {
+  const JobPlan plan = Plan(kRailSweep);
+  ASSERT_EQ(plan.points.size(), 2u);
+  const std::string one = Deterministic(Run(plan, 1));
+  EXPECT_TRUE(one == Deterministic(Run(plan, 2)));
+  EXPECT_TRUE(one == Deterministic(Run(plan, 2)));  // and across repeated runs
+}
+
+TEST_F(MonteCarloRunner, ShardsMergeToTheUnsplitResult) {
+  const JobPlan plan = Plan(kRailSweep);
+  std::vector<JobResult> parts;
+  for (std::uint64_t k = 0; k < 3; ++k) {
+    auto part = ResultFromJson(Run(plan, 2, k, 3), "part");
+    ASSERT_TRUE(part.ok()) << Describe(part.error());
+    parts.push_back(*part);
+  }
+  auto merged = MergeShards(parts);
+  ASSERT_TRUE(merged.ok()) << Describe(merged.error());
+  EXPECT_TRUE(Deterministic(ResultToJson(*merged)) == Deterministic(Run(plan, 2)));
+  parts.pop_back();
+  EXPECT_FALSE(MergeShards(parts).ok());  // a missing shard is an error, not a short result
+}
+
+TEST_F(MonteCarloRunner, DifferentSeedsGiveDifferentWorlds) {
+  const JobPlan a = Plan(kRailSweep);
+  std::string other = kRailSweep;
+  other.replace(other.find("\"seed\": 99"), 10, "\"seed\": 98");
+  const JobPlan b = Plan(other);
+  EXPECT_TRUE(Deterministic(Run(a, 2)) != Deterministic(Run(b, 2)));
+}
+
+// Column `name` of a trace CSV.
+std::vector<std::string> TraceColumn(const std::string& csv, const std::string& name) {
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  std::stringstream hs(line);
+  for (std::string h; std::getline(hs, h, ',');) header.push_back(h);
+  const auto col = std::find(header.begin(), header.end(), name) - header.begin();
+  std::vector<std::string> out;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::string cell;
+    for (long i = 0; i <= col; ++i) std::getline(ls, cell, ',');
+    out.push_back(cell);
+  }
+  return out;
+}
+
+TEST_F(MonteCarloRunner, TrialKSeesTheSameWorldAtEverySweepPoint) {
+  const JobPlan plan = Plan(kRailSweep);
+  auto p0 = TraceTrial(plan, 0, 5), p1 = TraceTrial(plan, 1, 5), other = TraceTrial(plan, 1, 6);
+  ASSERT_TRUE(p0.ok() && p1.ok() && other.ok());
+  EXPECT_EQ(TraceColumn(*p0, "truth_x_m"), TraceColumn(*p1, "truth_x_m"));
+  EXPECT_NE(TraceColumn(*p0, "truth_x_m"), TraceColumn(*other, "truth_x_m"));
+}
+
+TEST_F(MonteCarloRunner, TraceReproducesTheTrialOfTheJob) {
+  const JobPlan plan = Plan(kRailSweep);
+  const JobResult result = RunJob(plan, RunOptions{});
+  auto trace = TraceTrial(plan, 1, 3);
+  ASSERT_TRUE(trace.ok());
+  double sq = 0;
+  std::size_t n = 0;
+  for (const auto& cell : TraceColumn(*trace, "position_error_m")) {
+    if (cell.empty()) continue;
+    const double e = std::stod(cell);
+    sq += e * e;
+    ++n;
+  }
+  ASSERT_GT(n, 100u);
+  const double from_job = result.points[1].outcomes[3].Get(Metric::kPositionRmse);
+  EXPECT_NEAR(std::sqrt(sq / n), from_job, 1e-9 * from_job + 1e-12);  // trace prints 10 digits
+  EXPECT_FALSE(TraceTrial(plan, 2, 0).ok());
+  EXPECT_FALSE(TraceTrial(plan, 0, 12).ok());
+}
+
+TEST_F(MonteCarloRunner, ParticleFilterIsDeterministicAcrossThreads) {
+  const JobPlan plan = Plan(R"({"version": 1, "scenario": "lab-sim", "trials": 4, "seed": 5,
+      "filter": {"type": "particle", "particles": 200, "init": {"type": "pose"}}})");
+  EXPECT_TRUE(Deterministic(Run(plan, 1)) == Deterministic(Run(plan, 2)));
+}
+
+TEST_F(MonteCarloRunner, PairedDifferenceToTheReferenceIsReported) {
+  const JobPlan plan = Plan(kRailSweep);
+  const auto doc = nlohmann::json::parse(Run(plan, 2));
+  EXPECT_FALSE(doc["points"][0].contains("paired"));
+  const auto& paired = doc["points"][1]["paired"]["position_rmse"];
+  EXPECT_EQ(paired["n"], 12);
+  const double mean = paired["mean"];
+  EXPECT_LE(paired["ci95"][0].get<double>(), mean);
+  EXPECT_GE(paired["ci95"][1].get<double>(), mean);
+}
+
+TEST_F(MonteCarloRunner, CancelKeepsTheTrialsAlreadyDone) {
+  const JobPlan plan = Plan(kRailSweep);
+  std::atomic<bool> cancel{true};
+  RunOptions o;
+  o.cancel = &cancel;
+  const JobResult r = RunJob(plan, o);
+  EXPECT_TRUE(r.cancelled);
+  std::size_t ran = 0;
+  for (const auto& p : r.points) ran += p.outcomes.size();
+  EXPECT_EQ(ran, 0u);
+}
+
+}  // namespace
+}  // namespace mcb
