@@ -119,6 +119,30 @@ TEST(PlanarParticleFilterRecorded, AugmentedRecoveryRelocalisesAfterATwoMetreOdo
   EXPECT_EQ(augmented.lost, 0);
 }
 
+// KLD-sampling: with a concentrated posterior the particle count falls well below the maximum
+// (the bound stays near min_particles while tracking) and accuracy holds.
+TEST(PlanarParticleFilterRecorded, KldSamplingAdaptsTheParticleCount) {
+  const Summary s = RunTrials(
+      Scenario(),
+      {{"type", "particle"}, {"particles", 5000}, {"adaptive", true}, {"min_particles", 300}}, 1);
+  ASSERT_EQ(s.outcomes.size(), 1u);
+  const TrialOutcome& o = s.outcomes[0];
+  const double mean_particles =
+      static_cast<double>(o.particle_steps) / static_cast<double>(o.steps);
+  EXPECT_GE(mean_particles, 300.0);
+  EXPECT_LT(mean_particles, 2500.0);
+  EXPECT_LE(s.mean_rmse, 0.2);
+  EXPECT_EQ(s.lost, 0);
+}
+
+// The report's variants (closest-beacon weighting, spread recovery) run and stay localised.
+TEST(PlanarParticleFilterRecorded, ReportVariantsStayLocalised) {
+  const Summary s = RunTrials(
+      Scenario(), {{"type", "particle"}, {"weighting", "closest"}, {"recovery", "spread"}}, 1);
+  EXPECT_LE(s.mean_rmse, 0.25);
+  EXPECT_EQ(s.lost, 0);
+}
+
 TEST(PlanarEkfRecorded, MeetsTheRmseTarget) {
   const Summary s = RunTrials(Scenario(), {{"type", "ekf"}}, 1);
   EXPECT_LE(s.mean_rmse, 0.25);
