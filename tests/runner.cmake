@@ -7,3 +7,8 @@ mcb_add_test(mcb_runner_e2e_tests
   engine/runner/monte_carlo_test.cpp
   LABELS e2e
 )
+mcb_add_test(mcb_cli_tests
+  cli/cli_test.cpp
+  LABELS e2e
+)
+add_dependencies(mcb_cli_tests mcbench)

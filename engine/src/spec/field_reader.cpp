@@ -85,6 +85,11 @@ void FieldReader::Fail(std::string_view key, std::string message) {
   error_ = InputError{key.empty() ? pointer_ : PointerOf(key), std::move(message)};
 }
 
+void FieldReader::FailAt(std::string_view key, std::size_t index, std::string message) {
+  if (error_) return;
+  error_ = InputError{PointerOf(key) + "/" + std::to_string(index), std::move(message)};
+}
+
 const nlohmann::json* FieldReader::Raw(std::string_view key) const {
   if (!object_.is_object()) return nullptr;
   auto it = object_.find(key);

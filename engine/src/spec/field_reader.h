@@ -62,6 +62,8 @@ class FieldReader {
 
   // Records an error found by the caller (first error wins).
   void Fail(std::string_view key, std::string message);
+  // The same for element `index` of the array `key` (pointer ".../key/index").
+  void FailAt(std::string_view key, std::size_t index, std::string message);
   bool failed() const { return error_.has_value(); }
 
   // The first error, or an "unknown field" error for a key nobody read.

@@ -1,0 +1,153 @@
+// The `mcbench` binary as a user runs it: exit codes, messages, files written (or not).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace {
+namespace fs = std::filesystem;
+
+struct CliResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("mcb_cli_test_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path Write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return dir_ / name;
+  }
+  CliResult Run(const std::string& args) {
+    const std::string cmd = std::string(MCB_BINARY_DIR) + "/mcbench " + args + " >" +
+                            (dir_ / "stdout").string() + " 2>" + (dir_ / "stderr").string() + " </dev/null";
+    const int status = std::system(cmd.c_str());
+    CliResult r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = Slurp(dir_ / "stdout");
+    r.err = Slurp(dir_ / "stderr");
+    return r;
+  }
+  fs::path dir_;
+};
+
+const char* kRailSpec = R"({"version": 1, "name": "rail-ekf", "scenario": "rail-training1",
+ "filter": {"type": "ekf", "sensors": ["sonar1", "ir3", "ir4"]}, "trials": 1, "seed": 1})";
+
+TEST_F(Cli, RunWritesTheResultTheCsvAndASummaryTable) {
+  const auto spec = Write("spec.json", kRailSpec);
+  const CliResult r = Run("run " + spec.string() + " -o " + (dir_ / "r.json").string() + " --csv " +
+                          (dir_ / "t.csv").string() + " --threads 2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("position_rmse"), std::string::npos);
+  const auto doc = nlohmann::json::parse(Slurp(dir_ / "r.json"));
+  EXPECT_EQ(doc["points"][0]["trials"], 1);
+  EXPECT_LT(doc["points"][0]["metrics"]["position_rmse"]["mean"].get<double>(), 0.006);
+  EXPECT_EQ(doc["engine"]["threads"], 2);
+  const std::string csv = Slurp(dir_ / "t.csv");
+  EXPECT_EQ(csv.rfind("point,trial,", 0), 0u);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2);
+  EXPECT_TRUE(r.err.empty()) << "no progress bar when stderr is not a terminal: " << r.err;
+}
+
+TEST_F(Cli, BadSpecExitsTwoNamesTheFieldAndWritesNothing) {
+  std::string bad = kRailSpec;
+  bad.replace(bad.find("\"ir3\""), 5, "\"ir9\"");
+  const auto spec = Write("bad.json", bad);
+  const CliResult r = Run("run " + spec.string() + " -o " + (dir_ / "r.json").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("/filter/sensors/1"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("ir9"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "r.json"));
+}
+
+TEST_F(Cli, MalformedJsonGivesLineAndColumn) {
+  const auto spec = Write("broken.json", "{\"version\": 1,\n\"trials\": }");
+  const CliResult r = Run("run " + spec.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("line 2, column"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, BadArgumentsExitTwo) {
+  const auto spec = Write("spec.json", kRailSpec);
+  EXPECT_EQ(Run("run " + spec.string() + " --threads many").exit_code, 2);
+  EXPECT_EQ(Run("run " + spec.string() + " --frobnicate").exit_code, 2);
+  EXPECT_EQ(Run("run").exit_code, 2);
+  EXPECT_EQ(Run("run " + (dir_ / "missing.json").string()).exit_code, 2);
+  EXPECT_EQ(Run("run " + spec.string() + " --shard 3/3").exit_code, 2);
+  EXPECT_EQ(Run("nosuchcommand").exit_code, 2);
+  const CliResult data = Run("run " + spec.string() + " --data /nonexistent-data-root");
+  EXPECT_EQ(data.exit_code, 2);
+  EXPECT_NE(data.err.find("/nonexistent-data-root"), std::string::npos);
+}
+
+TEST_F(Cli, ScenariosListsTheBundledOnes) {
+  const CliResult r = Run("scenarios");
+  ASSERT_EQ(r.exit_code, 0);
+  for (const char* name : {"rail-training1", "rail-test", "rail-sim", "lab-recorded", "lab-sim",
+                           "lab-global", "lab-kidnapped"})
+    EXPECT_NE(r.out.find(name), std::string::npos) << name;
+}
+
+TEST_F(Cli, RailTestRunsWithoutTruthAndReportsNoAccuracy) {
+  const auto spec = Write("t.json", R"({"version": 1, "scenario": "rail-test", "trials": 1,
+      "filter": {"type": "ekf", "sensors": ["sonar1", "ir3", "ir4"]}})");
+  const CliResult r = Run("run " + spec.string() + " -o " + (dir_ / "r.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(Slurp(dir_ / "r.json"));
+  EXPECT_FALSE(doc["points"][0]["metrics"].contains("position_rmse"));
+  EXPECT_EQ(doc["points"][0]["failures"]["errors"], 0);
+}
+
+TEST_F(Cli, ShardsMergeToTheUnsplitResult) {
+  const auto spec = Write("s.json", R"({"version": 1, "scenario": "rail-sim", "trials": 6, "seed": 4,
+      "filter": {"type": "ekf", "sensors": ["sonar1", "ir4"]}})");
+  ASSERT_EQ(Run("run " + spec.string() + " -o " + (dir_ / "full.json").string()).exit_code, 0);
+  std::string parts;
+  for (int k = 0; k < 2; ++k) {
+    const auto part = dir_ / ("part-" + std::to_string(k) + ".json");
+    ASSERT_EQ(Run("run " + spec.string() + " --shard " + std::to_string(k) + "/2 -o " + part.string()).exit_code, 0);
+    parts += " " + part.string();
+  }
+  const CliResult m = Run("merge" + parts + " -o " + (dir_ / "merged.json").string());
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  auto strip = [](nlohmann::json j) {
+    j.erase("timing");
+    j.erase("engine");
+    for (auto& p : j["points"]) p.erase("timing");
+    return j.dump();
+  };
+  EXPECT_TRUE(strip(nlohmann::json::parse(Slurp(dir_ / "merged.json"))) ==
+              strip(nlohmann::json::parse(Slurp(dir_ / "full.json"))));
+  EXPECT_EQ(Run("merge " + (dir_ / "part-0.json").string() + " -o " + (dir_ / "m2.json").string()).exit_code, 2);
+}
+
+TEST_F(Cli, TraceWritesOneRowPerStep) {
+  const auto spec = Write("spec.json", kRailSpec);
+  const CliResult r = Run("trace " + spec.string() + " --trial 0 -o " + (dir_ / "trace.csv").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string csv = Slurp(dir_ / "trace.csv");
+  EXPECT_EQ(csv.rfind("step,time_s,has_truth,truth_x_m,truth_v_mps,est_x_m", 0), 0u);
+  EXPECT_GT(std::count(csv.begin(), csv.end(), '\n'), 1000);
+  EXPECT_EQ(Run("trace " + spec.string() + " --trial 1 -o " + (dir_ / "t2.csv").string()).exit_code, 2);
+}
+
+}  // namespace
