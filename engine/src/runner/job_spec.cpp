@@ -100,6 +100,13 @@ Expected<SweepDesign> DesignOf(std::string_view spec_json) {
 
 Expected<JobPlan> PlanJob(std::string_view spec_text, const DataRoot& data,
                           const ScenarioCatalog& catalog, const JobLimits& limits) {
+  DataCache cache;
+  return PlanJob(spec_text, data, catalog, limits, cache);
+}
+
+Expected<JobPlan> PlanJob(std::string_view spec_text, const DataRoot& data,
+                          const ScenarioCatalog& catalog, const JobLimits& limits,
+                          DataCache& cache) {
   if (spec_text.size() > limits.max_spec_bytes) {
     return InputError{"", "spec is " + std::to_string(spec_text.size()) + " bytes; the limit is " +
                               std::to_string(limits.max_spec_bytes), "too_large"};
@@ -175,7 +182,6 @@ Expected<JobPlan> PlanJob(std::string_view spec_text, const DataRoot& data,
   plan.sweep_method = points->method;
   plan.design = points->design;
 
-  DataCache cache;
   const BuildContext ctx{data, cache};
   plan.has_truth = true;
   for (const SweepPoint& p : points->points) {
@@ -183,6 +189,14 @@ Expected<JobPlan> PlanJob(std::string_view spec_text, const DataRoot& data,
     if (!runner.ok()) return AttributeToSweep(runner.error(), p);
     plan.has_truth = plan.has_truth && (*runner)->has_truth();
     plan.points.push_back(PointPlan{p.params, p.scenario.dump(), p.filter.dump(), *runner});
+  }
+  double work = 0;
+  for (const PointPlan& p : plan.points)
+    work += static_cast<double>(p.runner->CostPerTrial()) * static_cast<double>(plan.trials);
+  if (work > limits.max_particle_steps) {
+    return InputError{"/trials", "the job needs about " + Num(work) + " particle-steps; the limit is " +
+                                     Num(limits.max_particle_steps) + " (fewer trials, particles or points)",
+                      "too_large"};
   }
   plan.spec_json = spec.dump();
   return plan;

@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "mcb/core/data_cache.h"
 #include "mcb/core/data_root.h"
 #include "mcb/core/input_error.h"
 #include "mcb/runner/scenario_catalog.h"
@@ -33,6 +34,7 @@ struct JobLimits {
   std::int64_t max_trials = 1'000'000;         // per sweep point
   std::int64_t max_points = 10'000;            // sweep points per job
   std::int64_t max_total_trials = 10'000'000;  // points x trials
+  double max_particle_steps = 1e13;            // total work: trials x CostPerTrial() summed
   int max_threads = 256;
   std::size_t max_spec_bytes = 1 << 20;
 };
@@ -64,5 +66,10 @@ Expected<SweepDesign> DesignOf(std::string_view spec_json);
 
 Expected<JobPlan> PlanJob(std::string_view spec_text, const DataRoot& data,
                           const ScenarioCatalog& catalog, const JobLimits& limits = {});
+// The same, reusing `cache` across calls: a long-lived caller (the HTTP service) plans many
+// jobs over the same files and fits each model once. Cache keys name their inputs completely.
+Expected<JobPlan> PlanJob(std::string_view spec_text, const DataRoot& data,
+                          const ScenarioCatalog& catalog, const JobLimits& limits,
+                          DataCache& cache);
 
 }  // namespace mcb

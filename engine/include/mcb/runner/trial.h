@@ -59,6 +59,9 @@ class TrialRunner {
   virtual TrialOutcome Run(const TrialContext& context, StepSink* trace) const = 0;
   // True when the source has a reference trajectory (accuracy metrics are computed).
   virtual bool has_truth() const = 0;
+  // Expected work of one trial in particle-steps (steps x particles; steps for an EKF), for
+  // the job limit on total work. 0 = unknown (not limited).
+  virtual std::uint64_t CostPerTrial() const { return 0; }
 };
 
 }  // namespace mcb
