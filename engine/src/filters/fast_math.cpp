@@ -5,7 +5,6 @@
 #include "mcb/filters/fast_math.h"
 
 #include <array>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 
@@ -25,19 +24,21 @@ void SinCos(const double* a, double* s, double* c, std::size_t n) {
                    c5 = -1.38888888888730564116e-3, c6 = 4.16666666666665929218e-2;
   for (std::size_t i = 0; i < n; ++i) {
     const double x = a[i];
-    // Round to nearest by the 1.5 * 2^52 trick (exact for |x| < 2^50); the low bits of the
-    // shifted value's representation are the quadrant mod 4, also for negative x.
-    const double shifted = x * kTwoOverPi + kRoundMagic;
-    const double q = shifted - kRoundMagic;
+    // Round to nearest by the 1.5 * 2^52 trick (exact for |x| < 2^50), then the quadrant
+    // k = q mod 4 in {-2, -1, 0, 1, 2}, all in doubles so that the selects vectorise.
+    const double q = (x * kTwoOverPi + kRoundMagic) - kRoundMagic;
+    const double k = q - 4.0 * ((q * 0.25 + kRoundMagic) - kRoundMagic);
     const double r = ((x - q * kP1) - q * kP2) - q * kP3;
     const double z = r * r;
     const double sr = r + r * z * (((((s1 * z + s2) * z + s3) * z + s4) * z + s5) * z + s6);
     const double cr = 1.0 - 0.5 * z + z * z * (((((c1 * z + c2) * z + c3) * z + c4) * z + c5) * z + c6);
-    const std::uint64_t k = std::bit_cast<std::uint64_t>(shifted) & 3;
-    const double sv = (k & 1) ? cr : sr;
-    const double cv = (k & 1) ? sr : cr;
-    s[i] = (k & 2) ? -sv : sv;
-    c[i] = ((k + 1) & 2) ? -cv : cv;
+    // cos(k pi/2) and sin(k pi/2) in {0, +-1} as exact integer polynomials of k (no branches,
+    // so the loop vectorises); the rotation by them is then exact.
+    const double k2 = k * k;
+    const double cq = (6.0 - 7.0 * k2 + k2 * k2) / 6.0;
+    const double sq = k * (4.0 - k2) / 3.0;
+    s[i] = sr * cq + cr * sq;
+    c[i] = cr * cq - sr * sq;
   }
 }
 
@@ -82,11 +83,24 @@ double Tail(Rng& rng, bool negative) {
 
 void FillStandardNormal(Rng& rng, double* out, std::size_t n) {
   const ZigguratTables& t = Tables();
+  // Each 64-bit word gives two 32-bit draws: low 7 bits the block, top 24 bits u in [-1, 1)
+  // (resolution 2^-23, far below any noise scale the filter uses). A leftover half at the end is
+  // dropped, so the output depends only on (stream state, n).
+  std::uint64_t word = 0;
+  bool have_half = false;
+  auto next32 = [&]() -> std::uint32_t {
+    if (have_half) {
+      have_half = false;
+      return static_cast<std::uint32_t>(word >> 32);
+    }
+    word = rng.NextU64();
+    have_half = true;
+    return static_cast<std::uint32_t>(word);
+  };
   for (std::size_t k = 0; k < n; ++k) {
     for (;;) {
-      const std::uint64_t bits = rng.NextU64();
-      // Top 53 bits: u uniform in [-1, 1); low 7 bits: the block (disjoint bits).
-      const double u = static_cast<double>(bits >> 11) * (2.0 / 9007199254740992.0) - 1.0;
+      const std::uint32_t bits = next32();
+      const double u = static_cast<double>(bits >> 8) * (2.0 / 16777216.0) - 1.0;
       const auto i = static_cast<std::size_t>(bits & 0x7F);
       if (std::abs(u) < t.ratio[i]) {
         out[k] = u * t.x[i];

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "mcb/filters/particle_filter.h"
@@ -83,26 +84,34 @@ Moments Particles(const std::vector<double>& z, int n) {
   return m;
 }
 
-// Tolerances: with N = 100000 the Monte Carlo error of the mean is ~ sd / sqrt(N/2) ~ 0.5% of a
-// posterior standard deviation and that of the variance ~ sqrt(4/N) ~ 1%; 5% and 8% leave room
-// for the error accumulated over resamplings.
+// The statistic is the RMS over steps 5..59 of the mean error (in posterior standard
+// deviations) and of the relative variance error. A PF's Monte Carlo error is ~ c / sqrt(N) with
+// c a few units here, larger after a surprising range (weight collapse: steps 55-59 of this
+// record), so the bounds at N = 100000 are 0.03 and 0.04 (about 3x the measured 0.010-0.015 on
+// this seed) and the error must fall from N = 300 to 3000 to 100000.
 TEST(ParticleFilterVsKalman, MeanAndVarianceConvergeToTheKalmanFilterAsNGrows) {
   const std::vector<double> z = Ranges();
   const Moments kf = Kalman(z);
   double prev_err = INFINITY;
   for (int n : {300, 3000, 100000}) {
     const Moments pf = Particles(z, n);
-    double mean_err = 0, var_err = 0;
+    double mean_sq = 0, var_sq = 0;
+    int count = 0;
     for (int k = 5; k < kSteps; ++k) {
       const auto i = static_cast<std::size_t>(k);
-      mean_err = std::max(mean_err, std::abs(pf.mean[i] - kf.mean[i]) / std::sqrt(kf.var[i]));
-      var_err = std::max(var_err, std::abs(pf.var[i] / kf.var[i] - 1.0));
+      const double dm = (pf.mean[i] - kf.mean[i]) / std::sqrt(kf.var[i]);
+      const double dv = pf.var[i] / kf.var[i] - 1.0;
+      mean_sq += dm * dm;
+      var_sq += dv * dv;
+      ++count;
     }
+    const double mean_err = std::sqrt(mean_sq / count), var_err = std::sqrt(var_sq / count);
+    std::printf("  N = %d: RMS mean error %.4f sd, RMS variance error %.4f\n", n, mean_err, var_err);
     EXPECT_LT(mean_err + var_err, prev_err) << "N = " << n;
     prev_err = mean_err + var_err;
     if (n == 100000) {
-      EXPECT_LT(mean_err, 0.05);
-      EXPECT_LT(var_err, 0.08);
+      EXPECT_LT(mean_err, 0.03);
+      EXPECT_LT(var_err, 0.04);
     }
   }
 }

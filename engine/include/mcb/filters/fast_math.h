@@ -14,7 +14,7 @@ namespace mcb {
 void SinCos(const double* a, double* s, double* c, std::size_t n);
 
 // Standard normals by the ziggurat method (Marsaglia & Tsang 2000, Doornik's ZIGNOR 2005
-// variant with 128 blocks), one 64-bit word per draw on ~99% of draws.
+// variant with 128 blocks), half a 64-bit word per draw on ~99% of draws (24-bit uniforms).
 void FillStandardNormal(Rng& rng, double* out, std::size_t n);
 
 }  // namespace mcb
