@@ -1,14 +1,101 @@
-// Placeholder until the rail calibration lands.
+// `mcbench calibrate [--data ROOT] [-o models.json] [--calibration PATH] [--motion PATH]
+//                    [--outlier-rule irls|modified_z] [--fit lm|gradient_descent]`
+// Fits the rail sensor models (calibration run) and motion model (training run), detects the
+// sensor delays, prints the report and optionally writes the models file that a rail
+// scenario's `"models"` field reads. Exit 0 ok, 2 bad arguments or data.
 #include <cstdio>
+#include <fstream>
+#include <string>
 
 #include "cli_args.h"
 #include "commands.h"
+#include "mcb/calib/rail_calibration.h"
+#include "mcb/core/data_root.h"
+#include "mcb/io/rail_log.h"
+#include "mcb/io/rail_models_json.h"
 
 namespace mcb::cli {
+namespace {
 
-int CalibrateCommand(int, char**, int) {
-  std::fprintf(stderr, "mcbench calibrate: not available in this build yet\n");
-  return kExitFailure;
+constexpr const char* kUsage =
+    "usage: mcbench calibrate [--data ROOT] [-o models.json] [--calibration PATH]\n"
+    "                         [--motion PATH] [--outlier-rule irls|modified_z]\n"
+    "                         [--fit lm|gradient_descent]\n"
+    "  PATHs are relative to the data root (defaults enmt482/rail/calibration.csv and\n"
+    "  enmt482/rail/training1.csv)\n";
+
+int Fail(const InputError& e) {
+  std::fprintf(stderr, "mcbench calibrate: %s\n", Describe(e).c_str());
+  return kExitBadInput;
+}
+
+Expected<RailLog> Load(const DataRoot& root, const std::string& rel, const char* flag) {
+  auto path = root.ResolveFile(rel, flag);
+  if (!path) return path.error();
+  if (auto err = root.VerifyAgainstManifest(*path)) return *err;
+  return ReadRailLog(*path, path->filename().string());
+}
+
+}  // namespace
+
+int CalibrateCommand(int argc, char** argv, int first) {
+  std::string error;
+  auto args = Args::Parse(argc, argv, first,
+                          {{"data", 0, true}, {"output", 'o', true}, {"calibration", 0, true},
+                           {"motion", 0, true}, {"outlier-rule", 0, true}, {"fit", 0, true},
+                           {"help", 'h', false}},
+                          &error);
+  if (!args) {
+    std::fprintf(stderr, "mcbench calibrate: %s\n%s", error.c_str(), kUsage);
+    return kExitBadInput;
+  }
+  if (args->Has("help")) {
+    std::fputs(kUsage, stdout);
+    return kExitOk;
+  }
+  if (!args->positionals().empty()) {
+    std::fprintf(stderr, "mcbench calibrate: unexpected argument '%s'\n%s",
+                 args->positionals()[0].c_str(), kUsage);
+    return kExitBadInput;
+  }
+  RailCalibrationOptions options;
+  const std::string rule = args->Get("outlier-rule", "irls");
+  if (rule == "irls" || rule == "huber") {
+    options.fit.rule = OutlierRule::kIrls;
+  } else if (rule == "modified_z") {
+    options.fit.rule = OutlierRule::kModifiedZ;
+  } else {
+    return Fail({"--outlier-rule", "unknown value \"" + rule + "\"; expected irls or modified_z"});
+  }
+  const std::string fit = args->Get("fit", "lm");
+  if (fit == "lm") {
+    options.fit.method = FitMethod::kLevenbergMarquardt;
+  } else if (fit == "gradient_descent") {
+    options.fit.method = FitMethod::kGradientDescent;
+  } else {
+    return Fail({"--fit", "unknown value \"" + fit + "\"; expected lm or gradient_descent"});
+  }
+  auto root = DataRoot::Find(args->Get("data"));
+  if (!root) return Fail(root.error());
+  auto calibration =
+      Load(*root, args->Get("calibration", "enmt482/rail/calibration.csv"), "--calibration");
+  if (!calibration) return Fail(calibration.error());
+  auto motion = Load(*root, args->Get("motion", "enmt482/rail/training1.csv"), "--motion");
+  if (!motion) return Fail(motion.error());
+  auto models = CalibrateRail(*calibration, *motion, options);
+  if (!models) return Fail(models.error());
+  std::fputs(RailCalibrationReport(*models).c_str(), stdout);
+  if (args->Has("output")) {
+    const std::string out = args->Get("output");
+    std::ofstream f(out, std::ios::binary);
+    f << RailModelsToJson(*models);
+    if (!f) {
+      std::fprintf(stderr, "mcbench calibrate: cannot write %s\n", out.c_str());
+      return kExitFailure;
+    }
+    std::printf("models written to %s\n", out.c_str());
+  }
+  return kExitOk;
 }
 
 }  // namespace mcb::cli

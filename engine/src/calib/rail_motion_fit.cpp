@@ -37,6 +37,7 @@ Expected<RailMotionModel> FitRailMotion(const RailLog& log, const RailMotionFitO
   model.kind = options.kind;
   model.horizon_s = options.horizon_s;
   model.wall_stop_m = *std::min_element(log.range_m.begin(), log.range_m.end());
+  model.far_stop_m = *std::max_element(log.range_m.begin(), log.range_m.end()) + 0.25;
   std::vector<double> dx(n - 1), dt(n - 1);
   for (std::size_t k = 0; k + 1 < n; ++k) {
     dx[k] = log.range_m[k + 1] - log.range_m[k];

@@ -66,8 +66,7 @@ RobustFitResult RobustFitCurve(RailCurve curve, const std::vector<double>& x,
   double s0 = 0.0, s1 = 0.0;
   std::vector<double> r;
   if (options.rule == OutlierRule::kModifiedZ) {
-    p = FitCurve(options.method, curve, x, z, w, p).params;
-    const std::vector<bool> in = ModifiedZInliers(Residuals(curve, p, x, z));
+    const std::vector<bool> in = LocalModifiedZInliers(x, z);
     for (std::size_t i = 0; i < n; ++i) w[i] = in[i] ? 1.0 : 0.0;
     if (curve == RailCurve::kInverse) p = InitialInverseParams(x, z, w);
     p = FitCurve(options.method, curve, x, z, w, p).params;

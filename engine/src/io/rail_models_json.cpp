@@ -41,6 +41,7 @@ std::string RailModelsToJson(const RailModels& models) {
                  {"gm_sigma_mps", mm.gm_sigma_mps},
                  {"q_white_m2_per_s", mm.q_white_m2_per_s},
                  {"wall_stop_m", mm.wall_stop_m},
+                 {"far_stop_m", mm.far_stop_m},
                  {"step_sigma_per_mps", mm.step_sigma_per_mps}};
   return j.dump(2) + "\n";
 }
@@ -102,6 +103,7 @@ Expected<RailModels> RailModelsFromJson(std::string_view text, const std::string
     mr.Double("gm_sigma_mps", &mm.gm_sigma_mps, 0, 10, true);
     mr.Double("q_white_m2_per_s", &mm.q_white_m2_per_s, 0, 10, true);
     mr.Double("wall_stop_m", &mm.wall_stop_m, -10, 10, true);
+    mr.Double("far_stop_m", &mm.far_stop_m, -10, 100, true);
     mr.Double("step_sigma_per_mps", &mm.step_sigma_per_mps, 0, 100, true);
   }, true);
   if (auto err = root.Finish()) return InputError{where + " " + err->where, err->message, "bad_data"};

@@ -113,6 +113,7 @@ TrialOutcome RailTrialRunner::Run(const TrialContext& context, StepSink* trace) 
     noise.q_m2_per_s = cfg.motion.q_m2_per_s;
   }
   noise.x_min_m = cfg.motion.wall_stop_m;
+  noise.x_max_m = cfg.motion.far_stop_m;
   std::array<int, kRailSensorCount> gated_run{};  // consecutive gated-out readings per sensor
   StepRecord r;
   for (std::size_t k = 0; k < n; ++k) {

@@ -27,7 +27,7 @@ LeastSquaresResult FitCurveLm(RailCurve curve, const std::vector<double>& x,
 LeastSquaresResult FitCurveGradientDescent(RailCurve curve, const std::vector<double>& x,
                                            const std::vector<double>& z,
                                            const std::vector<double>& w, std::vector<double> p0,
-                                           int max_iterations = 20000);
+                                           int max_iterations = 4000);
 LeastSquaresResult FitCurve(FitMethod method, RailCurve curve, const std::vector<double>& x,
                             const std::vector<double>& z, const std::vector<double>& w,
                             std::vector<double> p0);

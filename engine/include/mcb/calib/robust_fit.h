@@ -4,8 +4,8 @@
 //   OutlierRule::kIrls (default): iteratively reweighted least squares on residuals
 //     standardised by sigma(x): L1 start (weights 1/|r|), then Huber, then Tukey's biweight,
 //     re-estimating sigma(x) from the weighted residuals each round; inliers |r| <= 3 sigma(x).
-//   OutlierRule::kModifiedZ (the report's): one plain least-squares fit, the modified z-score
-//     on its residuals (|M| > 3.5 rejected), one refit on the rest.
+//   OutlierRule::kModifiedZ (the report's): the modified z-score of each reading within the set
+//     of its 51 nearest neighbours in x (|M| > 3.5 rejected, no model needed), one fit on the rest.
 // Either rule then fits with the chosen FitMethod (LM default, or the report's gradient descent).
 #include <vector>
 

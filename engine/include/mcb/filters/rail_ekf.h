@@ -30,6 +30,7 @@ struct RailProcessNoise {
   double q_m2_per_s = 1e-4;            // position random walk (1 state) or q_w (2 states)
   double tau_s = 5.0, sigma_e_mps = 0.0;
   double x_min_m = -1e9;               // the wall stop: the belief's mean is kept >= this
+  double x_max_m = 1e9;                // the far end: ... and <= this
 };
 
 // kImplausible: the reading is outside the sensor's output span (RailSensorModel::Plausible).
@@ -37,7 +38,7 @@ enum class UpdateResult { kAccepted, kRejected, kOutOfRange, kImplausible };
 
 inline void RailPredict(RailBelief* b, double speed_mps, double dt_s, const RailProcessNoise& q) {
   if (!q.velocity_state) {
-    b->x_m = std::max(q.x_min_m, b->x_m + speed_mps * dt_s);
+    b->x_m = std::clamp(b->x_m + speed_mps * dt_s, q.x_min_m, q.x_max_m);
     b->P_m2 += q.q_m2_per_s * dt_s;
     return;
   }
@@ -47,8 +48,8 @@ inline void RailPredict(RailBelief* b, double speed_mps, double dt_s, const Rail
   // At the stop the speed mismatch is the stop's, not a speed error: e is reset there.
   b->x_m += (speed_mps + b->e_mps) * dt_s;
   b->e_mps *= a;
-  if (b->x_m < q.x_min_m) {
-    b->x_m = q.x_min_m;
+  if (b->x_m < q.x_min_m || b->x_m > q.x_max_m) {
+    b->x_m = std::clamp(b->x_m, q.x_min_m, q.x_max_m);
     b->e_mps = 0.0;
   }
   // F P F' with F = [1 dt; 0 a].

@@ -32,6 +32,9 @@ struct RailMotionModel {
   // The wall stop: the closest the robot came to the wall in the training run (its bumper
   // touches the stop there; commands cannot push it closer).
   double wall_stop_m = 0.0;
+  // The far end: the farthest the robot went in the training run plus 0.25 m (a generous
+  // bound; the belief is kept inside [wall_stop_m, far_stop_m]).
+  double far_stop_m = 5.0;
   // Speed-error variance added at a command change du: (step_sigma_per_mps * du)^2 (m/s)^2.
   // The robot's response to a step is not linear in u (overshoot, stiction): fitted from the
   // mean speed residual over the half second after each change.

@@ -1,0 +1,35 @@
+// Delay detection on synthetic readings of a moving robot.
+#include "mcb/calib/delay.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mcb/core/random.h"
+
+namespace mcb {
+namespace {
+
+TEST(DelayEstimate, RecoversAKnownDelayDespiteOutliers) {
+  RailSensorModel m;
+  m.params = {0.0, 1.0};
+  m.sigma0 = 0.004;
+  m.usable_lo_m = 0.0;
+  m.usable_hi_m = 5.0;
+  Rng rng = MakeStream(7, 0, Purpose::kData);
+  std::vector<double> t, x, z;
+  for (int k = 0; k < 3000; ++k) {
+    t.push_back(0.06 * k);
+    x.push_back(1.5 + 1.2 * std::sin(0.2 * t.back()));
+  }
+  for (int k = 0; k < 3000; ++k) {
+    const double xd = InterpolateAt(t, x, t[k] - 0.42);
+    z.push_back(rng.Uniform() < 0.2 ? rng.Uniform(0, 8) : xd + 0.004 * rng.Normal());
+  }
+  const DelayEstimate d = EstimateDelay(m, t, x, z);
+  EXPECT_NEAR(d.delay_s, 0.42, 0.02);
+  EXPECT_LT(d.misfit, d.misfit_at_zero);
+}
+
+}  // namespace
+}  // namespace mcb
