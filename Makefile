@@ -21,9 +21,13 @@ $(BUILD_DIR)/CMakeCache.txt:
 build: deps $(BUILD_DIR)/CMakeCache.txt
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
-# Until the HTTP service lands, `make run` runs the bundled demo job.
+# The HTTP service on $(HOST):$(PORT), jobs stored in var/mcbench.db (`make run PORT=9000`).
 run: build
-	$(BUILD_DIR)/mcbench run scenarios/jobs/demo.json --threads $(JOBS)
+	@mkdir -p var
+	@echo "mcbench serve: http://$(HOST):$(PORT)/v1/health"
+	@echo "submit a job:  curl -s -X POST http://$(HOST):$(PORT)/v1/jobs -H 'Content-Type: application/json' --data @scenarios/jobs/demo.json"
+	@echo "then poll:     curl -s http://$(HOST):$(PORT)/v1/jobs/<id>   and   .../v1/jobs/<id>/result"
+	$(BUILD_DIR)/mcbench serve --host $(HOST) --port $(PORT) --db var/mcbench.db
 
 demo: run
 

@@ -1,13 +1,34 @@
 # The `mcbench` binary: CLI subcommands (and, later, the HTTP service) over mcb::engine.
+# The HTTP service (serve/): a static library so the server tests link the same code.
+add_library(mcb_server STATIC
+  serve/sqlite_db.cpp
+  serve/store_schema.cpp
+  serve/job_store.cpp
+  serve/event_log.cpp
+  serve/trial_writer.cpp
+  serve/metrics.cpp
+  serve/planner.cpp
+  serve/job_queue.cpp
+  serve/json_codec.cpp
+  serve/router.cpp
+  serve/api_routes.cpp
+  serve/service.cpp
+)
+target_link_libraries(mcb_server PUBLIC mcb::engine nlohmann_json::nlohmann_json PkgConfig::HTTPLIB
+                                        PkgConfig::SQLITE3 Threads::Threads)
+target_include_directories(mcb_server PUBLIC ${PROJECT_SOURCE_DIR}/server)
+mcb_warnings(mcb_server)
+
 add_executable(mcbench
   main.cpp
+  cli_serve.cpp
   cli_args.cpp
   cli_common.cpp
   cli_run.cpp
   cli_calibrate.cpp
   cli_scenarios.cpp
 )
-target_link_libraries(mcbench PRIVATE mcb::engine nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(mcbench PRIVATE mcb_server mcb::engine nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(mcbench PRIVATE ${PROJECT_SOURCE_DIR}/server ${PROJECT_SOURCE_DIR}/engine/src)
 mcb_warnings(mcbench)
 set_target_properties(mcbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

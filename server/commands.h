@@ -6,5 +6,6 @@ namespace mcb::cli {
 int RunCommand(int argc, char** argv, int first);        // cli_run.cpp
 int CalibrateCommand(int argc, char** argv, int first);  // cli_calibrate.cpp
 int ScenariosCommand(int argc, char** argv, int first);  // cli_scenarios.cpp
+int ServeCommand(int argc, char** argv, int first);      // cli_serve.cpp
 
 }  // namespace mcb::cli

@@ -17,6 +17,8 @@ constexpr const char* kUsage =
     "  calibrate [--data ROOT] [-o models.json]\n"
     "                          fit the rail sensor and motion models; print a report\n"
     "  scenarios [--json]      list the bundled scenarios\n"
+    "  serve [--host H] [--port P] [--db PATH] [--token T] [--data ROOT] ...\n"
+    "                          the HTTP service (`mcbench serve --help` for every option)\n"
     "\n"
     "exit codes: 0 success, 1 failure, 2 bad input (spec, arguments, data)\n";
 
@@ -33,6 +35,7 @@ int main(int argc, char** argv) {
   if (command == "run") return RunCommand(argc, argv, 2);
   if (command == "calibrate") return CalibrateCommand(argc, argv, 2);
   if (command == "scenarios") return ScenariosCommand(argc, argv, 2);
+  if (command == "serve") return ServeCommand(argc, argv, 2);
   std::fprintf(stderr, "mcbench: unknown command '%s'\n\n%s", command.c_str(), kUsage);
   return kExitBadInput;
 }

@@ -12,3 +12,4 @@ mcb_add_test(mcb_core_tests
 include(rail.cmake)
 include(planar.cmake)
 include(runner.cmake)
+include(server.cmake)

@@ -1,0 +1,111 @@
+// `mcbench serve`: the HTTP service (server/serve/). Prints `listening on http://HOST:PORT` on
+// stdout once bound, logs JSON lines on stderr, and on SIGTERM/SIGINT stops accepting,
+// checkpoints the running job and exits 0.
+#include <pthread.h>
+#include <signal.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <type_traits>
+
+#include "cli_args.h"
+#include "cli_common.h"
+#include "commands.h"
+#include "serve/service.h"
+
+namespace mcb::cli {
+namespace {
+
+constexpr const char* kServeUsage =
+    "usage: mcbench serve [--data ROOT] [--host 127.0.0.1] [--port 8080] [--db var/mcbench.db]\n"
+    "                     [--token T] [--workers 1] [--max-queue 64] [--max-body-bytes 1048576]\n"
+    "                     [--threads 0] [--max-trials 100000] [--max-points 1000]\n"
+    "                     [--max-total-trials 1000000] [--max-threads 256]\n"
+    "  --port 0 picks a free port; --token (or $MCBENCH_TOKEN) requires\n"
+    "  \"Authorization: Bearer T\" on /v1/jobs* and /v1/scenarios; --threads 0 uses every core\n";
+
+}  // namespace
+
+int ServeCommand(int argc, char** argv, int first) {
+  for (int i = first; i < argc; ++i) {
+    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+      std::fputs(kServeUsage, stdout);
+      return kExitOk;
+    }
+  }
+  std::string error;
+  auto args = Args::Parse(argc, argv, first,
+                          {{"data"}, {"host"}, {"port"}, {"db"}, {"token"}, {"workers"},
+                           {"max-queue"}, {"max-body-bytes"}, {"threads"}, {"max-trials"},
+                           {"max-points"}, {"max-total-trials"}, {"max-threads"}},
+                          &error);
+  if (!args || !args->positionals().empty()) {
+    std::fprintf(stderr, "mcbench serve: %s\n%s", args ? "takes no positional arguments" : error.c_str(),
+                 kServeUsage);
+    return kExitBadInput;
+  }
+  serve::ServeOptions o;
+  o.host = args->Get("host", o.host);
+  o.db_path = args->Get("db", o.db_path);
+  o.token = args->Get("token");
+  if (o.token.empty())
+    if (const char* env = std::getenv("MCBENCH_TOKEN")) o.token = env;
+  bool ok = true;
+  auto int_option = [&](const char* name, long long min, long long max, auto* out) {
+    if (!ok || !args->Has(name)) return;
+    auto v = ParseIntOption(name, args->Get(name), min, max, &error);
+    if (!v) {
+      ok = false;
+      return;
+    }
+    *out = static_cast<std::remove_pointer_t<decltype(out)>>(*v);
+  };
+  int_option("port", 0, 65535, &o.port);
+  int_option("workers", 1, 64, &o.workers);
+  int_option("max-queue", 1, 100000, &o.max_queue);
+  int_option("max-body-bytes", 1024, 1LL << 30, &o.max_body_bytes);
+  int_option("threads", 0, 1024, &o.threads);
+  int_option("max-trials", 1, 100'000'000, &o.limits.max_trials);
+  int_option("max-points", 1, 10'000'000, &o.limits.max_points);
+  int_option("max-total-trials", 1, 1'000'000'000, &o.limits.max_total_trials);
+  int_option("max-threads", 1, 1024, &o.limits.max_threads);
+  o.limits.max_spec_bytes = o.max_body_bytes;
+  if (!ok) {
+    std::fprintf(stderr, "mcbench serve: %s\n", error.c_str());
+    return kExitBadInput;
+  }
+  auto data = LoadDataRoot(args->Get("data"), &error);
+  auto catalog = data ? LoadCatalog(&error) : std::nullopt;
+  if (!catalog) {
+    std::fprintf(stderr, "mcbench serve: %s\n", error.c_str());
+    return kExitBadInput;
+  }
+
+  // Every thread started from here on inherits this mask; only sigwait below sees the signals.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  auto service = serve::Service::Create(o, std::move(*data), std::move(*catalog), stderr, &error);
+  if (!service) {
+    std::fprintf(stderr, "mcbench serve: %s\n", error.c_str());
+    return kExitFailure;
+  }
+  if (service->Bind(&error) == 0) {
+    std::fprintf(stderr, "mcbench serve: %s\n", error.c_str());
+    return kExitFailure;
+  }
+  std::printf("listening on http://%s:%d\n", o.host.c_str(), service->port());
+  std::fflush(stdout);
+  service->RunInBackground();
+  int sig = 0;
+  sigwait(&signals, &sig);
+  std::fprintf(stderr, "{\"event\":\"signal\",\"signal\":%d}\n", sig);
+  service->Stop();
+  return kExitOk;
+}
+
+}  // namespace mcb::cli

@@ -1,0 +1,107 @@
+#pragma once
+// The service's durable state in one SQLite file (WAL mode): every accepted job, its status,
+// timestamps and progress, every finished trial's outcome, and the final result. An accepted
+// job is written before the client hears 202, so it survives any crash; trials are appended in
+// batches by TrialWriter and are what a resumed job reuses.
+//
+// Thread-safe: one connection behind a mutex (the store is small and SQLite serialises writes
+// anyway). Failures of the database itself (disk full, corruption) are returned as text.
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <random>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "serve/sqlite_db.h"
+
+namespace mcb::serve {
+
+enum class JobStatus { kQueued, kRunning, kSucceeded, kFailed, kCancelled };
+inline constexpr JobStatus kAllStatuses[] = {JobStatus::kQueued, JobStatus::kRunning,
+                                             JobStatus::kSucceeded, JobStatus::kFailed,
+                                             JobStatus::kCancelled};
+
+std::string_view StatusName(JobStatus s);  // "queued", ...
+std::optional<JobStatus> StatusFromName(std::string_view name);
+inline bool IsFinished(JobStatus s) {
+  return s == JobStatus::kSucceeded || s == JobStatus::kFailed || s == JobStatus::kCancelled;
+}
+
+struct JobRecord {
+  std::string id;
+  std::int64_t seq = 0;  // submission order, 1, 2, ...
+  std::string name;
+  JobStatus status = JobStatus::kQueued;
+  std::string spec;  // normalised spec JSON (JobPlan::spec_json)
+  std::int64_t trials_total = 0;
+  std::int64_t trials_done = 0;  // trials persisted so far
+  std::int64_t created_ms = 0;   // Unix ms, UTC
+  std::optional<std::int64_t> started_ms, finished_ms;
+  std::optional<std::string> error;
+  std::optional<std::string> idempotency_key;
+  bool has_result = false;
+};
+
+struct NewJob {
+  std::string name;
+  std::string spec;
+  std::int64_t trials_total = 0;
+  std::int64_t created_ms = 0;
+  std::optional<std::string> idempotency_key;
+};
+
+struct TrialRow {
+  std::string job_id;
+  std::int64_t point = 0;
+  std::int64_t trial = 0;
+  std::string outcome_json;  // TrialOutcomeToJson
+};
+
+class JobStore {
+ public:
+  // Opens or creates the database (and its directory), enables WAL and migrates the schema to
+  // kSchemaVersion. nullptr with *error set on failure.
+  static std::unique_ptr<JobStore> Open(const std::string& path, std::string* error);
+
+  // Inserts a queued job with a fresh id. When `job.idempotency_key` names an existing job,
+  // nothing is inserted and that job is returned with *existed = true.
+  std::optional<JobRecord> Insert(const NewJob& job, bool* existed, std::string* error);
+  std::optional<JobRecord> Get(const std::string& id);
+  std::optional<JobRecord> FindByIdempotencyKey(const std::string& key);
+  // Newest first: jobs with seq < before_seq (0: no bound), optionally of one status.
+  std::vector<JobRecord> List(std::optional<JobStatus> status, std::int64_t before_seq, int limit);
+  // Queued and running jobs, oldest first (what a restarted service must finish).
+  std::vector<JobRecord> Unfinished();
+  std::map<JobStatus, std::int64_t> CountByStatus();
+
+  bool MarkRunning(const std::string& id, std::int64_t now_ms);  // keeps an earlier started_ms
+  bool MarkQueued(const std::string& id);
+  // A terminal transition; result texts may be empty (no result).
+  bool Finish(const std::string& id, JobStatus status, std::int64_t now_ms,
+              const std::optional<std::string>& error, const std::string& result_json,
+              const std::string& result_csv);
+
+  // Appends finished trials in one transaction and bumps each job's trials_done by the rows
+  // actually added (a trial written twice counts once).
+  bool AppendTrials(const std::vector<TrialRow>& rows, std::string* error);
+  // Every stored trial of a job: (point, trial) -> outcome JSON.
+  std::map<std::pair<std::int64_t, std::int64_t>, std::string> LoadTrials(const std::string& id);
+
+  std::optional<std::string> ResultJson(const std::string& id);
+  std::optional<std::string> ResultCsv(const std::string& id);
+
+ private:
+  explicit JobStore(Db db);
+  std::optional<JobRecord> GetLocked(const std::string& id);
+  std::optional<std::string> ResultColumn(const std::string& id, const char* column);
+
+  std::mutex mutex_;
+  Db db_;
+  std::mt19937_64 id_bits_;  // job ids only (not a simulation stream)
+};
+
+}  // namespace mcb::serve

@@ -1,0 +1,35 @@
+#pragma once
+// Plans job specs for the service (PlanJob with the service's limits) through one long-lived
+// DataCache, so that parsed logs and fitted models are built once, not per request. The cache
+// is replaced every `plans_per_cache` plans so that specs naming many different inputs cannot
+// grow it without bound. Thread-safe.
+#include <memory>
+#include <mutex>
+#include <string_view>
+
+#include "mcb/core/data_cache.h"
+#include "mcb/core/data_root.h"
+#include "mcb/runner/job_spec.h"
+#include "mcb/runner/scenario_catalog.h"
+
+namespace mcb::serve {
+
+class Planner {
+ public:
+  Planner(const DataRoot& data, const ScenarioCatalog& catalog, JobLimits limits,
+          int plans_per_cache = 500)
+      : data_(data), catalog_(catalog), limits_(limits), plans_per_cache_(plans_per_cache) {}
+
+  Expected<JobPlan> Plan(std::string_view spec_text);
+
+ private:
+  const DataRoot& data_;
+  const ScenarioCatalog& catalog_;
+  const JobLimits limits_;
+  const int plans_per_cache_;
+  std::mutex mutex_;
+  std::shared_ptr<DataCache> cache_ = std::make_shared<DataCache>();
+  int plans_ = 0;
+};
+
+}  // namespace mcb::serve

@@ -1,0 +1,26 @@
+#pragma once
+// The job store's schema and its migrations. The version lives in PRAGMA user_version; each
+// migration takes version v-1 to v inside one transaction, so a database is always at a whole
+// version. Opening a database newer than this binary knows is refused (never downgraded).
+//
+// Version history:
+//   1  jobs (one row per submitted job: spec, status, timestamps, progress, result) and
+//      trials (one row per finished (job, point, trial): the outcome as JSON, exact).
+//   2  jobs.idempotency_key (unique when set) and an index for listing by status.
+#include <string>
+
+#include "serve/sqlite_db.h"
+
+namespace mcb::serve {
+
+inline constexpr int kSchemaVersion = 2;
+
+// PRAGMA user_version: 0 for a new, empty database.
+int SchemaVersion(const Db& db);
+
+// Applies migrations up to `target` (1..kSchemaVersion). False with *error set when a
+// migration fails (the database then stays at the last whole version) or when the database is
+// newer than `target`.
+bool MigrateSchema(const Db& db, int target, std::string* error);
+
+}  // namespace mcb::serve

@@ -1,0 +1,20 @@
+# HTTP service tests: the store (unit) and the running service over real HTTP (e2e).
+add_library(mcb_server_test_support STATIC server/server_test_support.cpp)
+target_link_libraries(mcb_server_test_support PUBLIC mcb_server)
+target_include_directories(mcb_server_test_support PUBLIC ${PROJECT_SOURCE_DIR}/tests/server
+                                                          ${PROJECT_SOURCE_DIR}/engine/src)
+target_compile_definitions(mcb_server_test_support PRIVATE MCB_BINARY_DIR="${PROJECT_BINARY_DIR}")
+mcb_warnings(mcb_server_test_support)
+
+mcb_add_test(mcb_server_tests
+  server/job_store_test.cpp
+  LIBS mcb_server_test_support
+)
+mcb_add_test(mcb_server_integration_tests
+  server/api_test.cpp
+  server/jobs_lifecycle_test.cpp
+  server/restart_test.cpp
+  LIBS mcb_server_test_support
+  LABELS e2e
+)
+add_dependencies(mcb_server_integration_tests mcbench)

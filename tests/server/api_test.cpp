@@ -1,0 +1,212 @@
+// The HTTP API's contract over real HTTP against an in-process service (real SQLite file):
+// error codes and bodies, authentication, routing, idempotency, pagination, scenarios, health
+// and metrics. Tests needing a runnable job spec skip when no robot can run yet.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "server_test_support.h"
+
+namespace mcb::serve {
+namespace {
+
+using nlohmann::json;
+using testing::InProcessServer;
+using testing::InvalidSpec;
+using testing::PostJob;
+using testing::RunnableSpec;
+
+// Every error body is {"error": {"code", "message", "field"}}.
+void ExpectErrorBody(const httplib::Result& res, int status, const std::string& code) {
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, status) << res->body;
+  const json body = json::parse(res->body, nullptr, false);
+  ASSERT_TRUE(body.is_object()) << res->body;
+  ASSERT_TRUE(body.contains("error")) << res->body;
+  EXPECT_EQ(body["error"]["code"], code) << res->body;
+  EXPECT_TRUE(body["error"]["message"].is_string());
+  EXPECT_TRUE(body["error"].contains("field"));
+}
+
+TEST(ServeApi, MalformedJsonIs400WithAnErrorBody) {
+  InProcessServer server;
+  auto client = server.Client();
+  auto res = PostJob(client, "{\"version\": 1,");
+  ExpectErrorBody(res, 400, "malformed_json");
+  EXPECT_NE(json::parse(res->body)["error"]["message"].get<std::string>().find("line 1"),
+            std::string::npos);
+}
+
+TEST(ServeApi, InvalidSpecIs422AndNamesTheField) {
+  InProcessServer server;
+  auto client = server.Client();
+  auto res = PostJob(client, InvalidSpec());
+  ExpectErrorBody(res, 422, "invalid_spec");
+  EXPECT_EQ(json::parse(res->body)["error"]["field"], "/trials");
+  auto unknown = PostJob(client, R"({"version": 1, "scenario": "x", "trails": 3})");
+  ExpectErrorBody(unknown, 422, "invalid_spec");
+  EXPECT_EQ(json::parse(unknown->body)["error"]["field"], "/trails");
+  // Nothing was accepted.
+  auto list = client.Get("/v1/jobs");
+  EXPECT_TRUE(json::parse(list->body)["jobs"].empty());
+}
+
+TEST(ServeApi, TrialsOverTheServerLimitAre422) {
+  ServeOptions options;
+  options.limits.max_trials = 5;
+  InProcessServer server(options);
+  auto client = server.Client();
+  auto res = PostJob(client, R"({"version": 1, "scenario": "x", "trials": 6})");
+  ExpectErrorBody(res, 422, "invalid_spec");
+  EXPECT_EQ(json::parse(res->body)["error"]["field"], "/trials");
+}
+
+TEST(ServeApi, BodyOverTheLimitIs413) {
+  ServeOptions options;
+  options.max_body_bytes = 4096;
+  InProcessServer server(options);
+  auto client = server.Client();
+  const std::string big = "{\"name\": \"" + std::string(8192, 'x') + "\"}";
+  ExpectErrorBody(PostJob(client, big), 413, "too_large");
+  // The server is still fine afterwards.
+  auto health = server.Client().Get("/v1/health");
+  ASSERT_TRUE(health);
+  EXPECT_EQ(health->status, 200);
+}
+
+TEST(ServeApi, ConfiguredTokenIsRequiredAsABearerHeader) {
+  ServeOptions options;
+  options.token = "s3cret";
+  InProcessServer server(options);
+  auto client = server.Client();
+  auto missing = client.Get("/v1/jobs");
+  ExpectErrorBody(missing, 401, "unauthorized");
+  EXPECT_EQ(missing->get_header_value("WWW-Authenticate"), "Bearer");
+  ExpectErrorBody(client.Get("/v1/jobs", {{"Authorization", "Bearer wrong"}}), 401, "unauthorized");
+  ExpectErrorBody(PostJob(client, InvalidSpec(), {{"Authorization", "s3cret"}}), 401,
+                  "unauthorized");
+  auto ok = client.Get("/v1/jobs", {{"Authorization", "Bearer s3cret"}});
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(ok->status, 200);
+  // With the token the request reaches validation.
+  ExpectErrorBody(PostJob(client, InvalidSpec(), {{"Authorization", "Bearer s3cret"}}), 422,
+                  "invalid_spec");
+  EXPECT_EQ(client.Get("/v1/health")->status, 200);
+}
+
+TEST(ServeApi, UnknownJobAndUnknownRouteAre404Json) {
+  InProcessServer server;
+  auto client = server.Client();
+  ExpectErrorBody(client.Get("/v1/jobs/jnope"), 404, "not_found");
+  ExpectErrorBody(client.Get("/v1/jobs/jnope/result"), 404, "not_found");
+  ExpectErrorBody(client.Post("/v1/jobs/jnope/cancel", "", "application/json"), 404, "not_found");
+  ExpectErrorBody(client.Get("/v2/anything"), 404, "not_found");
+  ExpectErrorBody(client.Get("/"), 404, "not_found");
+}
+
+TEST(ServeApi, WrongMethodIs405WithAllow) {
+  InProcessServer server;
+  auto client = server.Client();
+  auto res = client.Put("/v1/jobs", "{}", "application/json");
+  ExpectErrorBody(res, 405, "method_not_allowed");
+  EXPECT_EQ(res->get_header_value("Allow"), "POST, GET");
+  ExpectErrorBody(client.Post("/v1/health", "", "application/json"), 405, "method_not_allowed");
+  ExpectErrorBody(client.Delete("/v1/jobs/j1/result"), 405, "method_not_allowed");
+}
+
+TEST(ServeApi, BadListParametersAre400NamingTheParameter) {
+  InProcessServer server;
+  auto client = server.Client();
+  auto status = client.Get("/v1/jobs?status=done");
+  ExpectErrorBody(status, 400, "invalid_parameter");
+  EXPECT_EQ(json::parse(status->body)["error"]["field"], "status");
+  auto size = client.Get("/v1/jobs?page_size=0");
+  ExpectErrorBody(size, 400, "invalid_parameter");
+  EXPECT_EQ(json::parse(size->body)["error"]["field"], "page_size");
+  ExpectErrorBody(client.Get("/v1/jobs?page_token=abc"), 400, "invalid_parameter");
+}
+
+TEST(ServeApi, HealthScenariosAndMetricsAnswer) {
+  InProcessServer server;
+  auto client = server.Client();
+  auto health = client.Get("/v1/health");
+  ASSERT_TRUE(health);
+  EXPECT_EQ(json::parse(health->body)["status"], "ok");
+  auto scenarios = client.Get("/v1/scenarios");
+  ASSERT_TRUE(scenarios);
+  EXPECT_EQ(scenarios->status, 200);
+  EXPECT_TRUE(json::parse(scenarios->body)["scenarios"].is_array());
+  client.Get("/v1/jobs/jnope");
+  auto metrics = client.Get("/metrics");
+  ASSERT_TRUE(metrics);
+  EXPECT_EQ(metrics->status, 200);
+  const std::string& text = metrics->body;
+  EXPECT_NE(text.find("mcbench_jobs{status=\"queued\"} 0"), std::string::npos) << text;
+  EXPECT_NE(text.find("mcbench_queue_length 0"), std::string::npos);
+  EXPECT_NE(text.find("mcbench_trials_per_second"), std::string::npos);
+  EXPECT_NE(text.find("mcbench_http_requests_total{method=\"GET\",route=\"/v1/jobs/{id}\",status=\"404\"} 1"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("mcbench_http_request_duration_seconds_count{method=\"GET\",route=\"/v1/health\"} 1"),
+            std::string::npos)
+      << text;
+}
+
+TEST(ServeApi, IdempotencyKeyReturnsTheSameJobAndRejectsAnotherSpec) {
+  auto spec = RunnableSpec(2, 7);
+  if (!spec) GTEST_SKIP() << "no robot can run a job yet";
+  InProcessServer server;
+  auto client = server.Client();
+  auto first = PostJob(client, *spec, {{"Idempotency-Key", "abc-1"}});
+  ASSERT_TRUE(first);
+  ASSERT_EQ(first->status, 202) << first->body;
+  auto retry = PostJob(client, *spec, {{"Idempotency-Key", "abc-1"}});
+  ASSERT_TRUE(retry);
+  EXPECT_EQ(retry->status, 200);
+  EXPECT_EQ(json::parse(retry->body)["id"], json::parse(first->body)["id"]);
+  EXPECT_EQ(retry->get_header_value("Location"), first->get_header_value("Location"));
+  auto other = PostJob(client, *RunnableSpec(3, 7), {{"Idempotency-Key", "abc-1"}});
+  ExpectErrorBody(other, 422, "idempotency_conflict");
+  auto fresh = PostJob(client, *spec, {{"Idempotency-Key", "abc-2"}});
+  EXPECT_NE(json::parse(fresh->body)["id"], json::parse(first->body)["id"]);
+  EXPECT_EQ(json::parse(client.Get("/v1/jobs")->body)["jobs"].size(), 2u);
+}
+
+TEST(ServeApi, ListPagesThroughEveryJobOnceNewestFirst) {
+  auto spec = RunnableSpec(1, 3);
+  if (!spec) GTEST_SKIP() << "no robot can run a job yet";
+  InProcessServer server;
+  auto client = server.Client();
+  std::vector<std::string> ids;
+  for (int i = 0; i < 5; ++i) {
+    auto res = PostJob(client, *spec);
+    ASSERT_EQ(res->status, 202) << res->body;
+    ids.push_back(json::parse(res->body)["id"]);
+  }
+  std::vector<std::string> listed;
+  std::string token;
+  int pages = 0;
+  do {
+    std::string path = "/v1/jobs?page_size=2";
+    if (!token.empty()) path += "&page_token=" + token;
+    auto res = client.Get(path.c_str());
+    ASSERT_EQ(res->status, 200) << res->body;
+    const json page = json::parse(res->body);
+    for (const auto& j : page["jobs"]) listed.push_back(j["id"]);
+    token = page["next_page_token"].is_null() ? "" : page["next_page_token"].get<std::string>();
+    ++pages;
+  } while (!token.empty() && pages < 10);
+  EXPECT_EQ(pages, 3);
+  const std::vector<std::string> newest_first(ids.rbegin(), ids.rend());
+  EXPECT_EQ(listed, newest_first);
+  for (const auto& id : ids)
+    testing::WaitForJob(client, id, testing::IsFinishedJson);
+  auto succeeded = client.Get("/v1/jobs?status=succeeded&page_size=100");
+  EXPECT_EQ(json::parse(succeeded->body)["jobs"].size(), 5u);
+  auto queued = client.Get("/v1/jobs?status=queued");
+  EXPECT_TRUE(json::parse(queued->body)["jobs"].empty());
+}
+
+}  // namespace
+}  // namespace mcb::serve

@@ -1,0 +1,192 @@
+// The SQLite job store: schema migrations, idempotency, trials counted once, pagination, and
+// the batching trial writer. Real temporary database files, no mocks.
+#include "serve/job_store.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+#include <thread>
+
+#include "server_test_support.h"
+#include "serve/event_log.h"
+#include "serve/json_codec.h"
+#include "serve/store_schema.h"
+#include "serve/trial_writer.h"
+
+namespace mcb::serve {
+namespace {
+
+using testing::TempDir;
+
+NewJob MakeJob(const std::string& name, std::optional<std::string> key = std::nullopt) {
+  return NewJob{name, R"({"name":")" + name + R"("})", 10, 1000, std::move(key)};
+}
+
+TEST(StoreMigration, NewDatabaseIsAtTheCurrentVersionInWalMode) {
+  TempDir dir;
+  const std::string path = (dir.path() / "sub" / "dir" / "jobs.db").string();
+  std::string error;
+  ASSERT_NE(JobStore::Open(path, &error), nullptr) << error;
+  auto db = Db::Open(path, &error);
+  ASSERT_TRUE(db.has_value()) << error;
+  EXPECT_EQ(SchemaVersion(*db), kSchemaVersion);
+  Statement mode = db->Prepare("PRAGMA journal_mode");
+  ASSERT_TRUE(mode.Step());
+  EXPECT_EQ(mode.Text(0), "wal");
+}
+
+TEST(StoreMigration, MigratesAVersionOneDatabaseAndKeepsItsJobsAndTrials) {
+  TempDir dir;
+  const std::string path = (dir.path() / "old.db").string();
+  std::string error;
+  {
+    auto db = Db::Open(path, &error);
+    ASSERT_TRUE(db.has_value()) << error;
+    ASSERT_TRUE(MigrateSchema(*db, 1, &error)) << error;
+    ASSERT_EQ(SchemaVersion(*db), 1);
+    ASSERT_TRUE(db->Exec(
+        "INSERT INTO jobs (id, seq, name, status, spec, trials_total, trials_done, created_ms) "
+        "VALUES ('jold', 1, 'old', 'running', '{}', 4, 1, 5);"
+        "INSERT INTO trials VALUES ('jold', 0, 2, '{\"x\":1}');",
+        &error))
+        << error;
+  }
+  auto store = JobStore::Open(path, &error);
+  ASSERT_NE(store, nullptr) << error;
+  auto old = store->Get("jold");
+  ASSERT_TRUE(old.has_value());
+  EXPECT_EQ(old->status, JobStatus::kRunning);
+  EXPECT_EQ(old->trials_done, 1);
+  EXPECT_FALSE(old->idempotency_key.has_value());
+  EXPECT_EQ(store->LoadTrials("jold").at({0, 2}), "{\"x\":1}");
+  // Version 2's column works on the migrated file, and new jobs follow the old ones.
+  bool existed = true;
+  auto fresh = store->Insert(MakeJob("new", "key-1"), &existed, &error);
+  ASSERT_TRUE(fresh.has_value()) << error;
+  EXPECT_FALSE(existed);
+  EXPECT_EQ(fresh->seq, 2);
+  EXPECT_EQ(store->FindByIdempotencyKey("key-1")->id, fresh->id);
+  auto db = Db::Open(path, &error);
+  EXPECT_EQ(SchemaVersion(*db), kSchemaVersion);
+}
+
+TEST(StoreMigration, RefusesADatabaseFromANewerVersion) {
+  TempDir dir;
+  const std::string path = (dir.path() / "future.db").string();
+  std::string error;
+  {
+    auto db = Db::Open(path, &error);
+    ASSERT_TRUE(db->Exec("PRAGMA user_version = 99;", &error));
+  }
+  EXPECT_EQ(JobStore::Open(path, &error), nullptr);
+  EXPECT_NE(error.find("newer"), std::string::npos) << error;
+}
+
+TEST(JobStore, IdempotencyKeyReturnsTheExistingJobInsteadOfInserting) {
+  TempDir dir;
+  std::string error;
+  auto store = JobStore::Open((dir.path() / "a.db").string(), &error);
+  bool existed = false;
+  auto first = store->Insert(MakeJob("a", "k"), &existed, &error);
+  ASSERT_TRUE(first.has_value()) << error;
+  auto again = store->Insert(MakeJob("b", "k"), &existed, &error);
+  ASSERT_TRUE(again.has_value());
+  EXPECT_TRUE(existed);
+  EXPECT_EQ(again->id, first->id);
+  EXPECT_EQ(store->List(std::nullopt, 0, 100).size(), 1u);
+}
+
+TEST(JobStore, AppendTrialsCountsATrialWrittenTwiceOnce) {
+  TempDir dir;
+  std::string error;
+  auto store = JobStore::Open((dir.path() / "a.db").string(), &error);
+  bool existed = false;
+  auto job = store->Insert(MakeJob("a"), &existed, &error);
+  ASSERT_TRUE(store->AppendTrials({{job->id, 0, 0, "{}"}, {job->id, 0, 1, "{}"}}, &error)) << error;
+  ASSERT_TRUE(store->AppendTrials({{job->id, 0, 1, "{}"}, {job->id, 1, 0, "{}"}}, &error)) << error;
+  EXPECT_EQ(store->Get(job->id)->trials_done, 3);
+  EXPECT_EQ(store->LoadTrials(job->id).size(), 3u);
+}
+
+TEST(JobStore, ListIsNewestFirstFiltersByStatusAndPagesWithoutGaps) {
+  TempDir dir;
+  std::string error;
+  auto store = JobStore::Open((dir.path() / "a.db").string(), &error);
+  bool existed = false;
+  std::vector<std::string> ids;
+  for (int i = 0; i < 5; ++i) ids.push_back(store->Insert(MakeJob("j"), &existed, &error)->id);
+  store->Finish(ids[1], JobStatus::kSucceeded, 2000, std::nullopt, "{}", "");
+  store->Finish(ids[3], JobStatus::kSucceeded, 2000, std::nullopt, "{}", "");
+  auto page1 = store->List(std::nullopt, 0, 2);
+  ASSERT_EQ(page1.size(), 2u);
+  EXPECT_EQ(page1[0].id, ids[4]);
+  auto page2 = store->List(std::nullopt, page1.back().seq, 2);
+  auto page3 = store->List(std::nullopt, page2.back().seq, 2);
+  std::set<std::string> seen;
+  for (const auto* page : {&page1, &page2, &page3})
+    for (const auto& j : *page) seen.insert(j.id);
+  EXPECT_EQ(seen.size(), 5u);
+  EXPECT_EQ(page3.size(), 1u);
+  auto done = store->List(JobStatus::kSucceeded, 0, 10);
+  ASSERT_EQ(done.size(), 2u);
+  EXPECT_EQ(done[0].id, ids[3]);
+  EXPECT_TRUE(done[0].has_result);
+  EXPECT_EQ(store->CountByStatus().at(JobStatus::kQueued), 3);
+}
+
+TEST(JobStore, JobsAndResultsSurviveReopening) {
+  TempDir dir;
+  const std::string path = (dir.path() / "a.db").string();
+  std::string error;
+  std::string id;
+  {
+    auto store = JobStore::Open(path, &error);
+    bool existed = false;
+    id = store->Insert(MakeJob("a"), &existed, &error)->id;
+    store->MarkRunning(id, 1500);
+    store->Finish(id, JobStatus::kSucceeded, 2500, std::nullopt, "{\"r\":1}", "a,b\n");
+  }
+  auto store = JobStore::Open(path, &error);
+  auto job = store->Get(id);
+  ASSERT_TRUE(job.has_value());
+  EXPECT_EQ(job->status, JobStatus::kSucceeded);
+  EXPECT_EQ(job->started_ms, 1500);
+  EXPECT_EQ(job->finished_ms, 2500);
+  EXPECT_EQ(store->ResultJson(id), "{\"r\":1}");
+  EXPECT_EQ(store->ResultCsv(id), "a,b\n");
+  EXPECT_TRUE(store->Unfinished().empty());
+}
+
+TEST(TrialWriter, FlushCommitsEveryTrialAddedBeforeIt) {
+  TempDir dir;
+  std::string error;
+  auto store = JobStore::Open((dir.path() / "a.db").string(), &error);
+  bool existed = false;
+  auto job = store->Insert(MakeJob("a"), &existed, &error);
+  EventLog log(nullptr);
+  TrialWriter writer(*store, log, std::chrono::milliseconds(10000), 1000000);  // never by itself
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (int i = 0; i < 50; ++i) writer.Add({job->id, t, i, "{}"});
+    });
+  for (auto& th : threads) th.join();
+  writer.Flush();
+  EXPECT_EQ(store->Get(job->id)->trials_done, 200);
+}
+
+TEST(JsonCodec, SpecErrorsMapToTheDocumentedStatusCodes) {
+  EXPECT_EQ(FromSpecError({"line 1, column 2", "malformed JSON: x", "malformed_json"}).status, 400);
+  EXPECT_EQ(FromSpecError({"", "spec is 9 bytes; the limit is 8", "too_large"}).status, 413);
+  const HttpError sweep = FromSpecError({"/trials", "too many", "too_large"});
+  EXPECT_EQ(sweep.status, 422);
+  EXPECT_EQ(sweep.field, "/trials");
+  EXPECT_EQ(FromSpecError({"/filter/type", "unknown"}).status, 422);
+  const auto body = nlohmann::json::parse(ErrorBody(FromSpecError({"/a", "bad"})));
+  EXPECT_EQ(body["error"]["code"], "invalid_spec");
+  EXPECT_EQ(body["error"]["field"], "/a");
+  EXPECT_EQ(body["error"]["message"], "bad");
+}
+
+}  // namespace
+}  // namespace mcb::serve

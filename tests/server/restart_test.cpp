@@ -1,0 +1,130 @@
+// Crash safety with the real `mcbench serve` binary: SIGKILL in the middle of a job, restart on
+// the same database, and the resumed job's result equals an uninterrupted run's outside
+// timing/engine; SIGTERM checkpoints and exits 0. Needs a runnable robot (skips otherwise).
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+
+#include "server_test_support.h"
+
+namespace mcb::serve {
+namespace {
+
+using nlohmann::json;
+using testing::IsFinishedJson;
+using testing::PostJob;
+using testing::RunnableSpec;
+using testing::ServerProcess;
+using testing::TempDir;
+using testing::WaitForJob;
+
+// Trials for a job that runs about `seconds` on this machine with every core, so that a kill
+// lands mid-job; sized from a pilot run (no timing is asserted).
+std::int64_t TrialsLasting(double seconds) {
+  const double per_trial = std::max(1e-5, testing::SecondsPerTrial());
+  const double cores = std::max(1u, std::thread::hardware_concurrency());
+  return std::clamp<std::int64_t>(static_cast<std::int64_t>(seconds * cores / per_trial), 40, 100'000);
+}
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The largest "trials_reused" a log reports for a job start.
+long MaxTrialsReused(const std::string& log) {
+  long best = -1;
+  const std::regex re("\"trials_reused\":([0-9]+)");
+  for (auto it = std::sregex_iterator(log.begin(), log.end(), re); it != std::sregex_iterator(); ++it)
+    best = std::max(best, std::stol((*it)[1]));
+  return best;
+}
+
+TEST(ServeRestart, SigkillMidJobThenRestartResumesToTheUninterruptedResult) {
+  if (!RunnableSpec(1, 1)) GTEST_SKIP() << "no robot can run a job yet";
+  const std::int64_t trials = TrialsLasting(2.0);
+  const std::string spec = *RunnableSpec(trials, 2024);
+  TempDir dir;
+  const std::string db = (dir.path() / "jobs.db").string();
+  const std::string log = (dir.path() / "serve.log").string();
+  std::string id;
+  {
+    ServerProcess first(db, log);
+    ASSERT_GT(first.port(), 0) << ReadAll(log);
+    auto client = first.Client();
+    auto res = PostJob(client, spec);
+    ASSERT_EQ(res->status, 202) << res->body;
+    id = json::parse(res->body)["id"];
+    // Kill once a good part of the trials is done, and some of them are surely committed
+    // (the writer commits every 200 ms).
+    const json job = WaitForJob(client, id, [&](const json& j) {
+      return IsFinishedJson(j) || j["progress"]["trials_done"].get<std::int64_t>() >= trials / 3;
+    });
+    ASSERT_EQ(job["status"], "running") << "job finished before the kill; trials=" << trials;
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    first.Kill(SIGKILL);
+    const int status = first.Wait(std::chrono::seconds(10));
+    ASSERT_TRUE(WIFSIGNALED(status));
+  }
+  {
+    ServerProcess second(db, log);
+    ASSERT_GT(second.port(), 0) << ReadAll(log);
+    auto client = second.Client();
+    const json job = WaitForJob(client, id, IsFinishedJson, std::chrono::seconds(120));
+    ASSERT_EQ(job["status"], "succeeded") << job.dump();
+    EXPECT_EQ(job["progress"]["trials_done"], trials);
+    auto result = client.Get(("/v1/jobs/" + id + "/result").c_str());
+    ASSERT_EQ(result->status, 200);
+    const long reused = MaxTrialsReused(ReadAll(log));
+    EXPECT_GT(reused, 0) << "the restarted job ran every trial again";
+    EXPECT_LT(reused, trials);
+    EXPECT_EQ(testing::WithoutTiming(result->body),
+              testing::WithoutTiming(testing::ReferenceResult(spec)));
+  }
+}
+
+TEST(ServeRestart, SigtermCheckpointsTheRunningJobAndExitsZero) {
+  if (!RunnableSpec(1, 1)) GTEST_SKIP() << "no robot can run a job yet";
+  const std::int64_t trials = TrialsLasting(1.5);
+  const std::string spec = *RunnableSpec(trials, 77);
+  TempDir dir;
+  const std::string db = (dir.path() / "jobs.db").string();
+  const std::string log = (dir.path() / "serve.log").string();
+  std::string id;
+  {
+    ServerProcess first(db, log);
+    ASSERT_GT(first.port(), 0) << ReadAll(log);
+    auto client = first.Client();
+    auto res = PostJob(client, spec);
+    ASSERT_EQ(res->status, 202) << res->body;
+    id = json::parse(res->body)["id"];
+    const json job = WaitForJob(client, id, [&](const json& j) {
+      return IsFinishedJson(j) || j["progress"]["trials_done"].get<std::int64_t>() >= trials / 4;
+    });
+    ASSERT_EQ(job["status"], "running") << "job finished before SIGTERM; trials=" << trials;
+    first.Kill(SIGTERM);
+    const int status = first.Wait(std::chrono::seconds(30));
+    ASSERT_TRUE(WIFEXITED(status)) << status;
+    EXPECT_EQ(WEXITSTATUS(status), 0);
+  }
+  ServerProcess second(db, log);
+  auto client = second.Client();
+  const json job = WaitForJob(client, id, IsFinishedJson, std::chrono::seconds(120));
+  ASSERT_EQ(job["status"], "succeeded") << job.dump();
+  EXPECT_GT(MaxTrialsReused(ReadAll(log)), 0);
+  auto result = client.Get(("/v1/jobs/" + id + "/result").c_str());
+  EXPECT_EQ(testing::WithoutTiming(result->body),
+            testing::WithoutTiming(testing::ReferenceResult(spec)));
+}
+
+}  // namespace
+}  // namespace mcb::serve
