@@ -47,13 +47,6 @@ void Rng::Refill() {
   next_ = 0;
 }
 
-std::uint64_t Rng::NextU64() {
-  if (next_ == 4) Refill();
-  return block_[next_++];
-}
-
-double Rng::Uniform() { return static_cast<double>(NextU64() >> 11) * kTwoPow53Inv; }
-
 double Rng::UniformOpenZero() {
   return (static_cast<double>(NextU64() >> 11) + 1.0) * kTwoPow53Inv;
 }

@@ -39,9 +39,12 @@ class Rng {
  public:
   explicit Rng(const StreamKey& key);
 
-  std::uint64_t NextU64();
+  std::uint64_t NextU64() {  // inline: the particle filter's hot loops call it per particle
+    if (next_ == 4) Refill();
+    return block_[next_++];
+  }
   // Uniform on [0, 1) with 53 random bits.
-  double Uniform();
+  double Uniform() { return static_cast<double>(NextU64() >> 11) * 0x1.0p-53; }
   // Uniform on (0, 1]: safe for log().
   double UniformOpenZero();
   double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
