@@ -141,7 +141,10 @@ Expected<OccupancyGrid> ReadOccupancyGrid(const std::filesystem::path& yaml_path
   auto where = [&](const std::string& key) {
     auto it = keys.find(key);
     std::string w = display_name;  // appended piecewise: GCC 12 -Wrestrict misfires on a + (c ? "" : b)
-    if (it != keys.end()) w += ":" + std::to_string(it->second.line);
+    if (it != keys.end()) {
+      w += ':';
+      w += std::to_string(it->second.line);
+    }
     return w;
   };
   for (const char* key : {"image", "resolution", "origin", "occupied_thresh", "free_thresh"}) {
