@@ -2,6 +2,11 @@
 function(mcb_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
                                            -Wold-style-cast -Wcast-align -Woverloaded-virtual)
+  # GCC 12 reports -Wrestrict inside std::string's operator+ at -O2 (a false positive,
+  # GCC bug 105329); it is not about our code, so it is off for GCC 12 only.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
   if(MCB_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

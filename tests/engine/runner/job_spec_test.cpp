@@ -3,26 +3,22 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "support/plan_fixture.h"
+
 namespace mcb {
 namespace {
 
-class JobSpecTest : public ::testing::Test {
+class JobSpecTest : public testing::PlanFixture {
  protected:
-  void SetUp() override {
-    auto root = DataRoot::Find("");
-    ASSERT_TRUE(root.ok());
-    data_ = std::make_unique<DataRoot>(*root);
-    auto catalog = ScenarioCatalog::Load(ScenarioCatalog::DefaultDir());
-    ASSERT_TRUE(catalog.ok()) << Describe(catalog.error());
-    catalog_ = std::make_unique<ScenarioCatalog>(*catalog);
-  }
   InputError Fails(const std::string& spec, JobLimits limits = {}) {
-    auto plan = PlanJob(spec, *data_, *catalog_, limits);
+    auto plan = TryPlan(spec, limits);
     EXPECT_FALSE(plan.ok()) << spec;
     return plan.ok() ? InputError{} : plan.error();
   }
-  std::unique_ptr<DataRoot> data_;
-  std::unique_ptr<ScenarioCatalog> catalog_;
 };
 
 TEST_F(JobSpecTest, MalformedJsonGivesLineAndColumn) {
@@ -76,6 +72,30 @@ TEST_F(JobSpecTest, OversizedJobsAreRejectedWithTheLimitNamed) {
   EXPECT_EQ(total.code, "too_large");
   limits.max_spec_bytes = 10;
   EXPECT_EQ(Fails(R"({"version": 1, "scenario": "x"})", limits).code, "too_large");
+}
+
+TEST_F(JobSpecTest, EveryBundledScenarioPlansWithItsDefaultFilter) {
+  ASSERT_GE(catalog_->entries().size(), 7u);
+  for (const auto& e : catalog_->entries()) {
+    std::string filter;
+    if (e.recommended_filter_json.empty())
+      filter = e.robot == "rail" ? R"(, "filter": {"type": "ekf"})" : R"(, "filter": {"type": "particle"})";
+    auto plan = TryPlan(R"({"version": 1, "scenario": ")" + e.name + "\"" + filter + "}");
+    EXPECT_TRUE(plan.ok()) << e.name << ": " << (plan.ok() ? "" : Describe(plan.error()));
+  }
+}
+
+TEST_F(JobSpecTest, EveryBundledJobSpecPlans) {
+  int n = 0;
+  for (const auto& f : std::filesystem::directory_iterator(ScenarioCatalog::DefaultDir() / "jobs")) {
+    std::ifstream in(f.path());
+    std::stringstream text;
+    text << in.rdbuf();
+    auto plan = TryPlan(text.str());
+    EXPECT_TRUE(plan.ok()) << f.path() << ": " << (plan.ok() ? "" : Describe(plan.error()));
+    ++n;
+  }
+  EXPECT_GE(n, 5);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include "mcb/runner/result_json.h"
 #include "mcb/runner/trace.h"
+#include "support/plan_fixture.h"
 
 namespace mcb {
 namespace {
@@ -23,18 +24,10 @@ std::string Deterministic(const std::string& result_json) {
   return j.dump();
 }
 
-class MonteCarloRunner : public ::testing::Test {
+class MonteCarloRunner : public testing::PlanFixture {
  protected:
-  void SetUp() override {
-    auto root = DataRoot::Find("");
-    ASSERT_TRUE(root.ok());
-    data_ = std::make_unique<DataRoot>(*root);
-    auto catalog = ScenarioCatalog::Load(ScenarioCatalog::DefaultDir());
-    ASSERT_TRUE(catalog.ok());
-    catalog_ = std::make_unique<ScenarioCatalog>(*catalog);
-  }
   JobPlan Plan(const std::string& spec) {
-    auto plan = PlanJob(spec, *data_, *catalog_);
+    auto plan = TryPlan(spec);
     EXPECT_TRUE(plan.ok()) << Describe(plan.error());
     return plan.ok() ? std::move(*plan) : JobPlan{};
   }
@@ -45,8 +38,6 @@ class MonteCarloRunner : public ::testing::Test {
     o.shard_count = of;
     return ResultToJson(RunJob(plan, o));
   }
-  std::unique_ptr<DataRoot> data_;
-  std::unique_ptr<ScenarioCatalog> catalog_;
 };
 
 const char* kRailSweep = R"({"version": 1, "name": "det", "scenario": "rail-sim", "trials": 12,

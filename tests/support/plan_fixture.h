@@ -1,0 +1,29 @@
+#pragma once
+// The data root and bundled scenarios every runner-level test plans jobs against.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <string>
+
+#include "mcb/runner/job_spec.h"
+
+namespace mcb::testing {
+
+class PlanFixture : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto root = DataRoot::Find("");
+    ASSERT_TRUE(root.ok()) << Describe(root.error());
+    data_ = std::make_unique<DataRoot>(*root);
+    auto catalog = ScenarioCatalog::Load(ScenarioCatalog::DefaultDir());
+    ASSERT_TRUE(catalog.ok()) << Describe(catalog.error());
+    catalog_ = std::make_unique<ScenarioCatalog>(*catalog);
+  }
+  Expected<JobPlan> TryPlan(const std::string& spec, const JobLimits& limits = {}) const {
+    return PlanJob(spec, *data_, *catalog_, limits);
+  }
+  std::unique_ptr<DataRoot> data_;
+  std::unique_ptr<ScenarioCatalog> catalog_;
+};
+
+}  // namespace mcb::testing
