@@ -1,7 +1,9 @@
 // Handlers of the HTTP API: thin, parse -> PlanJob / store / queue -> JSON.
 #include "serve/api_routes.h"
 
+#include <algorithm>
 #include <charconv>
+#include <string_view>
 
 #include "mcb/runner/job_spec.h"
 #include "mcb/runner/monte_carlo.h"
@@ -19,6 +21,30 @@ using Captures = std::vector<std::string>;
 constexpr int kDefaultPageSize = 20;
 constexpr int kMaxPageSize = 100;
 constexpr std::size_t kMaxIdempotencyKeyBytes = 200;
+// Specs nest a few levels; a body nested thousands deep could exhaust a thread's stack in
+// recursive JSON code further on, so it is refused before it is parsed.
+constexpr int kMaxJsonDepth = 64;
+
+// The deepest nesting of arrays and objects in JSON text (strings skipped), cut off past `limit`.
+int JsonDepth(std::string_view text, int limit) {
+  int depth = 0, deepest = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') ++i;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+      if (deepest > limit) return deepest;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return deepest;
+}
 
 std::string Dump(const ordered_json& j) {
   return j.dump(-1, ' ', false, ordered_json::error_handler_t::replace);
@@ -56,6 +82,12 @@ void SubmitJob(const ApiContext& ctx, const Request& req, Response& res) {
                "Idempotency-Key");
       return;
     }
+  }
+  if (JsonDepth(req.body, kMaxJsonDepth) > kMaxJsonDepth) {
+    SetError(res, 422, "invalid_spec",
+             "the spec nests arrays/objects more than " + std::to_string(kMaxJsonDepth) +
+                 " levels deep");
+    return;
   }
   auto plan = ctx.planner.Plan(req.body);
   if (!plan.ok()) {

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 #include <set>
+#include <thread>
 
 #include "server_test_support.h"
 
@@ -138,10 +139,18 @@ TEST(ServeApi, HealthScenariosAndMetricsAnswer) {
   EXPECT_EQ(scenarios->status, 200);
   EXPECT_TRUE(json::parse(scenarios->body)["scenarios"].is_array());
   client.Get("/v1/jobs/jnope");
-  auto metrics = client.Get("/metrics");
-  ASSERT_TRUE(metrics);
-  EXPECT_EQ(metrics->status, 200);
-  const std::string& text = metrics->body;
+  // A request is counted once its response is written, so the count may trail the response.
+  const std::string counted =
+      "mcbench_http_requests_total{method=\"GET\",route=\"/v1/jobs/{id}\",status=\"404\"} 1";
+  std::string text;
+  for (int i = 0; i < 200 && text.find(counted) == std::string::npos; ++i) {
+    auto metrics = client.Get("/metrics");
+    ASSERT_TRUE(metrics);
+    EXPECT_EQ(metrics->status, 200);
+    EXPECT_EQ(metrics->get_header_value("Content-Type"), "text/plain; version=0.0.4");
+    text = metrics->body;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   EXPECT_NE(text.find("mcbench_jobs{status=\"queued\"} 0"), std::string::npos) << text;
   EXPECT_NE(text.find("mcbench_queue_length 0"), std::string::npos);
   EXPECT_NE(text.find("mcbench_trials_per_second"), std::string::npos);
@@ -151,6 +160,28 @@ TEST(ServeApi, HealthScenariosAndMetricsAnswer) {
   EXPECT_NE(text.find("mcbench_http_request_duration_seconds_count{method=\"GET\",route=\"/v1/health\"} 1"),
             std::string::npos)
       << text;
+}
+
+TEST(ServeApi, OddBodiesGetErrorBodiesAndTheServerStaysUp) {
+  InProcessServer server;
+  auto client = server.Client();
+  ExpectErrorBody(PostJob(client, "{\"scenario\": " + std::string(100000, '[')), 422,
+                  "invalid_spec");
+  ExpectErrorBody(PostJob(client, "{\"version\": 1, \"name\": \"\xff\xfe\"}"), 400,
+                  "malformed_json");
+  ExpectErrorBody(PostJob(client, ""), 400, "malformed_json");
+  ExpectErrorBody(PostJob(client, std::string("\0\x01\x02", 3)), 400, "malformed_json");
+  for (const char* body : {"[1, 2]", "null", "42", "\"text\"", "{\"version\": \"1\"}"}) {
+    auto res = PostJob(client, body);
+    ASSERT_TRUE(res) << body;
+    EXPECT_TRUE(res->status == 400 || res->status == 422) << body << " -> " << res->status;
+    EXPECT_TRUE(json::parse(res->body).contains("error")) << res->body;
+  }
+  ExpectErrorBody(client.Get("/v1/jobs?page_size=99999999999999999999999"), 400,
+                  "invalid_parameter");
+  auto health = client.Get("/v1/health");
+  ASSERT_TRUE(health);
+  EXPECT_EQ(health->status, 200);
 }
 
 TEST(ServeApi, IdempotencyKeyReturnsTheSameJobAndRejectsAnotherSpec) {
