@@ -38,6 +38,7 @@ add_library(mcb_runner STATIC
   src/runner/result_json.cpp
   src/runner/trace.cpp
   src/runner/comparison.cpp
+  src/gate/gate_options.cpp src/gate/two_sample.cpp src/gate/gate.cpp src/gate/gate_report.cpp
 )
 mcb_engine_component(mcb_runner)
 target_link_libraries(mcb_runner PUBLIC mcb_core mcb_rail mcb_planar
