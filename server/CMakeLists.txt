@@ -27,6 +27,7 @@ add_executable(mcbench
   cli_run.cpp
   cli_calibrate.cpp
   cli_scenarios.cpp
+  cli_gate.cpp
 )
 target_link_libraries(mcbench PRIVATE mcb_server mcb::engine nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(mcbench PRIVATE ${PROJECT_SOURCE_DIR}/server ${PROJECT_SOURCE_DIR}/engine/src)

@@ -7,5 +7,6 @@ int RunCommand(int argc, char** argv, int first);        // cli_run.cpp
 int CalibrateCommand(int argc, char** argv, int first);  // cli_calibrate.cpp
 int ScenariosCommand(int argc, char** argv, int first);  // cli_scenarios.cpp
 int ServeCommand(int argc, char** argv, int first);      // cli_serve.cpp
+int GateCommand(int argc, char** argv, int first);       // cli_gate.cpp
 
 }  // namespace mcb::cli

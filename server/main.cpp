@@ -17,6 +17,7 @@ constexpr const char* kUsage =
     "  calibrate [--data ROOT] [-o models.json]\n"
     "                          fit the rail sensor and motion models; print a report\n"
     "  scenarios [--json]      list the bundled scenarios\n"
+    "  gate --baseline B.json --current C.json [--tolerance M=5%]...  compare results; exit 1 on a regression\n"
     "  serve [--host H] [--port P] [--db PATH] [--token T] [--data ROOT] ...\n"
     "                          the HTTP service (`mcbench serve --help` for every option)\n"
     "\n"
@@ -36,6 +37,7 @@ int main(int argc, char** argv) {
   if (command == "calibrate") return CalibrateCommand(argc, argv, 2);
   if (command == "scenarios") return ScenariosCommand(argc, argv, 2);
   if (command == "serve") return ServeCommand(argc, argv, 2);
+  if (command == "gate") return GateCommand(argc, argv, 2);
   std::fprintf(stderr, "mcbench: unknown command '%s'\n\n%s", command.c_str(), kUsage);
   return kExitBadInput;
 }
