@@ -47,7 +47,7 @@ Eigen::VectorXd FitVariance(const Eigen::MatrixXd& X, const Eigen::VectorXd& e2)
   std::vector<Eigen::Index> keep;
   for (Eigen::Index i = 0; i < X.rows(); ++i) {
     const double var = std::max(1e-12, X.row(i).dot(c));
-    if (e2[i] <= 16.0 * var) keep.push_back(i);
+    if (e2[i] <= 25.0 * var) keep.push_back(i);
   }
   if (keep.size() < static_cast<std::size_t>(X.cols()) + 2) return c;
   Eigen::MatrixXd Xk(static_cast<Eigen::Index>(keep.size()), X.cols());
@@ -109,7 +109,12 @@ double PlanarNoiseModel::DetectionRate(double r_m) const {
 OdometryIncrement Decompose(const Pose2& d) {
   OdometryIncrement u;
   u.trans_m = std::hypot(d.x_m, d.y_m);
-  u.rot1_rad = u.trans_m > 1e-6 ? std::atan2(d.y_m, d.x_m) : 0.0;
+  if (u.trans_m < kTurnInPlaceM) {  // rot1 of a near-zero step is noise: turn in place
+    u.trans_m = d.x_m;
+    u.rot2_rad = d.heading_rad;
+    return u;
+  }
+  u.rot1_rad = std::atan2(d.y_m, d.x_m);
   if (std::abs(u.rot1_rad) > std::numbers::pi / 2.0) {  // reversing
     u.rot1_rad = WrapAngle(u.rot1_rad + std::numbers::pi);
     u.trans_m = -u.trans_m;
@@ -131,7 +136,12 @@ PlanarNoiseFit FitPlanarNoise(const PlanarRun& run, const BeaconMap& map,
   const std::size_t w = static_cast<std::size_t>(std::max(1, o.window_steps));
   // ---- Odometry: windows [k - w, k] of valid steps. ----
   std::vector<double> R(n, 0.0), T(n, 0.0);  // cumulative per-step sum rot^2 and trans^2
+  // Unwrapped headings (cumulative wrapped per-step changes): a window may turn by more than pi.
+  std::vector<double> h_odom(n, 0.0), h_ref(n, 0.0);
   for (std::size_t k = 1; k < n; ++k) {
+    h_odom[k] = h_odom[k - 1] + AngleDiff(run.steps[k].odom.heading_rad, run.steps[k - 1].odom.heading_rad);
+    h_ref[k] = h_ref[k - 1] + AngleDiff(run.steps[k].reference.heading_rad,
+                                        run.steps[k - 1].reference.heading_rad);
     const OdometryIncrement u = Decompose(Between(run.steps[k - 1].odom, run.steps[k].odom));
     R[k] = R[k - 1] + u.rot1_rad * u.rot1_rad + u.rot2_rad * u.rot2_rad;
     T[k] = T[k - 1] + u.trans_m * u.trans_m;
@@ -153,8 +163,8 @@ PlanarNoiseFit FitPlanarNoise(const PlanarRun& run, const BeaconMap& map,
       Win x;
       x.len = std::hypot(ref.x_m, ref.y_m);
       x.along = x.len > 1e-9 ? (odo.x_m * ref.x_m + odo.y_m * ref.y_m) / x.len : 0.0;
-      x.dth_odom = odo.heading_rad;
-      x.dth_ref = ref.heading_rad;
+      x.dth_odom = h_odom[k] - h_odom[k - len];
+      x.dth_ref = h_ref[k] - h_ref[k - len];
       x.R = R[k] - R[k - len];
       x.T = T[k] - T[k - len];
       ws.push_back(x);
@@ -175,7 +185,7 @@ PlanarNoiseFit FitPlanarNoise(const PlanarRun& run, const BeaconMap& map,
     double sh = 0.0, st = 0.0;
     for (Eigen::Index i = 0; i < N; ++i) {
       const Win& x = ws[static_cast<std::size_t>(i)];
-      const double eh = AngleDiff(x.dth_odom, (1.0 + m.rotation_bias) * x.dth_ref);
+      const double eh = x.dth_odom - (1.0 + m.rotation_bias) * x.dth_ref;
       const double et = x.along - (1.0 + m.translation_bias) * x.len;
       Xh.row(i) << x.R, 2.0 * x.T, 1.0;
       Xt.row(i) << x.T, x.R, 1.0;

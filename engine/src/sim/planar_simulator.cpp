@@ -36,16 +36,41 @@ void ApplyOdometryJump(const PlanarEvent& e, PlanarRun* run) {
   for (std::size_t k = 0; k < odom.size(); ++k) run->steps[k].odom = odom[k];
 }
 
+std::vector<Pose2> SmoothTruthPath(const PlanarRun& run, int h) {
+  const std::size_t n = run.steps.size();
+  std::vector<Pose2> out(n);
+  if (h <= 0) {
+    for (std::size_t k = 0; k < n; ++k) out[k] = run.steps[k].reference;
+    return out;
+  }
+  std::vector<Pose2> c(n);  // local correction: the reference seen from the odometry
+  for (std::size_t k = 0; k < n; ++k) c[k] = Between(run.steps[k].odom, run.steps[k].reference);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t lo = k >= static_cast<std::size_t>(h) ? k - static_cast<std::size_t>(h) : 0;
+    const std::size_t hi = std::min(n - 1, k + static_cast<std::size_t>(h));
+    double sx = 0.0, sy = 0.0, ss = 0.0, sc = 0.0;
+    for (std::size_t j = lo; j <= hi; ++j) {
+      sx += c[j].x_m;
+      sy += c[j].y_m;
+      ss += std::sin(c[j].heading_rad);
+      sc += std::cos(c[j].heading_rad);
+    }
+    const double m = static_cast<double>(hi - lo + 1);
+    out[k] = Compose(run.steps[k].odom, Pose2{sx / m, sy / m, std::atan2(ss, sc)});
+  }
+  return out;
+}
+
 PlanarSimulator::PlanarSimulator(const PlanarRun& path, BeaconMap beacons, PlanarNoiseModel model,
-                                 Pose2 camera_in_base, std::vector<PlanarEvent> events)
+                                 Pose2 camera_in_base, std::vector<PlanarEvent> events,
+                                 int smooth_steps)
     : beacons_(std::move(beacons)),
       model_(std::move(model)),
       camera_in_base_(camera_in_base),
       events_(std::move(events)) {
   const std::size_t n = path.steps.size();
-  truth_.resize(n);
+  truth_ = SmoothTruthPath(path, smooth_steps);
   for (std::size_t k = 0; k < n; ++k) {
-    truth_[k] = path.steps[k].reference;
     time_s_.push_back(path.steps[k].time_s);
     v_cmd_mps_.push_back(path.steps[k].v_cmd_mps);
     w_cmd_radps_.push_back(path.steps[k].w_cmd_radps);

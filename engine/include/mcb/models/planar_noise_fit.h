@@ -82,6 +82,9 @@ PlanarNoiseFit FitPlanarNoise(const PlanarRun& run, const BeaconMap& map, const 
 
 // Decomposes an increment (pose of step k seen from step k-1) into rot1, trans, rot2 (Thrun 5.4).
 // A backward move (|rot1| > pi/2) is read as reversing: rot1 is turned by pi and trans < 0.
+// A step shorter than kTurnInPlaceM is a turn in place (rot1 = 0, trans = x, rot2 = heading; its
+// sideways part, < 5 mm, is dropped): the direction of a near-zero step is noise.
+inline constexpr double kTurnInPlaceM = 5e-3;
 struct OdometryIncrement {
   double rot1_rad = 0.0, trans_m = 0.0, rot2_rad = 0.0;
 };

@@ -35,12 +35,22 @@ void ApplyPathJump(const PlanarEvent& event, std::vector<Pose2>* path);
 // Adds an odometry jump to a run's odometry (steps before event.step are unchanged).
 void ApplyOdometryJump(const PlanarEvent& event, PlanarRun* run);
 
+// The truth path of a simulation, from a prepared recorded run: the SLAM reference is jittery
+// (about 2 cm and 0.01 rad per step, even at rest), which would make the odometry model's rot1
+// meaningless at small steps. The truth is therefore the recorded odometry corrected onto the
+// reference by a smoothed local correction: truth_k = odom_k (+) mean_{|j-k|<=h} Between(odom_j,
+// ref_j) (positions averaged, headings by circular mean). Its increments are smooth like wheel
+// motion and it follows the reference to within the reference's jitter. h = 0 returns the
+// reference itself.
+std::vector<Pose2> SmoothTruthPath(const PlanarRun& run, int half_window_steps);
+
 class PlanarSimulator {
  public:
-  // `path`: a prepared recorded run whose reference is the truth path (every step is used; the
-  // cleaning's fill-in gives excluded steps a continuous pose). Its commands and times are kept.
+  // `path`: a prepared recorded run; the truth is SmoothTruthPath(path, smooth_steps) (every step
+  // is used; the cleaning's fill-in gives excluded steps a continuous pose). Its commands and
+  // times are kept.
   PlanarSimulator(const PlanarRun& path, BeaconMap beacons, PlanarNoiseModel model,
-                  Pose2 camera_in_base, std::vector<PlanarEvent> events);
+                  Pose2 camera_in_base, std::vector<PlanarEvent> events, int smooth_steps = 10);
 
   // One simulated run; every step has reference_valid = true (the truth is known).
   PlanarRun Generate(Rng& world) const;
