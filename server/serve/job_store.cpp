@@ -191,7 +191,15 @@ bool JobStore::Finish(const std::string& id, JobStatus status, std::int64_t now_
     st.Bind(4, std::string_view(result_json)).Bind(5, std::string_view(result_csv));
   }
   st.Bind(6, std::string_view(id));
-  return st.Run();
+  std::string db_error;
+  if (!db_.Exec("BEGIN IMMEDIATE", &db_error)) return false;
+  Statement drop = db_.Prepare("DELETE FROM trials WHERE job_id = ?");
+  drop.Bind(1, std::string_view(id));
+  if (!st.Run() || !drop.Run()) {
+    db_.Exec("ROLLBACK", &db_error);
+    return false;
+  }
+  return db_.Exec("COMMIT", &db_error);
 }
 
 bool JobStore::AppendTrials(const std::vector<TrialRow>& rows, std::string* error) {

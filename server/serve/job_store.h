@@ -80,7 +80,8 @@ class JobStore {
 
   bool MarkRunning(const std::string& id, std::int64_t now_ms);  // keeps an earlier started_ms
   bool MarkQueued(const std::string& id);
-  // A terminal transition; result texts may be empty (no result).
+  // A terminal transition; result texts may be empty (no result). The job's trial rows are
+  // deleted with it (the result holds every trial; trials_done keeps the count).
   bool Finish(const std::string& id, JobStatus status, std::int64_t now_ms,
               const std::optional<std::string>& error, const std::string& result_json,
               const std::string& result_csv);

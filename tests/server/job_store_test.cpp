@@ -144,6 +144,7 @@ TEST(JobStore, JobsAndResultsSurviveReopening) {
     bool existed = false;
     id = store->Insert(MakeJob("a"), &existed, &error)->id;
     store->MarkRunning(id, 1500);
+    ASSERT_TRUE(store->AppendTrials({{id, 0, 0, "{}"}}, &error)) << error;
     store->Finish(id, JobStatus::kSucceeded, 2500, std::nullopt, "{\"r\":1}", "a,b\n");
   }
   auto store = JobStore::Open(path, &error);
@@ -155,6 +156,8 @@ TEST(JobStore, JobsAndResultsSurviveReopening) {
   EXPECT_EQ(store->ResultJson(id), "{\"r\":1}");
   EXPECT_EQ(store->ResultCsv(id), "a,b\n");
   EXPECT_TRUE(store->Unfinished().empty());
+  EXPECT_TRUE(store->LoadTrials(id).empty());  // the result holds them now
+  EXPECT_EQ(job->trials_done, 1);
 }
 
 TEST(TrialWriter, FlushCommitsEveryTrialAddedBeforeIt) {
