@@ -27,6 +27,8 @@ add_executable(mcbench
   cli_run.cpp
   cli_calibrate.cpp
   cli_scenarios.cpp
+  cli_trace.cpp
+  cli_merge.cpp
   cli_gate.cpp
 )
 target_link_libraries(mcbench PRIVATE mcb_server mcb::engine nlohmann_json::nlohmann_json Threads::Threads)

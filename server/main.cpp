@@ -13,7 +13,11 @@ constexpr const char* kUsage =
     "\n"
     "commands:\n"
     "  run SPEC.json [-o result.json] [--csv trials.csv] [--data ROOT] [--threads N]\n"
-    "                          run a job locally; summary table on stdout\n"
+    "      [--shard K/N]       run a job locally (or shard K of N); summary table on stdout\n"
+    "  trace SPEC.json --trial K [--point P] -o trace.csv\n"
+    "                          per-step truth, estimate, covariance of one trial\n"
+    "  merge PART.json... -o result.json\n"
+    "                          join the shard results of one job\n"
     "  calibrate [--data ROOT] [-o models.json]\n"
     "                          fit the rail sensor and motion models; print a report\n"
     "  scenarios [--json]      list the bundled scenarios\n"
@@ -37,6 +41,8 @@ int main(int argc, char** argv) {
   if (command == "calibrate") return CalibrateCommand(argc, argv, 2);
   if (command == "scenarios") return ScenariosCommand(argc, argv, 2);
   if (command == "serve") return ServeCommand(argc, argv, 2);
+  if (command == "trace") return TraceCommand(argc, argv, 2);
+  if (command == "merge") return MergeCommand(argc, argv, 2);
   if (command == "gate") return GateCommand(argc, argv, 2);
   std::fprintf(stderr, "mcbench: unknown command '%s'\n\n%s", command.c_str(), kUsage);
   return kExitBadInput;
