@@ -34,8 +34,13 @@ demo: run
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
 
-bench: build
-	$(BUILD_DIR)/bench/mcb_bench
+# Micro-benchmarks, always a Release build in build/release (short runs, about 2 minutes; more
+# precise: `make bench BENCH_MIN_TIME=1`), then the PF throughput against the numpy peer.
+BENCH_MIN_TIME ?= 0.05
+bench:
+	$(MAKE) build BUILD_TYPE=Release BUILD_DIR=build/release
+	build/release/bench/mcb_bench --benchmark_min_time=$(BENCH_MIN_TIME) $(BENCH_ARGS)
+	bench/compare_peer.sh build/release
 
 clean:
 	rm -rf build
