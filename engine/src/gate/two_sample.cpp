@@ -45,7 +45,7 @@ MeanDifference Welch(std::span<const double> a, std::span<const double> b) {
   double denom = 0.0;
   if (d.n_a > 1) denom += va * va / static_cast<double>(d.n_a - 1);
   if (d.n_b > 1) denom += vb * vb / static_cast<double>(d.n_b - 1);
-  d.dof = se2 * se2 / denom;
+  d.dof = std::max(1.0, se2 * se2 / denom);  // >= min(n_a, n_b) - 1 >= 1 in exact arithmetic
   const double half = StudentT975(d.dof) * std::sqrt(se2);
   d.ci95_lo = d.mean - half;
   d.ci95_hi = d.mean + half;
