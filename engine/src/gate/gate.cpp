@@ -122,7 +122,7 @@ void CompareMetric(const PointResult& b, const PointResult& c, Metric m, const G
     row.n = s.n;
     row.ci95_lo = s.ci95_lo;
     row.ci95_hi = s.ci95_hi;
-    if (gm.direction == Direction::kCloserToOneIsBetter) row.change = s.mean;
+    if (gm.direction == Direction::kCloserToOneIsBetter) row.change = s.mean;  // of |x - 1|
   } else {
     const MeanDifference d = Welch(vc, vb);
     row.method = Method::kWelch;
@@ -130,8 +130,9 @@ void CompareMetric(const PointResult& b, const PointResult& c, Metric m, const G
     row.ci95_lo = d.ci95_lo;
     row.ci95_hi = d.ci95_hi;
     row.mann_whitney_p = MannWhitneyP(vc, vb);
-    if (gm.direction == Direction::kCloserToOneIsBetter) row.change = d.mean;
+    if (gm.direction == Direction::kCloserToOneIsBetter) row.change = d.mean;  // of |x - 1|
   }
+  if (gm.direction == Direction::kCloserToOneIsBetter) row.change_rel = row.change / std::fabs(base_t);
   Judge(row, strict);
   rows->push_back(std::move(row));
 }

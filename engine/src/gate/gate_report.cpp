@@ -48,14 +48,15 @@ std::string ChangeText(const GateRow& r) {
   if (std::isnan(r.change)) return "-";
   std::string s = Fmt("%+.4g", r.change);
   if (std::isfinite(r.change_rel)) s += " (" + Fmt("%+.1f", 100.0 * r.change_rel) + "%)";
+  if (r.direction == Direction::kCloserToOneIsBetter) s += " of \\|x-1\\|";
   return s;
 }
 
 std::string CiText(const GateRow& r) {
   if (std::isnan(r.ci95_lo)) return "-";
   std::string s = "[" + Fmt("%+.3g", r.ci95_lo) + ", " + Fmt("%+.3g", r.ci95_hi) + "]";
-  if (r.method == Method::kPaired || r.method == Method::kWelch) s += " " + MethodName(r.method);
-  if (r.direction == Direction::kCloserToOneIsBetter) s += " of \\|x-1\\|";
+  if (r.method == Method::kPaired || r.method == Method::kWelch || r.method == Method::kIdentical)
+    s += " " + MethodName(r.method);
   return s;
 }
 

@@ -50,7 +50,8 @@ struct GateRow {
   Method method = Method::kNone;
   double baseline = std::numeric_limits<double>::quiet_NaN();  // mean over trials / timing value
   double current = std::numeric_limits<double>::quiet_NaN();
-  // current - baseline in the metric's units (timing: current / baseline, a ratio).
+  // current - baseline in the metric's units (timing: current / baseline, a ratio; closer-to-one
+  // metrics: the change of the mean |x - 1|, so that negative is always closer to 1).
   double change = std::numeric_limits<double>::quiet_NaN();
   double change_rel = std::numeric_limits<double>::quiet_NaN();  // change / |baseline|
   // 95% CI of current - baseline (of |x - 1| for closer-to-one metrics); NaN for timing.
