@@ -124,17 +124,15 @@ std::optional<InputError> ReadFilter(const nlohmann::json& j, RailSpec* spec) {
       all.emplace_back(RailSensorName(static_cast<RailSensor>(i)));
     for (std::size_t i = 0; i < names.size() && !r.failed(); ++i) {
       RailSensor s;
-      const std::string at = "sensors";
       if (!RailSensorFromName(names[i], &s)) {
-        std::string msg = "sensors[" + std::to_string(i) + "]: unknown sensor \"" + names[i] +
+        std::string msg = "unknown sensor \"" + names[i] +
                           "\"; expected sonar1, sonar2, ir1, ir2, ir3 or ir4";
         if (auto near = ClosestMatch(names[i], all); !near.empty())
           msg += " (did you mean \"" + near + "\"?)";
-        r.Fail(at, msg);
+        r.FailAt("sensors", i, msg);
       } else if (std::find(spec->filter.sensors.begin(), spec->filter.sensors.end(), s) !=
                  spec->filter.sensors.end()) {
-        r.Fail(at, "sensors[" + std::to_string(i) + "]: sensor \"" + names[i] +
-                       "\" is listed twice");
+        r.FailAt("sensors", i, "sensor \"" + names[i] + "\" is listed twice");
       } else {
         spec->filter.sensors.push_back(s);
       }

@@ -38,8 +38,8 @@ PlanarRun SyntheticRun(const BeaconMap& map, const Pose2& camera, double noise_m
 
 BeaconMap FourBeacons() {
   BeaconMap map;
-  map.beacons = {{0, {4.0, 0.0, 3.0}, {}}, {1, {0.0, 4.0, -1.5}, {}},
-                 {2, {-4.0, 0.0, 0.2}, {}}, {3, {0.0, -4.0, 1.4}, {}}};
+  map.beacons = {{0, {4.0, 0.0, 3.0}, Eigen::Matrix3d::Zero()}, {1, {0.0, 4.0, -1.5}, Eigen::Matrix3d::Zero()},
+                 {2, {-4.0, 0.0, 0.2}, Eigen::Matrix3d::Zero()}, {3, {0.0, -4.0, 1.4}, Eigen::Matrix3d::Zero()}};
   return map;
 }
 

@@ -43,8 +43,8 @@ TEST(RailPointSpec, RejectsAnUnknownSensorAndNamesItsIndex) {
   f["sensors"] = {"sonar1", "ir5"};
   auto p = Build(kRecorded, f);
   ASSERT_FALSE(p.ok());
-  EXPECT_EQ(p.error().where, "/filter/sensors");
-  EXPECT_NE(p.error().message.find("sensors[1]: unknown sensor \"ir5\""), std::string::npos)
+  EXPECT_EQ(p.error().where, "/filter/sensors/1");
+  EXPECT_NE(p.error().message.find("unknown sensor \"ir5\""), std::string::npos)
       << p.error().message;
   f["sensors"] = {"sonar1", "sonar1"};
   EXPECT_NE(Build(kRecorded, f).error().message.find("twice"), std::string::npos);
