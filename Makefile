@@ -29,7 +29,9 @@ run: build
 	@echo "then poll:     curl -s http://$(HOST):$(PORT)/v1/jobs/<id>   and   .../v1/jobs/<id>/result"
 	$(BUILD_DIR)/mcbench serve --host $(HOST) --port $(PORT) --db var/mcbench.db
 
-demo: run
+# The bundled demo job, locally, without the service.
+demo: build
+	$(BUILD_DIR)/mcbench run scenarios/jobs/demo.json --threads $(JOBS)
 
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)

@@ -26,6 +26,7 @@ add_executable(mcbench
   cli_common.cpp
   cli_run.cpp
   cli_calibrate.cpp
+  cli_planar_report.cpp
   cli_scenarios.cpp
   cli_trace.cpp
   cli_merge.cpp

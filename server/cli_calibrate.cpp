@@ -22,7 +22,9 @@ constexpr const char* kUsage =
     "                         [--motion PATH] [--outlier-rule irls|modified_z]\n"
     "                         [--fit lm|gradient_descent]\n"
     "  PATHs are relative to the data root (defaults enmt482/rail/calibration.csv and\n"
-    "  enmt482/rail/training1.csv)\n";
+    "  enmt482/rail/training1.csv)\n"
+    "       mcbench calibrate --robot planar [--data ROOT] [--run PATH] [--beacons PATH]\n"
+    "  reports the planar run's reference cleaning, camera offset and noise fit\n";
 
 int Fail(const InputError& e) {
   std::fprintf(stderr, "mcbench calibrate: %s\n", Describe(e).c_str());
@@ -43,6 +45,7 @@ int CalibrateCommand(int argc, char** argv, int first) {
   auto args = Args::Parse(argc, argv, first,
                           {{"data", 0, true}, {"output", 'o', true}, {"calibration", 0, true},
                            {"motion", 0, true}, {"outlier-rule", 0, true}, {"fit", 0, true},
+                           {"robot", 0, true}, {"run", 0, true}, {"beacons", 0, true},
                            {"help", 'h', false}},
                           &error);
   if (!args) {
@@ -52,6 +55,12 @@ int CalibrateCommand(int argc, char** argv, int first) {
   if (args->Has("help")) {
     std::fputs(kUsage, stdout);
     return kExitOk;
+  }
+  if (args->Get("robot", "rail") == "planar") return PlanarCalibrateReport(*args);
+  if (args->Get("robot", "rail") != "rail") {
+    std::fprintf(stderr, "mcbench calibrate: --robot expects rail or planar, got \"%s\"\n",
+                 args->Get("robot").c_str());
+    return kExitBadInput;
   }
   if (!args->positionals().empty()) {
     std::fprintf(stderr, "mcbench calibrate: unexpected argument '%s'\n%s",

@@ -11,4 +11,8 @@ int TraceCommand(int argc, char** argv, int first);      // cli_trace.cpp
 int MergeCommand(int argc, char** argv, int first);      // cli_merge.cpp
 int GateCommand(int argc, char** argv, int first);       // cli_gate.cpp
 
+class Args;
+// `mcbench calibrate --robot planar`: the planar run's fitted values (cli_planar_report.cpp).
+int PlanarCalibrateReport(const Args& args);
+
 }  // namespace mcb::cli

@@ -150,4 +150,14 @@ TEST_F(Cli, TraceWritesOneRowPerStep) {
   EXPECT_EQ(Run("trace " + spec.string() + " --trial 1 -o " + (dir_ / "t2.csv").string()).exit_code, 2);
 }
 
+TEST_F(Cli, PlanarCalibrationReportsCleaningCameraOffsetAndNoise) {
+  const CliResult r = Run("calibrate --robot planar");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("steps excluded by the 2 m jump rule"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Camera in base frame"), std::string::npos);
+  EXPECT_NE(r.out.find("detection rate by range"), std::string::npos);
+  EXPECT_EQ(Run("calibrate --robot boat").exit_code, 2);
+  EXPECT_EQ(Run("calibrate --robot planar --run ../outside.csv").exit_code, 2);
+}
+
 }  // namespace
