@@ -8,20 +8,13 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "support/cli_runner.h"
+
 namespace {
 namespace fs = std::filesystem;
 
-struct CliResult {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using mcb::testing::CliResult;
+using mcb::testing::Slurp;
 
 class Cli : public ::testing::Test {
  protected:
@@ -36,16 +29,7 @@ class Cli : public ::testing::Test {
     std::ofstream(dir_ / name) << text;
     return dir_ / name;
   }
-  CliResult Run(const std::string& args) {
-    const std::string cmd = std::string(MCB_BINARY_DIR) + "/mcbench " + args + " >" +
-                            (dir_ / "stdout").string() + " 2>" + (dir_ / "stderr").string() + " </dev/null";
-    const int status = std::system(cmd.c_str());
-    CliResult r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = Slurp(dir_ / "stdout");
-    r.err = Slurp(dir_ / "stderr");
-    return r;
-  }
+  CliResult Run(const std::string& args) { return mcb::testing::RunMcbench(args, dir_); }
   fs::path dir_;
 };
 

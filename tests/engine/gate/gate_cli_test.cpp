@@ -9,23 +9,15 @@
 #include <sys/wait.h>
 
 #include "engine/gate/gate_results.h"
+#include "support/cli_runner.h"
 
 namespace mcb {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliResult {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::CliResult;
+using testing::Slurp;
 
 class GateCli : public ::testing::Test {
  protected:
@@ -41,12 +33,7 @@ class GateCli : public ::testing::Test {
     return (dir_ / name).string();
   }
   std::string P(const std::string& name) const { return (dir_ / name).string(); }
-  CliResult Run(const std::string& args) {
-    const std::string cmd = std::string(MCB_BINARY_DIR) + "/mcbench gate " + args + " >" + P("out.txt") + " 2>" +
-                            P("err.txt");
-    const int status = std::system(cmd.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(P("out.txt")), Slurp(P("err.txt"))};
-  }
+  CliResult Run(const std::string& args) { return testing::RunMcbench("gate " + args, dir_); }
   fs::path dir_;
 };
 
