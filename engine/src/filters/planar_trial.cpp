@@ -82,6 +82,10 @@ class ParticleTrialRunner final : public TrialRunner {
     return metrics.Finish();
   }
   bool has_truth() const override { return source_->has_truth(); }
+  std::uint64_t CostPerTrial() const override {
+    const auto run = source_->Generate(0, 0);  // every trial's run has the path's step count
+    return run ? run->steps.size() * static_cast<std::uint64_t>(params_.particles) : 0;
+  }
 
  private:
   std::shared_ptr<const PlanarSource> source_;
@@ -126,6 +130,10 @@ class EkfTrialRunner final : public TrialRunner {
     return metrics.Finish();
   }
   bool has_truth() const override { return source_->has_truth(); }
+  std::uint64_t CostPerTrial() const override {
+    const auto run = source_->Generate(0, 0);
+    return run ? run->steps.size() : 0;
+  }
 
  private:
   std::shared_ptr<const PlanarSource> source_;

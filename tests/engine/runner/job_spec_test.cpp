@@ -74,6 +74,20 @@ TEST_F(JobSpecTest, OversizedJobsAreRejectedWithTheLimitNamed) {
   EXPECT_EQ(Fails(R"({"version": 1, "scenario": "x"})", limits).code, "too_large");
 }
 
+TEST_F(JobSpecTest, TotalParticleStepsOverTheLimitAreRejected) {
+  JobLimits limits;
+  limits.max_particle_steps = 1e8;  // lab-recorded: 3511 steps x 1000 particles = 3.5e6 per trial
+  const std::string spec = R"({"version": 1, "scenario": "lab-recorded", "trials": TRIALS,
+      "filter": {"type": "particle", "particles": 1000}})";
+  auto small = spec, large = spec;
+  small.replace(small.find("TRIALS"), 6, "20");
+  large.replace(large.find("TRIALS"), 6, "40");
+  EXPECT_TRUE(TryPlan(small, limits).ok());
+  const InputError e = Fails(large, limits);
+  EXPECT_EQ(e.code, "too_large");
+  EXPECT_NE(e.message.find("particle-steps"), std::string::npos) << e.message;
+}
+
 TEST_F(JobSpecTest, EveryBundledScenarioPlansWithItsDefaultFilter) {
   ASSERT_GE(catalog_->entries().size(), 7u);
   for (const auto& e : catalog_->entries()) {

@@ -52,6 +52,7 @@ class RailTrialRunner final : public TrialRunner {
   explicit RailTrialRunner(RailTrialSetup setup);
   TrialOutcome Run(const TrialContext& context, StepSink* trace) const override;
   bool has_truth() const override { return setup_.simulated || setup_.run->has_truth(); }
+  std::uint64_t CostPerTrial() const override { return filter_speed_.size(); }  // one EKF step each
 
  private:
   // Fills truth (size n) of a simulated world for trial `context`.
