@@ -36,6 +36,15 @@ Pose2 FirstPose(const PlanarRun& run) {
   return s.reference_valid ? s.reference : s.odom;
 }
 
+// A trial whose source produced no steps (cannot happen for a validated source; reported, not
+// asserted, so that a bad simulated event shows up as a trial error).
+TrialOutcome EmptyRunOutcome() {
+  TrialOutcome out;
+  out.error = true;
+  out.error_message = "the planar run has no steps";
+  return out;
+}
+
 class ParticleTrialRunner final : public TrialRunner {
  public:
   ParticleTrialRunner(std::shared_ptr<const PlanarSource> source, const ParticleFilterParams& p)
@@ -45,12 +54,7 @@ class ParticleTrialRunner final : public TrialRunner {
 
   TrialOutcome Run(const TrialContext& ctx, StepSink* trace) const override {
     const std::shared_ptr<const PlanarRun> run = source_->Generate(ctx.seed, ctx.trial);
-    if (run == nullptr || run->steps.empty()) {
-      TrialOutcome out;
-      out.error = true;
-      out.error_message = "the planar run has no steps";
-      return out;
-    }
+    if (run == nullptr || run->steps.empty()) return EmptyRunOutcome();
     Rng rng = MakeStream(ctx.seed, ctx.trial, Purpose::kFilter);
     Rng init_rng = MakeStream(ctx.seed, ctx.trial, Purpose::kInit);
     PlanarParticleFilter pf(params_, source_->beacons(), source_->camera_in_base(), free_space_);
@@ -100,12 +104,7 @@ class EkfTrialRunner final : public TrialRunner {
 
   TrialOutcome Run(const TrialContext& ctx, StepSink* trace) const override {
     const std::shared_ptr<const PlanarRun> run = source_->Generate(ctx.seed, ctx.trial);
-    if (run == nullptr || run->steps.empty()) {
-      TrialOutcome out;
-      out.error = true;
-      out.error_message = "the planar run has no steps";
-      return out;
-    }
+    if (run == nullptr || run->steps.empty()) return EmptyRunOutcome();
     PlanarEkf ekf(params_, source_->beacons(), source_->camera_in_base());
     ekf.Init(FirstPose(*run));
     TrialMetricsBuilder metrics(PlanarLostRule());
