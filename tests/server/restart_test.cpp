@@ -49,6 +49,21 @@ long MaxTrialsReused(const std::string& log) {
   return best;
 }
 
+// Submits `spec` to `server` and waits until the job is running with at least `done` trials
+// finished; the job id goes to *id. Fails the test if the job finishes first.
+void SubmitAndWaitUntilRunning(ServerProcess& server, const std::string& spec, std::int64_t done,
+                               std::string* id) {
+  auto client = server.Client();
+  auto res = PostJob(client, spec);
+  ASSERT_EQ(res->status, 202) << res->body;
+  *id = json::parse(res->body)["id"];
+  const json job = WaitForJob(client, *id, [&](const json& j) {
+    return IsFinishedJson(j) || j["progress"]["trials_done"].get<std::int64_t>() >= done;
+  });
+  ASSERT_EQ(job["status"], "running") << "job finished before the signal; wanted " << done
+                                      << " trials done";
+}
+
 TEST(ServeRestart, SigkillMidJobThenRestartResumesToTheUninterruptedResult) {
   if (!RunnableSpec(1, 1)) GTEST_SKIP() << "no robot can run a job yet";
   const std::int64_t trials = TrialsLasting(2.0);
@@ -60,16 +75,10 @@ TEST(ServeRestart, SigkillMidJobThenRestartResumesToTheUninterruptedResult) {
   {
     ServerProcess first(db, log);
     ASSERT_GT(first.port(), 0) << ReadAll(log);
-    auto client = first.Client();
-    auto res = PostJob(client, spec);
-    ASSERT_EQ(res->status, 202) << res->body;
-    id = json::parse(res->body)["id"];
     // Kill once a good part of the trials is done, and some of them are surely committed
     // (the writer commits every 200 ms).
-    const json job = WaitForJob(client, id, [&](const json& j) {
-      return IsFinishedJson(j) || j["progress"]["trials_done"].get<std::int64_t>() >= trials / 3;
-    });
-    ASSERT_EQ(job["status"], "running") << "job finished before the kill; trials=" << trials;
+    SubmitAndWaitUntilRunning(first, spec, trials / 3, &id);
+    if (HasFatalFailure()) return;
     std::this_thread::sleep_for(std::chrono::milliseconds(400));
     first.Kill(SIGKILL);
     const int status = first.Wait(std::chrono::seconds(10));
@@ -103,14 +112,8 @@ TEST(ServeRestart, SigtermCheckpointsTheRunningJobAndExitsZero) {
   {
     ServerProcess first(db, log);
     ASSERT_GT(first.port(), 0) << ReadAll(log);
-    auto client = first.Client();
-    auto res = PostJob(client, spec);
-    ASSERT_EQ(res->status, 202) << res->body;
-    id = json::parse(res->body)["id"];
-    const json job = WaitForJob(client, id, [&](const json& j) {
-      return IsFinishedJson(j) || j["progress"]["trials_done"].get<std::int64_t>() >= trials / 4;
-    });
-    ASSERT_EQ(job["status"], "running") << "job finished before SIGTERM; trials=" << trials;
+    SubmitAndWaitUntilRunning(first, spec, trials / 4, &id);
+    if (HasFatalFailure()) return;
     first.Kill(SIGTERM);
     const int status = first.Wait(std::chrono::seconds(30));
     ASSERT_TRUE(WIFEXITED(status)) << status;
