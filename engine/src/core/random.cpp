@@ -47,6 +47,21 @@ void Rng::Refill() {
   next_ = 0;
 }
 
+void Rng::FillU64(std::uint64_t* out, std::size_t n) {
+  std::size_t k = 0;
+  while (k < n && next_ < 4) out[k++] = block_[static_cast<std::size_t>(next_++)];
+  // Whole blocks: the counter sequence of Refill(), written in place.
+  for (; k + 4 <= n; k += 4) {
+    const std::array<std::uint64_t, 4> b = Philox4x64(counter_, key_);
+    if (++counter_[0] == 0) ++counter_[1];
+    out[k] = b[0];
+    out[k + 1] = b[1];
+    out[k + 2] = b[2];
+    out[k + 3] = b[3];
+  }
+  while (k < n) out[k++] = NextU64();
+}
+
 double Rng::UniformOpenZero() {
   return (static_cast<double>(NextU64() >> 11) + 1.0) * kTwoPow53Inv;
 }

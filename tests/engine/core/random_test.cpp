@@ -40,6 +40,22 @@ TEST(Rng, SameKeyGivesSameSequenceAndPurposesDiffer) {
   EXPECT_EQ(same_d, 0);
 }
 
+// FillU64 is NextU64 in bulk: for every start offset inside a block and every length, the same
+// words, and the stream continues from the same place.
+TEST(Rng, FillU64GivesTheWordsOfNextU64AndLeavesTheSamePosition) {
+  for (int skip = 0; skip < 5; ++skip) {
+    for (std::size_t n : {0u, 1u, 3u, 4u, 5u, 8u, 13u, 64u, 1001u}) {
+      Rng a = MakeStream(11, 2, Purpose::kFilter);
+      Rng b = a;
+      for (int i = 0; i < skip; ++i) EXPECT_EQ(a.NextU64(), b.NextU64());
+      std::vector<std::uint64_t> bulk(n);
+      a.FillU64(bulk.data(), n);
+      for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(bulk[i], b.NextU64()) << skip << " " << n << " " << i;
+      for (int i = 0; i < 6; ++i) EXPECT_EQ(a.NextU64(), b.NextU64());
+    }
+  }
+}
+
 TEST(Rng, UniformAndNormalHaveTheRightMoments) {
   // 200000 draws: standard error of the mean is 1/sqrt(12 n) = 6.5e-4 for the uniform and
   // 2.2e-3 for the normal; bounds of 5 standard errors make a false failure very unlikely.

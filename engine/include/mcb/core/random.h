@@ -53,6 +53,10 @@ class Rng {
   double Normal(double mean, double sigma) { return mean + sigma * Normal(); }
   // Uniform integer in [0, n), n > 0, without modulo bias (Lemire's method).
   std::uint64_t Below(std::uint64_t n);
+  // Fills out[0..n) with the next n words: exactly what n calls of NextU64() give, leaving the
+  // stream at the same position, but whole Philox blocks go straight into `out` (no per-word
+  // refill test), for bulk consumers such as the particle filter's normal generator.
+  void FillU64(std::uint64_t* out, std::size_t n);
   // Fills out[0..n) with standard normals.
   void FillNormal(double* out, std::size_t n);
   void FillUniform(double* out, std::size_t n);
