@@ -7,6 +7,11 @@ function(mcb_engine_component name)
   target_compile_features(${name} PUBLIC cxx_std_20)
   target_compile_definitions(${name} PRIVATE MCB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  # Results must not depend on the CPU (DESIGN.md, Determinism): never contract a * b + c into a
+  # fused multiply-add (GCC contracts by default in C++ whenever the ISA has FMA, which AVX-512
+  # implies), and let the vectoriser if-convert selects (FP exceptions are never inspected; no
+  # value changes). No -ffast-math: no reassociation, so reductions keep their written order.
+  target_compile_options(${name} PRIVATE -ffp-contract=off -fno-trapping-math)
   mcb_warnings(${name})
 endfunction()
 
