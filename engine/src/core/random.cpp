@@ -14,27 +14,40 @@ constexpr std::uint64_t kM1 = 0xCA5A826395121157ULL;
 constexpr std::uint64_t kW0 = 0x9E3779B97F4A7C15ULL;  // golden ratio
 constexpr std::uint64_t kW1 = 0xBB67AE8584CAA73BULL;  // sqrt(3) - 1
 
-inline void MulHiLo(std::uint64_t a, std::uint64_t b, std::uint64_t* hi, std::uint64_t* lo) {
-  const U128 p = static_cast<U128>(a) * b;
-  *hi = static_cast<std::uint64_t>(p >> 64);
-  *lo = static_cast<std::uint64_t>(p);
-}
-
 constexpr double kTwoPow53Inv = 1.0 / 9007199254740992.0;
+
+// Philox4x64-10 of counter (c0, c1, c2, c3) under key (k0, k1) into out[0..4). Scalars in and
+// out, inlined into its callers: the block then stays in registers (passing the counter as a
+// std::array by value through the stack made a block ~3x slower).
+[[gnu::always_inline]] inline void PhiloxBlock(std::uint64_t c0, std::uint64_t c1,
+                                               std::uint64_t c2, std::uint64_t c3,
+                                               std::uint64_t k0, std::uint64_t k1,
+                                               std::uint64_t* out) {
+  for (int round = 0; round < 10; ++round) {
+    const U128 p0 = static_cast<U128>(kM0) * c0;
+    const U128 p1 = static_cast<U128>(kM1) * c2;
+    const auto hi0 = static_cast<std::uint64_t>(p0 >> 64), lo0 = static_cast<std::uint64_t>(p0);
+    const auto hi1 = static_cast<std::uint64_t>(p1 >> 64), lo1 = static_cast<std::uint64_t>(p1);
+    c0 = hi1 ^ c1 ^ k0;
+    c1 = lo1;
+    c2 = hi0 ^ c3 ^ k1;
+    c3 = lo0;
+    k0 += kW0;
+    k1 += kW1;
+  }
+  out[0] = c0;
+  out[1] = c1;
+  out[2] = c2;
+  out[3] = c3;
+}
 
 }  // namespace
 
 std::array<std::uint64_t, 4> Philox4x64(std::array<std::uint64_t, 4> c,
                                         std::array<std::uint64_t, 2> k) {
-  for (int round = 0; round < 10; ++round) {
-    std::uint64_t hi0, lo0, hi1, lo1;
-    MulHiLo(kM0, c[0], &hi0, &lo0);
-    MulHiLo(kM1, c[2], &hi1, &lo1);
-    c = {hi1 ^ c[1] ^ k[0], lo1, hi0 ^ c[3] ^ k[1], lo0};
-    k[0] += kW0;
-    k[1] += kW1;
-  }
-  return c;
+  std::array<std::uint64_t, 4> out;
+  PhiloxBlock(c[0], c[1], c[2], c[3], k[0], k[1], out.data());
+  return out;
 }
 
 Rng::Rng(const StreamKey& key)
@@ -42,7 +55,8 @@ Rng::Rng(const StreamKey& key)
       counter_{0, 0, key.purpose, key.substream} {}
 
 void Rng::Refill() {
-  block_ = Philox4x64(counter_, key_);
+  PhiloxBlock(counter_[0], counter_[1], counter_[2], counter_[3], key_[0], key_[1],
+              block_.data());
   if (++counter_[0] == 0) ++counter_[1];
   next_ = 0;
 }
@@ -50,15 +64,15 @@ void Rng::Refill() {
 void Rng::FillU64(std::uint64_t* out, std::size_t n) {
   std::size_t k = 0;
   while (k < n && next_ < 4) out[k++] = block_[static_cast<std::size_t>(next_++)];
-  // Whole blocks: the counter sequence of Refill(), written in place.
+  // Whole blocks: the counter sequence of Refill(), written in place, the counter in registers.
+  std::uint64_t c0 = counter_[0], c1 = counter_[1];
+  const std::uint64_t c2 = counter_[2], c3 = counter_[3], k0 = key_[0], k1 = key_[1];
   for (; k + 4 <= n; k += 4) {
-    const std::array<std::uint64_t, 4> b = Philox4x64(counter_, key_);
-    if (++counter_[0] == 0) ++counter_[1];
-    out[k] = b[0];
-    out[k + 1] = b[1];
-    out[k + 2] = b[2];
-    out[k + 3] = b[3];
+    PhiloxBlock(c0, c1, c2, c3, k0, k1, out + k);
+    if (++c0 == 0) ++c1;
   }
+  counter_[0] = c0;
+  counter_[1] = c1;
   while (k < n) out[k++] = NextU64();
 }
 
