@@ -9,9 +9,10 @@ function(mcb_engine_component name)
   set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   # Results must not depend on the CPU (DESIGN.md, Determinism): never contract a * b + c into a
   # fused multiply-add (GCC contracts by default in C++ whenever the ISA has FMA, which AVX-512
-  # implies), and let the vectoriser if-convert selects (FP exceptions are never inspected; no
-  # value changes). No -ffast-math: no reassociation, so reductions keep their written order.
-  target_compile_options(${name} PRIVATE -ffp-contract=off -fno-trapping-math)
+  # implies). Let the vectoriser if-convert selects and inline sqrt (FP exceptions and errno are
+  # never inspected; no value changes). No -ffast-math: no reassociation, so reductions keep
+  # their written order.
+  target_compile_options(${name} PRIVATE -ffp-contract=off -fno-trapping-math -fno-math-errno)
   mcb_warnings(${name})
 endfunction()
 

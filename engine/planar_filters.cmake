@@ -1,5 +1,6 @@
 # Planar filters: particle filter, motion and sensor models, resampling, EKF, point builder.
 target_sources(mcb_planar PRIVATE
+  src/filters/simd_dispatch.cpp
   src/filters/fast_math.cpp
   src/filters/resample.cpp
   src/filters/planar_motion_model.cpp

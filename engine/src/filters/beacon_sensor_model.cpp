@@ -6,16 +6,61 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+
+#include "filters/simd_kernels.h"
 
 namespace mcb {
 
-void SensorScratch::Resize(Eigen::Index n) {
-  cam_x.resize(n);
-  cam_y.resize(n);
-  cam_cos.resize(n);
-  cam_sin.resize(n);
-  step_loglik.resize(n);
+namespace {
+
+// One sighting over every particle: the camera pose of the particle (p (+) camera_in_base, from
+// cos/sin of its heading), the beacon in that camera frame, and the floored log-likelihood.
+MCB_KERNEL_INLINE bool SightingColumns(const simd::SightingTerms& z, const double* __restrict x,
+                                       const double* __restrict y,
+                                       const double* __restrict cos_h,
+                                       const double* __restrict sin_h,
+                                       double* __restrict step_loglik, std::size_t n) {
+  std::uint64_t above_floor = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double hc = cos_h[i], hs = sin_h[i];
+    const double cam_x = x[i] + z.cam_x_m * hc - z.cam_y_m * hs;
+    const double cam_y = y[i] + z.cam_x_m * hs + z.cam_y_m * hc;
+    const double c = hc * z.cam_cos - hs * z.cam_sin;  // cos(heading + camera heading)
+    const double sn = hs * z.cam_cos + hc * z.cam_sin;
+    const double dx = z.beacon_x_m - cam_x, dy = z.beacon_y_m - cam_y;
+    // Beacon position in the particle's camera frame.
+    const double rel_x = c * dx + sn * dy, rel_y = -sn * dx + c * dy;
+    const double r_pred = std::sqrt(dx * dx + dy * dy);
+    const double cos_eb = (rel_x * z.ux + rel_y * z.uy) / std::max(r_pred, 1e-9);
+    const double er = z.range_m - r_pred;
+    // Orientation: e_t = z.heading - (b.heading - cam_heading) = cam_heading + d.
+    const double cos_et = c * z.cos_d - sn * z.sin_d;
+    const double ll = -0.5 * er * er * z.inv_var_r + z.kappa_b * (cos_eb - 1.0) +
+                      z.kappa_t * (cos_et - 1.0);
+    above_floor |= ll > z.floor ? 1 : 0;
+    step_loglik[i] += std::max(ll, z.floor);
+  }
+  return above_floor != 0;
 }
+
+}  // namespace
+
+namespace simd {
+bool AddSightingLogLikBaseline(const SightingTerms& z, const double* x, const double* y,
+                               const double* cos_h, const double* sin_h, double* step_loglik,
+                               std::size_t n) {
+  return SightingColumns(z, x, y, cos_h, sin_h, step_loglik, n);
+}
+MCB_TARGET_AVX2 bool AddSightingLogLikAvx2(const SightingTerms& z, const double* x,
+                                           const double* y, const double* cos_h,
+                                           const double* sin_h, double* step_loglik,
+                                           std::size_t n) {
+  return SightingColumns(z, x, y, cos_h, sin_h, step_loglik, n);
+}
+}  // namespace simd
+
+void SensorScratch::Resize(Eigen::Index n) { step_loglik.resize(n); }
 
 SightingCounts WeighSightings(const BeaconSensorParams& prm, const BeaconMap& map,
                               const Pose2& cam, const BeaconSighting* sightings, int count,
@@ -45,7 +90,12 @@ SightingCounts WeighSightings(const BeaconSensorParams& prm, const BeaconMap& ma
     last = best + 1;
   }
 
-  bool have_camera = false;
+  simd::SightingTerms terms;
+  terms.cam_x_m = cam.x_m;
+  terms.cam_y_m = cam.y_m;
+  terms.cam_cos = std::cos(cam.heading_rad);
+  terms.cam_sin = std::sin(cam.heading_rad);
+  terms.floor = prm.loglik_floor;
   for (int k = first; k < last; ++k) {
     const BeaconSighting& z = sightings[k];
     const Beacon* b = map.Find(z.id);
@@ -54,47 +104,27 @@ SightingCounts WeighSightings(const BeaconSensorParams& prm, const BeaconMap& ma
       ++counts.rejected;
       continue;
     }
-    if (!have_camera) {
-      // Camera pose of every particle: p (+) camera_in_base. cos/sin computed once per step.
-      s.cam_x = p.x_m + cam.x_m * hc - cam.y_m * hs;
-      s.cam_y = p.y_m + cam.x_m * hs + cam.y_m * hc;
-      const double ct = std::cos(cam.heading_rad), st = std::sin(cam.heading_rad);
-      s.cam_cos = hc * ct - hs * st;  // cos(heading + camera heading)
-      s.cam_sin = hs * ct + hc * st;
-      have_camera = true;
-    }
     const double g = prm.sigma_grows_with_range ? std::max(r_obs, prm.sigma_min_range_m) : 1.0;
-    const double inv_var_r = 1.0 / (prm.range_sigma_m * prm.range_sigma_m * g * g);
-    const double kappa_b = 1.0 / (prm.bearing_sigma_rad * prm.bearing_sigma_rad * g * g);
-    const double kappa_t =
+    terms.inv_var_r = 1.0 / (prm.range_sigma_m * prm.range_sigma_m * g * g);
+    terms.kappa_b = 1.0 / (prm.bearing_sigma_rad * prm.bearing_sigma_rad * g * g);
+    terms.kappa_t =
         prm.use_orientation ? 1.0 / (prm.heading_sigma_rad * prm.heading_sigma_rad * g * g) : 0.0;
-    // Observed direction as a unit vector in the camera frame.
-    const double ux = z.x_m / r_obs, uy = z.y_m / r_obs;
-    // Orientation: e_t = z.heading - (b.heading - cam_heading) = cam_heading + d.
+    terms.range_m = r_obs;
+    terms.ux = z.x_m / r_obs;  // observed direction as a unit vector in the camera frame
+    terms.uy = z.y_m / r_obs;
     const double d = z.heading_rad - b->pose.heading_rad;
-    const double cd = std::cos(d), sd = std::sin(d);
-    const double bx = b->pose.x_m, by = b->pose.y_m;
-    const double floor = prm.loglik_floor;
-    double best = -INFINITY;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double dx = bx - s.cam_x[i], dy = by - s.cam_y[i];
-      const double c = s.cam_cos[i], sn = s.cam_sin[i];
-      // Beacon position in the particle's camera frame.
-      const double rel_x = c * dx + sn * dy, rel_y = -sn * dx + c * dy;
-      const double r_pred = std::sqrt(dx * dx + dy * dy);
-      const double cos_eb = (rel_x * ux + rel_y * uy) / std::max(r_pred, 1e-9);
-      const double er = r_obs - r_pred;
-      const double cos_et = c * cd - sn * sd;
-      double ll = -0.5 * er * er * inv_var_r + kappa_b * (cos_eb - 1.0) + kappa_t * (cos_et - 1.0);
-      best = std::max(best, ll);
-      ll = std::max(ll, floor);
-      s.step_loglik[i] += ll;
-    }
+    terms.cos_d = std::cos(d);
+    terms.sin_d = std::sin(d);
+    terms.beacon_x_m = b->pose.x_m;
+    terms.beacon_y_m = b->pose.y_m;
+    const bool any_above_floor = simd::Dispatch(
+        simd::AddSightingLogLikBaseline, simd::AddSightingLogLikAvx2, terms, p.x_m.data(),
+        p.y_m.data(), hc.data(), hs.data(), s.step_loglik.data(), static_cast<std::size_t>(n));
     ++counts.weighed;
-    if (best <= floor) {
-      ++counts.rejected;
-    } else {
+    if (any_above_floor) {
       ++counts.used;
+    } else {
+      ++counts.rejected;
     }
   }
   p.log_weight += s.step_loglik;

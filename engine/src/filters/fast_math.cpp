@@ -1,4 +1,6 @@
-// Sin/cos: Cephes (Moshier 1989) sin.c polynomials with a three-part Cody-Waite reduction.
+// Column sin/cos for the particle filter: the scalar core (fast_math_inline.h: Cephes sin.c
+// polynomials, Moshier 1989, three-part Cody-Waite reduction) over a column, in the baseline and
+// AVX2 variants of simd_dispatch.h.
 // Normals: Doornik, "An improved ziggurat method to generate normal random samples" (2005),
 // ZIGNOR, built on Marsaglia & Tsang, "The ziggurat method for generating random variables",
 // J. Stat. Software 5(8), 2000.
@@ -8,38 +10,29 @@
 #include <cmath>
 #include <cstdint>
 
+#include "filters/fast_math_inline.h"
+#include "filters/simd_kernels.h"
+
 namespace mcb {
+namespace {
+
+MCB_KERNEL_INLINE void SinCosColumn(const double* a, double* s, double* c, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) fast::SinCosOne(a[i], s + i, c + i);
+}
+
+}  // namespace
+
+namespace simd {
+void SinCosBaseline(const double* a, double* s, double* c, std::size_t n) {
+  SinCosColumn(a, s, c, n);
+}
+MCB_TARGET_AVX2 void SinCosAvx2(const double* a, double* s, double* c, std::size_t n) {
+  SinCosColumn(a, s, c, n);
+}
+}  // namespace simd
 
 void SinCos(const double* a, double* s, double* c, std::size_t n) {
-  constexpr double kTwoOverPi = 0.63661977236758134308;
-  constexpr double kRoundMagic = 6755399441055744.0;  // 1.5 * 2^52
-  // pi/2 split in three parts (Cephes DP1..DP3 scaled by 2).
-  constexpr double kP1 = 1.5707962512969971, kP2 = 7.5497894158615964e-08,
-                   kP3 = 5.3903029534742384e-15;
-  constexpr double s1 = 1.58962301576546568060e-10, s2 = -2.50507477628578072866e-8,
-                   s3 = 2.75573136213857245213e-6, s4 = -1.98412698295895385996e-4,
-                   s5 = 8.33333333332211858878e-3, s6 = -1.66666666666666307295e-1;
-  constexpr double c1 = -1.13585365213876817300e-11, c2 = 2.08757008419747316778e-9,
-                   c3 = -2.75573141792967388112e-7, c4 = 2.48015872888517045348e-5,
-                   c5 = -1.38888888888730564116e-3, c6 = 4.16666666666665929218e-2;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double x = a[i];
-    // Round to nearest by the 1.5 * 2^52 trick (exact for |x| < 2^50), then the quadrant
-    // k = q mod 4 in {-2, -1, 0, 1, 2}, all in doubles so that the selects vectorise.
-    const double q = (x * kTwoOverPi + kRoundMagic) - kRoundMagic;
-    const double k = q - 4.0 * ((q * 0.25 + kRoundMagic) - kRoundMagic);
-    const double r = ((x - q * kP1) - q * kP2) - q * kP3;
-    const double z = r * r;
-    const double sr = r + r * z * (((((s1 * z + s2) * z + s3) * z + s4) * z + s5) * z + s6);
-    const double cr = 1.0 - 0.5 * z + z * z * (((((c1 * z + c2) * z + c3) * z + c4) * z + c5) * z + c6);
-    // cos(k pi/2) and sin(k pi/2) in {0, +-1} as exact integer polynomials of k (no branches,
-    // so the loop vectorises); the rotation by them is then exact.
-    const double k2 = k * k;
-    const double cq = (6.0 - 7.0 * k2 + k2 * k2) / 6.0;
-    const double sq = k * (4.0 - k2) / 3.0;
-    s[i] = sr * cq + cr * sq;
-    c[i] = cr * cq - sr * sq;
-  }
+  simd::Dispatch(simd::SinCosBaseline, simd::SinCosAvx2, a, s, c, n);
 }
 
 namespace {

@@ -104,7 +104,10 @@ bool PlanarParticleFilter::Predict(const PlanarStep& prev, const PlanarStep& cur
     SampleVelocityMotion(prev.v_cmd_mps, prev.w_cmd_radps, dt_s, m.velocity, particles_,
                          motion_scratch_, rng);
   }
-  trig_valid_ = false;
+  // The move left cos and sin of the new headings in the scratch (planar_motion_model.h).
+  heading_cos_.swap(motion_scratch_.c);
+  heading_sin_.swap(motion_scratch_.s);
+  trig_valid_ = true;
   return use_odometry;
 }
 

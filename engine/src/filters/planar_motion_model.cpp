@@ -5,8 +5,11 @@
 #include "mcb/filters/planar_motion_model.h"
 
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
+#include "filters/fast_math_inline.h"
+#include "filters/simd_kernels.h"
 #include "mcb/core/angle.h"
 #include "mcb/filters/fast_math.h"
 
@@ -14,7 +17,6 @@ namespace mcb {
 
 namespace {
 constexpr double kPi = std::numbers::pi;
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 // sin(a) / a, stable near 0.
 double Sinc(double a) {
@@ -22,17 +24,55 @@ double Sinc(double a) {
   return std::sin(a) / a;
 }
 
-// x += trans cos(heading1), y += trans sin(heading1), heading = heading1 + rot2: the shared
-// kernel of both models, on columns prepared by the caller.
-void MoveAlong(const Eigen::ArrayXd& heading1, const Eigen::ArrayXd& trans,
-               const Eigen::ArrayXd& rot2, PlanarParticles& p, MotionScratch& s) {
-  SinCos(heading1.data(), s.s.data(), s.c.data(), static_cast<std::size_t>(heading1.size()));
-  p.x_m += trans * s.c;
-  p.y_m += trans * s.s;
-  p.heading_rad = heading1 + rot2;
-  WrapHeadings(p.heading_rad);
+// The shared last lines of both models (Table 5.6 lines 8-10), one pass per particle:
+// heading1 = h + rot1 + sd_rot1 n1, trans = trans + sd_trans n2, rot2 = rot2 + sd_rot2 n3;
+// x += trans cos(heading1), y += trans sin(heading1), h = wrap(heading1 + rot2); and cos, sin of
+// the new h (for the sensor model and the estimate) by angle addition from those of heading1 and
+// of rot2, the latter by the polynomials alone (no reduction: |rot2| <= pi/4). Returns false if
+// some |rot2| is larger; the caller then computes the new headings' sin/cos in full.
+MCB_KERNEL_INLINE bool MoveColumns(const simd::MoveTerms& m, const double* __restrict n1,
+                                   const double* __restrict n2, const double* __restrict n3,
+                                   double* __restrict x, double* __restrict y,
+                                   double* __restrict h, double* __restrict cos_h,
+                                   double* __restrict sin_h, std::size_t n) {
+  std::uint64_t large = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double heading1 = (h[i] + m.rot1) + m.sd_rot1 * n1[i];
+    const double trans = m.trans + m.sd_trans * n2[i];
+    const double rot2 = m.rot2 + m.sd_rot2 * n3[i];
+    double s1, c1, s2, c2;
+    fast::SinCosOne(heading1, &s1, &c1);
+    fast::SinCosSmall(rot2, &s2, &c2);
+    large |= std::abs(rot2) <= 0.78 ? 0 : 1;  // 0.78 < pi/4; NaN counts as large
+    x[i] += trans * c1;
+    y[i] += trans * s1;
+    h[i] = fast::WrapToPi(heading1 + rot2);
+    cos_h[i] = c1 * c2 - s1 * s2;
+    sin_h[i] = s1 * c2 + c1 * s2;
+  }
+  return large == 0;
+}
+
+void MoveParticles(const simd::MoveTerms& m, const Eigen::ArrayXd& n1, const Eigen::ArrayXd& n2,
+                   const Eigen::ArrayXd& n3, PlanarParticles& p, MotionScratch& s) {
+  simd::Dispatch(simd::MoveParticlesBaseline, simd::MoveParticlesAvx2, m, n1.data(), n2.data(),
+                 n3.data(), p.x_m.data(), p.y_m.data(), p.heading_rad.data(), s.c.data(),
+                 s.s.data(), static_cast<std::size_t>(p.size()));
 }
 }  // namespace
+
+namespace simd {
+void MoveParticlesBaseline(const MoveTerms& m, const double* n1, const double* n2,
+                           const double* n3, double* x, double* y, double* h, double* cos_h,
+                           double* sin_h, std::size_t n) {
+  if (!MoveColumns(m, n1, n2, n3, x, y, h, cos_h, sin_h, n)) SinCosBaseline(h, sin_h, cos_h, n);
+}
+MCB_TARGET_AVX2 void MoveParticlesAvx2(const MoveTerms& m, const double* n1, const double* n2,
+                                       const double* n3, double* x, double* y, double* h,
+                                       double* cos_h, double* sin_h, std::size_t n) {
+  if (!MoveColumns(m, n1, n2, n3, x, y, h, cos_h, sin_h, n)) SinCosAvx2(h, sin_h, cos_h, n);
+}
+}  // namespace simd
 
 void MotionScratch::Resize(Eigen::Index n) {
   n1.resize(n);
@@ -44,12 +84,8 @@ void MotionScratch::Resize(Eigen::Index n) {
 }
 
 void WrapHeadings(Eigen::ArrayXd& heading_rad) {
-  // a - 2 pi round(a / 2 pi), rounding by the 1.5 * 2^52 trick (vectorises without SSE4.1).
-  constexpr double kRoundMagic = 6755399441055744.0;
-  heading_rad -= kTwoPi * ((heading_rad * (1.0 / kTwoPi) + kRoundMagic) - kRoundMagic);
-  // That gives [-pi, pi]; fold pi (and any rounding spill) back into [-pi, pi).
-  heading_rad = (heading_rad >= kPi).select(heading_rad - kTwoPi, heading_rad);
-  heading_rad = (heading_rad < -kPi).select(heading_rad + kTwoPi, heading_rad);
+  for (Eigen::Index i = 0; i < heading_rad.size(); ++i)
+    heading_rad[i] = fast::WrapToPi(heading_rad[i]);
 }
 
 OdometryIncrement DecomposeOdometry(const Pose2& from, const Pose2& to) {
@@ -100,10 +136,7 @@ void SampleOdometryMotion(const OdometryIncrement& inc, const OdometryNoise& noi
   FillStandardNormal(rng, s.n1.data(), static_cast<std::size_t>(n));
   FillStandardNormal(rng, s.n2.data(), static_cast<std::size_t>(n));
   FillStandardNormal(rng, s.n3.data(), static_cast<std::size_t>(n));
-  s.heading1 = p.heading_rad + r1 + sd_r1 * s.n1;
-  s.n2 = t + sd_t * s.n2;    // noisy translation
-  s.n3 = r2 + sd_r2 * s.n3;  // noisy final rotation
-  MoveAlong(s.heading1, s.n2, s.n3, p, s);
+  MoveParticles({r1, sd_r1, t, sd_t, r2, sd_r2}, s.n1, s.n2, s.n3, p, s);
 }
 
 void SampleVelocityMotion(double v, double w, double dt_s, const VelocityNoise& noise,
@@ -119,11 +152,12 @@ void SampleVelocityMotion(double v, double w, double dt_s, const VelocityNoise& 
   for (Eigen::Index i = 0; i < n; ++i) {
     const double v_i = v + sd_v * s.n1[i];
     const double half_turn = 0.5 * (w + sd_w * s.n2[i]) * dt_s;
-    s.heading1[i] = p.heading_rad[i] + half_turn;
+    s.heading1[i] = half_turn;
     s.n1[i] = v_i * dt_s * Sinc(half_turn);               // chord length
     s.n3[i] = half_turn + sd_g * s.n3[i] * dt_s;          // rest of the turn + final rotation
   }
-  MoveAlong(s.heading1, s.n1, s.n3, p, s);
+  // Unit coefficients: heading1 = h + half_turn, trans = chord, rot2 as computed (exact).
+  MoveParticles({0.0, 1.0, 0.0, 1.0, 0.0, 1.0}, s.heading1, s.n1, s.n3, p, s);
 }
 
 }  // namespace mcb

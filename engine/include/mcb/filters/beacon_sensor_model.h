@@ -43,7 +43,7 @@ struct SightingCounts {
 
 // Scratch columns reused every step.
 struct SensorScratch {
-  Eigen::ArrayXd cam_x, cam_y, cam_cos, cam_sin, step_loglik;
+  Eigen::ArrayXd step_loglik;
   void Resize(Eigen::Index n);
 };
 

@@ -55,7 +55,9 @@ struct MotionModelParams {
   double gate_rot_rad = 0.6;
 };
 
-// Scratch columns reused every step (no allocation once sized).
+// Scratch columns reused every step (no allocation once sized). After SampleOdometryMotion or
+// SampleVelocityMotion, c and s hold cos and sin of the particles' new headings (a few ulp from
+// libm's), which the filter takes over instead of computing them again.
 struct MotionScratch {
   Eigen::ArrayXd n1, n2, n3, heading1, c, s;
   void Resize(Eigen::Index n);
