@@ -2,6 +2,7 @@
 target_sources(mcb_planar PRIVATE
   src/filters/simd_dispatch.cpp
   src/filters/fast_math.cpp
+  src/filters/ziggurat.cpp
   src/filters/resample.cpp
   src/filters/planar_motion_model.cpp
   src/filters/beacon_sensor_model.cpp

@@ -3,6 +3,7 @@
 mcb_add_test(mcb_planar_filter_tests
   engine/filters/planar_motion_model_test.cpp
   engine/filters/simd_kernels_test.cpp
+  engine/filters/ziggurat_test.cpp
   engine/filters/resample_test.cpp
   engine/filters/particle_filter_kalman_test.cpp
   engine/spec/planar_point_test.cpp

@@ -75,6 +75,22 @@ TEST(SimdKernels, SinCosVariantsAgreeBitForBit) {
   ExpectSameBits(c0, c1, "cos");
 }
 
+TEST(SimdKernels, ZigguratCandidateVariantsAgreeBitForBit) {
+  MCB_REQUIRE_AVX2();
+  for (std::size_t n : {1u, 3u, 4u, 7u, 512u, 1001u}) {
+    Rng rng = MakeStream(6, n, Purpose::kFilter);
+    std::vector<std::uint64_t> words((n + 1) / 2);
+    rng.FillU64(words.data(), words.size());
+    std::vector<double> v0(n), v1(n);
+    std::vector<std::uint32_t> r0(n), r1(n);
+    const std::size_t k0 = simd::ZigguratCandidatesBaseline(words.data(), n, v0.data(), r0.data());
+    const std::size_t k1 = simd::ZigguratCandidatesAvx2(words.data(), n, v1.data(), r1.data());
+    ExpectSameBits(v0, v1, "candidate");
+    ASSERT_EQ(k0, k1) << n;
+    for (std::size_t r = 0; r < k0; ++r) EXPECT_EQ(r0[r], r1[r]);
+  }
+}
+
 struct MoveCase {
   std::vector<double> x, y, h, cos_h, sin_h;
 };
