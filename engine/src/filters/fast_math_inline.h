@@ -1,15 +1,42 @@
 #pragma once
 // Cores of the particle filter's vectorised math, inlined into the kernels' loops (see
 // simd_dispatch.h): branch-free IEEE double arithmetic only, so that GCC vectorises a loop that
-// calls them and every vector width gives the same bits.
+// calls them and every vector width gives the same bits. Reductions use V4d, four explicit lanes.
+#include <bit>
+#include <cstddef>
+#include <cstdint>
 #include <numbers>
 
 #include "filters/simd_dispatch.h"
 
+// V4d (below) never crosses a real function boundary: its helpers are always-inline. GCC's
+// -Wpsabi note that passing it differs between AVX and non-AVX code therefore does not apply; it
+// is reported where the helpers are expanded, so the pragma stays on for the including file.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 namespace mcb::fast {
 
+// Four double lanes as a GCC vector: one ymm register under AVX2, two xmm under SSE2, the same
+// element-wise IEEE operations either way. A sum kept per lane (lane l takes elements l mod 4)
+// and combined by Total() in a fixed order is therefore the same bits at any vector width.
+using V4d = double __attribute__((vector_size(32)));
+
+MCB_KERNEL_INLINE V4d Load4(const double* p) {
+  V4d v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+MCB_KERNEL_INLINE void Store4(double* p, const V4d& v) { __builtin_memcpy(p, &v, sizeof v); }
+// p[0..count) (count < 4), the other lanes `fill`: the tail of a column.
+MCB_KERNEL_INLINE V4d LoadTail4(const double* p, std::size_t count, double fill) {
+  double t[4] = {fill, fill, fill, fill};
+  for (std::size_t k = 0; k < count; ++k) t[k] = p[k];
+  return Load4(t);
+}
+MCB_KERNEL_INLINE double Total(const V4d& v) { return (v[0] + v[1]) + (v[2] + v[3]); }
+
 // Rounds to the nearest integer (ties to even) by the 1.5 * 2^52 trick: exact for |x| < 2^51,
-// vectorises without SSE4.1's roundpd. T: double or a GCC vector of doubles.
+// vectorises without SSE4.1's roundpd. T: double or a GCC vector of doubles (fast::V4d).
 template <class T>
 MCB_KERNEL_INLINE T RoundToInt(const T& x) {
   constexpr double kRoundMagic = 6755399441055744.0;  // 1.5 * 2^52
@@ -60,7 +87,7 @@ MCB_KERNEL_INLINE void SinCosSmall(double r, double* s, double* c) {
 
 // Wraps an angle into [-pi, pi): a - 2 pi round(a / 2 pi), then pi (and any rounding spill)
 // folded back. The vector form of WrapAngle (angle.h), equal to it for |a| < ~1e15.
-// T: double or a GCC vector of doubles.
+// T: double or a GCC vector of doubles (fast::V4d).
 template <class T>
 MCB_KERNEL_INLINE T WrapToPi(const T& a) {
   constexpr double kPi = std::numbers::pi;
@@ -68,6 +95,30 @@ MCB_KERNEL_INLINE T WrapToPi(const T& a) {
   T w = a - kTwoPi * RoundToInt<T>(a * (1.0 / kTwoPi));
   w = w >= kPi ? w - kTwoPi : w;
   return w < -kPi ? w + kTwoPi : w;
+}
+
+// exp(x) for x <= 0 (weights from log-weights): fdlibm e_exp.c (Sun, 1993), reduction
+// x = k ln2 + r with |r| <= ln2 / 2 and its Remez rational approximation, error < 1 ulp. Returns 0
+// for x < -707 (below ~1e-307: the 2^k scaling stays a normal number) and for NaN.
+MCB_KERNEL_INLINE double ExpNonPositive(double x) {
+  constexpr double kLog2e = 1.44269504088896338700e+00;
+  constexpr double kLn2Hi = 6.93147180369123816490e-01, kLn2Lo = 1.90821492927058770002e-10;
+  constexpr double P1 = 1.66666666666666019037e-01, P2 = -2.77777777770155933842e-03,
+                   P3 = 6.61375632143793436117e-05, P4 = -1.65339022054652515390e-06,
+                   P5 = 4.13813679705723846039e-08;
+  const bool in_range = x >= -707.0;
+  const double xc = in_range ? x : 0.0;
+  const double k = RoundToInt(xc * kLog2e);  // in [-1020, 0]
+  const double hi = xc - k * kLn2Hi, lo = k * kLn2Lo;
+  const double r = hi - lo;
+  const double t = r * r;
+  const double c = r - t * (P1 + t * (P2 + t * (P3 + t * (P4 + t * P5))));
+  const double y = 1.0 - ((lo - (r * c) / (2.0 - c)) - hi);
+  // 2^k: k + 1023 sits in the low mantissa bits of k + 1023 + 1.5 * 2^52; shift it into the
+  // exponent field.
+  const double two_k = std::bit_cast<double>(
+      std::bit_cast<std::uint64_t>(k + (1023.0 + 6755399441055744.0)) << 52);
+  return in_range ? y * two_k : 0.0;
 }
 
 }  // namespace mcb::fast

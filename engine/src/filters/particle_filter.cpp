@@ -7,6 +7,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "filters/fast_math_inline.h"
+#include "filters/simd_kernels.h"
 #include "mcb/core/angle.h"
 #include "mcb/filters/fast_math.h"
 #include "mcb/io/occupancy_grid.h"
@@ -15,7 +17,78 @@ namespace mcb {
 
 namespace {
 constexpr double kPi = std::numbers::pi;
+
+// Weighted mean (circular for the heading), then the covariance about it: two passes, sums per
+// lane (fast::V4d), a column's tail padded with zero weight.
+MCB_KERNEL_INLINE void PoseMomentsColumns(const double* __restrict w, const double* __restrict x,
+                                          const double* __restrict y, const double* __restrict h,
+                                          const double* __restrict cos_h,
+                                          const double* __restrict sin_h, std::size_t n,
+                                          double out[9]) {
+  using fast::V4d;
+  V4d sx{}, sy{}, sc{}, ss{};
+  auto add_means = [&](const V4d& wv, const V4d& xv, const V4d& yv, const V4d& cv,
+                       const V4d& sv) {
+    sx += wv * xv;
+    sy += wv * yv;
+    sc += wv * cv;
+    ss += wv * sv;
+  };
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4)
+    add_means(fast::Load4(w + i), fast::Load4(x + i), fast::Load4(y + i), fast::Load4(cos_h + i),
+              fast::Load4(sin_h + i));
+  if (i < n) {
+    const std::size_t r = n - i;
+    add_means(fast::LoadTail4(w + i, r, 0.0), fast::LoadTail4(x + i, r, 0.0),
+              fast::LoadTail4(y + i, r, 0.0), fast::LoadTail4(cos_h + i, r, 0.0),
+              fast::LoadTail4(sin_h + i, r, 0.0));
+  }
+  const double mx = fast::Total(sx), my = fast::Total(sy);
+  const double mh = std::atan2(fast::Total(ss), fast::Total(sc));
+  V4d xx{}, yy{}, hh{}, xy{}, xh{}, yh{};
+  auto add_covariance = [&](const V4d& wv, const V4d& xv, const V4d& yv, const V4d& hv) {
+    const V4d dx = xv - mx, dy = yv - my, dh = fast::WrapToPi<V4d>(hv - mh);
+    const V4d wdx = wv * dx, wdy = wv * dy, wdh = wv * dh;
+    xx += wdx * dx;
+    yy += wdy * dy;
+    hh += wdh * dh;
+    xy += wdx * dy;
+    xh += wdx * dh;
+    yh += wdy * dh;
+  };
+  for (i = 0; i + 4 <= n; i += 4)
+    add_covariance(fast::Load4(w + i), fast::Load4(x + i), fast::Load4(y + i), fast::Load4(h + i));
+  if (i < n) {  // padding at the mean: zero deviation, zero weight
+    const std::size_t r = n - i;
+    add_covariance(fast::LoadTail4(w + i, r, 0.0), fast::LoadTail4(x + i, r, mx),
+                   fast::LoadTail4(y + i, r, my), fast::LoadTail4(h + i, r, mh));
+  }
+  const double m[9] = {mx,
+                       my,
+                       mh,
+                       fast::Total(xx),
+                       fast::Total(yy),
+                       fast::Total(hh),
+                       fast::Total(xy),
+                       fast::Total(xh),
+                       fast::Total(yh)};
+  for (int k = 0; k < 9; ++k) out[k] = m[k];
 }
+
+}  // namespace
+
+namespace simd {
+void PoseMomentsBaseline(const double* w, const double* x, const double* y, const double* h,
+                         const double* cos_h, const double* sin_h, std::size_t n, double out[9]) {
+  PoseMomentsColumns(w, x, y, h, cos_h, sin_h, n, out);
+}
+MCB_TARGET_AVX2 void PoseMomentsAvx2(const double* w, const double* x, const double* y,
+                                     const double* h, const double* cos_h, const double* sin_h,
+                                     std::size_t n, double out[9]) {
+  PoseMomentsColumns(w, x, y, h, cos_h, sin_h, n, out);
+}
+}  // namespace simd
 
 Pose2 FreeSpace::Sample(Rng& rng) const {
   Pose2 p;
@@ -65,6 +138,7 @@ void PlanarParticleFilter::ResetWeights() {
   const Eigen::Index n = particles_.size();
   particles_.log_weight.setZero(n);
   weight_.setConstant(n, 1.0 / static_cast<double>(n));
+  ess_ = static_cast<double>(n);
 }
 
 void PlanarParticleFilter::InitAroundPose(const Pose2& pose, Rng& rng) {
@@ -151,10 +225,12 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
   }
   if (report.sightings.weighed == 0 && !report.recovered) {
     // Nothing weighed: the weights (normalised at the last update) are unchanged.
-    report.ess = 1.0 / weight_.square().sum();
+    report.ess = ess_;
     return report;
   }
-  report.ess = NormalizeWeights(particles_.log_weight, &weight_);
+  double log_normalizer = 0.0;
+  report.ess = NormalizeWeights(particles_.log_weight, &weight_, &log_normalizer);
+  ess_ = report.ess;
   const bool inject = inject_p * static_cast<double>(n) >= 1.0;
   if (report.ess < params_.resample_threshold * static_cast<double>(n) || inject) {
     if (params_.adaptive.enabled) {
@@ -169,7 +245,7 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
     }
   } else {
     // Keep the normalised weights as log-weights so they stay bounded.
-    particles_.log_weight = weight_.max(1e-300).log();
+    RenormalizeLogWeights(log_normalizer, &particles_.log_weight);
   }
   return report;
 }
@@ -285,27 +361,20 @@ void PlanarParticleFilter::Inject(double probability, const BeaconSighting* sigh
 
 PoseBelief PlanarParticleFilter::Estimate() {
   EnsureTrig();
-  const Eigen::ArrayXd& w = weight_;
+  double m[9];
+  simd::Dispatch(simd::PoseMomentsBaseline, simd::PoseMomentsAvx2, weight_.data(),
+                 particles_.x_m.data(), particles_.y_m.data(), particles_.heading_rad.data(),
+                 heading_cos_.data(), heading_sin_.data(),
+                 static_cast<std::size_t>(particles_.size()), m);
   PoseBelief b;
-  b.mean.x_m = (w * particles_.x_m).sum();
-  b.mean.y_m = (w * particles_.y_m).sum();
-  b.mean.heading_rad = std::atan2((w * heading_sin_).sum(), (w * heading_cos_).sum());
-  // Covariance about the mean, heading deviations wrapped.
-  Eigen::ArrayXd& dx = motion_scratch_.n1;
-  Eigen::ArrayXd& dy = motion_scratch_.n2;
-  Eigen::ArrayXd& dh = motion_scratch_.n3;
-  dx = particles_.x_m - b.mean.x_m;
-  dy = particles_.y_m - b.mean.y_m;
-  dh = particles_.heading_rad - b.mean.heading_rad;
-  WrapHeadings(dh);
-  Eigen::Matrix3d c;
-  c(0, 0) = (w * dx * dx).sum();
-  c(1, 1) = (w * dy * dy).sum();
-  c(2, 2) = (w * dh * dh).sum();
-  c(0, 1) = c(1, 0) = (w * dx * dy).sum();
-  c(0, 2) = c(2, 0) = (w * dx * dh).sum();
-  c(1, 2) = c(2, 1) = (w * dy * dh).sum();
-  b.covariance = c;
+  b.mean = {m[0], m[1], m[2]};
+  Eigen::Matrix3d& c = b.covariance;
+  c(0, 0) = m[3];
+  c(1, 1) = m[4];
+  c(2, 2) = m[5];
+  c(0, 1) = c(1, 0) = m[6];
+  c(0, 2) = c(2, 0) = m[7];
+  c(1, 2) = c(2, 1) = m[8];
   last_estimate_ = b.mean;
   return b;
 }

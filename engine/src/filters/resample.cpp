@@ -6,26 +6,92 @@
 #include <algorithm>
 #include <cmath>
 
+#include "filters/fast_math_inline.h"
+#include "filters/simd_kernels.h"
 #include "mcb/core/input_error.h"
 
 namespace mcb {
 
-double NormalizeWeights(const Eigen::ArrayXd& log_weight, Eigen::ArrayXd* weight) {
-  const Eigen::Index n = log_weight.size();
-  weight->resize(n);
-  double max_lw = -INFINITY;
-  for (Eigen::Index i = 0; i < n; ++i)
-    if (log_weight[i] > max_lw) max_lw = log_weight[i];  // NaN never compares greater
+namespace {
+
+// Sums and the maximum per lane (fast::V4d); the exponentials in a plain loop (vectorised).
+MCB_KERNEL_INLINE double NormalizeColumn(const double* __restrict lw, double* __restrict w,
+                                         std::size_t n, double* log_normalizer) {
+  using fast::V4d;
+  // Largest log-weight (NaN never compares greater; any order gives the same maximum).
+  V4d lane_max = {-INFINITY, -INFINITY, -INFINITY, -INFINITY};
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const V4d v = fast::Load4(lw + i);
+    lane_max = v > lane_max ? v : lane_max;
+  }
+  if (i < n) {
+    const V4d v = fast::LoadTail4(lw + i, n - i, -INFINITY);
+    lane_max = v > lane_max ? v : lane_max;
+  }
+  const double max_lw =
+      std::max(std::max(lane_max[0], lane_max[1]), std::max(lane_max[2], lane_max[3]));
   if (!std::isfinite(max_lw)) {
-    weight->setConstant(n > 0 ? 1.0 / static_cast<double>(n) : 0.0);
+    for (i = 0; i < n; ++i) w[i] = 1.0 / static_cast<double>(n);
+    *log_normalizer = NAN;
     return static_cast<double>(n);
   }
-  *weight = (log_weight - max_lw).exp();
-  for (Eigen::Index i = 0; i < n; ++i)
-    if (!(log_weight[i] > -INFINITY)) (*weight)[i] = 0.0;  // -inf or NaN
-  const double sum = weight->sum();  // >= 1: the max particle has weight exp(0)
-  *weight /= sum;
-  return 1.0 / weight->square().sum();
+  // exp(lw - max): 0 for -inf and NaN; >= 1 in total (the largest gives exp(0)).
+  for (i = 0; i < n; ++i) w[i] = fast::ExpNonPositive(lw[i] - max_lw);
+  V4d sum{};
+  for (i = 0; i + 4 <= n; i += 4) sum += fast::Load4(w + i);
+  if (i < n) sum += fast::LoadTail4(w + i, n - i, 0.0);
+  const double total = fast::Total(sum);
+  *log_normalizer = max_lw + std::log(total);
+  const double inv_total = 1.0 / total;
+  V4d square{};
+  for (i = 0; i + 4 <= n; i += 4) {
+    const V4d v = fast::Load4(w + i) * inv_total;
+    fast::Store4(w + i, v);
+    square += v * v;
+  }
+  if (i < n) {
+    for (std::size_t k = i; k < n; ++k) w[k] *= inv_total;
+    const V4d v = fast::LoadTail4(w + i, n - i, 0.0);
+    square += v * v;
+  }
+  return 1.0 / fast::Total(square);
+}
+
+}  // namespace
+
+namespace simd {
+double NormalizeWeightsBaseline(const double* lw, double* w, std::size_t n,
+                                double* log_normalizer) {
+  return NormalizeColumn(lw, w, n, log_normalizer);
+}
+MCB_TARGET_AVX2 double NormalizeWeightsAvx2(const double* lw, double* w, std::size_t n,
+                                            double* log_normalizer) {
+  return NormalizeColumn(lw, w, n, log_normalizer);
+}
+}  // namespace simd
+
+double NormalizeWeights(const Eigen::ArrayXd& log_weight, Eigen::ArrayXd* weight,
+                        double* log_normalizer) {
+  const Eigen::Index n = log_weight.size();
+  weight->resize(n);
+  double log_norm = NAN;
+  const double ess =
+      n == 0 ? 0.0
+             : simd::Dispatch(simd::NormalizeWeightsBaseline, simd::NormalizeWeightsAvx2,
+                              log_weight.data(), weight->data(), static_cast<std::size_t>(n),
+                              &log_norm);
+  if (log_normalizer != nullptr) *log_normalizer = log_norm;
+  return ess;
+}
+
+void RenormalizeLogWeights(double log_normalizer, Eigen::ArrayXd* log_weight) {
+  constexpr double kFloor = -690.7755278982137;  // log(1e-300)
+  double* lw = log_weight->data();
+  for (Eigen::Index i = 0; i < log_weight->size(); ++i) {
+    const double v = lw[i] - log_normalizer;
+    lw[i] = v >= kFloor ? v : kFloor;  // NaN (also from a NaN normaliser) -> the floor
+  }
 }
 
 void CumulativeWeights(const Eigen::ArrayXd& weight, Eigen::ArrayXd* cumulative) {

@@ -37,6 +37,20 @@ void MoveParticlesAvx2(const MoveTerms& m, const double* n1, const double* n2, c
                        double* x, double* y, double* h, double* cos_h, double* sin_h,
                        std::size_t n);
 
+// NormalizeWeights (resample.h): w = exp(lw - max lw) / sum, *log_normalizer = max + log(sum)
+// (NaN when no log-weight is finite: then w is uniform); returns the ESS 1 / sum(w^2).
+double NormalizeWeightsBaseline(const double* lw, double* w, std::size_t n,
+                                double* log_normalizer);
+double NormalizeWeightsAvx2(const double* lw, double* w, std::size_t n, double* log_normalizer);
+
+// PlanarParticleFilter::Estimate: out = {mean x, mean y, mean heading (circular, from the
+// weighted sums of sin_h and cos_h), then the covariance xx, yy, hh, xy, xh, yh} under the
+// normalised weights w, heading deviations wrapped about the mean.
+void PoseMomentsBaseline(const double* w, const double* x, const double* y, const double* h,
+                         const double* cos_h, const double* sin_h, std::size_t n, double out[9]);
+void PoseMomentsAvx2(const double* w, const double* x, const double* y, const double* h,
+                     const double* cos_h, const double* sin_h, std::size_t n, double out[9]);
+
 // WeighSightings (beacon_sensor_model.h), one sighting: step_loglik[i] += max(ll_i, floor) for
 // the sighting's log-likelihood ll_i under particle i; returns whether any ll_i > floor.
 struct SightingTerms {

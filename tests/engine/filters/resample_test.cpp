@@ -36,6 +36,20 @@ TEST(NormalizeWeights, AllInvalidBecomesUniform) {
   EXPECT_NEAR(w.sum(), 1.0, 1e-15);
 }
 
+// The log-domain form of the normalised weights (used when no resampling follows), bounded
+// below at log(1e-300) like the weights it stands for; NaN and -inf go to the floor.
+TEST(NormalizeWeights, RenormalizedLogWeightsAreTheLogOfTheWeights) {
+  Eigen::ArrayXd lw(6);
+  lw << 3.0, -1.0, 2.5, -2000.0, -INFINITY, NAN;
+  Eigen::ArrayXd w;
+  double log_normalizer = 0.0;
+  NormalizeWeights(lw, &w, &log_normalizer);
+  RenormalizeLogWeights(log_normalizer, &lw);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(lw[i], std::log(w[i]), 1e-12) << i;
+  for (int i = 3; i < 6; ++i) EXPECT_DOUBLE_EQ(lw[i], std::log(1e-300)) << i;
+  EXPECT_NEAR(lw.head(3).exp().sum(), 1.0, 1e-14);
+}
+
 struct CopyStats {
   std::vector<double> mean, var;
 };

@@ -129,6 +129,42 @@ TEST(SimdKernels, MoveVariantsAgreeBitForBitAndGiveTheTrigOfTheNewHeading) {
   }
 }
 
+TEST(SimdKernels, NormalizeWeightsVariantsAgreeBitForBit) {
+  MCB_REQUIRE_AVX2();
+  Rng rng = MakeStream(9, 0, Purpose::kFilter);
+  std::vector<double> lw = Uniform(rng, 1001, -800, 0);
+  lw[3] = -INFINITY;
+  lw[10] = NAN;
+  lw[500] = 12.0;
+  for (std::size_t n : {1u, 2u, 5u, 1001u}) {
+    std::vector<double> w0(n), w1(n);
+    double ln0 = 0, ln1 = 0;
+    const double e0 = simd::NormalizeWeightsBaseline(lw.data(), w0.data(), n, &ln0);
+    const double e1 = simd::NormalizeWeightsAvx2(lw.data(), w1.data(), n, &ln1);
+    ExpectSameBits(w0, w1, "w");
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(e0), std::bit_cast<std::uint64_t>(e1)) << n;
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(ln0), std::bit_cast<std::uint64_t>(ln1)) << n;
+  }
+}
+
+TEST(SimdKernels, PoseMomentsVariantsAgreeBitForBit) {
+  MCB_REQUIRE_AVX2();
+  for (std::size_t n : {1u, 6u, 1001u}) {
+    Rng rng = MakeStream(10, n, Purpose::kFilter);
+    std::vector<double> w = Uniform(rng, n, 0, 1), x = Uniform(rng, n, -3, 3),
+                        y = Uniform(rng, n, -3, 3), h = Uniform(rng, n, 2.9, 3.5);
+    std::vector<double> c(n), s(n);
+    for (double& a : h) a = WrapAngle(a);  // straddles the seam
+    simd::SinCosBaseline(h.data(), s.data(), c.data(), n);
+    std::vector<double> m0(9), m1(9);
+    simd::PoseMomentsBaseline(w.data(), x.data(), y.data(), h.data(), c.data(), s.data(), n,
+                              m0.data());
+    simd::PoseMomentsAvx2(w.data(), x.data(), y.data(), h.data(), c.data(), s.data(), n,
+                          m1.data());
+    ExpectSameBits(m0, m1, "moments");
+  }
+}
+
 TEST(SimdKernels, SightingLogLikVariantsAgreeBitForBit) {
   MCB_REQUIRE_AVX2();
   const std::size_t n = 1003;
@@ -161,6 +197,17 @@ TEST(SimdKernels, SightingLogLikVariantsAgreeBitForBit) {
   ExpectSameBits(l0, l1, "loglik");
   EXPECT_EQ(a0, a1);
   EXPECT_TRUE(a0);
+}
+
+TEST(FastMath, ExpOfNonPositiveArgumentsIsWithinAnUlpOfLibm) {
+  for (double x = -706.9; x <= 0.0; x += 0.0137) {
+    const double e = fast::ExpNonPositive(x), ref = std::exp(x);
+    ASSERT_LE(std::abs(e - ref), 1.0 * std::abs(std::nextafter(ref, 0.0) - ref)) << x;
+  }
+  EXPECT_EQ(fast::ExpNonPositive(0.0), 1.0);
+  EXPECT_EQ(fast::ExpNonPositive(-708.0), 0.0);
+  EXPECT_EQ(fast::ExpNonPositive(-INFINITY), 0.0);
+  EXPECT_EQ(fast::ExpNonPositive(NAN), 0.0);
 }
 
 TEST(FastMath, WrapToPiMatchesWrapAngle) {

@@ -96,6 +96,7 @@ class PlanarParticleFilter {
   FreeSpace free_space_;
   PlanarParticles particles_;
   Eigen::ArrayXd weight_;               // normalised weights of the current particles
+  double ess_ = 0.0;                    // effective sample size of weight_
   Eigen::ArrayXd heading_cos_, heading_sin_;
   bool trig_valid_ = false;
   Pose2 last_estimate_;

@@ -13,9 +13,18 @@ namespace mcb {
 enum class ResamplingScheme { kMultinomial, kStratified, kSystematic, kResidual };
 
 // weight = exp(log_weight - max) / sum. Returns the effective sample size 1 / sum(w^2), in
-// [1, n]. Non-finite log-weights (NaN, -inf) get weight 0; if every weight is 0 the weights are
+// [1, n] (0 for n = 0). Non-finite log-weights (NaN, -inf) and those more than 707 below the
+// largest (relative weight < 1e-307) get weight 0; if no log-weight is finite the weights are
 // set uniform. `weight` is resized to log_weight.size() (no allocation when already that size).
-double NormalizeWeights(const Eigen::ArrayXd& log_weight, Eigen::ArrayXd* weight);
+// log_normalizer (optional): max + log(sum), so that log(w_i) = log_weight_i - *log_normalizer;
+// NaN when the weights were set uniform.
+double NormalizeWeights(const Eigen::ArrayXd& log_weight, Eigen::ArrayXd* weight,
+                        double* log_normalizer = nullptr);
+
+// log_weight_i -= log_normalizer (from NormalizeWeights on the same log-weights), floored at
+// log(1e-300): the log of the normalised weights without a log per particle, kept bounded. A
+// NaN normaliser or log-weight gives the floor.
+void RenormalizeLogWeights(double log_normalizer, Eigen::ArrayXd* log_weight);
 
 // Draws `n_out` ancestor indices from normalised weights `weight` (sum 1, all >= 0) into
 // `ancestors` (resized to n_out; its capacity is reused). Indices come out sorted for the
