@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -122,6 +123,27 @@ TEST_F(Cli, ShardsMergeToTheUnsplitResult) {
   EXPECT_TRUE(strip(nlohmann::json::parse(Slurp(dir_ / "merged.json"))) ==
               strip(nlohmann::json::parse(Slurp(dir_ / "full.json"))));
   EXPECT_EQ(Run("merge " + (dir_ / "part-0.json").string() + " -o " + (dir_ / "m2.json").string()).exit_code, 2);
+}
+
+// The particle filter's kernels have baseline (SSE2) and AVX2 variants that must give the same
+// bits (engine/src/filters/simd_dispatch.h); MCBENCH_SIMD=baseline forces the first. On a CPU
+// without AVX2 both runs take the baseline and the test holds trivially.
+TEST_F(Cli, ParticleFilterResultsAreIdenticalOnTheBaselineAndAvx2Kernels) {
+  const auto spec = Write("pf.json", R"({"version": 1, "scenario": "lab-recorded", "trials": 2,
+      "seed": 3, "threads": 1, "filter": {"type": "particle", "particles": 300}})");
+  ASSERT_EQ(Run("run " + spec.string() + " -o " + (dir_ / "native.json").string()).exit_code, 0);
+  ::setenv("MCBENCH_SIMD", "baseline", 1);
+  const CliResult b = Run("run " + spec.string() + " -o " + (dir_ / "baseline.json").string());
+  ::unsetenv("MCBENCH_SIMD");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  auto strip = [](nlohmann::json j) {
+    j.erase("timing");
+    j.erase("engine");
+    for (auto& p : j["points"]) p.erase("timing");
+    return j.dump();
+  };
+  EXPECT_EQ(strip(nlohmann::json::parse(Slurp(dir_ / "baseline.json"))),
+            strip(nlohmann::json::parse(Slurp(dir_ / "native.json"))));
 }
 
 TEST_F(Cli, TraceWritesOneRowPerStep) {
