@@ -3,8 +3,10 @@
 // simd_dispatch.h): branch-free IEEE double arithmetic only, so that GCC vectorises a loop that
 // calls them and every vector width gives the same bits. Reductions use V4d, four explicit lanes.
 #include <bit>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 
 #include "filters/simd_dispatch.h"
@@ -34,6 +36,12 @@ MCB_KERNEL_INLINE V4d LoadTail4(const double* p, std::size_t count, double fill)
   return Load4(t);
 }
 MCB_KERNEL_INLINE double Total(const V4d& v) { return (v[0] + v[1]) + (v[2] + v[3]); }
+// Lane masks of V4d comparisons (all bits set where true).
+using V4m = std::int64_t __attribute__((vector_size(32)));
+MCB_KERNEL_INLINE V4d Abs4(const V4d& v) {
+  return std::bit_cast<V4d>(std::bit_cast<V4m>(v) & std::numeric_limits<std::int64_t>::max());
+}
+MCB_KERNEL_INLINE bool Any4(const V4m& m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
 
 // Rounds to the nearest integer (ties to even) by the 1.5 * 2^52 trick: exact for |x| < 2^51,
 // vectorises without SSE4.1's roundpd. T: double or a GCC vector of doubles (fast::V4d).
@@ -64,12 +72,14 @@ MCB_KERNEL_INLINE void SinCosOne(double x, double* s, double* c) {
   const double sr = r + r * z * (((((s1 * z + s2) * z + s3) * z + s4) * z + s5) * z + s6);
   const double cr =
       1.0 - 0.5 * z + z * z * (((((c1 * z + c2) * z + c3) * z + c4) * z + c5) * z + c6);
-  // x = r + k pi/2: (sin, cos) = (sr, cr), (cr, -sr), (-sr, -cr), (-cr, sr) for k = 0, 1, +-2, -1.
-  const bool odd = k == 1.0 || k == -1.0;
+  // x = r + j pi/2 with j = k mod 4 in {0, 1, 2, 3}: (sin, cos) = (sr, cr), (cr, -sr),
+  // (-sr, -cr), (-cr, sr). One compare per select (SSE2 vectorises no compound conditions).
+  const double j = k < 0.0 ? k + 4.0 : k;
+  const bool odd = std::abs(k) == 1.0;
   const double a = odd ? cr : sr;
   const double b = odd ? sr : cr;
-  *s = (k < 0.0 || k == 2.0) ? -a : a;
-  *c = (k > 0.0 || k == -2.0) ? -b : b;
+  *s = j >= 2.0 ? -a : a;
+  *c = std::abs(j - 1.5) < 1.0 ? -b : b;  // j = 1 or 2
 }
 
 // sin and cos of r for |r| <= pi/4 (no reduction): the two polynomials of SinCosOne.

@@ -5,7 +5,6 @@
 #include "mcb/filters/planar_motion_model.h"
 
 #include <cmath>
-#include <cstdint>
 #include <numbers>
 
 #include "filters/fast_math_inline.h"
@@ -24,33 +23,58 @@ double Sinc(double a) {
   return std::sin(a) / a;
 }
 
+// Whether every final rotation rot2 = rot2 + sd_rot2 n3 has |rot2| <= 0.78 (< pi/4; NaN is not).
+MCB_KERNEL_INLINE bool FinalRotationsAreSmall(const simd::MoveTerms& m, const double* n3,
+                                              std::size_t n) {
+  using fast::V4d;
+  fast::V4m large{};
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4)
+    large |= ~(fast::Abs4(m.rot2 + m.sd_rot2 * fast::Load4(n3 + i)) <= 0.78);
+  if (i < n) large |= ~(fast::Abs4(m.rot2 + m.sd_rot2 * fast::LoadTail4(n3 + i, n - i, 0.0)) <= 0.78);
+  return !fast::Any4(large);
+}
+
 // The shared last lines of both models (Table 5.6 lines 8-10), one pass per particle:
 // heading1 = h + rot1 + sd_rot1 n1, trans = trans + sd_trans n2, rot2 = rot2 + sd_rot2 n3;
 // x += trans cos(heading1), y += trans sin(heading1), h = wrap(heading1 + rot2); and cos, sin of
-// the new h (for the sensor model and the estimate) by angle addition from those of heading1 and
-// of rot2, the latter by the polynomials alone (no reduction: |rot2| <= pi/4). Returns false if
-// some |rot2| is larger; the caller then computes the new headings' sin/cos in full.
-MCB_KERNEL_INLINE bool MoveColumns(const simd::MoveTerms& m, const double* __restrict n1,
+// the new h for the sensor model and the estimate. When every |rot2| is small (the usual case:
+// a step's turn), those come by angle addition from heading1's and rot2's, the latter by the
+// polynomials alone (no reduction, valid for |rot2| <= pi/4); otherwise from the new h in full.
+template <bool kSmallRotations>
+MCB_KERNEL_INLINE void MoveColumns(const simd::MoveTerms& m, const double* __restrict n1,
                                    const double* __restrict n2, const double* __restrict n3,
                                    double* __restrict x, double* __restrict y,
                                    double* __restrict h, double* __restrict cos_h,
                                    double* __restrict sin_h, std::size_t n) {
-  std::uint64_t large = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double heading1 = (h[i] + m.rot1) + m.sd_rot1 * n1[i];
     const double trans = m.trans + m.sd_trans * n2[i];
     const double rot2 = m.rot2 + m.sd_rot2 * n3[i];
-    double s1, c1, s2, c2;
+    double s1, c1;
     fast::SinCosOne(heading1, &s1, &c1);
-    fast::SinCosSmall(rot2, &s2, &c2);
-    large |= std::abs(rot2) <= 0.78 ? 0 : 1;  // 0.78 < pi/4; NaN counts as large
     x[i] += trans * c1;
     y[i] += trans * s1;
     h[i] = fast::WrapToPi(heading1 + rot2);
-    cos_h[i] = c1 * c2 - s1 * s2;
-    sin_h[i] = s1 * c2 + c1 * s2;
+    if constexpr (kSmallRotations) {
+      double s2, c2;
+      fast::SinCosSmall(rot2, &s2, &c2);
+      cos_h[i] = c1 * c2 - s1 * s2;
+      sin_h[i] = s1 * c2 + c1 * s2;
+    } else {
+      fast::SinCosOne(h[i], sin_h + i, cos_h + i);
+    }
   }
-  return large == 0;
+}
+
+MCB_KERNEL_INLINE void MoveBody(const simd::MoveTerms& m, const double* n1, const double* n2,
+                                const double* n3, double* x, double* y, double* h, double* cos_h,
+                                double* sin_h, std::size_t n) {
+  if (FinalRotationsAreSmall(m, n3, n)) {
+    MoveColumns<true>(m, n1, n2, n3, x, y, h, cos_h, sin_h, n);
+  } else {
+    MoveColumns<false>(m, n1, n2, n3, x, y, h, cos_h, sin_h, n);
+  }
 }
 
 void MoveParticles(const simd::MoveTerms& m, const Eigen::ArrayXd& n1, const Eigen::ArrayXd& n2,
@@ -65,12 +89,12 @@ namespace simd {
 void MoveParticlesBaseline(const MoveTerms& m, const double* n1, const double* n2,
                            const double* n3, double* x, double* y, double* h, double* cos_h,
                            double* sin_h, std::size_t n) {
-  if (!MoveColumns(m, n1, n2, n3, x, y, h, cos_h, sin_h, n)) SinCosBaseline(h, sin_h, cos_h, n);
+  MoveBody(m, n1, n2, n3, x, y, h, cos_h, sin_h, n);
 }
 MCB_TARGET_AVX2 void MoveParticlesAvx2(const MoveTerms& m, const double* n1, const double* n2,
                                        const double* n3, double* x, double* y, double* h,
                                        double* cos_h, double* sin_h, std::size_t n) {
-  if (!MoveColumns(m, n1, n2, n3, x, y, h, cos_h, sin_h, n)) SinCosAvx2(h, sin_h, cos_h, n);
+  MoveBody(m, n1, n2, n3, x, y, h, cos_h, sin_h, n);
 }
 }  // namespace simd
 
