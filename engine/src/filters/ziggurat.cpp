@@ -4,7 +4,7 @@
 // Software 5(8), 2000; the tail by Marsaglia's method (ibid., Sec. 3).
 //
 // In bulk: one candidate per 32-bit half word for a whole chunk (Rng::FillU64), accepted when it
-// falls inside its block's rectangle (~99% of candidates; a branch-free, vectorisable loop),
+// falls inside its block's rectangle (~97% of candidates; a branch-free, vectorisable loop),
 // then each rejected candidate is finished in index order by the sequential algorithm (wedge or
 // tail test, further candidates) from the stream that follows the chunk. Every output is thereby
 // one exact ziggurat draw, each random word is used once, and the output is a function of the
@@ -30,6 +30,11 @@ struct ZigguratTables {
   std::array<double, kBlocks + 1> x;  // block i spans |value| < x[i]; x[0] = V / f(R)
   std::array<double, kBlocks> ratio;  // x[i + 1] / x[i]: the rectangle of block i
   std::array<double, kBlocks + 1> f;  // exp(-x[i]^2 / 2)
+  // Wedge squeeze (the wedge of block i >= 1 lies over x[i + 1] <= |x| <= x[i]): the slopes of
+  // the chord and of the tangent at x[i], and whether f is convex there (x[i + 1] >= 1), concave
+  // (x[i] <= 1) or neither.
+  std::array<double, kBlocks> chord_slope, tangent_slope;
+  std::array<int, kBlocks> curvature;  // +1 convex, -1 concave, 0 the block around x = 1
   ZigguratTables() {
     double fi = std::exp(-0.5 * kR * kR);
     x[0] = kV / fi;
@@ -41,6 +46,13 @@ struct ZigguratTables {
     }
     for (std::size_t i = 0; i < kBlocks; ++i) ratio[i] = x[i + 1] / x[i];
     for (std::size_t i = 0; i <= kBlocks; ++i) f[i] = std::exp(-0.5 * x[i] * x[i]);
+    for (std::size_t i = 1; i < kBlocks; ++i) {
+      chord_slope[i] = (f[i] - f[i + 1]) / (x[i] - x[i + 1]);
+      tangent_slope[i] = -x[i] * f[i];
+      curvature[i] = x[i + 1] >= 1.0 ? 1 : (x[i] <= 1.0 ? -1 : 0);
+    }
+    chord_slope[0] = tangent_slope[0] = 0.0;
+    curvature[0] = 0;
   }
 };
 
@@ -82,9 +94,27 @@ double Tail(Rng& rng, bool negative) {
   return negative ? x - kR : kR - x;
 }
 
+// Decides the wedge test y < f(ax) without exp where the line bounds of f settle it: on a convex
+// stretch f lies below the chord and above the tangent at x[i], on a concave one the reverse.
+// +1: accept, -1: reject, 0: too close to call (within 1e-12, far above the bounds' rounding
+// error), use exp. The decision always equals the exact test's, so the draws do not change.
+int WedgeSqueeze(const ZigguratTables& t, std::uint32_t i, double ax, double y) {
+  constexpr double kMargin = 1e-12;
+  const double chord = t.f[i + 1] + t.chord_slope[i] * (ax - t.x[i + 1]);
+  const double tangent = t.f[i] + t.tangent_slope[i] * (ax - t.x[i]);
+  if (t.curvature[i] > 0) {
+    if (y >= chord + kMargin) return -1;
+    if (y < tangent - kMargin) return 1;
+  } else if (t.curvature[i] < 0) {
+    if (y < chord - kMargin) return 1;
+    if (y >= tangent + kMargin) return -1;
+  }
+  return 0;
+}
+
 // The sequential ziggurat from a candidate that missed its rectangle: the base block's tail,
-// the wedge test (f(x[i + 1]) + U (f(x[i]) - f(x[i + 1])) < f(x), Doornik's form), and on
-// rejection fresh candidates (the low half of the next word) until one is accepted.
+// the wedge test (f(x[i + 1]) + U (f(x[i]) - f(x[i + 1])) < f(x), Doornik's form; mostly settled
+// by WedgeSqueeze), and on rejection fresh candidates (the low half of the next word) until one is accepted.
 double FinishRejected(Rng& rng, const ZigguratTables& t, std::uint32_t bits) {
   for (;;) {
     const double u = CandidateU(bits);
@@ -92,7 +122,9 @@ double FinishRejected(Rng& rng, const ZigguratTables& t, std::uint32_t bits) {
     if (std::abs(u) < t.ratio[i]) return u * t.x[i];
     if (i == 0) return Tail(rng, u < 0.0);
     const double x = u * t.x[i];
-    if (t.f[i + 1] + rng.Uniform() * (t.f[i] - t.f[i + 1]) < std::exp(-0.5 * x * x)) return x;
+    const double y = t.f[i + 1] + rng.Uniform() * (t.f[i] - t.f[i + 1]);
+    const int squeeze = WedgeSqueeze(t, i, std::abs(x), y);
+    if (squeeze > 0 || (squeeze == 0 && y < std::exp(-0.5 * x * x))) return x;
     bits = static_cast<std::uint32_t>(rng.NextU64());
   }
 }
@@ -107,34 +139,30 @@ std::size_t ZigguratCandidatesBaseline(const std::uint64_t* words, std::size_t n
 }
 
 #if MCB_HAVE_AVX2_VARIANTS
-// The same operations 4 candidates at a time (GCC 12 does not vectorise the table lookups, which
-// need gathers, so this variant is written with intrinsics): int32 -> double conversion, exact
-// scaling, one multiply, one compare.
+// The same operations 4 candidates at a time, written with intrinsics because GCC 12 does not
+// vectorise the table lookups: int32 -> double conversion, exact scaling, one multiply, one
+// compare. The lookups are scalar loads (twice as fast as vgatherdpd on the dev machine's CPU).
 MCB_TARGET_AVX2 std::size_t ZigguratCandidatesAvx2(const std::uint64_t* words, std::size_t n,
                                                    double* out, std::uint32_t* rejected) {
   const ZigguratTables& t = Tables();
   const __m256d scale = _mm256_set1_pd(0x1p-23), one = _mm256_set1_pd(1.0);
   const __m256d abs_mask = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7FFFFFFFFFFFFFFF));
-  const __m256d zero = _mm256_setzero_pd();
-  const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
-  const __m128i block_mask = _mm_set1_epi32(0x7F);
   std::size_t count = 0;
   std::size_t k = 0;
   for (; k + 4 <= n; k += 4) {  // 4 candidates = 2 words, in memory order lo, hi, lo, hi
-    const __m128i bits = _mm_loadu_si128(reinterpret_cast<const __m128i*>(words + k / 2));
-    const __m128i block = _mm_and_si128(bits, block_mask);
+    const std::uint64_t w0 = words[k / 2], w1 = words[k / 2 + 1];
+    const __m128i bits = _mm_set_epi64x(static_cast<long long>(w1), static_cast<long long>(w0));
+    const std::size_t i0 = w0 & 0x7F, i1 = (w0 >> 32) & 0x7F, i2 = w1 & 0x7F, i3 = (w1 >> 32) & 0x7F;
     const __m256d u = _mm256_sub_pd(
         _mm256_mul_pd(_mm256_cvtepi32_pd(_mm_srli_epi32(bits, 8)), scale), one);
-    // The masked form with every lane on (the unmasked intrinsic reads an undefined register,
-    // which GCC 12 reports under -Wmaybe-uninitialized).
-    const __m256d xi = _mm256_mask_i32gather_pd(zero, t.x.data(), block, all, 8);
-    const __m256d ri = _mm256_mask_i32gather_pd(zero, t.ratio.data(), block, all, 8);
+    const __m256d xi = _mm256_set_pd(t.x[i3], t.x[i2], t.x[i1], t.x[i0]);
+    const __m256d ri = _mm256_set_pd(t.ratio[i3], t.ratio[i2], t.ratio[i1], t.ratio[i0]);
     _mm256_storeu_pd(out + k, _mm256_mul_pd(u, xi));
     const int inside = _mm256_movemask_pd(
         _mm256_cmp_pd(_mm256_and_pd(u, abs_mask), ri, _CMP_LT_OQ));
-    if (inside != 0xF) {  // ~5% of groups
-      for (int b = 0; b < 4; ++b)
-        if (((inside >> b) & 1) == 0) rejected[count++] = static_cast<std::uint32_t>(k) + b;
+    for (int b = 0; b < 4; ++b) {  // branch-free, as in CandidatesScalar (~11% of groups reject)
+      rejected[count] = static_cast<std::uint32_t>(k) + static_cast<std::uint32_t>(b);
+      count += static_cast<std::size_t>(((inside >> b) & 1) ^ 1);
     }
   }
   return count + CandidatesScalar(words, k, n, t, out, rejected + count);
