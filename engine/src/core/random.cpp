@@ -19,9 +19,8 @@ constexpr double kTwoPow53Inv = 1.0 / 9007199254740992.0;
 // Philox4x64-10 of counter (c0, c1, c2, c3) under key (k0, k1) into out[0..4). Scalars in and
 // out, inlined into its callers: the block then stays in registers (passing the counter as a
 // std::array by value through the stack made a block ~3x slower).
-[[gnu::always_inline]] inline void PhiloxBlock(std::uint64_t c0, std::uint64_t c1,
-                                               std::uint64_t c2, std::uint64_t c3,
-                                               std::uint64_t k0, std::uint64_t k1,
+[[gnu::always_inline]] inline void PhiloxBlock(std::uint64_t c0, std::uint64_t c1, std::uint64_t c2,
+                                               std::uint64_t c3, std::uint64_t k0, std::uint64_t k1,
                                                std::uint64_t* out) {
   for (int round = 0; round < 10; ++round) {
     const U128 p0 = static_cast<U128>(kM0) * c0;
@@ -55,8 +54,7 @@ Rng::Rng(const StreamKey& key)
       counter_{0, 0, key.purpose, key.substream} {}
 
 void Rng::Refill() {
-  PhiloxBlock(counter_[0], counter_[1], counter_[2], counter_[3], key_[0], key_[1],
-              block_.data());
+  PhiloxBlock(counter_[0], counter_[1], counter_[2], counter_[3], key_[0], key_[1], block_.data());
   if (++counter_[0] == 0) ++counter_[1];
   next_ = 0;
 }

@@ -17,8 +17,7 @@ namespace {
 // One sighting over every particle: the camera pose of the particle (p (+) camera_in_base, from
 // cos/sin of its heading), the beacon in that camera frame, and the floored log-likelihood.
 MCB_KERNEL_INLINE bool SightingColumns(const simd::SightingTerms& z, const double* __restrict x,
-                                       const double* __restrict y,
-                                       const double* __restrict cos_h,
+                                       const double* __restrict y, const double* __restrict cos_h,
                                        const double* __restrict sin_h,
                                        double* __restrict step_loglik, std::size_t n) {
   std::uint64_t above_floor = 0;
@@ -36,8 +35,8 @@ MCB_KERNEL_INLINE bool SightingColumns(const simd::SightingTerms& z, const doubl
     const double er = z.range_m - r_pred;
     // Orientation: e_t = z.heading - (b.heading - cam_heading) = cam_heading + d.
     const double cos_et = c * z.cos_d - sn * z.sin_d;
-    const double ll = -0.5 * er * er * z.inv_var_r + z.kappa_b * (cos_eb - 1.0) +
-                      z.kappa_t * (cos_et - 1.0);
+    const double ll =
+        -0.5 * er * er * z.inv_var_r + z.kappa_b * (cos_eb - 1.0) + z.kappa_t * (cos_et - 1.0);
     above_floor |= ll > z.floor ? 1 : 0;
     step_loglik[i] += std::max(ll, z.floor);
   }
@@ -52,10 +51,9 @@ bool AddSightingLogLikBaseline(const SightingTerms& z, const double* x, const do
                                std::size_t n) {
   return SightingColumns(z, x, y, cos_h, sin_h, step_loglik, n);
 }
-MCB_TARGET_AVX2 bool AddSightingLogLikAvx2(const SightingTerms& z, const double* x,
-                                           const double* y, const double* cos_h,
-                                           const double* sin_h, double* step_loglik,
-                                           std::size_t n) {
+MCB_TARGET_AVX2 bool AddSightingLogLikAvx2(const SightingTerms& z, const double* x, const double* y,
+                                           const double* cos_h, const double* sin_h,
+                                           double* step_loglik, std::size_t n) {
   return SightingColumns(z, x, y, cos_h, sin_h, step_loglik, n);
 }
 }  // namespace simd

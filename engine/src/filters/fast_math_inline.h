@@ -126,8 +126,8 @@ MCB_KERNEL_INLINE double ExpNonPositive(double x) {
   const double y = 1.0 - ((lo - (r * c) / (2.0 - c)) - hi);
   // 2^k: k + 1023 sits in the low mantissa bits of k + 1023 + 1.5 * 2^52; shift it into the
   // exponent field.
-  const double two_k = std::bit_cast<double>(
-      std::bit_cast<std::uint64_t>(k + (1023.0 + 6755399441055744.0)) << 52);
+  const double two_k =
+      std::bit_cast<double>(std::bit_cast<std::uint64_t>(k + (1023.0 + 6755399441055744.0)) << 52);
   return in_range ? y * two_k : 0.0;
 }
 

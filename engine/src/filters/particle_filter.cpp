@@ -27,8 +27,7 @@ MCB_KERNEL_INLINE void PoseMomentsColumns(const double* __restrict w, const doub
                                           double out[9]) {
   using fast::V4d;
   V4d sx{}, sy{}, sc{}, ss{};
-  auto add_means = [&](const V4d& wv, const V4d& xv, const V4d& yv, const V4d& cv,
-                       const V4d& sv) {
+  auto add_means = [&](const V4d& wv, const V4d& xv, const V4d& yv, const V4d& cv, const V4d& sv) {
     sx += wv * xv;
     sy += wv * yv;
     sc += wv * cv;

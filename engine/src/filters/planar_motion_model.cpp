@@ -31,7 +31,8 @@ MCB_KERNEL_INLINE bool FinalRotationsAreSmall(const simd::MoveTerms& m, const do
   std::size_t i = 0;
   for (; i + 4 <= n; i += 4)
     large |= ~(fast::Abs4(m.rot2 + m.sd_rot2 * fast::Load4(n3 + i)) <= 0.78);
-  if (i < n) large |= ~(fast::Abs4(m.rot2 + m.sd_rot2 * fast::LoadTail4(n3 + i, n - i, 0.0)) <= 0.78);
+  if (i < n)
+    large |= ~(fast::Abs4(m.rot2 + m.sd_rot2 * fast::LoadTail4(n3 + i, n - i, 0.0)) <= 0.78);
   return !fast::Any4(large);
 }
 
@@ -44,9 +45,9 @@ MCB_KERNEL_INLINE bool FinalRotationsAreSmall(const simd::MoveTerms& m, const do
 template <bool kSmallRotations>
 MCB_KERNEL_INLINE void MoveColumns(const simd::MoveTerms& m, const double* __restrict n1,
                                    const double* __restrict n2, const double* __restrict n3,
-                                   double* __restrict x, double* __restrict y,
-                                   double* __restrict h, double* __restrict cos_h,
-                                   double* __restrict sin_h, std::size_t n) {
+                                   double* __restrict x, double* __restrict y, double* __restrict h,
+                                   double* __restrict cos_h, double* __restrict sin_h,
+                                   std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) {
     const double heading1 = (h[i] + m.rot1) + m.sd_rot1 * n1[i];
     const double trans = m.trans + m.sd_trans * n2[i];
@@ -86,9 +87,9 @@ void MoveParticles(const simd::MoveTerms& m, const Eigen::ArrayXd& n1, const Eig
 }  // namespace
 
 namespace simd {
-void MoveParticlesBaseline(const MoveTerms& m, const double* n1, const double* n2,
-                           const double* n3, double* x, double* y, double* h, double* cos_h,
-                           double* sin_h, std::size_t n) {
+void MoveParticlesBaseline(const MoveTerms& m, const double* n1, const double* n2, const double* n3,
+                           double* x, double* y, double* h, double* cos_h, double* sin_h,
+                           std::size_t n) {
   MoveBody(m, n1, n2, n3, x, y, h, cos_h, sin_h, n);
 }
 MCB_TARGET_AVX2 void MoveParticlesAvx2(const MoveTerms& m, const double* n1, const double* n2,

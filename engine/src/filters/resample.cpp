@@ -76,11 +76,11 @@ double NormalizeWeights(const Eigen::ArrayXd& log_weight, Eigen::ArrayXd* weight
   const Eigen::Index n = log_weight.size();
   weight->resize(n);
   double log_norm = NAN;
-  const double ess =
-      n == 0 ? 0.0
-             : simd::Dispatch(simd::NormalizeWeightsBaseline, simd::NormalizeWeightsAvx2,
-                              log_weight.data(), weight->data(), static_cast<std::size_t>(n),
-                              &log_norm);
+  const double ess = n == 0
+                         ? 0.0
+                         : simd::Dispatch(simd::NormalizeWeightsBaseline,
+                                          simd::NormalizeWeightsAvx2, log_weight.data(),
+                                          weight->data(), static_cast<std::size_t>(n), &log_norm);
   if (log_normalizer != nullptr) *log_normalizer = log_norm;
   return ess;
 }

@@ -30,17 +30,16 @@ std::size_t ZigguratCandidatesAvx2(const std::uint64_t* words, std::size_t n, do
 struct MoveTerms {
   double rot1 = 0.0, sd_rot1 = 0.0, trans = 0.0, sd_trans = 0.0, rot2 = 0.0, sd_rot2 = 0.0;
 };
-void MoveParticlesBaseline(const MoveTerms& m, const double* n1, const double* n2,
-                           const double* n3, double* x, double* y, double* h, double* cos_h,
-                           double* sin_h, std::size_t n);
+void MoveParticlesBaseline(const MoveTerms& m, const double* n1, const double* n2, const double* n3,
+                           double* x, double* y, double* h, double* cos_h, double* sin_h,
+                           std::size_t n);
 void MoveParticlesAvx2(const MoveTerms& m, const double* n1, const double* n2, const double* n3,
                        double* x, double* y, double* h, double* cos_h, double* sin_h,
                        std::size_t n);
 
 // NormalizeWeights (resample.h): w = exp(lw - max lw) / sum, *log_normalizer = max + log(sum)
 // (NaN when no log-weight is finite: then w is uniform); returns the ESS 1 / sum(w^2).
-double NormalizeWeightsBaseline(const double* lw, double* w, std::size_t n,
-                                double* log_normalizer);
+double NormalizeWeightsBaseline(const double* lw, double* w, std::size_t n, double* log_normalizer);
 double NormalizeWeightsAvx2(const double* lw, double* w, std::size_t n, double* log_normalizer);
 
 // PlanarParticleFilter::Estimate: out = {mean x, mean y, mean heading (circular, from the

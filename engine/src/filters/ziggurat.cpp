@@ -71,8 +71,8 @@ MCB_KERNEL_INLINE double CandidateU(std::uint32_t bits) {
 // rectangle appended to rejected[] in increasing order; returns how many. Candidates 2j and
 // 2j + 1 are the low and high halves of words[j].
 MCB_KERNEL_INLINE std::size_t CandidatesScalar(const std::uint64_t* words, std::size_t begin,
-                                               std::size_t n, const ZigguratTables& t,
-                                               double* out, std::uint32_t* rejected) {
+                                               std::size_t n, const ZigguratTables& t, double* out,
+                                               std::uint32_t* rejected) {
   std::size_t count = 0;
   for (std::size_t k = begin; k < n; ++k) {
     const auto bits = static_cast<std::uint32_t>(words[k / 2] >> (32 * (k % 2)));
@@ -114,7 +114,8 @@ int WedgeSqueeze(const ZigguratTables& t, std::uint32_t i, double ax, double y) 
 
 // The sequential ziggurat from a candidate that missed its rectangle: the base block's tail,
 // the wedge test (f(x[i + 1]) + U (f(x[i]) - f(x[i + 1])) < f(x), Doornik's form; mostly settled
-// by WedgeSqueeze), and on rejection fresh candidates (the low half of the next word) until one is accepted.
+// by WedgeSqueeze), and on rejection fresh candidates (the low half of the next word) until one is
+// accepted.
 double FinishRejected(Rng& rng, const ZigguratTables& t, std::uint32_t bits) {
   for (;;) {
     const double u = CandidateU(bits);
@@ -152,14 +153,15 @@ MCB_TARGET_AVX2 std::size_t ZigguratCandidatesAvx2(const std::uint64_t* words, s
   for (; k + 4 <= n; k += 4) {  // 4 candidates = 2 words, in memory order lo, hi, lo, hi
     const std::uint64_t w0 = words[k / 2], w1 = words[k / 2 + 1];
     const __m128i bits = _mm_set_epi64x(static_cast<long long>(w1), static_cast<long long>(w0));
-    const std::size_t i0 = w0 & 0x7F, i1 = (w0 >> 32) & 0x7F, i2 = w1 & 0x7F, i3 = (w1 >> 32) & 0x7F;
-    const __m256d u = _mm256_sub_pd(
-        _mm256_mul_pd(_mm256_cvtepi32_pd(_mm_srli_epi32(bits, 8)), scale), one);
+    const std::size_t i0 = w0 & 0x7F, i1 = (w0 >> 32) & 0x7F, i2 = w1 & 0x7F,
+                      i3 = (w1 >> 32) & 0x7F;
+    const __m256d u =
+        _mm256_sub_pd(_mm256_mul_pd(_mm256_cvtepi32_pd(_mm_srli_epi32(bits, 8)), scale), one);
     const __m256d xi = _mm256_set_pd(t.x[i3], t.x[i2], t.x[i1], t.x[i0]);
     const __m256d ri = _mm256_set_pd(t.ratio[i3], t.ratio[i2], t.ratio[i1], t.ratio[i0]);
     _mm256_storeu_pd(out + k, _mm256_mul_pd(u, xi));
-    const int inside = _mm256_movemask_pd(
-        _mm256_cmp_pd(_mm256_and_pd(u, abs_mask), ri, _CMP_LT_OQ));
+    const int inside =
+        _mm256_movemask_pd(_mm256_cmp_pd(_mm256_and_pd(u, abs_mask), ri, _CMP_LT_OQ));
     for (int b = 0; b < 4; ++b) {  // branch-free, as in CandidatesScalar (~11% of groups reject)
       rejected[count] = static_cast<std::uint32_t>(k) + static_cast<std::uint32_t>(b);
       count += static_cast<std::size_t>(((inside >> b) & 1) ^ 1);
@@ -185,8 +187,8 @@ void FillStandardNormal(Rng& rng, double* out, std::size_t n) {
     const std::size_t m = std::min(kChunk, n - begin);
     rng.FillU64(words, (m + 1) / 2);  // an odd m leaves the last high half unused
     double* chunk = out + begin;
-    const std::size_t count = simd::Dispatch(simd::ZigguratCandidatesBaseline,
-                                             simd::ZigguratCandidatesAvx2, words, m, chunk, rejected);
+    const std::size_t count = simd::Dispatch(
+        simd::ZigguratCandidatesBaseline, simd::ZigguratCandidatesAvx2, words, m, chunk, rejected);
     for (std::size_t r = 0; r < count; ++r) {
       const std::uint32_t k = rejected[r];
       chunk[k] = FinishRejected(rng, t, static_cast<std::uint32_t>(words[k / 2] >> (32 * (k % 2))));

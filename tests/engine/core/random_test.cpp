@@ -50,7 +50,8 @@ TEST(Rng, FillU64GivesTheWordsOfNextU64AndLeavesTheSamePosition) {
       for (int i = 0; i < skip; ++i) EXPECT_EQ(a.NextU64(), b.NextU64());
       std::vector<std::uint64_t> bulk(n);
       a.FillU64(bulk.data(), n);
-      for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(bulk[i], b.NextU64()) << skip << " " << n << " " << i;
+      for (std::size_t i = 0; i < n; ++i)
+        ASSERT_EQ(bulk[i], b.NextU64()) << skip << " " << n << " " << i;
       for (int i = 0; i < 6; ++i) EXPECT_EQ(a.NextU64(), b.NextU64());
     }
   }

@@ -100,9 +100,9 @@ MoveCase RunMove(bool avx2, const simd::MoveTerms& m, std::size_t n, std::uint64
   MoveCase c{Uniform(rng, n, -5, 5), Uniform(rng, n, -5, 5), Uniform(rng, n, -kPi, kPi),
              std::vector<double>(n), std::vector<double>(n)};
   const std::vector<double> n1 = Normals(rng, n), n2 = Normals(rng, n), n3 = Normals(rng, n);
-  (avx2 ? simd::MoveParticlesAvx2 : simd::MoveParticlesBaseline)(
-      m, n1.data(), n2.data(), n3.data(), c.x.data(), c.y.data(), c.h.data(), c.cos_h.data(),
-      c.sin_h.data(), n);
+  (avx2 ? simd::MoveParticlesAvx2 : simd::MoveParticlesBaseline)(m, n1.data(), n2.data(), n3.data(),
+                                                                 c.x.data(), c.y.data(), c.h.data(),
+                                                                 c.cos_h.data(), c.sin_h.data(), n);
   return c;
 }
 
@@ -159,8 +159,7 @@ TEST(SimdKernels, PoseMomentsVariantsAgreeBitForBit) {
     std::vector<double> m0(9), m1(9);
     simd::PoseMomentsBaseline(w.data(), x.data(), y.data(), h.data(), c.data(), s.data(), n,
                               m0.data());
-    simd::PoseMomentsAvx2(w.data(), x.data(), y.data(), h.data(), c.data(), s.data(), n,
-                          m1.data());
+    simd::PoseMomentsAvx2(w.data(), x.data(), y.data(), h.data(), c.data(), s.data(), n, m1.data());
     ExpectSameBits(m0, m1, "moments");
   }
 }

@@ -43,7 +43,8 @@ TEST(Ziggurat, ChiSquareOverBinsOfWidthPointTwo) {
   const std::vector<double> z = Draw(1000000, 22);
   std::vector<double> counts(42, 0.0);
   for (double v : z) {
-    const int bin = v < -4.0 ? 0 : (v >= 4.0 ? 41 : 1 + static_cast<int>(std::floor((v + 4.0) / 0.2)));
+    const int bin =
+        v < -4.0 ? 0 : (v >= 4.0 ? 41 : 1 + static_cast<int>(std::floor((v + 4.0) / 0.2)));
     counts[static_cast<std::size_t>(std::clamp(bin, 0, 41))] += 1.0;
   }
   double chi2 = 0.0;
@@ -61,8 +62,8 @@ TEST(Ziggurat, ChiSquareOverBinsOfWidthPointTwo) {
 // 127 expected in 2e6 draws, standard deviation 11; bound 5 sigma.
 TEST(Ziggurat, FarTailHasItsNormalMass) {
   const std::vector<double> z = Draw(2000000, 23);
-  const double far = static_cast<double>(std::count_if(z.begin(), z.end(),
-                                                        [](double v) { return std::abs(v) > 4.0; }));
+  const double far = static_cast<double>(
+      std::count_if(z.begin(), z.end(), [](double v) { return std::abs(v) > 4.0; }));
   const double expected = 2e6 * 2.0 * (1.0 - NormalCdf(4.0));
   EXPECT_NEAR(far, expected, 5.0 * std::sqrt(expected));
 }
