@@ -2,7 +2,9 @@
 // Function multiversioning by hand for the particle filter's hot kernels. A kernel's body is an
 // always-inline function over raw columns, compiled twice: in a plain function for baseline
 // x86-64 (SSE2, what the build targets) and in a function marked MCB_TARGET_AVX2, where GCC
-// vectorises the same loop 4-wide. The kernel's public entry point calls one of the two through
+// vectorises the same loop 4-wide (one exception: the ziggurat's AVX2 rectangle test is written
+// with intrinsics doing the same operations, see ziggurat.cpp, because GCC 12 does not vectorise
+// its table lookups). The kernel's public entry point calls one of the two through
 // Dispatch(): the AVX2 variant when the CPU has AVX2, unless MCBENCH_SIMD=baseline is set in the
 // environment (read once per process; for checking and for measuring the baseline path).
 //
