@@ -7,6 +7,7 @@ add_library(mcb_rail STATIC
   src/calib/outlier_rules.cpp
   src/calib/least_squares.cpp
   src/calib/robust_fit.cpp
+  src/calib/smallest_adequate.cpp
   src/calib/delay.cpp
   src/calib/rail_motion_fit.cpp
   src/calib/rail_calibration.cpp
