@@ -145,6 +145,7 @@ Expected<RailModels> CalibrateRail(const RailLog& calibration, const RailLog& mo
                             degree, options);
         }
         m.delay_s = d.delay_s;
+        m.best_fit_delay_s = d.best_fit_delay_s;
       }
       // A higher degree must predict the other run at least 5% better to be kept.
       const double misfit = HeldOutMisfit(m, motion);
@@ -188,6 +189,13 @@ std::string RailCalibrationReport(const RailModels& models) {
                   m.usable_lo_m, m.usable_hi_m, 100.0 * m.outlier_rate, m.delay_s, m.fit_rms);
     out += buf;
   }
+  for (const RailSensorModel& m : models.sensors) {
+    if (m.best_fit_delay_s == m.delay_s) continue;
+    std::snprintf(buf, sizeof buf,
+                  "  %s: least misfit at delay %.2f s; %.2f s fits as well (smaller delay kept)\n",
+                  std::string(RailSensorName(m.sensor)).c_str(), m.best_fit_delay_s, m.delay_s);
+    out += buf;
+  }
   const RailMotionModel& mm = models.motion;
   const char* kind = mm.kind == RailMotionKind::kFitted ? "fitted"
                      : mm.kind == RailMotionKind::kReport ? "report" : "command";
@@ -198,6 +206,12 @@ std::string RailCalibrationReport(const RailModels& models) {
                 kind, models.motion_file.c_str(), mm.gain, mm.lag_s, mm.residual_rms_mps,
                 mm.q_m2_per_s, mm.horizon_s, mm.gm_tau_s, mm.gm_sigma_mps, mm.q_white_m2_per_s, mm.wall_stop_m, mm.step_sigma_per_mps);
   out += buf;
+  if (mm.kind == RailMotionKind::kFitted && mm.best_fit_lag_s != mm.lag_s) {
+    std::snprintf(buf, sizeof buf,
+                  "  least squares at lag %.2f s; %.2f s fits as well (smaller lag kept)\n",
+                  mm.best_fit_lag_s, mm.lag_s);
+    out += buf;
+  }
   return out;
 }
 

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <limits>
 
+#include "mcb/calib/smallest_adequate.h"
+
 namespace mcb {
 
 double DriftVariance(const std::vector<double>& r, int n) {
@@ -55,8 +57,14 @@ Expected<RailMotionModel> FitRailMotion(const RailLog& log, const RailMotionFitO
     return r;
   };
   if (options.kind == RailMotionKind::kFitted) {
-    double best = std::numeric_limits<double>::infinity();
+    // Gain by least squares at every lag on the grid; the lag with the least squared residual,
+    // then the smallest lag that fits as well (smallest_adequate.h): a slow run cannot tell a
+    // 0.4 s lag from none, and a lag trusted wrongly runs ahead by lag * speed on a fast run.
     const int lags = static_cast<int>(std::round(options.max_lag_s / 0.01));
+    std::vector<RailMotionModel> candidates;
+    std::vector<std::vector<double>> losses;
+    int best = 0;
+    double best_sse = std::numeric_limits<double>::infinity();
     for (int i = 0; i <= lags; ++i) {
       RailMotionModel m = model;
       m.gain = 1.0;
@@ -69,13 +77,19 @@ Expected<RailMotionModel> FitRailMotion(const RailLog& log, const RailMotionFitO
       }
       m.gain = den > 0 ? num / den : 1.0;
       double sse = 0.0;
-      residuals(m, &sse);
-      if (sse < best) {
-        best = sse;
-        model.gain = m.gain;
-        model.lag_s = m.lag_s;
+      std::vector<double> r = residuals(m, &sse);
+      for (double& v : r) v *= v;
+      if (sse < best_sse) {
+        best_sse = sse;
+        best = i;
       }
+      candidates.push_back(m);
+      losses.push_back(std::move(r));
     }
+    const RailMotionModel& chosen = candidates[static_cast<std::size_t>(SmallestAdequate(losses, best))];
+    model.gain = chosen.gain;
+    model.lag_s = chosen.lag_s;
+    model.best_fit_lag_s = candidates[static_cast<std::size_t>(best)].lag_s;
   }
   double sse = 0.0;
   const std::vector<double> r = residuals(model, &sse);

@@ -31,5 +31,29 @@ TEST(DelayEstimate, RecoversAKnownDelayDespiteOutliers) {
   EXPECT_LT(d.misfit, d.misfit_at_zero);
 }
 
+TEST(DelayEstimate, KeepsNoDelayThatASlowRobotCannotShow) {
+  // At 5 mm/s a 0.3 s delay is 1.5 mm, under the sensor's 4 mm noise: whatever delay fits best,
+  // the one kept is one that fits the truth (none) as well.
+  RailSensorModel m;
+  m.params = {0.0, 1.0};
+  m.sigma0 = 0.004;
+  m.usable_lo_m = 0.0;
+  m.usable_hi_m = 5.0;
+  int small = 0;
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    Rng rng = MakeStream(seed, 0, Purpose::kData);
+    std::vector<double> t, x, z;
+    for (int k = 0; k < 3000; ++k) {
+      t.push_back(0.06 * k);
+      x.push_back(1.0 + 0.005 * t.back());
+      z.push_back(rng.Uniform() < 0.2 ? rng.Uniform(0, 8) : x.back() + 0.004 * rng.Normal());
+    }
+    const DelayEstimate d = EstimateDelay(m, t, x, z);
+    EXPECT_LE(d.delay_s, d.best_fit_delay_s);
+    small += d.delay_s <= 0.05;
+  }
+  EXPECT_GE(small, 9);
+}
+
 }  // namespace
 }  // namespace mcb

@@ -49,26 +49,14 @@ TEST(RailAccuracy, Training1MeetsTargetsWithSonar1Ir3Ir4) {
   ExpectTargets(RunPoint(Recorded("enmt482/rail/training1.csv"), kEkf).outcome);
 }
 
-// KNOWN MISS (issue #2): with the motion model fitted on the first half only, the second half
-// gives RMSE 9.3 mm, p95 11.3 mm, nees_in95 0.77: the second half has harder command steps
-// (the robot leaves the wall stop fast) than the first half's fit predicts. Disabled so CI
-// stays green; SecondHalfStaysWithinTwiceTheTargets below guards against regressions.
-TEST(RailAccuracy, DISABLED_SecondHalfMeetsTargetsWithMotionFittedOnFirstHalf) {
+// The first half moves at 0.04 m/s only, the second up to 0.53 m/s: a lag or sensor delay the
+// slow half cannot show (0.38 s fits it best, 0 as well) must not be extrapolated to the fast
+// half, where a wrong 0.3 s lag runs 15 cm ahead (calib/smallest_adequate.h).
+TEST(RailAccuracy, SecondHalfMeetsTargetsWithMotionFittedOnFirstHalf) {
   nlohmann::json s = Recorded("enmt482/rail/training1.csv");
   s["source"]["rows"] = {2410, 4819};
   s["source"]["motion_rows"] = {0, 2410};
   ExpectTargets(RunPoint(s, kEkf).outcome);
-}
-
-TEST(RailAccuracy, SecondHalfStaysWithinTwiceTheTargets) {
-  nlohmann::json s = Recorded("enmt482/rail/training1.csv");
-  s["source"]["rows"] = {2410, 4819};
-  s["source"]["motion_rows"] = {0, 2410};
-  const TrialOutcome o = RunPoint(s, kEkf).outcome;
-  EXPECT_LE(o.Get(Metric::kPositionRmse), 0.012);
-  EXPECT_LE(o.Get(Metric::kPositionP95), 0.024);
-  EXPECT_GE(o.Get(Metric::kNeesIn95), 0.7);
-  EXPECT_FALSE(o.lost);
 }
 
 TEST(RailAccuracy, FirstHalfMeetsTargetsWithMotionFittedOnSecondHalf) {

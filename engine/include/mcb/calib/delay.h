@@ -1,6 +1,9 @@
 #pragma once
 // Sensor delay detection by a fit over lags: for each candidate delay d on a grid, the robust
-// misfit of z(t) against h(x(t - d)) (truth interpolated linearly), and the d that minimises it.
+// misfit (median standardised residual) of z(t) against h(x(t - d)) (truth interpolated
+// linearly), the d that minimises it, and then the smallest d whose clipped residuals are not
+// significantly worse (calib/smallest_adequate.h): a delay the run cannot tell from a smaller
+// one is not trusted.
 // Needs a run where the robot moves fast enough that a delay shows (training1, not the slow
 // calibration run: at 0.02 m/s a 0.4 s delay is 8 mm).
 #include <vector>
@@ -10,9 +13,10 @@
 namespace mcb {
 
 struct DelayEstimate {
-  double delay_s = 0.0;
+  double delay_s = 0.0;           // the smallest delay that fits as well as best_fit_delay_s
+  double best_fit_delay_s = 0.0;  // the delay of least misfit
   double misfit_at_zero = 0.0;  // median |r| / sigma at d = 0
-  double misfit = 0.0;          // at delay_s
+  double misfit = 0.0;          // at best_fit_delay_s
   int samples = 0;
 };
 

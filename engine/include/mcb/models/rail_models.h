@@ -24,6 +24,9 @@ struct RailMotionModel {
   RailMotionKind kind = RailMotionKind::kFitted;
   double gain = 1.0;
   double lag_s = 0.0;
+  // The lag of least squared residual; lag_s is the smallest lag that fits as well
+  // (calib/smallest_adequate.h). Reported by calibrate, not used by the filter.
+  double best_fit_lag_s = 0.0;
   double q_m2_per_s = 1e-4;        // random-walk process noise density for the filter
   double horizon_s = 0.5;          // the drift horizon q was fitted at
   double residual_rms_mps = 0.0;   // RMS of measured - modelled speed (report)
