@@ -190,7 +190,7 @@ std::string RailCalibrationReport(const RailModels& models) {
     out += buf;
   }
   for (const RailSensorModel& m : models.sensors) {
-    if (m.best_fit_delay_s == m.delay_s) continue;
+    if (!(m.best_fit_delay_s > m.delay_s)) continue;  // (a loaded models file has no best fit)
     std::snprintf(buf, sizeof buf,
                   "  %s: least misfit at delay %.2f s; %.2f s fits as well (smaller delay kept)\n",
                   std::string(RailSensorName(m.sensor)).c_str(), m.best_fit_delay_s, m.delay_s);
@@ -206,7 +206,7 @@ std::string RailCalibrationReport(const RailModels& models) {
                 kind, models.motion_file.c_str(), mm.gain, mm.lag_s, mm.residual_rms_mps,
                 mm.q_m2_per_s, mm.horizon_s, mm.gm_tau_s, mm.gm_sigma_mps, mm.q_white_m2_per_s, mm.wall_stop_m, mm.step_sigma_per_mps);
   out += buf;
-  if (mm.kind == RailMotionKind::kFitted && mm.best_fit_lag_s != mm.lag_s) {
+  if (mm.kind == RailMotionKind::kFitted && mm.best_fit_lag_s > mm.lag_s) {
     std::snprintf(buf, sizeof buf,
                   "  least squares at lag %.2f s; %.2f s fits as well (smaller lag kept)\n",
                   mm.best_fit_lag_s, mm.lag_s);
