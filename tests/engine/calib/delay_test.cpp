@@ -10,12 +10,18 @@
 namespace mcb {
 namespace {
 
-TEST(DelayEstimate, RecoversAKnownDelayDespiteOutliers) {
+// z = x + N(0, 4 mm), usable over [0, 5] m.
+RailSensorModel LinearSensor() {
   RailSensorModel m;
   m.params = {0.0, 1.0};
   m.sigma0 = 0.004;
   m.usable_lo_m = 0.0;
   m.usable_hi_m = 5.0;
+  return m;
+}
+
+TEST(DelayEstimate, RecoversAKnownDelayDespiteOutliers) {
+  const RailSensorModel m = LinearSensor();
   Rng rng = MakeStream(7, 0, Purpose::kData);
   std::vector<double> t, x, z;
   for (int k = 0; k < 3000; ++k) {
@@ -34,11 +40,7 @@ TEST(DelayEstimate, RecoversAKnownDelayDespiteOutliers) {
 TEST(DelayEstimate, KeepsNoDelayThatASlowRobotCannotShow) {
   // At 5 mm/s a 0.3 s delay is 1.5 mm, under the sensor's 4 mm noise: whatever delay fits best,
   // the one kept is one that fits the truth (none) as well.
-  RailSensorModel m;
-  m.params = {0.0, 1.0};
-  m.sigma0 = 0.004;
-  m.usable_lo_m = 0.0;
-  m.usable_hi_m = 5.0;
+  const RailSensorModel m = LinearSensor();
   int small = 0;
   for (std::uint64_t seed = 0; seed < 10; ++seed) {
     Rng rng = MakeStream(seed, 0, Purpose::kData);
