@@ -3,6 +3,7 @@
 // and metrics. Tests needing a runnable job spec skip when no robot can run yet.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <thread>
@@ -139,11 +140,17 @@ TEST(ServeApi, HealthScenariosAndMetricsAnswer) {
   EXPECT_EQ(scenarios->status, 200);
   EXPECT_TRUE(json::parse(scenarios->body)["scenarios"].is_array());
   client.Get("/v1/jobs/jnope");
-  // A request is counted once its response is written, so the count may trail the response.
-  const std::string counted =
+  // A request is counted once its response is written, so the counts may trail the responses
+  // (on a loaded machine by more than a moment): poll until both are in, for up to 10 s.
+  const std::string counted_404 =
       "mcbench_http_requests_total{method=\"GET\",route=\"/v1/jobs/{id}\",status=\"404\"} 1";
+  const std::string counted_health =
+      "mcbench_http_request_duration_seconds_count{method=\"GET\",route=\"/v1/health\"} 1";
   std::string text;
-  for (int i = 0; i < 200 && text.find(counted) == std::string::npos; ++i) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (std::chrono::steady_clock::now() < deadline &&
+         (text.find(counted_404) == std::string::npos ||
+          text.find(counted_health) == std::string::npos)) {
     auto metrics = client.Get("/metrics");
     ASSERT_TRUE(metrics);
     EXPECT_EQ(metrics->status, 200);
@@ -154,12 +161,8 @@ TEST(ServeApi, HealthScenariosAndMetricsAnswer) {
   EXPECT_NE(text.find("mcbench_jobs{status=\"queued\"} 0"), std::string::npos) << text;
   EXPECT_NE(text.find("mcbench_queue_length 0"), std::string::npos);
   EXPECT_NE(text.find("mcbench_trials_per_second"), std::string::npos);
-  EXPECT_NE(text.find("mcbench_http_requests_total{method=\"GET\",route=\"/v1/jobs/{id}\",status=\"404\"} 1"),
-            std::string::npos)
-      << text;
-  EXPECT_NE(text.find("mcbench_http_request_duration_seconds_count{method=\"GET\",route=\"/v1/health\"} 1"),
-            std::string::npos)
-      << text;
+  EXPECT_NE(text.find(counted_404), std::string::npos) << text;
+  EXPECT_NE(text.find(counted_health), std::string::npos) << text;
 }
 
 TEST(ServeApi, OddBodiesGetErrorBodiesAndTheServerStaysUp) {
