@@ -14,6 +14,14 @@
 namespace {
 namespace fs = std::filesystem;
 
+// A result document without its "timing" and "engine" members (top level and per point).
+std::string WithoutTiming(nlohmann::json j) {
+  j.erase("timing");
+  j.erase("engine");
+  for (auto& p : j["points"]) p.erase("timing");
+  return j.dump();
+}
+
 using mcb::testing::CliResult;
 using mcb::testing::Slurp;
 
@@ -114,14 +122,8 @@ TEST_F(Cli, ShardsMergeToTheUnsplitResult) {
   }
   const CliResult m = Run("merge" + parts + " -o " + (dir_ / "merged.json").string());
   ASSERT_EQ(m.exit_code, 0) << m.err;
-  auto strip = [](nlohmann::json j) {
-    j.erase("timing");
-    j.erase("engine");
-    for (auto& p : j["points"]) p.erase("timing");
-    return j.dump();
-  };
-  EXPECT_TRUE(strip(nlohmann::json::parse(Slurp(dir_ / "merged.json"))) ==
-              strip(nlohmann::json::parse(Slurp(dir_ / "full.json"))));
+  EXPECT_TRUE(WithoutTiming(nlohmann::json::parse(Slurp(dir_ / "merged.json"))) ==
+              WithoutTiming(nlohmann::json::parse(Slurp(dir_ / "full.json"))));
   EXPECT_EQ(Run("merge " + (dir_ / "part-0.json").string() + " -o " + (dir_ / "m2.json").string()).exit_code, 2);
 }
 
@@ -136,14 +138,8 @@ TEST_F(Cli, ParticleFilterResultsAreIdenticalOnTheBaselineAndAvx2Kernels) {
   const CliResult b = Run("run " + spec.string() + " -o " + (dir_ / "baseline.json").string());
   ::unsetenv("MCBENCH_SIMD");
   ASSERT_EQ(b.exit_code, 0) << b.err;
-  auto strip = [](nlohmann::json j) {
-    j.erase("timing");
-    j.erase("engine");
-    for (auto& p : j["points"]) p.erase("timing");
-    return j.dump();
-  };
-  EXPECT_EQ(strip(nlohmann::json::parse(Slurp(dir_ / "baseline.json"))),
-            strip(nlohmann::json::parse(Slurp(dir_ / "native.json"))));
+  EXPECT_EQ(WithoutTiming(nlohmann::json::parse(Slurp(dir_ / "baseline.json"))),
+            WithoutTiming(nlohmann::json::parse(Slurp(dir_ / "native.json"))));
 }
 
 TEST_F(Cli, TraceWritesOneRowPerStep) {
