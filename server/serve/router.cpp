@@ -114,6 +114,15 @@ void Router::Dispatch(const httplib::Request& req, httplib::Response& res) const
   res.set_header("Server-Timing", timing);
 }
 
+std::string Router::AllowedMethods(const std::string& path) const {
+  const auto segments = Split(path);
+  std::vector<std::string> captures;
+  std::string allow;
+  for (const Route& r : routes_)
+    if (Match(r, segments, &captures)) allow += (allow.empty() ? "" : ", ") + r.method;
+  return allow;
+}
+
 void Router::Install(httplib::Server& server) {
   auto handler = [this](const httplib::Request& req, httplib::Response& res) { Dispatch(req, res); };
   server.Get(".*", handler);

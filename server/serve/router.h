@@ -25,6 +25,8 @@ class Router {
   void Dispatch(const httplib::Request& req, httplib::Response& res) const;
   // The pattern a path matches ("/v1/jobs/{id}"), or "unmatched": a bounded metric label.
   std::string PatternOf(const std::string& path) const;
+  // The methods routed for `path`, as an Allow header value ("POST, GET"); empty when none.
+  std::string AllowedMethods(const std::string& path) const;
 
  private:
   struct Route {

@@ -57,10 +57,23 @@ void Service::ConfigureServer() {
   router_.Install(server_);
   server_.set_payload_max_length(options_.max_body_bytes);
   server_.set_keep_alive_timeout(2);
-  server_.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+  server_.set_error_handler([this](const httplib::Request& req, httplib::Response& res) {
     if (!res.body.empty()) return;  // a handler already wrote an error body
     std::string message = "HTTP " + std::to_string(res.status) + " for " + req.method + " " + req.path;
     if (res.status == 413) message = "request body is larger than the server's limit";
+    if (res.status == 400 && req.body.empty() && !req.has_header("Content-Length")) {
+      // cpp-httplib refuses a POST/PUT/PATCH without a length before any route sees it: a
+      // method the path does not allow is still a 405, a missing body is named as such.
+      const std::string allow = router_.AllowedMethods(req.path);
+      if (!allow.empty() && (", " + allow + ",").find(", " + req.method + ",") == std::string::npos) {
+        res.status = 405;
+        res.set_header("Allow", allow);
+        message = req.method + " is not allowed on " + req.path + "; allowed: " + allow;
+      } else {
+        message = req.method + " " + req.path +
+                  " needs a body with a Content-Length (or chunked Transfer-Encoding)";
+      }
+    }
     SetError(res, res.status, CodeForStatus(res.status), message);
   });
   server_.set_exception_handler(

@@ -1,7 +1,11 @@
 // The HTTP API's contract over real HTTP against an in-process service (real SQLite file):
 // error codes and bodies, authentication, routing, idempotency, pagination, scenarios, health
 // and metrics. Tests needing a runnable job spec skip when no robot can run yet.
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <nlohmann/json.hpp>
@@ -115,6 +119,51 @@ TEST(ServeApi, WrongMethodIs405WithAllow) {
   EXPECT_EQ(res->get_header_value("Allow"), "POST, GET");
   ExpectErrorBody(client.Post("/v1/health", "", "application/json"), 405, "method_not_allowed");
   ExpectErrorBody(client.Delete("/v1/jobs/j1/result"), 405, "method_not_allowed");
+}
+
+// One raw HTTP/1.1 request over a TCP socket (no client library adding headers); returns the
+// whole response as text.
+std::string RawRequest(int port, const std::string& request) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  EXPECT_GE(fd, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  std::string response;
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0 &&
+      ::send(fd, request.data(), request.size(), 0) == static_cast<ssize_t>(request.size())) {
+    char buf[4096];
+    for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) response.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  return response;
+}
+
+TEST(ServeApi, BodylessRequestsAre405OnAWrongMethodAndOtherwiseNameTheMissingBody) {
+  // cpp-httplib refuses a PATCH/PUT/POST without Content-Length before routing; the service
+  // still answers 405 with Allow for a method the path does not have.
+  // httplib waits for its read timeout (5 s) for a body that never comes: both requests at once.
+  InProcessServer server;
+  const int port = server.service().port();
+  std::string post;
+  std::thread post_thread([&] {
+    post = RawRequest(port, "POST /v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
+  });
+  const std::string patch =
+      RawRequest(port, "PATCH /v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
+  post_thread.join();
+  EXPECT_EQ(patch.rfind("HTTP/1.1 405", 0), 0u) << patch;
+  EXPECT_NE(patch.find("Allow: POST, GET"), std::string::npos) << patch;
+  EXPECT_NE(patch.find("\"method_not_allowed\""), std::string::npos) << patch;
+  if (post.rfind("HTTP/1.1 400", 0) == 0) {  // httplib refused it: the message says why
+    EXPECT_NE(post.find("needs a body with a Content-Length"), std::string::npos) << post;
+  } else {  // it reached the handler as an empty body
+    EXPECT_NE(post.find("\"malformed_json\""), std::string::npos) << post;
+  }
+  auto health = server.Client().Get("/v1/health");
+  ASSERT_TRUE(health);
+  EXPECT_EQ(health->status, 200);
 }
 
 TEST(ServeApi, BadListParametersAre400NamingTheParameter) {
