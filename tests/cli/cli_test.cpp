@@ -138,6 +138,10 @@ TEST_F(Cli, ParticleFilterResultsAreIdenticalOnTheBaselineAndAvx2Kernels) {
   const CliResult b = Run("run " + spec.string() + " -o " + (dir_ / "baseline.json").string());
   ::unsetenv("MCBENCH_SIMD");
   ASSERT_EQ(b.exit_code, 0) << b.err;
+  const auto native = nlohmann::json::parse(Slurp(dir_ / "native.json"));
+  const std::string simd = native["engine"]["simd"];
+  EXPECT_TRUE(simd == "avx2" || simd == "baseline") << simd;  // the variant is recorded
+  EXPECT_EQ(nlohmann::json::parse(Slurp(dir_ / "baseline.json"))["engine"]["simd"], "baseline");
   EXPECT_EQ(WithoutTiming(nlohmann::json::parse(Slurp(dir_ / "baseline.json"))),
             WithoutTiming(nlohmann::json::parse(Slurp(dir_ / "native.json"))));
 }

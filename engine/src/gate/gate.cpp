@@ -190,6 +190,7 @@ std::vector<std::string> EngineDifferences(const EngineInfo& a, const EngineInfo
   check("build_type", a.build_type, b.build_type);
   check("compiler", a.compiler, b.compiler);
   check("git_revision", a.git_revision, b.git_revision);
+  check("simd", a.simd, b.simd);
   if (a.threads != b.threads) out.push_back("threads " + std::to_string(a.threads) + " vs " + std::to_string(b.threads));
   return out;
 }

@@ -10,6 +10,8 @@
 #include <fstream>
 #include <thread>
 
+#include "filters/simd_dispatch.h"
+
 namespace mcb {
 namespace {
 
@@ -71,6 +73,7 @@ EngineInfo CurrentEngineInfo(int threads) {
   e.compiler = std::string("gcc ") + __VERSION__;
   e.cpu = CpuModel();
   e.threads = threads;
+  e.simd = simd::LevelName(simd::ActiveLevel());
   return e;
 }
 

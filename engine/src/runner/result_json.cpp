@@ -73,7 +73,8 @@ Expected<JobResult> ReadResult(const json& doc, const std::string& name) {
   if (doc.contains("engine") && doc["engine"].is_object()) {
     const json& e = doc["engine"];
     r.engine = EngineInfo{e.value("version", ""), e.value("git_revision", ""), e.value("build_type", ""),
-                          e.value("compiler", ""), e.value("cpu", ""), e.value("threads", 0)};
+                          e.value("compiler", ""), e.value("cpu", ""), e.value("threads", 0),
+                          e.value("simd", "")};
   }
   std::vector<bool> seen(kMetricCount, false);
   for (std::size_t i = 0; i < doc["points"].size(); ++i) {
@@ -327,7 +328,8 @@ std::string ResultToJson(const JobResult& r) {
   doc["cancelled"] = r.cancelled;
   doc["engine"] = {{"version", r.engine.version},     {"git_revision", r.engine.git_revision},
                    {"build_type", r.engine.build_type}, {"compiler", r.engine.compiler},
-                   {"cpu", r.engine.cpu},              {"threads", r.engine.threads}};
+                   {"cpu", r.engine.cpu},              {"threads", r.engine.threads},
+                   {"simd", r.engine.simd}};
   doc["timing"] = {{"wall_s", r.wall_s}, {"peak_rss_bytes", r.peak_rss_bytes}};
   return doc.dump(2) + "\n";
 }
