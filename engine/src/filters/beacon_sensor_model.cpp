@@ -77,7 +77,7 @@ SightingCounts WeighSightings(const BeaconSensorParams& prm, const BeaconMap& ma
     double best_r = INFINITY;
     for (int k = 0; k < count; ++k) {
       const double r = SightingRange(sightings[k]);
-      if (map.Find(sightings[k].id) != nullptr && r <= prm.max_range_m && r < best_r) {
+      if (UsableBeacon(prm, map, sightings[k]) != nullptr && r < best_r) {
         best_r = r;
         best = k;
       }
@@ -96,13 +96,13 @@ SightingCounts WeighSightings(const BeaconSensorParams& prm, const BeaconMap& ma
   terms.floor = prm.loglik_floor;
   for (int k = first; k < last; ++k) {
     const BeaconSighting& z = sightings[k];
-    const Beacon* b = map.Find(z.id);
+    const Beacon* b = UsableBeacon(prm, map, z);
     const double r_obs = SightingRange(z);
-    if (b == nullptr || !(r_obs > 1e-6) || r_obs > prm.max_range_m) {
+    if (b == nullptr) {
       ++counts.rejected;
       continue;
     }
-    const double g = prm.sigma_grows_with_range ? std::max(r_obs, prm.sigma_min_range_m) : 1.0;
+    const double g = prm.SigmaGrowth(r_obs);
     terms.inv_var_r = 1.0 / (prm.range_sigma_m * prm.range_sigma_m * g * g);
     terms.kappa_b = 1.0 / (prm.bearing_sigma_rad * prm.bearing_sigma_rad * g * g);
     terms.kappa_t =

@@ -325,27 +325,15 @@ void PlanarParticleFilter::Inject(double probability, const BeaconSighting* sigh
                                   Rng& rng) {
   const RecoveryParams& rec = params_.recovery;
   // Sightings usable for sensor resetting: known beacons within range.
-  int usable = 0;
+  usable_.clear();
   for (int k = 0; k < count; ++k)
-    if (map_.Find(sightings[k].id) != nullptr &&
-        SightingRange(sightings[k]) <= params_.sensor.max_range_m)
-      ++usable;
+    if (UsableBeacon(params_.sensor, map_, sightings[k]) != nullptr) usable_.push_back(&sightings[k]);
   for (Eigen::Index i = 0; i < particles_.size(); ++i) {
     if (rng.Uniform() >= probability) continue;
     Pose2 p;
-    if (rec.injection == InjectionType::kSightings && usable > 0) {
-      auto pick = static_cast<int>(rng.Below(static_cast<std::uint64_t>(usable)));
-      const BeaconSighting* z = nullptr;
-      for (int k = 0; k < count; ++k) {
-        if (map_.Find(sightings[k].id) == nullptr ||
-            SightingRange(sightings[k]) > params_.sensor.max_range_m)
-          continue;
-        if (pick-- == 0) {
-          z = &sightings[k];
-          break;
-        }
-      }
-      const double g = std::max(SightingRange(*z), params_.sensor.sigma_min_range_m);
+    if (rec.injection == InjectionType::kSightings && !usable_.empty()) {
+      const BeaconSighting* z = usable_[rng.Below(usable_.size())];
+      const double g = params_.sensor.SigmaGrowth(SightingRange(*z));
       p = PoseFromSighting(*map_.Find(z->id), *z, camera_in_base_, rec.injection_bearing_sigma_rad,
                            params_.sensor.range_sigma_m * g, rng);
     } else {

@@ -95,9 +95,9 @@ EkfUpdateReport PlanarEkf::Update(const BeaconSighting* sightings, int count) {
   const double cx = camera_in_base_.x_m, cy = camera_in_base_.y_m;
   for (int k = 0; k < count; ++k) {
     const BeaconSighting& z = sightings[k];
-    const Beacon* b = map_.Find(z.id);
+    const Beacon* b = UsableBeacon(sp, map_, z);
     const double r_obs = SightingRange(z);
-    if (b == nullptr || !(r_obs > 1e-6) || r_obs > sp.max_range_m) {
+    if (b == nullptr) {
       ++rep.rejected;
       continue;
     }
@@ -121,7 +121,7 @@ EkfUpdateReport PlanarEkf::Update(const BeaconSighting* sightings, int count) {
     H(1, 1) = -dx / q;
     H(1, 2) = (dy * dpcx_dth - dx * dpcy_dth) / q - 1.0;
     H(2, 2) = -1.0;
-    const double g = sp.sigma_grows_with_range ? std::max(r_obs, sp.sigma_min_range_m) : 1.0;
+    const double g = sp.SigmaGrowth(r_obs);
     const Eigen::Vector3d R(sp.range_sigma_m * sp.range_sigma_m * g * g,
                             sp.bearing_sigma_rad * sp.bearing_sigma_rad * g * g,
                             sp.heading_sigma_rad * sp.heading_sigma_rad * g * g);

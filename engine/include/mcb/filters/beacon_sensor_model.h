@@ -12,6 +12,8 @@
 // loglik_floor (robust to outliers and unknown data association errors), and a sighting that
 // every particle explains only at the floor counts as rejected (it cannot change the weights).
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 
 #include "mcb/filters/planar_particles.h"
 #include "mcb/models/planar_types.h"
@@ -33,6 +35,11 @@ struct BeaconSensorParams {
   double loglik_floor = -12.5;      // per sighting; <= 0
   double max_range_m = 8.0;         // sightings farther than this are rejected (gate)
   SightingWeighting weighting = SightingWeighting::kAll;
+
+  // g(r_obs): the factor on every sigma at observed range r_obs (see above).
+  double SigmaGrowth(double r_obs) const {
+    return sigma_grows_with_range ? std::max(r_obs, sigma_min_range_m) : 1.0;
+  }
 };
 
 struct SightingCounts {
@@ -58,5 +65,13 @@ SightingCounts WeighSightings(const BeaconSensorParams& params, const BeaconMap&
 
 // Range and bearing of a sighting in the camera frame.
 inline double SightingRange(const BeaconSighting& s) { return std::hypot(s.x_m, s.y_m); }
+
+// The mapped beacon a sighting is of, when the sighting is usable: a known id at a range in
+// (0, max_range_m]; nullptr otherwise (the sighting is rejected).
+inline const Beacon* UsableBeacon(const BeaconSensorParams& params, const BeaconMap& map,
+                                  const BeaconSighting& s) {
+  const double r = SightingRange(s);
+  return r > 1e-6 && r <= params.max_range_m ? map.Find(s.id) : nullptr;
+}
 
 }  // namespace mcb

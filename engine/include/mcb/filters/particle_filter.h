@@ -106,6 +106,7 @@ class PlanarParticleFilter {
   SensorScratch sensor_scratch_;
   PlanarParticles gathered_;
   std::vector<int> ancestors_;
+  std::vector<const BeaconSighting*> usable_;  // Inject: the step's usable sightings
   Eigen::ArrayXd cumulative_;
   KldBins bins_;
 };
