@@ -156,6 +156,27 @@ TEST_F(Cli, TraceWritesOneRowPerStep) {
   EXPECT_EQ(Run("trace " + spec.string() + " --trial 1 -o " + (dir_ / "t2.csv").string()).exit_code, 2);
 }
 
+TEST_F(Cli, RailCalibrationReportsDelaysAndLagAndWritesTheModelsFile) {
+  const fs::path models = dir_ / "models.json";
+  const CliResult r = Run("calibrate -o " + models.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("Motion model (fitted, from training1.csv)"), std::string::npos) << r.out;
+  // sonar2's least-misfit delay (0.43 s) and the smaller one kept are both reported.
+  EXPECT_NE(r.out.find("sonar2: least misfit at delay"), std::string::npos) << r.out;
+  const auto m = nlohmann::json::parse(Slurp(models));
+  EXPECT_GT(m["sensors"]["sonar2"]["delay_s"].get<double>(), 0.3);
+  EXPECT_GT(m["motion"]["lag_s"].get<double>(), 0.0);
+  const auto spec = Write("m.json", R"({"version": 1, "trials": 1, "seed": 1,
+      "scenario": {"robot": "rail", "source": {"type": "recorded",
+                   "run": "enmt482/rail/training1.csv", "models": ")" + models.string() + R"("}},
+      "filter": {"type": "ekf"}})");
+  const CliResult run = Run("run " + spec.string() + " -o " + (dir_ / "r.json").string());
+  // A models file is a data path: one outside the data root is refused by name.
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("models"), std::string::npos) << run.err;
+  EXPECT_EQ(Run("calibrate --calibration ../outside.csv").exit_code, 2);
+}
+
 TEST_F(Cli, PlanarCalibrationReportsCleaningCameraOffsetAndNoise) {
   const CliResult r = Run("calibrate --robot planar");
   ASSERT_EQ(r.exit_code, 0) << r.err;
