@@ -24,6 +24,9 @@ add_library(mcb_core STATIC
   src/core/sha256.cpp
   src/io/csv_table.cpp
   src/spec/field_reader.cpp
+  src/spec/bound_params.cpp
+  src/spec/filter_type.cpp
+  src/runner/param_table.cpp
   src/stats/summary.cpp
   src/stats/chi_square.cpp
   src/stats/trial_metrics.cpp
@@ -38,6 +41,7 @@ include(planar.cmake)
 add_library(mcb_runner STATIC
   src/spec/sweep.cpp
   src/spec/sensitivity_design.cpp
+  src/runner/filter_registry.cpp
   src/runner/scenario_catalog.cpp
   src/runner/job_spec.cpp
   src/runner/monte_carlo.cpp

@@ -9,6 +9,7 @@
 #include "mcb/core/data_cache.h"
 #include "mcb/core/data_root.h"
 #include "mcb/core/input_error.h"
+#include "mcb/runner/filter_registry.h"
 #include "mcb/runner/trial.h"
 
 namespace mcb {
@@ -16,6 +17,7 @@ namespace mcb {
 struct BuildContext {
   const DataRoot& data;
   DataCache& cache;
+  const FilterRegistry* filters = nullptr;  // null: the robot's built-in filters only
 };
 
 using TrialRunnerPtr = std::shared_ptr<const TrialRunner>;
@@ -27,5 +29,16 @@ Expected<TrialRunnerPtr> BuildRailPoint(const nlohmann::json& scenario,
 // Implemented in engine/src/spec/planar_point.cpp.
 Expected<TrialRunnerPtr> BuildPlanarPoint(const nlohmann::json& scenario,
                                           const nlohmann::json& filter, const BuildContext& ctx);
+
+// Reads /filter/type and finds it among `robot`'s filters; an unknown type is an InputError at
+// /filter/type that lists the robot's types (with a "did you mean").
+Expected<const FilterInfo*> ResolveFilterType(const nlohmann::json& filter, std::string_view robot,
+                                              const FilterRegistry& registry);
+// A registry of just these entries (a point builder's default when BuildContext::filters is null).
+FilterRegistry RegistryOf(std::vector<FilterInfo> infos);
+
+// The built-in filters' table entries of each robot (rail_point.cpp, planar_point.cpp).
+std::vector<FilterInfo> RailFilterInfos();
+std::vector<FilterInfo> PlanarFilterInfos();
 
 }  // namespace mcb

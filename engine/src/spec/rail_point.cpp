@@ -14,36 +14,8 @@
 //   models           a models file written by `mcbench calibrate -o` (instead of fitting;
 //                    then outlier_rule/fit below do not apply)
 //
-// Filter (at /filter), e.g. {"type": "ekf", "sensors": ["sonar1", "ir3", "ir4"]}:
-//   type             "ekf"                                                        (required)
-//   sensors          any of sonar1 sonar2 ir1 ir2 ir3 ir4; [] = dead reckoning
-//                                                      (default ["sonar1", "ir3", "ir4"])
-//   state            "position_velocity": [x, e], e the speed error as a Gauss-Markov process
-//                    fitted to the training run's drift (default) | "position": x only, with a
-//                    random-walk q fitted at process_noise_horizon_s
-//   fusion           "sequential": one EKF update per sensor in turn (default) |
-//                    "blue": the report's BLUE of inverted readings, then one 1-D update
-//   outlier_rule     calibration outlier rule: "irls" (L1 -> Huber -> Tukey IRLS, default) |
-//                    "modified_z" (the report's Iglewicz-Hoaglin score, |M| > 3.5)
-//   fit              curve fit: "lm" (Levenberg-Marquardt, default) |
-//                    "gradient_descent" (the report's)
-//   motion_model     "fitted": gain * u(t - lag), both fitted (default) |
-//                    "report": (0.77 +/- 0.005 t) u (report Eq. 3) | "command": speed = u
-//   gate_probability chi-square(1) gate on the innovation, 0.5..0.999999       (0.99 -> 6.63)
-//   process_noise    m^2/s, overrides the fitted q (state "position") or the white part q_w
-//                    (state "position_velocity")                              (fitted)
-//   process_noise_scale   multiplies every process noise variance              (1)
-//   process_noise_horizon_s  drift horizon q is fitted at, s                  (0.5)
-//   sigma_scale      multiplies every sensor's fitted sigma(x)                 (1)
-//   max_equiv_sigma_m  usable range: sigma(x)/|h'(x)| at most this, m         (0.25)
-//   compensate_delay evaluate delayed sensors at x(t - delay)                   (true)
-//   lockout_steps    steps with every in-range reading gated out before P is inflated (5)
-//   lockout_inflation  factor on P per further locked-out step                  (2)
-//   init             "truth": start at the first true position + N(0, init_sigma_m^2), drawn
-//                    from the trial's kInit stream (default; init_sigma_m 0.01) |
-//                    "prior": start at init_x_m with init_sigma_m (1.5, 2.0); runs without
-//                    truth (test.csv) always use the prior
-//   init_x_m, init_sigma_m  see init
+// Filter (at /filter): the rail EKF's fields are the table RailEkfTable() below (the one place
+// their ranges and docs are written; defaults are RailSpec's own); `mcbench filters` lists it.
 // Lost rule: a trial is lost when the mean position error over its last 20 steps exceeds
 // 0.1 m; converged_step uses 0.05 m. NEES is on position only (dof 1).
 #include <cmath>
@@ -56,6 +28,7 @@
 #include "mcb/io/rail_models_json.h"
 #include "mcb/sim/rail_trial.h"
 #include "mcb/stats/chi_square.h"
+#include "spec/bound_params.h"
 #include "spec/field_reader.h"
 #include "spec/point_builder.h"
 
@@ -80,6 +53,7 @@ struct RailSpec {
   RailFilterConfig filter;
   double gate_probability = 0.99;
   double process_noise = -1.0, process_noise_scale = 1.0, sigma_scale = 1.0;
+  double init_sigma_m = RailFilterConfig{}.init_sigma_m;  // read into filter.init/prior_sigma_m
 };
 
 std::optional<InputError> ReadScenario(const nlohmann::json& j, RailSpec* spec) {
@@ -109,64 +83,73 @@ std::optional<InputError> ReadScenario(const nlohmann::json& j, RailSpec* spec) 
   return r.Finish();
 }
 
+BoundTable<RailSpec> RailEkfTable() {
+  using P = RailSpec;
+  BoundTable<P> t;
+  t.NameSet<RailSensor>("sensors", [](P& p) -> std::vector<RailSensor>& { return p.filter.sensors; },
+                        {{"sonar1", RailSensor::kSonar1}, {"sonar2", RailSensor::kSonar2},
+                         {"ir1", RailSensor::kIr1}, {"ir2", RailSensor::kIr2},
+                         {"ir3", RailSensor::kIr3}, {"ir4", RailSensor::kIr4}},
+                        "sensors fused; [] = dead reckoning");
+  t.Enum<bool>("state", [](P& p) -> bool& { return p.filter.velocity_state; },
+               {{"position_velocity", true}, {"position", false}},
+               "position_velocity: [x, e], e the speed error as a Gauss-Markov process fitted to "
+               "the training drift; position: x only, random-walk q");
+  t.Enum<RailFusion>("fusion", [](P& p) -> RailFusion& { return p.filter.fusion; },
+                     {{"sequential", RailFusion::kSequential}, {"blue", RailFusion::kBlue}},
+                     "sequential: one gated update per sensor; blue: the report's BLUE of "
+                     "inverted readings, then one update");
+  t.Enum<OutlierRule>("outlier_rule", [](P& p) -> OutlierRule& { return p.calib.fit.rule; },
+                      {{"irls", OutlierRule::kIrls}, {"huber", OutlierRule::kIrls},
+                       {"modified_z", OutlierRule::kModifiedZ}},
+                      "calibration outlier rule: irls (L1, Huber, Tukey; huber is a synonym) or "
+                      "modified_z (the report's, |M| > 3.5)");
+  t.Enum<FitMethod>("fit", [](P& p) -> FitMethod& { return p.calib.fit.method; },
+                    {{"lm", FitMethod::kLevenbergMarquardt},
+                     {"gradient_descent", FitMethod::kGradientDescent}},
+                    "sensor curve fit: Levenberg-Marquardt, or the report's gradient descent");
+  t.Enum<RailMotionKind>("motion_model", [](P& p) -> RailMotionKind& { return p.motion_kind; },
+                         {{"fitted", RailMotionKind::kFitted}, {"report", RailMotionKind::kReport},
+                          {"command", RailMotionKind::kCommand}},
+                         "fitted: gain * u(t - lag); report: (0.77 +/- 0.005 t) u (report Eq. 3); "
+                         "command: speed = u");
+  t.Double("gate_probability", [](P& p) -> double& { return p.gate_probability; }, 0.5, 0.999999,
+           "", "chi-square(1) innovation gate probability (0.99: 6.63)");
+  t.Double("process_noise", [](P& p) -> double& { return p.process_noise; }, 1e-12, 10, "m^2/s",
+           "overrides the fitted q (position) or white q_w (position_velocity); -1: fitted");
+  t.Double("process_noise_scale", [](P& p) -> double& { return p.process_noise_scale; }, 1e-6, 1e6,
+           "", "multiplies every process noise variance");
+  t.Double("process_noise_horizon_s", [](P& p) -> double& { return p.calib.motion.horizon_s; }, 0,
+           60, "s", "drift horizon q is fitted at");
+  t.Double("sigma_scale", [](P& p) -> double& { return p.sigma_scale; }, 1e-3, 1e3, "",
+           "multiplies every sensor's fitted sigma(x)");
+  t.Double("max_equiv_sigma_m", [](P& p) -> double& { return p.calib.max_equiv_sigma_m; }, 1e-3,
+           10, "m", "usable range: sigma(x) / |h'(x)| at most this");
+  t.Bool("compensate_delay", [](P& p) -> bool& { return p.filter.compensate_delay; },
+         "evaluate delayed sensors at x(t - delay)");
+  t.Int<int>("lockout_steps", [](P& p) -> int& { return p.filter.lockout_steps; }, 1, 1000000, "",
+             "steps with every in-range reading gated out before P is inflated");
+  t.Double("lockout_inflation", [](P& p) -> double& { return p.filter.lockout_inflation; }, 1, 1e6,
+           "", "factor on P per further locked-out step");
+  t.Enum<RailFilterConfig::Init>(
+      "init", [](P& p) -> RailFilterConfig::Init& { return p.filter.init; },
+      {{"truth", RailFilterConfig::Init::kTruth}, {"prior", RailFilterConfig::Init::kPrior}},
+      "truth: the first true position + N(0, init_sigma_m^2) from the trial's init stream; "
+      "prior: init_x_m with init_sigma_m (2 m); runs without truth use the prior");
+  t.Double("init_x_m", [](P& p) -> double& { return p.filter.init_x_m; }, -10, 10, "m",
+           "prior mean of the first position");
+  t.Double("init_sigma_m", [](P& p) -> double& { return p.init_sigma_m; }, 1e-4, 100, "m",
+           "initial sigma (truth init); also the prior's when given");
+  return t;
+}
+
 std::optional<InputError> ReadFilter(const nlohmann::json& j, RailSpec* spec) {
   FieldReader r(j, "/filter");
-  std::string type;
-  r.String("type", &type, true);
-  if (!r.failed() && type != "ekf")
-    r.Fail("type", "the rail robot has the filter \"ekf\", got \"" + type + "\"");
-  if (r.Has("sensors")) {
-    std::vector<std::string> names;
-    r.StringList("sensors", &names);
-    spec->filter.sensors.clear();
-    std::vector<std::string> all;
-    for (int i = 0; i < kRailSensorCount; ++i)
-      all.emplace_back(RailSensorName(static_cast<RailSensor>(i)));
-    for (std::size_t i = 0; i < names.size() && !r.failed(); ++i) {
-      RailSensor s;
-      if (!RailSensorFromName(names[i], &s)) {
-        std::string msg = "unknown sensor \"" + names[i] +
-                          "\"; expected sonar1, sonar2, ir1, ir2, ir3 or ir4";
-        if (auto near = ClosestMatch(names[i], all); !near.empty())
-          msg += " (did you mean \"" + near + "\"?)";
-        r.FailAt("sensors", i, msg);
-      } else if (std::find(spec->filter.sensors.begin(), spec->filter.sensors.end(), s) !=
-                 spec->filter.sensors.end()) {
-        r.FailAt("sensors", i, "sensor \"" + names[i] + "\" is listed twice");
-      } else {
-        spec->filter.sensors.push_back(s);
-      }
-    }
-  }
-  r.Enum("state", &spec->filter.velocity_state,
-         {{"position_velocity", true}, {"position", false}});
-  r.Enum("fusion", &spec->filter.fusion,
-         {{"sequential", RailFusion::kSequential}, {"blue", RailFusion::kBlue}});
-  r.Enum("outlier_rule", &spec->calib.fit.rule,
-         {{"irls", OutlierRule::kIrls}, {"huber", OutlierRule::kIrls},
-          {"modified_z", OutlierRule::kModifiedZ}});
-  r.Enum("fit", &spec->calib.fit.method,
-         {{"lm", FitMethod::kLevenbergMarquardt}, {"gradient_descent", FitMethod::kGradientDescent}});
-  r.Enum("motion_model", &spec->motion_kind,
-         {{"fitted", RailMotionKind::kFitted}, {"report", RailMotionKind::kReport},
-          {"command", RailMotionKind::kCommand}});
-  r.Double("gate_probability", &spec->gate_probability, 0.5, 0.999999);
-  r.Double("process_noise", &spec->process_noise, 1e-12, 10.0);
-  r.Double("process_noise_scale", &spec->process_noise_scale, 1e-6, 1e6);
-  r.Double("process_noise_horizon_s", &spec->calib.motion.horizon_s, 0.0, 60.0);
-  r.Double("sigma_scale", &spec->sigma_scale, 1e-3, 1e3);
-  r.Double("max_equiv_sigma_m", &spec->calib.max_equiv_sigma_m, 1e-3, 10.0);
-  r.Bool("compensate_delay", &spec->filter.compensate_delay);
-  r.Int("lockout_steps", &spec->filter.lockout_steps, 1, 1000000);
-  r.Double("lockout_inflation", &spec->filter.lockout_inflation, 1.0, 1e6);
-  r.Enum("init", &spec->filter.init, {{"truth", RailFilterConfig::Init::kTruth},
-                                      {"prior", RailFilterConfig::Init::kPrior}});
-  r.Double("init_x_m", &spec->filter.init_x_m, -10.0, 10.0);
-  if (r.Has("init_sigma_m")) {
-    double sigma = 0.0;
-    r.Double("init_sigma_m", &sigma, 1e-4, 100.0);
-    spec->filter.init_sigma_m = spec->filter.prior_sigma_m = sigma;
-  }
+  r.Accept("type");
+  const bool has_init_sigma = r.Has("init_sigma_m");
+  RailEkfTable().ReadInto(r, spec);
+  if (has_init_sigma && !r.failed())
+    spec->filter.init_sigma_m = spec->filter.prior_sigma_m = spec->init_sigma_m;
   return r.Finish();
 }
 
@@ -236,10 +219,19 @@ Expected<std::shared_ptr<const RailModels>> LoadModels(const RailSpec& spec,
 
 }  // namespace
 
+std::vector<FilterInfo> RailFilterInfos() {
+  return {FilterInfo{"rail", "ekf",
+                     "EKF over the fitted sensor and motion models with innovation gating",
+                     RailEkfTable().Describe(RailSpec{}), "built-in", nullptr}};
+}
+
 Expected<TrialRunnerPtr> BuildRailPoint(const nlohmann::json& scenario,
                                         const nlohmann::json& filter, const BuildContext& ctx) {
   RailSpec spec;
   if (auto err = ReadScenario(scenario, &spec)) return *err;
+  const FilterRegistry own = ctx.filters ? FilterRegistry() : RegistryOf(RailFilterInfos());
+  auto info = ResolveFilterType(filter, "rail", ctx.filters ? *ctx.filters : own);
+  if (!info) return info.error();
   if (auto err = ReadFilter(filter, &spec)) return *err;
   auto run = LoadLog(spec.run, ctx);
   if (!run) return run.error();
