@@ -33,6 +33,7 @@ endif()
 
 add_subdirectory(engine)
 add_subdirectory(server)
+include(cmake/install.cmake)
 if(MCB_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -36,3 +36,4 @@ target_link_libraries(mcbench PRIVATE mcb_server mcb::engine nlohmann_json::nloh
 target_include_directories(mcbench PRIVATE ${PROJECT_SOURCE_DIR}/server ${PROJECT_SOURCE_DIR}/engine/src)
 mcb_warnings(mcbench)
 set_target_properties(mcbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+install(TARGETS mcbench RUNTIME DESTINATION bin COMPONENT runtime)
