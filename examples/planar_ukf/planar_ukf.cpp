@@ -2,15 +2,15 @@
 //
 // E. A. Wan and R. van der Merwe, "The unscented Kalman filter for nonlinear estimation",
 // IEEE AS-SPCC 2000. State x = [x_m, y_m, heading_rad] in the map frame. Sigma points and
-// weights (their Eq. 15), with L the dimension of the transformed vector:
+// weights of their scaled unscented transform, with L the dimension of the transformed vector:
 //   lambda = ukf_alpha^2 (L + ukf_kappa) - L,  X_0 = m,  X_i = m +- sqrt((L + lambda) P)_i,
 //   Wm_0 = lambda / (L + lambda),  Wc_0 = Wm_0 + 1 - ukf_alpha^2 + ukf_beta,
 //   Wm_i = Wc_i = 1 / (2 (L + lambda)).
 // Angles: a mean of headings (or bearings) is the circular mean atan2(sum W sin, sum W cos),
 // and every residual of an angle is wrapped into [-pi, pi).
 //
-// Prediction (their augmented form, Eq. 7 with the noise in the state): the odometry increment
-// of the step as (rot1, trans, rot2) — Thrun, Burgard and Fox, Probabilistic Robotics, 2005,
+// Prediction (their augmented-state UKF: the process noise is part of the state): the
+// odometry increment of the step as (rot1, trans, rot2) — Thrun, Burgard and Fox, Probabilistic Robotics, 2005,
 // Table 5.6 — applied in the robot frame, with independent noise on each part:
 //   Var[rot1] = a1 rot1^2 + a2 trans^2,  Var[trans] = a3 trans^2 + a4 (rot1^2 + rot2^2),
 //   Var[rot2] = a1 rot2^2 + a2 trans^2.
@@ -49,8 +49,18 @@ double Wrap(double a) {  // into [-pi, pi)
 }
 
 enum ParamIndex : std::uint32_t {
-  kAlpha1, kAlpha2, kAlpha3, kAlpha4, kRangeSigma, kBearingSigma, kSigmaMinRange, kMaxRange,
-  kNisGate, kUkfAlpha, kUkfBeta, kUkfKappa,
+  kAlpha1,
+  kAlpha2,
+  kAlpha3,
+  kAlpha4,
+  kRangeSigma,
+  kBearingSigma,
+  kSigmaMinRange,
+  kMaxRange,
+  kNisGate,
+  kUkfAlpha,
+  kUkfBeta,
+  kUkfKappa,
 };
 const mcb_param_def kParams[] = {
     mp::Double("alpha1", 0.05, 0.0, 10.0, "rad^2/rad^2", "rotation noise from rotation"),
@@ -277,7 +287,8 @@ class PlanarUkf {
       if (k > 0) {
         const int col = (k - 1) % 3;
         const double sign = k <= 3 ? 1.0 : -1.0;
-        for (int i = 0; i < 3; ++i) X[k][static_cast<std::size_t>(i)] += sign * w_state_.gamma * L(i, col);
+        for (int i = 0; i < 3; ++i)
+          X[k][static_cast<std::size_t>(i)] += sign * w_state_.gamma * L(i, col);
         X[k][2] = Wrap(X[k][2]);
       }
       Z[k] = Observe(X[k], *b);

@@ -10,7 +10,7 @@ namespace planar_ukf {
 
 template <int R, int C>
 struct Mat {
-  std::array<double, static_cast<std::size_t>(R * C)> a{};
+  std::array<double, static_cast<std::size_t>(R* C)> a{};
   double& operator()(int i, int j) { return a[static_cast<std::size_t>(i * C + j)]; }
   double operator()(int i, int j) const { return a[static_cast<std::size_t>(i * C + j)]; }
 };

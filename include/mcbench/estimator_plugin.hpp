@@ -21,6 +21,7 @@
 #define MCBENCH_ESTIMATOR_PLUGIN_HPP_
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -45,7 +46,8 @@ inline void SetError(mcb_error* err, const char* message) noexcept {
 class Rng {
  public:
   Rng(const mcb_host_api* host, mcb_rng* rng) : host_(host), rng_(rng) {
-    if (host_ == nullptr || rng_ == nullptr) throw std::invalid_argument("mcbench: null random stream");
+    if (host_ == nullptr || rng_ == nullptr)
+      throw std::invalid_argument("mcbench: null random stream");
   }
   static Rng Filter(const mcb_create_args& args) { return Rng(args.host, args.rng); }
   static Rng Init(const mcb_create_args& args) { return Rng(args.host, args.init_rng); }
@@ -67,8 +69,8 @@ class Rng {
 
 inline mcb_param_def Double(const char* name, double default_value, double min_value,
                             double max_value, const char* unit, const char* doc) {
-  return mcb_param_def{name, MCB_PARAM_DOUBLE, default_value, min_value, max_value, unit, doc,
-                       nullptr};
+  return mcb_param_def{name, MCB_PARAM_DOUBLE, default_value, min_value, max_value, unit,
+                       doc,  nullptr};
 }
 inline mcb_param_def Int(const char* name, std::int64_t default_value, std::int64_t min_value,
                          std::int64_t max_value, const char* unit, const char* doc) {
@@ -82,8 +84,7 @@ inline mcb_param_def Int(const char* name, std::int64_t default_value, std::int6
                        nullptr};
 }
 inline mcb_param_def Bool(const char* name, bool default_value, const char* doc) {
-  return mcb_param_def{name, MCB_PARAM_BOOL, default_value ? 1.0 : 0.0, 0.0, 1.0, "", doc,
-                       nullptr};
+  return mcb_param_def{name, MCB_PARAM_BOOL, default_value ? 1.0 : 0.0, 0.0, 1.0, "", doc, nullptr};
 }
 // values: NULL-terminated, e.g. `static const char* const kModes[] = {"a", "b", nullptr};`.
 inline mcb_param_def Enum(const char* name, const char* const* values, int default_index,

@@ -13,10 +13,22 @@ int main(void) {
   err.message[0] = '\0';
   belief.mean[0] = 0.0;
   def.name = "x";
-  if (MCB_PLUGIN_ABI_VERSION != 1u) { puts("unexpected ABI version"); ++failures; }
-  if (sizeof(err.message) != MCB_ERROR_CAPACITY) { puts("mcb_error size"); ++failures; }
-  if (sizeof(belief.covariance) != 9 * sizeof(double)) { puts("belief covariance"); ++failures; }
-  if (MCB_OK != 0 || MCB_ERROR != 1) { puts("status values"); ++failures; }
+  if (MCB_PLUGIN_ABI_VERSION != 1u) {
+    puts("unexpected ABI version");
+    ++failures;
+  }
+  if (sizeof(err.message) != MCB_ERROR_CAPACITY) {
+    puts("mcb_error size");
+    ++failures;
+  }
+  if (sizeof(belief.covariance) != 9 * sizeof(double)) {
+    puts("belief covariance");
+    ++failures;
+  }
+  if (MCB_OK != 0 || MCB_ERROR != 1) {
+    puts("status values");
+    ++failures;
+  }
   if (def.name[0] != 'x') ++failures;
   if (failures == 0) puts("c_header_test: ok");
   return failures == 0 ? 0 : 1;

@@ -100,8 +100,8 @@ int RunRail(const mcb_host_api& host, const mcb_estimator_def& def) {
   std::vector<double> params;
   for (uint32_t i = 0; i < def.param_count; ++i) params.push_back(def.params[i].default_value);
   mcb_rng rng{std::mt19937_64(1)}, init_rng{std::mt19937_64(2)}, world{std::mt19937_64(3)};
-  mcb_create_args args{&host, &rng, &init_rng, params.data(), def.param_count, &scenario,
-                       nullptr, 0};
+  mcb_create_args args{&host,           &rng,      &init_rng, params.data(),
+                       def.param_count, &scenario, nullptr,   0};
   void* state = nullptr;
   mcb_error err{};
   if (def.create(&args, &state, &err) != MCB_OK) return Fail(std::string("create: ") + err.message);
@@ -118,8 +118,10 @@ int RunRail(const mcb_host_api& host, const mcb_estimator_def& def) {
     for (double& r : step.readings) r = NAN;
     step.readings[0] = k % 50 == 7 ? 9.0 : x + noise(world.engine);  // an outlier now and then
     mcb_belief b = BlankBelief();
-    if (def.step(state, &step, &b, &err) != MCB_OK) return Fail(std::string("step: ") + err.message);
-    if (!GoodBelief(b, 1)) return Fail("rail belief not finite/positive at step " + std::to_string(k));
+    if (def.step(state, &step, &b, &err) != MCB_OK)
+      return Fail(std::string("step: ") + err.message);
+    if (!GoodBelief(b, 1))
+      return Fail("rail belief not finite/positive at step " + std::to_string(k));
     const double e = b.mean[0] - x;
     score.sq_error += e * e;
     score.nees += e * e / b.covariance[0];
@@ -133,7 +135,8 @@ int RunRail(const mcb_host_api& host, const mcb_estimator_def& def) {
 
   // A sensor the models cannot evaluate fails create() with a message, not a crash.
   params[0] = 1.0;
-  if (def.create(&args, &state, &err) == MCB_OK) return Fail("create with an unusable sensor succeeded");
+  if (def.create(&args, &state, &err) == MCB_OK)
+    return Fail("create with an unusable sensor succeeded");
   std::printf("unusable sensor refused: %s\n", err.message);
   return 0;
 }
@@ -164,8 +167,8 @@ int RunPlanar(const mcb_host_api& host, const mcb_estimator_def& def) {
     params.push_back(sigma ? 0.05 : def.params[i].default_value);
   }
   mcb_rng rng{std::mt19937_64(1)}, init_rng{std::mt19937_64(2)}, world{std::mt19937_64(3)};
-  mcb_create_args args{&host, &rng, &init_rng, params.data(), def.param_count, nullptr,
-                       &scenario, 0};
+  mcb_create_args args{&host,           &rng,    &init_rng, params.data(),
+                       def.param_count, nullptr, &scenario, 0};
   void* state = nullptr;
   mcb_error err{};
   if (def.create(&args, &state, &err) != MCB_OK) return Fail(std::string("create: ") + err.message);
@@ -219,8 +222,10 @@ int RunPlanar(const mcb_host_api& host, const mcb_estimator_def& def) {
     step.sightings = sightings.data();
     step.sighting_count = static_cast<uint32_t>(sightings.size());
     mcb_belief b = BlankBelief();
-    if (def.step(state, &step, &b, &err) != MCB_OK) return Fail(std::string("step: ") + err.message);
-    if (!GoodBelief(b, 3)) return Fail("planar belief not finite/positive at step " + std::to_string(k));
+    if (def.step(state, &step, &b, &err) != MCB_OK)
+      return Fail(std::string("step: ") + err.message);
+    if (!GoodBelief(b, 3))
+      return Fail("planar belief not finite/positive at step " + std::to_string(k));
     if (b.measurements_rejected < 1) return Fail("the unknown beacon id was not rejected");
     used += b.measurements_used;
     const double e[2] = {b.mean[0] - truth[0], b.mean[1] - truth[1]};
@@ -257,12 +262,14 @@ int main(int argc, char** argv) {
   mcb_error err{};
   if (mode == "abi") {
     host.abi_version = MCB_PLUGIN_ABI_VERSION + 1;
-    if (init(&host, &registrar, &abi, &err) == MCB_OK) return Fail("a host of another ABI was accepted");
+    if (init(&host, &registrar, &abi, &err) == MCB_OK)
+      return Fail("a host of another ABI was accepted");
     if (abi != MCB_PLUGIN_ABI_VERSION) return Fail("plugin_abi_version not set");
     std::printf("refused: %s\n", err.message);
     return std::strstr(err.message, "version") != nullptr ? 0 : Fail("message names no version");
   }
-  if (init(&host, &registrar, &abi, &err) != MCB_OK) return Fail(std::string("init: ") + err.message);
+  if (init(&host, &registrar, &abi, &err) != MCB_OK)
+    return Fail(std::string("init: ") + err.message);
   if (registrar.defs.size() != 1) return Fail("expected one estimator");
   const mcb_estimator_def& def = registrar.defs[0];
   std::printf("registered %s (%u parameters)\n", def.type_name, def.param_count);
