@@ -33,6 +33,7 @@ target_link_libraries(mcb_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohm
 
 include(rail.cmake)
 include(planar.cmake)
+include(plugin.cmake)
 
 # Spec parsing, sweep expansion and the parallel Monte Carlo runner.
 add_library(mcb_runner STATIC
@@ -54,5 +55,5 @@ target_compile_definitions(mcb_runner PRIVATE MCB_VERSION="${PROJECT_VERSION}"
                                               MCB_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 
 add_library(mcb_engine INTERFACE)
-target_link_libraries(mcb_engine INTERFACE mcb_runner mcb_rail mcb_planar mcb_core)
+target_link_libraries(mcb_engine INTERFACE mcb_runner mcb_plugin mcb_rail mcb_planar mcb_core)
 add_library(mcb::engine ALIAS mcb_engine)
