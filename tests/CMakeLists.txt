@@ -11,6 +11,7 @@ mcb_add_test(mcb_core_tests
 
 include(rail.cmake)
 include(planar.cmake)
+include(plugins.cmake)
 include(runner.cmake)
 include(server.cmake)
 include(gate.cmake)
