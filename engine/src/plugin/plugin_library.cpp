@@ -30,8 +30,10 @@ FilterInfo ToFilterInfo(std::shared_ptr<const PluginEstimator> estimator) {
 Expected<LoadedPlugin> LoadPluginLibrary(const std::filesystem::path& path) {
   const std::string where = path.string();
   dlerror();  // clear any stale error
+  // A bare file name would make dlopen search the library path, not the current directory.
+  const std::string open_path = path.has_parent_path() ? where : "./" + where;
   // Never closed: see the header.
-  void* handle = dlopen(where.c_str(), RTLD_NOW | RTLD_LOCAL);
+  void* handle = dlopen(open_path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (handle == nullptr) {
     const char* why = dlerror();
     return BadPlugin(where, std::string("cannot load the plugin library: ") +

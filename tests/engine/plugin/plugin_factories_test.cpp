@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -164,6 +165,22 @@ TEST(PluginPlanarFactory, AWrongNumberOfParameterValuesFailsTheTrial) {
   auto made = MakePluginPlanarFactory(def, {0.5})(world.info, EstimatorStreams{&filter, &init, 0});
   EXPECT_EQ(made.estimator, nullptr);
   EXPECT_EQ(made.error, "odom-echo: create: 1 parameter values for its 4 parameters");
+}
+
+// The service tests' crash plugin really crashes, and at the step its parameter names.
+TEST(PluginPlanarFactoryDeathTest, SegvAtStepSegfaultsAtThatStep) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  auto def = TestEstimator("segv_at_step", "segv-at-step");
+  ASSERT_NE(def, nullptr);
+  PlanarWorld world;
+  Rng filter = MakeStream(1, 0, Purpose::kFilter), init = MakeStream(1, 0, Purpose::kInit);
+  auto made = MakePluginPlanarFactory(def, {2.0})(world.info, EstimatorStreams{&filter, &init, 0});
+  ASSERT_NE(made.estimator, nullptr) << made.error;
+  Belief b;
+  EXPECT_TRUE(made.estimator->Step(OdometryStep(0, nullptr, 0), &b).ok);
+  EXPECT_TRUE(made.estimator->Step(OdometryStep(1, nullptr, 0), &b).ok);
+  EXPECT_EXIT(made.estimator->Step(OdometryStep(2, nullptr, 0), &b),
+              testing::KilledBySignal(SIGSEGV), "");
 }
 
 // Hand-made estimators for the create() failure paths.

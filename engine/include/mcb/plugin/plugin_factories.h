@@ -8,6 +8,10 @@
 // calls the plugin's create(); the estimator it returns calls step() per step and destroy() on
 // destruction. Planar: beacons (and the occupancy grid as a 0/1 free-cell array) are converted
 // once per factory and shared by its estimators; the factory may be called from many threads.
+// Rail: the rail's ends given to the plugin (wall_x_m, end_x_m) are the motion model's
+// wall_stop_m and far_stop_m, as the built-in EKF bounds its belief; the sensors' summaries and
+// the motion gain / lag / q come from RailScenarioInfo::models (which must not be null).
+// The streams (EstimatorStreams) and the scenario info's pointees must outlive the estimator.
 // The grid is given in its own frame: when it is placed in the map frame (grid_in_map) only a
 // translation can be expressed, so a rotated grid's free cells are given as null (no map).
 //
