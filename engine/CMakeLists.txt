@@ -43,6 +43,7 @@ add_library(mcb_runner STATIC
   src/spec/sweep.cpp
   src/spec/sensitivity_design.cpp
   src/runner/filter_registry.cpp
+  src/runner/filter_listing.cpp
   src/runner/scenario_catalog.cpp
   src/runner/job_spec.cpp
   src/runner/monte_carlo.cpp

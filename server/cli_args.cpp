@@ -46,6 +46,7 @@ std::optional<Args> Args::Parse(int argc, char** argv, int first,
       return std::nullopt;
     }
     args.values_[spec->name] = spec->takes_value ? value : "1";
+    args.all_values_[spec->name].push_back(args.values_[spec->name]);
   }
   return args;
 }
@@ -53,6 +54,11 @@ std::optional<Args> Args::Parse(int argc, char** argv, int first,
 std::string Args::Get(const std::string& name, const std::string& fallback) const {
   auto it = values_.find(name);
   return it == values_.end() ? fallback : it->second;
+}
+
+std::vector<std::string> Args::GetAll(const std::string& name) const {
+  auto it = all_values_.find(name);
+  return it == all_values_.end() ? std::vector<std::string>() : it->second;
 }
 
 }  // namespace mcb::cli

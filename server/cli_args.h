@@ -23,10 +23,13 @@ class Args {
   const std::vector<std::string>& positionals() const { return positionals_; }
   bool Has(const std::string& name) const { return values_.count(name) > 0; }
   std::string Get(const std::string& name, const std::string& fallback = "") const;
+  // Every value of a repeatable option, in command-line order (Get() gives the last).
+  std::vector<std::string> GetAll(const std::string& name) const;
 
  private:
   std::vector<std::string> positionals_;
   std::map<std::string, std::string> values_;
+  std::map<std::string, std::vector<std::string>> all_values_;
 };
 
 // Exit codes shared by every subcommand.

@@ -1,10 +1,13 @@
 #include "cli_common.h"
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "mcb/plugin/plugin_library.h"
 
 namespace mcb::cli {
 
@@ -74,17 +77,39 @@ std::optional<ScenarioCatalog> LoadCatalog(std::string* error) {
 }
 
 std::optional<JobPlan> LoadPlan(const std::string& spec_path, const std::string& data_flag,
-                                std::string* error) {
+                                const FilterRegistry& filters, std::string* error) {
   auto text = ReadFile(spec_path, error);
   auto data = text ? LoadDataRoot(data_flag, error) : std::nullopt;
   auto catalog = data ? LoadCatalog(error) : std::nullopt;
   if (!catalog) return std::nullopt;
-  auto plan = PlanJob(*text, *data, *catalog);
+  DataCache cache;
+  auto plan = PlanJob(*text, *data, *catalog, JobLimits{}, cache, &filters);
   if (!plan.ok()) {
     *error = "bad spec " + spec_path + ": " + Describe(plan.error());
     return std::nullopt;
   }
   return std::move(*plan);
+}
+
+std::optional<FilterRegistry> LoadFilters(const std::vector<std::string>& dirs,
+                                          std::string* error) {
+  std::vector<std::filesystem::path> paths(dirs.begin(), dirs.end());
+  const char* env = std::getenv("MCBENCH_PLUGIN_PATH");
+  for (auto& p : SplitPluginPath(env != nullptr ? env : "")) paths.push_back(std::move(p));
+  FilterRegistry registry = FilterRegistry::BuiltIn();
+  if (paths.empty()) return registry;
+  auto plugins = LoadPluginDirs(paths);
+  if (!plugins.ok()) {
+    *error = "cannot load plugins: " + Describe(plugins.error());
+    return std::nullopt;
+  }
+  for (FilterInfo& info : FilterInfos(*plugins)) {
+    if (auto err = registry.Add(std::move(info))) {
+      *error = "cannot load plugins: " + Describe(*err);
+      return std::nullopt;
+    }
+  }
+  return registry;
 }
 
 }  // namespace mcb::cli

@@ -3,8 +3,10 @@
 // numeric options, loading the data root and scenario catalog with clear errors.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "mcb/core/data_root.h"
+#include "mcb/runner/filter_registry.h"
 #include "mcb/runner/job_spec.h"
 #include "mcb/runner/scenario_catalog.h"
 
@@ -22,6 +24,13 @@ std::optional<ScenarioCatalog> LoadCatalog(std::string* error);
 // Reads SPEC.json, finds the data root and the catalog, and plans the job. On failure *error is
 // the one-line message ("bad spec spec.json: /filter/particles: ...") and the exit code is 2.
 std::optional<JobPlan> LoadPlan(const std::string& spec_path, const std::string& data_flag,
-                                std::string* error);
+                                const FilterRegistry& filters, std::string* error);
+
+// The `--plugin-dir DIR` option (repeatable) that run, trace, serve and filters take.
+inline constexpr const char* kPluginDirOption = "plugin-dir";
+// The built-in filters plus the plugins in `dirs` and then in $MCBENCH_PLUGIN_PATH
+// (':'-separated). On failure *error names the library or directory and what is wrong.
+std::optional<FilterRegistry> LoadFilters(const std::vector<std::string>& dirs,
+                                          std::string* error);
 
 }  // namespace mcb::cli

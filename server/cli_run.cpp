@@ -77,11 +77,13 @@ bool ParseShard(const std::string& value, RunOptions* options, std::string* erro
 int RunCommand(int argc, char** argv, int first) {
   std::string error;
   auto args = Args::Parse(argc, argv, first,
-                          {{"output", 'o'}, {"csv"}, {"data"}, {"threads"}, {"shard"}, {"quiet", 'q', false}},
+                          {{"output", 'o'}, {"csv"}, {"data"}, {"threads"}, {"shard"}, {"quiet", 'q', false},
+                           {kPluginDirOption}},
                           &error);
   if (!args || args->positionals().size() != 1) {
     std::fprintf(stderr, "mcbench run: %s\nusage: mcbench run SPEC.json [-o result.json] [--csv "
-                         "trials.csv] [--data ROOT] [--threads N] [--shard K/N] [--quiet]\n",
+                         "trials.csv] [--data ROOT] [--threads N] [--shard K/N] [--plugin-dir DIR]... "
+                         "[--quiet]\n",
                  args ? "expected exactly one SPEC.json" : error.c_str());
     return kExitBadInput;
   }
@@ -98,7 +100,9 @@ int RunCommand(int argc, char** argv, int first) {
     std::fprintf(stderr, "mcbench run: %s\n", error.c_str());
     return kExitBadInput;
   }
-  auto plan = LoadPlan(args->positionals()[0], args->Get("data"), &error);
+  auto filters = LoadFilters(args->GetAll(kPluginDirOption), &error);
+  auto plan = filters ? LoadPlan(args->positionals()[0], args->Get("data"), *filters, &error)
+                      : std::nullopt;
   if (!plan) {
     std::fprintf(stderr, "mcbench run: %s\n", error.c_str());
     return kExitBadInput;

@@ -10,10 +10,10 @@ namespace mcb::cli {
 
 int TraceCommand(int argc, char** argv, int first) {
   std::string error;
-  auto args = Args::Parse(argc, argv, first, {{"trial"}, {"point"}, {"output", 'o'}, {"data"}}, &error);
+  auto args = Args::Parse(argc, argv, first, {{"trial"}, {"point"}, {"output", 'o'}, {"data"}, {kPluginDirOption}}, &error);
   if (!args || args->positionals().size() != 1 || !args->Has("trial") || !args->Has("output")) {
     std::fprintf(stderr, "mcbench trace: %s\nusage: mcbench trace SPEC.json --trial K [--point P] "
-                         "-o trace.csv [--data ROOT]\n",
+                         "-o trace.csv [--data ROOT] [--plugin-dir DIR]...\n",
                  !args ? error.c_str()
                        : args->positionals().size() != 1 ? "expected exactly one SPEC.json"
                                                          : "--trial and -o are required");
@@ -21,7 +21,9 @@ int TraceCommand(int argc, char** argv, int first) {
   }
   auto trial = ParseIntOption("trial", args->Get("trial"), 0, (1LL << 62), &error);
   auto point = trial ? ParseIntOption("point", args->Get("point", "0"), 0, (1LL << 62), &error) : std::nullopt;
-  auto plan = point ? LoadPlan(args->positionals()[0], args->Get("data"), &error) : std::nullopt;
+  auto filters = point ? LoadFilters(args->GetAll(kPluginDirOption), &error) : std::nullopt;
+  auto plan = filters ? LoadPlan(args->positionals()[0], args->Get("data"), *filters, &error)
+                      : std::nullopt;
   if (!plan) {
     std::fprintf(stderr, "mcbench trace: %s\n", error.c_str());
     return kExitBadInput;

@@ -13,7 +13,7 @@ constexpr const char* kUsage =
     "\n"
     "commands:\n"
     "  run SPEC.json [-o result.json] [--csv trials.csv] [--data ROOT] [--threads N]\n"
-    "      [--shard K/N]       run a job locally (or shard K of N); summary table on stdout\n"
+    "      [--shard K/N] [--plugin-dir DIR]...  run a job locally (or shard K of N); summary table on stdout\n"
     "  trace SPEC.json --trial K [--point P] -o trace.csv\n"
     "                          per-step truth, estimate, covariance of one trial\n"
     "  merge PART.json... -o result.json\n"
@@ -21,6 +21,8 @@ constexpr const char* kUsage =
     "  calibrate [--data ROOT] [-o models.json]\n"
     "                          fit the rail sensor and motion models; print a report\n"
     "  scenarios [--json]      list the bundled scenarios\n"
+    "  filters [--json | --markdown] [--plugin-dir DIR]...\n"
+    "                          list every estimator (built-in and plugins) and its parameters\n"
     "  gate --baseline B.json --current C.json [--tolerance M=5%]...  compare results; exit 1 on a regression\n"
     "  serve [--host H] [--port P] [--db PATH] [--token T] [--data ROOT] ...\n"
     "                          the HTTP service (`mcbench serve --help` for every option)\n"
@@ -44,6 +46,7 @@ int main(int argc, char** argv) {
   if (command == "trace") return TraceCommand(argc, argv, 2);
   if (command == "merge") return MergeCommand(argc, argv, 2);
   if (command == "gate") return GateCommand(argc, argv, 2);
+  if (command == "filters") return FiltersCommand(argc, argv, 2);
   std::fprintf(stderr, "mcbench: unknown command '%s'\n\n%s", command.c_str(), kUsage);
   return kExitBadInput;
 }

@@ -106,7 +106,7 @@ Expected<JobPlan> PlanJob(std::string_view spec_text, const DataRoot& data,
 
 Expected<JobPlan> PlanJob(std::string_view spec_text, const DataRoot& data,
                           const ScenarioCatalog& catalog, const JobLimits& limits,
-                          DataCache& cache) {
+                          DataCache& cache, const FilterRegistry* filters) {
   if (spec_text.size() > limits.max_spec_bytes) {
     return InputError{"", "spec is " + std::to_string(spec_text.size()) + " bytes; the limit is " +
                               std::to_string(limits.max_spec_bytes), "too_large"};
@@ -182,7 +182,7 @@ Expected<JobPlan> PlanJob(std::string_view spec_text, const DataRoot& data,
   plan.sweep_method = points->method;
   plan.design = points->design;
 
-  const BuildContext ctx{data, cache};
+  const BuildContext ctx{data, cache, filters};
   plan.has_truth = true;
   for (const SweepPoint& p : points->points) {
     auto runner = BuildPoint(p.scenario, p.filter, ctx);

@@ -23,6 +23,7 @@
 #include "mcb/core/data_cache.h"
 #include "mcb/core/data_root.h"
 #include "mcb/core/input_error.h"
+#include "mcb/runner/filter_registry.h"
 #include "mcb/runner/scenario_catalog.h"
 #include "mcb/runner/sweep_design.h"
 #include "mcb/runner/trial.h"
@@ -66,10 +67,11 @@ Expected<SweepDesign> DesignOf(std::string_view spec_json);
 
 Expected<JobPlan> PlanJob(std::string_view spec_text, const DataRoot& data,
                           const ScenarioCatalog& catalog, const JobLimits& limits = {});
-// The same, reusing `cache` across calls: a long-lived caller (the HTTP service) plans many
+// The same, reusing `cache` across calls, with the filter types of `filters` (null: the built-in
+// filters only; plugins are added by the caller, plugin/plugin_library.h): a long-lived caller (the HTTP service) plans many
 // jobs over the same files and fits each model once. Cache keys name their inputs completely.
 Expected<JobPlan> PlanJob(std::string_view spec_text, const DataRoot& data,
                           const ScenarioCatalog& catalog, const JobLimits& limits,
-                          DataCache& cache);
+                          DataCache& cache, const FilterRegistry* filters = nullptr);
 
 }  // namespace mcb
