@@ -26,8 +26,13 @@ std::optional<InputError> CheckPath(const std::string& path, const std::string& 
   return std::nullopt;
 }
 
-// Sets a dotted path below the scenario or filter object, creating objects on the way.
+// Sets a dotted path below the scenario or filter object, creating objects on the way; the
+// bare path "filter" or "scenario" replaces that whole object.
 std::optional<InputError> SetPath(SweepPoint* p, const Parameter& param, const json& value) {
+  if (param.path == "filter" || param.path == "scenario") {
+    (param.path == "filter" ? p->filter : p->scenario) = value;
+    return std::nullopt;
+  }
   const bool is_filter = param.path.rfind("filter.", 0) == 0;
   json* node = is_filter ? &p->filter : &p->scenario;
   std::string rest = param.path.substr(is_filter ? 7 : 9);
@@ -178,16 +183,25 @@ Expected<SweepExpansion> ExpandSweep(const json& spec, const json& scenario, con
       const json& pt = (*points)[i];
       const std::string where = "/sweep/points/" + std::to_string(i);
       if (!pt.is_object()) return InputError{where, "expected an object of {\"path\": value}"};
+      // Keys come sorted, so a whole "filter" (or "scenario") is set before the dotted paths
+      // below it: {"filter": {...}, "filter.particles": 100} replaces, then sets.
       std::vector<std::pair<const Parameter*, json>> values;
       for (const auto& [path, value] : pt.items()) {
         Parameter p;
         p.path = path;
         p.pointer = where + "/" + path;
-        if (auto err = CheckPath(path, p.pointer)) return *err;
+        if (path == "filter" || path == "scenario") {
+          if (!value.is_object())
+            return InputError{p.pointer, "expected a whole " + path + " object (it replaces the spec's " + path +
+                                             " for this point), got " + JsonTypeName(value)};
+        } else if (auto err = CheckPath(path, p.pointer)) {
+          return *err;
+        }
         params.push_back(p);
         values.emplace_back(&params.back(), value);
       }
       if (auto err = add_point(std::move(values))) return *err;
+      out.points.back().origin = where;
     }
     return finish();
   }

@@ -14,9 +14,12 @@
 namespace mcb {
 
 struct SweepPoint {
-  std::vector<std::pair<std::string, std::string>> params;  // dotted path -> JSON value text
+  // Dotted path -> JSON value text. A `list` point may also set the bare path "filter" or
+  // "scenario" to a whole object, which replaces the spec's for that point (value: the object).
+  std::vector<std::pair<std::string, std::string>> params;
   nlohmann::json scenario;
   nlohmann::json filter;
+  std::string origin = "";  // "/sweep/points/<i>" for a `list` point, else empty
 };
 
 struct SweepExpansion {

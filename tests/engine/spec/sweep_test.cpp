@@ -25,6 +25,31 @@ TEST(Sweep, NoSweepIsOnePointWithTheSpecAsIs) {
   EXPECT_EQ(e->points[0].filter, kFilter);
 }
 
+TEST(Sweep, ListPointMayReplaceTheWholeFilterOrScenarioBesideDottedPaths) {
+  auto e = Expand(R"({"method": "list", "points": [{"filter.particles": 300},
+      {"filter": {"type": "ekf", "gate_nis": 9}},
+      {"filter": {"type": "particle"}, "filter.particles": 50, "scenario": {"robot": "planar"}}]})");
+  ASSERT_TRUE(e.ok()) << Describe(e.error());
+  ASSERT_EQ(e->points.size(), 3u);
+  EXPECT_EQ(e->points[0].filter, json::parse(R"({"type": "particle", "particles": 300})"));
+  EXPECT_EQ(e->points[1].filter, json::parse(R"({"type": "ekf", "gate_nis": 9})"));  // nothing of the base
+  EXPECT_EQ(e->points[1].scenario, kScenario);
+  ASSERT_EQ(e->points[1].params.size(), 1u);
+  EXPECT_EQ(e->points[1].params[0].first, "filter");
+  EXPECT_EQ(json::parse(e->points[1].params[0].second), e->points[1].filter);
+  EXPECT_EQ(e->points[1].origin, "/sweep/points/1");
+  // The whole object first, then the dotted path below it.
+  EXPECT_EQ(e->points[2].filter, json::parse(R"({"type": "particle", "particles": 50})"));
+  EXPECT_EQ(e->points[2].scenario, json::parse(R"({"robot": "planar"})"));
+}
+
+TEST(Sweep, ListPointWholeFilterMustBeAnObject) {
+  auto e = Expand(R"({"method": "list", "points": [{"filter": ["ekf"]}]})");
+  ASSERT_FALSE(e.ok());
+  EXPECT_EQ(e.error().where, "/sweep/points/0/filter");
+  EXPECT_NE(e.error().message.find("whole filter object"), std::string::npos) << e.error().message;
+}
+
 TEST(Sweep, GridIsTheCartesianProductFirstParameterSlowest) {
   auto e = Expand(R"({"method": "grid", "parameters": {
       "filter.particles": {"values": [100, 1000]},
