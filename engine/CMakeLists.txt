@@ -27,6 +27,7 @@ add_library(mcb_core STATIC
   src/stats/summary.cpp
   src/stats/chi_square.cpp
   src/stats/trial_metrics.cpp
+  src/stats/metric_table.cpp
 )
 mcb_engine_component(mcb_core)
 target_link_libraries(mcb_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)

@@ -31,6 +31,7 @@ add_executable(mcbench
   cli_trace.cpp
   cli_merge.cpp
   cli_gate.cpp
+  cli_metrics.cpp
 )
 target_link_libraries(mcbench PRIVATE mcb_server mcb::engine nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(mcbench PRIVATE ${PROJECT_SOURCE_DIR}/server ${PROJECT_SOURCE_DIR}/engine/src)

@@ -10,6 +10,7 @@ int ServeCommand(int argc, char** argv, int first);      // cli_serve.cpp
 int TraceCommand(int argc, char** argv, int first);      // cli_trace.cpp
 int MergeCommand(int argc, char** argv, int first);      // cli_merge.cpp
 int GateCommand(int argc, char** argv, int first);       // cli_gate.cpp
+int MetricsCommand(int argc, char** argv, int first);    // cli_metrics.cpp
 
 class Args;
 // `mcbench calibrate --robot planar`: the planar run's fitted values (cli_planar_report.cpp).

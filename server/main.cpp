@@ -22,6 +22,8 @@ constexpr const char* kUsage =
     "                          fit the rail sensor and motion models; print a report\n"
     "  scenarios [--json]      list the bundled scenarios\n"
     "  gate --baseline B.json --current C.json [--tolerance M=5%]...  compare results; exit 1 on a regression\n"
+    "  metrics [--json | --markdown]\n"
+    "                          the metrics: unit, better direction, default gate tolerance\n"
     "  serve [--host H] [--port P] [--db PATH] [--token T] [--data ROOT] ...\n"
     "                          the HTTP service (`mcbench serve --help` for every option)\n"
     "\n"
@@ -44,6 +46,7 @@ int main(int argc, char** argv) {
   if (command == "trace") return TraceCommand(argc, argv, 2);
   if (command == "merge") return MergeCommand(argc, argv, 2);
   if (command == "gate") return GateCommand(argc, argv, 2);
+  if (command == "metrics") return MetricsCommand(argc, argv, 2);
   std::fprintf(stderr, "mcbench: unknown command '%s'\n\n%s", command.c_str(), kUsage);
   return kExitBadInput;
 }

@@ -7,6 +7,7 @@ mcb_add_test(mcb_core_tests
   engine/spec/field_reader_test.cpp
   engine/stats/summary_test.cpp
   engine/stats/trial_metrics_test.cpp
+  engine/stats/metric_table_test.cpp
 )
 
 include(rail.cmake)

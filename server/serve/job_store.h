@@ -58,7 +58,7 @@ struct TrialRow {
   std::string job_id;
   std::int64_t point = 0;
   std::int64_t trial = 0;
-  std::string outcome_json;  // TrialOutcomeToJson
+  std::string outcome_json;  // TrialOutcomeToJson: metrics by name (store_schema.h, version 3)
 };
 
 class JobStore {

@@ -40,6 +40,22 @@ ALTER TABLE jobs ADD COLUMN idempotency_key TEXT;
 CREATE UNIQUE INDEX jobs_idempotency_key ON jobs(idempotency_key) WHERE idempotency_key IS NOT NULL;
 CREATE INDEX jobs_status_seq ON jobs(status, seq);
 )sql",
+    // 3: trial outcomes name their metrics. The names are those of schema versions 1-2, in
+    // their positional order (frozen here: never the current metric table). `->` keeps each
+    // number's JSON text, so values stay bit-exact (json_each's value is rounded to 15 digits).
+    R"sql(
+UPDATE trials SET outcome = json_set(json_remove(outcome, '$.m'), '$.metrics', json((
+  SELECT json_group_object(n.column2, json(trials.outcome -> ('$.m[' || e.key || ']')))
+  FROM json_each(trials.outcome, '$.m') AS e
+  JOIN (VALUES (0, 'position_rmse'), (1, 'position_mae'), (2, 'position_p95'), (3, 'position_max'),
+               (4, 'heading_rmse'), (5, 'nees_mean'), (6, 'nees_in95'), (7, 'nis_mean'), (8, 'lost'),
+               (9, 'converged_step'), (10, 'resamples'), (11, 'ess_mean'), (12, 'rejected_fraction')) AS n
+    ON n.column1 = e.key
+  WHERE e.type IN ('integer', 'real'))))
+WHERE CASE WHEN json_valid(outcome)
+           THEN json_type(outcome, '$.m') = 'array' AND json_array_length(outcome, '$.m') = 13
+           ELSE 0 END;
+)sql",
 };
 
 }  // namespace

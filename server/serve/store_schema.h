@@ -7,13 +7,18 @@
 //   1  jobs (one row per submitted job: spec, status, timestamps, progress, result) and
 //      trials (one row per finished (job, point, trial): the outcome as JSON, exact).
 //   2  jobs.idempotency_key (unique when set) and an index for listing by status.
+//   3  trials.outcome names its metrics: {"metrics": {NAME: value, ...}, ...} instead of the
+//      positional array "m" (TrialOutcomeToJson), so a build that adds a metric reuses stored
+//      trials (the new metric is absent for them) instead of running them again. Rows in the
+//      old form with the 13 metrics of versions 1-2 are rewritten by name, numbers kept as
+//      their exact text; other rows are left as they are (unreadable: their trials run again).
 #include <string>
 
 #include "serve/sqlite_db.h"
 
 namespace mcb::serve {
 
-inline constexpr int kSchemaVersion = 2;
+inline constexpr int kSchemaVersion = 3;
 
 // PRAGMA user_version: 0 for a new, empty database.
 int SchemaVersion(const Db& db);

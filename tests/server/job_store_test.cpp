@@ -4,9 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cmath>
 #include <set>
 #include <thread>
+#include <nlohmann/json.hpp>
 
+#include "mcb/runner/result_json.h"
+#include "mcb/runner/trial.h"
 #include "server_test_support.h"
 #include "serve/event_log.h"
 #include "serve/json_codec.h"
@@ -68,6 +73,87 @@ TEST(StoreMigration, MigratesAVersionOneDatabaseAndKeepsItsJobsAndTrials) {
   EXPECT_EQ(store->FindByIdempotencyKey("key-1")->id, fresh->id);
   auto db = Db::Open(path, &error);
   EXPECT_EQ(SchemaVersion(*db), kSchemaVersion);
+}
+
+// Bit-exact equality, NaN equal to NaN.
+void ExpectSameMetrics(const TrialOutcome& got, const TrialOutcome& want) {
+  for (int i = 0; i < kMetricCount; ++i)
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(got.metrics[i]), std::bit_cast<std::uint64_t>(want.metrics[i]))
+        << MetricName(static_cast<Metric>(i));
+}
+
+TrialOutcome SomeOutcome() {
+  TrialOutcome o;
+  for (int i = 0; i < kMetricCount; ++i) o.metrics[i] = (i + 1) / 7.0 + 1e-17 * i;  // full 17 digits
+  o.metrics[static_cast<int>(Metric::kHeadingRmse)] = kNaN;
+  o.steps = 12;
+  return o;
+}
+
+TEST(StoreMigration, VersionThreeRewritesPositionalTrialOutcomesByNameBitExactly) {
+  TempDir dir;
+  const std::string path = (dir.path() / "v2.db").string();
+  const TrialOutcome want = SomeOutcome();
+  std::string error;
+  {
+    auto db = Db::Open(path, &error);
+    ASSERT_TRUE(db.has_value()) << error;
+    ASSERT_TRUE(MigrateSchema(*db, 2, &error)) << error;
+    nlohmann::json m = nlohmann::json::array();  // the positional form of versions 1-2
+    for (double v : want.metrics) m.push_back(std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr));
+    const std::string old = nlohmann::json{{"m", m}, {"lost", false}, {"diverged", false}, {"steps", 12},
+                                           {"particle_steps", 0}, {"wall_s", 0.5}}.dump();
+    Statement st = db->Prepare("INSERT INTO trials VALUES ('j', 0, ?, ?)");
+    st.Bind(1, std::int64_t{0}).Bind(2, std::string_view(old));
+    ASSERT_FALSE(st.Step());
+    Statement short_row = db->Prepare("INSERT INTO trials VALUES ('j', 0, 1, '{\"m\":[1,2]}')");
+    ASSERT_FALSE(short_row.Step());
+  }
+  auto store = JobStore::Open(path, &error);
+  ASSERT_NE(store, nullptr) << error;
+  const auto rows = store->LoadTrials("j");
+  ASSERT_EQ(rows.size(), 2u);
+  auto got = TrialOutcomeFromJson(rows.at({0, 0}));
+  ASSERT_TRUE(got.ok()) << rows.at({0, 0});
+  ExpectSameMetrics(*got, want);
+  EXPECT_EQ(got->steps, 12u);
+  EXPECT_EQ(got->wall_s, 0.5);
+  EXPECT_FALSE(TrialOutcomeFromJson(rows.at({0, 1})).ok()) << "not 13 metrics: left alone, run again";
+}
+
+TEST(TrialCodec, RoundTripsEveryMetricBitExactlyAndLeavesNaNsOut) {
+  const TrialOutcome want = SomeOutcome();
+  const std::string text = TrialOutcomeToJson(want);
+  EXPECT_NE(text.find("\"position_rmse\":"), std::string::npos) << text;
+  EXPECT_EQ(text.find("heading_rmse"), std::string::npos) << text;
+  auto got = TrialOutcomeFromJson(text);
+  ASSERT_TRUE(got.ok());
+  ExpectSameMetrics(*got, want);
+}
+
+TEST(TrialCodec, ATrialStoredWithFewerMetricsIsReusedWithTheMissingOneAbsent) {
+  TempDir dir;
+  const std::string path = (dir.path() / "a.db").string();
+  const TrialOutcome full = SomeOutcome();
+  std::string error;
+  std::string job_id;
+  {
+    auto store = JobStore::Open(path, &error);
+    bool existed = false;
+    job_id = store->Insert(MakeJob("a"), &existed, &error)->id;
+    // As an older build without rejected_fraction (and with a metric since retired) stored it.
+    auto doc = nlohmann::json::parse(TrialOutcomeToJson(full));
+    doc["metrics"].erase("rejected_fraction");
+    doc["metrics"]["retired_metric"] = 3.5;
+    ASSERT_TRUE(store->AppendTrials({{job_id, 0, 0, doc.dump()}}, &error)) << error;
+  }
+  auto store = JobStore::Open(path, &error);
+  ASSERT_NE(store, nullptr) << error;
+  auto got = TrialOutcomeFromJson(store->LoadTrials(job_id).at({0, 0}));
+  ASSERT_TRUE(got.ok());
+  TrialOutcome want = full;
+  want.metrics[static_cast<int>(Metric::kRejectedFraction)] = kNaN;
+  ExpectSameMetrics(*got, want);
 }
 
 TEST(StoreMigration, RefusesADatabaseFromANewerVersion) {

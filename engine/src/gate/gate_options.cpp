@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
+#include "mcb/stats/metric_table.h"
 #include "spec/field_reader.h"
 
 namespace mcb::gate {
@@ -39,27 +40,20 @@ const GateMetric* GateOptions::Find(std::string_view name) const {
 }
 
 GateOptions DefaultGateOptions() {
-  const Tolerance five{0.05, true};
   GateOptions o;
-  o.metrics = {
-      {"position_rmse", Direction::kLowerIsBetter, five, false},
-      {"position_mae", Direction::kLowerIsBetter, five, false},
-      {"position_p95", Direction::kLowerIsBetter, five, false},
-      {"position_max", Direction::kLowerIsBetter, five, false},
-      {"heading_rmse", Direction::kLowerIsBetter, five, false},
-      {"nees_mean", Direction::kCloserToOneIsBetter, {0.1, false}, false},
-      {"nees_in95", Direction::kHigherIsBetter, {0.02, false}, false},
-      {"nis_mean", Direction::kCloserToOneIsBetter, {0.1, false}, false},
-      {"lost", Direction::kLowerIsBetter, {0.02, false}, false},
-      {"converged_step", Direction::kLowerIsBetter, {0.10, true}, false},
-      {"resamples", Direction::kInformational, {}, false},
-      {"ess_mean", Direction::kInformational, {}, false},
-      {"rejected_fraction", Direction::kInformational, {}, false},
-      {"diverged", Direction::kLowerIsBetter, {0.0, false}, false},
-      {"errors", Direction::kLowerIsBetter, {0.0, false}, false},
-      {"trials_per_s", Direction::kHigherIsBetter, {0.25, true}, true},
-      {"particle_steps_per_s", Direction::kHigherIsBetter, {0.25, true}, true},
-  };
+  for (const MetricInfo& m : MetricTable()) {
+    GateMetric g;
+    g.name = std::string(m.name);
+    switch (m.better) {
+      case Better::kLower: g.direction = Direction::kLowerIsBetter; break;
+      case Better::kHigher: g.direction = Direction::kHigherIsBetter; break;
+      case Better::kCloserToOne: g.direction = Direction::kCloserToOneIsBetter; break;
+      case Better::kInformational: g.direction = Direction::kInformational; break;
+    }
+    if (m.better != Better::kInformational) g.tolerance = Tolerance{m.tolerance, m.relative};
+    g.timing = m.kind == MetricKind::kTiming;
+    o.metrics.push_back(std::move(g));
+  }
   return o;
 }
 

@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "mcb/core/random.h"
+#include "mcb/stats/metric_table.h"
 #include "spec/field_reader.h"
 #include "spec/point_builder.h"
 #include "spec/sweep.h"
@@ -72,14 +73,24 @@ Expected<TrialRunnerPtr> BuildPoint(const json& scenario, const json& filter,
   return InputError{"/scenario/robot", msg};
 }
 
-// An error inside a swept field is reported at the sweep parameter that set it.
+// An error inside a swept field is reported at the sweep parameter that set it; one inside a
+// whole filter or scenario a `list` point gave, at that point's object (/sweep/points/1/filter/..).
 InputError AttributeToSweep(InputError err, const SweepPoint& point) {
   for (const auto& [path, value] : point.params) {
+    if (path == "filter" || path == "scenario") continue;  // after the dotted paths below
     std::string pointer = "/" + path;
     std::replace(pointer.begin(), pointer.end(), '.', '/');
     if (err.where == pointer || err.where.rfind(pointer + "/", 0) == 0) {
       err.message = "swept value " + value + " of \"" + path + "\": " + err.message;
       err.where = "/sweep/parameters/" + path;
+      return err;
+    }
+  }
+  for (const auto& [path, value] : point.params) {
+    const std::string pointer = "/" + path;
+    if (path != "filter" && path != "scenario") continue;
+    if (err.where == pointer || err.where.rfind(pointer + "/", 0) == 0) {
+      err.where = point.origin + err.where;
       return err;
     }
   }
@@ -142,15 +153,19 @@ Expected<JobPlan> PlanJob(std::string_view spec_text, const DataRoot& data,
     for (int m = 0; m < kMetricCount; ++m) plan.metrics.push_back(static_cast<Metric>(m));
   } else {
     std::vector<std::string> all;
-    for (int m = 0; m < kMetricCount; ++m) all.emplace_back(MetricName(static_cast<Metric>(m)));
+    for (const MetricInfo& info : MetricTable())
+      if (info.kind == MetricKind::kTrial) all.emplace_back(info.name);
     for (std::size_t i = 0; i < metric_names.size(); ++i) {
-      const Metric m = MetricFromName(metric_names[i]);
-      if (m == Metric::kCount) {
+      const MetricInfo* info = FindMetricInfo(metric_names[i]);
+      if (info == nullptr || info->kind != MetricKind::kTrial) {
         std::string msg = "unknown metric \"" + metric_names[i] + "\"";
-        if (auto near = ClosestMatch(metric_names[i], all); !near.empty())
+        if (info != nullptr)
+          msg = "\"" + metric_names[i] + "\" is not a per-trial metric (results report it under failures or timing)";
+        else if (auto near = ClosestMatch(metric_names[i], all); !near.empty())
           msg += " (did you mean \"" + near + "\"?)";
         return InputError{"/metrics/" + std::to_string(i), msg};
       }
+      const Metric m = info->id;
       if (std::find(plan.metrics.begin(), plan.metrics.end(), m) == plan.metrics.end())
         plan.metrics.push_back(m);
     }

@@ -222,9 +222,10 @@ Expected<JobResult> MergeShards(std::vector<JobResult> shards) {
 
 std::string TrialOutcomeToJson(const TrialOutcome& o) {
   json j;
-  json m = json::array();
-  for (double v : o.metrics) m.push_back(std::isfinite(v) ? json(v) : json(nullptr));
-  j["m"] = std::move(m);
+  json m = json::object();
+  for (int i = 0; i < kMetricCount; ++i)
+    if (std::isfinite(o.metrics[i])) m[std::string(MetricName(static_cast<Metric>(i)))] = o.metrics[i];
+  j["metrics"] = std::move(m);
   j["lost"] = o.lost;
   j["diverged"] = o.diverged;
   if (o.error) j["error"] = o.error_message;
@@ -236,11 +237,14 @@ std::string TrialOutcomeToJson(const TrialOutcome& o) {
 
 Expected<TrialOutcome> TrialOutcomeFromJson(std::string_view text) {
   json j = json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object() || !j.contains("m") || !j["m"].is_array() ||
-      j["m"].size() != kMetricCount)
+  if (j.is_discarded() || !j.is_object() || !j.contains("metrics") || !j["metrics"].is_object())
     return InputError{"trial", "not a stored trial outcome", "bad_result"};
-  TrialOutcome o;
-  for (int i = 0; i < kMetricCount; ++i) o.metrics[i] = j["m"][i].is_number() ? j["m"][i].get<double>() : kNaN;
+  TrialOutcome o;  // every metric NaN until read
+  for (const auto& [name, value] : j["metrics"].items()) {
+    const Metric m = MetricFromName(name);
+    if (m == Metric::kCount || !value.is_number()) continue;  // a metric this build no longer has
+    o.metrics[static_cast<int>(m)] = value.get<double>();
+  }
   o.lost = j.value("lost", false);
   o.diverged = j.value("diverged", false);
   if (j.contains("error")) {

@@ -8,15 +8,11 @@
 
 #include "mcb/runner/trial.h"
 #include "mcb/stats/chi_square.h"
+#include "mcb/stats/metric_table.h"
 #include "mcb/stats/summary.h"
 
 namespace mcb {
 namespace {
-
-constexpr std::string_view kNames[kMetricCount] = {
-    "position_rmse", "position_mae", "position_p95", "position_max", "heading_rmse",
-    "nees_mean",     "nees_in95",    "nis_mean",     "lost",         "converged_step",
-    "resamples",     "ess_mean",     "rejected_fraction"};
 
 // Two-sided 95% chi-square bounds for dof 1..6, computed once (pure function of dof).
 struct Chi2Bounds {
@@ -35,12 +31,11 @@ const Chi2Bounds& Bounds() {
 
 }  // namespace
 
-std::string_view MetricName(Metric m) { return kNames[static_cast<int>(m)]; }
+std::string_view MetricName(Metric m) { return InfoOf(m).name; }
 
 Metric MetricFromName(std::string_view name) {
-  for (int i = 0; i < kMetricCount; ++i)
-    if (kNames[i] == name) return static_cast<Metric>(i);
-  return Metric::kCount;
+  const MetricInfo* info = FindMetricInfo(name);
+  return info == nullptr ? Metric::kCount : info->id;  // kCount for the non-trial metrics too
 }
 
 TrialOutcome::TrialOutcome() { metrics.fill(kNaN); }

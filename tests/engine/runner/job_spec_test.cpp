@@ -5,8 +5,12 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "mcb/runner/comparison.h"
+#include "mcb/runner/monte_carlo.h"
+#include "mcb/runner/result_json.h"
 #include "support/plan_fixture.h"
 
 namespace mcb {
@@ -110,6 +114,49 @@ TEST_F(JobSpecTest, EveryBundledJobSpecPlans) {
     ++n;
   }
   EXPECT_GE(n, 5);
+}
+
+constexpr const char* kParticleOrEkf = R"({"version": 1, "scenario": "lab-sim", "trials": 2, "seed": 3,
+    "filter": {"type": "particle", "particles": 100},
+    "sweep": {"method": "list", "points": [{"filter.particles": 150}, %s]}})";
+
+std::string WithPoint(const std::string& point) {
+  std::string spec = kParticleOrEkf;
+  spec.replace(spec.find("%s"), 2, point);
+  return spec;
+}
+
+TEST_F(JobSpecTest, ListPointGivingAWholeFilterSwitchesTheFilterTypeAndIsPairedWithTheReference) {
+  auto plan = TryPlan(WithPoint(R"({"filter": {"type": "ekf", "gate_nis": 9}})"));
+  ASSERT_TRUE(plan.ok()) << Describe(plan.error());
+  ASSERT_EQ(plan->points.size(), 2u);
+  using Params = std::vector<std::pair<std::string, std::string>>;
+  EXPECT_EQ(plan->points[1].params, (Params{{"filter", R"({"gate_nis":9,"type":"ekf"})"}}));
+  EXPECT_EQ(nlohmann::json::parse(plan->points[1].filter_json)["type"], "ekf");
+  RunOptions options;
+  options.threads = 2;
+  const JobResult result = RunJob(*plan, options);
+  ASSERT_EQ(result.points.size(), 2u);
+  for (const auto& p : result.points) {
+    ASSERT_EQ(p.outcomes.size(), 2u);
+    for (const auto& o : p.outcomes) EXPECT_TRUE(std::isfinite(o.Get(Metric::kPositionRmse)));
+  }
+  EXPECT_TRUE(std::isfinite(result.points[0].outcomes[0].Get(Metric::kResamples)));   // particle filter
+  EXPECT_TRUE(std::isnan(result.points[1].outcomes[0].Get(Metric::kResamples)));      // EKF
+  EXPECT_EQ(Paired(result.points[1], result.points[0], Metric::kPositionRmse).n, 2u);
+  const auto doc = nlohmann::json::parse(ResultToJson(result));
+  EXPECT_EQ(doc["points"][1]["params"]["filter"]["type"], "ekf");
+  EXPECT_EQ(doc["points"][1]["params"]["filter"]["gate_nis"], 9);
+  EXPECT_TRUE(doc["points"][1]["paired"].contains("position_rmse"));
+}
+
+TEST_F(JobSpecTest, ABadFilterInsideAListPointIsNamedAtThatPointsFilter) {
+  InputError e = Fails(WithPoint(R"({"filter": {"type": "ekf", "gate_nis": -1}})"));
+  EXPECT_EQ(e.where, "/sweep/points/1/filter/gate_nis") << Describe(e);
+  e = Fails(WithPoint(R"({"filter": {"type": "ekf", "particles": 100}})"));  // a particle field
+  EXPECT_EQ(e.where, "/sweep/points/1/filter/particles") << Describe(e);
+  e = Fails(WithPoint(R"({"filter": "ekf"})"));
+  EXPECT_EQ(e.where, "/sweep/points/1/filter") << Describe(e);
 }
 
 }  // namespace

@@ -3,17 +3,10 @@
 // a regression: each metric's direction and tolerance, with documented defaults that the command
 // line (`--tolerance METRIC=5%`, `--tolerance METRIC=0.002`) and a JSON gate file override.
 //
-// Default directions and tolerances (a relative tolerance is a fraction of the baseline's value,
-// or of its distance from 1 for the NEES/NIS means; an absolute one is in the metric's units):
-//   position_rmse, position_mae, position_p95, position_max (m)  lower is better      5%
-//   heading_rmse (rad)                                           lower is better      5%
-//   lost (fraction of trials)                                    lower is better      0.02
-//   nees_mean, nis_mean (per degree of freedom)                  closer to 1 better   0.1
-//   nees_in95 (fraction of steps inside the 95% band)            higher is better     0.02
-//   converged_step (steps)                                       lower is better      10%
-//   diverged, errors (fraction of trials)                        lower is better      0
-//   resamples, ess_mean, rejected_fraction                       informational (never fail)
-//   trials_per_s, particle_steps_per_s (timing)                  higher is better     25%
+// Default directions and tolerances: the metric table (mcb/stats/metric_table.h; `mcbench
+// metrics` prints it, README "CI gate" shows it). A relative tolerance is a fraction of the
+// baseline's value, or of its distance from 1 for the NEES/NIS means; an absolute one is in the
+// metric's units. Informational metrics never fail.
 // Timing regressions warn; they fail the gate only with `fail_on_timing`.
 //
 // Gate file (JSON): {"version": 1, "tolerances": {"position_rmse": "3%", "lost": 0.05},
@@ -56,7 +49,7 @@ struct GateOptions {
   const GateMetric* Find(std::string_view name) const;
 };
 
-// The documented defaults above.
+// The metric table's directions and tolerances, in its order.
 GateOptions DefaultGateOptions();
 
 // "5%" -> {0.05, relative}; "0.002" -> {0.002, absolute}. Errors name the text and the rule

@@ -27,7 +27,10 @@ Expected<JobResult> ResultFromJson(std::string_view text, const std::string& dis
 // shard index exactly once. The merged result equals the unsplit run's (timing aside).
 Expected<JobResult> MergeShards(std::vector<JobResult> shards);
 
-// One trial's outcome as compact JSON and back, exactly (doubles round-trip).
+// One trial's outcome as compact JSON and back, exactly (doubles round-trip). Metrics are
+// stored by name, NaN ones left out: {"metrics": {"position_rmse": 0.12, ...}, "lost", ...}.
+// Reading gives NaN for a metric the text lacks (stored before the metric existed) and skips
+// names this build does not know, so adding or retiring a metric keeps stored trials usable.
 std::string TrialOutcomeToJson(const TrialOutcome& o);
 Expected<TrialOutcome> TrialOutcomeFromJson(std::string_view text);
 

@@ -12,6 +12,7 @@ namespace mcb {
 
 struct StepRecord;
 
+// Per-trial metrics; metric_table.h describes each (same order, checked at compile time).
 enum class Metric : int {
   kPositionRmse = 0,
   kPositionMae,
@@ -30,9 +31,9 @@ enum class Metric : int {
 };
 inline constexpr int kMetricCount = static_cast<int>(Metric::kCount);
 
-// "position_rmse", ... in enum order.
+// "position_rmse", ... in enum order (from the metric table, metric_table.h).
 std::string_view MetricName(Metric m);
-// kCount when unknown.
+// kCount when unknown or not a per-trial metric (e.g. "diverged").
 Metric MetricFromName(std::string_view name);
 
 struct TrialOutcome {

@@ -1,0 +1,108 @@
+// The metric table (metric_table.h). Definitions of the per-trial values: trial_metrics.cpp.
+#include "mcb/stats/metric_table.h"
+
+#include <array>
+
+#include "mcb/core/input_error.h"
+
+namespace mcb {
+namespace {
+
+constexpr double kNoTolerance = 0.0;
+using enum Better;
+using enum MetricKind;
+
+constexpr std::array kTable = {
+    MetricInfo{Metric::kPositionRmse, "position_rmse", kTrial, "m", kLower, 0.05, true, kBothRobots,
+               "root mean square position error over the steps with truth"},
+    MetricInfo{Metric::kPositionMae, "position_mae", kTrial, "m", kLower, 0.05, true, kBothRobots,
+               "mean absolute position error over the steps with truth"},
+    MetricInfo{Metric::kPositionP95, "position_p95", kTrial, "m", kLower, 0.05, true, kBothRobots,
+               "95th percentile of the trial's per-step position errors"},
+    MetricInfo{Metric::kPositionMax, "position_max", kTrial, "m", kLower, 0.05, true, kBothRobots,
+               "largest per-step position error"},
+    MetricInfo{Metric::kHeadingRmse, "heading_rmse", kTrial, "rad", kLower, 0.05, true, kPlanarRobot,
+               "root mean square heading error (wrapped to [-pi, pi))"},
+    MetricInfo{Metric::kNeesMean, "nees_mean", kTrial, "per dof", kCloserToOne, 0.1, false, kBothRobots,
+               "mean NEES per degree of freedom; 1 when the covariance is consistent"},
+    MetricInfo{Metric::kNeesIn95, "nees_in95", kTrial, "fraction of steps", kHigher, 0.02, false, kBothRobots,
+               "fraction of steps whose NEES lies inside the two-sided 95% chi-square band"},
+    MetricInfo{Metric::kNisMean, "nis_mean", kTrial, "per dof", kCloserToOne, 0.1, false, kBothRobots,
+               "mean NIS per degree of freedom of the used measurements; 1 when consistent"},
+    MetricInfo{Metric::kLost, "lost", kTrial, "fraction of trials", kLower, 0.02, false, kBothRobots,
+               "1 when the mean error over the last 20 steps with truth exceeds 0.1 m (rail) or 1 m (planar)"},
+    MetricInfo{Metric::kConvergedStep, "converged_step", kTrial, "steps", kLower, 0.10, true, kBothRobots,
+               "first step from which the position error stays below the bound to the end"},
+    MetricInfo{Metric::kResamples, "resamples", kTrial, "count", kInformational, kNoTolerance, false,
+               kPlanarRobot, "steps on which the particle filter resampled"},
+    MetricInfo{Metric::kEssMean, "ess_mean", kTrial, "particles", kInformational, kNoTolerance, false,
+               kPlanarRobot, "mean effective sample size of the particle filter"},
+    MetricInfo{Metric::kRejectedFraction, "rejected_fraction", kTrial, "fraction of measurements",
+               kInformational, kNoTolerance, false, kBothRobots,
+               "fraction of measurements the filter rejected as outliers"},
+    MetricInfo{Metric::kCount, "diverged", kFailure, "fraction of trials", kLower, 0.0, false, kBothRobots,
+               "trials with a non-finite estimate or covariance"},
+    MetricInfo{Metric::kCount, "errors", kFailure, "fraction of trials", kLower, 0.0, false, kBothRobots,
+               "trials that stopped with an error"},
+    MetricInfo{Metric::kCount, "trials_per_s", kTiming, "1/s", kHigher, 0.25, true, kBothRobots,
+               "trials per second of wall time (warns; fails only with fail_on_timing)"},
+    MetricInfo{Metric::kCount, "particle_steps_per_s", kTiming, "1/s", kHigher, 0.25, true, kBothRobots,
+               "particles times steps per second of wall time (as trials_per_s)"},
+};
+
+constexpr bool TableMatchesEnum() {
+  if (kTable.size() < static_cast<std::size_t>(kMetricCount)) return false;
+  for (std::size_t i = 0; i < kTable.size(); ++i) {
+    const bool trial = i < static_cast<std::size_t>(kMetricCount);
+    if (trial != (kTable[i].kind == kTrial)) return false;
+    if (kTable[i].id != (trial ? static_cast<Metric>(i) : Metric::kCount)) return false;
+    for (std::size_t j = 0; j < i; ++j)
+      if (kTable[j].name == kTable[i].name) return false;
+  }
+  return true;
+}
+static_assert(TableMatchesEnum(),
+              "kTable must list every Metric in enum order, then the non-trial metrics, names unique");
+
+}  // namespace
+
+std::span<const MetricInfo> MetricTable() { return kTable; }
+
+const MetricInfo& InfoOf(Metric m) { return kTable[static_cast<std::size_t>(m)]; }
+
+const MetricInfo* FindMetricInfo(std::string_view name) {
+  for (const auto& m : kTable)
+    if (m.name == name) return &m;
+  return nullptr;
+}
+
+std::string_view BetterText(Better b) {
+  switch (b) {
+    case kLower: return "lower";
+    case kHigher: return "higher";
+    case kCloserToOne: return "closer to 1";
+    case kInformational: return "informational";
+  }
+  return "";
+}
+
+std::string ToleranceText(const MetricInfo& m) {
+  if (m.better == kInformational) return "-";
+  return m.relative ? Num(m.tolerance * 100.0) + "%" : Num(m.tolerance);
+}
+
+std::string RobotsText(unsigned robots) {
+  if (robots == kBothRobots) return "rail, planar";
+  return robots == kRailRobot ? "rail" : "planar";
+}
+
+std::string MetricTableMarkdown() {
+  std::string out = "| metric | unit | better | default tolerance | robots | meaning |\n|---|---|---|---|---|---|\n";
+  for (const auto& m : kTable) {
+    out += "| " + std::string(m.name) + " | " + std::string(m.unit) + " | " + std::string(BetterText(m.better)) +
+           " | " + ToleranceText(m) + " | " + RobotsText(m.robots) + " | " + std::string(m.doc) + " |\n";
+  }
+  return out;
+}
+
+}  // namespace mcb
