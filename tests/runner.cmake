@@ -2,6 +2,7 @@
 mcb_add_test(mcb_runner_tests
   engine/spec/sweep_test.cpp
   engine/runner/job_spec_test.cpp
+  engine/runner/filter_listing_test.cpp
 )
 mcb_add_test(mcb_runner_e2e_tests
   engine/runner/monte_carlo_test.cpp

@@ -7,7 +7,9 @@
  * a job spec's "filter.type" names), a robot, a parameter table and create / step / destroy.
  *
  * Per trial the host calls create() once, step() once per step of the run (step 0 included, with
- * dt_s = 0), then destroy(). Trials run in parallel on several threads: create/step/destroy
+ * dt_s = 0), then destroy(). What the mcb_create_args point to (the scenario and its arrays,
+ * the parameter values, the streams, rail->models, host) stays valid until destroy() of that
+ * estimator, so a plugin may keep those pointers; the mcb_create_args struct itself may not. What step() is given is valid during the call. Trials run in parallel on several threads: create/step/destroy
  * must touch only the state create() returned (no globals), and draw randomness only from the
  * host's streams (mcb_create_args::rng, ::init_rng), so that results do not depend on the
  * thread count and every estimator sees common random numbers exactly like the built-ins.
