@@ -10,6 +10,8 @@ target_sources(mcb_planar PRIVATE
   src/filters/recovery.cpp
   src/filters/particle_filter.cpp
   src/filters/planar_ekf.cpp
+  src/filters/planar_pf_estimator.cpp
+  src/filters/planar_ekf_estimator.cpp
   src/filters/planar_trial.cpp
   src/spec/planar_point.cpp
 )

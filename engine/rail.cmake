@@ -12,6 +12,7 @@ add_library(mcb_rail STATIC
   src/calib/rail_motion_fit.cpp
   src/calib/rail_calibration.cpp
   src/filters/rail_ekf.cpp
+  src/filters/rail_ekf_estimator.cpp
   src/sim/rail_trial.cpp
   src/spec/rail_point.cpp
 )

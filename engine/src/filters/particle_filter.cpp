@@ -149,7 +149,7 @@ void PlanarParticleFilter::InitAroundPose(const Pose2& pose, Rng& rng) {
   }
   ResetWeights();
   trig_valid_ = false;
-  last_estimate_ = pose;
+  spread_anchor_ = pose;
 }
 
 void PlanarParticleFilter::InitGlobal(Rng& rng) {
@@ -161,7 +161,7 @@ void PlanarParticleFilter::InitGlobal(Rng& rng) {
   }
   ResetWeights();
   trig_valid_ = false;
-  last_estimate_ = Estimate().mean;
+  spread_anchor_ = Estimate().mean;
 }
 
 bool PlanarParticleFilter::Predict(const PlanarStep& prev, const PlanarStep& cur, Rng& rng) {
@@ -210,7 +210,7 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
           sensor_scratch_.step_loglik.maxCoeff() * inv < rec.collapse_loglik) {
         // Every particle is far from what the camera sees: scatter them around the last
         // estimate and weigh the scattered set on this step's sightings.
-        Spread(last_estimate_, rng);
+        Spread(spread_anchor_, rng);
         EnsureTrig();
         report.sightings = WeighSightings(params_.sensor, map_, camera_in_base_, sightings, count,
                                           heading_cos_, heading_sin_, particles_,
@@ -225,6 +225,7 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
   if (report.sightings.weighed == 0 && !report.recovered) {
     // Nothing weighed: the weights (normalised at the last update) are unchanged.
     report.ess = ess_;
+    UpdateSpreadAnchor();
     return report;
   }
   double log_normalizer = 0.0;
@@ -246,7 +247,13 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
     // Keep the normalised weights as log-weights so they stay bounded.
     RenormalizeLogWeights(log_normalizer, &particles_.log_weight);
   }
+  UpdateSpreadAnchor();
   return report;
+}
+
+void PlanarParticleFilter::UpdateSpreadAnchor() {
+  // Only spread recovery reads the anchor: other configurations skip the moments.
+  if (params_.recovery.type == RecoveryType::kSpread) spread_anchor_ = Estimate().mean;
 }
 
 void PlanarParticleFilter::Resample(Eigen::Index n_out, Rng& rng) {
@@ -362,7 +369,6 @@ PoseBelief PlanarParticleFilter::Estimate() {
   c(0, 1) = c(1, 0) = m[6];
   c(0, 2) = c(2, 0) = m[7];
   c(1, 2) = c(2, 1) = m[8];
-  last_estimate_ = b.mean;
   return b;
 }
 

@@ -1,11 +1,18 @@
-// Planar trial runners: the filter loop of one trial and the per-step record (trial.h).
+// Planar trial runner: one loop for every planar estimator, and the per-step record (trial.h).
 #include "mcb/filters/planar_trial.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "mcb/core/angle.h"
 #include "mcb/core/random.h"
+#include "mcb/estimator/robot_lost_rule.h"
+#include "mcb/filters/beacon_sensor_model.h"
+#include "mcb/filters/planar_ekf_estimator.h"
+#include "mcb/filters/planar_pf_estimator.h"
 
 namespace mcb {
 
@@ -31,55 +38,101 @@ void FillRecord(const PlanarStep& step, bool source_has_truth, const Pose2& est,
   }
 }
 
+// Empty when the belief is usable, else what is wrong with it.
+std::string BeliefProblem(const Belief& b) {
+  for (double m : b.mean)
+    if (!std::isfinite(m)) return "the estimator returned a non-finite mean";
+  if (!b.covariance.allFinite()) return "the estimator returned a non-finite covariance";
+  const double scale = std::max(1.0, b.covariance.cwiseAbs().maxCoeff());
+  for (int i = 0; i < 3; ++i)
+    for (int j = i + 1; j < 3; ++j)
+      if (std::abs(b.covariance(i, j) - b.covariance(j, i)) > 1e-9 * scale)
+        return "the estimator returned a covariance that is not symmetric";
+  return {};
+}
+
 Pose2 FirstPose(const PlanarRun& run) {
   const PlanarStep& s = run.steps.front();
   return s.reference_valid ? s.reference : s.odom;
 }
 
-// A trial whose source produced no steps (cannot happen for a validated source; reported, not
-// asserted, so that a bad simulated event shows up as a trial error).
-TrialOutcome EmptyRunOutcome() {
+TrialOutcome ErrorOutcome(std::string message) {
   TrialOutcome out;
   out.error = true;
-  out.error_message = "the planar run has no steps";
+  out.error_message = std::move(message);
   return out;
 }
 
-class ParticleTrialRunner final : public TrialRunner {
+class PlanarTrialRunner final : public TrialRunner {
  public:
-  ParticleTrialRunner(std::shared_ptr<const PlanarSource> source, const ParticleFilterParams& p)
+  PlanarTrialRunner(std::shared_ptr<const PlanarSource> source, PlanarEstimatorFactory factory,
+                    std::uint64_t cost_per_step)
       : source_(std::move(source)),
-        params_(p),
-        free_space_(MakeFreeSpace(source_->grid(), source_->beacons(), p.init.margin_m)) {}
+        factory_(std::move(factory)),
+        cost_per_step_(cost_per_step),
+        free_space_(MakeFreeSpace(source_->grid(), source_->beacons(), InitParams{}.margin_m)) {}
 
   TrialOutcome Run(const TrialContext& ctx, StepSink* trace) const override {
     const std::shared_ptr<const PlanarRun> run = source_->Generate(ctx.seed, ctx.trial);
-    if (run == nullptr || run->steps.empty()) return EmptyRunOutcome();
+    // Cannot happen for a validated source; reported, not asserted, so that a bad simulated
+    // event shows up as a trial error.
+    if (run == nullptr || run->steps.empty()) return ErrorOutcome("the planar run has no steps");
     Rng rng = MakeStream(ctx.seed, ctx.trial, Purpose::kFilter);
     Rng init_rng = MakeStream(ctx.seed, ctx.trial, Purpose::kInit);
-    PlanarParticleFilter pf(params_, source_->beacons(), source_->camera_in_base(), free_space_);
-    if (params_.init.type == InitType::kGlobal) {
-      pf.InitGlobal(init_rng);
-    } else {
-      pf.InitAroundPose(FirstPose(*run), init_rng);
-    }
-    TrialMetricsBuilder metrics(PlanarLostRule());
+    PlanarScenarioInfo info;
+    info.beacons = &source_->beacons();
+    info.camera_in_base = source_->camera_in_base();
+    info.grid = source_->grid();
+    info.free_space = &free_space_;
+    info.init_pose = FirstPose(*run);
+    const EstimatorStreams streams{&rng, &init_rng, ctx.trial};
+    MadeEstimator<PlanarEstimator> made = factory_(info, streams);
+    if (made.estimator == nullptr)
+      return ErrorOutcome(made.error.empty() ? "the estimator could not be made" : made.error);
+    PlanarEstimator& estimator = *made.estimator;
+
+    TrialMetricsBuilder metrics(RobotLostRule(Robot::kPlanar));
     const bool truth = source_->has_truth();
+    std::vector<PlanarSightingInput> sightings;
     for (std::size_t k = 0; k < run->steps.size(); ++k) {
       const PlanarStep& step = run->steps[k];
-      if (k > 0) pf.Predict(run->steps[k - 1], step, rng);
-      const UpdateReport u = pf.Update(run->sightings.data() + step.first_sighting,
-                                       static_cast<int>(step.sighting_count), rng);
-      const PoseBelief b = pf.Estimate();
+      const BeaconSighting* raw = run->sightings.data() + step.first_sighting;
+      sightings.resize(step.sighting_count);
+      for (std::uint32_t j = 0; j < step.sighting_count; ++j) {
+        const BeaconSighting& z = raw[j];
+        sightings[j] = {z.id, SightingKind::kPose, z.x_m, z.y_m, z.heading_rad,
+                        SightingRange(z), std::atan2(z.y_m, z.x_m)};
+      }
+      PlanarStepInput in;
+      in.index = k;
+      in.time_s = step.time_s;
+      in.dt_s = k == 0 ? 0.0 : step.time_s - run->steps[k - 1].time_s;
+      in.v_cmd_mps = step.v_cmd_mps;
+      in.w_cmd_radps = step.w_cmd_radps;
+      in.odometry = OdometryKind::kPose;
+      in.odom = step.odom;
+      in.sightings = sightings.data();
+      in.sighting_count = step.sighting_count;
+      in.raw_step = &step;
+      in.raw_sightings = raw;
+      Belief b;
+      const StepStatus status = estimator.Step(in, &b);
+      if (!status.ok) return ErrorOutcome("step " + std::to_string(k) + ": " + status.message);
+      if (std::string problem = BeliefProblem(b); !problem.empty())
+        return ErrorOutcome("step " + std::to_string(k) + ": " + problem);
       StepRecord r;
       r.step = k;
-      FillRecord(step, truth, b.mean, b.covariance, &r);
-      r.measurements_used = u.sightings.used;
-      r.measurements_rejected = u.sightings.rejected;
-      r.resampled = u.resampled;
-      r.recovered = u.recovered;
-      r.ess = u.ess;
-      r.particles = pf.particles().size();
+      FillRecord(step, truth, {b.mean[0], b.mean[1], b.mean[2]}, b.covariance, &r);
+      r.measurements_used = std::max(0, b.measurements_used);
+      r.measurements_rejected = std::max(0, b.measurements_rejected);
+      if (b.nis_dof > 0) {
+        r.nis = b.nis;
+        r.nis_dof = b.nis_dof;
+      }
+      r.resampled = b.resampled;
+      r.recovered = b.recovered;
+      r.ess = b.ess;
+      r.particles = b.particles;
       metrics.Add(r);
       if (trace != nullptr) trace->OnStep(r);
     }
@@ -88,75 +141,33 @@ class ParticleTrialRunner final : public TrialRunner {
   bool has_truth() const override { return source_->has_truth(); }
   std::uint64_t CostPerTrial() const override {
     const auto run = source_->Generate(0, 0);  // every trial's run has the path's step count
-    return run ? run->steps.size() * static_cast<std::uint64_t>(params_.particles) : 0;
+    return run ? run->steps.size() * cost_per_step_ : 0;
   }
 
  private:
   std::shared_ptr<const PlanarSource> source_;
-  ParticleFilterParams params_;
+  PlanarEstimatorFactory factory_;
+  std::uint64_t cost_per_step_;
   FreeSpace free_space_;
-};
-
-class EkfTrialRunner final : public TrialRunner {
- public:
-  EkfTrialRunner(std::shared_ptr<const PlanarSource> source, const PlanarEkfParams& p)
-      : source_(std::move(source)), params_(p) {}
-
-  TrialOutcome Run(const TrialContext& ctx, StepSink* trace) const override {
-    const std::shared_ptr<const PlanarRun> run = source_->Generate(ctx.seed, ctx.trial);
-    if (run == nullptr || run->steps.empty()) return EmptyRunOutcome();
-    PlanarEkf ekf(params_, source_->beacons(), source_->camera_in_base());
-    ekf.Init(FirstPose(*run));
-    TrialMetricsBuilder metrics(PlanarLostRule());
-    const bool truth = source_->has_truth();
-    for (std::size_t k = 0; k < run->steps.size(); ++k) {
-      const PlanarStep& step = run->steps[k];
-      if (k > 0) ekf.Predict(run->steps[k - 1], step);
-      const EkfUpdateReport u = ekf.Update(run->sightings.data() + step.first_sighting,
-                                           static_cast<int>(step.sighting_count));
-      StepRecord r;
-      r.step = k;
-      FillRecord(step, truth, ekf.mean(), ekf.covariance(), &r);
-      r.measurements_used = u.used;
-      r.measurements_rejected = u.rejected;
-      if (u.nis_dof > 0) {
-        r.nis = u.nis;
-        r.nis_dof = u.nis_dof;
-      }
-      metrics.Add(r);
-      if (trace != nullptr) trace->OnStep(r);
-    }
-    return metrics.Finish();
-  }
-  bool has_truth() const override { return source_->has_truth(); }
-  std::uint64_t CostPerTrial() const override {
-    const auto run = source_->Generate(0, 0);
-    return run ? run->steps.size() : 0;
-  }
-
- private:
-  std::shared_ptr<const PlanarSource> source_;
-  PlanarEkfParams params_;
 };
 
 }  // namespace
 
-LostRule PlanarLostRule() {
-  LostRule rule;
-  rule.threshold_m = 1.0;
-  rule.tail_steps = 20;
-  rule.converged_within_m = 0.5;
-  return rule;
+std::shared_ptr<const TrialRunner> MakePlanarTrialRunner(std::shared_ptr<const PlanarSource> source,
+                                                         PlanarEstimatorFactory factory,
+                                                         std::uint64_t cost_per_step) {
+  return std::make_shared<PlanarTrialRunner>(std::move(source), std::move(factory), cost_per_step);
 }
 
 std::shared_ptr<const TrialRunner> MakePlanarParticleTrialRunner(
     std::shared_ptr<const PlanarSource> source, const ParticleFilterParams& params) {
-  return std::make_shared<ParticleTrialRunner>(std::move(source), params);
+  return MakePlanarTrialRunner(std::move(source), MakeParticleFilterFactory(params),
+                               static_cast<std::uint64_t>(params.particles));
 }
 
 std::shared_ptr<const TrialRunner> MakePlanarEkfTrialRunner(
     std::shared_ptr<const PlanarSource> source, const PlanarEkfParams& params) {
-  return std::make_shared<EkfTrialRunner>(std::move(source), params);
+  return MakePlanarTrialRunner(std::move(source), MakePlanarEkfFactory(params), 1);
 }
 
 }  // namespace mcb

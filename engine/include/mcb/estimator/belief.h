@@ -11,6 +11,8 @@
 #include <memory>
 #include <string>
 
+#include "mcb/core/random.h"
+
 namespace mcb {
 
 struct Belief {
@@ -40,6 +42,13 @@ template <class Estimator>
 struct MadeEstimator {
   std::unique_ptr<Estimator> estimator;
   std::string error;  // set when estimator is null
+};
+
+// The per-trial streams an estimator draws from: MakeStream(seed, trial, kFilter / kInit).
+struct EstimatorStreams {
+  Rng* filter = nullptr;
+  Rng* init = nullptr;
+  std::uint64_t trial = 0;
 };
 
 }  // namespace mcb

@@ -11,10 +11,10 @@
 // anticlockwise). Units: m, s, rad; angles wrapped into [-pi, pi).
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 
-#include "mcb/core/random.h"
 #include "mcb/estimator/belief.h"
 #include "mcb/models/planar_types.h"
 
@@ -71,11 +71,9 @@ class PlanarEstimator {
   virtual StepStatus Step(const PlanarStepInput& in, Belief* out) = 0;
 };
 
-// The per-trial streams an estimator draws from: MakeStream(seed, trial, kFilter / kInit).
-struct EstimatorStreams {
-  Rng* filter = nullptr;
-  Rng* init = nullptr;
-  std::uint64_t trial = 0;
-};
+// Makes the estimator of one trial (built-in filters: filters/planar_*_estimator.h; plugins:
+// engine/plugin/). Called once per trial, possibly from several threads at once.
+using PlanarEstimatorFactory = std::function<MadeEstimator<PlanarEstimator>(
+    const PlanarScenarioInfo&, const EstimatorStreams&)>;
 
 }  // namespace mcb

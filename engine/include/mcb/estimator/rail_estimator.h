@@ -1,11 +1,13 @@
 #pragma once
 // The rail robot's estimator interface: what an estimator is given at creation (the fitted
 // models) and per step (command and the six raw readings), and what it returns
-// (estimator/belief.h: mean [x_m, v_mps or 0, 0], covariance(0, 0) = Var[x]). The built-in EKF
+// (estimator/belief.h: mean [x_m, v_mps, 0], covariance(0, 0) = Var[x], covariance(1, 1) =
+// Var[v] or NaN when the speed is not estimated; the trace shows sqrt of both). The built-in EKF
 // implements it, and so does every rail plugin (through engine/plugin/), so one trial loop
 // (sim/rail_trial.cpp) runs them all. Units: m, s, m/s; IR readings in volts.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 
 #include "mcb/estimator/belief.h"
@@ -36,5 +38,10 @@ class RailEstimator {
   virtual ~RailEstimator() = default;
   virtual StepStatus Step(const RailStepInput& in, Belief* out) = 0;
 };
+
+// Makes the estimator of one trial (the built-in EKF: filters/rail_ekf_estimator.h; plugins:
+// engine/plugin/). Called once per trial, possibly from several threads at once.
+using RailEstimatorFactory = std::function<MadeEstimator<RailEstimator>(
+    const RailScenarioInfo&, const EstimatorStreams&)>;
 
 }  // namespace mcb

@@ -75,7 +75,11 @@ class PlanarParticleFilter {
   // Moves the particles from step `prev` to step `cur` (odometry and/or commands of prev).
   // Returns true when the odometry was used (false: velocity model this step).
   bool Predict(const PlanarStep& prev, const PlanarStep& cur, Rng& rng);
+  // Ends by fixing the spread-recovery anchor (the mean of the updated set, when spread
+  // recovery is configured), so what recovery does never depends on calls to Estimate().
   UpdateReport Update(const BeaconSighting* sightings, int count, Rng& rng);
+  // The weighted mean and covariance of the current set: a pure function of the particles and
+  // their weights (it only fills the cos/sin cache of the headings).
   PoseBelief Estimate();
 
   const PlanarParticles& particles() const { return particles_; }
@@ -89,6 +93,7 @@ class PlanarParticleFilter {
   void Spread(const Pose2& around, Rng& rng);
   void Inject(double probability, const BeaconSighting* sightings, int count, Rng& rng);
   void ResetWeights();
+  void UpdateSpreadAnchor();
 
   ParticleFilterParams params_;
   const BeaconMap& map_;
@@ -99,7 +104,9 @@ class PlanarParticleFilter {
   double ess_ = 0.0;                    // effective sample size of weight_
   Eigen::ArrayXd heading_cos_, heading_sin_;
   bool trig_valid_ = false;
-  Pose2 last_estimate_;
+  // Spread recovery scatters around this: the initial pose (pose init), else the mean of the
+  // set after the last Init/Update.
+  Pose2 spread_anchor_;
   LikelihoodAverages averages_;
   // Scratch.
   MotionScratch motion_scratch_;

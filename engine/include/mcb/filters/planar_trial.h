@@ -1,17 +1,26 @@
 #pragma once
-// Planar trials for the Monte Carlo runner: one trial runs a particle filter or the EKF over the
-// run of a PlanarSource and reports every step (StepRecord) to the metrics and the trace.
+// Planar trials for the Monte Carlo runner: one trial runs any PlanarEstimator (a built-in
+// filter or a plugin, made per trial by a PlanarEstimatorFactory) over the run of a
+// PlanarSource and reports every step (StepRecord) to the metrics and the trace.
+//
+// Per trial: the streams MakeStream(seed, trial, kFilter) and kInit are given to the factory
+// (the source's world stream is its own); the scenario's prior is the first step's reference
+// pose (its odometry pose when the reference is not valid there). Per step the estimator gets
+// the step's commands, its odometry pose (kPose), dt since the previous step, its sightings
+// (kPose, with range and bearing from the camera origin) and the run's own records.
+// A step fails the trial (an error outcome with the message, never the job) when the estimator
+// returns an error status, or a belief with a non-finite mean or covariance or a covariance that
+// is not symmetric (to 1e-9 relative).
 //
 // Per step: truth = the step's reference when the source has truth and reference_valid (else
-// has_truth = false and the step is left out of the error metrics); estimate = the weighted
-// mean (PF, circular mean for heading) or the EKF mean; sigma = sqrt(diag) of the particle
-// covariance or of P; NEES over (x, y, heading), 3 dof; heading error wrapped into [-pi, pi).
-// Lost rule (planar): the mean position error over the last 20 steps with truth exceeds 1.0 m;
-// converged_step: the first step from which the error stays below 0.5 m to the end.
-// Randomness: the filter draws from MakeStream(seed, trial, kFilter), its initial set from
-// kInit; the source's world stream is its own.
+// has_truth = false and the step is left out of the error metrics); estimate = the belief's mean,
+// sigma = sqrt(diag) of its covariance; NEES over (x, y, heading), 3 dof (when the covariance is
+// positive definite); heading error wrapped into [-pi, pi). Lost rule: RobotLostRule(kPlanar)
+// (estimator/robot_lost_rule.h).
+#include <cstdint>
 #include <memory>
 
+#include "mcb/estimator/planar_estimator.h"
 #include "mcb/filters/particle_filter.h"
 #include "mcb/filters/planar_ekf.h"
 #include "mcb/runner/trial.h"
@@ -19,8 +28,13 @@
 
 namespace mcb {
 
-LostRule PlanarLostRule();
+// cost_per_step: the runner's cost unit per step (the particle count of a particle filter, 1
+// for a Gaussian filter); CostPerTrial() is it times the run's step count.
+std::shared_ptr<const TrialRunner> MakePlanarTrialRunner(std::shared_ptr<const PlanarSource> source,
+                                                         PlanarEstimatorFactory factory,
+                                                         std::uint64_t cost_per_step);
 
+// The built-in filters (filters/planar_pf_estimator.h, planar_ekf_estimator.h) in that runner.
 std::shared_ptr<const TrialRunner> MakePlanarParticleTrialRunner(
     std::shared_ptr<const PlanarSource> source, const ParticleFilterParams& params);
 

@@ -1,19 +1,34 @@
 #pragma once
 // One rail sweep point as a TrialRunner: a source (a recorded run, or a simulated world that
-// replays a recorded command profile) and the rail EKF (filters/rail_ekf.h). Everything that
-// does not depend on the trial (modelled speeds, delay offsets, truth velocity) is computed once
-// in the constructor; Run() allocates only the per-trial truth of a simulated world.
+// replays a recorded command profile) and any RailEstimator (the built-in EKF,
+// filters/rail_ekf_estimator.h, or a plugin), made per trial by a RailEstimatorFactory and run
+// by one loop. Everything that does not depend on the trial (modelled speeds, truth velocity)
+// is computed once in the constructor; Run() allocates only the per-trial truth of a simulated
+// world.
+//
+// Per step k the estimator gets t_k, dt (0 at step 0), the command, the fitted motion model's
+// speed s_k and all six raw readings (the recorded ones, NaN where absent, or the simulated
+// ones). Initial belief (RailScenarioInfo::init_x_m, init_sigma_m): with init kTruth and truth,
+// the first true position plus N(0, init_sigma_m^2) drawn from MakeStream(seed, trial, kInit),
+// the way a tracking benchmark hands the filter its start; else init_x_m with prior_sigma_m.
+// A step fails the trial (an error outcome with the message) when the estimator returns an
+// error, or a non-finite position or Var[x] (or a negative Var[x]).
+// Record: estimate [x, v, NaN], sigma [sqrt(P00), sqrt(P11), NaN], NEES on position (dof 1);
+// lost rule RobotLostRule(kRail) (estimator/robot_lost_rule.h).
 //
 // Simulated world (trial k, MakeStream(seed, k, kWorld, substream)): substream 0 drives the
 // truth x_{j+1} = x_j + dt (s_j + e_j) + w_j, s from the fitted motion model, e a Gauss-Markov
 // speed error (tau, sigma) and w white (q_white), x clamped to the span of the profile's
 // recorded truth (the rail's ends; [0.1, 3.3] m without truth); substream 1 + i
 // drives sensor i: z = h(x(t - delay)) + sigma(x) n, replaced with probability outlier_rate by a
-// draw from the distribution of outlier readings seen in calibration (its 5% quantiles). Each sensor has its own stream, so
-// trial k sees the same world whatever sensors the filter uses (common random numbers).
+// draw from the distribution of outlier readings seen in calibration (its 5% quantiles). Each
+// sensor has its own stream, so trial k sees the same world whatever sensors the estimator uses
+// (common random numbers).
 #include <memory>
 #include <vector>
 
+#include "mcb/estimator/rail_estimator.h"
+#include "mcb/estimator/robot_lost_rule.h"
 #include "mcb/io/rail_log.h"
 #include "mcb/models/rail_models.h"
 #include "mcb/runner/trial.h"
@@ -43,8 +58,12 @@ struct RailTrialSetup {
   std::shared_ptr<const RailLog> run;       // recorded run, or the simulated run's profile
   std::shared_ptr<const RailModels> models;  // sensor models (+ the world's motion model)
   bool simulated = false;
+  // The EKF's configuration, and the initial belief's (init, init_x_m, init_sigma_m,
+  // prior_sigma_m) for every estimator.
   RailFilterConfig filter;
-  LostRule lost_rule{0.1, 20, 0.05};
+  // The estimator; empty: the built-in EKF configured by `filter`.
+  RailEstimatorFactory estimator;
+  LostRule lost_rule = RobotLostRule(Robot::kRail);
 };
 
 class RailTrialRunner final : public TrialRunner {
@@ -52,7 +71,7 @@ class RailTrialRunner final : public TrialRunner {
   explicit RailTrialRunner(RailTrialSetup setup);
   TrialOutcome Run(const TrialContext& context, StepSink* trace) const override;
   bool has_truth() const override { return setup_.simulated || setup_.run->has_truth(); }
-  std::uint64_t CostPerTrial() const override { return filter_speed_.size(); }  // one EKF step each
+  std::uint64_t CostPerTrial() const override { return model_speed_.size(); }  // one step each
 
  private:
   // Fills truth (size n) of a simulated world for trial `context`.
@@ -60,12 +79,9 @@ class RailTrialRunner final : public TrialRunner {
                      std::vector<double>* velocity) const;
 
   RailTrialSetup setup_;
-  std::vector<double> filter_speed_;              // s_k of the filter's motion model
-  std::vector<double> filter_disp_;               // cumulative displacement D_k (filter model)
-  std::vector<std::vector<double>> offset_;       // per selected sensor: D_k - D(t_k - delay)
-  std::vector<double> world_speed_;               // s_k of the fitted model (simulation)
+  std::vector<double> model_speed_;               // s_k of the fitted model (world, input)
   std::vector<double> truth_velocity_;            // recorded: central differences of range
-  double rail_lo_m_ = 0.1, rail_hi_m_ = 3.3;       // simulated truth stays in the profile's span
+  double rail_lo_m_ = 0.1, rail_hi_m_ = 3.3;       // the recorded truth's span (the rail's ends)
 };
 
 }  // namespace mcb
