@@ -6,6 +6,7 @@ target_sources(mcb_planar PRIVATE
   src/models/reference_cleaning.cpp
   src/models/camera_offset.cpp
   src/models/grid_alignment.cpp
+  src/models/odometry_increment.cpp
   src/models/planar_noise_fit.cpp
   src/sim/planar_simulator.cpp
   src/sim/planar_sources.cpp

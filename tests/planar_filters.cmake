@@ -6,6 +6,8 @@ mcb_add_test(mcb_planar_filter_tests
   engine/filters/ziggurat_test.cpp
   engine/filters/resample_test.cpp
   engine/filters/particle_filter_kalman_test.cpp
+  engine/filters/particle_filter_estimate_test.cpp
+  engine/filters/planar_trial_test.cpp
   engine/spec/planar_point_test.cpp
 )
 mcb_add_test(mcb_planar_filter_recorded_tests

@@ -55,13 +55,10 @@ bool PlanarEkf::Predict(const PlanarStep& prev, const PlanarStep& cur) {
                        OdometryAgreesWithCommands(inc, prev.v_cmd_mps, prev.w_cmd_radps, dt_s, m));
   double var_r1, var_t, var_r2;
   if (use_odometry) {
-    const double r1 = inc.rot1_rad, t = inc.trans_m, r2 = inc.rot2_rad;
-    const double sd_r1 = std::sqrt(on.alpha1 * r1 * r1 + on.alpha2 * t * t) + on.rot_floor_rad;
-    const double sd_t = std::sqrt(on.alpha3 * t * t + on.alpha4 * (r1 * r1 + r2 * r2)) + on.trans_floor_m;
-    const double sd_r2 = std::sqrt(on.alpha1 * r2 * r2 + on.alpha2 * t * t) + on.rot_floor_rad;
-    var_r1 = sd_r1 * sd_r1;
-    var_t = sd_t * sd_t;
-    var_r2 = sd_r2 * sd_r2;
+    const OdometrySigmas sd = OdometryNoiseSigmas(inc, on);
+    var_r1 = sd.rot1_rad * sd.rot1_rad;
+    var_t = sd.trans_m * sd.trans_m;
+    var_r2 = sd.rot2_rad * sd.rot2_rad;
   } else {
     // The commanded arc as an increment, with the velocity model's noise over dt.
     const VelocityNoise& vn = m.velocity;

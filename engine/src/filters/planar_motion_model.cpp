@@ -113,31 +113,14 @@ void WrapHeadings(Eigen::ArrayXd& heading_rad) {
     heading_rad[i] = fast::WrapToPi(heading_rad[i]);
 }
 
-OdometryIncrement DecomposeOdometry(const Pose2& from, const Pose2& to) {
-  OdometryIncrement inc;
-  const double dx = to.x_m - from.x_m, dy = to.y_m - from.y_m;
-  const double trans = std::hypot(dx, dy);
-  const double dtheta = AngleDiff(to.heading_rad, from.heading_rad);
-  if (trans < 1e-9) {
-    inc.rot2_rad = dtheta;
-    return inc;
-  }
-  double rot1 = AngleDiff(std::atan2(dy, dx), from.heading_rad);
-  double signed_trans = trans;
-  if (std::abs(rot1) > kPi / 2) {  // reverse motion
-    rot1 = WrapAngle(rot1 - kPi);
-    signed_trans = -trans;
-  }
-  inc.rot1_rad = rot1;
-  inc.trans_m = signed_trans;
-  inc.rot2_rad = AngleDiff(dtheta, rot1);
-  return inc;
-}
-
-Pose2 ApplyIncrement(const Pose2& pose, const OdometryIncrement& inc) {
-  const double h1 = pose.heading_rad + inc.rot1_rad;
-  return {pose.x_m + inc.trans_m * std::cos(h1), pose.y_m + inc.trans_m * std::sin(h1),
-          WrapAngle(h1 + inc.rot2_rad)};
+OdometrySigmas OdometryNoiseSigmas(const OdometryIncrement& inc, const OdometryNoise& noise) {
+  const double r1 = inc.rot1_rad, t = inc.trans_m, r2 = inc.rot2_rad;
+  OdometrySigmas sd;
+  sd.rot1_rad = std::sqrt(noise.alpha1 * r1 * r1 + noise.alpha2 * t * t) + noise.rot_floor_rad;
+  sd.trans_m =
+      std::sqrt(noise.alpha3 * t * t + noise.alpha4 * (r1 * r1 + r2 * r2)) + noise.trans_floor_m;
+  sd.rot2_rad = std::sqrt(noise.alpha1 * r2 * r2 + noise.alpha2 * t * t) + noise.rot_floor_rad;
+  return sd;
 }
 
 bool OdometryAgreesWithCommands(const OdometryIncrement& inc, double v_cmd_mps,
@@ -152,16 +135,13 @@ void SampleOdometryMotion(const OdometryIncrement& inc, const OdometryNoise& noi
                           PlanarParticles& p, MotionScratch& s, Rng& rng) {
   const Eigen::Index n = p.size();
   s.Resize(n);
-  const double r1 = inc.rot1_rad, t = inc.trans_m, r2 = inc.rot2_rad;
-  // Table 5.6 lines 5-7: noise variances from the increment itself.
-  const double sd_r1 = std::sqrt(noise.alpha1 * r1 * r1 + noise.alpha2 * t * t) + noise.rot_floor_rad;
-  const double sd_t =
-      std::sqrt(noise.alpha3 * t * t + noise.alpha4 * (r1 * r1 + r2 * r2)) + noise.trans_floor_m;
-  const double sd_r2 = std::sqrt(noise.alpha1 * r2 * r2 + noise.alpha2 * t * t) + noise.rot_floor_rad;
+  // Table 5.6 lines 5-7: noise from the increment itself.
+  const OdometrySigmas sd = OdometryNoiseSigmas(inc, noise);
   FillStandardNormal(rng, s.n1.data(), static_cast<std::size_t>(n));
   FillStandardNormal(rng, s.n2.data(), static_cast<std::size_t>(n));
   FillStandardNormal(rng, s.n3.data(), static_cast<std::size_t>(n));
-  MoveParticles({r1, sd_r1, t, sd_t, r2, sd_r2}, s.n1, s.n2, s.n3, p, s);
+  MoveParticles({inc.rot1_rad, sd.rot1_rad, inc.trans_m, sd.trans_m, inc.rot2_rad, sd.rot2_rad},
+                s.n1, s.n2, s.n3, p, s);
 }
 
 void SampleVelocityMotion(double v, double w, double dt_s, const VelocityNoise& noise,

@@ -106,28 +106,6 @@ double PlanarNoiseModel::DetectionRate(double r_m) const {
   return detection_rate.back();
 }
 
-OdometryIncrement Decompose(const Pose2& d) {
-  OdometryIncrement u;
-  u.trans_m = std::hypot(d.x_m, d.y_m);
-  if (u.trans_m < kTurnInPlaceM) {  // rot1 of a near-zero step is noise: turn in place
-    u.trans_m = d.x_m;
-    u.rot2_rad = d.heading_rad;
-    return u;
-  }
-  u.rot1_rad = std::atan2(d.y_m, d.x_m);
-  if (std::abs(u.rot1_rad) > std::numbers::pi / 2.0) {  // reversing
-    u.rot1_rad = WrapAngle(u.rot1_rad + std::numbers::pi);
-    u.trans_m = -u.trans_m;
-  }
-  u.rot2_rad = AngleDiff(d.heading_rad, u.rot1_rad);
-  return u;
-}
-
-Pose2 Recompose(const OdometryIncrement& u) {
-  return {u.trans_m * std::cos(u.rot1_rad), u.trans_m * std::sin(u.rot1_rad),
-          WrapAngle(u.rot1_rad + u.rot2_rad)};
-}
-
 PlanarNoiseFit FitPlanarNoise(const PlanarRun& run, const BeaconMap& map,
                               const Pose2& camera_in_base, const PlanarNoiseFitOptions& o) {
   PlanarNoiseFit fit;
@@ -142,7 +120,7 @@ PlanarNoiseFit FitPlanarNoise(const PlanarRun& run, const BeaconMap& map,
     h_odom[k] = h_odom[k - 1] + AngleDiff(run.steps[k].odom.heading_rad, run.steps[k - 1].odom.heading_rad);
     h_ref[k] = h_ref[k - 1] + AngleDiff(run.steps[k].reference.heading_rad,
                                         run.steps[k - 1].reference.heading_rad);
-    const OdometryIncrement u = Decompose(Between(run.steps[k - 1].odom, run.steps[k].odom));
+    const OdometryIncrement u = DecomposeRelativeMotion(Between(run.steps[k - 1].odom, run.steps[k].odom));
     R[k] = R[k - 1] + u.rot1_rad * u.rot1_rad + u.rot2_rad * u.rot2_rad;
     T[k] = T[k - 1] + u.trans_m * u.trans_m;
   }

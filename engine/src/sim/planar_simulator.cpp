@@ -108,14 +108,14 @@ PlanarRun PlanarSimulator::Generate(Rng& world) const {
     double z[3];
     world.FillNormal(z, 3);
     if (k > 0) {
-      const OdometryIncrement u = Decompose(increments_[k]);
+      const OdometryIncrement u = DecomposeRelativeMotion(increments_[k]);
       const double r1 = u.rot1_rad * u.rot1_rad, r2 = u.rot2_rad * u.rot2_rad;
       const double t2 = u.trans_m * u.trans_m;
       OdometryIncrement seen;
       seen.rot1_rad = (1.0 + m.rotation_bias) * u.rot1_rad + std::sqrt(m.alpha1 * r1 + m.alpha2 * t2) * z[0];
       seen.trans_m = (1.0 + m.translation_bias) * u.trans_m + std::sqrt(m.alpha3 * t2 + m.alpha4 * (r1 + r2)) * z[1];
       seen.rot2_rad = (1.0 + m.rotation_bias) * u.rot2_rad + std::sqrt(m.alpha1 * r2 + m.alpha2 * t2) * z[2];
-      odom = Compose(odom, Recompose(seen));
+      odom = Compose(odom, RecomposeRelativeMotion(seen));
     }
     s.odom = odom;
     // Sightings: seven numbers per (step, beacon), always drawn.

@@ -173,7 +173,7 @@ TEST(PlanarSimulator, FittedNoiseIsRecoveredFromSimulatedRuns) {
     mean.translation_bias += m.translation_bias / kRuns;
     mean.rotation_bias += m.rotation_bias / kRuns;
     for (std::size_t k = 1; k < run.steps.size(); ++k) {
-      const OdometryIncrement u = Decompose(Between(run.steps[k - 1].reference, run.steps[k].reference));
+      const OdometryIncrement u = DecomposeRelativeMotion(Between(run.steps[k - 1].reference, run.steps[k].reference));
       const double R = u.rot1_rad * u.rot1_rad + u.rot2_rad * u.rot2_rad, T = u.trans_m * u.trans_m;
       heading_var += (m.alpha1 * R + 2.0 * m.alpha2 * T) / kRuns;
       trans_var += (m.alpha3 * T + m.alpha4 * R) / kRuns;

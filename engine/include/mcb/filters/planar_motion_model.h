@@ -13,19 +13,12 @@
 
 #include "mcb/core/random.h"
 #include "mcb/filters/planar_particles.h"
+#include "mcb/models/odometry_increment.h"
 #include "mcb/models/planar_types.h"
 
 namespace mcb {
 
 enum class MotionModelType { kOdometry, kVelocity, kCombined };
-
-// Increment from pose a to pose b as rot1, trans, rot2. A step whose direction of travel is
-// more than pi/2 from the heading is a reverse move: rot1 is turned by pi and trans < 0, so
-// that rot1 stays small (Thrun's form would otherwise see a half turn).
-struct OdometryIncrement {
-  double rot1_rad = 0.0, trans_m = 0.0, rot2_rad = 0.0;
-};
-OdometryIncrement DecomposeOdometry(const Pose2& from, const Pose2& to);
 
 struct OdometryNoise {
   // Defaults tuned on the recorded lab run (ENMT482 planar data.csv), see planar_point.cpp.
@@ -36,6 +29,15 @@ struct OdometryNoise {
   double rot_floor_rad = 0.002;   // standard deviation added to each rotation every step
   double trans_floor_m = 0.002;   // standard deviation added to the translation every step
 };
+
+// The standard deviations of an increment's noise (Table 5.6 lines 5-7 plus the floors):
+// sd_rot1 = sqrt(a1 rot1^2 + a2 trans^2) + rot_floor, sd_trans = sqrt(a3 trans^2 + a4 (rot1^2 +
+// rot2^2)) + trans_floor, sd_rot2 = sqrt(a1 rot2^2 + a2 trans^2) + rot_floor. One rule for the
+// particle filter's sampling and the EKF's linearised noise.
+struct OdometrySigmas {
+  double rot1_rad = 0.0, trans_m = 0.0, rot2_rad = 0.0;
+};
+OdometrySigmas OdometryNoiseSigmas(const OdometryIncrement& inc, const OdometryNoise& noise);
 
 struct VelocityNoise {
   // Thrun Table 5.3: var(v) = a1 v^2 + a2 w^2, var(w) = a3 v^2 + a4 w^2, var(gamma) = a5 v^2 +
@@ -74,9 +76,6 @@ void SampleOdometryMotion(const OdometryIncrement& inc, const OdometryNoise& noi
 // Moves every particle along the arc of the noisy command (v, w) for dt_s.
 void SampleVelocityMotion(double v_mps, double w_radps, double dt_s, const VelocityNoise& noise,
                           PlanarParticles& particles, MotionScratch& scratch, Rng& rng);
-
-// The noiseless odometry motion of a single pose (for tests and the EKF).
-Pose2 ApplyIncrement(const Pose2& pose, const OdometryIncrement& inc);
 
 // Wraps every heading into [-pi, pi) (vectorised form of WrapAngle).
 void WrapHeadings(Eigen::ArrayXd& heading_rad);

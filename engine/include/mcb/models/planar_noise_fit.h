@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "mcb/models/odometry_increment.h"
 #include "mcb/models/planar_types.h"
 
 namespace mcb {
@@ -80,15 +81,7 @@ struct PlanarNoiseFit {
 PlanarNoiseFit FitPlanarNoise(const PlanarRun& run, const BeaconMap& map, const Pose2& camera_in_base,
                               const PlanarNoiseFitOptions& options = {});
 
-// Decomposes an increment (pose of step k seen from step k-1) into rot1, trans, rot2 (Thrun 5.4).
-// A backward move (|rot1| > pi/2) is read as reversing: rot1 is turned by pi and trans < 0.
-// A step shorter than kTurnInPlaceM is a turn in place (rot1 = 0, trans = x, rot2 = heading; its
-// sideways part, < 5 mm, is dropped): the direction of a near-zero step is noise.
-inline constexpr double kTurnInPlaceM = 5e-3;
-struct OdometryIncrement {
-  double rot1_rad = 0.0, trans_m = 0.0, rot2_rad = 0.0;
-};
-OdometryIncrement Decompose(const Pose2& increment);
-Pose2 Recompose(const OdometryIncrement& u);
+// Odometry increments (rot1, trans, rot2) of the fit: DecomposeRelativeMotion
+// (models/odometry_increment.h).
 
 }  // namespace mcb
