@@ -1,4 +1,5 @@
 #include "mcb/plugin/plugin_library.h"
+#include "mcb/plugin/plugin_factories.h"
 
 #include <dlfcn.h>
 
@@ -23,6 +24,15 @@ FilterInfo ToFilterInfo(std::shared_ptr<const PluginEstimator> estimator) {
   info.doc = estimator->doc;
   info.params = estimator->params;
   info.origin = estimator->library_path;
+  if (estimator->robot == "planar") {
+    info.make_estimator = PlanarEstimatorMaker([estimator](std::vector<double> params) {
+      return PlanarEstimatorFactory(MakePluginPlanarFactory(estimator, std::move(params)));
+    });
+  } else {
+    info.make_estimator = RailEstimatorMaker([estimator](std::vector<double> params) {
+      return RailEstimatorFactory(MakePluginRailFactory(estimator, std::move(params)));
+    });
+  }
   info.plugin = std::move(estimator);
   return info;
 }

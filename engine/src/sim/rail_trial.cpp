@@ -113,7 +113,9 @@ TrialOutcome RailTrialRunner::Run(const TrialContext& context, StepSink* trace) 
     in.model_speed_mps = model_speed_[k];
     for (int s = 0; s < kRailSensorCount; ++s) {
       double& z = in.readings[static_cast<std::size_t>(s)];
-      if (setup_.simulated) {
+      if ((setup_.readings_used & (1u << s)) == 0) {
+        z = kNaN;
+      } else if (setup_.simulated) {
         const RailSensorModel& m = setup_.models->sensors[s];
         Rng& g = sensor_rng[static_cast<std::size_t>(s)];
         const double xd = m.delay_s > 0

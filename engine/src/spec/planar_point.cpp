@@ -199,9 +199,9 @@ std::vector<FilterInfo> PlanarFilterInfos() {
   return {
       FilterInfo{"planar", "particle",
                  "Monte Carlo localisation against the beacon map (Thrun et al. 2005, ch. 8)",
-                 ParticleTable().Describe(ParticleFilterParams{}), "built-in", nullptr},
+                 ParticleTable().Describe(ParticleFilterParams{}), "built-in", nullptr, {}},
       FilterInfo{"planar", "ekf", "EKF localisation with known beacon identities",
-                 EkfTable().Describe(PlanarEkfParams{}), "built-in", nullptr},
+                 EkfTable().Describe(PlanarEkfParams{}), "built-in", nullptr, {}},
   };
 }
 
@@ -226,7 +226,17 @@ Expected<TrialRunnerPtr> BuildPlanarPoint(const nlohmann::json& scenario,
     if (!source) return source.error();
     return MakePlanarEkfTrialRunner(*source, *params);
   }
-  return InputError{"/filter/type", "filter type \"" + type + "\" has no planar runner"};
+  const auto* make = std::any_cast<PlanarEstimatorMaker>(&(*info)->make_estimator);
+  if (make == nullptr)
+    return InputError{"/filter/type", "filter type \"" + type + "\" has no planar estimator"};
+  std::vector<double> values;
+  FieldReader r(filter, "/filter");
+  r.Accept("type");
+  ReadPluginParams(r, (*info)->params, &values);
+  if (auto err = r.Finish()) return *err;
+  auto source = BuildPlanarSource(scenario, ctx);
+  if (!source) return source.error();
+  return MakePlanarTrialRunner(*source, (*make)(std::move(values)), 1);
 }
 
 }  // namespace mcb

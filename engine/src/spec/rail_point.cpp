@@ -222,7 +222,7 @@ Expected<std::shared_ptr<const RailModels>> LoadModels(const RailSpec& spec,
 std::vector<FilterInfo> RailFilterInfos() {
   return {FilterInfo{"rail", "ekf",
                      "EKF over the fitted sensor and motion models with innovation gating",
-                     RailEkfTable().Describe(RailSpec{}), "built-in", nullptr}};
+                     RailEkfTable().Describe(RailSpec{}), "built-in", nullptr, {}}};
 }
 
 Expected<TrialRunnerPtr> BuildRailPoint(const nlohmann::json& scenario,
@@ -232,7 +232,18 @@ Expected<TrialRunnerPtr> BuildRailPoint(const nlohmann::json& scenario,
   const FilterRegistry own = ctx.filters ? FilterRegistry() : RegistryOf(RailFilterInfos());
   auto info = ResolveFilterType(filter, "rail", ctx.filters ? *ctx.filters : own);
   if (!info) return info.error();
-  if (auto err = ReadFilter(filter, &spec)) return *err;
+  // A plugin reads its own table; the scenario (models, prior) stays the built-in's.
+  RailEstimatorFactory plugin_factory;
+  if (const auto* make = std::any_cast<RailEstimatorMaker>(&(*info)->make_estimator)) {
+    std::vector<double> values;
+    FieldReader r(filter, "/filter");
+    r.Accept("type");
+    ReadPluginParams(r, (*info)->params, &values);
+    if (auto err = r.Finish()) return *err;
+    plugin_factory = (*make)(std::move(values));
+  } else if (auto err = ReadFilter(filter, &spec)) {
+    return *err;
+  }
   auto run = LoadLog(spec.run, ctx);
   if (!run) return run.error();
   auto models = LoadModels(spec, ctx);
@@ -279,6 +290,11 @@ Expected<TrialRunnerPtr> BuildRailPoint(const nlohmann::json& scenario,
   } else {
     setup.models = *models;
   }
+  if (!plugin_factory) {  // the built-in EKF reads its sensors only
+    setup.readings_used = 0;
+    for (RailSensor s : spec.filter.sensors) setup.readings_used |= 1u << static_cast<int>(s);
+  }
+  setup.estimator = std::move(plugin_factory);  // empty: the built-in EKF
   return TrialRunnerPtr(std::make_shared<const RailTrialRunner>(std::move(setup)));
 }
 

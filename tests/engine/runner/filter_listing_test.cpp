@@ -29,11 +29,11 @@ TEST(FilterRegistry, BuiltInHasTheRailEkfAndThePlanarParticleFilterAndEkf) {
 
 TEST(FilterRegistry, RefusesATypeAlreadyTakenForThatRobotAndNamesTheOwner) {
   FilterRegistry r = FilterRegistry::BuiltIn();
-  FilterInfo dup{"planar", "particle", "x", {}, "/tmp/libx.so", nullptr};
+  FilterInfo dup{"planar", "particle", "x", {}, "/tmp/libx.so", nullptr, {}};
   const auto err = r.Add(dup);
   ASSERT_TRUE(err.has_value());
   EXPECT_NE(err->message.find("already taken (by built-in)"), std::string::npos) << err->message;
-  FilterInfo other_robot{"rail", "particle", "x", {}, "/tmp/libx.so", nullptr};
+  FilterInfo other_robot{"rail", "particle", "x", {}, "/tmp/libx.so", nullptr, {}};
   EXPECT_FALSE(r.Add(other_robot).has_value());
 }
 

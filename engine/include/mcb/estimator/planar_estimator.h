@@ -14,6 +14,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <vector>
 
 #include "mcb/estimator/belief.h"
 #include "mcb/models/planar_types.h"
@@ -75,5 +76,9 @@ class PlanarEstimator {
 // engine/plugin/). Called once per trial, possibly from several threads at once.
 using PlanarEstimatorFactory = std::function<MadeEstimator<PlanarEstimator>(
     const PlanarScenarioInfo&, const EstimatorStreams&)>;
+
+// Makes the factory of one sweep point from its parameter values (a plugin's, in table order:
+// plugin/plugin_factories.h). Kept in FilterInfo::make_estimator for plugin filters.
+using PlanarEstimatorMaker = std::function<PlanarEstimatorFactory(std::vector<double> params)>;
 
 }  // namespace mcb

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <vector>
 
 #include "mcb/estimator/belief.h"
 #include "mcb/models/rail_models.h"
@@ -43,5 +44,8 @@ class RailEstimator {
 // engine/plugin/). Called once per trial, possibly from several threads at once.
 using RailEstimatorFactory = std::function<MadeEstimator<RailEstimator>(
     const RailScenarioInfo&, const EstimatorStreams&)>;
+
+// Makes the factory of one sweep point from its parameter values (see PlanarEstimatorMaker).
+using RailEstimatorMaker = std::function<RailEstimatorFactory(std::vector<double> params)>;
 
 }  // namespace mcb

@@ -7,6 +7,7 @@
 // A registry is a value built once per process (CLI command or service) from the built-ins and
 // the loaded plugins and passed down (no global state). Keys are (robot, type): the rail and
 // planar robots both have an "ekf".
+#include <any>
 #include <memory>
 #include <optional>
 #include <string>
@@ -26,8 +27,11 @@ struct FilterInfo {
   std::string doc;     // one line
   ParamTable params;
   std::string origin;  // "built-in", or the path of the plugin library
-  // Set for plugin estimators: what the robot's point builder runs.
+  // Set for plugin estimators: the plugin, and the robot's estimator maker
+  // (PlanarEstimatorMaker or RailEstimatorMaker, estimator/*_estimator.h) that the robot's
+  // point builder runs; std::any keeps this table robot-independent.
   std::shared_ptr<const PluginEstimator> plugin;
+  std::any make_estimator;
 };
 
 class FilterRegistry {

@@ -63,6 +63,10 @@ struct RailTrialSetup {
   RailFilterConfig filter;
   // The estimator; empty: the built-in EKF configured by `filter`.
   RailEstimatorFactory estimator;
+  // Bit s (RailSensor order): the estimator reads sensor s. The others are given as NaN and a
+  // simulated world does not synthesise them (each sensor has its own stream, so this changes
+  // no other number). The built-in EKF reads its `sensors`; a plugin all six.
+  unsigned readings_used = (1u << kRailSensorCount) - 1;
   LostRule lost_rule = RobotLostRule(Robot::kRail);
 };
 
