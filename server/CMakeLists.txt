@@ -8,6 +8,8 @@ add_library(mcb_server STATIC
   serve/trial_writer.cpp
   serve/metrics.cpp
   serve/planner.cpp
+  serve/worker_protocol.cpp
+  serve/worker_process.cpp
   serve/job_queue.cpp
   serve/json_codec.cpp
   serve/router.cpp
@@ -22,6 +24,7 @@ mcb_warnings(mcb_server)
 add_executable(mcbench
   main.cpp
   cli_serve.cpp
+  cli_worker.cpp
   cli_args.cpp
   cli_common.cpp
   cli_run.cpp

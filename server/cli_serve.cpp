@@ -1,11 +1,15 @@
 // `mcbench serve`: the HTTP service (server/serve/). Prints `listening on http://HOST:PORT` on
 // stdout once bound, logs JSON lines on stderr, and on SIGTERM/SIGINT stops accepting,
-// checkpoints the running job and exits 0.
+// stops the running jobs' worker processes (their trials stay; the jobs resume on the next
+// start) and exits 0.
 #include <pthread.h>
 #include <signal.h>
 
+#include <cctype>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <string>
 #include <type_traits>
 
@@ -22,8 +26,33 @@ constexpr const char* kServeUsage =
     "                     [--token T] [--workers 1] [--max-queue 64] [--max-body-bytes 1048576]\n"
     "                     [--threads 0] [--max-trials 100000] [--max-points 1000]\n"
     "                     [--max-total-trials 1000000] [--max-threads 256]\n"
+    "                     [--job-timeout 0] [--job-memory-limit BYTES]\n"
     "  --port 0 picks a free port; --token (or $MCBENCH_TOKEN) requires\n"
-    "  \"Authorization: Bearer T\" on /v1/jobs* and /v1/scenarios; --threads 0 uses every core\n";
+    "  \"Authorization: Bearer T\" on /v1/jobs* and /v1/scenarios; --threads 0 uses every core\n"
+    "  Each job runs in its own worker process; a worker that crashes fails its job only.\n"
+    "  --job-timeout SECONDS   a job running longer is killed and failed (0: no timeout)\n"
+    "  --job-memory-limit N    address-space limit of each worker (RLIMIT_AS), bytes or with a\n"
+    "                          suffix K, M, G (1024-based), e.g. 512M, 2G (default: none)\n";
+
+// "512M" -> 536870912. Suffixes K, M, G, T (1024-based, optional trailing B or iB).
+std::optional<std::uint64_t> ParseByteSize(const std::string& text) {
+  std::size_t i = 0;
+  while (i < text.size() && text[i] >= '0' && text[i] <= '9') ++i;
+  if (i == 0 || i > 15) return std::nullopt;
+  std::uint64_t value = std::stoull(text.substr(0, i));
+  std::string suffix = text.substr(i);
+  for (char& c : suffix) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  if (suffix.size() > 1 && (suffix.ends_with("IB") || suffix.ends_with("B")))
+    suffix.erase(suffix.size() - (suffix.ends_with("IB") ? 2 : 1));
+  int shift = 0;
+  if (suffix == "K") shift = 10;
+  else if (suffix == "M") shift = 20;
+  else if (suffix == "G") shift = 30;
+  else if (suffix == "T") shift = 40;
+  else if (!suffix.empty() && suffix != "B") return std::nullopt;
+  if (shift > 0 && value > (std::uint64_t{1} << (63 - shift))) return std::nullopt;
+  return value << shift;
+}
 
 }  // namespace
 
@@ -38,7 +67,8 @@ int ServeCommand(int argc, char** argv, int first) {
   auto args = Args::Parse(argc, argv, first,
                           {{"data"}, {"host"}, {"port"}, {"db"}, {"token"}, {"workers"},
                            {"max-queue"}, {"max-body-bytes"}, {"threads"}, {"max-trials"},
-                           {"max-points"}, {"max-total-trials"}, {"max-threads"}},
+                           {"max-points"}, {"max-total-trials"}, {"max-threads"},
+                           {"job-timeout"}, {"job-memory-limit"}},
                           &error);
   if (!args || !args->positionals().empty()) {
     std::fprintf(stderr, "mcbench serve: %s\n%s", args ? "takes no positional arguments" : error.c_str(),
@@ -70,7 +100,18 @@ int ServeCommand(int argc, char** argv, int first) {
   int_option("max-points", 1, 10'000'000, &o.limits.max_points);
   int_option("max-total-trials", 1, 1'000'000'000, &o.limits.max_total_trials);
   int_option("max-threads", 1, 1024, &o.limits.max_threads);
+  int_option("job-timeout", 0, 365LL * 24 * 3600, &o.job_timeout_s);
   o.limits.max_spec_bytes = o.max_body_bytes;
+  if (ok && args->Has("job-memory-limit")) {
+    auto bytes = ParseByteSize(args->Get("job-memory-limit"));
+    if (!bytes || *bytes < (16u << 20)) {
+      ok = false;
+      error = "option --job-memory-limit expects a size of at least 16M such as 512M or 2G, got \"" +
+              args->Get("job-memory-limit") + "\"";
+    } else {
+      o.job_memory_limit_bytes = *bytes;
+    }
+  }
   if (!ok) {
     std::fprintf(stderr, "mcbench serve: %s\n", error.c_str());
     return kExitBadInput;

@@ -7,6 +7,7 @@ int RunCommand(int argc, char** argv, int first);        // cli_run.cpp
 int CalibrateCommand(int argc, char** argv, int first);  // cli_calibrate.cpp
 int ScenariosCommand(int argc, char** argv, int first);  // cli_scenarios.cpp
 int ServeCommand(int argc, char** argv, int first);      // cli_serve.cpp
+int WorkerCommand(int argc, char** argv, int first);     // cli_worker.cpp (started by serve)
 int TraceCommand(int argc, char** argv, int first);      // cli_trace.cpp
 int MergeCommand(int argc, char** argv, int first);      // cli_merge.cpp
 int GateCommand(int argc, char** argv, int first);       // cli_gate.cpp

@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   if (command == "calibrate") return CalibrateCommand(argc, argv, 2);
   if (command == "scenarios") return ScenariosCommand(argc, argv, 2);
   if (command == "serve") return ServeCommand(argc, argv, 2);
+  if (command == "worker") return WorkerCommand(argc, argv, 2);
   if (command == "trace") return TraceCommand(argc, argv, 2);
   if (command == "merge") return MergeCommand(argc, argv, 2);
   if (command == "gate") return GateCommand(argc, argv, 2);

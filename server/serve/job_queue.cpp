@@ -1,10 +1,13 @@
-// Job queue and workers. The engine does the parallel work (RunJob, oneTBB); a worker only
-// plans, feeds RunJob the stored trials and records transitions.
+// Job queue and its runner threads. Each job runs in a worker process (serve/worker_process.h,
+// server/cli_worker.cpp); a runner thread starts it, follows its report pipe, signals it on
+// cancel, shutdown or timeout, and records the transitions and the result.
 #include "serve/job_queue.h"
 
 #include <algorithm>
 #include <cmath>
 #include <exception>
+
+#include <signal.h>
 
 #include "mcb/runner/monte_carlo.h"
 #include "mcb/runner/result_json.h"
@@ -81,6 +84,7 @@ LiveProgress JobQueue::Snapshot(const Running& state) {
   p.trials_done = state.done.load();
   p.trials_total = state.total;
   p.cancel_requested = state.user_cancel.load();
+  p.worker_pid = state.pid.load();
   const std::uint64_t fresh = p.trials_done - std::min(p.trials_done, state.done_at_start);
   if (fresh > 0) {
     const double elapsed =
@@ -163,59 +167,141 @@ void JobQueue::WorkerLoop() {
   }
 }
 
-void JobQueue::RunOne(const std::string& id, Running& state) {
-  auto job = store_.Get(id);
-  if (!job || IsFinished(job->status)) return;
-  auto fail = [&](const std::string& message) {
-    writer_.Flush();
-    store_.Finish(id, JobStatus::kFailed, NowMs(), message, "", "");
-    Transition(*job, job->status, JobStatus::kFailed, {{"error", message}});
-  };
-  auto plan = planner_.Plan(job->spec);
-  if (!plan.ok()) return fail("the stored spec no longer plans: " + Describe(plan.error()));
-
+std::optional<std::pair<std::string, std::string>> JobQueue::PartialResult(const JobRecord& job) {
+  auto plan = planner_.Plan(job.spec);
+  if (!plan.ok()) return std::nullopt;
   std::map<std::pair<std::size_t, std::uint64_t>, TrialOutcome> completed;
-  for (const auto& [key, text] : store_.LoadTrials(id)) {
+  for (const auto& [key, text] : store_.LoadTrials(job.id)) {
     auto outcome = TrialOutcomeFromJson(text);
     if (!outcome.ok() || key.first < 0 || key.second < 0 ||
         static_cast<std::size_t>(key.first) >= plan->points.size() || key.second >= plan->trials)
-      continue;  // unreadable or foreign: the trial is simply run again
+      continue;
     completed.emplace(std::pair{static_cast<std::size_t>(key.first),
                                 static_cast<std::uint64_t>(key.second)},
                       std::move(*outcome));
   }
-  state.total = static_cast<std::uint64_t>(plan->trials) * plan->points.size();
-  state.done_at_start = completed.size();
-  state.start = std::chrono::steady_clock::now();
-  store_.MarkRunning(id, NowMs());
-  Transition(*job, job->status, JobStatus::kRunning,
-             {{"trials_reused", completed.size()}, {"trials_total", state.total}});
-  job->status = JobStatus::kRunning;
-
+  if (completed.empty()) return std::nullopt;
+  const std::atomic<bool> stop{true};  // every trial not stored is skipped: nothing runs here
   RunOptions run;
-  run.threads = options_.threads;
-  run.trials_done = &state.done;
-  run.cancel = &state.cancel;
+  run.threads = 1;
+  run.cancel = &stop;
   run.completed = &completed;
-  run.on_trial = [&](std::size_t point, std::uint64_t trial, const TrialOutcome& outcome) {
-    writer_.Add(TrialRow{id, static_cast<std::int64_t>(point), static_cast<std::int64_t>(trial),
-                         TrialOutcomeToJson(outcome)});
-    metrics_.AddTrials(1);
-  };
-  JobResult result;
-  try {
-    result = RunJob(*plan, run);
-  } catch (const std::exception& e) {
-    return fail(std::string("the engine failed: ") + e.what());
+  JobResult result = RunJob(*plan, run);
+  return std::pair{ResultToJson(result), TrialsToCsv(result)};
+}
+
+void JobQueue::Supervise(WorkerProcess& worker, JobRecord& job, Running& state,
+                         bool* timed_out) {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point started = Clock::now();
+  std::optional<Clock::time_point> kill_at;
+  bool announced = false;
+  std::uint64_t counted = 0;  // trials of this run already added to the metrics
+  while (worker.Poll(std::chrono::milliseconds(50))) {
+    const WorkerReport& r = worker.report();
+    if (r.started && !announced) {
+      announced = true;
+      state.total = r.trials_total;
+      state.done_at_start = r.trials_reused;
+      state.start = Clock::now();
+      counted = r.trials_reused;
+      Transition(job, job.status, JobStatus::kRunning,
+                 {{"trials_reused", r.trials_reused}, {"trials_total", r.trials_total},
+                  {"worker_pid", worker.pid()}});
+      job.status = JobStatus::kRunning;
+    }
+    if (r.trials_done > counted) {
+      metrics_.AddTrials(r.trials_done - counted);
+      counted = r.trials_done;
+    }
+    state.done = r.trials_done;
+    const Clock::time_point now = Clock::now();
+    if (state.cancel && !kill_at) {
+      worker.Signal(SIGTERM);
+      kill_at = now + (state.user_cancel ? kCancelGrace : kShutdownGrace);
+    }
+    if (options_.job_timeout.count() > 0 && !*timed_out && now - started > options_.job_timeout) {
+      *timed_out = true;
+      worker.Signal(SIGKILL);
+    }
+    if (kill_at && now > *kill_at) {
+      worker.Signal(SIGKILL);
+      kill_at = now + std::chrono::hours(1);
+    }
   }
-  writer_.Flush();
+}
+
+void JobQueue::RunOne(const std::string& id, Running& state) {
+  auto job = store_.Get(id);
+  if (!job || IsFinished(job->status)) return;
+  auto finish = [&](JobStatus to, const std::optional<std::string>& error,
+                    std::optional<std::pair<std::string, std::string>> result) {
+    if (!result) result = std::pair{std::string(), std::string()};
+    store_.Finish(id, to, NowMs(), error, result->first, result->second);
+    nlohmann::ordered_json extra = {{"trials_done", state.done.load()}};
+    if (error) extra["error"] = *error;
+    Transition(*job, job->status, to, extra);
+  };
+
+  WorkerLaunch command = options_.worker;
+  command.job_id = id;
+  command.threads = options_.threads;
+  std::string error;
+  store_.MarkRunning(id, NowMs());  // from here a service crash leaves it to be resumed
+  auto worker = WorkerProcess::Start(command, &error);
+  if (!worker) return finish(JobStatus::kFailed, error, std::nullopt);
+  state.pid = worker->pid();
+  bool timed_out = false;
+  Supervise(*worker, *job, state, &timed_out);
+  const WorkerExit exit = worker->Wait();
+  state.pid = 0;
+  WorkerReport report = worker->report();
+
+  const auto stored = store_.Get(id);
+  const std::uint64_t kept = stored ? static_cast<std::uint64_t>(std::max<std::int64_t>(0, stored->trials_done)) : 0;
+  state.done = std::max<std::uint64_t>(kept, report.started ? report.trials_reused : 0);
+  const std::string total = report.started ? std::to_string(report.trials_total)
+                                           : std::to_string(job->trials_total);
+  const std::string after =
+      " after " + std::to_string(state.done.load()) + " of " + total + " trials";
+
   if (state.cancel && !state.user_cancel) {  // shutdown: keep it running, resume next start
     log_.Write("job", {{"id", id}, {"checkpoint", true}, {"trials_done", state.done.load()}});
     return;
   }
-  const JobStatus to = result.cancelled ? JobStatus::kCancelled : JobStatus::kSucceeded;
-  store_.Finish(id, to, NowMs(), std::nullopt, ResultToJson(result), TrialsToCsv(result));
-  Transition(*job, JobStatus::kRunning, to, {{"trials_done", state.done.load()}});
+  if (state.user_cancel) {
+    std::optional<std::pair<std::string, std::string>> result;
+    if (!exit.signaled && exit.code == 0 && report.result_json && report.trials_csv)
+      result = std::pair{*report.result_json, *report.trials_csv};
+    else
+      result = PartialResult(*job);
+    return finish(JobStatus::kCancelled, std::nullopt, std::move(result));
+  }
+  if (timed_out) {
+    return finish(JobStatus::kFailed,
+                  "the job exceeded the service's job timeout (--job-timeout " +
+                      std::to_string(options_.job_timeout.count()) + " s) and its worker was killed" +
+                      after,
+                  std::nullopt);
+  }
+  if (exit.signaled) {
+    std::string message = "worker process killed by signal " + std::to_string(exit.code) + " (" +
+                          SignalName(exit.code) + ")" + after;
+    if (options_.worker.memory_limit_bytes > 0)
+      message += " (the job memory limit is " + std::to_string(options_.worker.memory_limit_bytes) +
+                 " bytes; the job may have exceeded it)";
+    return finish(JobStatus::kFailed, message, std::nullopt);
+  }
+  if (exit.code != 0 || !report.result_json || !report.trials_csv) {
+    std::string message = report.error ? *report.error
+                                       : "worker process exited with status " +
+                                             std::to_string(exit.code) + " without a result";
+    return finish(JobStatus::kFailed, message + after, std::nullopt);
+  }
+  const auto doc = nlohmann::json::parse(*report.result_json, nullptr, false);
+  const bool cancelled = doc.is_object() && doc.value("cancelled", false);
+  finish(cancelled ? JobStatus::kCancelled : JobStatus::kSucceeded, std::nullopt,
+         std::pair{std::move(*report.result_json), std::move(*report.trials_csv)});
 }
 
 }  // namespace mcb::serve

@@ -1,14 +1,20 @@
 #pragma once
-// The bounded job queue and its worker pool. Submit() stores the job (status queued) before it
+// The bounded job queue and its runners. Submit() stores the job (status queued) before it
 // returns, so an accepted job survives any crash; `workers` threads take jobs in submission
-// order and run each with RunJob on `threads` engine threads (0: every core). Progress lives in
-// memory (atomics) and in the store (trials, in batches, via TrialWriter).
+// order and run each in its own worker process (`mcbench worker`, worker_process.h): the worker
+// plans the stored spec, runs it with RunJob on `threads` engine threads (0: every core),
+// writes its trials to the store (TrialWriter) and reports progress and the result through a
+// pipe. This process keeps the job's transitions and stores the result. A worker that crashes
+// (signal), exits with an error, runs longer than `job_timeout` or out of `memory_limit` fails
+// its job; the service goes on.
 //
-// Resume: Start() re-queues every queued or running job found in the store, oldest first; a job
-// is re-planned from its stored spec with PlanJob and its stored trials are passed to RunJob as
+// Resume: Start() re-queues every queued or running job found in the store, oldest first; the
+// worker re-plans it from its stored spec and passes its stored trials to RunJob as
 // RunOptions::completed, so the result is the one an uninterrupted run gives.
-// Shutdown() stops starting jobs, stops running ones at the next trial boundary, writes their
-// trials and leaves them `running` in the store, to be resumed by the next Start().
+// Cancel() sends the worker SIGTERM (it stops at the next trial boundary and reports a partial
+// result), then SIGKILL after kCancelGrace. Shutdown() does the same without cancelling: the
+// trials written so far stay and the job stays `running` in the store, resumed by the next
+// Start().
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -27,6 +33,7 @@
 #include "serve/metrics.h"
 #include "serve/planner.h"
 #include "serve/trial_writer.h"
+#include "serve/worker_process.h"
 
 namespace mcb::serve {
 
@@ -34,7 +41,15 @@ struct QueueOptions {
   int workers = 1;               // jobs run at once
   std::size_t max_queue = 64;    // queued (not yet running) jobs; more are refused
   int threads = 0;               // engine threads per job; 0: the spec's, else every core
+  // The worker command line (executable, database, data root, forwarded extra arguments,
+  // memory limit); job_id and threads are filled in per job.
+  WorkerLaunch worker;
+  std::chrono::seconds job_timeout{0};  // per run of a job; 0: none
 };
+
+// SIGTERM to SIGKILL: for a cancel, and for a shutdown (which lets the worker write its trials).
+inline constexpr std::chrono::milliseconds kCancelGrace{600};
+inline constexpr std::chrono::milliseconds kShutdownGrace{3000};
 
 // What a running job reports live (GET /v1/jobs/{id} reads it).
 struct LiveProgress {
@@ -42,6 +57,7 @@ struct LiveProgress {
   std::uint64_t trials_total = 0;
   std::optional<double> eta_s;     // from this run's rate; none before the first trial
   bool cancel_requested = false;
+  std::int64_t worker_pid = 0;     // the job's worker process; 0 before it starts
 };
 
 class JobQueue {
@@ -79,11 +95,16 @@ class JobQueue {
     std::atomic<std::uint64_t> done{0};
     std::atomic<bool> cancel{false};
     std::atomic<bool> user_cancel{false};
+    std::atomic<std::int64_t> pid{0};
     std::uint64_t total = 0, done_at_start = 0;
     std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
   };
   void WorkerLoop();
   void RunOne(const std::string& id, Running& state);
+  // Follows the worker until it exits: progress, cancel/shutdown signals, the timeout.
+  void Supervise(WorkerProcess& worker, JobRecord& job, Running& state, bool* timed_out);
+  // A result of the trials stored so far (no trial runs), for a job stopped without one.
+  std::optional<std::pair<std::string, std::string>> PartialResult(const JobRecord& job);
   void Transition(const JobRecord& job, JobStatus from, JobStatus to,
                   const nlohmann::ordered_json& extra = nlohmann::ordered_json::object());
   static LiveProgress Snapshot(const Running& state);

@@ -2,7 +2,9 @@
 // Options of `mcbench serve` (server/cli_serve.cpp parses them; defaults are the documented
 // ones). The limits keep one request or job from exhausting the machine.
 #include <cstddef>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "mcb/runner/job_spec.h"
 
@@ -18,6 +20,11 @@ struct ServeOptions {
   std::size_t max_body_bytes = 1 << 20; // request bodies (413 above)
   int threads = 0;                      // engine threads per job; 0: the spec's or every core
   JobLimits limits = DefaultServeLimits();
+  // Each job runs in a worker process: `worker_executable worker ... worker_args...`.
+  std::string worker_executable = "/proc/self/exe";
+  std::vector<std::string> worker_args;  // forwarded to every worker (e.g. --plugin-dir DIR)
+  std::int64_t job_timeout_s = 0;        // a run longer than this fails its job; 0: none
+  std::uint64_t job_memory_limit_bytes = 0;  // RLIMIT_AS of each worker; 0: none
 
   static JobLimits DefaultServeLimits() {
     JobLimits l;

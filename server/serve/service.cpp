@@ -35,6 +35,12 @@ Service::Service(const ServeOptions& options, DataRoot data, ScenarioCatalog cat
   q.workers = options_.workers;
   q.max_queue = options_.max_queue;
   q.threads = options_.threads;
+  q.worker.executable = options_.worker_executable;
+  q.worker.db_path = options_.db_path;
+  q.worker.data_root = data_.dir().string();
+  q.worker.extra_args = options_.worker_args;
+  q.worker.memory_limit_bytes = options_.job_memory_limit_bytes;
+  q.job_timeout = std::chrono::seconds(options_.job_timeout_s);
   queue_ = std::make_unique<JobQueue>(*store_, *writer_, log_, metrics_, planner_, q);
 }
 

@@ -154,6 +154,9 @@ InProcessServer::InProcessServer(ServeOptions options) : options_(std::move(opti
   options_.port = 0;
   db_path_ = (dir_.path() / "var" / "test.db").string();
   options_.db_path = db_path_;
+  // Jobs run in worker processes of the real binary (this test binary has no `worker`).
+  if (options_.worker_executable == ServeOptions{}.worker_executable)
+    options_.worker_executable = std::string(MCB_BINARY_DIR) + "/mcbench";
   std::string error;
   service_ = Service::Create(options_, TestDataRoot(), TestCatalog(), nullptr, &error);
   if (!service_ || service_->Bind(&error) == 0) {

@@ -47,7 +47,8 @@ double SecondsPerTrial();
 // in document order: equal strings mean byte-identical documents outside those members.
 std::string WithoutTiming(const std::string& result_json);
 
-// An in-process Service on 127.0.0.1, any free port, a temp database.
+// An in-process Service on 127.0.0.1, any free port, a temp database; its jobs run in worker
+// processes of the built `mcbench` binary.
 class InProcessServer {
  public:
   explicit InProcessServer(ServeOptions options = {});
