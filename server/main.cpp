@@ -24,6 +24,8 @@ constexpr const char* kUsage =
     "  gate --baseline B.json --current C.json [--tolerance M=5%]...  compare results; exit 1 on a regression\n"
     "  serve [--host H] [--port P] [--db PATH] [--token T] [--data ROOT] ...\n"
     "                          the HTTP service (`mcbench serve --help` for every option)\n"
+    "  worker --db PATH --job ID --report-fd FD\n"
+    "                          runs one job of the service (serve starts it)\n"
     "\n"
     "exit codes: 0 success, 1 failure, 2 bad input (spec, arguments, data)\n";
 

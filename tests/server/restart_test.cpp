@@ -1,6 +1,6 @@
-// Crash safety with the real `mcbench serve` binary: SIGKILL in the middle of a job, restart on
-// the same database, and the resumed job's result equals an uninterrupted run's outside
-// timing/engine; SIGTERM checkpoints and exits 0. Needs a runnable robot (skips otherwise).
+// Crash safety with the real `mcbench serve` binary: SIGKILL in the middle of a job (its worker
+// process dies with the service), restart on the same database, and the resumed job's result
+// equals an uninterrupted run's outside timing/engine; SIGTERM checkpoints and exits 0. Needs a runnable robot (skips otherwise).
 #include <signal.h>
 #include <sys/wait.h>
 
@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
+#include <string>
+#include <thread>
 
 #include "server_test_support.h"
 
@@ -49,6 +51,20 @@ long MaxTrialsReused(const std::string& log) {
   return best;
 }
 
+// True once `pid` has exited (gone, or a zombie nobody has reaped yet), within `timeout`.
+bool ProcessEnds(pid_t pid, std::chrono::seconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    std::string line;
+    if (!stat || !std::getline(stat, line)) return true;
+    const auto paren = line.rfind(')');
+    if (paren != std::string::npos && paren + 2 < line.size() && line[paren + 2] == 'Z') return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
 // Submits `spec` to `server` and waits until the job is running with at least `done` trials
 // finished; the job id goes to *id. Fails the test if the job finishes first.
 void SubmitAndWaitUntilRunning(ServerProcess& server, const std::string& spec, std::int64_t done,
@@ -80,9 +96,14 @@ TEST(ServeRestart, SigkillMidJobThenRestartResumesToTheUninterruptedResult) {
     SubmitAndWaitUntilRunning(first, spec, trials / 3, &id);
     if (HasFatalFailure()) return;
     std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    auto client = first.Client();
+    const json running = json::parse(client.Get(("/v1/jobs/" + id).c_str())->body);
+    ASSERT_TRUE(running["worker_pid"].is_number()) << running.dump();
     first.Kill(SIGKILL);
     const int status = first.Wait(std::chrono::seconds(10));
     ASSERT_TRUE(WIFSIGNALED(status));
+    EXPECT_TRUE(ProcessEnds(running["worker_pid"].get<pid_t>(), std::chrono::seconds(10)))
+        << "the job's worker outlived its service";
   }
   {
     ServerProcess second(db, log);
