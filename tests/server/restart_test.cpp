@@ -68,7 +68,7 @@ bool ProcessEnds(pid_t pid, std::chrono::seconds timeout) {
 // Submits `spec` to `server` and waits until the job is running with at least `done` trials
 // finished; the job id goes to *id. Fails the test if the job finishes first.
 void SubmitAndWaitUntilRunning(ServerProcess& server, const std::string& spec, std::int64_t done,
-                               std::string* id) {
+                               std::string* id, pid_t* worker_pid = nullptr) {
   auto client = server.Client();
   auto res = PostJob(client, spec);
   ASSERT_EQ(res->status, 202) << res->body;
@@ -78,6 +78,8 @@ void SubmitAndWaitUntilRunning(ServerProcess& server, const std::string& spec, s
   });
   ASSERT_EQ(job["status"], "running") << "job finished before the signal; wanted " << done
                                       << " trials done";
+  ASSERT_TRUE(job["worker_pid"].is_number()) << job.dump();
+  if (worker_pid != nullptr) *worker_pid = job["worker_pid"].get<pid_t>();
 }
 
 TEST(ServeRestart, SigkillMidJobThenRestartResumesToTheUninterruptedResult) {
@@ -93,16 +95,14 @@ TEST(ServeRestart, SigkillMidJobThenRestartResumesToTheUninterruptedResult) {
     ASSERT_GT(first.port(), 0) << ReadAll(log);
     // Kill once a good part of the trials is done, and some of them are surely committed
     // (the writer commits every 200 ms).
-    SubmitAndWaitUntilRunning(first, spec, trials / 3, &id);
+    pid_t worker = 0;
+    SubmitAndWaitUntilRunning(first, spec, trials / 3, &id, &worker);
     if (HasFatalFailure()) return;
     std::this_thread::sleep_for(std::chrono::milliseconds(400));
-    auto client = first.Client();
-    const json running = json::parse(client.Get(("/v1/jobs/" + id).c_str())->body);
-    ASSERT_TRUE(running["worker_pid"].is_number()) << running.dump();
     first.Kill(SIGKILL);
     const int status = first.Wait(std::chrono::seconds(10));
     ASSERT_TRUE(WIFSIGNALED(status));
-    EXPECT_TRUE(ProcessEnds(running["worker_pid"].get<pid_t>(), std::chrono::seconds(10)))
+    EXPECT_TRUE(ProcessEnds(worker, std::chrono::seconds(10)))
         << "the job's worker outlived its service";
   }
   {
