@@ -258,23 +258,32 @@ void JobQueue::RunOne(const std::string& id, Running& state) {
   WorkerReport report = worker->report();
 
   const auto stored = store_.Get(id);
-  const std::uint64_t kept = stored ? static_cast<std::uint64_t>(std::max<std::int64_t>(0, stored->trials_done)) : 0;
+  const std::uint64_t kept =
+      stored ? static_cast<std::uint64_t>(std::max<std::int64_t>(0, stored->trials_done)) : 0;
   state.done = std::max<std::uint64_t>(kept, report.started ? report.trials_reused : 0);
   const std::string total = report.started ? std::to_string(report.trials_total)
                                            : std::to_string(job->trials_total);
   const std::string after =
       " after " + std::to_string(state.done.load()) + " of " + total + " trials";
 
+  const bool reported = !exit.signaled && exit.code == 0 && report.result_json && report.trials_csv;
+  const nlohmann::json doc =
+      reported ? nlohmann::json::parse(*report.result_json, nullptr, false) : nlohmann::json();
+  const bool complete = reported && doc.is_object() && !doc.value("cancelled", false);
+  if (complete) {  // whatever was asked meanwhile, the job has its whole result
+    return finish(JobStatus::kSucceeded, std::nullopt,
+                  std::pair{std::move(*report.result_json), std::move(*report.trials_csv)});
+  }
   if (state.cancel && !state.user_cancel) {  // shutdown: keep it running, resume next start
     log_.Write("job", {{"id", id}, {"checkpoint", true}, {"trials_done", state.done.load()}});
     return;
   }
   if (state.user_cancel) {
     std::optional<std::pair<std::string, std::string>> result;
-    if (!exit.signaled && exit.code == 0 && report.result_json && report.trials_csv)
+    if (reported)
       result = std::pair{*report.result_json, *report.trials_csv};
     else
-      result = PartialResult(*job);
+      result = PartialResult(*job);  // stopped by SIGKILL: the stored trials
     return finish(JobStatus::kCancelled, std::nullopt, std::move(result));
   }
   if (timed_out) {
@@ -292,15 +301,14 @@ void JobQueue::RunOne(const std::string& id, Running& state) {
                  " bytes; the job may have exceeded it)";
     return finish(JobStatus::kFailed, message, std::nullopt);
   }
-  if (exit.code != 0 || !report.result_json || !report.trials_csv) {
+  if (!reported) {
     std::string message = report.error ? *report.error
                                        : "worker process exited with status " +
                                              std::to_string(exit.code) + " without a result";
     return finish(JobStatus::kFailed, message + after, std::nullopt);
   }
-  const auto doc = nlohmann::json::parse(*report.result_json, nullptr, false);
-  const bool cancelled = doc.is_object() && doc.value("cancelled", false);
-  finish(cancelled ? JobStatus::kCancelled : JobStatus::kSucceeded, std::nullopt,
+  // A partial result nobody here asked for (the worker got SIGTERM from elsewhere).
+  finish(JobStatus::kCancelled, std::nullopt,
          std::pair{std::move(*report.result_json), std::move(*report.trials_csv)});
 }
 

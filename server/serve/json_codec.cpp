@@ -64,7 +64,8 @@ ordered_json JobToJson(const JobRecord& job, const std::optional<LiveProgress>& 
           {"finished_at", OptTime(job.finished_ms)},
           {"error", job.error ? ordered_json(*job.error) : ordered_json(nullptr)},
           {"cancel_requested", live ? live->cancel_requested : false},
-          {"worker_pid", live && live->worker_pid > 0 ? ordered_json(live->worker_pid) : ordered_json(nullptr)},
+          {"worker_pid",
+           live && live->worker_pid > 0 ? ordered_json(live->worker_pid) : ordered_json(nullptr)},
           {"links", JobLinks(job.id)}};
 }
 
