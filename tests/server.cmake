@@ -8,6 +8,7 @@ mcb_warnings(mcb_server_test_support)
 
 mcb_add_test(mcb_server_tests
   server/job_store_test.cpp
+  server/worker_protocol_test.cpp
   LIBS mcb_server_test_support
 )
 mcb_add_test(mcb_server_integration_tests
