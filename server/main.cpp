@@ -28,6 +28,8 @@ constexpr const char* kUsage =
     "                          the metrics: unit, better direction, default gate tolerance\n"
     "  serve [--host H] [--port P] [--db PATH] [--token T] [--data ROOT] ...\n"
     "                          the HTTP service (`mcbench serve --help` for every option)\n"
+    "  worker --db PATH --job ID --report-fd FD\n"
+    "                          runs one job of the service (serve starts it)\n"
     "\n"
     "exit codes: 0 success, 1 failure, 2 bad input (spec, arguments, data)\n";
 
@@ -45,6 +47,7 @@ int main(int argc, char** argv) {
   if (command == "calibrate") return CalibrateCommand(argc, argv, 2);
   if (command == "scenarios") return ScenariosCommand(argc, argv, 2);
   if (command == "serve") return ServeCommand(argc, argv, 2);
+  if (command == "worker") return WorkerCommand(argc, argv, 2);
   if (command == "trace") return TraceCommand(argc, argv, 2);
   if (command == "merge") return MergeCommand(argc, argv, 2);
   if (command == "gate") return GateCommand(argc, argv, 2);

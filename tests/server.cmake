@@ -8,12 +8,14 @@ mcb_warnings(mcb_server_test_support)
 
 mcb_add_test(mcb_server_tests
   server/job_store_test.cpp
+  server/worker_protocol_test.cpp
   LIBS mcb_server_test_support nlohmann_json::nlohmann_json
 )
 mcb_add_test(mcb_server_integration_tests
   server/api_test.cpp
   server/jobs_lifecycle_test.cpp
   server/restart_test.cpp
+  server/worker_isolation_test.cpp
   LIBS mcb_server_test_support
   LABELS e2e
 )

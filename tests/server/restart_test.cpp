@@ -1,6 +1,6 @@
-// Crash safety with the real `mcbench serve` binary: SIGKILL in the middle of a job, restart on
-// the same database, and the resumed job's result equals an uninterrupted run's outside
-// timing/engine; SIGTERM checkpoints and exits 0. Needs a runnable robot (skips otherwise).
+// Crash safety with the real `mcbench serve` binary: SIGKILL in the middle of a job (its worker
+// process dies with the service), restart on the same database, and the resumed job's result
+// equals an uninterrupted run's outside timing/engine; SIGTERM checkpoints and exits 0. Needs a runnable robot (skips otherwise).
 #include <signal.h>
 #include <sys/wait.h>
 
@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
+#include <string>
+#include <thread>
 
 #include "server_test_support.h"
 
@@ -49,10 +51,24 @@ long MaxTrialsReused(const std::string& log) {
   return best;
 }
 
+// True once `pid` has exited (gone, or a zombie nobody has reaped yet), within `timeout`.
+bool ProcessEnds(pid_t pid, std::chrono::seconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    std::string line;
+    if (!stat || !std::getline(stat, line)) return true;
+    const auto paren = line.rfind(')');
+    if (paren != std::string::npos && paren + 2 < line.size() && line[paren + 2] == 'Z') return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
 // Submits `spec` to `server` and waits until the job is running with at least `done` trials
 // finished; the job id goes to *id. Fails the test if the job finishes first.
 void SubmitAndWaitUntilRunning(ServerProcess& server, const std::string& spec, std::int64_t done,
-                               std::string* id) {
+                               std::string* id, pid_t* worker_pid = nullptr) {
   auto client = server.Client();
   auto res = PostJob(client, spec);
   ASSERT_EQ(res->status, 202) << res->body;
@@ -62,6 +78,8 @@ void SubmitAndWaitUntilRunning(ServerProcess& server, const std::string& spec, s
   });
   ASSERT_EQ(job["status"], "running") << "job finished before the signal; wanted " << done
                                       << " trials done";
+  ASSERT_TRUE(job["worker_pid"].is_number()) << job.dump();
+  if (worker_pid != nullptr) *worker_pid = job["worker_pid"].get<pid_t>();
 }
 
 TEST(ServeRestart, SigkillMidJobThenRestartResumesToTheUninterruptedResult) {
@@ -77,12 +95,15 @@ TEST(ServeRestart, SigkillMidJobThenRestartResumesToTheUninterruptedResult) {
     ASSERT_GT(first.port(), 0) << ReadAll(log);
     // Kill once a good part of the trials is done, and some of them are surely committed
     // (the writer commits every 200 ms).
-    SubmitAndWaitUntilRunning(first, spec, trials / 3, &id);
+    pid_t worker = 0;
+    SubmitAndWaitUntilRunning(first, spec, trials / 3, &id, &worker);
     if (HasFatalFailure()) return;
     std::this_thread::sleep_for(std::chrono::milliseconds(400));
     first.Kill(SIGKILL);
     const int status = first.Wait(std::chrono::seconds(10));
     ASSERT_TRUE(WIFSIGNALED(status));
+    EXPECT_TRUE(ProcessEnds(worker, std::chrono::seconds(10)))
+        << "the job's worker outlived its service";
   }
   {
     ServerProcess second(db, log);
