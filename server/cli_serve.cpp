@@ -26,13 +26,15 @@ constexpr const char* kServeUsage =
     "                     [--token T] [--workers 1] [--max-queue 64] [--max-body-bytes 1048576]\n"
     "                     [--threads 0] [--max-trials 100000] [--max-points 1000]\n"
     "                     [--max-total-trials 1000000] [--max-threads 256]\n"
-    "                     [--job-timeout 0] [--job-memory-limit BYTES]\n"
+    "                     [--job-timeout 0] [--job-memory-limit BYTES] [--plugin-dir DIR]...\n"
     "  --port 0 picks a free port; --token (or $MCBENCH_TOKEN) requires\n"
     "  \"Authorization: Bearer T\" on /v1/jobs* and /v1/scenarios; --threads 0 uses every core\n"
     "  Each job runs in its own worker process; a worker that crashes fails its job only.\n"
     "  --job-timeout SECONDS   a job running longer is killed and failed (0: no timeout)\n"
     "  --job-memory-limit N    address-space limit of each worker (RLIMIT_AS), bytes or with a\n"
-    "                          suffix K, M, G (1024-based), e.g. 512M, 2G (default: none)\n";
+    "                          suffix K, M, G (1024-based), e.g. 512M, 2G (default: none)\n"
+    "  --plugin-dir DIR        load estimator plugins (*.so) from DIR (repeatable; also\n"
+    "                          $MCBENCH_PLUGIN_PATH); GET /v1/filters lists every estimator\n";
 
 // "512M" -> 536870912. Suffixes K, M, G, T (1024-based, optional trailing B or iB).
 std::optional<std::uint64_t> ParseByteSize(const std::string& text) {
@@ -68,7 +70,7 @@ int ServeCommand(int argc, char** argv, int first) {
                           {{"data"}, {"host"}, {"port"}, {"db"}, {"token"}, {"workers"},
                            {"max-queue"}, {"max-body-bytes"}, {"threads"}, {"max-trials"},
                            {"max-points"}, {"max-total-trials"}, {"max-threads"},
-                           {"job-timeout"}, {"job-memory-limit"}},
+                           {"job-timeout"}, {"job-memory-limit"}, {kPluginDirOption}},
                           &error);
   if (!args || !args->positionals().empty()) {
     std::fprintf(stderr, "mcbench serve: %s\n%s", args ? "takes no positional arguments" : error.c_str(),
@@ -118,7 +120,9 @@ int ServeCommand(int argc, char** argv, int first) {
   }
   auto data = LoadDataRoot(args->Get("data"), &error);
   auto catalog = data ? LoadCatalog(&error) : std::nullopt;
-  if (!catalog) {
+  o.plugin_dirs = args->GetAll(kPluginDirOption);
+  auto filters = catalog ? LoadFilters(o.plugin_dirs, &error) : std::nullopt;
+  if (!filters) {
     std::fprintf(stderr, "mcbench serve: %s\n", error.c_str());
     return kExitBadInput;
   }
@@ -130,7 +134,8 @@ int ServeCommand(int argc, char** argv, int first) {
   sigaddset(&signals, SIGINT);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-  auto service = serve::Service::Create(o, std::move(*data), std::move(*catalog), stderr, &error);
+  auto service = serve::Service::Create(o, std::move(*data), std::move(*catalog), stderr, &error,
+                                        std::move(*filters));
   if (!service) {
     std::fprintf(stderr, "mcbench serve: %s\n", error.c_str());
     return kExitFailure;

@@ -35,6 +35,7 @@ namespace {
 
 constexpr const char* kWorkerUsage =
     "usage: mcbench worker --db PATH --job ID --report-fd FD [--data ROOT] [--threads N]\n"
+    "                      [--plugin-dir DIR]...\n"
     "  runs one job of `mcbench serve` (the service starts it; not meant to be run by hand)\n";
 constexpr int kExitOutOfMemory = 3;
 
@@ -93,7 +94,9 @@ int RunWorker(const Args& args, int threads, serve::WorkerReporter& reporter) {
   auto data = LoadDataRoot(args.Get("data"), &error);
   auto catalog = data ? LoadCatalog(&error) : std::nullopt;
   if (!catalog) return fail(error, kExitBadInput);
-  serve::Planner planner(*data, *catalog, NoLimits());
+  auto filters = LoadFilters(args.GetAll(kPluginDirOption), &error);
+  if (!filters) return fail(error, kExitBadInput);
+  serve::Planner planner(*data, *catalog, NoLimits(), &*filters);
   auto plan = planner.Plan(job->spec);
   if (!plan.ok())
     return fail("the stored spec no longer plans: " + Describe(plan.error()), kExitBadInput);
@@ -147,7 +150,8 @@ int RunWorker(const Args& args, int threads, serve::WorkerReporter& reporter) {
 int WorkerCommand(int argc, char** argv, int first) {
   std::string error;
   auto args = Args::Parse(argc, argv, first,
-                          {{"db"}, {"job"}, {"data"}, {"threads"}, {"report-fd"}}, &error);
+                          {{"db"}, {"job"}, {"data"}, {"threads"}, {"report-fd"}, {kPluginDirOption}},
+                          &error);
   if (!args || !args->positionals().empty() || !args->Has("db") || !args->Has("job") ||
       !args->Has("report-fd")) {
     std::fprintf(stderr, "mcbench worker: %s\n%s",

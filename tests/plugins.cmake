@@ -37,3 +37,25 @@ mcb_add_test(mcb_plugin_tests
 )
 target_compile_definitions(mcb_plugin_tests PRIVATE MCB_TEST_PLUGIN_DIR="${MCB_TEST_PLUGIN_DIR}")
 add_dependencies(mcb_plugin_tests mcb_test_plugins)
+
+# The two example plugins built in-tree with the SDK's own function, into one directory, for
+# the CLI and service tests (tests/cli/plugin_cli_test.cpp, tests/server/plugin_service_test.cpp).
+# mcb_sdk_install_and_examples builds the same sources from an installed SDK, as a user does.
+set(MCB_EXAMPLE_PLUGIN_DIR ${PROJECT_BINARY_DIR}/example_plugins)
+foreach(example planar_ukf rail_alpha_beta)
+  mcbench_add_estimator_plugin(example_${example}
+                               ${PROJECT_SOURCE_DIR}/examples/${example}/${example}.cpp)
+  set_target_properties(example_${example} PROPERTIES OUTPUT_NAME ${example}
+                        LIBRARY_OUTPUT_DIRECTORY ${MCB_EXAMPLE_PLUGIN_DIR})
+  mcb_warnings(example_${example})
+endforeach()
+add_custom_target(mcb_example_plugins DEPENDS example_planar_ukf example_rail_alpha_beta)
+
+mcb_add_test(mcb_plugin_cli_tests
+  cli/plugin_cli_test.cpp
+  LABELS e2e
+)
+target_compile_definitions(mcb_plugin_cli_tests PRIVATE
+                           MCB_TEST_PLUGIN_DIR="${MCB_TEST_PLUGIN_DIR}"
+                           MCB_EXAMPLE_PLUGIN_DIR="${MCB_EXAMPLE_PLUGIN_DIR}")
+add_dependencies(mcb_plugin_cli_tests mcbench mcb_test_plugins mcb_example_plugins)

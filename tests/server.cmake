@@ -20,3 +20,13 @@ mcb_add_test(mcb_server_integration_tests
   LABELS e2e
 )
 add_dependencies(mcb_server_integration_tests mcbench)
+
+mcb_add_test(mcb_plugin_service_tests
+  server/plugin_service_test.cpp
+  LIBS mcb_server_test_support
+  LABELS e2e
+)
+target_compile_definitions(mcb_plugin_service_tests PRIVATE
+                           MCB_TEST_PLUGIN_DIR="${MCB_TEST_PLUGIN_DIR}"
+                           MCB_EXAMPLE_PLUGIN_DIR="${MCB_EXAMPLE_PLUGIN_DIR}")
+add_dependencies(mcb_plugin_service_tests mcbench mcb_test_plugins mcb_example_plugins)

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <string_view>
 
+#include "mcb/runner/filter_listing.h"
 #include "mcb/runner/job_spec.h"
 #include "mcb/runner/monte_carlo.h"
 #include "serve/json_codec.h"
@@ -257,6 +258,12 @@ void AddApiRoutes(Router& router, const ApiContext& ctx) {
                       {"scenario", ordered_json::parse(e.scenario_json)}});
     SetJson(res, 200, Dump({{"scenarios", list}}));
   });
+  // The listing cannot change while the service runs (plugins load at start): render it once.
+  const std::string filters = FiltersJson(ctx.filters);
+  router.Add("GET", "/v1/filters", true,
+             [filters](const Request&, Response& res, const Captures&) {
+               SetJson(res, 200, filters);
+             });
   const EngineInfo engine = CurrentEngineInfo(0);
   router.Add("GET", "/v1/health", false, [ctx, engine](const Request&, Response& res, const Captures&) {
     SetJson(res, 200, Dump({{"status", "ok"},

@@ -12,10 +12,13 @@
 //   POST   /v1/jobs/{id}/cancel     200 with the job once stopped (waits up to 3 s, else 202);
 //   DELETE /v1/jobs/{id}            the same; 409 when it had already succeeded or failed
 //   GET    /v1/scenarios            {"scenarios": [{name, robot, description, scenario}]}
+//   GET    /v1/filters              {"filters": [{robot, type, doc, origin, parameters}]}
+//                                   (runner/filter_listing.h: built-ins and loaded plugins)
 //   GET    /v1/health               {"status": "ok", ...}
 //   GET    /metrics                 Prometheus text (metrics.h)
-// With a token configured, /v1/jobs* and /v1/scenarios need it; /v1/health and /metrics do not.
+// With a token configured, /v1/jobs*, /v1/scenarios and /v1/filters need it; /v1/health and /metrics do not.
 #include "mcb/core/data_root.h"
+#include "mcb/runner/filter_registry.h"
 #include "mcb/runner/scenario_catalog.h"
 #include "serve/event_log.h"
 #include "serve/job_queue.h"
@@ -33,6 +36,7 @@ struct ApiContext {
   Metrics& metrics;
   Planner& planner;
   const ScenarioCatalog& catalog;
+  const FilterRegistry& filters;
   const ServeOptions& options;
 };
 

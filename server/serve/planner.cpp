@@ -12,7 +12,7 @@ Expected<JobPlan> Planner::Plan(std::string_view spec_text) {
     }
     cache = cache_;
   }
-  return PlanJob(spec_text, data_, catalog_, limits_, *cache);
+  return PlanJob(spec_text, data_, catalog_, limits_, *cache, filters_);
 }
 
 }  // namespace mcb::serve

@@ -16,9 +16,11 @@ namespace mcb::serve {
 
 class Planner {
  public:
+  // `filters` (built-ins plus loaded plugins) must outlive the planner; null: built-ins only.
   Planner(const DataRoot& data, const ScenarioCatalog& catalog, JobLimits limits,
-          int plans_per_cache = 500)
-      : data_(data), catalog_(catalog), limits_(limits), plans_per_cache_(plans_per_cache) {}
+          const FilterRegistry* filters = nullptr, int plans_per_cache = 500)
+      : data_(data), catalog_(catalog), limits_(limits), filters_(filters),
+        plans_per_cache_(plans_per_cache) {}
 
   Expected<JobPlan> Plan(std::string_view spec_text);
 
@@ -26,6 +28,7 @@ class Planner {
   const DataRoot& data_;
   const ScenarioCatalog& catalog_;
   const JobLimits limits_;
+  const FilterRegistry* const filters_;
   const int plans_per_cache_;
   std::mutex mutex_;
   std::shared_ptr<DataCache> cache_ = std::make_shared<DataCache>();

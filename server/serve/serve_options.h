@@ -22,7 +22,8 @@ struct ServeOptions {
   JobLimits limits = DefaultServeLimits();
   // Each job runs in a worker process: `worker_executable worker ... worker_args...`.
   std::string worker_executable = "/proc/self/exe";
-  std::vector<std::string> worker_args;  // forwarded to every worker (e.g. --plugin-dir DIR)
+  std::vector<std::string> worker_args;
+  std::vector<std::string> plugin_dirs;  // --plugin-dir: loaded here and by every worker  // forwarded to every worker (e.g. --plugin-dir DIR)
   std::int64_t job_timeout_s = 0;        // a run longer than this fails its job; 0: none
   std::uint64_t job_memory_limit_bytes = 0;  // RLIMIT_AS of each worker; 0: none
 

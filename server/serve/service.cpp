@@ -27,9 +27,10 @@ std::string CodeForStatus(int status) {
 }  // namespace
 
 Service::Service(const ServeOptions& options, DataRoot data, ScenarioCatalog catalog,
-                 std::FILE* log, std::unique_ptr<JobStore> store)
-    : options_(options), data_(std::move(data)), catalog_(std::move(catalog)), log_(log),
-      store_(std::move(store)), planner_(data_, catalog_, options.limits), router_(options.token) {
+                 std::FILE* log, std::unique_ptr<JobStore> store, FilterRegistry filters)
+    : options_(options), data_(std::move(data)), catalog_(std::move(catalog)),
+      filters_(std::move(filters)), log_(log), store_(std::move(store)),
+      planner_(data_, catalog_, options.limits, &filters_), router_(options.token) {
   writer_ = std::make_unique<TrialWriter>(*store_, log_);
   QueueOptions q;
   q.workers = options_.workers;
@@ -39,6 +40,10 @@ Service::Service(const ServeOptions& options, DataRoot data, ScenarioCatalog cat
   q.worker.db_path = options_.db_path;
   q.worker.data_root = data_.dir().string();
   q.worker.extra_args = options_.worker_args;
+  for (const std::string& dir : options_.plugin_dirs) {
+    q.worker.extra_args.push_back("--plugin-dir");
+    q.worker.extra_args.push_back(dir);
+  }
   q.worker.memory_limit_bytes = options_.job_memory_limit_bytes;
   q.job_timeout = std::chrono::seconds(options_.job_timeout_s);
   queue_ = std::make_unique<JobQueue>(*store_, *writer_, log_, metrics_, planner_, q);
@@ -46,11 +51,12 @@ Service::Service(const ServeOptions& options, DataRoot data, ScenarioCatalog cat
 
 std::unique_ptr<Service> Service::Create(const ServeOptions& options, DataRoot data,
                                          ScenarioCatalog catalog, std::FILE* log,
-                                         std::string* error) {
+                                         std::string* error, FilterRegistry filters) {
   auto store = JobStore::Open(options.db_path, error);
   if (!store) return nullptr;
   std::unique_ptr<Service> s(
-      new Service(options, std::move(data), std::move(catalog), log, std::move(store)));
+      new Service(options, std::move(data), std::move(catalog), log, std::move(store),
+                  std::move(filters)));
   s->ConfigureServer();
   s->queue_->Start();
   return s;
@@ -59,7 +65,7 @@ std::unique_ptr<Service> Service::Create(const ServeOptions& options, DataRoot d
 Service::~Service() { Stop(); }
 
 void Service::ConfigureServer() {
-  AddApiRoutes(router_, ApiContext{*store_, *queue_, metrics_, planner_, catalog_, options_});
+  AddApiRoutes(router_, ApiContext{*store_, *queue_, metrics_, planner_, catalog_, filters_, options_});
   router_.Install(server_);
   server_.set_payload_max_length(options_.max_body_bytes);
   server_.set_keep_alive_timeout(2);

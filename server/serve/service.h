@@ -19,6 +19,7 @@
 #include "serve/job_queue.h"
 #include "serve/job_store.h"
 #include "serve/metrics.h"
+#include "mcb/runner/filter_registry.h"
 #include "serve/planner.h"
 #include "serve/router.h"
 #include "serve/serve_options.h"
@@ -30,9 +31,12 @@ class Service {
  public:
   // Opens the store and recovers unfinished jobs (they start running at once). nullptr with
   // *error set when the database cannot be opened or migrated. `log` may be null.
+  // `filters`: the built-in filters plus the plugins loaded from options.plugin_dirs (the
+  // caller loads them; each worker process loads the same directories again).
   static std::unique_ptr<Service> Create(const ServeOptions& options, DataRoot data,
                                          ScenarioCatalog catalog, std::FILE* log,
-                                         std::string* error);
+                                         std::string* error,
+                                         FilterRegistry filters = FilterRegistry::BuiltIn());
   ~Service();  // Stop()
   Service(const Service&) = delete;
   Service& operator=(const Service&) = delete;
@@ -53,13 +57,14 @@ class Service {
 
  private:
   Service(const ServeOptions& options, DataRoot data, ScenarioCatalog catalog, std::FILE* log,
-          std::unique_ptr<JobStore> store);
+          std::unique_ptr<JobStore> store, FilterRegistry filters);
   void ConfigureServer();
   void LogRequest(const httplib::Request& req, const httplib::Response& res);
 
   ServeOptions options_;
   DataRoot data_;
   ScenarioCatalog catalog_;
+  FilterRegistry filters_;
   EventLog log_;
   Metrics metrics_;
   std::unique_ptr<JobStore> store_;

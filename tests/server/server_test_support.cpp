@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "mcb/core/data_root.h"
+#include "mcb/plugin/plugin_library.h"
 #include "mcb/runner/job_spec.h"
 #include "mcb/runner/monte_carlo.h"
 #include "mcb/runner/result_json.h"
@@ -158,7 +159,22 @@ InProcessServer::InProcessServer(ServeOptions options) : options_(std::move(opti
   if (options_.worker_executable == ServeOptions{}.worker_executable)
     options_.worker_executable = std::string(MCB_BINARY_DIR) + "/mcbench";
   std::string error;
-  service_ = Service::Create(options_, TestDataRoot(), TestCatalog(), nullptr, &error);
+  // The plugins of options.plugin_dirs, loaded here as `mcbench serve --plugin-dir` does.
+  FilterRegistry filters = FilterRegistry::BuiltIn();
+  if (!options_.plugin_dirs.empty()) {
+    auto plugins = LoadPluginDirs({options_.plugin_dirs.begin(), options_.plugin_dirs.end()});
+    if (!plugins.ok()) {
+      std::fprintf(stderr, "cannot load plugins: %s\n", Describe(plugins.error()).c_str());
+      std::abort();
+    }
+    for (FilterInfo& info : FilterInfos(*plugins))
+      if (auto err = filters.Add(std::move(info))) {
+        std::fprintf(stderr, "cannot load plugins: %s\n", Describe(*err).c_str());
+        std::abort();
+      }
+  }
+  service_ = Service::Create(options_, TestDataRoot(), TestCatalog(), nullptr, &error,
+                             std::move(filters));
   if (!service_ || service_->Bind(&error) == 0) {
     std::fprintf(stderr, "cannot start the service: %s\n", error.c_str());
     std::abort();
