@@ -55,7 +55,8 @@ TEST(FilterRegistry, BuiltInDefaultsComeFromTheParameterStructs) {
 }
 
 TEST(FilterRegistry, EveryBuiltInParameterHasADocAndAValidDefault) {
-  for (const FilterInfo& f : FilterRegistry::BuiltIn().all()) {
+  const FilterRegistry registry = FilterRegistry::BuiltIn();
+  for (const FilterInfo& f : registry.all()) {
     EXPECT_FALSE(f.doc.empty()) << f.type;
     for (const ParamDef& d : f.params) {
       EXPECT_FALSE(d.doc.empty()) << f.type << "." << d.name;
