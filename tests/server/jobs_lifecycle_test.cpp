@@ -19,20 +19,12 @@ using nlohmann::json;
 using testing::InProcessServer;
 using testing::IsFinishedJson;
 using testing::PostJob;
+using testing::Submit;
 using testing::RunnableSpec;
 using testing::WaitForJob;
 
 // A job far too long to finish during a test (cancelled by the test).
 constexpr std::int64_t kLongTrials = 100'000;
-
-std::string Submit(httplib::Client& client, const std::string& spec) {
-  auto res = PostJob(client, spec);
-  if (!res || res->status != 202) {
-    ADD_FAILURE() << "submit failed: " << (res ? res->body : "no response");
-    return "";
-  }
-  return json::parse(res->body)["id"];
-}
 
 TEST(ServeJobs, SubmitPollAndResultEqualRunJobOfTheSameSpec) {
   auto spec = RunnableSpec(6, 42);

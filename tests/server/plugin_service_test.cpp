@@ -18,6 +18,7 @@ using nlohmann::json;
 using testing::InProcessServer;
 using testing::IsFinishedJson;
 using testing::PostJob;
+using testing::Submit;
 using testing::WaitForJob;
 
 const std::string kExamples = MCB_EXAMPLE_PLUGIN_DIR;
@@ -28,15 +29,6 @@ ServeOptions WithPlugins() {
   o.plugin_dirs = {kExamples, kBad + "/segv_at_step", kBad + "/endless", kBad + "/huge_alloc",
                    kBad + "/nan_cov", kBad + "/throws"};
   return o;
-}
-
-std::string Submit(httplib::Client& client, const std::string& spec) {
-  auto res = PostJob(client, spec);
-  if (!res || res->status != 202) {
-    ADD_FAILURE() << "submit failed: " << (res ? res->body : "no response");
-    return "";
-  }
-  return json::parse(res->body)["id"];
 }
 
 std::string LabSpec(const std::string& filter, int trials) {

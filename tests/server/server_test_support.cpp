@@ -1,6 +1,7 @@
 #include "server_test_support.h"
 
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -275,6 +276,15 @@ json WaitForJob(httplib::Client& client, const std::string& id,
 httplib::Result PostJob(httplib::Client& client, const std::string& spec,
                         const httplib::Headers& headers) {
   return client.Post("/v1/jobs", headers, spec, "application/json");
+}
+
+std::string Submit(httplib::Client& client, const std::string& spec) {
+  auto res = PostJob(client, spec);
+  if (!res || res->status != 202) {
+    ADD_FAILURE() << "submit failed: " << (res ? res->body : "no response");
+    return "";
+  }
+  return nlohmann::json::parse(res->body)["id"];
 }
 
 }  // namespace mcb::serve::testing

@@ -88,6 +88,8 @@ nlohmann::json WaitForJob(httplib::Client& client, const std::string& id,
                           std::chrono::seconds timeout = std::chrono::seconds(60));
 bool IsFinishedJson(const nlohmann::json& job);
 
+// POST /v1/jobs expecting 202; returns the job id ("" and a test failure otherwise).
+std::string Submit(httplib::Client& client, const std::string& spec);
 // POST /v1/jobs; returns the response (status, headers, body).
 httplib::Result PostJob(httplib::Client& client, const std::string& spec,
                         const httplib::Headers& headers = {});
