@@ -12,8 +12,14 @@
 // Prediction (their augmented-state UKF: the process noise is part of the state): the
 // odometry increment of the step as (rot1, trans, rot2) — Thrun, Burgard and Fox, Probabilistic Robotics, 2005,
 // Table 5.6 — applied in the robot frame, with independent noise on each part:
-//   Var[rot1] = a1 rot1^2 + a2 trans^2,  Var[trans] = a3 trans^2 + a4 (rot1^2 + rot2^2),
-//   Var[rot2] = a1 rot2^2 + a2 trans^2.
+//   sd[rot1] = sqrt(a1 rot1^2 + a2 trans^2) + rot_floor,
+//   sd[trans] = sqrt(a3 trans^2 + a4 (rot1^2 + rot2^2)) + trans_floor,
+//   sd[rot2] = sqrt(a1 rot2^2 + a2 trans^2) + rot_floor
+// (the built-in filters' form and defaults). These must not be set far above the real noise:
+// the unscented transform carries a heading spread sigma into the predicted position about
+// as E[cos] = exp(-sigma^2 / 2) (worse once sigma points reach past +-pi/2), so an overstated
+// heading variance shrinks every predicted move (the EKF, linearised at the mean, does not)
+// and the estimate falls behind between sightings.
 // Odometry POSE: the increment is the odometry's own pose k-1 -> k expressed in its frame at
 // k-1 (driving backwards gives a negative trans, not a half turn); VELOCITY: rot1 = rot2 =
 // odom_w dt / 2 and trans = odom_v dt. The state is augmented with the 3 noises (L = 6).
@@ -21,10 +27,10 @@
 // Update: each sighting of a mapped beacon, in turn, as range and bearing from the camera
 // (camera pose in the base frame from the scenario). Noise sigmas grow with the observed range
 // r as the built-in filters' do: sigma = s * max(r, sigma_min_range_m) / 1 m, s = range_sigma_m
-// or bearing_sigma_rad; the beacon's mapped position covariance is added through the
-// measurement's Jacobian in the beacon position. A sighting with NIS v' S^-1 v > nis_gate
-// (default: the chi-square 99% point for 2 dof) is rejected, as is one of an unknown beacon id
-// or outside (0, max_range_m].
+// or bearing_sigma_rad; with beacon_map_covariance the beacon's mapped position covariance is
+// added through the measurement's Jacobian in the beacon position. A sighting with NIS
+// v' S^-1 v > nis_gate (default: the chi-square 99.9% point for 2 dof, as the built-in EKF) is
+// rejected, as is one of an unknown beacon id or outside (0, max_range_m].
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -53,6 +59,8 @@ enum ParamIndex : std::uint32_t {
   kAlpha2,
   kAlpha3,
   kAlpha4,
+  kRotFloor,
+  kTransFloor,
   kRangeSigma,
   kBearingSigma,
   kSigmaMinRange,
@@ -61,20 +69,30 @@ enum ParamIndex : std::uint32_t {
   kUkfAlpha,
   kUkfBeta,
   kUkfKappa,
+  kBeaconCovariance,
 };
+// Defaults: the built-in planar EKF's (`mcbench filters`; engine planar_motion_model.h and
+// beacon_sensor_model.h), since this is the same motion model (Thrun Table 5.6, variance form,
+// plus a per-step standard-deviation floor) and the same range-bearing sensor model (sigmas at
+// 1 m growing as max(r, 1 m)). Those were fitted on the recorded lab run, which the simulated
+// lab runs are drawn from. The gate is the EKF's too: chi-square 99.9% for 2 dof.
 const mcb_param_def kParams[] = {
-    mp::Double("alpha1", 0.05, 0.0, 10.0, "rad^2/rad^2", "rotation noise from rotation"),
-    mp::Double("alpha2", 0.005, 0.0, 10.0, "rad^2/m^2", "rotation noise from translation"),
-    mp::Double("alpha3", 0.05, 0.0, 10.0, "m^2/m^2", "translation noise from translation"),
-    mp::Double("alpha4", 0.005, 0.0, 10.0, "m^2/rad^2", "translation noise from rotation"),
-    mp::Double("range_sigma_m", 0.1, 1e-4, 10.0, "m", "range noise sigma at 1 m"),
-    mp::Double("bearing_sigma_rad", 0.1, 1e-4, 3.0, "rad", "bearing noise sigma at 1 m"),
+    mp::Double("alpha1", 0.0005, 0.0, 10.0, "rad^2/rad^2", "rotation noise from rotation"),
+    mp::Double("alpha2", 0.0005, 0.0, 10.0, "rad^2/m^2", "rotation noise from translation"),
+    mp::Double("alpha3", 0.0005, 0.0, 10.0, "m^2/m^2", "translation noise from translation"),
+    mp::Double("alpha4", 0.0001, 0.0, 10.0, "m^2/rad^2", "translation noise from rotation"),
+    mp::Double("rot_floor_rad", 0.002, 0.0, 1.0, "rad", "sigma added to each rotation every step"),
+    mp::Double("trans_floor_m", 0.002, 0.0, 1.0, "m", "sigma added to the translation every step"),
+    mp::Double("range_sigma_m", 0.07, 1e-4, 10.0, "m", "range noise sigma at 1 m"),
+    mp::Double("bearing_sigma_rad", 0.05, 1e-4, 3.0, "rad", "bearing noise sigma at 1 m"),
     mp::Double("sigma_min_range_m", 1.0, 0.0, 100.0, "m", "sigmas grow with max(range, this)"),
     mp::Double("max_range_m", 8.0, 0.1, 1000.0, "m", "reject sightings farther than this"),
-    mp::Double("nis_gate", 9.21, 0.1, 1e6, "", "reject a sighting whose NIS exceeds this"),
+    mp::Double("nis_gate", 13.8, 0.1, 1e6, "", "reject a sighting whose NIS exceeds this"),
     mp::Double("ukf_alpha", 1.0, 1e-3, 1.0, "", "sigma-point spread (Wan & van der Merwe)"),
     mp::Double("ukf_beta", 2.0, 0.0, 10.0, "", "prior knowledge of the distribution (2: Gaussian)"),
     mp::Double("ukf_kappa", 0.0, 0.0, 10.0, "", "secondary scaling"),
+    mp::Bool("beacon_map_covariance", false,
+             "add the beacon map's position covariance to each sighting's noise"),
 };
 
 struct Weights {
@@ -106,6 +124,9 @@ class PlanarUkf {
     if (args.planar == nullptr) throw std::invalid_argument("planar-ukf: no planar scenario");
     const mp::Params p(args);
     for (std::uint32_t i = 0; i < 4; ++i) a_[i] = p.Double(kAlpha1 + i);
+    rot_floor_rad_ = p.Double(kRotFloor);
+    trans_floor_m_ = p.Double(kTransFloor);
+    beacon_covariance_ = p.Bool(kBeaconCovariance);
     range_sigma_m_ = p.Double(kRangeSigma);
     bearing_sigma_rad_ = p.Double(kBearingSigma);
     sigma_min_range_m_ = p.Double(kSigmaMinRange);
@@ -198,9 +219,15 @@ class PlanarUkf {
     for (int i = 0; i < 3; ++i) {
       for (int j = 0; j < 3; ++j) Pa(i, j) = P_(i, j);
     }
-    Pa(3, 3) = a_[0] * u[0] * u[0] + a_[1] * u[1] * u[1];
-    Pa(4, 4) = a_[2] * u[1] * u[1] + a_[3] * (u[0] * u[0] + u[2] * u[2]);
-    Pa(5, 5) = a_[0] * u[2] * u[2] + a_[1] * u[1] * u[1];
+    // Standard deviations of Thrun Table 5.6 lines 5-7 plus the per-step floors, exactly as the
+    // built-in filters' OdometryNoiseSigmas.
+    const double sd_rot1 = std::sqrt(a_[0] * u[0] * u[0] + a_[1] * u[1] * u[1]) + rot_floor_rad_;
+    const double sd_trans =
+        std::sqrt(a_[2] * u[1] * u[1] + a_[3] * (u[0] * u[0] + u[2] * u[2])) + trans_floor_m_;
+    const double sd_rot2 = std::sqrt(a_[0] * u[2] * u[2] + a_[1] * u[1] * u[1]) + rot_floor_rad_;
+    Pa(3, 3) = sd_rot1 * sd_rot1;
+    Pa(4, 4) = sd_trans * sd_trans;
+    Pa(5, 5) = sd_rot2 * sd_rot2;
     Mat<6, 6> La;
     if (!Cholesky(Pa, &La)) throw std::runtime_error("planar-ukf: covariance lost definiteness");
 
@@ -302,12 +329,15 @@ class PlanarUkf {
     }
     const double z_bearing = std::atan2(bs, bc);
 
-    // R: sensor noise (growing with range) plus the beacon's position uncertainty, J R_b J'.
+    // R: sensor noise (growing with range), optionally plus the beacon's mapped position
+    // uncertainty J R_b J'. Off by default, as in the built-in EKF: the simulator puts every
+    // beacon exactly at its mapped pose, and on a recorded run the map error is the same at
+    // every sighting of a beacon (not white), so adding it to each sighting over-counts it.
     const double g = std::fmax(r_obs, sigma_min_range_m_);
     Mat<2, 2> S{};
     S(0, 0) = range_sigma_m_ * g * range_sigma_m_ * g;
     S(1, 1) = bearing_sigma_rad_ * g * bearing_sigma_rad_ * g;
-    {
+    if (beacon_covariance_) {
       const double bearing_map = z_bearing + x_[2] + camera_[2];
       const double ux = std::cos(bearing_map), uy = std::sin(bearing_map);
       const double r = std::fmax(z_range, 1e-3);
@@ -354,8 +384,10 @@ class PlanarUkf {
   }
 
   double a_[4] = {0.0, 0.0, 0.0, 0.0};
+  double rot_floor_rad_ = 0.0, trans_floor_m_ = 0.0;
+  bool beacon_covariance_ = false;
   double range_sigma_m_ = 0.1, bearing_sigma_rad_ = 0.1, sigma_min_range_m_ = 1.0;
-  double max_range_m_ = 8.0, nis_gate_ = 9.21;
+  double max_range_m_ = 8.0, nis_gate_ = 13.8;
   Weights w_state_{}, w_aug_{};
   std::vector<Beacon> beacons_;
   std::array<double, 3> camera_{};  // camera pose in the base frame
