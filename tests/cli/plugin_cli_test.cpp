@@ -91,6 +91,10 @@ TEST_F(PluginCli, UkfRunsBesideTheEkfAndTheParticleFilterInOneListSweepWithPaire
   }
   const json& ukf = doc["points"][2];
   EXPECT_EQ(ukf["params"]["filter"]["type"], "planar-ukf");
+  // The same motion and sensor models as the EKF: a UKF should be about as accurate (within its
+  // 4-trial noise; examples/planar_ukf/README.md has the figures).
+  EXPECT_LT(ukf["metrics"]["position_rmse"]["mean"].get<double>(),
+            1.5 * doc["points"][0]["metrics"]["position_rmse"]["mean"].get<double>());
   ASSERT_TRUE(ukf.contains("paired")) << ukf.dump();
   EXPECT_TRUE(ukf["paired"].contains("position_rmse")) << ukf["paired"].dump();
 }
