@@ -60,13 +60,18 @@ class RailAlphaBeta {
     x_hi_m_ = info.x_hi_m;
     delay_s_ = info.delay_s;
     q_m2_per_s_ = args.rail->motion_q_m2_per_s;
+    wall_x_m_ = args.rail->wall_x_m;
+    end_x_m_ = args.rail->end_x_m;
     x_m_ = args.rail->init_x_m;
     p_m2_ = args.rail->init_sigma_m * args.rail->init_sigma_m;
   }
 
   void Step(const mcb_rail_step& step, mcb_belief* belief) {
     const double u_mps = use_model_speed_ ? step.model_speed_mps + speed_mps_ : speed_mps_;
-    x_m_ += u_mps * step.dt_s;
+    const double x_free_m = x_m_ + u_mps * step.dt_s;
+    x_m_ = std::fmin(std::fmax(x_free_m, wall_x_m_), end_x_m_);
+    // At a stop the commanded motion goes nowhere: that is not a speed error to learn.
+    if (x_m_ != x_free_m) speed_mps_ = 0.0;
     p_m2_ += q_m2_per_s_ * step.dt_s;
 
     belief->measurements_used = 0;
@@ -130,6 +135,7 @@ class RailAlphaBeta {
   double alpha_ = 0.3, beta_ = 0.02, gate_sigma_ = 3.0;
   bool use_model_speed_ = true;
   double x_lo_m_ = 0.0, x_hi_m_ = 0.0, delay_s_ = 0.0, q_m2_per_s_ = 0.0;
+  double wall_x_m_ = 0.0, end_x_m_ = 0.0;  // the rail's stops: the position stays in between
   double x_m_ = 0.0, p_m2_ = 0.0;
   double speed_mps_ = 0.0;  // the correction b, or the speed v (see the top of this file)
 };
