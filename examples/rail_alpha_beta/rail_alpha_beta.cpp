@@ -38,6 +38,8 @@ const mcb_param_def kParams[] = {
 };
 
 constexpr int kNewtonIterations = 12;
+constexpr int kLockoutSteps = 5;         // gated readings in a row before P is widened...
+constexpr double kLockoutInflation = 2;  // ...by this factor per further step
 
 class RailAlphaBeta {
  public:
@@ -62,6 +64,11 @@ class RailAlphaBeta {
     q_m2_per_s_ = args.rail->motion_q_m2_per_s;
     wall_x_m_ = args.rail->wall_x_m;
     end_x_m_ = args.rail->end_x_m;
+    const mp::RailSensorValue a = mp::EvalRailSensor(host_, models_, sensor_, x_lo_m_);
+    const mp::RailSensorValue b = mp::EvalRailSensor(host_, models_, sensor_, x_hi_m_);
+    const double pad = 4.0 * std::fmax(a.sigma, b.sigma);
+    z_lo_ = std::fmin(a.h, b.h) - pad;
+    z_hi_ = std::fmax(a.h, b.h) + pad;
     x_m_ = args.rail->init_x_m;
     p_m2_ = args.rail->init_sigma_m * args.rail->init_sigma_m;
   }
@@ -77,26 +84,38 @@ class RailAlphaBeta {
     belief->measurements_used = 0;
     belief->measurements_rejected = 0;
     const double z = step.readings[sensor_];
-    if (!std::isnan(z)) {
+    // The sensor is used while the belief may be inside its usable range, widened so that a
+    // belief drifting past a range end is still corrected: by 0.25 m for the near-linear sonars
+    // (their range ends where the calibration data ends), by up to 3 sigma for the IR curves.
+    // Other readings carry no information about this belief: ignored, not rejected.
+    const double margin_m = sensor_ <= 1 ? 0.25 : std::fmin(0.25, 3.0 * std::sqrt(p_m2_));
+    const double x_seen_m = x_m_ - u_mps * delay_s_;  // the position the reading reports
+    if (!std::isnan(z) && x_seen_m >= x_lo_m_ - margin_m && x_seen_m <= x_hi_m_ + margin_m) {
       double z_x_m = 0.0, r_m2 = 0.0;
-      if (!InvertReading(z, x_m_, &z_x_m, &r_m2)) {
+      double nis = std::numeric_limits<double>::infinity();  // a reading it cannot place: gated
+      double residual_m = 0.0;
+      if (InvertReading(z, x_seen_m, margin_m, &z_x_m, &r_m2)) {
+        residual_m = z_x_m - x_seen_m;
+        nis = residual_m * residual_m / (p_m2_ + r_m2);  // the gate uses the predicted P
+      }
+      if (!Plausible(z)) {  // no echo, a saturated IR: no position in it, not a lock-out sign
         belief->measurements_rejected = 1;
+      } else if (nis > gate_sigma_ * gate_sigma_) {
+        belief->measurements_rejected = 1;
+        ++gated_run_;
       } else {
-        const double residual_m = z_x_m - (x_m_ - u_mps * delay_s_);
-        const double s_m2 = p_m2_ + r_m2;
-        const double nis = residual_m * residual_m / s_m2;
-        if (nis > gate_sigma_ * gate_sigma_) {
-          belief->measurements_rejected = 1;
-        } else {
-          x_m_ += alpha_ * residual_m;
-          if (step.dt_s > 0.0) speed_mps_ += beta_ / step.dt_s * residual_m;
-          p_m2_ = (1.0 - alpha_) * (1.0 - alpha_) * p_m2_ + alpha_ * alpha_ * r_m2;
-          belief->measurements_used = 1;
-          belief->nis = nis;
-          belief->nis_dof = 1;
-        }
+        x_m_ += alpha_ * residual_m;
+        if (step.dt_s > 0.0) speed_mps_ += beta_ / step.dt_s * residual_m;
+        p_m2_ = (1.0 - alpha_) * (1.0 - alpha_) * p_m2_ + alpha_ * alpha_ * r_m2;
+        belief->measurements_used = 1;
+        belief->nis = nis;
+        belief->nis_dof = 1;
+        gated_run_ = 0;
       }
     }
+    // Lock-out recovery: kLockoutSteps gated readings in a row (by chance about once a run at a
+    // 20% outlier rate) mean P is too small for the truth; widen it until the gate reopens.
+    if (gated_run_ >= kLockoutSteps) p_m2_ *= kLockoutInflation;
 
     belief->mean[0] = x_m_;
     belief->mean[1] = use_model_speed_ ? step.model_speed_mps + speed_mps_ : speed_mps_;
@@ -107,27 +126,33 @@ class RailAlphaBeta {
   }
 
  private:
-  // Solves h(x) = z for x by Newton's method from x0, within the sensor's usable range. False
-  // when it does not converge to a position inside [x_lo, x_hi] (the reading is then ignored).
-  // On success *x_m is the position and *r_m2 its variance (sigma(x) / |h'(x)|)^2.
-  bool InvertReading(double z, double x0_m, double* x_m, double* r_m2) const {
-    double x = Clamp(x0_m);
+  // Solves h(x) = z for x by Newton's method from x0 over the usable range widened by margin
+  // (and within the rail's stops); a reading past an end of that span is placed by the linear
+  // extrapolation of h from the end (so that the gate, not the solver, judges it). On success
+  // *x_m is the position and *r_m2 its variance (sigma(x) / |h'(x)|)^2.
+  bool InvertReading(double z, double x0_m, double margin_m, double* x_m, double* r_m2) const {
+    const double lo = std::fmax(x_lo_m_ - margin_m, wall_x_m_);
+    const double hi = std::fmin(x_hi_m_ + margin_m, end_x_m_);
+    double x = std::fmin(std::fmax(x0_m, lo), hi);
     for (int i = 0; i < kNewtonIterations; ++i) {
       const mp::RailSensorValue v = mp::EvalRailSensor(host_, models_, sensor_, x);
       if (!(std::fabs(v.dh_dx) > 1e-9)) return false;
-      const double x_next = Clamp(x - (v.h - z) / v.dh_dx);
-      const bool converged = std::fabs(x_next - x) < 1e-6;
-      x = x_next;
+      const double x_next = x - (v.h - z) / v.dh_dx;
+      const double x_in = std::fmin(std::fmax(x_next, lo), hi);
+      if (x_in != x_next && x_in == x) break;  // stuck at an end: extrapolate from there
+      const bool converged = std::fabs(x_in - x) < 1e-6;
+      x = x_in;
       if (converged) break;
     }
     const mp::RailSensorValue at = mp::EvalRailSensor(host_, models_, sensor_, x);
-    // Not on the curve within the usable range (a reading from outside it, or no convergence).
-    if (!(std::fabs(at.h - z) <= 0.5 * at.sigma) || !(std::fabs(at.dh_dx) > 1e-9)) return false;
-    *x_m = x;
+    if (!(std::fabs(at.dh_dx) > 1e-9)) return false;
+    *x_m = x - (at.h - z) / at.dh_dx;
     *r_m2 = (at.sigma / at.dh_dx) * (at.sigma / at.dh_dx);
-    return std::isfinite(*r_m2) && *r_m2 > 0.0;
+    return std::isfinite(*x_m) && std::isfinite(*r_m2) && *r_m2 > 0.0;
   }
-  double Clamp(double x_m) const { return std::fmin(std::fmax(x_m, x_lo_m_), x_hi_m_); }
+  // A reading is plausible within 4 sigma of h over the usable range (the host's rule); others
+  // (sonar1's 0.01 m and 8 m no-echo values, a saturated IR) carry no position information.
+  bool Plausible(double z) const { return z >= z_lo_ && z <= z_hi_; }
 
   const mcb_host_api* host_;
   const void* models_;  // the host's fitted sensor models (lives as long as the trial)
@@ -136,7 +161,9 @@ class RailAlphaBeta {
   bool use_model_speed_ = true;
   double x_lo_m_ = 0.0, x_hi_m_ = 0.0, delay_s_ = 0.0, q_m2_per_s_ = 0.0;
   double wall_x_m_ = 0.0, end_x_m_ = 0.0;  // the rail's stops: the position stays in between
+  double z_lo_ = 0.0, z_hi_ = 0.0;          // the plausible readings
   double x_m_ = 0.0, p_m2_ = 0.0;
+  int gated_run_ = 0;       // readings gated out in a row
   double speed_mps_ = 0.0;  // the correction b, or the speed v (see the top of this file)
 };
 
