@@ -15,9 +15,11 @@
 // its NIS r^2 / (P- + R) is reported for accepted readings. Velocity errors are not modelled
 // (the belief's covariance has Var[x] only; the host scores the position).
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "mcbench/estimator_plugin.hpp"
 
@@ -75,11 +77,15 @@ class RailAlphaBeta {
 
   void Step(const mcb_rail_step& step, mcb_belief* belief) {
     const double u_mps = use_model_speed_ ? step.model_speed_mps + speed_mps_ : speed_mps_;
+    const double x_before_m = x_m_;
     const double x_free_m = x_m_ + u_mps * step.dt_s;
     x_m_ = std::fmin(std::fmax(x_free_m, wall_x_m_), end_x_m_);
     // At a stop the commanded motion goes nowhere: that is not a speed error to learn.
     if (x_m_ != x_free_m) speed_mps_ = 0.0;
     p_m2_ += q_m2_per_s_ * step.dt_s;
+    moved_m_ += x_m_ - x_before_m;
+    history_.push_back({step.time_s, moved_m_});
+    const double x_seen_m = x_m_ - MovedSince(step.time_s - delay_s_);  // what the reading sees
 
     belief->measurements_used = 0;
     belief->measurements_rejected = 0;
@@ -89,7 +95,6 @@ class RailAlphaBeta {
     // (their range ends where the calibration data ends), by up to 3 sigma for the IR curves.
     // Other readings carry no information about this belief: ignored, not rejected.
     const double margin_m = sensor_ <= 1 ? 0.25 : std::fmin(0.25, 3.0 * std::sqrt(p_m2_));
-    const double x_seen_m = x_m_ - u_mps * delay_s_;  // the position the reading reports
     if (!std::isnan(z) && x_seen_m >= x_lo_m_ - margin_m && x_seen_m <= x_hi_m_ + margin_m) {
       double z_x_m = 0.0, r_m2 = 0.0;
       double nis = std::numeric_limits<double>::infinity();  // a reading it cannot place: gated
@@ -102,7 +107,10 @@ class RailAlphaBeta {
         belief->measurements_rejected = 1;
       } else if (nis > gate_sigma_ * gate_sigma_) {
         belief->measurements_rejected = 1;
-        ++gated_run_;
+        // Lock-out recovery: kLockoutSteps gated readings in a row (by chance about once a run
+        // at a 20% outlier rate) mean P is too small for the truth: each further one widens it
+        // until the gate reopens.
+        if (++gated_run_ >= kLockoutSteps) p_m2_ *= kLockoutInflation;
       } else {
         x_m_ += alpha_ * residual_m;
         if (step.dt_s > 0.0) speed_mps_ += beta_ / step.dt_s * residual_m;
@@ -113,9 +121,6 @@ class RailAlphaBeta {
         gated_run_ = 0;
       }
     }
-    // Lock-out recovery: kLockoutSteps gated readings in a row (by chance about once a run at a
-    // 20% outlier rate) mean P is too small for the truth; widen it until the gate reopens.
-    if (gated_run_ >= kLockoutSteps) p_m2_ *= kLockoutInflation;
 
     belief->mean[0] = x_m_;
     belief->mean[1] = use_model_speed_ ? step.model_speed_mps + speed_mps_ : speed_mps_;
@@ -150,6 +155,16 @@ class RailAlphaBeta {
     *r_m2 = (at.sigma / at.dh_dx) * (at.sigma / at.dh_dx);
     return std::isfinite(*x_m) && std::isfinite(*r_m2) && *r_m2 > 0.0;
   }
+  // How far the prediction moved the robot since time t (0 for t at or after this step):
+  // the position the reading reports is x minus that (linear between steps).
+  double MovedSince(double t_s) {
+    while (history_.size() >= 2 && history_[1].first <= t_s) history_.pop_front();
+    if (history_.empty()) return 0.0;
+    const auto [t0, d0] = history_.front();
+    if (t_s <= t0 || history_.size() == 1) return moved_m_ - d0;
+    const auto [t1, d1] = history_[1];
+    return moved_m_ - (d0 + (d1 - d0) * (t_s - t0) / (t1 - t0));
+  }
   // A reading is plausible within 4 sigma of h over the usable range (the host's rule); others
   // (sonar1's 0.01 m and 8 m no-echo values, a saturated IR) carry no position information.
   bool Plausible(double z) const { return z >= z_lo_ && z <= z_hi_; }
@@ -163,6 +178,8 @@ class RailAlphaBeta {
   double wall_x_m_ = 0.0, end_x_m_ = 0.0;  // the rail's stops: the position stays in between
   double z_lo_ = 0.0, z_hi_ = 0.0;          // the plausible readings
   double x_m_ = 0.0, p_m2_ = 0.0;
+  double moved_m_ = 0.0;  // the prediction's total displacement so far...
+  std::deque<std::pair<double, double>> history_;  // ...and (time, it) over the last delay_s
   int gated_run_ = 0;       // readings gated out in a row
   double speed_mps_ = 0.0;  // the correction b, or the speed v (see the top of this file)
 };
