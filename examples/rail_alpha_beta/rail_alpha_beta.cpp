@@ -2,18 +2,23 @@
 //
 // State: position x (m) and a speed correction b (m/s) on top of the fitted motion model's
 // speed (use_model_speed, the default), or the speed v itself (use_model_speed false).
-//   predict:  x- = x + u dt,   u = model_speed + b   (or u = v)
-//   reading:  z_x = h^-1(z) by Newton's method on the host's fitted h(x), from x- (the reading
-//             reports the position delay_s ago, so it is compared with x- - u delay_s)
-//   update:   r = z_x - (x- - u delay_s);  x = x- + alpha r;  b (or v) += (beta / dt) r
+//   predict:  x- = x + u dt,   u = model_speed + b   (or u = v),  x- kept between the rail's
+//             stops (wall_x_m, end_x_m; at a stop b (or v) is reset: the stop is no speed error)
+//   reading:  it reports the position delay_s ago, x_s = x- - (the prediction's displacement
+//             over the last delay_s); z_x = h^-1(z) by Newton's method on the host's fitted h(x)
+//             from x_s. Used only while x_s is within the usable range widened by a margin;
+//             readings outside h's span over the usable range +- 4 sigma are implausible.
+//   update:   r = z_x - x_s;  x = x- + alpha r;  b (or v) += (beta / dt) r
 // (Brookner, "Tracking and Kalman Filtering Made Easy", 1998, ch. 1: the g-h filter.)
 //
 // Covariance: the fixed-gain filter's position error variance, propagated under the scenario's
 // fitted random walk q (m^2/s) and the sensor's position noise R = (sigma(x) / |h'(x)|)^2:
 //   P- = P + q dt,   P = (1 - alpha)^2 P- + alpha^2 R   (Joseph form with the fixed gain alpha)
 // so NEES is meaningful. A reading with r^2 > gate_sigma^2 (P- + R) is rejected (outlier);
-// its NIS r^2 / (P- + R) is reported for accepted readings. Velocity errors are not modelled
-// (the belief's covariance has Var[x] only; the host scores the position).
+// its NIS r^2 / (P- + R) is reported for accepted readings. After kLockoutSteps rejected
+// readings in a row each further one doubles P, so a belief that lost the truth reopens its
+// gate. Velocity errors are not modelled (the belief's covariance has Var[x] only; the host
+// scores the position).
 #include <cmath>
 #include <deque>
 #include <limits>
@@ -99,11 +104,12 @@ class RailAlphaBeta {
       double z_x_m = 0.0, r_m2 = 0.0;
       double nis = std::numeric_limits<double>::infinity();  // a reading it cannot place: gated
       double residual_m = 0.0;
-      if (InvertReading(z, x_seen_m, margin_m, &z_x_m, &r_m2)) {
+      const bool plausible = Plausible(z);
+      if (plausible && InvertReading(z, x_seen_m, margin_m, &z_x_m, &r_m2)) {
         residual_m = z_x_m - x_seen_m;
         nis = residual_m * residual_m / (p_m2_ + r_m2);  // the gate uses the predicted P
       }
-      if (!Plausible(z)) {  // no echo, a saturated IR: no position in it, not a lock-out sign
+      if (!plausible) {  // no echo, a saturated IR: no position in it, not a lock-out sign
         belief->measurements_rejected = 1;
       } else if (nis > gate_sigma_ * gate_sigma_) {
         belief->measurements_rejected = 1;
