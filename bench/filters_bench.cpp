@@ -7,11 +7,11 @@
 #include <array>
 #include <string>
 
-#include "mcb/calib/rail_calibration.h"
+#include "mcb/robots/rail/calib/rail_calibration.h"
 #include "mcb/core/data_root.h"
-#include "mcb/filters/rail_ekf.h"
-#include "mcb/io/rail_log.h"
-#include "mcb/models/rail_models.h"
+#include "mcb/robots/rail/rail_ekf.h"
+#include "mcb/robots/rail/rail_log.h"
+#include "mcb/robots/rail/rail_models.h"
 #include "mcb/stats/chi_square.h"
 
 namespace {

@@ -13,11 +13,11 @@
 
 #include "mcb/core/data_root.h"
 #include "mcb/core/random.h"
-#include "mcb/filters/beacon_sensor_model.h"
-#include "mcb/filters/planar_motion_model.h"
-#include "mcb/filters/planar_particles.h"
-#include "mcb/filters/resample.h"
-#include "mcb/io/beacon_map_reader.h"
+#include "mcb/robots/planar/beacon_sensor_model.h"
+#include "mcb/robots/planar/planar_motion_model.h"
+#include "mcb/robots/planar/planar_particles.h"
+#include "mcb/robots/planar/resample.h"
+#include "mcb/robots/planar/beacon_map_reader.h"
 
 namespace {
 

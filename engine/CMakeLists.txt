@@ -1,5 +1,6 @@
 # The engine: a library with no network code, split by concept into component libraries
-# (core <- rail, planar <- runner) that together form mcb::engine.
+# that follow the folders (core <- stats <- runner <- gate; runner <- rail, planar <- robots;
+# plugin above the robots) and together form mcb::engine.
 
 function(mcb_engine_component name)
   target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
@@ -16,34 +17,45 @@ function(mcb_engine_component name)
   mcb_warnings(${name})
 endfunction()
 
-# Shared vocabulary: random streams, errors, data root, CSV, statistics, spec field reading.
+# Robot-independent core: random streams, errors, data root and cache, angles, CSV, JSON spec
+# field reading, the SIMD dispatch.
 add_library(mcb_core STATIC
   src/core/random.cpp
   src/core/input_error.cpp
   src/core/data_root.cpp
   src/core/sha256.cpp
-  src/io/csv_table.cpp
-  src/spec/field_reader.cpp
-  src/spec/bound_params.cpp
-  src/spec/filter_type.cpp
-  src/runner/param_table.cpp
+  src/core/csv_table.cpp
+  src/core/field_reader.cpp
+  src/core/simd_dispatch.cpp
+)
+mcb_engine_component(mcb_core)
+target_link_libraries(mcb_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
+
+# Statistics: summaries, chi-square, per-step records and per-trial metrics, the metric table.
+add_library(mcb_stats STATIC
   src/stats/summary.cpp
   src/stats/chi_square.cpp
   src/stats/trial_metrics.cpp
   src/stats/metric_table.cpp
 )
-mcb_engine_component(mcb_core)
-target_link_libraries(mcb_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
+mcb_engine_component(mcb_stats)
+target_link_libraries(mcb_stats PUBLIC mcb_core)
 
-include(rail.cmake)
-include(planar.cmake)
-include(plugin.cmake)
+# The robot-independent estimator vocabulary (belief, the lost rule); headers only.
+add_library(mcb_estimator INTERFACE)
+target_include_directories(mcb_estimator INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mcb_estimator INTERFACE mcb_core mcb_stats)
 
-# Spec parsing, sweep expansion and the parallel Monte Carlo runner.
+# Job spec parsing, sweep expansion, the filter and parameter tables, the parallel Monte Carlo
+# runner, results, traces and comparisons. Never includes a robot: it reaches the robots only
+# through the seam in src/runner/point_builder.h, whose robot-naming side (BuildRobotPoint,
+# FilterRegistry::BuiltIn) is mcb_robots, linked here at link time only.
 add_library(mcb_runner STATIC
-  src/spec/sweep.cpp
-  src/spec/sensitivity_design.cpp
-  src/runner/filter_registry.cpp
+  src/runner/param_table.cpp
+  src/runner/bound_params.cpp
+  src/runner/filter_type.cpp
+  src/runner/sweep.cpp
+  src/runner/sensitivity_design.cpp
   src/runner/filter_listing.cpp
   src/runner/scenario_catalog.cpp
   src/runner/job_spec.cpp
@@ -51,15 +63,42 @@ add_library(mcb_runner STATIC
   src/runner/result_json.cpp
   src/runner/trace.cpp
   src/runner/comparison.cpp
-  src/gate/gate_options.cpp src/gate/two_sample.cpp src/gate/gate.cpp src/gate/gate_report.cpp
 )
 mcb_engine_component(mcb_runner)
-target_link_libraries(mcb_runner PUBLIC mcb_core mcb_rail mcb_planar
+target_link_libraries(mcb_runner PUBLIC mcb_core mcb_stats
                                  PRIVATE TBB::tbb nlohmann_json::nlohmann_json)
 target_compile_definitions(mcb_runner PRIVATE MCB_VERSION="${PROJECT_VERSION}"
                                               MCB_GIT_REVISION="${MCB_GIT_REVISION}"
                                               MCB_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 
+# The regression gate (above the runner: it compares runner results).
+add_library(mcb_gate STATIC
+  src/gate/gate_options.cpp
+  src/gate/two_sample.cpp
+  src/gate/gate.cpp
+  src/gate/gate_report.cpp
+)
+mcb_engine_component(mcb_gate)
+target_link_libraries(mcb_gate PUBLIC mcb_runner mcb_stats mcb_core
+                               PRIVATE nlohmann_json::nlohmann_json)
+
+# Each robot's code together, above the robot-independent core.
+include(rail.cmake)
+include(planar.cmake)
+
+# The robot tables (src/robots/registry.cpp): the one place that names every robot.
+add_library(mcb_robots STATIC
+  src/robots/registry.cpp
+)
+mcb_engine_component(mcb_robots)
+target_link_libraries(mcb_robots PUBLIC mcb_rail mcb_planar mcb_runner
+                                 PRIVATE nlohmann_json::nlohmann_json)
+# The runner calls the seam's definitions in mcb_robots (a link-time edge only; no include).
+target_link_libraries(mcb_runner INTERFACE mcb_robots)
+
+include(plugin.cmake)
+
 add_library(mcb_engine INTERFACE)
-target_link_libraries(mcb_engine INTERFACE mcb_runner mcb_plugin mcb_rail mcb_planar mcb_core)
+target_link_libraries(mcb_engine INTERFACE mcb_plugin mcb_gate mcb_robots mcb_rail mcb_planar
+                                           mcb_runner mcb_estimator mcb_stats mcb_core)
 add_library(mcb::engine ALIAS mcb_engine)

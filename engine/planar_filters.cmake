@@ -1,17 +1,16 @@
 # Planar filters: particle filter, motion and sensor models, resampling, EKF, point builder.
 target_sources(mcb_planar PRIVATE
-  src/filters/simd_dispatch.cpp
-  src/filters/fast_math.cpp
-  src/filters/ziggurat.cpp
-  src/filters/resample.cpp
-  src/filters/planar_motion_model.cpp
-  src/filters/beacon_sensor_model.cpp
-  src/filters/kld_sampling.cpp
-  src/filters/recovery.cpp
-  src/filters/particle_filter.cpp
-  src/filters/planar_ekf.cpp
-  src/filters/planar_pf_estimator.cpp
-  src/filters/planar_ekf_estimator.cpp
-  src/filters/planar_trial.cpp
-  src/spec/planar_point.cpp
+  src/robots/planar/fast_math.cpp
+  src/robots/planar/ziggurat.cpp
+  src/robots/planar/resample.cpp
+  src/robots/planar/planar_motion_model.cpp
+  src/robots/planar/beacon_sensor_model.cpp
+  src/robots/planar/kld_sampling.cpp
+  src/robots/planar/recovery.cpp
+  src/robots/planar/particle_filter.cpp
+  src/robots/planar/planar_ekf.cpp
+  src/robots/planar/planar_pf_estimator.cpp
+  src/robots/planar/planar_ekf_estimator.cpp
+  src/robots/planar/planar_trial.cpp
+  src/robots/planar/planar_point.cpp
 )

@@ -10,4 +10,4 @@ add_library(mcb_plugin STATIC
 )
 mcb_engine_component(mcb_plugin)
 target_include_directories(mcb_plugin PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(mcb_plugin PUBLIC mcb_core mcb_rail mcb_planar PRIVATE ${CMAKE_DL_LIBS})
+target_link_libraries(mcb_plugin PUBLIC mcb_rail mcb_planar mcb_runner mcb_estimator mcb_core PRIVATE ${CMAKE_DL_LIBS})

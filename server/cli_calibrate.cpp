@@ -9,10 +9,10 @@
 
 #include "cli_args.h"
 #include "commands.h"
-#include "mcb/calib/rail_calibration.h"
+#include "mcb/robots/rail/calib/rail_calibration.h"
 #include "mcb/core/data_root.h"
-#include "mcb/io/rail_log.h"
-#include "mcb/io/rail_models_json.h"
+#include "mcb/robots/rail/rail_log.h"
+#include "mcb/robots/rail/rail_models_json.h"
 
 namespace mcb::cli {
 namespace {

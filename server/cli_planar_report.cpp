@@ -6,10 +6,10 @@
 #include "cli_args.h"
 #include "cli_common.h"
 #include "commands.h"
-#include "mcb/io/beacon_map_reader.h"
-#include "mcb/io/planar_log_reader.h"
-#include "mcb/models/camera_offset.h"
-#include "mcb/models/planar_noise_fit.h"
+#include "mcb/robots/planar/beacon_map_reader.h"
+#include "mcb/robots/planar/planar_log_reader.h"
+#include "mcb/robots/planar/camera_offset.h"
+#include "mcb/robots/planar/planar_noise_fit.h"
 
 namespace mcb::cli {
 

@@ -3,9 +3,9 @@
 mcb_add_test(mcb_core_tests
   engine/core/random_test.cpp
   engine/core/data_root_test.cpp
-  engine/io/csv_table_test.cpp
-  engine/spec/field_reader_test.cpp
-  engine/spec/bound_params_test.cpp
+  engine/core/csv_table_test.cpp
+  engine/core/field_reader_test.cpp
+  engine/runner/bound_params_test.cpp
   engine/stats/summary_test.cpp
   engine/stats/trial_metrics_test.cpp
   engine/stats/metric_table_test.cpp

@@ -1,6 +1,6 @@
 # Runner, spec and sweep tests (no robot needed).
 mcb_add_test(mcb_runner_tests
-  engine/spec/sweep_test.cpp
+  engine/runner/sweep_test.cpp
   engine/runner/job_spec_test.cpp
   engine/runner/filter_listing_test.cpp
 )

@@ -128,7 +128,7 @@ TEST_F(Cli, ShardsMergeToTheUnsplitResult) {
 }
 
 // The particle filter's kernels have baseline (SSE2) and AVX2 variants that must give the same
-// bits (engine/src/filters/simd_dispatch.h); MCBENCH_SIMD=baseline forces the first. On a CPU
+// bits (engine/src/core/simd_dispatch.h); MCBENCH_SIMD=baseline forces the first. On a CPU
 // without AVX2 both runs take the baseline and the test holds trivially.
 TEST_F(Cli, ParticleFilterResultsAreIdenticalOnTheBaselineAndAvx2Kernels) {
   const auto spec = Write("pf.json", R"({"version": 1, "scenario": "lab-recorded", "trials": 2,

@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mcb/stats/metric_table.h"
-#include "spec/field_reader.h"
+#include "core/field_reader.h"
 
 namespace mcb::gate {
 namespace {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cstring>
 
-#include "mcb/models/rail_models.h"
+#include "mcb/robots/rail/rail_models.h"
 #include "mcb/plugin/estimator_definition.h"
 
 namespace mcb {

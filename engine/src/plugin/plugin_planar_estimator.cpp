@@ -4,7 +4,7 @@
 #include <limits>
 #include <mutex>
 
-#include "mcb/io/occupancy_grid.h"
+#include "mcb/robots/planar/occupancy_grid.h"
 #include "mcb/plugin/plugin_factories.h"
 #include "plugin/plugin_call.h"
 

@@ -8,9 +8,9 @@
 
 #include "mcb/core/random.h"
 #include "mcb/stats/metric_table.h"
-#include "spec/field_reader.h"
-#include "spec/point_builder.h"
-#include "spec/sweep.h"
+#include "core/field_reader.h"
+#include "runner/point_builder.h"
+#include "runner/sweep.h"
 
 namespace mcb {
 namespace {
@@ -57,20 +57,6 @@ Expected<json> ResolveScenario(const json& spec, const ScenarioCatalog& catalog,
     return InputError{"/scenario", "expected a bundled scenario name or an object, got " +
                                        JsonTypeName(s)};
   return s;
-}
-
-Expected<TrialRunnerPtr> BuildPoint(const json& scenario, const json& filter,
-                                    const BuildContext& ctx) {
-  if (!scenario.contains("robot"))
-    return InputError{"/scenario/robot", "required field is missing; expected \"rail\" or \"planar\""};
-  const json& robot = scenario["robot"];
-  if (robot == "rail") return BuildRailPoint(scenario, filter, ctx);
-  if (robot == "planar") return BuildPlanarPoint(scenario, filter, ctx);
-  std::string msg = "unknown robot " + ShortDump(robot) + "; expected \"rail\" or \"planar\"";
-  if (robot.is_string())
-    if (auto near = ClosestMatch(robot.get<std::string>(), {"rail", "planar"}); !near.empty())
-      msg += " (did you mean \"" + near + "\"?)";
-  return InputError{"/scenario/robot", msg};
 }
 
 // An error inside a swept field is reported at the sweep parameter that set it; one inside a
@@ -200,7 +186,7 @@ Expected<JobPlan> PlanJob(std::string_view spec_text, const DataRoot& data,
   const BuildContext ctx{data, cache, filters};
   plan.has_truth = true;
   for (const SweepPoint& p : points->points) {
-    auto runner = BuildPoint(p.scenario, p.filter, ctx);
+    auto runner = BuildRobotPoint(p.scenario, p.filter, ctx);
     if (!runner.ok()) return AttributeToSweep(runner.error(), p);
     plan.has_truth = plan.has_truth && (*runner)->has_truth();
     plan.points.push_back(PointPlan{p.params, p.scenario.dump(), p.filter.dump(), *runner});

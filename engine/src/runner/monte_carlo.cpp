@@ -10,7 +10,7 @@
 #include <fstream>
 #include <thread>
 
-#include "filters/simd_dispatch.h"
+#include "core/simd_dispatch.h"
 
 namespace mcb {
 namespace {

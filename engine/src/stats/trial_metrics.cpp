@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "mcb/runner/trial.h"
+#include "mcb/stats/step_record.h"
 #include "mcb/stats/chi_square.h"
 #include "mcb/stats/metric_table.h"
 #include "mcb/stats/summary.h"

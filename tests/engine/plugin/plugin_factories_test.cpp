@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "mcb/io/occupancy_grid.h"
+#include "mcb/robots/planar/occupancy_grid.h"
 #include "mcb/plugin/host_api.h"
 #include "mcb/plugin/plugin_library.h"
 

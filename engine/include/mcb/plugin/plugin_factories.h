@@ -25,8 +25,8 @@
 #include <memory>
 #include <vector>
 
-#include "mcb/estimator/planar_estimator.h"
-#include "mcb/estimator/rail_estimator.h"
+#include "mcb/robots/planar/planar_estimator.h"
+#include "mcb/robots/rail/rail_estimator.h"
 #include "mcb/plugin/plugin_estimator.h"
 
 namespace mcb {

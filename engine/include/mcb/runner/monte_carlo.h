@@ -51,7 +51,7 @@ struct EngineInfo {
   std::string version, git_revision, build_type, compiler, cpu;
   int threads = 0;
   // The particle filter's kernel variant in this process, "avx2" or "baseline"
-  // (filters/simd_dispatch.h): results are the same with either, timings are not.
+  // (core/simd_dispatch.h): results are the same with either, timings are not.
   std::string simd;
 };
 

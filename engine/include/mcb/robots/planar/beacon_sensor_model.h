@@ -1,0 +1,77 @@
+#pragma once
+// Beacon sighting likelihood for the planar particle filter. A sighting is a beacon's pose in
+// the camera frame (x forward, y left); the camera sits at camera_in_base on the robot. For each
+// particle the beacon's map pose is brought into that particle's camera frame and compared with
+// the sighting:
+//   range:       Gaussian,  sigma_r = range_sigma_m * g(r)
+//   bearing:     von Mises, log f = (cos(e_b) - 1) / sigma_b^2, sigma_b = bearing_sigma_rad g(r)
+//   orientation: von Mises on the beacon's measured heading (optional), heading_sigma_rad g(r)
+// with g(r) = max(r_obs, sigma_min_range_m) / 1 m when sigma_grows_with_range (variance about
+// proportional to range^2, DESIGN.md), else 1. The von Mises form equals the Gaussian for small
+// errors and needs no atan2 per particle. Each sighting's log-likelihood is floored at
+// loglik_floor (robust to outliers and unknown data association errors), and a sighting that
+// every particle explains only at the floor counts as rejected (it cannot change the weights).
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+
+#include "mcb/robots/planar/planar_particles.h"
+#include "mcb/robots/planar/planar_types.h"
+
+namespace mcb {
+
+enum class SightingWeighting {
+  kAll,      // every sighting of the step multiplies the weights (independent errors)
+  kClosest,  // only the closest sighted beacon (the report's variant)
+};
+
+struct BeaconSensorParams {
+  double range_sigma_m = 0.07;      // at 1 m (or at every range without growth)
+  double bearing_sigma_rad = 0.05;
+  double heading_sigma_rad = 0.3;   // beacon orientation term
+  bool use_orientation = false;
+  bool sigma_grows_with_range = true;
+  double sigma_min_range_m = 1.0;   // g(r) = max(r, this) / 1 m
+  double loglik_floor = -12.5;      // per sighting; <= 0
+  double max_range_m = 8.0;         // sightings farther than this are rejected (gate)
+  SightingWeighting weighting = SightingWeighting::kAll;
+
+  // g(r_obs): the factor on every sigma at observed range r_obs (see above).
+  double SigmaGrowth(double r_obs) const {
+    return sigma_grows_with_range ? std::max(r_obs, sigma_min_range_m) : 1.0;
+  }
+};
+
+struct SightingCounts {
+  int used = 0;
+  int rejected = 0;  // unknown id, out of range, or explained by no particle above the floor
+  int weighed = 0;   // sightings whose (floored) log-likelihood was added: used + floored ones
+};
+
+// Scratch columns reused every step.
+struct SensorScratch {
+  Eigen::ArrayXd step_loglik;
+  void Resize(Eigen::Index n);
+};
+
+// Adds the log-likelihood of sightings[0..count) to particles.log_weight and leaves the sum over
+// this step's sightings in scratch.step_loglik (0 when nothing was weighed). heading_cos/sin:
+// cos and sin of the particles' headings (computed once per step by the caller).
+SightingCounts WeighSightings(const BeaconSensorParams& params, const BeaconMap& map,
+                              const Pose2& camera_in_base, const BeaconSighting* sightings,
+                              int count, const Eigen::ArrayXd& heading_cos,
+                              const Eigen::ArrayXd& heading_sin, PlanarParticles& particles,
+                              SensorScratch& scratch);
+
+// Range and bearing of a sighting in the camera frame.
+inline double SightingRange(const BeaconSighting& s) { return std::hypot(s.x_m, s.y_m); }
+
+// The mapped beacon a sighting is of, when the sighting is usable: a known id at a range in
+// (0, max_range_m]; nullptr otherwise (the sighting is rejected).
+inline const Beacon* UsableBeacon(const BeaconSensorParams& params, const BeaconMap& map,
+                                  const BeaconSighting& s) {
+  const double r = SightingRange(s);
+  return r > 1e-6 && r <= params.max_range_m ? map.Find(s.id) : nullptr;
+}
+
+}  // namespace mcb

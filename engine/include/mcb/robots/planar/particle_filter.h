@@ -1,0 +1,121 @@
+#pragma once
+// Monte Carlo localisation of the planar robot against a beacon map (Thrun, Burgard & Fox,
+// Probabilistic Robotics, Table 8.2; augmented MCL Table 8.3; KLD-sampling, Fox 2003).
+// Particles are a struct of arrays (planar_particles.h); each step is Predict (motion model) then
+// Update (sightings -> weights, recovery, resampling when the effective sample size falls below
+// resample_threshold * N). Every random number comes from the Rng& passed in. Once sized, a step
+// allocates nothing (except when KLD-sampling changes the particle count).
+// Frames: map; units m, rad, s.
+#include <Eigen/Core>
+#include <array>
+#include <vector>
+
+#include "mcb/core/random.h"
+#include "mcb/robots/planar/beacon_sensor_model.h"
+#include "mcb/robots/planar/kld_sampling.h"
+#include "mcb/robots/planar/planar_motion_model.h"
+#include "mcb/robots/planar/planar_particles.h"
+#include "mcb/robots/planar/recovery.h"
+#include "mcb/robots/planar/resample.h"
+#include "mcb/robots/planar/planar_types.h"
+
+namespace mcb {
+
+class OccupancyGrid;
+
+enum class InitType { kPose, kGlobal };
+
+struct InitParams {
+  InitType type = InitType::kPose;
+  std::array<double, 3> sigma{0.1, 0.1, 0.05};  // pose init: m, m, rad around the first pose
+  double margin_m = 1.0;  // global init without a map: beacon bounds grown by this
+};
+
+struct ParticleFilterParams {
+  int particles = 1000;  // fixed count, or the maximum with KLD-sampling
+  MotionModelParams motion;
+  BeaconSensorParams sensor;
+  ResamplingScheme resampling = ResamplingScheme::kSystematic;
+  double resample_threshold = 0.5;  // resample when ESS < this * N
+  RecoveryParams recovery;
+  KldParams adaptive;
+  InitParams init;
+};
+
+// Where uniform poses come from (global init, uniform injection): the free cells of the grid
+// when there is one, else the rectangle [x_lo, x_hi] x [y_lo, y_hi]. Heading uniform.
+struct FreeSpace {
+  const OccupancyGrid* grid = nullptr;  // not owned; outlives the filter
+  double x_lo = 0.0, x_hi = 0.0, y_lo = 0.0, y_hi = 0.0;
+  Pose2 Sample(Rng& rng) const;
+};
+// The grid if given, else the beacons' bounding box grown by margin_m.
+FreeSpace MakeFreeSpace(const OccupancyGrid* grid, const BeaconMap& map, double margin_m);
+
+struct PoseBelief {
+  Pose2 mean;                       // weighted mean; heading: circular mean
+  Eigen::Matrix3d covariance;       // weighted, heading deviations wrapped about the mean
+};
+
+struct UpdateReport {
+  SightingCounts sightings;
+  double ess = 0.0;        // before resampling
+  bool resampled = false;
+  bool recovered = false;  // spread or injection acted
+};
+
+class PlanarParticleFilter {
+ public:
+  // `map` and the grid inside `free_space` must outlive the filter.
+  PlanarParticleFilter(const ParticleFilterParams& params, const BeaconMap& map,
+                       const Pose2& camera_in_base, const FreeSpace& free_space);
+
+  void InitAroundPose(const Pose2& pose, Rng& rng);
+  void InitGlobal(Rng& rng);
+  // Moves the particles from step `prev` to step `cur` (odometry and/or commands of prev).
+  // Returns true when the odometry was used (false: velocity model this step).
+  bool Predict(const PlanarStep& prev, const PlanarStep& cur, Rng& rng);
+  // Ends by fixing the spread-recovery anchor (the mean of the updated set, when spread
+  // recovery is configured), so what recovery does never depends on calls to Estimate().
+  UpdateReport Update(const BeaconSighting* sightings, int count, Rng& rng);
+  // The weighted mean and covariance of the current set: a pure function of the particles and
+  // their weights (it only fills the cos/sin cache of the headings).
+  PoseBelief Estimate();
+
+  const PlanarParticles& particles() const { return particles_; }
+  const Eigen::ArrayXd& weights() const { return weight_; }
+  const LikelihoodAverages& likelihood_averages() const { return averages_; }
+
+ private:
+  void EnsureTrig();
+  void Resample(Eigen::Index n_out, Rng& rng);
+  void ResampleKld(Rng& rng);
+  void Spread(const Pose2& around, Rng& rng);
+  void Inject(double probability, const BeaconSighting* sightings, int count, Rng& rng);
+  void ResetWeights();
+  void UpdateSpreadAnchor();
+
+  ParticleFilterParams params_;
+  const BeaconMap& map_;
+  Pose2 camera_in_base_;
+  FreeSpace free_space_;
+  PlanarParticles particles_;
+  Eigen::ArrayXd weight_;               // normalised weights of the current particles
+  double ess_ = 0.0;                    // effective sample size of weight_
+  Eigen::ArrayXd heading_cos_, heading_sin_;
+  bool trig_valid_ = false;
+  // Spread recovery scatters around this: the initial pose (pose init), else the mean of the
+  // set after the last Init/Update.
+  Pose2 spread_anchor_;
+  LikelihoodAverages averages_;
+  // Scratch.
+  MotionScratch motion_scratch_;
+  SensorScratch sensor_scratch_;
+  PlanarParticles gathered_;
+  std::vector<int> ancestors_;
+  std::vector<const BeaconSighting*> usable_;  // Inject: the step's usable sightings
+  Eigen::ArrayXd cumulative_;
+  KldBins bins_;
+};
+
+}  // namespace mcb

@@ -1,0 +1,49 @@
+#pragma once
+// EKF localisation of the planar robot with known beacon identities (Thrun, Burgard & Fox,
+// Probabilistic Robotics, Table 7.2, with the odometry motion model of Table 5.6 linearised in
+// place of the velocity model). State (x_m, y_m, heading_rad) in the map frame, covariance P.
+// Each sighting is a range-bearing measurement of a mapped beacon through the camera offset
+// (optionally with the beacon's measured orientation), noise growing with range as in the
+// particle filter's sensor model; a sighting whose NIS exceeds the gate is rejected.
+#include <Eigen/Core>
+#include <array>
+
+#include "mcb/robots/planar/beacon_sensor_model.h"
+#include "mcb/robots/planar/planar_motion_model.h"
+#include "mcb/robots/planar/planar_types.h"
+
+namespace mcb {
+
+struct PlanarEkfParams {
+  MotionModelParams motion;      // kOdometry, or kCombined (velocity on implausible odometry)
+  BeaconSensorParams sensor;     // sigmas, growth, max range, use_orientation (floor unused)
+  double gate_nis = 13.8;        // chi-square gate on each sighting (2 dof: 99.9%)
+  std::array<double, 3> init_sigma{0.1, 0.1, 0.05};
+};
+
+struct EkfUpdateReport {
+  int used = 0, rejected = 0;
+  double nis = 0.0;  // sum over accepted sightings
+  int nis_dof = 0;
+};
+
+class PlanarEkf {
+ public:
+  PlanarEkf(const PlanarEkfParams& params, const BeaconMap& map, const Pose2& camera_in_base);
+  void Init(const Pose2& pose);
+  // Returns true when the odometry was used (false: commands this step).
+  bool Predict(const PlanarStep& prev, const PlanarStep& cur);
+  EkfUpdateReport Update(const BeaconSighting* sightings, int count);
+
+  Pose2 mean() const { return {x_[0], x_[1], x_[2]}; }
+  const Eigen::Matrix3d& covariance() const { return P_; }
+
+ private:
+  PlanarEkfParams params_;
+  const BeaconMap& map_;
+  Pose2 camera_in_base_;
+  Eigen::Vector3d x_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d P_ = Eigen::Matrix3d::Identity();
+};
+
+}  // namespace mcb

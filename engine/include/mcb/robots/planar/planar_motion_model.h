@@ -1,0 +1,83 @@
+#pragma once
+// Sampling motion models of the planar robot (Thrun, Burgard & Fox, Probabilistic Robotics):
+//  - odometry: the odometry increment between two steps as rot1-trans-rot2 (Table 5.6), noise
+//    variances alpha1 rot1^2 + alpha2 trans^2 (rotations) and alpha3 trans^2 + alpha4
+//    (rot1^2 + rot2^2) (translation), plus a small per-step floor;
+//  - velocity: the commanded (v, w) over dt with Table 5.3 noise (alpha1..alpha6 in variance
+//    form, plus a floor);
+//  - combined: odometry, except on a step where the odometry disagrees with the commands by
+//    more than a gate (a wheel-slip burst or a false odometry jump): that step uses velocity.
+// Frames: odometry poses in any one fixed frame (the increment is frame invariant); particles in
+// the map frame. Units: m, rad, s. All noise comes from the Rng& passed in.
+#include <Eigen/Core>
+
+#include "mcb/core/random.h"
+#include "mcb/robots/planar/planar_particles.h"
+#include "mcb/robots/planar/odometry_increment.h"
+#include "mcb/robots/planar/planar_types.h"
+
+namespace mcb {
+
+enum class MotionModelType { kOdometry, kVelocity, kCombined };
+
+struct OdometryNoise {
+  // Defaults tuned on the recorded lab run (ENMT482 planar data.csv), see planar_point.cpp.
+  double alpha1 = 0.0005;  // rad^2 of rotation noise per rad^2 of rotation
+  double alpha2 = 0.0005;  // rad^2 of rotation noise per m^2 of translation
+  double alpha3 = 0.0005;  // m^2 of translation noise per m^2 of translation
+  double alpha4 = 0.0001;  // m^2 of translation noise per rad^2 of rotation
+  double rot_floor_rad = 0.002;   // standard deviation added to each rotation every step
+  double trans_floor_m = 0.002;   // standard deviation added to the translation every step
+};
+
+// The standard deviations of an increment's noise (Table 5.6 lines 5-7 plus the floors):
+// sd_rot1 = sqrt(a1 rot1^2 + a2 trans^2) + rot_floor, sd_trans = sqrt(a3 trans^2 + a4 (rot1^2 +
+// rot2^2)) + trans_floor, sd_rot2 = sqrt(a1 rot2^2 + a2 trans^2) + rot_floor. One rule for the
+// particle filter's sampling and the EKF's linearised noise.
+struct OdometrySigmas {
+  double rot1_rad = 0.0, trans_m = 0.0, rot2_rad = 0.0;
+};
+OdometrySigmas OdometryNoiseSigmas(const OdometryIncrement& inc, const OdometryNoise& noise);
+
+struct VelocityNoise {
+  // Thrun Table 5.3: var(v) = a1 v^2 + a2 w^2, var(w) = a3 v^2 + a4 w^2, var(gamma) = a5 v^2 +
+  // a6 w^2 (gamma: final rotation rate). Units m^2/s^2, rad^2/s^2 per (m/s)^2 or (rad/s)^2.
+  double alpha1 = 0.05, alpha2 = 0.01, alpha3 = 0.05, alpha4 = 0.05, alpha5 = 0.01, alpha6 = 0.01;
+  double v_floor_mps = 0.01, w_floor_radps = 0.01;
+};
+
+struct MotionModelParams {
+  MotionModelType type = MotionModelType::kCombined;
+  OdometryNoise odometry;
+  VelocityNoise velocity;
+  // Combined model: a step whose odometry translation differs from |v_cmd| dt by more than
+  // gate_trans_m, or whose rotation differs from w_cmd dt by more than gate_rot_rad, is moved
+  // by the velocity model instead.
+  double gate_trans_m = 0.3;
+  double gate_rot_rad = 0.6;
+};
+
+// Scratch columns reused every step (no allocation once sized). After SampleOdometryMotion or
+// SampleVelocityMotion, c and s hold cos and sin of the particles' new headings (a few ulp from
+// libm's), which the filter takes over instead of computing them again.
+struct MotionScratch {
+  Eigen::ArrayXd n1, n2, n3, heading1, c, s;
+  void Resize(Eigen::Index n);
+};
+
+// True when the odometry increment agrees with the commands within the gates.
+bool OdometryAgreesWithCommands(const OdometryIncrement& inc, double v_cmd_mps,
+                                double w_cmd_radps, double dt_s, const MotionModelParams& p);
+
+// Moves every particle by `inc` with rot1/trans/rot2 noise drawn per particle.
+void SampleOdometryMotion(const OdometryIncrement& inc, const OdometryNoise& noise,
+                          PlanarParticles& particles, MotionScratch& scratch, Rng& rng);
+
+// Moves every particle along the arc of the noisy command (v, w) for dt_s.
+void SampleVelocityMotion(double v_mps, double w_radps, double dt_s, const VelocityNoise& noise,
+                          PlanarParticles& particles, MotionScratch& scratch, Rng& rng);
+
+// Wraps every heading into [-pi, pi) (vectorised form of WrapAngle).
+void WrapHeadings(Eigen::ArrayXd& heading_rad);
+
+}  // namespace mcb

@@ -1,0 +1,28 @@
+#pragma once
+// Where a planar trial's run comes from: the recorded log (the same run in every trial) or the
+// simulator (a new run per trial, drawn from the world stream keyed by (seed, trial), so every
+// sweep point sees the same simulated world for trial k).
+#include <cstdint>
+#include <memory>
+
+#include "mcb/robots/planar/planar_types.h"
+
+namespace mcb {
+
+class OccupancyGrid;  // io/occupancy_grid.h
+
+class PlanarSource {
+ public:
+  virtual ~PlanarSource() = default;
+  // The run of trial `trial`. Thread-safe, pure in (seed, trial).
+  virtual std::shared_ptr<const PlanarRun> Generate(std::uint64_t seed,
+                                                    std::uint64_t trial) const = 0;
+  virtual const BeaconMap& beacons() const = 0;
+  // The lab's occupancy grid when the scenario has one (global init samples its free space).
+  virtual const OccupancyGrid* grid() const = 0;
+  // Camera pose in the base frame (estimated from the recorded run, or the simulator's truth).
+  virtual Pose2 camera_in_base() const = 0;
+  virtual bool has_truth() const = 0;
+};
+
+}  // namespace mcb

@@ -1,0 +1,92 @@
+#pragma once
+// The rail robot's EKF. State [x, e]: position x (m from the wall) and the error e (m/s) of the
+// modelled speed s (the motion model's prediction from the command):
+//   kPosition (1 state, e = 0):  x <- x + s dt,              P <- P + q dt
+//   kPositionVelocity (2 states, e a Gauss-Markov process with time constant tau):
+//            x <- x + (s + e) dt, e <- a e, a = exp(-dt/tau), F = [1 dt; 0 a],
+//            P <- F P F' + diag(q_w dt, sigma_e^2 (1 - a^2))
+//   update   H = [h'(x'), 0], S = H P H' + R, v = z - h(x'), v^2/S > gate -> rejected, else
+//            K = P H'/S, state += K v, P <- (I - K H) P   (Thrun et al., "Probabilistic
+//            Robotics" (2005), Table 3.3)
+// where x' = x - offset is the position `delay` seconds ago (sensor delay compensation).
+// The velocity (speed-error) state follows the measured drift of the training run: its speed
+// error is correlated over seconds (Var[drift(T)]/T grows 10x from 1 to 50 steps).
+#include <algorithm>
+#include <cmath>
+
+#include "mcb/robots/rail/rail_sensor_model.h"
+
+namespace mcb {
+
+struct RailBelief {
+  double x_m = 1.5;
+  double e_mps = 0.0;                  // speed error (kPositionVelocity only)
+  double P_m2 = 4.0;                   // P00 = Var[x]
+  double P01 = 0.0, P11 = 0.0;         // Cov[x, e], Var[e]
+};
+
+struct RailProcessNoise {
+  bool velocity_state = false;
+  double q_m2_per_s = 1e-4;            // position random walk (1 state) or q_w (2 states)
+  double tau_s = 5.0, sigma_e_mps = 0.0;
+  double x_min_m = -1e9;               // the wall stop: the belief's mean is kept >= this
+  double x_max_m = 1e9;                // the far end: ... and <= this
+};
+
+// kImplausible: the reading is outside the sensor's output span (RailSensorModel::Plausible).
+enum class UpdateResult { kAccepted, kRejected, kOutOfRange, kImplausible };
+
+inline void RailPredict(RailBelief* b, double speed_mps, double dt_s, const RailProcessNoise& q) {
+  if (!q.velocity_state) {
+    b->x_m = std::clamp(b->x_m + speed_mps * dt_s, q.x_min_m, q.x_max_m);
+    b->P_m2 += q.q_m2_per_s * dt_s;
+    return;
+  }
+  const double a = std::exp(-dt_s / q.tau_s);
+  // Projection onto the constraint x >= wall stop (Simon, "Kalman filtering with state
+  // constraints: a survey", IET Control Theory Appl. 4(8), 2010, estimate projection).
+  // At the stop the speed mismatch is the stop's, not a speed error: e is reset there.
+  b->x_m += (speed_mps + b->e_mps) * dt_s;
+  b->e_mps *= a;
+  if (b->x_m < q.x_min_m || b->x_m > q.x_max_m) {
+    b->x_m = std::clamp(b->x_m, q.x_min_m, q.x_max_m);
+    b->e_mps = 0.0;
+  }
+  // F P F' with F = [1 dt; 0 a].
+  const double p00 = b->P_m2 + 2 * dt_s * b->P01 + dt_s * dt_s * b->P11;
+  const double p01 = a * (b->P01 + dt_s * b->P11);
+  const double p11 = a * a * b->P11;
+  b->P_m2 = p00 + q.q_m2_per_s * dt_s;
+  b->P01 = p01;
+  b->P11 = p11 + q.sigma_e_mps * q.sigma_e_mps * (1 - a * a);
+}
+
+// A sensor is used while the belief may be inside its usable range: x' within the range widened
+// by 0.25 m for the (near-linear) sonar curves, whose usable range ends only where the
+// calibration data ends, and by min(0.25 m, 3 sqrt(P)) for the non-monotonic IR curves, so that
+// a belief drifting past a range end is still corrected.
+double RangeMargin(const RailBelief& b, const RailSensorModel& model);
+
+// One scalar EKF update with reading z of `model`; offset_m = x(t) - x(t - delay). On
+// acceptance *nis = v^2 / S. Readings that are not finite or whose evaluation point is outside
+// the usable range are kOutOfRange (ignored, not counted as rejections).
+UpdateResult RailUpdate(RailBelief* b, const RailSensorModel& model, double z, double offset_m,
+                        double gate_chi2, double* nis);
+
+// The report's BLUE fusion (ENMT482 report, Eq. 2 and Appendix 1.4): each reading is inverted
+// by one linearisation at the prior, x_i = x' + (z - h(x'))/h'(x'), var_i = sigma^2 / h'^2,
+// readings with (x_i - x')^2 / (P + var_i) > gate are dropped (its feasibility check), the rest
+// are averaged with weights 1/var_i and the average updates the filter with H = 1.
+struct BlueAccumulator {
+  double sum_w = 0.0, sum_wx = 0.0;
+  int used = 0, rejected = 0, implausible = 0;
+  unsigned accepted_mask = 0;  // bit i: the i-th Add() call was fused
+  int calls = 0;
+  // Adds one reading (see above); out-of-range readings are ignored.
+  UpdateResult Add(const RailBelief& b, const RailSensorModel& model, double z, double offset_m,
+           double gate_chi2);
+  // Applies the fused reading; false when nothing was fused (or it was gated out).
+  bool Apply(RailBelief* b, double gate_chi2, double* nis) const;
+};
+
+}  // namespace mcb

@@ -1,0 +1,60 @@
+#pragma once
+// A fitted rail range sensor, Z = h(x) + V(x) (DESIGN.md): the mean reading h at position x
+// (m from the wall), its Jacobian, the noise standard deviation sigma(x), the usable range, the
+// outlier rate and the reading delay. Pure value type: no RNG, no I/O.
+//
+//   kPolynomial: h(x) = c0 + c1 x + c2 x^2 + ...            (sonars; readings in m)
+//   kInverse:    h(x) = k1 / (k2 + x) + k3 + k4 x            (Sharp IR; readings in V)
+//   sigma(x) = max(sigma_min, s0 + s1 x)                     (in reading units)
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "mcb/robots/rail/rail_log.h"
+
+namespace mcb {
+
+enum class RailCurve { kPolynomial, kInverse };
+
+// h and dh/dx of a curve with parameters p (see above). Preconditions: kInverse has 4 params
+// and k2 + x > 0.
+double EvalRailCurve(RailCurve curve, const std::vector<double>& p, double x_m);
+double EvalRailCurveSlope(RailCurve curve, const std::vector<double>& p, double x_m);
+// d h / d p_i, written to J_h_p (size p.size()).
+void EvalRailCurveParamJacobian(RailCurve curve, const std::vector<double>& p, double x_m,
+                                double* J_h_p);
+
+struct RailSensorModel {
+  RailSensor sensor = RailSensor::kSonar1;
+  RailCurve curve = RailCurve::kPolynomial;
+  std::vector<double> params;            // see the curve formulas above
+  double sigma0 = 0.01, sigma1 = 0.0;    // sigma(x) = s0 + s1 x, reading units
+  double sigma_min = 1e-3;
+  double usable_lo_m = 0.0, usable_hi_m = 5.0;
+  double outlier_rate = 0.0;             // fraction of readings in range that are outliers
+  // Quantiles 0, 0.05, .., 1 of the outlier readings seen (simulation draws from them).
+  std::vector<double> outlier_quantiles;
+  double delay_s = 0.0;                  // reading at t reflects the position at t - delay_s
+  double best_fit_delay_s = 0.0;         // least-misfit delay (calib/delay.h; report only)
+  double fit_rms = 0.0;                  // inlier residual RMS, reading units (report)
+  int inliers = 0, samples = 0;          // fit statistics (report)
+
+  double Predict(double x_m) const { return EvalRailCurve(curve, params, x_m); }
+  // J_z_x = dh/dx at x.
+  double JacobianX(double x_m) const { return EvalRailCurveSlope(curve, params, x_m); }
+  // An outlier reading for a uniform draw u in [0, 1) (inverse CDF, linear between quantiles).
+  double OutlierAt(double u) const;
+  double Sigma(double x_m) const { return std::max(sigma_min, sigma0 + sigma1 * x_m); }
+  bool InRange(double x_m, double margin_m = 0.0) const {
+    return x_m >= usable_lo_m - margin_m && x_m <= usable_hi_m + margin_m;
+  }
+  // A reading is plausible when it lies within 4 sigma of h over the usable range; others
+  // (sonar1's 0.01 m and 8 m no-echo values, a saturated IR) carry no position information.
+  bool Plausible(double z) const {
+    const double a = Predict(usable_lo_m), b = Predict(usable_hi_m);
+    const double pad = 4.0 * std::max(Sigma(usable_lo_m), Sigma(usable_hi_m));
+    return z >= std::min(a, b) - pad && z <= std::max(a, b) + pad;
+  }
+};
+
+}  // namespace mcb

@@ -1,0 +1,91 @@
+#pragma once
+// One rail sweep point as a TrialRunner: a source (a recorded run, or a simulated world that
+// replays a recorded command profile) and any RailEstimator (the built-in EKF,
+// filters/rail_ekf_estimator.h, or a plugin), made per trial by a RailEstimatorFactory and run
+// by one loop. Everything that does not depend on the trial (modelled speeds, truth velocity)
+// is computed once in the constructor; Run() allocates only the per-trial truth of a simulated
+// world.
+//
+// Per step k the estimator gets t_k, dt (0 at step 0), the command, the fitted motion model's
+// speed s_k and all six raw readings (the recorded ones, NaN where absent, or the simulated
+// ones). Initial belief (RailScenarioInfo::init_x_m, init_sigma_m): with init kTruth and truth,
+// the first true position plus N(0, init_sigma_m^2) drawn from MakeStream(seed, trial, kInit),
+// the way a tracking benchmark hands the filter its start; else init_x_m with prior_sigma_m.
+// A step fails the trial (an error outcome with the message) when the estimator returns an
+// error, or a non-finite position or Var[x] (or a negative Var[x]).
+// Record: estimate [x, v, NaN], sigma [sqrt(P00), sqrt(P11), NaN], NEES on position (dof 1);
+// lost rule RobotLostRule(kRail) (estimator/robot_lost_rule.h).
+//
+// Simulated world (trial k, MakeStream(seed, k, kWorld, substream)): substream 0 drives the
+// truth x_{j+1} = x_j + dt (s_j + e_j) + w_j, s from the fitted motion model, e a Gauss-Markov
+// speed error (tau, sigma) and w white (q_white), x clamped to the span of the profile's
+// recorded truth (the rail's ends; [0.1, 3.3] m without truth); substream 1 + i
+// drives sensor i: z = h(x(t - delay)) + sigma(x) n, replaced with probability outlier_rate by a
+// draw from the distribution of outlier readings seen in calibration (its 5% quantiles). Each
+// sensor has its own stream, so trial k sees the same world whatever sensors the estimator uses
+// (common random numbers).
+#include <memory>
+#include <vector>
+
+#include "mcb/robots/rail/rail_estimator.h"
+#include "mcb/estimator/robot_lost_rule.h"
+#include "mcb/robots/rail/rail_log.h"
+#include "mcb/robots/rail/rail_models.h"
+#include "mcb/runner/trial.h"
+
+namespace mcb {
+
+enum class RailFusion { kSequential, kBlue };
+
+struct RailFilterConfig {
+  std::vector<RailSensor> sensors = {RailSensor::kSonar1, RailSensor::kIr3, RailSensor::kIr4};
+  RailFusion fusion = RailFusion::kSequential;
+  RailMotionModel motion;          // the filter's motion model and its q
+  bool velocity_state = true;      // [x, e] (speed error as Gauss-Markov) or x only
+  double gate_chi2 = 6.6349;       // chi-square(1) 99% quantile
+  bool compensate_delay = true;
+  int lockout_steps = 5;           // steps with every in-range reading gated out before...
+  double lockout_inflation = 2.0;  // ...P is multiplied by this each further step
+  // Initial belief: kTruth starts at the first true position plus init_sigma_m noise (drawn from
+  // MakeStream(seed, trial, kInit)), the way a tracking benchmark hands the filter its start;
+  // kPrior (and runs without truth) at init_x_m with init_sigma_m.
+  enum class Init { kTruth, kPrior } init = Init::kTruth;
+  double init_x_m = 1.5, init_sigma_m = 0.01;
+  double prior_sigma_m = 2.0;      // init_sigma_m for kPrior / no truth
+};
+
+struct RailTrialSetup {
+  std::shared_ptr<const RailLog> run;       // recorded run, or the simulated run's profile
+  std::shared_ptr<const RailModels> models;  // sensor models (+ the world's motion model)
+  bool simulated = false;
+  // The EKF's configuration, and the initial belief's (init, init_x_m, init_sigma_m,
+  // prior_sigma_m) for every estimator.
+  RailFilterConfig filter;
+  // The estimator; empty: the built-in EKF configured by `filter`.
+  RailEstimatorFactory estimator;
+  // Bit s (RailSensor order): the estimator reads sensor s. The others are given as NaN and a
+  // simulated world does not synthesise them (each sensor has its own stream, so this changes
+  // no other number). The built-in EKF reads its `sensors`; a plugin all six.
+  unsigned readings_used = (1u << kRailSensorCount) - 1;
+  LostRule lost_rule = RobotLostRule(Robot::kRail);
+};
+
+class RailTrialRunner final : public TrialRunner {
+ public:
+  explicit RailTrialRunner(RailTrialSetup setup);
+  TrialOutcome Run(const TrialContext& context, StepSink* trace) const override;
+  bool has_truth() const override { return setup_.simulated || setup_.run->has_truth(); }
+  std::uint64_t CostPerTrial() const override { return model_speed_.size(); }  // one step each
+
+ private:
+  // Fills truth (size n) of a simulated world for trial `context`.
+  void SimulateTruth(const TrialContext& context, std::vector<double>* truth,
+                     std::vector<double>* velocity) const;
+
+  RailTrialSetup setup_;
+  std::vector<double> model_speed_;               // s_k of the fitted model (world, input)
+  std::vector<double> truth_velocity_;            // recorded: central differences of range
+  double rail_lo_m_ = 0.1, rail_hi_m_ = 3.3;       // the recorded truth's span (the rail's ends)
+};
+
+}  // namespace mcb

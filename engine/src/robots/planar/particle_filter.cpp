@@ -1,0 +1,375 @@
+// Monte Carlo localisation: Thrun, Burgard & Fox, Probabilistic Robotics (2005), Table 8.2 (MCL)
+// and Table 8.3 (augmented MCL); resampling only when the effective sample size is low (Liu &
+// Chen 1995; Doucet, Godsill & Andrieu 2000); KLD-sampling after Fox (2003), Table 1.
+#include "mcb/robots/planar/particle_filter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "robots/planar/fast_math_inline.h"
+#include "robots/planar/simd_kernels.h"
+#include "mcb/core/angle.h"
+#include "mcb/robots/planar/fast_math.h"
+#include "mcb/robots/planar/occupancy_grid.h"
+
+namespace mcb {
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+
+// Weighted mean (circular for the heading), then the covariance about it: two passes, sums per
+// lane (fast::V4d), a column's tail padded with zero weight.
+MCB_KERNEL_INLINE void PoseMomentsColumns(const double* __restrict w, const double* __restrict x,
+                                          const double* __restrict y, const double* __restrict h,
+                                          const double* __restrict cos_h,
+                                          const double* __restrict sin_h, std::size_t n,
+                                          double out[9]) {
+  using fast::V4d;
+  V4d sx{}, sy{}, sc{}, ss{};
+  auto add_means = [&](const V4d& wv, const V4d& xv, const V4d& yv, const V4d& cv, const V4d& sv) {
+    sx += wv * xv;
+    sy += wv * yv;
+    sc += wv * cv;
+    ss += wv * sv;
+  };
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4)
+    add_means(fast::Load4(w + i), fast::Load4(x + i), fast::Load4(y + i), fast::Load4(cos_h + i),
+              fast::Load4(sin_h + i));
+  if (i < n) {
+    const std::size_t r = n - i;
+    add_means(fast::LoadTail4(w + i, r, 0.0), fast::LoadTail4(x + i, r, 0.0),
+              fast::LoadTail4(y + i, r, 0.0), fast::LoadTail4(cos_h + i, r, 0.0),
+              fast::LoadTail4(sin_h + i, r, 0.0));
+  }
+  const double mx = fast::Total(sx), my = fast::Total(sy);
+  const double mh = std::atan2(fast::Total(ss), fast::Total(sc));
+  V4d xx{}, yy{}, hh{}, xy{}, xh{}, yh{};
+  auto add_covariance = [&](const V4d& wv, const V4d& xv, const V4d& yv, const V4d& hv) {
+    const V4d dx = xv - mx, dy = yv - my, dh = fast::WrapToPi<V4d>(hv - mh);
+    const V4d wdx = wv * dx, wdy = wv * dy, wdh = wv * dh;
+    xx += wdx * dx;
+    yy += wdy * dy;
+    hh += wdh * dh;
+    xy += wdx * dy;
+    xh += wdx * dh;
+    yh += wdy * dh;
+  };
+  for (i = 0; i + 4 <= n; i += 4)
+    add_covariance(fast::Load4(w + i), fast::Load4(x + i), fast::Load4(y + i), fast::Load4(h + i));
+  if (i < n) {  // padding at the mean: zero deviation, zero weight
+    const std::size_t r = n - i;
+    add_covariance(fast::LoadTail4(w + i, r, 0.0), fast::LoadTail4(x + i, r, mx),
+                   fast::LoadTail4(y + i, r, my), fast::LoadTail4(h + i, r, mh));
+  }
+  const double m[9] = {mx,
+                       my,
+                       mh,
+                       fast::Total(xx),
+                       fast::Total(yy),
+                       fast::Total(hh),
+                       fast::Total(xy),
+                       fast::Total(xh),
+                       fast::Total(yh)};
+  for (int k = 0; k < 9; ++k) out[k] = m[k];
+}
+
+}  // namespace
+
+namespace simd {
+void PoseMomentsBaseline(const double* w, const double* x, const double* y, const double* h,
+                         const double* cos_h, const double* sin_h, std::size_t n, double out[9]) {
+  PoseMomentsColumns(w, x, y, h, cos_h, sin_h, n, out);
+}
+MCB_TARGET_AVX2 void PoseMomentsAvx2(const double* w, const double* x, const double* y,
+                                     const double* h, const double* cos_h, const double* sin_h,
+                                     std::size_t n, double out[9]) {
+  PoseMomentsColumns(w, x, y, h, cos_h, sin_h, n, out);
+}
+}  // namespace simd
+
+Pose2 FreeSpace::Sample(Rng& rng) const {
+  Pose2 p;
+  if (grid != nullptr) {
+    const auto [x, y] = grid->SampleFree(rng);
+    p.x_m = x;
+    p.y_m = y;
+  } else {
+    p.x_m = rng.Uniform(x_lo, x_hi);
+    p.y_m = rng.Uniform(y_lo, y_hi);
+  }
+  p.heading_rad = rng.Uniform(-kPi, kPi);
+  return p;
+}
+
+FreeSpace MakeFreeSpace(const OccupancyGrid* grid, const BeaconMap& map, double margin_m) {
+  FreeSpace f;
+  f.grid = grid;
+  if (map.beacons.empty()) return f;
+  f.x_lo = f.x_hi = map.beacons.front().pose.x_m;
+  f.y_lo = f.y_hi = map.beacons.front().pose.y_m;
+  for (const Beacon& b : map.beacons) {
+    f.x_lo = std::min(f.x_lo, b.pose.x_m);
+    f.x_hi = std::max(f.x_hi, b.pose.x_m);
+    f.y_lo = std::min(f.y_lo, b.pose.y_m);
+    f.y_hi = std::max(f.y_hi, b.pose.y_m);
+  }
+  f.x_lo -= margin_m;
+  f.x_hi += margin_m;
+  f.y_lo -= margin_m;
+  f.y_hi += margin_m;
+  return f;
+}
+
+PlanarParticleFilter::PlanarParticleFilter(const ParticleFilterParams& params,
+                                           const BeaconMap& map, const Pose2& camera_in_base,
+                                           const FreeSpace& free_space)
+    : params_(params), map_(map), camera_in_base_(camera_in_base), free_space_(free_space) {
+  MCB_ASSERT(params_.particles >= 1, "a particle filter needs at least one particle");
+  particles_.Resize(params_.particles);
+  gathered_.Resize(params_.particles);
+  ResetWeights();
+  if (params_.adaptive.enabled) bins_.Reserve(params_.particles);
+}
+
+void PlanarParticleFilter::ResetWeights() {
+  const Eigen::Index n = particles_.size();
+  particles_.log_weight.setZero(n);
+  weight_.setConstant(n, 1.0 / static_cast<double>(n));
+  ess_ = static_cast<double>(n);
+}
+
+void PlanarParticleFilter::InitAroundPose(const Pose2& pose, Rng& rng) {
+  const auto& sg = params_.init.sigma;
+  for (Eigen::Index i = 0; i < particles_.size(); ++i) {
+    particles_.x_m[i] = pose.x_m + sg[0] * rng.Normal();
+    particles_.y_m[i] = pose.y_m + sg[1] * rng.Normal();
+    particles_.heading_rad[i] = WrapAngle(pose.heading_rad + sg[2] * rng.Normal());
+  }
+  ResetWeights();
+  trig_valid_ = false;
+  spread_anchor_ = pose;
+}
+
+void PlanarParticleFilter::InitGlobal(Rng& rng) {
+  for (Eigen::Index i = 0; i < particles_.size(); ++i) {
+    const Pose2 p = free_space_.Sample(rng);
+    particles_.x_m[i] = p.x_m;
+    particles_.y_m[i] = p.y_m;
+    particles_.heading_rad[i] = p.heading_rad;
+  }
+  ResetWeights();
+  trig_valid_ = false;
+  spread_anchor_ = Estimate().mean;
+}
+
+bool PlanarParticleFilter::Predict(const PlanarStep& prev, const PlanarStep& cur, Rng& rng) {
+  const OdometryIncrement inc = DecomposeOdometry(prev.odom, cur.odom);
+  const double dt_s = std::max(0.0, cur.time_s - prev.time_s);
+  const MotionModelParams& m = params_.motion;
+  bool use_odometry = m.type == MotionModelType::kOdometry;
+  if (m.type == MotionModelType::kCombined)
+    use_odometry = OdometryAgreesWithCommands(inc, prev.v_cmd_mps, prev.w_cmd_radps, dt_s, m);
+  if (use_odometry) {
+    SampleOdometryMotion(inc, m.odometry, particles_, motion_scratch_, rng);
+  } else {
+    SampleVelocityMotion(prev.v_cmd_mps, prev.w_cmd_radps, dt_s, m.velocity, particles_,
+                         motion_scratch_, rng);
+  }
+  // The move left cos and sin of the new headings in the scratch (planar_motion_model.h).
+  heading_cos_.swap(motion_scratch_.c);
+  heading_sin_.swap(motion_scratch_.s);
+  trig_valid_ = true;
+  return use_odometry;
+}
+
+void PlanarParticleFilter::EnsureTrig() {
+  if (trig_valid_) return;
+  const Eigen::Index n = particles_.size();
+  heading_cos_.resize(n);
+  heading_sin_.resize(n);
+  SinCos(particles_.heading_rad.data(), heading_sin_.data(), heading_cos_.data(),
+         static_cast<std::size_t>(n));
+  trig_valid_ = true;
+}
+
+UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int count, Rng& rng) {
+  UpdateReport report;
+  const Eigen::Index n = particles_.size();
+  const RecoveryParams& rec = params_.recovery;
+  double inject_p = 0.0;
+  if (count > 0) {
+    EnsureTrig();
+    report.sightings = WeighSightings(params_.sensor, map_, camera_in_base_, sightings, count,
+                                      heading_cos_, heading_sin_, particles_, sensor_scratch_);
+    const int weighed = report.sightings.weighed;
+    if (weighed > 0) {
+      const double inv = 1.0 / static_cast<double>(weighed);
+      if (rec.type == RecoveryType::kSpread &&
+          sensor_scratch_.step_loglik.maxCoeff() * inv < rec.collapse_loglik) {
+        // Every particle is far from what the camera sees: scatter them around the last
+        // estimate and weigh the scattered set on this step's sightings.
+        Spread(spread_anchor_, rng);
+        EnsureTrig();
+        report.sightings = WeighSightings(params_.sensor, map_, camera_in_base_, sightings, count,
+                                          heading_cos_, heading_sin_, particles_,
+                                          sensor_scratch_);
+        report.recovered = true;
+      } else if (rec.type == RecoveryType::kAugmented) {
+        const double w_avg = (sensor_scratch_.step_loglik * inv).exp().mean();
+        inject_p = averages_.Update(w_avg, rec.alpha_slow, rec.alpha_fast, rec.max_injection);
+      }
+    }
+  }
+  if (report.sightings.weighed == 0 && !report.recovered) {
+    // Nothing weighed: the weights (normalised at the last update) are unchanged.
+    report.ess = ess_;
+    UpdateSpreadAnchor();
+    return report;
+  }
+  double log_normalizer = 0.0;
+  report.ess = NormalizeWeights(particles_.log_weight, &weight_, &log_normalizer);
+  ess_ = report.ess;
+  const bool inject = inject_p * static_cast<double>(n) >= 1.0;
+  if (report.ess < params_.resample_threshold * static_cast<double>(n) || inject) {
+    if (params_.adaptive.enabled) {
+      ResampleKld(rng);
+    } else {
+      Resample(n, rng);
+    }
+    report.resampled = true;
+    if (inject) {
+      Inject(inject_p, sightings, count, rng);
+      report.recovered = true;
+    }
+  } else {
+    // Keep the normalised weights as log-weights so they stay bounded.
+    RenormalizeLogWeights(log_normalizer, &particles_.log_weight);
+  }
+  UpdateSpreadAnchor();
+  return report;
+}
+
+void PlanarParticleFilter::UpdateSpreadAnchor() {
+  // Only spread recovery reads the anchor: other configurations skip the moments.
+  if (params_.recovery.type == RecoveryType::kSpread) spread_anchor_ = Estimate().mean;
+}
+
+void PlanarParticleFilter::Resample(Eigen::Index n_out, Rng& rng) {
+  ResampleIndices(params_.resampling, weight_, n_out, rng, &ancestors_, &cumulative_);
+  gathered_.Resize(n_out);
+  const bool trig = trig_valid_ && n_out == particles_.size();
+  for (Eigen::Index k = 0; k < n_out; ++k) {
+    const int a = ancestors_[static_cast<std::size_t>(k)];
+    gathered_.x_m[k] = particles_.x_m[a];
+    gathered_.y_m[k] = particles_.y_m[a];
+    gathered_.heading_rad[k] = particles_.heading_rad[a];
+  }
+  if (trig) {
+    motion_scratch_.Resize(n_out);
+    // Reuse cos/sin of the surviving headings (the gather of both columns is cheaper).
+    for (Eigen::Index k = 0; k < n_out; ++k) {
+      const int a = ancestors_[static_cast<std::size_t>(k)];
+      motion_scratch_.c[k] = heading_cos_[a];
+      motion_scratch_.s[k] = heading_sin_[a];
+    }
+    heading_cos_.swap(motion_scratch_.c);
+    heading_sin_.swap(motion_scratch_.s);
+  }
+  std::swap(particles_, gathered_);
+  trig_valid_ = trig;
+  ResetWeights();
+}
+
+void PlanarParticleFilter::ResampleKld(Rng& rng) {
+  // Fox 2003, Table 1: draw from the weighted set until n exceeds the bound for the occupied
+  // bins (and the minimum), at most params_.particles.
+  const KldParams& k = params_.adaptive;
+  const int n_max = params_.particles;
+  CumulativeWeights(weight_, &cumulative_);
+  bins_.Clear();
+  ancestors_.clear();
+  ancestors_.reserve(static_cast<std::size_t>(n_max));
+  int n = 0;
+  double bound = 1.0;
+  while (n < n_max && (n < k.min_particles || static_cast<double>(n) < bound)) {
+    const int a = DrawFromCumulative(cumulative_, rng);
+    ancestors_.push_back(a);
+    ++n;
+    if (bins_.Insert(particles_.x_m[a], particles_.y_m[a], particles_.heading_rad[a], k.bin_xy_m,
+                     k.bin_heading_rad))
+      bound = KldSampleBound(bins_.occupied(), k.epsilon, k.z_quantile);
+  }
+  gathered_.Resize(n);
+  for (int i = 0; i < n; ++i) {
+    const int a = ancestors_[static_cast<std::size_t>(i)];
+    gathered_.x_m[i] = particles_.x_m[a];
+    gathered_.y_m[i] = particles_.y_m[a];
+    gathered_.heading_rad[i] = particles_.heading_rad[a];
+  }
+  std::swap(particles_, gathered_);
+  trig_valid_ = false;
+  ResetWeights();
+}
+
+void PlanarParticleFilter::Spread(const Pose2& around, Rng& rng) {
+  const RecoveryParams& rec = params_.recovery;
+  for (Eigen::Index i = 0; i < particles_.size(); ++i) {
+    // Uniform in the disc: radius sqrt(u) R.
+    const double r = rec.spread_radius_m * std::sqrt(rng.Uniform());
+    const double a = rng.Uniform(-kPi, kPi);
+    particles_.x_m[i] = around.x_m + r * std::cos(a);
+    particles_.y_m[i] = around.y_m + r * std::sin(a);
+    particles_.heading_rad[i] =
+        WrapAngle(around.heading_rad + rng.Uniform(-rec.spread_heading_rad, rec.spread_heading_rad));
+  }
+  ResetWeights();
+  trig_valid_ = false;
+}
+
+void PlanarParticleFilter::Inject(double probability, const BeaconSighting* sightings, int count,
+                                  Rng& rng) {
+  const RecoveryParams& rec = params_.recovery;
+  // Sightings usable for sensor resetting: known beacons within range.
+  usable_.clear();
+  for (int k = 0; k < count; ++k)
+    if (UsableBeacon(params_.sensor, map_, sightings[k]) != nullptr) usable_.push_back(&sightings[k]);
+  for (Eigen::Index i = 0; i < particles_.size(); ++i) {
+    if (rng.Uniform() >= probability) continue;
+    Pose2 p;
+    if (rec.injection == InjectionType::kSightings && !usable_.empty()) {
+      const BeaconSighting* z = usable_[rng.Below(usable_.size())];
+      const double g = params_.sensor.SigmaGrowth(SightingRange(*z));
+      p = PoseFromSighting(*map_.Find(z->id), *z, camera_in_base_, rec.injection_bearing_sigma_rad,
+                           params_.sensor.range_sigma_m * g, rng);
+    } else {
+      p = free_space_.Sample(rng);
+    }
+    particles_.x_m[i] = p.x_m;
+    particles_.y_m[i] = p.y_m;
+    particles_.heading_rad[i] = p.heading_rad;
+  }
+  trig_valid_ = false;
+}
+
+PoseBelief PlanarParticleFilter::Estimate() {
+  EnsureTrig();
+  double m[9];
+  simd::Dispatch(simd::PoseMomentsBaseline, simd::PoseMomentsAvx2, weight_.data(),
+                 particles_.x_m.data(), particles_.y_m.data(), particles_.heading_rad.data(),
+                 heading_cos_.data(), heading_sin_.data(),
+                 static_cast<std::size_t>(particles_.size()), m);
+  PoseBelief b;
+  b.mean = {m[0], m[1], m[2]};
+  Eigen::Matrix3d& c = b.covariance;
+  c(0, 0) = m[3];
+  c(1, 1) = m[4];
+  c(2, 2) = m[5];
+  c(0, 1) = c(1, 0) = m[6];
+  c(0, 2) = c(2, 0) = m[7];
+  c(1, 2) = c(2, 1) = m[8];
+  return b;
+}
+
+}  // namespace mcb

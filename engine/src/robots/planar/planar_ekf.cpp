@@ -1,0 +1,139 @@
+// EKF localisation with known correspondences: Thrun, Burgard & Fox, Probabilistic Robotics
+// (2005), Table 7.2 (measurement update, Eqs. 7.14-7.17), with the odometry increment of
+// Table 5.6 as the control (G = dg/dx, V = dg/du, M = diag of the increment variances) and the
+// Joseph-form covariance update (Bar-Shalom, Li & Kirubarajan 2001, Eq. 5.2.3-18).
+#include "mcb/robots/planar/planar_ekf.h"
+
+#include <Eigen/LU>
+#include <cmath>
+
+#include "mcb/core/angle.h"
+
+namespace mcb {
+
+namespace {
+
+// The update with the first D measurement rows; false (and no change) when NIS > gate.
+template <int D>
+bool Correct(const Eigen::Matrix3d& H_full, const Eigen::Vector3d& nu_full,
+             const Eigen::Vector3d& R_full, double gate, Eigen::Vector3d* x, Eigen::Matrix3d* P,
+             double* nis) {
+  const Eigen::Matrix<double, D, 3> H = H_full.topRows<D>();
+  const Eigen::Matrix<double, D, 1> nu = nu_full.head<D>();
+  const Eigen::Matrix<double, D, D> R = R_full.head<D>().asDiagonal();
+  const Eigen::Matrix<double, D, D> S = H * *P * H.transpose() + R;
+  const Eigen::Matrix<double, D, D> S_inv = S.inverse();
+  *nis = nu.dot(S_inv * nu);
+  if (!(*nis <= gate)) return false;
+  const Eigen::Matrix<double, 3, D> K = *P * H.transpose() * S_inv;
+  *x += K * nu;
+  (*x)[2] = WrapAngle((*x)[2]);
+  const Eigen::Matrix3d I_KH = Eigen::Matrix3d::Identity() - K * H;
+  *P = I_KH * *P * I_KH.transpose() + K * R * K.transpose();
+  return true;
+}
+
+}  // namespace
+
+PlanarEkf::PlanarEkf(const PlanarEkfParams& params, const BeaconMap& map,
+                     const Pose2& camera_in_base)
+    : params_(params), map_(map), camera_in_base_(camera_in_base) {}
+
+void PlanarEkf::Init(const Pose2& pose) {
+  x_ = Eigen::Vector3d(pose.x_m, pose.y_m, pose.heading_rad);
+  const auto& s = params_.init_sigma;
+  P_ = Eigen::Vector3d(s[0] * s[0], s[1] * s[1], s[2] * s[2]).asDiagonal();
+}
+
+bool PlanarEkf::Predict(const PlanarStep& prev, const PlanarStep& cur) {
+  OdometryIncrement inc = DecomposeOdometry(prev.odom, cur.odom);
+  const double dt_s = std::max(0.0, cur.time_s - prev.time_s);
+  const MotionModelParams& m = params_.motion;
+  const OdometryNoise& on = m.odometry;
+  bool use_odometry = m.type == MotionModelType::kOdometry ||
+                      (m.type == MotionModelType::kCombined &&
+                       OdometryAgreesWithCommands(inc, prev.v_cmd_mps, prev.w_cmd_radps, dt_s, m));
+  double var_r1, var_t, var_r2;
+  if (use_odometry) {
+    const OdometrySigmas sd = OdometryNoiseSigmas(inc, on);
+    var_r1 = sd.rot1_rad * sd.rot1_rad;
+    var_t = sd.trans_m * sd.trans_m;
+    var_r2 = sd.rot2_rad * sd.rot2_rad;
+  } else {
+    // The commanded arc as an increment, with the velocity model's noise over dt.
+    const VelocityNoise& vn = m.velocity;
+    const double v = prev.v_cmd_mps, w = prev.w_cmd_radps;
+    inc = {0.5 * w * dt_s, v * dt_s, 0.5 * w * dt_s};
+    const double sd_v = (std::sqrt(vn.alpha1 * v * v + vn.alpha2 * w * w) + vn.v_floor_mps) * dt_s;
+    const double sd_w = (std::sqrt(vn.alpha3 * v * v + vn.alpha4 * w * w) + vn.w_floor_radps) * dt_s;
+    var_t = sd_v * sd_v;
+    var_r1 = var_r2 = 0.25 * sd_w * sd_w;
+  }
+  const double h1 = x_[2] + inc.rot1_rad;
+  const double c = std::cos(h1), s = std::sin(h1), t = inc.trans_m;
+  Eigen::Matrix3d G = Eigen::Matrix3d::Identity();
+  G(0, 2) = -t * s;
+  G(1, 2) = t * c;
+  Eigen::Matrix3d V;
+  V << -t * s, c, 0.0,  //
+      t * c, s, 0.0,    //
+      1.0, 0.0, 1.0;
+  const Eigen::Vector3d M(var_r1, var_t, var_r2);
+  x_[0] += t * c;
+  x_[1] += t * s;
+  x_[2] = WrapAngle(h1 + inc.rot2_rad);
+  P_ = G * P_ * G.transpose() + V * M.asDiagonal() * V.transpose();
+  return use_odometry;
+}
+
+EkfUpdateReport PlanarEkf::Update(const BeaconSighting* sightings, int count) {
+  EkfUpdateReport rep;
+  const BeaconSensorParams& sp = params_.sensor;
+  const double cx = camera_in_base_.x_m, cy = camera_in_base_.y_m;
+  for (int k = 0; k < count; ++k) {
+    const BeaconSighting& z = sightings[k];
+    const Beacon* b = UsableBeacon(sp, map_, z);
+    const double r_obs = SightingRange(z);
+    if (b == nullptr) {
+      ++rep.rejected;
+      continue;
+    }
+    const int dim = sp.use_orientation ? 3 : 2;
+    const double th = x_[2], c = std::cos(th), s = std::sin(th);
+    // Camera position p_c = p + R(th) c_xy and its derivative in th.
+    const double pcx = x_[0] + c * cx - s * cy, pcy = x_[1] + s * cx + c * cy;
+    const double dpcx_dth = -s * cx - c * cy, dpcy_dth = c * cx - s * cy;
+    const double dx = b->pose.x_m - pcx, dy = b->pose.y_m - pcy;
+    const double q = dx * dx + dy * dy, r = std::sqrt(q);
+    Eigen::Vector3d nu;
+    nu[0] = r_obs - r;
+    nu[1] = AngleDiff(std::atan2(z.y_m, z.x_m), std::atan2(dy, dx) - th - camera_in_base_.heading_rad);
+    nu[2] = AngleDiff(z.heading_rad, b->pose.heading_rad - th - camera_in_base_.heading_rad);
+    // J_z_x: range and bearing of d = b - p_c (Thrun Eq. 7.14) through the camera offset.
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    H(0, 0) = -dx / r;
+    H(0, 1) = -dy / r;
+    H(0, 2) = -(dx * dpcx_dth + dy * dpcy_dth) / r;
+    H(1, 0) = dy / q;
+    H(1, 1) = -dx / q;
+    H(1, 2) = (dy * dpcx_dth - dx * dpcy_dth) / q - 1.0;
+    H(2, 2) = -1.0;
+    const double g = sp.SigmaGrowth(r_obs);
+    const Eigen::Vector3d R(sp.range_sigma_m * sp.range_sigma_m * g * g,
+                            sp.bearing_sigma_rad * sp.bearing_sigma_rad * g * g,
+                            sp.heading_sigma_rad * sp.heading_sigma_rad * g * g);
+    double nis = 0.0;
+    const bool accepted = dim == 3 ? Correct<3>(H, nu, R, params_.gate_nis, &x_, &P_, &nis)
+                                   : Correct<2>(H, nu, R, params_.gate_nis, &x_, &P_, &nis);
+    if (!accepted) {
+      ++rep.rejected;
+      continue;
+    }
+    ++rep.used;
+    rep.nis += nis;
+    rep.nis_dof += dim;
+  }
+  return rep;
+}
+
+}  // namespace mcb

@@ -1,0 +1,56 @@
+// The planar EKF behind the planar estimator interface.
+#include "mcb/robots/planar/planar_ekf_estimator.h"
+
+#include <memory>
+#include <string>
+
+#include "robots/planar/raw_planar_input.h"
+
+namespace mcb {
+
+namespace {
+
+class PlanarEkfEstimator final : public PlanarEstimator {
+ public:
+  PlanarEkfEstimator(const PlanarEkfParams& params, const PlanarScenarioInfo& info)
+      : ekf_(params, *info.beacons, info.camera_in_base) {
+    ekf_.Init(info.init_pose);
+  }
+
+  StepStatus Step(const PlanarStepInput& in, Belief* out) override {
+    std::string error;
+    if (!input_.Read(in, &error)) return StepStatus::Error(error);
+    if (has_prev_) ekf_.Predict(prev_, input_.step());
+    const EkfUpdateReport u = ekf_.Update(input_.sightings(), input_.count());
+    const Pose2 m = ekf_.mean();
+    out->mean = {m.x_m, m.y_m, m.heading_rad};
+    out->covariance = ekf_.covariance();
+    out->measurements_used = u.used;
+    out->measurements_rejected = u.rejected;
+    if (u.nis_dof > 0) {
+      out->nis = u.nis;
+      out->nis_dof = u.nis_dof;
+    }
+    prev_ = input_.step();
+    has_prev_ = true;
+    return StepStatus::Ok();
+  }
+
+ private:
+  PlanarEkf ekf_;
+  RawPlanarInput input_;
+  PlanarStep prev_;
+  bool has_prev_ = false;
+};
+
+}  // namespace
+
+PlanarEstimatorFactory MakePlanarEkfFactory(const PlanarEkfParams& params) {
+  return [params](const PlanarScenarioInfo& info,
+                  const EstimatorStreams&) -> MadeEstimator<PlanarEstimator> {
+    if (info.beacons == nullptr) return {nullptr, "the planar EKF needs the beacon map"};
+    return {std::make_unique<PlanarEkfEstimator>(params, info), ""};
+  };
+}
+
+}  // namespace mcb

@@ -1,0 +1,65 @@
+// The particle filter behind the planar estimator interface.
+#include "mcb/robots/planar/planar_pf_estimator.h"
+
+#include <memory>
+#include <string>
+
+#include "robots/planar/raw_planar_input.h"
+
+namespace mcb {
+
+namespace {
+
+class ParticleFilterEstimator final : public PlanarEstimator {
+ public:
+  ParticleFilterEstimator(const ParticleFilterParams& params, const PlanarScenarioInfo& info,
+                          const EstimatorStreams& streams)
+      : pf_(params, *info.beacons, info.camera_in_base,
+            MakeFreeSpace(info.grid, *info.beacons, params.init.margin_m)),
+        rng_(streams.filter) {
+    if (params.init.type == InitType::kGlobal) {
+      pf_.InitGlobal(*streams.init);
+    } else {
+      pf_.InitAroundPose(info.init_pose, *streams.init);
+    }
+  }
+
+  StepStatus Step(const PlanarStepInput& in, Belief* out) override {
+    std::string error;
+    if (!input_.Read(in, &error)) return StepStatus::Error(error);
+    if (has_prev_) pf_.Predict(prev_, input_.step(), *rng_);
+    const UpdateReport u = pf_.Update(input_.sightings(), input_.count(), *rng_);
+    const PoseBelief b = pf_.Estimate();
+    out->mean = {b.mean.x_m, b.mean.y_m, b.mean.heading_rad};
+    out->covariance = b.covariance;
+    out->measurements_used = u.sightings.used;
+    out->measurements_rejected = u.sightings.rejected;
+    out->ess = u.ess;
+    out->particles = static_cast<std::int64_t>(pf_.particles().size());
+    out->resampled = u.resampled;
+    out->recovered = u.recovered;
+    prev_ = input_.step();
+    has_prev_ = true;
+    return StepStatus::Ok();
+  }
+
+ private:
+  PlanarParticleFilter pf_;
+  Rng* rng_;
+  RawPlanarInput input_;
+  PlanarStep prev_;
+  bool has_prev_ = false;
+};
+
+}  // namespace
+
+PlanarEstimatorFactory MakeParticleFilterFactory(const ParticleFilterParams& params) {
+  return [params](const PlanarScenarioInfo& info,
+                  const EstimatorStreams& streams) -> MadeEstimator<PlanarEstimator> {
+    if (info.beacons == nullptr || streams.filter == nullptr || streams.init == nullptr)
+      return {nullptr, "the particle filter needs the beacon map and both random streams"};
+    return {std::make_unique<ParticleFilterEstimator>(params, info, streams), ""};
+  };
+}
+
+}  // namespace mcb

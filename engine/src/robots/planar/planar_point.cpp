@@ -1,0 +1,243 @@
+// The planar sweep point: {"robot": "planar", "source": ...} + a filter spec -> a TrialRunner.
+// The scenario half is BuildPlanarSource (planar_source_builder.h); this file holds the planar
+// filters' parameter tables (PlanarFilterTables below: the one place their fields, ranges and
+// docs are written; defaults are the parameter structs' own) and builds the runner.
+// `mcbench filters` lists the tables; the README's filter tables are generated from them.
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "mcb/robots/planar/planar_trial.h"
+#include "runner/bound_params.h"
+#include "core/field_reader.h"
+#include "robots/planar/planar_source_builder.h"
+#include "robots/planar/planar_point.h"
+#include "runner/point_builder.h"
+
+namespace mcb {
+
+namespace {
+
+constexpr int kMaxParticles = 1000000;
+
+template <class P>
+void AddMotion(BoundTable<P>& t, std::function<MotionModelParams&(P&)> m, bool allow_velocity) {
+  if (allow_velocity) {
+    t.template Enum<MotionModelType>(
+        "motion_model", [m](P& p) -> MotionModelType& { return m(p).type; },
+        {{"odometry", MotionModelType::kOdometry},
+         {"velocity", MotionModelType::kVelocity},
+         {"combined", MotionModelType::kCombined}},
+        "odometry, velocity (commands), or combined: velocity on a step whose odometry "
+        "disagrees with the commands by more than the motion gates");
+  } else {
+    t.template Enum<MotionModelType>(
+        "motion_model", [m](P& p) -> MotionModelType& { return m(p).type; },
+        {{"odometry", MotionModelType::kOdometry}, {"combined", MotionModelType::kCombined}},
+        "odometry, or combined: velocity on a step whose odometry disagrees with the commands");
+  }
+  const char* alpha_doc[] = {"rotation noise from rotation (Thrun Table 5.6, variance form)",
+                             "rotation noise from translation", "translation noise from translation",
+                             "translation noise from rotation"};
+  t.Double("alpha1", [m](P& p) -> double& { return m(p).odometry.alpha1; }, 0, 10, "", alpha_doc[0]);
+  t.Double("alpha2", [m](P& p) -> double& { return m(p).odometry.alpha2; }, 0, 10, "", alpha_doc[1]);
+  t.Double("alpha3", [m](P& p) -> double& { return m(p).odometry.alpha3; }, 0, 10, "", alpha_doc[2]);
+  t.Double("alpha4", [m](P& p) -> double& { return m(p).odometry.alpha4; }, 0, 10, "", alpha_doc[3]);
+  t.Double("rot_floor_rad", [m](P& p) -> double& { return m(p).odometry.rot_floor_rad; }, 0, 1,
+           "rad", "per-step rotation noise floor (std dev)");
+  t.Double("trans_floor_m", [m](P& p) -> double& { return m(p).odometry.trans_floor_m; }, 0, 1,
+           "m", "per-step translation noise floor (std dev)");
+  t.Double("velocity_alpha1", [m](P& p) -> double& { return m(p).velocity.alpha1; }, 0, 10, "",
+           "velocity model noise (Thrun Table 5.3)");
+  t.Double("velocity_alpha2", [m](P& p) -> double& { return m(p).velocity.alpha2; }, 0, 10, "",
+           "velocity model noise");
+  t.Double("velocity_alpha3", [m](P& p) -> double& { return m(p).velocity.alpha3; }, 0, 10, "",
+           "velocity model noise");
+  t.Double("velocity_alpha4", [m](P& p) -> double& { return m(p).velocity.alpha4; }, 0, 10, "",
+           "velocity model noise");
+  t.Double("velocity_alpha5", [m](P& p) -> double& { return m(p).velocity.alpha5; }, 0, 10, "",
+           "velocity model noise (final rotation)");
+  t.Double("velocity_alpha6", [m](P& p) -> double& { return m(p).velocity.alpha6; }, 0, 10, "",
+           "velocity model noise (final rotation)");
+  t.Double("velocity_floor_mps", [m](P& p) -> double& { return m(p).velocity.v_floor_mps; }, 0,
+           10, "m/s", "velocity model speed noise floor");
+  t.Double("velocity_floor_radps", [m](P& p) -> double& { return m(p).velocity.w_floor_radps; },
+           0, 10, "rad/s", "velocity model turn-rate noise floor");
+  t.Double("motion_gate_m", [m](P& p) -> double& { return m(p).gate_trans_m; }, 0, 100, "m",
+           "combined model: odometry/command translation disagreement gate per step");
+  t.Double("motion_gate_rad", [m](P& p) -> double& { return m(p).gate_rot_rad; }, 0, 10, "rad",
+           "combined model: rotation disagreement gate per step");
+}
+
+template <class P>
+void AddSensor(BoundTable<P>& t, std::function<BeaconSensorParams&(P&)> s, bool particle) {
+  t.Double("range_sigma_m", [s](P& p) -> double& { return s(p).range_sigma_m; }, 1e-6, 100, "m",
+           "range noise at 1 m");
+  t.Double("bearing_sigma_rad", [s](P& p) -> double& { return s(p).bearing_sigma_rad; }, 1e-6, 10,
+           "rad", "bearing noise at 1 m");
+  t.Double("orientation_sigma_rad", [s](P& p) -> double& { return s(p).heading_sigma_rad; }, 1e-6,
+           10, "rad", "beacon orientation noise at 1 m");
+  t.Bool("use_orientation", [s](P& p) -> bool& { return s(p).use_orientation; },
+         "weigh the beacon's measured orientation too");
+  t.Bool("sigma_grows_with_range", [s](P& p) -> bool& { return s(p).sigma_grows_with_range; },
+         "sigma * max(range, sigma_min_range_m) / 1 m");
+  t.Double("sigma_min_range_m", [s](P& p) -> double& { return s(p).sigma_min_range_m; }, 1e-3, 100,
+           "m", "range below which sigma stops shrinking");
+  t.Double("max_range_m", [s](P& p) -> double& { return s(p).max_range_m; }, 0, 1000, "m",
+           "sightings farther away are rejected");
+  if (!particle) return;
+  t.Double("loglik_floor", [s](P& p) -> double& { return s(p).loglik_floor; }, -1e6, 0, "",
+           "robust floor of each sighting's log-likelihood");
+  t.template Enum<SightingWeighting>(
+      "weighting", [s](P& p) -> SightingWeighting& { return s(p).weighting; },
+      {{"all", SightingWeighting::kAll}, {"closest", SightingWeighting::kClosest}},
+      "weigh all sightings, or only the closest (the report's variant)");
+}
+
+BoundTable<ParticleFilterParams> ParticleTable() {
+  using P = ParticleFilterParams;
+  BoundTable<P> t;
+  t.Int<int>("particles", [](P& p) -> int& { return p.particles; }, 1, kMaxParticles, "",
+             "particle count (the maximum when adaptive)");
+  t.Enum<InitType>("init.type", [](P& p) -> InitType& { return p.init.type; },
+                   {{"pose", InitType::kPose}, {"global", InitType::kGlobal}},
+                   "pose: around the first reference pose; global: uniform over the lab map's "
+                   "free space (the beacon bounds grown by init.margin_m without a map)");
+  t.DoubleArray<3>("init.sigma", [](P& p) -> std::array<double, 3>& { return p.init.sigma; }, 0,
+                   100, "m, m, rad", "pose init spread (x, y, heading)");
+  t.Double("init.margin_m", [](P& p) -> double& { return p.init.margin_m; }, 0, 1000, "m",
+           "global init without a map: margin around the beacons");
+  AddMotion<P>(t, [](P& p) -> MotionModelParams& { return p.motion; }, true);
+  AddSensor<P>(t, [](P& p) -> BeaconSensorParams& { return p.sensor; }, true);
+  t.Enum<ResamplingScheme>("resampling", [](P& p) -> ResamplingScheme& { return p.resampling; },
+                           {{"multinomial", ResamplingScheme::kMultinomial},
+                            {"stratified", ResamplingScheme::kStratified},
+                            {"systematic", ResamplingScheme::kSystematic},
+                            {"residual", ResamplingScheme::kResidual}},
+                           "resampling scheme");
+  t.Double("resample_threshold", [](P& p) -> double& { return p.resample_threshold; }, 0, 1, "",
+           "resample when ESS < this * N (1: every step)");
+  t.Enum<RecoveryType>("recovery", [](P& p) -> RecoveryType& { return p.recovery.type; },
+                       {{"none", RecoveryType::kNone},
+                        {"spread", RecoveryType::kSpread},
+                        {"augmented", RecoveryType::kAugmented}},
+                       "augmented MCL (Thrun Table 8.3), none, or spread (the report's)");
+  t.Double("collapse_loglik", [](P& p) -> double& { return p.recovery.collapse_loglik; }, -1e6, 0,
+           "", "spread: trigger, best per-sighting log-likelihood");
+  t.Double("spread_radius_m", [](P& p) -> double& { return p.recovery.spread_radius_m; }, 0, 100,
+           "m", "spread: disc radius around the last estimate");
+  t.Double("spread_heading_rad", [](P& p) -> double& { return p.recovery.spread_heading_rad; }, 0,
+           3.2, "rad", "spread: heading half-width");
+  t.Double("alpha_slow", [](P& p) -> double& { return p.recovery.alpha_slow; }, 0, 1, "",
+           "augmented: slow likelihood average (< alpha_fast)");
+  t.Double("alpha_fast", [](P& p) -> double& { return p.recovery.alpha_fast; }, 0, 1, "",
+           "augmented: fast likelihood average");
+  t.Double("max_injection", [](P& p) -> double& { return p.recovery.max_injection; }, 0, 1, "",
+           "augmented: cap on the fraction injected per step");
+  t.Enum<InjectionType>("injection", [](P& p) -> InjectionType& { return p.recovery.injection; },
+                        {{"sightings", InjectionType::kSightings},
+                         {"uniform", InjectionType::kUniform}},
+                        "injected poses: consistent with a sighting, or uniform over free space");
+  t.Double("injection_bearing_sigma_rad",
+           [](P& p) -> double& { return p.recovery.injection_bearing_sigma_rad; }, 0, 10, "rad",
+           "spread of sighting-based poses about the beacon");
+  t.Bool("adaptive", [](P& p) -> bool& { return p.adaptive.enabled; },
+         "KLD-sampling (Fox 2003); particles is the maximum");
+  t.Double("kld_epsilon", [](P& p) -> double& { return p.adaptive.epsilon; }, 1e-4, 1, "",
+           "KLD bound");
+  t.Double("kld_z", [](P& p) -> double& { return p.adaptive.z_quantile; }, 0, 10, "",
+           "KLD normal quantile");
+  t.Int<int>("min_particles", [](P& p) -> int& { return p.adaptive.min_particles; }, 1,
+             kMaxParticles, "", "KLD lower bound (<= particles)");
+  t.Double("kld_bin_m", [](P& p) -> double& { return p.adaptive.bin_xy_m; }, 1e-3, 100, "m",
+           "KLD histogram bin, x and y");
+  t.Double("kld_bin_rad", [](P& p) -> double& { return p.adaptive.bin_heading_rad; }, 1e-3, 10,
+           "rad", "KLD histogram bin, heading");
+  return t;
+}
+
+BoundTable<PlanarEkfParams> EkfTable() {
+  using P = PlanarEkfParams;
+  BoundTable<P> t;
+  AddMotion<P>(t, [](P& p) -> MotionModelParams& { return p.motion; }, false);
+  AddSensor<P>(t, [](P& p) -> BeaconSensorParams& { return p.sensor; }, false);
+  t.Double("gate_nis", [](P& p) -> double& { return p.gate_nis; }, 0, 1e9, "",
+           "chi-square gate per sighting (2 dof: 13.8 is 99.9%)");
+  t.Fixed("init.type", "pose", "around the first reference pose (the only init)");
+  t.DoubleArray<3>("init.sigma", [](P& p) -> std::array<double, 3>& { return p.init_sigma; }, 0,
+                   100, "m, m, rad", "initial belief sigma (x, y, heading)");
+  return t;
+}
+
+Expected<ParticleFilterParams> ReadParticleFilter(const nlohmann::json& filter) {
+  ParticleFilterParams p;
+  FieldReader r(filter, "/filter");
+  r.Accept("type");
+  ParticleTable().ReadInto(r, &p);
+  const RecoveryParams& rec = p.recovery;
+  const KldParams& k = p.adaptive;
+  if (!r.failed() && rec.alpha_slow >= rec.alpha_fast && rec.type == RecoveryType::kAugmented)
+    r.Fail("alpha_slow", "alpha_slow = " + Num(rec.alpha_slow) + " must be < alpha_fast = " +
+                             Num(rec.alpha_fast) + " (augmented MCL, Thrun Table 8.3)");
+  if (!r.failed() && k.enabled && k.min_particles > p.particles)
+    r.Fail("min_particles", "min_particles = " + std::to_string(k.min_particles) +
+                                " must be <= particles = " + std::to_string(p.particles));
+  if (auto err = r.Finish()) return *err;
+  return p;
+}
+
+Expected<PlanarEkfParams> ReadEkf(const nlohmann::json& filter) {
+  PlanarEkfParams p;
+  if (auto err = EkfTable().Read(filter, "/filter", &p)) return *err;
+  return p;
+}
+
+}  // namespace
+
+std::vector<FilterInfo> PlanarFilterInfos() {
+  return {
+      FilterInfo{"planar", "particle",
+                 "Monte Carlo localisation against the beacon map (Thrun et al. 2005, ch. 8)",
+                 ParticleTable().Describe(ParticleFilterParams{}), "built-in", nullptr, {}},
+      FilterInfo{"planar", "ekf", "EKF localisation with known beacon identities",
+                 EkfTable().Describe(PlanarEkfParams{}), "built-in", nullptr, {}},
+  };
+}
+
+Expected<TrialRunnerPtr> BuildPlanarPoint(const nlohmann::json& scenario,
+                                          const nlohmann::json& filter, const BuildContext& ctx) {
+  const FilterRegistry own = ctx.filters ? FilterRegistry() : RegistryOf(PlanarFilterInfos());
+  auto info = ResolveFilterType(filter, "planar", ctx.filters ? *ctx.filters : own);
+  if (!info) return info.error();
+  const std::string& type = (*info)->type;
+  // Parse the filter before loading data, so a bad filter fails fast.
+  if (type == "particle") {
+    auto params = ReadParticleFilter(filter);
+    if (!params) return params.error();
+    auto source = BuildPlanarSource(scenario, ctx);
+    if (!source) return source.error();
+    return MakePlanarParticleTrialRunner(*source, *params);
+  }
+  if (type == "ekf") {
+    auto params = ReadEkf(filter);
+    if (!params) return params.error();
+    auto source = BuildPlanarSource(scenario, ctx);
+    if (!source) return source.error();
+    return MakePlanarEkfTrialRunner(*source, *params);
+  }
+  const auto* make = std::any_cast<PlanarEstimatorMaker>(&(*info)->make_estimator);
+  if (make == nullptr)
+    return InputError{"/filter/type", "filter type \"" + type + "\" has no planar estimator"};
+  std::vector<double> values;
+  FieldReader r(filter, "/filter");
+  r.Accept("type");
+  ReadPluginParams(r, (*info)->params, &values);
+  if (auto err = r.Finish()) return *err;
+  auto source = BuildPlanarSource(scenario, ctx);
+  if (!source) return source.error();
+  return MakePlanarTrialRunner(*source, (*make)(std::move(values)), 1);
+}
+
+}  // namespace mcb

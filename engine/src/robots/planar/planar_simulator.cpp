@@ -1,0 +1,152 @@
+// Planar simulator. Odometry noise: sample_motion_model_odometry, Thrun, Burgard, Fox,
+// Probabilistic Robotics (2005), Table 5.6, applied to the truth's increments (here the truth is
+// given and the odometry is drawn, the reverse of the filter's use). Sightings: range-bearing
+// with range-dependent sigma (DESIGN.md: variance grows about with distance squared).
+#include "mcb/robots/planar/planar_simulator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "mcb/core/angle.h"
+
+namespace mcb {
+
+void ApplyPathJump(const PlanarEvent& e, std::vector<Pose2>* path) {
+  const std::size_t n = path->size();
+  if (e.step >= n) return;
+  const std::size_t k0 = static_cast<std::size_t>(e.step);
+  if (e.to_step >= 0) {
+    const std::vector<Pose2> orig = *path;
+    for (std::size_t k = k0; k < n; ++k)
+      (*path)[k] = orig[std::min(n - 1, static_cast<std::size_t>(e.to_step) + (k - k0))];
+    return;
+  }
+  const Pose2 at = (*path)[k0];
+  const Pose2 moved{at.x_m + e.dx_m, at.y_m + e.dy_m, WrapAngle(at.heading_rad + e.dheading_rad)};
+  for (std::size_t k = k0; k < n; ++k) (*path)[k] = Compose(moved, Between(at, (*path)[k]));
+}
+
+void ApplyOdometryJump(const PlanarEvent& e, PlanarRun* run) {
+  std::vector<Pose2> odom(run->steps.size());
+  for (std::size_t k = 0; k < odom.size(); ++k) odom[k] = run->steps[k].odom;
+  PlanarEvent shift = e;
+  shift.to_step = -1;
+  ApplyPathJump(shift, &odom);
+  for (std::size_t k = 0; k < odom.size(); ++k) run->steps[k].odom = odom[k];
+}
+
+std::vector<Pose2> SmoothTruthPath(const PlanarRun& run, int h) {
+  const std::size_t n = run.steps.size();
+  std::vector<Pose2> out(n);
+  if (h <= 0) {
+    for (std::size_t k = 0; k < n; ++k) out[k] = run.steps[k].reference;
+    return out;
+  }
+  std::vector<Pose2> c(n);  // local correction: the reference seen from the odometry
+  for (std::size_t k = 0; k < n; ++k) c[k] = Between(run.steps[k].odom, run.steps[k].reference);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t lo = k >= static_cast<std::size_t>(h) ? k - static_cast<std::size_t>(h) : 0;
+    const std::size_t hi = std::min(n - 1, k + static_cast<std::size_t>(h));
+    double sx = 0.0, sy = 0.0, ss = 0.0, sc = 0.0;
+    for (std::size_t j = lo; j <= hi; ++j) {
+      sx += c[j].x_m;
+      sy += c[j].y_m;
+      ss += std::sin(c[j].heading_rad);
+      sc += std::cos(c[j].heading_rad);
+    }
+    const double m = static_cast<double>(hi - lo + 1);
+    out[k] = Compose(run.steps[k].odom, Pose2{sx / m, sy / m, std::atan2(ss, sc)});
+  }
+  return out;
+}
+
+PlanarSimulator::PlanarSimulator(const PlanarRun& path, BeaconMap beacons, PlanarNoiseModel model,
+                                 Pose2 camera_in_base, std::vector<PlanarEvent> events,
+                                 int smooth_steps)
+    : beacons_(std::move(beacons)),
+      model_(std::move(model)),
+      camera_in_base_(camera_in_base),
+      events_(std::move(events)) {
+  const std::size_t n = path.steps.size();
+  truth_ = SmoothTruthPath(path, smooth_steps);
+  for (std::size_t k = 0; k < n; ++k) {
+    time_s_.push_back(path.steps[k].time_s);
+    v_cmd_mps_.push_back(path.steps[k].v_cmd_mps);
+    w_cmd_radps_.push_back(path.steps[k].w_cmd_radps);
+  }
+  // The increments odometry sees: those of the (kidnapped) truth, except at a kidnap step,
+  // where odometry sees the motion the robot would have made without it.
+  const std::vector<Pose2> original = truth_;
+  for (const auto& e : events_)
+    if (e.type == PlanarEvent::Type::kKidnap) ApplyPathJump(e, &truth_);
+  increments_.assign(n, Pose2{});
+  for (std::size_t k = 1; k < n; ++k) increments_[k] = Between(truth_[k - 1], truth_[k]);
+  for (const auto& e : events_) {
+    if (e.type == PlanarEvent::Type::kKidnap && e.step >= 1 && e.step < n) {
+      const auto k = static_cast<std::size_t>(e.step);
+      increments_[k] = Between(original[k - 1], original[k]);
+    }
+  }
+}
+
+PlanarRun PlanarSimulator::Generate(Rng& world) const {
+  const PlanarNoiseModel& m = model_;
+  const std::size_t n = truth_.size();
+  PlanarRun run;
+  run.steps.resize(n);
+  run.reference_rule = "simulated: the truth is known at every step";
+  Pose2 odom = n > 0 ? truth_[0] : Pose2{};
+  for (std::size_t k = 0; k < n; ++k) {
+    PlanarStep& s = run.steps[k];
+    s.time_s = time_s_[k];
+    s.v_cmd_mps = v_cmd_mps_[k];
+    s.w_cmd_radps = w_cmd_radps_[k];
+    s.reference = truth_[k];
+    s.reference_valid = true;
+    // Odometry: three normals per step, always drawn (streams stay aligned across sweeps).
+    double z[3];
+    world.FillNormal(z, 3);
+    if (k > 0) {
+      const OdometryIncrement u = DecomposeRelativeMotion(increments_[k]);
+      const double r1 = u.rot1_rad * u.rot1_rad, r2 = u.rot2_rad * u.rot2_rad;
+      const double t2 = u.trans_m * u.trans_m;
+      OdometryIncrement seen;
+      seen.rot1_rad = (1.0 + m.rotation_bias) * u.rot1_rad + std::sqrt(m.alpha1 * r1 + m.alpha2 * t2) * z[0];
+      seen.trans_m = (1.0 + m.translation_bias) * u.trans_m + std::sqrt(m.alpha3 * t2 + m.alpha4 * (r1 + r2)) * z[1];
+      seen.rot2_rad = (1.0 + m.rotation_bias) * u.rot2_rad + std::sqrt(m.alpha1 * r2 + m.alpha2 * t2) * z[2];
+      odom = Compose(odom, RecomposeRelativeMotion(seen));
+    }
+    s.odom = odom;
+    // Sightings: seven numbers per (step, beacon), always drawn.
+    s.first_sighting = static_cast<std::uint32_t>(run.sightings.size());
+    const Pose2 cam = Compose(truth_[k], camera_in_base_);
+    for (const Beacon& b : beacons_.beacons) {
+      double d[7];
+      world.FillUniform(d, 2);
+      world.FillNormal(d + 2, 3);
+      world.FillUniform(d + 5, 2);
+      const Pose2 rel = Between(cam, b.pose);
+      const double r = std::hypot(rel.x_m, rel.y_m);
+      const double bearing = std::atan2(rel.y_m, rel.x_m);
+      if (bearing < m.bearing_min_rad || bearing > m.bearing_max_rad) continue;
+      if (!(d[0] < m.DetectionRate(r))) continue;  // 0 outside the range limits
+      double r_seen = r + m.range_bias_m + m.range_sigma.At(r) * d[2];
+      double b_seen = bearing + m.bearing_sigma.At(r) * d[3];
+      const double t_seen = rel.heading_rad + m.orientation_sigma.At(r) * d[4];
+      if (d[1] < m.outlier_rate) {
+        r_seen += (2.0 * d[5] - 1.0) * m.outlier_range_m;
+        b_seen += (2.0 * d[6] - 1.0) * m.outlier_bearing_rad;
+      }
+      r_seen = std::max(0.0, r_seen);
+      run.sightings.push_back(BeaconSighting{b.id, r_seen * std::cos(b_seen),
+                                             r_seen * std::sin(b_seen), WrapAngle(t_seen)});
+      ++s.sighting_count;
+    }
+  }
+  for (const auto& e : events_)
+    if (e.type == PlanarEvent::Type::kOdometryJump) ApplyOdometryJump(e, &run);
+  return run;
+}
+
+}  // namespace mcb

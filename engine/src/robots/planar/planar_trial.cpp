@@ -1,0 +1,173 @@
+// Planar trial runner: one loop for every planar estimator, and the per-step record (trial.h).
+#include "mcb/robots/planar/planar_trial.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "mcb/core/angle.h"
+#include "mcb/core/random.h"
+#include "mcb/estimator/robot_lost_rule.h"
+#include "mcb/robots/planar/beacon_sensor_model.h"
+#include "mcb/robots/planar/planar_ekf_estimator.h"
+#include "mcb/robots/planar/planar_pf_estimator.h"
+
+namespace mcb {
+
+namespace {
+
+// Fills truth, estimate, sigma, errors and NEES of a record.
+void FillRecord(const PlanarStep& step, bool source_has_truth, const Pose2& est,
+                const Eigen::Matrix3d& P, StepRecord* r) {
+  r->time_s = step.time_s;
+  r->estimate = {est.x_m, est.y_m, est.heading_rad};
+  for (int i = 0; i < 3; ++i) r->sigma[static_cast<std::size_t>(i)] = std::sqrt(std::max(0.0, P(i, i)));
+  r->has_truth = source_has_truth && step.reference_valid;
+  if (!r->has_truth) return;
+  const Pose2& t = step.reference;
+  r->truth = {t.x_m, t.y_m, t.heading_rad};
+  const Eigen::Vector3d e(est.x_m - t.x_m, est.y_m - t.y_m, AngleDiff(est.heading_rad, t.heading_rad));
+  r->position_error_m = std::hypot(e[0], e[1]);
+  r->heading_error_rad = e[2];
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(P);
+  if (ldlt.info() == Eigen::Success && ldlt.isPositive() && (ldlt.vectorD().array() > 0.0).all()) {
+    r->nees = e.dot(ldlt.solve(e));
+    r->nees_dof = 3;
+  }
+}
+
+// Empty when the belief is usable, else what is wrong with it.
+std::string BeliefProblem(const Belief& b) {
+  for (double m : b.mean)
+    if (!std::isfinite(m)) return "the estimator returned a non-finite mean";
+  if (!b.covariance.allFinite()) return "the estimator returned a non-finite covariance";
+  const double scale = std::max(1.0, b.covariance.cwiseAbs().maxCoeff());
+  for (int i = 0; i < 3; ++i)
+    for (int j = i + 1; j < 3; ++j)
+      if (std::abs(b.covariance(i, j) - b.covariance(j, i)) > 1e-9 * scale)
+        return "the estimator returned a covariance that is not symmetric";
+  return {};
+}
+
+Pose2 FirstPose(const PlanarRun& run) {
+  const PlanarStep& s = run.steps.front();
+  return s.reference_valid ? s.reference : s.odom;
+}
+
+TrialOutcome ErrorOutcome(std::string message) {
+  TrialOutcome out;
+  out.error = true;
+  out.error_message = std::move(message);
+  return out;
+}
+
+class PlanarTrialRunner final : public TrialRunner {
+ public:
+  PlanarTrialRunner(std::shared_ptr<const PlanarSource> source, PlanarEstimatorFactory factory,
+                    std::uint64_t cost_per_step)
+      : source_(std::move(source)),
+        factory_(std::move(factory)),
+        cost_per_step_(cost_per_step),
+        free_space_(MakeFreeSpace(source_->grid(), source_->beacons(), InitParams{}.margin_m)) {}
+
+  TrialOutcome Run(const TrialContext& ctx, StepSink* trace) const override {
+    const std::shared_ptr<const PlanarRun> run = source_->Generate(ctx.seed, ctx.trial);
+    // Cannot happen for a validated source; reported, not asserted, so that a bad simulated
+    // event shows up as a trial error.
+    if (run == nullptr || run->steps.empty()) return ErrorOutcome("the planar run has no steps");
+    Rng rng = MakeStream(ctx.seed, ctx.trial, Purpose::kFilter);
+    Rng init_rng = MakeStream(ctx.seed, ctx.trial, Purpose::kInit);
+    PlanarScenarioInfo info;
+    info.beacons = &source_->beacons();
+    info.camera_in_base = source_->camera_in_base();
+    info.grid = source_->grid();
+    info.free_space = &free_space_;
+    info.init_pose = FirstPose(*run);
+    const EstimatorStreams streams{&rng, &init_rng, ctx.trial};
+    MadeEstimator<PlanarEstimator> made = factory_(info, streams);
+    if (made.estimator == nullptr)
+      return ErrorOutcome(made.error.empty() ? "the estimator could not be made" : made.error);
+    PlanarEstimator& estimator = *made.estimator;
+
+    TrialMetricsBuilder metrics(RobotLostRule(Robot::kPlanar));
+    const bool truth = source_->has_truth();
+    std::vector<PlanarSightingInput> sightings;
+    for (std::size_t k = 0; k < run->steps.size(); ++k) {
+      const PlanarStep& step = run->steps[k];
+      const BeaconSighting* raw = run->sightings.data() + step.first_sighting;
+      sightings.resize(step.sighting_count);
+      for (std::uint32_t j = 0; j < step.sighting_count; ++j) {
+        const BeaconSighting& z = raw[j];
+        sightings[j] = {z.id, SightingKind::kPose, z.x_m, z.y_m, z.heading_rad,
+                        SightingRange(z), std::atan2(z.y_m, z.x_m)};
+      }
+      PlanarStepInput in;
+      in.index = k;
+      in.time_s = step.time_s;
+      in.dt_s = k == 0 ? 0.0 : step.time_s - run->steps[k - 1].time_s;
+      in.v_cmd_mps = step.v_cmd_mps;
+      in.w_cmd_radps = step.w_cmd_radps;
+      in.odometry = OdometryKind::kPose;
+      in.odom = step.odom;
+      in.sightings = sightings.data();
+      in.sighting_count = step.sighting_count;
+      in.raw_step = &step;
+      in.raw_sightings = raw;
+      Belief b;
+      const StepStatus status = estimator.Step(in, &b);
+      if (!status.ok) return ErrorOutcome("step " + std::to_string(k) + ": " + status.message);
+      if (std::string problem = BeliefProblem(b); !problem.empty())
+        return ErrorOutcome("step " + std::to_string(k) + ": " + problem);
+      StepRecord r;
+      r.step = k;
+      FillRecord(step, truth, {b.mean[0], b.mean[1], b.mean[2]}, b.covariance, &r);
+      r.measurements_used = std::max(0, b.measurements_used);
+      r.measurements_rejected = std::max(0, b.measurements_rejected);
+      if (b.nis_dof > 0) {
+        r.nis = b.nis;
+        r.nis_dof = b.nis_dof;
+      }
+      r.resampled = b.resampled;
+      r.recovered = b.recovered;
+      r.ess = b.ess;
+      r.particles = b.particles;
+      metrics.Add(r);
+      if (trace != nullptr) trace->OnStep(r);
+    }
+    return metrics.Finish();
+  }
+  bool has_truth() const override { return source_->has_truth(); }
+  std::uint64_t CostPerTrial() const override {
+    const auto run = source_->Generate(0, 0);  // every trial's run has the path's step count
+    return run ? run->steps.size() * cost_per_step_ : 0;
+  }
+
+ private:
+  std::shared_ptr<const PlanarSource> source_;
+  PlanarEstimatorFactory factory_;
+  std::uint64_t cost_per_step_;
+  FreeSpace free_space_;
+};
+
+}  // namespace
+
+std::shared_ptr<const TrialRunner> MakePlanarTrialRunner(std::shared_ptr<const PlanarSource> source,
+                                                         PlanarEstimatorFactory factory,
+                                                         std::uint64_t cost_per_step) {
+  return std::make_shared<PlanarTrialRunner>(std::move(source), std::move(factory), cost_per_step);
+}
+
+std::shared_ptr<const TrialRunner> MakePlanarParticleTrialRunner(
+    std::shared_ptr<const PlanarSource> source, const ParticleFilterParams& params) {
+  return MakePlanarTrialRunner(std::move(source), MakeParticleFilterFactory(params),
+                               static_cast<std::uint64_t>(params.particles));
+}
+
+std::shared_ptr<const TrialRunner> MakePlanarEkfTrialRunner(
+    std::shared_ptr<const PlanarSource> source, const PlanarEkfParams& params) {
+  return MakePlanarTrialRunner(std::move(source), MakePlanarEkfFactory(params), 1);
+}
+
+}  // namespace mcb

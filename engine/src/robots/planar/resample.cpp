@@ -1,0 +1,185 @@
+// Resampling schemes after Douc, Cappe & Moulines (2005), "Comparison of resampling schemes for
+// particle filtering", and Thrun, Burgard & Fox, Probabilistic Robotics, Table 4.4 (the
+// low-variance / systematic sampler).
+#include "mcb/robots/planar/resample.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "robots/planar/fast_math_inline.h"
+#include "robots/planar/simd_kernels.h"
+#include "mcb/core/input_error.h"
+
+namespace mcb {
+
+namespace {
+
+// Sums and the maximum per lane (fast::V4d); the exponentials in a plain loop (vectorised).
+MCB_KERNEL_INLINE double NormalizeColumn(const double* __restrict lw, double* __restrict w,
+                                         std::size_t n, double* log_normalizer) {
+  using fast::V4d;
+  // Largest log-weight (NaN never compares greater; any order gives the same maximum).
+  V4d lane_max = {-INFINITY, -INFINITY, -INFINITY, -INFINITY};
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const V4d v = fast::Load4(lw + i);
+    lane_max = v > lane_max ? v : lane_max;
+  }
+  if (i < n) {
+    const V4d v = fast::LoadTail4(lw + i, n - i, -INFINITY);
+    lane_max = v > lane_max ? v : lane_max;
+  }
+  const double max_lw =
+      std::max(std::max(lane_max[0], lane_max[1]), std::max(lane_max[2], lane_max[3]));
+  if (!std::isfinite(max_lw)) {
+    for (i = 0; i < n; ++i) w[i] = 1.0 / static_cast<double>(n);
+    *log_normalizer = NAN;
+    return static_cast<double>(n);
+  }
+  // exp(lw - max): 0 for -inf and NaN; >= 1 in total (the largest gives exp(0)).
+  for (i = 0; i < n; ++i) w[i] = fast::ExpNonPositive(lw[i] - max_lw);
+  V4d sum{};
+  for (i = 0; i + 4 <= n; i += 4) sum += fast::Load4(w + i);
+  if (i < n) sum += fast::LoadTail4(w + i, n - i, 0.0);
+  const double total = fast::Total(sum);
+  *log_normalizer = max_lw + std::log(total);
+  const double inv_total = 1.0 / total;
+  V4d square{};
+  for (i = 0; i + 4 <= n; i += 4) {
+    const V4d v = fast::Load4(w + i) * inv_total;
+    fast::Store4(w + i, v);
+    square += v * v;
+  }
+  if (i < n) {
+    for (std::size_t k = i; k < n; ++k) w[k] *= inv_total;
+    const V4d v = fast::LoadTail4(w + i, n - i, 0.0);
+    square += v * v;
+  }
+  return 1.0 / fast::Total(square);
+}
+
+}  // namespace
+
+namespace simd {
+double NormalizeWeightsBaseline(const double* lw, double* w, std::size_t n,
+                                double* log_normalizer) {
+  return NormalizeColumn(lw, w, n, log_normalizer);
+}
+MCB_TARGET_AVX2 double NormalizeWeightsAvx2(const double* lw, double* w, std::size_t n,
+                                            double* log_normalizer) {
+  return NormalizeColumn(lw, w, n, log_normalizer);
+}
+}  // namespace simd
+
+double NormalizeWeights(const Eigen::ArrayXd& log_weight, Eigen::ArrayXd* weight,
+                        double* log_normalizer) {
+  const Eigen::Index n = log_weight.size();
+  weight->resize(n);
+  double log_norm = NAN;
+  const double ess = n == 0
+                         ? 0.0
+                         : simd::Dispatch(simd::NormalizeWeightsBaseline,
+                                          simd::NormalizeWeightsAvx2, log_weight.data(),
+                                          weight->data(), static_cast<std::size_t>(n), &log_norm);
+  if (log_normalizer != nullptr) *log_normalizer = log_norm;
+  return ess;
+}
+
+void RenormalizeLogWeights(double log_normalizer, Eigen::ArrayXd* log_weight) {
+  constexpr double kFloor = -690.7755278982137;  // log(1e-300)
+  double* lw = log_weight->data();
+  for (Eigen::Index i = 0; i < log_weight->size(); ++i) {
+    const double v = lw[i] - log_normalizer;
+    lw[i] = v >= kFloor ? v : kFloor;  // NaN (also from a NaN normaliser) -> the floor
+  }
+}
+
+void CumulativeWeights(const Eigen::ArrayXd& weight, Eigen::ArrayXd* cumulative) {
+  const Eigen::Index n = weight.size();
+  cumulative->resize(n);
+  double acc = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    acc += weight[i];
+    (*cumulative)[i] = acc;
+  }
+  if (n > 0) (*cumulative)[n - 1] = 1.0;
+}
+
+int DrawFromCumulative(const Eigen::ArrayXd& cumulative, Rng& rng) {
+  const double u = rng.Uniform();
+  const double* begin = cumulative.data();
+  const double* end = begin + cumulative.size();
+  const double* it = std::upper_bound(begin, end, u);
+  return static_cast<int>(std::min<std::ptrdiff_t>(it - begin, cumulative.size() - 1));
+}
+
+namespace {
+
+// Ancestors for the sorted points u_k = (k + offset_k) / n_out, by one merge over the
+// cumulative weights. `same_offset`: one offset for all k (systematic) or one per k (stratified).
+void MergeSorted(const Eigen::ArrayXd& cumulative, Eigen::Index n_out, bool same_offset, Rng& rng,
+                 int* out) {
+  const double inv_n = 1.0 / static_cast<double>(n_out);
+  const double shared = rng.Uniform();
+  const Eigen::Index n = cumulative.size();
+  Eigen::Index i = 0;
+  for (Eigen::Index k = 0; k < n_out; ++k) {
+    const double u = (static_cast<double>(k) + (same_offset ? shared : rng.Uniform())) * inv_n;
+    while (i < n - 1 && cumulative[i] <= u) ++i;
+    out[k] = static_cast<int>(i);
+  }
+}
+
+}  // namespace
+
+void ResampleIndices(ResamplingScheme scheme, const Eigen::ArrayXd& weight, Eigen::Index n_out,
+                     Rng& rng, std::vector<int>* ancestors, Eigen::ArrayXd* cumulative) {
+  MCB_ASSERT(weight.size() > 0 && n_out >= 0, "resampling needs at least one particle");
+  ancestors->resize(static_cast<std::size_t>(n_out));
+  int* out = ancestors->data();
+  switch (scheme) {
+    case ResamplingScheme::kMultinomial:
+      CumulativeWeights(weight, cumulative);
+      for (Eigen::Index k = 0; k < n_out; ++k) out[k] = DrawFromCumulative(*cumulative, rng);
+      return;
+    case ResamplingScheme::kStratified:
+      CumulativeWeights(weight, cumulative);
+      MergeSorted(*cumulative, n_out, false, rng, out);
+      return;
+    case ResamplingScheme::kSystematic:
+      CumulativeWeights(weight, cumulative);
+      MergeSorted(*cumulative, n_out, true, rng, out);
+      return;
+    case ResamplingScheme::kResidual: {
+      // floor(n_out w_i) deterministic copies, then the remainder drawn multinomially from the
+      // residual weights n_out w_i - floor(n_out w_i) (Liu & Chen 1998).
+      const Eigen::Index n = weight.size();
+      const double dn = static_cast<double>(n_out);
+      Eigen::Index k = 0;
+      cumulative->resize(n);
+      double residual_sum = 0.0;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const double expected = dn * weight[i];
+        const auto copies = static_cast<Eigen::Index>(std::floor(expected));
+        for (Eigen::Index c = 0; c < copies && k < n_out; ++c) out[k++] = static_cast<int>(i);
+        residual_sum += expected - static_cast<double>(copies);
+        (*cumulative)[i] = residual_sum;
+      }
+      const Eigen::Index deterministic = k;
+      if (k < n_out) {
+        if (residual_sum > 0.0) {
+          *cumulative /= residual_sum;
+        } else {
+          CumulativeWeights(weight, cumulative);
+        }
+        (*cumulative)[n - 1] = 1.0;
+        for (; k < n_out; ++k) out[k] = DrawFromCumulative(*cumulative, rng);
+        std::sort(out + deterministic, out + n_out);
+        std::inplace_merge(out, out + deterministic, out + n_out);
+      }
+      return;
+    }
+  }
+}
+
+}  // namespace mcb

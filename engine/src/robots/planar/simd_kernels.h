@@ -1,0 +1,69 @@
+#pragma once
+// The particle filter's multiversioned kernels (simd_dispatch.h): each in a baseline and an AVX2
+// variant that give bit-identical results, declared here so that the tests can run both. The
+// engine calls them through the public functions named in each comment. Columns are raw arrays
+// of n doubles that do not overlap.
+#include <cstddef>
+#include <cstdint>
+
+#include "core/simd_dispatch.h"
+
+namespace mcb::simd {
+
+// SinCos (fast_math.h): s[i] = sin(a[i]), c[i] = cos(a[i]).
+void SinCosBaseline(const double* a, double* s, double* c, std::size_t n);
+void SinCosAvx2(const double* a, double* s, double* c, std::size_t n);
+
+// FillStandardNormal (ziggurat.cpp), fast path: out[k] = u x[i] of the candidate in the k-th
+// 32-bit half of words[] (low half first; (n + 1) / 2 words), its ziggurat value when it lies in
+// its block's rectangle. The indices of those that do not go to rejected[] (room for n), in
+// increasing order; returns how many.
+std::size_t ZigguratCandidatesBaseline(const std::uint64_t* words, std::size_t n, double* out,
+                                       std::uint32_t* rejected);
+std::size_t ZigguratCandidatesAvx2(const std::uint64_t* words, std::size_t n, double* out,
+                                   std::uint32_t* rejected);
+
+// SampleOdometryMotion / SampleVelocityMotion (planar_motion_model.h), the move itself: per
+// particle heading1 = h + rot1 + sd_rot1 n1, trans = trans + sd_trans n2, rot2 = rot2 +
+// sd_rot2 n3; x += trans cos(heading1), y += trans sin(heading1), h = wrap(heading1 + rot2) in
+// [-pi, pi), and cos_h, sin_h of the new h.
+struct MoveTerms {
+  double rot1 = 0.0, sd_rot1 = 0.0, trans = 0.0, sd_trans = 0.0, rot2 = 0.0, sd_rot2 = 0.0;
+};
+void MoveParticlesBaseline(const MoveTerms& m, const double* n1, const double* n2, const double* n3,
+                           double* x, double* y, double* h, double* cos_h, double* sin_h,
+                           std::size_t n);
+void MoveParticlesAvx2(const MoveTerms& m, const double* n1, const double* n2, const double* n3,
+                       double* x, double* y, double* h, double* cos_h, double* sin_h,
+                       std::size_t n);
+
+// NormalizeWeights (resample.h): w = exp(lw - max lw) / sum, *log_normalizer = max + log(sum)
+// (NaN when no log-weight is finite: then w is uniform); returns the ESS 1 / sum(w^2).
+double NormalizeWeightsBaseline(const double* lw, double* w, std::size_t n, double* log_normalizer);
+double NormalizeWeightsAvx2(const double* lw, double* w, std::size_t n, double* log_normalizer);
+
+// PlanarParticleFilter::Estimate: out = {mean x, mean y, mean heading (circular, from the
+// weighted sums of sin_h and cos_h), then the covariance xx, yy, hh, xy, xh, yh} under the
+// normalised weights w, heading deviations wrapped about the mean.
+void PoseMomentsBaseline(const double* w, const double* x, const double* y, const double* h,
+                         const double* cos_h, const double* sin_h, std::size_t n, double out[9]);
+void PoseMomentsAvx2(const double* w, const double* x, const double* y, const double* h,
+                     const double* cos_h, const double* sin_h, std::size_t n, double out[9]);
+
+// WeighSightings (beacon_sensor_model.h), one sighting: step_loglik[i] += max(ll_i, floor) for
+// the sighting's log-likelihood ll_i under particle i; returns whether any ll_i > floor.
+struct SightingTerms {
+  double cam_x_m = 0.0, cam_y_m = 0.0, cam_cos = 1.0, cam_sin = 0.0;  // camera in the base frame
+  double beacon_x_m = 0.0, beacon_y_m = 0.0;                          // beacon in the map
+  double range_m = 0.0, ux = 1.0, uy = 0.0;  // observed range and direction (camera frame)
+  double cos_d = 1.0, sin_d = 0.0;           // d = observed minus mapped beacon heading
+  double inv_var_r = 0.0, kappa_b = 0.0, kappa_t = 0.0, floor = 0.0;
+};
+bool AddSightingLogLikBaseline(const SightingTerms& z, const double* x, const double* y,
+                               const double* cos_h, const double* sin_h, double* step_loglik,
+                               std::size_t n);
+bool AddSightingLogLikAvx2(const SightingTerms& z, const double* x, const double* y,
+                           const double* cos_h, const double* sin_h, double* step_loglik,
+                           std::size_t n);
+
+}  // namespace mcb::simd

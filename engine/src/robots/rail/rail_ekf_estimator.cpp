@@ -1,0 +1,191 @@
+// The rail EKF behind the rail estimator interface.
+#include "mcb/robots/rail/rail_ekf_estimator.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "mcb/robots/rail/calib/delay.h"
+#include "mcb/robots/rail/rail_ekf.h"
+
+namespace mcb {
+
+namespace {
+
+std::vector<double> Cumulative(const std::vector<double>& time_s, const std::vector<double>& s) {
+  std::vector<double> d(time_s.size(), 0.0);
+  for (std::size_t k = 1; k < time_s.size(); ++k)
+    d[k] = d[k - 1] + s[k - 1] * (time_s[k] - time_s[k - 1]);
+  return d;
+}
+
+// Everything that depends on the profile but not on the trial.
+struct RailEkfPlan {
+  RailFilterConfig config;
+  std::shared_ptr<const RailModels> models;
+  std::vector<double> speed;                 // s_k of the filter's motion model
+  std::vector<std::vector<double>> offset;   // per selected sensor: D_k - D(t_k - delay)
+};
+
+std::shared_ptr<const RailEkfPlan> MakePlan(const RailFilterConfig& config,
+                                            std::shared_ptr<const RailModels> models,
+                                            const RailLog& run) {
+  auto plan = std::make_shared<RailEkfPlan>();
+  plan->config = config;
+  plan->models = std::move(models);
+  const std::size_t n = run.size();
+  plan->speed = ModelledSpeeds(config.motion, run.time_s, run.command_mps);
+  const std::vector<double> disp = Cumulative(run.time_s, plan->speed);
+  for (RailSensor s : config.sensors) {
+    const double delay =
+        config.compensate_delay ? plan->models->sensors[static_cast<int>(s)].delay_s : 0.0;
+    std::vector<double> off(n, 0.0);
+    if (delay > 0)
+      for (std::size_t k = 0; k < n; ++k)
+        off[k] = disp[k] - InterpolateAt(run.time_s, disp, run.time_s[k] - delay);
+    plan->offset.push_back(std::move(off));
+  }
+  return plan;
+}
+
+class RailEkfEstimator final : public RailEstimator {
+ public:
+  RailEkfEstimator(std::shared_ptr<const RailEkfPlan> plan, const RailScenarioInfo& info)
+      : plan_(std::move(plan)) {
+    const RailFilterConfig& cfg = plan_->config;
+    b_.x_m = info.init_x_m;
+    b_.P_m2 = info.init_sigma_m * info.init_sigma_m;
+    noise_.velocity_state = cfg.velocity_state;
+    if (cfg.velocity_state) {
+      noise_.q_m2_per_s = cfg.motion.q_white_m2_per_s;
+      noise_.tau_s = std::max(cfg.motion.gm_tau_s, 1e-3);
+      noise_.sigma_e_mps = cfg.motion.gm_sigma_mps;
+      b_.P11 = noise_.sigma_e_mps * noise_.sigma_e_mps;
+    } else {
+      noise_.q_m2_per_s = cfg.motion.q_m2_per_s;
+    }
+    noise_.x_min_m = cfg.motion.wall_stop_m;
+    noise_.x_max_m = cfg.motion.far_stop_m;
+    for (std::size_t i = 0; i < cfg.sensors.size(); ++i)
+      models_.push_back(&plan_->models->sensors[static_cast<int>(cfg.sensors[i])]);
+  }
+
+  StepStatus Step(const RailStepInput& in, Belief* out) override {
+    const RailFilterConfig& cfg = plan_->config;
+    const std::size_t k = in.index;
+    if (k >= plan_->speed.size())
+      return StepStatus::Error("the rail EKF was given step " + std::to_string(k) +
+                               " of a profile with " + std::to_string(plan_->speed.size()));
+    if (k > 0) {
+      RailPredict(&b_, plan_->speed[k - 1], in.dt_s, noise_);
+      const double du = in.v_cmd_mps - prev_v_cmd_mps_;
+      if (du != 0.0) {  // the response to a command step is uncertain
+        const double v = cfg.motion.step_sigma_per_mps * du;
+        if (cfg.velocity_state) b_.P11 += v * v; else b_.P_m2 += v * v * 0.25;  // ~0.5 s of it
+      }
+    }
+    prev_v_cmd_mps_ = in.v_cmd_mps;
+    const std::size_t n_sensors = cfg.sensors.size();
+    int used = 0, rejected = 0, nis_dof = 0;
+    double nis_sum = 0.0;
+    BlueAccumulator blue;
+    for (std::size_t i = 0; i < n_sensors; ++i) {
+      const RailSensorModel& m = *models_[i];
+      const double z = in.readings[static_cast<std::size_t>(cfg.sensors[i])];
+      const double offset = plan_->offset[i][k];
+      if (cfg.fusion == RailFusion::kBlue) {
+        switch (blue.Add(b_, m, z, offset, cfg.gate_chi2)) {
+          case UpdateResult::kAccepted:  // provisionally; see Apply below
+            break;
+          case UpdateResult::kRejected:
+            ++gated_run_[i];
+            break;
+          case UpdateResult::kImplausible:
+            ++rejected;
+            break;
+          case UpdateResult::kOutOfRange:
+            break;
+        }
+        continue;
+      }
+      double nis = 0.0;
+      switch (RailUpdate(&b_, m, z, offset, cfg.gate_chi2, &nis)) {
+        case UpdateResult::kAccepted:
+          ++used;
+          gated_run_[i] = 0;
+          nis_sum += nis;
+          ++nis_dof;
+          break;
+        case UpdateResult::kRejected:
+          ++rejected;
+          ++gated_run_[i];
+          break;
+        case UpdateResult::kImplausible:  // counted, but not a sign of lock-out
+          ++rejected;
+          break;
+        case UpdateResult::kOutOfRange:
+          break;
+      }
+    }
+    if (cfg.fusion == RailFusion::kBlue) {
+      double nis = 0.0;
+      rejected += blue.rejected;
+      const bool applied = blue.Apply(&b_, cfg.gate_chi2, &nis);
+      if (applied) {
+        used = blue.used;
+        nis_sum = nis;
+        nis_dof = 1;
+      } else {
+        rejected += blue.used;
+      }
+      for (std::size_t i = 0; i < n_sensors; ++i)
+        if (blue.accepted_mask & (1u << i)) gated_run_[i] = applied ? 0 : gated_run_[i] + 1;
+    }
+    // Lock-out recovery: a sensor whose in-range, plausible readings were all gated out for
+    // lockout_steps steps in a row means the belief is too confident (with a 20% outlier rate
+    // that happens by chance about once per run, and costs one mild widening).
+    bool locked_out = false;
+    for (std::size_t i = 0; i < n_sensors; ++i) locked_out |= gated_run_[i] >= cfg.lockout_steps;
+    if (locked_out) {
+      b_.P_m2 *= cfg.lockout_inflation;
+      b_.P01 *= cfg.lockout_inflation;
+      b_.P11 *= cfg.lockout_inflation;
+    }
+    out->mean = {b_.x_m, plan_->speed[k] + b_.e_mps, 0.0};
+    out->covariance.setZero();
+    out->covariance(0, 0) = b_.P_m2;
+    out->covariance(0, 1) = out->covariance(1, 0) = b_.P01;
+    out->covariance(1, 1) = cfg.velocity_state ? b_.P11 : kNaN;
+    out->measurements_used = used;
+    out->measurements_rejected = rejected;
+    if (nis_dof > 0) {
+      out->nis = nis_sum;
+      out->nis_dof = nis_dof;
+    }
+    return StepStatus::Ok();
+  }
+
+ private:
+  std::shared_ptr<const RailEkfPlan> plan_;
+  std::vector<const RailSensorModel*> models_;  // per selected sensor
+  RailBelief b_;
+  RailProcessNoise noise_;
+  double prev_v_cmd_mps_ = 0.0;
+  std::array<int, kRailSensorCount> gated_run_{};  // consecutive gated-out readings per sensor
+};
+
+}  // namespace
+
+RailEstimatorFactory MakeRailEkfFactory(const RailFilterConfig& config,
+                                        std::shared_ptr<const RailModels> models,
+                                        std::shared_ptr<const RailLog> profile) {
+  std::shared_ptr<const RailEkfPlan> plan = MakePlan(config, std::move(models), *profile);
+  return [plan](const RailScenarioInfo& info,
+                const EstimatorStreams&) -> MadeEstimator<RailEstimator> {
+    return {std::make_unique<RailEkfEstimator>(plan, info), ""};
+  };
+}
+
+}  // namespace mcb

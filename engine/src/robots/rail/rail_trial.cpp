@@ -1,0 +1,165 @@
+// Rail trial: source + any rail estimator, step by step. Gauss-Markov discretisation
+// e_{j+1} = a e_j + sigma sqrt(1 - a^2) n, a = exp(-dt/tau) (Gelb, "Applied Optimal
+// Estimation" (1974), 3.8).
+#include "mcb/robots/rail/rail_trial.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "mcb/robots/rail/calib/delay.h"
+#include "mcb/core/random.h"
+#include "mcb/robots/rail/rail_ekf_estimator.h"
+
+namespace mcb {
+
+namespace {
+
+TrialOutcome ErrorOutcome(std::string message) {
+  TrialOutcome out;
+  out.error = true;
+  out.error_message = std::move(message);
+  return out;
+}
+
+}  // namespace
+
+RailTrialRunner::RailTrialRunner(RailTrialSetup setup) : setup_(std::move(setup)) {
+  const RailLog& run = *setup_.run;
+  const std::size_t n = run.size();
+  if (!setup_.estimator)
+    setup_.estimator = MakeRailEkfFactory(setup_.filter, setup_.models, setup_.run);
+  model_speed_ = ModelledSpeeds(setup_.models->motion, run.time_s, run.command_mps);
+  if (run.has_truth()) {
+    rail_lo_m_ = *std::min_element(run.range_m.begin(), run.range_m.end());
+    rail_hi_m_ = *std::max_element(run.range_m.begin(), run.range_m.end());
+  }
+  if (!setup_.simulated && run.has_truth()) {
+    truth_velocity_.assign(n, 0.0);
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t a = k == 0 ? 0 : k - 1, b = std::min(n - 1, k + 1);
+      truth_velocity_[k] = (run.range_m[b] - run.range_m[a]) / (run.time_s[b] - run.time_s[a]);
+    }
+  }
+}
+
+void RailTrialRunner::SimulateTruth(const TrialContext& context, std::vector<double>* truth,
+                                    std::vector<double>* velocity) const {
+  const RailLog& run = *setup_.run;
+  const RailMotionModel& m = setup_.models->motion;
+  const std::size_t n = run.size();
+  truth->resize(n);
+  velocity->resize(n);
+  Rng rng = MakeStream(context.seed, context.trial, Purpose::kWorld, 0);
+  double x = run.has_truth() ? run.range_m[0] : 0.1;
+  double e = m.gm_sigma_mps * rng.Normal();
+  for (std::size_t k = 0; k < n; ++k) {
+    (*truth)[k] = x;
+    (*velocity)[k] = model_speed_[k] + e;
+    if (k + 1 == n) break;
+    const double dt = run.time_s[k + 1] - run.time_s[k];
+    const double w = std::sqrt(m.q_white_m2_per_s * dt) * rng.Normal();
+    x = std::clamp(x + dt * (model_speed_[k] + e) + w, rail_lo_m_, rail_hi_m_);
+    const double a = std::exp(-dt / std::max(m.gm_tau_s, 1e-6));
+    e = a * e + m.gm_sigma_mps * std::sqrt(1.0 - a * a) * rng.Normal();
+  }
+}
+
+TrialOutcome RailTrialRunner::Run(const TrialContext& context, StepSink* trace) const {
+  const RailLog& run = *setup_.run;
+  const RailFilterConfig& cfg = setup_.filter;
+  const std::size_t n = run.size();
+  std::vector<double> sim_truth, sim_velocity;
+  // Per sensor: its (simulated) stream.
+  std::vector<Rng> sensor_rng;
+  if (setup_.simulated) {
+    sensor_rng.reserve(kRailSensorCount);
+    for (int s = 0; s < kRailSensorCount; ++s)
+      sensor_rng.push_back(MakeStream(context.seed, context.trial, Purpose::kWorld,
+                                      1 + static_cast<std::uint32_t>(s)));
+    SimulateTruth(context, &sim_truth, &sim_velocity);
+  }
+  const bool truth = has_truth();
+
+  // The prior, the same for every estimator.
+  Rng rng = MakeStream(context.seed, context.trial, Purpose::kFilter);
+  Rng init = MakeStream(context.seed, context.trial, Purpose::kInit);
+  RailScenarioInfo info;
+  info.models = setup_.models.get();
+  info.init_x_m = cfg.init_x_m;
+  info.init_sigma_m = cfg.prior_sigma_m;
+  if (cfg.init == RailFilterConfig::Init::kTruth && truth) {
+    const double x0 = setup_.simulated ? sim_truth[0] : run.range_m[0];
+    info.init_x_m = x0 + cfg.init_sigma_m * init.Normal();
+    info.init_sigma_m = cfg.init_sigma_m;
+  }
+  info.wall_x_m = rail_lo_m_;
+  info.end_x_m = rail_hi_m_;
+  const EstimatorStreams streams{&rng, &init, context.trial};
+  MadeEstimator<RailEstimator> made = setup_.estimator(info, streams);
+  if (made.estimator == nullptr)
+    return ErrorOutcome(made.error.empty() ? "the estimator could not be made" : made.error);
+  RailEstimator& estimator = *made.estimator;
+
+  TrialMetricsBuilder metrics(setup_.lost_rule);
+  StepRecord r;
+  for (std::size_t k = 0; k < n; ++k) {
+    RailStepInput in;
+    in.index = k;
+    in.time_s = run.time_s[k];
+    in.dt_s = k == 0 ? 0.0 : run.time_s[k] - run.time_s[k - 1];
+    in.v_cmd_mps = run.command_mps[k];
+    in.model_speed_mps = model_speed_[k];
+    for (int s = 0; s < kRailSensorCount; ++s) {
+      double& z = in.readings[static_cast<std::size_t>(s)];
+      if ((setup_.readings_used & (1u << s)) == 0) {
+        z = kNaN;
+      } else if (setup_.simulated) {
+        const RailSensorModel& m = setup_.models->sensors[s];
+        Rng& g = sensor_rng[static_cast<std::size_t>(s)];
+        const double xd = m.delay_s > 0
+                              ? InterpolateAt(run.time_s, sim_truth, run.time_s[k] - m.delay_s)
+                              : sim_truth[k];
+        const double u = g.Uniform(), nz = g.Normal(), o = g.Uniform();
+        z = u < m.outlier_rate ? m.OutlierAt(o) : m.Predict(xd) + m.Sigma(xd) * nz;
+      } else {
+        const std::vector<double>& readings = run.reading[static_cast<std::size_t>(s)];
+        z = k < readings.size() ? readings[k] : kNaN;
+      }
+    }
+    Belief b;
+    const StepStatus status = estimator.Step(in, &b);
+    if (!status.ok) return ErrorOutcome("step " + std::to_string(k) + ": " + status.message);
+    const double x = b.mean[0], var_x = b.covariance(0, 0);
+    if (!std::isfinite(x) || !std::isfinite(var_x) || var_x < 0.0)
+      return ErrorOutcome("step " + std::to_string(k) +
+                          ": the estimator returned a non-finite position or Var[x]");
+    r = StepRecord{};
+    r.step = k;
+    r.time_s = run.time_s[k];
+    r.measurements_used = std::max(0, b.measurements_used);
+    r.measurements_rejected = std::max(0, b.measurements_rejected);
+    if (b.nis_dof > 0) {
+      r.nis = b.nis;
+      r.nis_dof = b.nis_dof;
+    }
+    r.estimate = {x, b.mean[1], kNaN};
+    r.sigma = {std::sqrt(var_x), std::sqrt(b.covariance(1, 1)), kNaN};
+    if (truth) {
+      const double xt = setup_.simulated ? sim_truth[k] : run.range_m[k];
+      const double vt = setup_.simulated ? sim_velocity[k] : truth_velocity_[k];
+      r.has_truth = true;
+      r.truth = {xt, vt, kNaN};
+      const double e = x - xt;
+      r.position_error_m = std::abs(e);
+      r.nees = e * e / var_x;
+      r.nees_dof = 1;
+    }
+    metrics.Add(r);
+    if (trace != nullptr) trace->OnStep(r);
+  }
+  return metrics.Finish();
+}
+
+}  // namespace mcb

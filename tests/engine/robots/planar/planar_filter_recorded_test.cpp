@@ -1,0 +1,196 @@
+// The issue-3 accuracy targets on the recorded lab run (ENMT482 planar data.csv), through the
+// sweep-point builder exactly as a job spec reaches it. Monte Carlo: fixed seeds; the bounds are
+// the targets themselves (mean position RMSE over the trials vs the cleaned SLAM reference).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "mcb/core/data_cache.h"
+#include "mcb/core/data_root.h"
+#include "mcb/runner/trial.h"
+#include "mcb/stats/trial_metrics.h"
+#include "robots/planar/planar_point.h"
+#include "runner/point_builder.h"
+
+namespace mcb {
+namespace {
+
+nlohmann::json Scenario(nlohmann::json source_extra = nlohmann::json::object(),
+                        nlohmann::json events = nullptr) {
+  nlohmann::json source = {{"type", "recorded"},
+                           {"run", "enmt482/planar/data.csv"},
+                           {"beacons", "enmt482/planar/beacon_map.csv"},
+                           {"map", "enmt482/lab-map/map.yaml"}};
+  if (source_extra.is_object()) source.update(source_extra);
+  nlohmann::json s = {{"robot", "planar"}, {"source", source}};
+  if (!events.is_null()) s["events"] = events;
+  return s;
+}
+
+struct Summary {
+  double mean_rmse = 0.0;
+  int lost = 0, converged = 0, trials = 0;
+  std::vector<TrialOutcome> outcomes;
+};
+
+class ErrorAtStep : public StepSink {
+ public:
+  explicit ErrorAtStep(std::vector<double>* errors) : errors_(errors) {}
+  void OnStep(const StepRecord& r) override {
+    errors_->push_back(r.has_truth ? r.position_error_m : -1.0);
+  }
+
+ private:
+  std::vector<double>* errors_;
+};
+
+Summary RunTrials(const nlohmann::json& scenario, const nlohmann::json& filter, int trials,
+                  std::vector<double>* errors_of_trial0 = nullptr) {
+  auto root = DataRoot::Find("");
+  EXPECT_TRUE(root.ok());
+  DataCache cache;
+  BuildContext ctx{*root, cache};
+  auto runner = BuildPlanarPoint(scenario, filter, ctx);
+  EXPECT_TRUE(runner.ok()) << (runner.ok() ? "" : Describe(runner.error()));
+  Summary s;
+  if (!runner.ok()) return s;
+  for (int t = 0; t < trials; ++t) {
+    ErrorAtStep sink(errors_of_trial0);
+    TrialOutcome o = (*runner)->Run(TrialContext{2026, static_cast<std::uint64_t>(t)},
+                                    t == 0 && errors_of_trial0 != nullptr ? &sink : nullptr);
+    EXPECT_FALSE(o.error) << o.error_message;
+    s.mean_rmse += o.Get(Metric::kPositionRmse) / trials;
+    s.lost += o.lost ? 1 : 0;
+    s.converged += std::isfinite(o.Get(Metric::kConvergedStep)) ? 1 : 0;
+    s.outcomes.push_back(o);
+  }
+  s.trials = trials;
+  std::printf("  mean position RMSE %.4f m over %d trials, lost %d, converged %d\n", s.mean_rmse,
+              trials, s.lost, s.converged);
+  return s;
+}
+
+TEST(PlanarParticleFilterRecorded, DefaultsMeetTheRmseTargetWithNoTrialLost) {
+  const Summary s = RunTrials(Scenario(), {{"type", "particle"}, {"particles", 1000}}, 4);
+  EXPECT_LE(s.mean_rmse, 0.14);
+  EXPECT_EQ(s.lost, 0);
+  for (const TrialOutcome& o : s.outcomes) {
+    EXPECT_GT(o.Get(Metric::kNeesMean), 0.0);
+    EXPECT_GT(o.Get(Metric::kResamples), 0.0);
+  }
+}
+
+TEST(PlanarParticleFilterRecorded, DefaultsHoldWithHalfTheSightings) {
+  const Summary s = RunTrials(Scenario({{"keep_sightings", 0.5}}), {{"type", "particle"}}, 2);
+  EXPECT_LE(s.mean_rmse, 0.20);
+  EXPECT_EQ(s.lost, 0);
+}
+
+TEST(PlanarParticleFilterRecorded, DefaultsHoldThroughAFalseOdometryJump) {
+  const nlohmann::json jump = {{{"type", "odometry_jump"}, {"step", 1500}, {"dx_m", 2.0}}};
+  const Summary s = RunTrials(Scenario({}, jump), {{"type", "particle"}}, 2);
+  EXPECT_LE(s.mean_rmse, 0.14);
+  EXPECT_EQ(s.lost, 0);
+}
+
+// Odometry-only motion (so the jump reaches the particles): 200 steps after a 2 m false jump,
+// augmented MCL has re-localised from the sightings (error < 0.3 m) while the filter without
+// recovery is still about a metre off (seed fixed; both are deterministic).
+TEST(PlanarParticleFilterRecorded, AugmentedRecoveryRelocalisesAfterATwoMetreOdometryJump) {
+  const nlohmann::json jump = {{{"type", "odometry_jump"}, {"step", 1500}, {"dx_m", 2.0}}};
+  auto error_at_1700 = [&](const char* recovery, Summary* s) {
+    std::vector<double> errors;
+    *s = RunTrials(Scenario({}, jump),
+                   {{"type", "particle"}, {"motion_model", "odometry"}, {"recovery", recovery}}, 1,
+                   &errors);
+    EXPECT_GT(errors.size(), 1800u);
+    for (std::size_t k = 1700; k < errors.size(); ++k)
+      if (errors[k] >= 0.0) return errors[k];
+    return std::numeric_limits<double>::infinity();
+  };
+  Summary augmented, none;
+  const double e_augmented = error_at_1700("augmented", &augmented);
+  const double e_none = error_at_1700("none", &none);
+  EXPECT_LT(e_augmented, 0.3);
+  EXPECT_GT(e_none, 0.5);
+  EXPECT_EQ(augmented.lost, 0);
+}
+
+// KLD-sampling: with a concentrated posterior the particle count falls well below the maximum
+// (the bound stays near min_particles while tracking) and accuracy holds.
+TEST(PlanarParticleFilterRecorded, KldSamplingAdaptsTheParticleCount) {
+  const Summary s = RunTrials(
+      Scenario(),
+      {{"type", "particle"}, {"particles", 5000}, {"adaptive", true}, {"min_particles", 300}}, 1);
+  ASSERT_EQ(s.outcomes.size(), 1u);
+  const TrialOutcome& o = s.outcomes[0];
+  const double mean_particles =
+      static_cast<double>(o.particle_steps) / static_cast<double>(o.steps);
+  EXPECT_GE(mean_particles, 300.0);
+  EXPECT_LT(mean_particles, 2500.0);
+  EXPECT_LE(s.mean_rmse, 0.2);
+  EXPECT_EQ(s.lost, 0);
+}
+
+// The report's variants (closest-beacon weighting, spread recovery) run and stay localised.
+TEST(PlanarParticleFilterRecorded, ReportVariantsStayLocalised) {
+  const Summary s = RunTrials(
+      Scenario(), {{"type", "particle"}, {"weighting", "closest"}, {"recovery", "spread"}}, 1);
+  EXPECT_LE(s.mean_rmse, 0.25);
+  EXPECT_EQ(s.lost, 0);
+}
+
+TEST(PlanarEkfRecorded, MeetsTheRmseTarget) {
+  const Summary s = RunTrials(Scenario(), {{"type", "ekf"}}, 1);
+  EXPECT_LE(s.mean_rmse, 0.25);
+  EXPECT_EQ(s.lost, 0);
+}
+
+TEST(PlanarParticleFilterRecorded, GlobalInitWith20000ParticlesConverges) {
+  const Summary s = RunTrials(
+      Scenario(), {{"type", "particle"}, {"particles", 20000}, {"init", {{"type", "global"}}}}, 2);
+  EXPECT_EQ(s.converged, s.trials);
+  EXPECT_EQ(s.lost, 0);
+}
+
+nlohmann::json LoadBundled(const std::string& file, nlohmann::json* recommended) {
+  std::ifstream in(std::string(MCB_SOURCE_DIR) + "/scenarios/" + file);
+  nlohmann::json j = nlohmann::json::parse(in);
+  *recommended = j["recommended_filter"];
+  j.erase("name");
+  j.erase("description");
+  j.erase("recommended_filter");
+  return j;
+}
+
+TEST(PlanarBundledScenarios, EveryPlanarScenarioBuildsWithItsRecommendedFilter) {
+  auto root = DataRoot::Find("");
+  ASSERT_TRUE(root.ok());
+  DataCache cache;
+  for (const char* f : {"lab_recorded.json", "lab_sim.json", "lab_global.json", "lab_kidnapped.json"}) {
+    nlohmann::json filter;
+    const nlohmann::json scenario = LoadBundled(f, &filter);
+    auto runner = BuildPlanarPoint(scenario, filter, BuildContext{*root, cache});
+    EXPECT_TRUE(runner.ok()) << f << ": " << (runner.ok() ? "" : Describe(runner.error()));
+  }
+}
+
+// Simulated world: the recommended particle filter tracks; after the kidnap (step 1500, ~17 m)
+// it re-localises within 200 steps and stays localised.
+TEST(PlanarBundledScenarios, SimulatedAndKidnappedRunsEndLocalised) {
+  nlohmann::json filter;
+  Summary s = RunTrials(LoadBundled("lab_sim.json", &filter), filter, 1);
+  EXPECT_EQ(s.lost, 0);
+  EXPECT_LT(s.mean_rmse, 0.2);
+  s = RunTrials(LoadBundled("lab_kidnapped.json", &filter), filter, 1);
+  EXPECT_EQ(s.lost, 0);
+  ASSERT_EQ(s.outcomes.size(), 1u);
+  EXPECT_LT(s.outcomes[0].Get(Metric::kConvergedStep), 1700.0);
+}
+
+}  // namespace
+}  // namespace mcb
