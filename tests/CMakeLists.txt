@@ -18,3 +18,10 @@ include(runner.cmake)
 include(server.cmake)
 include(gate.cmake)
 include(sdk.cmake)
+
+# engine/'s folders form layers (DESIGN.md, Architecture): no include cycle, no upward edge.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME include_layers
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-include-layers.py
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(include_layers PROPERTIES LABELS unit)
