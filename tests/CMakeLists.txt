@@ -3,9 +3,9 @@
 mcb_add_test(mcb_core_tests
   engine/core/random_test.cpp
   engine/core/data_root_test.cpp
-  engine/io/csv_table_test.cpp
-  engine/spec/field_reader_test.cpp
-  engine/spec/bound_params_test.cpp
+  engine/core/csv_table_test.cpp
+  engine/core/field_reader_test.cpp
+  engine/runner/bound_params_test.cpp
   engine/stats/summary_test.cpp
   engine/stats/trial_metrics_test.cpp
   engine/stats/metric_table_test.cpp
@@ -18,3 +18,10 @@ include(runner.cmake)
 include(server.cmake)
 include(gate.cmake)
 include(sdk.cmake)
+
+# engine/'s folders form layers (DESIGN.md, Architecture): no include cycle, no upward edge.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME include_layers
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-include-layers.py
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(include_layers PROPERTIES LABELS unit)
