@@ -9,38 +9,15 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "support/cli_runner.h"
+#include "support/cli_fixture.h"
 
 namespace {
 namespace fs = std::filesystem;
 
-// A result document without its "timing" and "engine" members (top level and per point).
-std::string WithoutTiming(nlohmann::json j) {
-  j.erase("timing");
-  j.erase("engine");
-  for (auto& p : j["points"]) p.erase("timing");
-  return j.dump();
-}
-
 using mcb::testing::CliResult;
 using mcb::testing::Slurp;
-
-class Cli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("mcb_cli_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path Write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
-  CliResult Run(const std::string& args) { return mcb::testing::RunMcbench(args, dir_); }
-  fs::path dir_;
-};
+using mcb::testing::WithoutTiming;
+using Cli = mcb::testing::CliTest;
 
 const char* kRailSpec = R"({"version": 1, "name": "rail-ekf", "scenario": "rail-training1",
  "filter": {"type": "ekf", "sensors": ["sonar1", "ir3", "ir4"]}, "trials": 1, "seed": 1})";

@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "support/cli_runner.h"
+#include "support/cli_fixture.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -22,28 +22,10 @@ using nlohmann::json;
 const std::string kExamples = MCB_EXAMPLE_PLUGIN_DIR;
 const std::string kTestPlugins = MCB_TEST_PLUGIN_DIR;
 
-std::string WithoutTiming(json j) {
-  j.erase("timing");
-  j.erase("engine");
-  for (auto& p : j["points"]) p.erase("timing");
-  return j.dump();
-}
+using mcb::testing::WithoutTiming;
 
-class PluginCli : public ::testing::Test {
+class PluginCli : public mcb::testing::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("mcb_plugin_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path Write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
-  CliResult Run(const std::string& args) { return mcb::testing::RunMcbench(args, dir_); }
   // Runs `spec` with the example plugins; returns the result document.
   json RunExample(const std::string& spec_text, const std::string& extra = "") {
     const auto spec = Write("spec.json", spec_text);
@@ -53,7 +35,6 @@ class PluginCli : public ::testing::Test {
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return r.exit_code == 0 ? json::parse(Slurp(out)) : json();
   }
-  fs::path dir_;
 };
 
 const char* kUkfSpec = R"({"version": 1, "name": "ukf", "scenario": "lab-sim",

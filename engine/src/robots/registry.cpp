@@ -13,23 +13,45 @@ namespace mcb {
 
 using nlohmann::json;
 
+namespace {
+
+// The robots table: a new robot is one row (its name, its point builder, its built-in filters).
+struct RobotEntry {
+  const char* name;
+  Expected<TrialRunnerPtr> (*build)(const json& scenario, const json& filter,
+                                    const BuildContext& ctx);
+  std::vector<FilterInfo> (*filters)();
+};
+constexpr RobotEntry kRobots[] = {
+    {"rail", BuildRailPoint, RailFilterInfos},
+    {"planar", BuildPlanarPoint, PlanarFilterInfos},
+};
+
+}  // namespace
+
 FilterRegistry FilterRegistry::BuiltIn() {
   FilterRegistry r;
-  for (auto infos : {RailFilterInfos(), PlanarFilterInfos()})
-    for (FilterInfo& info : infos) r.Add(std::move(info));
+  for (const RobotEntry& robot : kRobots)
+    for (FilterInfo& info : robot.filters()) r.Add(std::move(info));
   return r;
 }
 
 Expected<TrialRunnerPtr> BuildRobotPoint(const json& scenario, const json& filter,
                                          const BuildContext& ctx) {
+  std::vector<std::string> names;
+  std::string expected;
+  for (const RobotEntry& robot : kRobots) {
+    names.emplace_back(robot.name);
+    expected += std::string(expected.empty() ? "" : " or ") + "\"" + robot.name + "\"";
+  }
   if (!scenario.contains("robot"))
-    return InputError{"/scenario/robot", "required field is missing; expected \"rail\" or \"planar\""};
+    return InputError{"/scenario/robot", "required field is missing; expected " + expected};
   const json& robot = scenario["robot"];
-  if (robot == "rail") return BuildRailPoint(scenario, filter, ctx);
-  if (robot == "planar") return BuildPlanarPoint(scenario, filter, ctx);
-  std::string msg = "unknown robot " + ShortDump(robot) + "; expected \"rail\" or \"planar\"";
+  for (const RobotEntry& entry : kRobots)
+    if (robot == entry.name) return entry.build(scenario, filter, ctx);
+  std::string msg = "unknown robot " + ShortDump(robot) + "; expected " + expected;
   if (robot.is_string())
-    if (auto near = ClosestMatch(robot.get<std::string>(), {"rail", "planar"}); !near.empty())
+    if (auto near = ClosestMatch(robot.get<std::string>(), names); !near.empty())
       msg += " (did you mean \"" + near + "\"?)";
   return InputError{"/scenario/robot", msg};
 }

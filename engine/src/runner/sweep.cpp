@@ -9,6 +9,7 @@
 
 #include "mcb/core/random.h"
 #include "core/field_reader.h"
+#include "runner/bound_params.h"
 #include "runner/sweep_parameter.h"
 
 namespace mcb {
@@ -129,9 +130,14 @@ Expected<SweepExpansion> ExpandSweep(const json& spec, const json& scenario, con
   const json& sweep = spec["sweep"];
   FieldReader r(sweep, "/sweep");
   Method method = Method::kGrid;
-  r.Enum("method", &method, {{"grid", Method::kGrid}, {"list", Method::kList},
-                             {"random", Method::kRandom}, {"latin", Method::kLatin},
-                             {"oat", Method::kOat}, {"morris", Method::kMorris}}, true);
+  {
+    std::vector<std::string> names;
+    for (const MethodInfo& m : kSweepMethods) names.emplace_back(m.name);
+    int index = -1;
+    if (!r.Has("method")) r.Fail("method", "required field is missing");
+    ReadEnumIndex(r, "method", names, &index);
+    if (index >= 0) method = kSweepMethods[index].method;
+  }
   std::int64_t samples = 0;
   r.Int("samples", &samples, 1, max_points);
   std::int64_t reference = 0;
@@ -145,8 +151,7 @@ Expected<SweepExpansion> ExpandSweep(const json& spec, const json& scenario, con
     r.Int("levels", &levels, 2, 1000);
   }
   if (auto err = r.Finish()) return *err;
-  static constexpr const char* kNames[] = {"grid", "list", "random", "latin", "oat", "morris"};
-  out.method = kNames[static_cast<int>(method)];
+  out.method = InfoOf(method).name;
   out.design.method = out.method;
   out.design.seed = seed;
   auto finish = [&]() -> Expected<SweepExpansion> {

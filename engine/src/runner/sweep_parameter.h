@@ -11,6 +11,26 @@
 namespace mcb::sweep_internal {
 
 enum class Method { kGrid, kList, kRandom, kLatin, kOat, kMorris };
+
+// The sweep methods table: the spec's `sweep.method` names and what each does (README, Sweeps).
+struct MethodInfo {
+  const char* name;
+  Method method;
+  const char* doc;
+};
+inline constexpr MethodInfo kSweepMethods[] = {
+    {"grid", Method::kGrid, "cartesian product of each parameter's values"},
+    {"list", Method::kList, "the points given, each a set of paths (or whole filter/scenario)"},
+    {"random", Method::kRandom, "samples drawn uniformly (linear or log) from each range"},
+    {"latin", Method::kLatin, "Latin hypercube: one sample per stratum of each range"},
+    {"oat", Method::kOat, "one parameter at a time around a center point"},
+    {"morris", Method::kMorris, "Morris elementary effects on a grid of levels"},
+};
+inline const MethodInfo& InfoOf(Method m) {
+  for (const MethodInfo& i : kSweepMethods)
+    if (i.method == m) return i;
+  return kSweepMethods[0];
+}
 enum class Scale { kLinear, kLog };
 
 struct Parameter {

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "mcb/runner/filter_registry.h"
+#include "support/readme_section.h"
 
 namespace mcb {
 namespace {
@@ -84,17 +85,9 @@ TEST(FiltersJson, ListsEveryFilterWithItsSchemaAndOrigin) {
 }
 
 TEST(FiltersMarkdown, ReadmeFilterTablesAreTheGeneratedOnes) {
-  std::ifstream in(std::string(MCB_SOURCE_DIR) + "/README.md");
-  ASSERT_TRUE(in) << "README.md not found below MCB_SOURCE_DIR";
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string readme = ss.str();
-  const auto begin = readme.find(kBegin);
-  ASSERT_NE(begin, std::string::npos) << "README.md lacks the marker " << kBegin;
-  const auto start = begin + kBegin.size();
-  const auto end = readme.find(kEnd, start);
-  ASSERT_NE(end, std::string::npos) << "README.md lacks the marker " << kEnd;
-  EXPECT_EQ(readme.substr(start, end - start), FiltersMarkdown(FilterRegistry::BuiltIn()))
+  const auto section = mcb::testing::ReadmeSection(kBegin, kEnd);
+  ASSERT_TRUE(section.has_value());
+  EXPECT_EQ(*section, FiltersMarkdown(FilterRegistry::BuiltIn()))
       << "README.md's filter tables differ from the filters table; regenerate them with "
          "`mcbench filters --markdown` (between the markers)";
 }

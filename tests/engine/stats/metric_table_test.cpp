@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include "support/readme_section.h"
 
 namespace mcb {
 namespace {
@@ -46,17 +47,9 @@ TEST(MetricTable, ToleranceTextIsPercentForRelativeAndPlainForAbsolute) {
 }
 
 TEST(MetricTable, ReadmeCiGateTableIsTheGeneratedOne) {
-  std::ifstream in(std::string(MCB_SOURCE_DIR) + "/README.md");
-  ASSERT_TRUE(in) << "README.md not found below MCB_SOURCE_DIR";
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string readme = ss.str();
-  const auto begin = readme.find(kBegin);
-  ASSERT_NE(begin, std::string::npos) << "README.md lacks the marker " << kBegin;
-  const auto start = begin + kBegin.size();
-  const auto end = readme.find(kEnd, start);
-  ASSERT_NE(end, std::string::npos) << "README.md lacks the marker " << kEnd;
-  EXPECT_EQ(readme.substr(start, end - start), MetricTableMarkdown())
+  const auto section = mcb::testing::ReadmeSection(kBegin, kEnd);
+  ASSERT_TRUE(section.has_value());
+  EXPECT_EQ(*section, MetricTableMarkdown())
       << "README.md's metric table differs from the metric table; regenerate it with "
          "`mcbench metrics --markdown`";
 }

@@ -96,7 +96,8 @@ int RunRail(const mcb_host_api& host, const mcb_estimator_def& def) {
   scenario.motion_q_m2_per_s = 1e-4;
   scenario.init_x_m = 0.2;
   scenario.init_sigma_m = 0.05;
-  scenario.wall_x_m = scenario.end_x_m = 3.2;
+  scenario.wall_x_m = 0.0;  // the rail: wall stop and far end
+  scenario.end_x_m = 3.2;
   std::vector<double> params;
   for (uint32_t i = 0; i < def.param_count; ++i) params.push_back(def.params[i].default_value);
   mcb_rng rng{std::mt19937_64(1)}, init_rng{std::mt19937_64(2)}, world{std::mt19937_64(3)};

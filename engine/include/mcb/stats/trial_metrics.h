@@ -52,11 +52,12 @@ struct TrialOutcome {
 
 struct LostRule {
   // A trial is lost when the mean position error over its last `tail_steps` steps with truth
-  // exceeds `threshold_m` (rail: 0.1 m; planar: 1.0 m).
-  double threshold_m = 1.0;
-  int tail_steps = 20;
-  // converged_step: the first step from which the position error stays below this to the end.
-  double converged_within_m = 0.5;
+  // exceeds `threshold_m`. converged_step: the first step from which the position error stays
+  // below `converged_within_m` to the end. Each robot's values are RobotLostRule()
+  // (estimator/robot_lost_rule.h), the one place they are written.
+  double threshold_m = 0.0;
+  int tail_steps = 0;
+  double converged_within_m = 0.0;
 };
 
 class TrialMetricsBuilder {

@@ -16,8 +16,7 @@
 //
 // Filter (at /filter): the rail EKF's fields are the table RailEkfTable() below (the one place
 // their ranges and docs are written; defaults are RailSpec's own); `mcbench filters` lists it.
-// Lost rule: a trial is lost when the mean position error over its last 20 steps exceeds
-// 0.1 m; converged_step uses 0.05 m. NEES is on position only (dof 1).
+// Lost and converged: RobotLostRule(Robot::kRail). NEES is on position only (dof 1).
 #include <cmath>
 #include <filesystem>
 #include <fstream>
