@@ -66,26 +66,31 @@ TEST(PluginService, FiltersEndpointListsBuiltInsAndPluginsWithTheirSchema) {
   EXPECT_TRUE(particle) << res->body;
 }
 
-TEST(PluginService, APluginJobGivesTheResultTheCliGives) {
+TEST(PluginService, BothExamplesGiveTheResultTheCliGives) {
   InProcessServer server(WithPlugins());
   auto client = server.Client();
-  const std::string spec = LabSpec(R"({"type": "planar-ukf"})", 4);
-  const std::string id = Submit(client, spec);
-  const json job = WaitForJob(client, id, IsFinishedJson);
-  ASSERT_EQ(job["status"], "succeeded") << job.dump();
-  auto res = client.Get("/v1/jobs/" + id + "/result");
-  ASSERT_TRUE(res);
-  ASSERT_EQ(res->status, 200);
+  for (const std::string& spec :
+       {LabSpec(R"({"type": "planar-ukf"})", 4),
+        std::string(R"({"version": 1, "scenario": "rail-sim", "trials": 4, "seed": 2,)"
+                    R"( "filter": {"type": "rail-alpha-beta"}})")}) {
+    const std::string id = Submit(client, spec);
+    const json job = WaitForJob(client, id, IsFinishedJson);
+    ASSERT_EQ(job["status"], "succeeded") << job.dump();
+    auto res = client.Get("/v1/jobs/" + id + "/result");
+    ASSERT_TRUE(res);
+    ASSERT_EQ(res->status, 200);
 
-  testing::TempDir dir;
-  std::ofstream(dir.path() / "spec.json") << spec;
-  const auto cli = mcb::testing::RunMcbench("run " + (dir.path() / "spec.json").string() +
-                                                " --plugin-dir " + kExamples + " -o " +
-                                                (dir.path() / "r.json").string(),
-                                            dir.path());
-  ASSERT_EQ(cli.exit_code, 0) << cli.err;
-  EXPECT_EQ(testing::WithoutTiming(res->body),
-            testing::WithoutTiming(mcb::testing::Slurp(dir.path() / "r.json")));
+    testing::TempDir dir;
+    std::ofstream(dir.path() / "spec.json") << spec;
+    const auto cli = mcb::testing::RunMcbench("run " + (dir.path() / "spec.json").string() +
+                                                  " --plugin-dir " + kExamples + " -o " +
+                                                  (dir.path() / "r.json").string(),
+                                              dir.path());
+    ASSERT_EQ(cli.exit_code, 0) << cli.err;
+    EXPECT_EQ(testing::WithoutTiming(res->body),
+              testing::WithoutTiming(mcb::testing::Slurp(dir.path() / "r.json")))
+        << spec;
+  }
 }
 
 TEST(PluginService, APluginThatSegfaultsFailsItsJobNamingTheSignal) {

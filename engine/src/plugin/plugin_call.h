@@ -3,6 +3,7 @@
 // cross back, and the pre-filled belief and its conversion.
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "mcb/estimator/belief.h"
 #include "mcb/plugin/host_api.h"
@@ -27,6 +28,20 @@ inline mcb_belief EmptyBelief() {
   b.resampled = 0;
   b.recovered = 0;
   return b;
+}
+
+// The create() arguments both robots share; the caller sets args.rail or args.planar. A stream
+// wrapper without a stream (a null Rng) is passed as null.
+inline mcb_create_args CreateArgs(mcb_rng* rng, mcb_rng* init_rng,
+                                  const std::vector<double>& params, std::uint64_t trial) {
+  mcb_create_args args{};
+  args.host = &HostApi();
+  args.rng = rng->rng != nullptr ? rng : nullptr;
+  args.init_rng = init_rng->rng != nullptr ? init_rng : nullptr;
+  args.params = params.empty() ? nullptr : params.data();
+  args.param_count = static_cast<std::uint32_t>(params.size());
+  args.trial = trial;
+  return args;
 }
 
 inline void ToBelief(const mcb_belief& in, Belief* out) {

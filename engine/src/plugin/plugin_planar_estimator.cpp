@@ -88,14 +88,8 @@ class PluginPlanarEstimator : public PlanarEstimator {
     s.init_pose[2] = info.init_pose.heading_rad;
     for (int i = 0; i < 3; ++i) s.init_sigma[i] = info.init_sigma[static_cast<std::size_t>(i)];
 
-    mcb_create_args args{};
-    args.host = &HostApi();
-    args.rng = rng_.rng != nullptr ? &rng_ : nullptr;
-    args.init_rng = init_rng_.rng != nullptr ? &init_rng_ : nullptr;
-    args.params = params.empty() ? nullptr : params.data();
-    args.param_count = static_cast<std::uint32_t>(params.size());
+    mcb_create_args args = plugin_call::CreateArgs(&rng_, &init_rng_, params, trial);
     args.planar = &s;
-    args.trial = trial;
     std::string error = plugin_call::Create(*def_, args, &state_);
     created_ = error.empty();
     return error;

@@ -43,14 +43,8 @@ class PluginRailEstimator : public RailEstimator {
     s.wall_x_m = models.motion.wall_stop_m;
     s.end_x_m = models.motion.far_stop_m;
 
-    mcb_create_args args{};
-    args.host = &HostApi();
-    args.rng = rng_.rng != nullptr ? &rng_ : nullptr;
-    args.init_rng = init_rng_.rng != nullptr ? &init_rng_ : nullptr;
-    args.params = params.empty() ? nullptr : params.data();
-    args.param_count = static_cast<std::uint32_t>(params.size());
+    mcb_create_args args = plugin_call::CreateArgs(&rng_, &init_rng_, params, trial);
     args.rail = &s;
-    args.trial = trial;
     std::string error = plugin_call::Create(*def_, args, &state_);
     created_ = error.empty();
     return error;

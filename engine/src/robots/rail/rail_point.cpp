@@ -1,4 +1,4 @@
-// The rail robot's sweep point: scenario + filter JSON -> a RailTrialRunner (sim/rail_trial.h).
+// The rail robot's sweep point: scenario + filter JSON -> a RailTrialRunner (robots/rail/rail_trial.h).
 //
 // Scenario (at /scenario), e.g. {"robot": "rail", "source": {"type": "recorded",
 // "run": "enmt482/rail/training1.csv"}}. Fields of "source" (paths relative to the data root):

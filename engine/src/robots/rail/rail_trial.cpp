@@ -94,8 +94,6 @@ TrialOutcome RailTrialRunner::Run(const TrialContext& context, StepSink* trace) 
     info.init_x_m = x0 + cfg.init_sigma_m * init.Normal();
     info.init_sigma_m = cfg.init_sigma_m;
   }
-  info.wall_x_m = rail_lo_m_;
-  info.end_x_m = rail_hi_m_;
   const EstimatorStreams streams{&rng, &init, context.trial};
   MadeEstimator<RailEstimator> made = setup_.estimator(info, streams);
   if (made.estimator == nullptr)

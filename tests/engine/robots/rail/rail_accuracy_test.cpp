@@ -52,7 +52,7 @@ TEST(RailAccuracy, Training1MeetsTargetsWithSonar1Ir3Ir4) {
 
 // The first half moves at 0.04 m/s only, the second up to 0.53 m/s: a lag or sensor delay the
 // slow half cannot show (0.38 s fits it best, 0 as well) must not be extrapolated to the fast
-// half, where a wrong 0.3 s lag runs 15 cm ahead (calib/smallest_adequate.h).
+// half, where a wrong 0.3 s lag runs 15 cm ahead (robots/rail/calib/smallest_adequate.h).
 TEST(RailAccuracy, SecondHalfMeetsTargetsWithMotionFittedOnFirstHalf) {
   nlohmann::json s = Recorded("enmt482/rail/training1.csv");
   s["source"]["rows"] = {2410, 4819};

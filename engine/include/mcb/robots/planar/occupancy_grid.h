@@ -9,7 +9,7 @@
 // y in [origin_y + (height - 1 - row) * res, ...). A non-zero origin yaw is rejected.
 //
 // The grid's own frame need not be the beacon map's: `grid_in_map` (identity unless set, e.g.
-// from models/grid_alignment.h) places it in the map frame. At/IsFree/CellCentre/SampleFree take
+// from robots/planar/grid_alignment.h) places it in the map frame. At/IsFree/CellCentre/SampleFree take
 // and return MAP-frame coordinates; origin_* and the cell indices are in the grid's frame.
 //
 // Bad input (missing key, bad number, image not P5, truncated pixels, image path leaving the

@@ -21,8 +21,8 @@
 
 namespace mcb {
 
-class OccupancyGrid;  // io/occupancy_grid.h
-struct FreeSpace;     // filters/particle_filter.h
+class OccupancyGrid;  // robots/planar/occupancy_grid.h
+struct FreeSpace;     // robots/planar/particle_filter.h
 
 enum class OdometryKind { kPose, kVelocity };
 enum class SightingKind { kPose, kRangeBearing };

@@ -10,7 +10,7 @@
 // decrease. time_s counts from the first row. Angles are wrapped into [-pi, pi).
 //
 // ParsePlanarLog gives the RAW run: `reference` is the SLAM pose as logged (all valid) and `odom`
-// is the odometry in its own frame. PreparePlanarRun (models/reference_cleaning.h) brings the
+// is the odometry in its own frame. PreparePlanarRun (robots/planar/reference_cleaning.h) brings the
 // odometry into the map frame and cleans the reference; ReadPlanarLog does both.
 //
 // Bad input (missing column, non-number, wrong field count, a beacon row with only some beacon

@@ -82,6 +82,6 @@ PlanarNoiseFit FitPlanarNoise(const PlanarRun& run, const BeaconMap& map, const 
                               const PlanarNoiseFitOptions& options = {});
 
 // Odometry increments (rot1, trans, rot2) of the fit: DecomposeRelativeMotion
-// (models/odometry_increment.h).
+// (robots/planar/odometry_increment.h).
 
 }  // namespace mcb

@@ -1,5 +1,5 @@
 #pragma once
-// The particle filter (filters/particle_filter.h) as a PlanarEstimator. Per trial: the filter
+// The particle filter (robots/planar/particle_filter.h) as a PlanarEstimator. Per trial: the filter
 // is made from the scenario (beacons, camera offset, free space of the grid or of the beacons'
 // bounds grown by params.init.margin_m) and initialised from the kInit stream (around
 // PlanarScenarioInfo::init_pose with params.init.sigma, or globally); every later draw comes

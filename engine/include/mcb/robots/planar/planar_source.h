@@ -9,7 +9,7 @@
 
 namespace mcb {
 
-class OccupancyGrid;  // io/occupancy_grid.h
+class OccupancyGrid;  // robots/planar/occupancy_grid.h
 
 class PlanarSource {
  public:

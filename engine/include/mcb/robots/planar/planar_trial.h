@@ -34,7 +34,7 @@ std::shared_ptr<const TrialRunner> MakePlanarTrialRunner(std::shared_ptr<const P
                                                          PlanarEstimatorFactory factory,
                                                          std::uint64_t cost_per_step);
 
-// The built-in filters (filters/planar_pf_estimator.h, planar_ekf_estimator.h) in that runner.
+// The built-in filters (robots/planar/planar_pf_estimator.h, planar_ekf_estimator.h) in that runner.
 std::shared_ptr<const TrialRunner> MakePlanarParticleTrialRunner(
     std::shared_ptr<const PlanarSource> source, const ParticleFilterParams& params);
 

@@ -1,6 +1,6 @@
 #pragma once
-// The rail EKF (filters/rail_ekf.h) as a RailEstimator, configured by a RailFilterConfig
-// (sim/rail_trial.h). What it needs of the run's command profile is computed once in the
+// The rail EKF (robots/rail/rail_ekf.h) as a RailEstimator, configured by a RailFilterConfig
+// (robots/rail/rail_trial.h). What it needs of the run's command profile is computed once in the
 // factory (the profile is part of the scenario, known before the run): the speeds of the
 // filter's motion model s_k and, per selected sensor with delay compensation, the offsets
 // D_k - D(t_k - delay) of the cumulative modelled displacement D.

@@ -31,7 +31,8 @@ struct RailScenarioInfo {
   const RailModels* models = nullptr;  // fitted sensor models and the motion model
   double init_x_m = 1.5;               // the prior of the first position...
   double init_sigma_m = 0.01;          // ...and its sigma
-  double wall_x_m = 0.0, end_x_m = 3.3;  // the rail's ends (the truth stays inside)
+  // The rail's ends an estimator may assume are the motion model's wall_stop_m / far_stop_m
+  // (fitted on the training run), never the span of this run's truth.
 };
 
 class RailEstimator {
@@ -40,7 +41,7 @@ class RailEstimator {
   virtual StepStatus Step(const RailStepInput& in, Belief* out) = 0;
 };
 
-// Makes the estimator of one trial (the built-in EKF: filters/rail_ekf_estimator.h; plugins:
+// Makes the estimator of one trial (the built-in EKF: robots/rail/rail_ekf_estimator.h; plugins:
 // engine/plugin/). Called once per trial, possibly from several threads at once.
 using RailEstimatorFactory = std::function<MadeEstimator<RailEstimator>(
     const RailScenarioInfo&, const EstimatorStreams&)>;

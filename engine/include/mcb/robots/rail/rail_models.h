@@ -1,6 +1,6 @@
 #pragma once
 // The rail robot's fitted models: the motion model (measured vs commanded speed) and one
-// sensor model per range sensor. Written by `mcbench calibrate -o` (io/rail_models_json.h).
+// sensor model per range sensor. Written by `mcbench calibrate -o` (robots/rail/rail_models_json.h).
 //
 // Motion (position-only state x, m): x_{k+1} = x_k + dt_k s_k + w_k, Var[w_k] = q dt_k, where the
 // modelled speed s_k over [t_k, t_{k+1}] is
@@ -8,7 +8,7 @@
 //   kReport:  s_k = (0.77 + 0.005 t_i) u_k for u_k > 0, (0.77 - 0.005 t_i) u_k for u_k < 0,
 //             0 for u_k = 0, t_i += 0.01 while u_k == u_{k-1}, else t_i = 0 (report Eq. 3)
 //   kCommand: s_k = u_k                                          (dead reckoning on commands)
-// q is fitted per kind from the training run's drift at `horizon_s` (calib/rail_motion_fit.h).
+// q is fitted per kind from the training run's drift at `horizon_s` (robots/rail/calib/rail_motion_fit.h).
 // For simulation the speed error is a Gauss-Markov process (tau, sigma) plus white q_white.
 #include <array>
 #include <string>
@@ -25,7 +25,7 @@ struct RailMotionModel {
   double gain = 1.0;
   double lag_s = 0.0;
   // The lag of least squared residual; lag_s is the smallest lag that fits as well
-  // (calib/smallest_adequate.h). Reported by calibrate, not used by the filter.
+  // (robots/rail/calib/smallest_adequate.h). Reported by calibrate, not used by the filter.
   double best_fit_lag_s = 0.0;
   double q_m2_per_s = 1e-4;        // random-walk process noise density for the filter
   double horizon_s = 0.5;          // the drift horizon q was fitted at

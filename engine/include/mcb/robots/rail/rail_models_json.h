@@ -1,7 +1,7 @@
 #pragma once
 // The models file `mcbench calibrate -o models.json` writes and a rail scenario's `models`
 // field reads: {"version": 1, "sensors": {"sonar1": {...}, ...}, "motion": {...}}.
-// Units as in models/rail_models.h. Reading checks every field (InputError names the JSON
+// Units as in robots/rail/rail_models.h. Reading checks every field (InputError names the JSON
 // pointer inside the file, prefixed with `where`).
 #include <string>
 #include <string_view>

@@ -35,7 +35,7 @@ struct RailSensorModel {
   // Quantiles 0, 0.05, .., 1 of the outlier readings seen (simulation draws from them).
   std::vector<double> outlier_quantiles;
   double delay_s = 0.0;                  // reading at t reflects the position at t - delay_s
-  double best_fit_delay_s = 0.0;         // least-misfit delay (calib/delay.h; report only)
+  double best_fit_delay_s = 0.0;         // least-misfit delay (robots/rail/calib/delay.h; report only)
   double fit_rms = 0.0;                  // inlier residual RMS, reading units (report)
   int inliers = 0, samples = 0;          // fit statistics (report)
 

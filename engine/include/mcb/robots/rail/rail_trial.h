@@ -1,7 +1,7 @@
 #pragma once
 // One rail sweep point as a TrialRunner: a source (a recorded run, or a simulated world that
 // replays a recorded command profile) and any RailEstimator (the built-in EKF,
-// filters/rail_ekf_estimator.h, or a plugin), made per trial by a RailEstimatorFactory and run
+// robots/rail/rail_ekf_estimator.h, or a plugin), made per trial by a RailEstimatorFactory and run
 // by one loop. Everything that does not depend on the trial (modelled speeds, truth velocity)
 // is computed once in the constructor; Run() allocates only the per-trial truth of a simulated
 // world.

@@ -2,7 +2,7 @@
 // Sensor delay detection by a fit over lags: for each candidate delay d on a grid, the robust
 // misfit (median standardised residual) of z(t) against h(x(t - d)) (truth interpolated
 // linearly), the d that minimises it, and then the smallest d whose clipped residuals are not
-// significantly worse (calib/smallest_adequate.h): a delay the run cannot tell from a smaller
+// significantly worse (robots/rail/calib/smallest_adequate.h): a delay the run cannot tell from a smaller
 // one is not trusted.
 // Needs a run where the robot moves fast enough that a delay shows (training1, not the slow
 // calibration run: at 0.02 m/s a 0.4 s delay is 8 mm).

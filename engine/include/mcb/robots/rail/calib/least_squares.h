@@ -1,5 +1,5 @@
 #pragma once
-// Weighted non-linear least squares for the rail sensor curves (models/rail_sensor_model.h):
+// Weighted non-linear least squares for the rail sensor curves (robots/rail/rail_sensor_model.h):
 // minimise sum_i w_i (z_i - h(x_i; p))^2 over p.
 //   FitCurveLm: Levenberg-Marquardt with Marquardt's diagonal scaling (the default).
 //   FitCurveGradientDescent: the report's steepest descent, theta <- theta - alpha grad J

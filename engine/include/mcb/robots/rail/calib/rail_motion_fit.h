@@ -1,5 +1,5 @@
 #pragma once
-// Fits the rail motion model (models/rail_models.h) from a run with truth: measured speed vs
+// Fits the rail motion model (robots/rail/rail_models.h) from a run with truth: measured speed vs
 // commanded speed. Gain and lag (kFitted) by least squares over a grid of lags; process noise
 // q from the drift of the position residual over `horizon_s`; the Gauss-Markov speed error used
 // by the simulator from the drift curve over horizons 1..64 steps.
