@@ -84,7 +84,9 @@ void SubmitAndWaitUntilRunning(ServerProcess& server, const std::string& spec, s
 
 TEST(ServeRestart, SigkillMidJobThenRestartResumesToTheUninterruptedResult) {
   if (!RunnableSpec(1, 1)) GTEST_SKIP() << "no robot can run a job yet";
-  const std::int64_t trials = TrialsLasting(2.0);
+  // 4 s of work: long enough that the job cannot finish in the 400 ms between reaching a third
+  // of its trials and the kill even when the pilot run was measured on a busy machine.
+  const std::int64_t trials = TrialsLasting(4.0);
   const std::string spec = *RunnableSpec(trials, 2024);
   TempDir dir;
   const std::string db = (dir.path() / "jobs.db").string();

@@ -29,12 +29,10 @@ const char* TypeLabel(mcb_param_type t) {
 }
 
 // Converts row `p` (already named `label` for messages); an error message or "".
-std::string CopyParam(const mcb_param_def& p, const std::string& label, ParamDef* out,
-                      double* default_value) {
+std::string CopyParam(const mcb_param_def& p, const std::string& label, ParamDef* out) {
   out->name = p.name;
   out->unit = Str(p.unit);
   out->doc = Str(p.doc);
-  *default_value = p.default_value;
   const double d = p.default_value;
   switch (p.type) {
     case MCB_PARAM_DOUBLE:
@@ -131,11 +129,9 @@ Expected<PluginEstimator> CopyEstimatorDefinition(const mcb_estimator_def& def,
     if (name == "type") return fail(label + ": the name 'type' is reserved (filter.type)");
     if (!names.insert(name).second) return fail(label + ": the name appears twice in the table");
     ParamDef out;
-    double value = 0.0;
-    const std::string error = CopyParam(p, label + " (" + TypeLabel(p.type) + ")", &out, &value);
+    const std::string error = CopyParam(p, label + " (" + TypeLabel(p.type) + ")", &out);
     if (!error.empty()) return fail(error);
     e.params.push_back(std::move(out));
-    e.default_values.push_back(value);
   }
   return e;
 }

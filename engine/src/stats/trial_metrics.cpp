@@ -40,6 +40,13 @@ Metric MetricFromName(std::string_view name) {
 
 TrialOutcome::TrialOutcome() { metrics.fill(kNaN); }
 
+TrialOutcome ErrorOutcome(std::string message) {
+  TrialOutcome out;
+  out.error = true;
+  out.error_message = std::move(message);
+  return out;
+}
+
 TrialMetricsBuilder::TrialMetricsBuilder(LostRule rule) : rule_(rule) {}
 
 void TrialMetricsBuilder::Add(const StepRecord& r) {

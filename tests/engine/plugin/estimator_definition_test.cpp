@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "runner/bound_params.h"
+
 namespace mcb {
 namespace {
 
@@ -60,7 +62,7 @@ TEST(EstimatorDefinition, CopiesAGoodDefinitionIntoAParamTable) {
   EXPECT_EQ(e->params[3].type, ParamType::kEnum);
   EXPECT_EQ(e->params[3].enum_values, (std::vector<std::string>{"fast", "slow"}));
   EXPECT_EQ(std::get<std::string>(e->params[3].default_value), "slow");
-  EXPECT_EQ(e->default_values, (std::vector<double>{1.0, 3.0, 1.0, 1.0}));
+  EXPECT_EQ(PluginDefaults(e->params), (std::vector<double>{1.0, 3.0, 1.0, 1.0}));
 }
 
 TEST(EstimatorDefinition, RejectsABadTypeName) {

@@ -5,6 +5,7 @@
 // Rail: mean [x_m, v_mps or 0, 0], covariance(0, 0) = Var[x]; planar: [x_m, y_m, heading_rad]
 // in the map frame. Units: m, m/s, rad.
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -12,6 +13,7 @@
 #include <string>
 
 #include "mcb/core/random.h"
+#include "mcb/stats/step_record.h"
 
 namespace mcb {
 
@@ -28,6 +30,21 @@ struct Belief {
   bool resampled = false;
   bool recovered = false;
 };
+
+// Copies the belief's diagnostics (measurement counts, NIS, particle-filter figures) into the
+// step's record; "not reported" stays the record's default.
+inline void CopyDiagnostics(const Belief& b, StepRecord* r) {
+  r->measurements_used = std::max(0, b.measurements_used);
+  r->measurements_rejected = std::max(0, b.measurements_rejected);
+  if (b.nis_dof > 0) {
+    r->nis = b.nis;
+    r->nis_dof = b.nis_dof;
+  }
+  r->resampled = b.resampled;
+  r->recovered = b.recovered;
+  r->ess = b.ess;
+  r->particles = b.particles;
+}
 
 // Per-step result of an estimator: ok, or the message that fails the trial (never the job).
 struct StepStatus {

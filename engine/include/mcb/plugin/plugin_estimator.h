@@ -24,8 +24,7 @@ struct PluginEstimator {
   std::string doc;
   // kDouble / kInt (default a double), kBool (default a bool), kEnum (default the value's name).
   ParamTable params;
-  // The defaults as the plugin receives values: table order, enum = index, bool = 0 / 1.
-  std::vector<double> default_values;
+  // (The defaults as the plugin receives values: PluginDefaults(params), runner/bound_params.h.)
   mcb_status (*create)(const mcb_create_args*, void**, mcb_error*) = nullptr;
   mcb_status (*step)(void*, const void*, mcb_belief*, mcb_error*) = nullptr;
   void (*destroy)(void*) = nullptr;

@@ -50,6 +50,9 @@ struct TrialOutcome {
   double Get(Metric m) const { return metrics[static_cast<int>(m)]; }
 };
 
+// The outcome of a trial that could not finish (error set, no metrics), with its message.
+TrialOutcome ErrorOutcome(std::string message);
+
 struct LostRule {
   // A trial is lost when the mean position error over its last `tail_steps` steps with truth
   // exceeds `threshold_m`. converged_step: the first step from which the position error stays

@@ -56,13 +56,6 @@ Pose2 FirstPose(const PlanarRun& run) {
   return s.reference_valid ? s.reference : s.odom;
 }
 
-TrialOutcome ErrorOutcome(std::string message) {
-  TrialOutcome out;
-  out.error = true;
-  out.error_message = std::move(message);
-  return out;
-}
-
 class PlanarTrialRunner final : public TrialRunner {
  public:
   PlanarTrialRunner(std::shared_ptr<const PlanarSource> source, PlanarEstimatorFactory factory,
@@ -123,16 +116,7 @@ class PlanarTrialRunner final : public TrialRunner {
       StepRecord r;
       r.step = k;
       FillRecord(step, truth, {b.mean[0], b.mean[1], b.mean[2]}, b.covariance, &r);
-      r.measurements_used = std::max(0, b.measurements_used);
-      r.measurements_rejected = std::max(0, b.measurements_rejected);
-      if (b.nis_dof > 0) {
-        r.nis = b.nis;
-        r.nis_dof = b.nis_dof;
-      }
-      r.resampled = b.resampled;
-      r.recovered = b.recovered;
-      r.ess = b.ess;
-      r.particles = b.particles;
+      CopyDiagnostics(b, &r);
       metrics.Add(r);
       if (trace != nullptr) trace->OnStep(r);
     }

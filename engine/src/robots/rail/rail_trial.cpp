@@ -16,13 +16,6 @@ namespace mcb {
 
 namespace {
 
-TrialOutcome ErrorOutcome(std::string message) {
-  TrialOutcome out;
-  out.error = true;
-  out.error_message = std::move(message);
-  return out;
-}
-
 }  // namespace
 
 RailTrialRunner::RailTrialRunner(RailTrialSetup setup) : setup_(std::move(setup)) {
@@ -136,12 +129,7 @@ TrialOutcome RailTrialRunner::Run(const TrialContext& context, StepSink* trace) 
     r = StepRecord{};
     r.step = k;
     r.time_s = run.time_s[k];
-    r.measurements_used = std::max(0, b.measurements_used);
-    r.measurements_rejected = std::max(0, b.measurements_rejected);
-    if (b.nis_dof > 0) {
-      r.nis = b.nis;
-      r.nis_dof = b.nis_dof;
-    }
+    CopyDiagnostics(b, &r);
     r.estimate = {x, b.mean[1], kNaN};
     r.sigma = {std::sqrt(var_x), std::sqrt(b.covariance(1, 1)), kNaN};
     if (truth) {
