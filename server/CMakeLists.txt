@@ -15,6 +15,13 @@ add_library(mcb_server STATIC
   serve/router.cpp
   serve/api_routes.cpp
   serve/service.cpp
+  serve/store_lock.cpp
+  serve/listen_socket.cpp
+  serve/connection_table.cpp
+  serve/deadline_stream.cpp
+  serve/http_front.cpp
+  serve/store_retry.cpp
+  serve/retention.cpp
 )
 target_link_libraries(mcb_server PUBLIC mcb::engine nlohmann_json::nlohmann_json PkgConfig::HTTPLIB
                                         PkgConfig::SQLITE3 Threads::Threads)

@@ -34,7 +34,14 @@ constexpr const char* kServeUsage =
     "  --job-memory-limit N    address-space limit of each worker (RLIMIT_AS), bytes or with a\n"
     "                          suffix K, M, G (1024-based), e.g. 512M, 2G (default: none)\n"
     "  --plugin-dir DIR        load estimator plugins (*.so) from DIR (repeatable; also\n"
-    "                          $MCBENCH_PLUGIN_PATH); GET /v1/filters lists every estimator\n";
+    "                          $MCBENCH_PLUGIN_PATH); GET /v1/filters lists every estimator\n"
+    "  Connections: [--request-timeout 10] [--keep-alive-timeout 5] [--max-connections 256]\n"
+    "               [--max-connections-per-client 64]\n"
+    "  --request-timeout S     a request's line, headers and body must arrive within S seconds\n"
+    "                          (else 408); idle keep-alive connections close after\n"
+    "                          --keep-alive-timeout S, and first when a limit is reached\n"
+    "  Retention: [--retain-days 30] [--max-jobs 10000] (0: no limit); finished jobs past\n"
+    "             either are purged in the background\n";
 
 // "512M" -> 536870912. Suffixes K, M, G, T (1024-based, optional trailing B or iB).
 std::optional<std::uint64_t> ParseByteSize(const std::string& text) {
@@ -70,7 +77,9 @@ int ServeCommand(int argc, char** argv, int first) {
                           {{"data"}, {"host"}, {"port"}, {"db"}, {"token"}, {"workers"},
                            {"max-queue"}, {"max-body-bytes"}, {"threads"}, {"max-trials"},
                            {"max-points"}, {"max-total-trials"}, {"max-threads"},
-                           {"job-timeout"}, {"job-memory-limit"}, {kPluginDirOption}},
+                           {"job-timeout"}, {"job-memory-limit"}, {kPluginDirOption},
+                           {"request-timeout"}, {"keep-alive-timeout"}, {"max-connections"},
+                           {"max-connections-per-client"}, {"retain-days"}, {"max-jobs"}},
                           &error);
   if (!args || !args->positionals().empty()) {
     std::fprintf(stderr, "mcbench serve: %s\n%s", args ? "takes no positional arguments" : error.c_str(),
@@ -104,6 +113,16 @@ int ServeCommand(int argc, char** argv, int first) {
   int_option("max-threads", 1, 1024, &o.limits.max_threads);
   int_option("job-timeout", 0, 365LL * 24 * 3600, &o.job_timeout_s);
   o.limits.max_spec_bytes = o.max_body_bytes;
+  std::int64_t request_timeout_s = o.request_timeout_ms / 1000;
+  std::int64_t keep_alive_timeout_s = o.keep_alive_timeout_ms / 1000;
+  int_option("request-timeout", 1, 3600, &request_timeout_s);
+  int_option("keep-alive-timeout", 1, 3600, &keep_alive_timeout_s);
+  o.request_timeout_ms = request_timeout_s * 1000;
+  o.keep_alive_timeout_ms = keep_alive_timeout_s * 1000;
+  int_option("max-connections", 1, 100'000, &o.max_connections);
+  int_option("max-connections-per-client", 1, 100'000, &o.max_connections_per_client);
+  int_option("retain-days", 0, 100'000, &o.retain_days);
+  int_option("max-jobs", 0, 1'000'000'000, &o.max_jobs);
   if (ok && args->Has("job-memory-limit")) {
     auto bytes = ParseByteSize(args->Get("job-memory-limit"));
     if (!bytes || *bytes < (16u << 20)) {

@@ -9,6 +9,7 @@ mcb_warnings(mcb_server_test_support)
 mcb_add_test(mcb_server_tests
   server/job_store_test.cpp
   server/worker_protocol_test.cpp
+  server/store_open_test.cpp
   LIBS mcb_server_test_support nlohmann_json::nlohmann_json
 )
 mcb_add_test(mcb_server_integration_tests
@@ -30,3 +31,14 @@ target_compile_definitions(mcb_plugin_service_tests PRIVATE
                            MCB_TEST_PLUGIN_DIR="${MCB_TEST_PLUGIN_DIR}"
                            MCB_EXAMPLE_PLUGIN_DIR="${MCB_EXAMPLE_PLUGIN_DIR}")
 add_dependencies(mcb_plugin_service_tests mcbench mcb_test_plugins mcb_example_plugins)
+
+# Issue 13 (reliability, service half): connections, storage faults, retention, the soak.
+mcb_add_test(mcb_server_reliability_tests
+  server/connections_test.cpp
+  server/storage_fault_test.cpp
+  server/retention_test.cpp
+  server/soak_test.cpp
+  LIBS mcb_server_test_support nlohmann_json::nlohmann_json
+  LABELS e2e
+)
+add_dependencies(mcb_server_reliability_tests mcbench)

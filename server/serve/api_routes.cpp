@@ -219,6 +219,11 @@ void CancelJob(const ApiContext& ctx, Response& res, const std::string& id) {
       break;
     case JobQueue::CancelOutcome::kCancelled:
       break;
+    case JobQueue::CancelOutcome::kStoreError:
+      res.set_header("Retry-After", "1");
+      SetError(res, 503, "store_unavailable",
+               "the store refused to record the cancellation of job " + id + " (see the log); retry");
+      return;
     case JobQueue::CancelOutcome::kAlreadyFinished: {
       auto job = ctx.store.Get(id);
       if (job && job->status != JobStatus::kCancelled) {
@@ -234,6 +239,40 @@ void CancelJob(const ApiContext& ctx, Response& res, const std::string& id) {
   SetJson(res, IsFinished(job->status) ? 200 : 202, Dump(JobView(ctx, *job)));
 }
 
+// DELETE /v1/jobs/{id}?purge=true: cancels the job if it still runs, then deletes it with its
+// result from the store (retention.h purges by policy; this is one job now).
+void PurgeJob(const ApiContext& ctx, const Request& req, Response& res, const std::string& id) {
+  const std::string purge = req.get_param_value("purge");
+  if (purge != "true" && purge != "false") {
+    SetError(res, 400, "invalid_parameter", "purge = \"" + purge + "\"; expected true or false",
+             "purge");
+    return;
+  }
+  if (purge == "false") return CancelJob(ctx, res, id);
+  auto job = ctx.store.Get(id);
+  if (!job) return NotFound(res, id);
+  if (!IsFinished(job->status)) {
+    if (ctx.queue.Cancel(id) == JobQueue::CancelOutcome::kStopping)
+      ctx.queue.WaitWhileRunning(id, std::chrono::seconds(3));
+    job = ctx.store.Get(id);
+    if (job && !IsFinished(job->status)) {
+      res.set_header("Retry-After", "1");
+      SetError(res, 409, "still_running",
+               "job " + id + " is being cancelled and has not stopped yet; retry the purge");
+      return;
+    }
+  }
+  std::string error;
+  if (!ctx.store.Purge(id, &error)) {
+    if (!ctx.store.Get(id)) return NotFound(res, id);
+    SetError(res, 503, "store_unavailable", "cannot purge job " + id + ": " + error);
+    return;
+  }
+  std::string ignored;
+  ctx.store.ReclaimSpace(&ignored);
+  SetJson(res, 200, Dump({{"id", id}, {"purged", true}}));
+}
+
 }  // namespace
 
 void AddApiRoutes(Router& router, const ApiContext& ctx) {
@@ -244,7 +283,10 @@ void AddApiRoutes(Router& router, const ApiContext& ctx) {
   router.Add("GET", "/v1/jobs/{id}", true,
              [ctx](const Request&, Response& res, const Captures& c) { GetJob(ctx, res, c[0]); });
   router.Add("DELETE", "/v1/jobs/{id}", true,
-             [ctx](const Request&, Response& res, const Captures& c) { CancelJob(ctx, res, c[0]); });
+             [ctx](const Request& req, Response& res, const Captures& c) {
+               if (!req.has_param("purge")) return CancelJob(ctx, res, c[0]);
+               PurgeJob(ctx, req, res, c[0]);
+             });
   router.Add("GET", "/v1/jobs/{id}/result", true,
              [ctx](const Request& req, Response& res, const Captures& c) {
                GetResult(ctx, req, res, c[0]);

@@ -11,6 +11,7 @@
 
 #include "mcb/runner/monte_carlo.h"
 #include "mcb/runner/result_json.h"
+#include "serve/store_retry.h"
 
 namespace mcb::serve {
 
@@ -25,10 +26,13 @@ void JobQueue::Start() {
   {
     std::lock_guard lock(mutex_);
     for (const JobRecord& job : store_.Unfinished()) {
-      if (job.status == JobStatus::kRunning) {
-        store_.MarkQueued(job.id);
+      // When the store refuses this, the job stays "running" there until RunOne marks it.
+      std::string db_error;
+      if (job.status == JobStatus::kRunning && store_.MarkQueued(job.id, &db_error)) {
         Transition(job, JobStatus::kRunning, JobStatus::kQueued,
                    {{"reason", "resumed after restart"}, {"trials_done", job.trials_done}});
+      } else if (job.status == JobStatus::kRunning) {
+        log_.Write("store_error", {{"id", job.id}, {"write", "mark_queued"}, {"message", db_error}});
       }
       queue_.push_back(job.id);
     }
@@ -67,9 +71,15 @@ JobQueue::CancelOutcome JobQueue::Cancel(const std::string& id) {
   auto job = store_.Get(id);
   if (!job) return CancelOutcome::kNotFound;
   if (IsFinished(job->status)) return CancelOutcome::kAlreadyFinished;
-  // Queued (or stored as running by a previous process and not yet picked up).
+  // Queued (or stored as running by a previous process and not yet picked up). A refused
+  // write leaves it queued: the client hears 503 and may ask again.
+  std::string db_error;
+  if (!store_.Finish(id, JobStatus::kCancelled, NowMs(), std::nullopt, "", "", &db_error)) {
+    metrics_.StoreWriteFailed();
+    log_.Write("store_error", {{"id", id}, {"write", "cancel"}, {"message", db_error}});
+    return CancelOutcome::kStoreError;
+  }
   queue_.erase(std::remove(queue_.begin(), queue_.end(), id), queue_.end());
-  store_.Finish(id, JobStatus::kCancelled, NowMs(), std::nullopt, "", "");
   Transition(*job, job->status, JobStatus::kCancelled, {{"reason", "cancelled before it ran"}});
   return CancelOutcome::kCancelled;
 }
@@ -85,6 +95,10 @@ LiveProgress JobQueue::Snapshot(const Running& state) {
   p.trials_total = state.total;
   p.cancel_requested = state.user_cancel.load();
   p.worker_pid = state.pid.load();
+  {
+    std::lock_guard lock(state.store_error_mutex);
+    if (!state.store_error.empty()) p.store_error = state.store_error;
+  }
   const std::uint64_t fresh = p.trials_done - std::min(p.trials_done, state.done_at_start);
   if (fresh > 0) {
     const double elapsed =
@@ -114,10 +128,13 @@ std::size_t JobQueue::RunningCount() {
 
 int JobQueue::RetryAfterSeconds() {
   std::lock_guard lock(mutex_);
-  double best = 60.0;
+  // The shortest ETA of the running jobs; before any has one, how long recent runs took
+  // (jobs of 50 ms must not make clients wait a minute); with neither, 1 s.
+  std::optional<double> best;
   for (const auto& [id, state] : running_)
-    if (auto eta = Snapshot(*state).eta_s) best = std::min(best, *eta);
-  return static_cast<int>(std::clamp(std::ceil(best), 1.0, 60.0));
+    if (auto eta = Snapshot(*state).eta_s) best = std::min(best.value_or(*eta), *eta);
+  if (!best) best = recent_run_s_ > 0.0 ? recent_run_s_ : 1.0;
+  return static_cast<int>(std::clamp(std::ceil(*best), 1.0, 60.0));
 }
 
 void JobQueue::Shutdown() {
@@ -162,6 +179,9 @@ void JobQueue::WorkerLoop() {
     {
       std::lock_guard lock(mutex_);
       running_.erase(id);
+      const double took =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - state->start).count();
+      recent_run_s_ = recent_run_s_ > 0.0 ? 0.7 * recent_run_s_ + 0.3 * took : took;
     }
     done_cv_.notify_all();
   }
@@ -231,13 +251,34 @@ void JobQueue::Supervise(WorkerProcess& worker, JobRecord& job, Running& state,
   }
 }
 
+bool JobQueue::StoreWrite(const std::string& id, Running& state, const std::string& what,
+                          const std::function<bool(std::string*)>& write) {
+  return RetryStoreWrite(
+      store_, log_, metrics_, id, what, write,
+      [this] {
+        std::lock_guard lock(mutex_);
+        return stop_;
+      },
+      [&state](const std::string& error) {
+        std::lock_guard lock(state.store_error_mutex);
+        state.store_error = error;
+      });
+}
+
 void JobQueue::RunOne(const std::string& id, Running& state) {
   auto job = store_.Get(id);
   if (!job || IsFinished(job->status)) return;
   auto finish = [&](JobStatus to, const std::optional<std::string>& error,
                     std::optional<std::pair<std::string, std::string>> result) {
     if (!result) result = std::pair{std::string(), std::string()};
-    store_.Finish(id, to, NowMs(), error, result->first, result->second);
+    const std::int64_t now_ms = NowMs();
+    if (!StoreWrite(id, state, "finish", [&](std::string* db_error) {
+          return store_.Finish(id, to, now_ms, error, result->first, result->second, db_error);
+        })) {
+      // Shut down before the store took it: the job stays running there and resumes.
+      log_.Write("job", {{"id", id}, {"checkpoint", true}, {"trials_done", state.done.load()}});
+      return;
+    }
     nlohmann::ordered_json extra = {{"trials_done", state.done.load()}};
     if (error) extra["error"] = *error;
     Transition(*job, job->status, to, extra);
@@ -247,7 +288,11 @@ void JobQueue::RunOne(const std::string& id, Running& state) {
   command.job_id = id;
   command.threads = options_.threads;
   std::string error;
-  store_.MarkRunning(id, NowMs());  // from here a service crash leaves it to be resumed
+  const std::int64_t started_ms = NowMs();
+  if (!StoreWrite(id, state, "mark_running", [&](std::string* db_error) {
+        return store_.MarkRunning(id, started_ms, db_error);  // a crash from here: resumed
+      }))
+    return;
   auto worker = WorkerProcess::Start(command, &error);
   if (!worker) return finish(JobStatus::kFailed, error, std::nullopt);
   state.pid = worker->pid();

@@ -20,6 +20,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -58,6 +59,7 @@ struct LiveProgress {
   std::optional<double> eta_s;     // from this run's rate; none before the first trial
   bool cancel_requested = false;
   std::int64_t worker_pid = 0;     // the job's worker process; 0 before it starts
+  std::optional<std::string> store_error;  // a transition the store refused, being retried
 };
 
 class JobQueue {
@@ -68,7 +70,7 @@ class JobQueue {
     std::optional<JobRecord> job;  // set for kAccepted and kReplayed (and kConflict: the other)
     std::string error;             // kStoreError
   };
-  enum class CancelOutcome { kCancelled, kStopping, kAlreadyFinished, kNotFound };
+  enum class CancelOutcome { kCancelled, kStopping, kAlreadyFinished, kNotFound, kStoreError };
 
   JobQueue(JobStore& store, TrialWriter& writer, EventLog& log, Metrics& metrics,
            Planner& planner, QueueOptions options);
@@ -86,7 +88,8 @@ class JobQueue {
   std::optional<LiveProgress> Live(const std::string& id);
   std::size_t QueueLength();
   std::size_t RunningCount();
-  // Seconds a refused client should wait: the shortest ETA of the running jobs, in [1, 60].
+  // Seconds a refused client should wait, in [1, 60]: the shortest ETA of the running jobs,
+  // else the recent runs' duration, else 1.
   int RetryAfterSeconds();
   void Shutdown();
 
@@ -98,7 +101,13 @@ class JobQueue {
     std::atomic<std::int64_t> pid{0};
     std::uint64_t total = 0, done_at_start = 0;
     std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+    mutable std::mutex store_error_mutex;
+    std::string store_error;  // "" when the store took every write
   };
+  // A transition of a job being run here, retried until the store holds it (store_retry.h);
+  // false only when a shutdown came first.
+  bool StoreWrite(const std::string& id, Running& state, const std::string& what,
+                  const std::function<bool(std::string*)>& write);
   void WorkerLoop();
   void RunOne(const std::string& id, Running& state);
   // Follows the worker until it exits: progress, cancel/shutdown signals, the timeout.
@@ -121,6 +130,7 @@ class JobQueue {
   std::deque<std::string> queue_;
   std::map<std::string, std::shared_ptr<Running>> running_;
   bool stop_ = false;
+  double recent_run_s_ = 0.0;  // smoothed duration of the runs finished here (Retry-After)
   std::vector<std::thread> workers_;
 };
 

@@ -4,6 +4,7 @@
 #include "serve/job_store.h"
 
 #include <cstdio>
+#include <algorithm>
 #include <filesystem>
 
 #include "serve/store_schema.h"
@@ -54,7 +55,8 @@ std::optional<JobStatus> StatusFromName(std::string_view name) {
 
 JobStore::JobStore(Db db) : db_(std::move(db)), id_bits_(std::random_device{}()) {}
 
-std::unique_ptr<JobStore> JobStore::Open(const std::string& path, std::string* error) {
+std::unique_ptr<JobStore> JobStore::Open(const std::string& path, std::string* error,
+                                         bool check_integrity) {
   const std::filesystem::path file(path);
   if (file.has_parent_path()) {
     std::error_code ec;
@@ -66,6 +68,14 @@ std::unique_ptr<JobStore> JobStore::Open(const std::string& path, std::string* e
   }
   auto db = Db::Open(path, error);
   if (!db) return nullptr;
+  if (check_integrity && !CheckIntegrity(*db, error)) {
+    *error = path + ": " + *error + "; restore it from a backup or move it away";
+    return nullptr;
+  }
+  if (!CheckSchema(*db, error)) {
+    *error = path + ": " + *error + "; refusing to use it";
+    return nullptr;
+  }
   {
     Statement wal = db->Prepare("PRAGMA journal_mode=WAL");
     if (!wal.Step() || wal.Text(0) != "wal") {
@@ -74,6 +84,8 @@ std::unique_ptr<JobStore> JobStore::Open(const std::string& path, std::string* e
     }
   }  // finalised here: an open statement would block the migrations' COMMIT
   if (!db->Exec("PRAGMA synchronous=NORMAL; PRAGMA foreign_keys=ON;", error)) return nullptr;
+  // Only before the first table exists can a database choose incremental vacuum for free.
+  if (SchemaVersion(*db) == 0 && !db->Exec("PRAGMA auto_vacuum=INCREMENTAL;", error)) return nullptr;
   if (!MigrateSchema(*db, kSchemaVersion, error)) {
     *error = path + ": " + *error;
     return nullptr;
@@ -162,24 +174,43 @@ std::map<JobStatus, std::int64_t> JobStore::CountByStatus() {
   return counts;
 }
 
-bool JobStore::MarkRunning(const std::string& id, std::int64_t now_ms) {
+namespace {
+
+// Runs a prepared write; false with *db_error (when given) naming SQLite's complaint.
+bool RunWrite(const Db& db, Statement& st, std::string* db_error) {
+  if (st.ok() && st.Run()) return true;
+  if (db_error) *db_error = st.ok() ? st.error() : db.LastError();
+  return false;
+}
+
+}  // namespace
+
+bool JobStore::MarkRunning(const std::string& id, std::int64_t now_ms, std::string* db_error) {
   std::lock_guard lock(mutex_);
   Statement st = db_.Prepare(
       "UPDATE jobs SET status = 'running', started_ms = COALESCE(started_ms, ?) WHERE id = ?");
   st.Bind(1, now_ms).Bind(2, std::string_view(id));
-  return st.Run();
+  return RunWrite(db_, st, db_error);
 }
 
-bool JobStore::MarkQueued(const std::string& id) {
+bool JobStore::MarkQueued(const std::string& id, std::string* db_error) {
   std::lock_guard lock(mutex_);
   Statement st = db_.Prepare("UPDATE jobs SET status = 'queued' WHERE id = ?");
   st.Bind(1, std::string_view(id));
-  return st.Run();
+  return RunWrite(db_, st, db_error);
+}
+
+bool JobStore::Checkpoint(std::string* db_error) {
+  std::lock_guard lock(mutex_);
+  std::string error;
+  if (db_.Exec("PRAGMA wal_checkpoint(TRUNCATE)", &error)) return true;
+  if (db_error) *db_error = error;
+  return false;
 }
 
 bool JobStore::Finish(const std::string& id, JobStatus status, std::int64_t now_ms,
                       const std::optional<std::string>& error, const std::string& result_json,
-                      const std::string& result_csv) {
+                      const std::string& result_csv, std::string* db_error) {
   std::lock_guard lock(mutex_);
   Statement st = db_.Prepare(
       "UPDATE jobs SET status = ?, finished_ms = ?, error = ?, result_json = ?, result_csv = ? "
@@ -191,15 +222,21 @@ bool JobStore::Finish(const std::string& id, JobStatus status, std::int64_t now_
     st.Bind(4, std::string_view(result_json)).Bind(5, std::string_view(result_csv));
   }
   st.Bind(6, std::string_view(id));
-  std::string db_error;
-  if (!db_.Exec("BEGIN IMMEDIATE", &db_error)) return false;
-  Statement drop = db_.Prepare("DELETE FROM trials WHERE job_id = ?");
-  drop.Bind(1, std::string_view(id));
-  if (!st.Run() || !drop.Run()) {
-    db_.Exec("ROLLBACK", &db_error);
+  std::string message;
+  if (!db_.Exec("BEGIN IMMEDIATE", &message)) {
+    if (db_error) *db_error = message;
     return false;
   }
-  return db_.Exec("COMMIT", &db_error);
+  Statement drop = db_.Prepare("DELETE FROM trials WHERE job_id = ?");
+  drop.Bind(1, std::string_view(id));
+  if (RunWrite(db_, st, &message) && RunWrite(db_, drop, &message) && db_.Exec("COMMIT", &message))
+    return true;
+  if (db_error) *db_error = message;
+  // A failed COMMIT (disk full) can leave the transaction open: end it, or every later write
+  // on this connection would fail too.
+  std::string ignored;
+  if (sqlite3_get_autocommit(db_.handle()) == 0) db_.Exec("ROLLBACK", &ignored);
+  return false;
 }
 
 bool JobStore::AppendTrials(const std::vector<TrialRow>& rows, std::string* error) {
@@ -222,9 +259,17 @@ bool JobStore::AppendTrials(const std::vector<TrialRow>& rows, std::string* erro
     if (db_.Changes() == 0) continue;
     bump.Reset();
     bump.Bind(1, std::string_view(r.job_id));
-    bump.Run();
+    if (!bump.Run()) {
+      *error = "cannot store trials: " + bump.error();
+      std::string ignored;
+      db_.Exec("ROLLBACK", &ignored);
+      return false;
+    }
   }
-  return db_.Exec("COMMIT", error);
+  if (db_.Exec("COMMIT", error)) return true;
+  std::string ignored;
+  if (sqlite3_get_autocommit(db_.handle()) == 0) db_.Exec("ROLLBACK", &ignored);
+  return false;
 }
 
 std::map<std::pair<std::int64_t, std::int64_t>, std::string> JobStore::LoadTrials(
@@ -235,6 +280,93 @@ std::map<std::pair<std::int64_t, std::int64_t>, std::string> JobStore::LoadTrial
   std::map<std::pair<std::int64_t, std::int64_t>, std::string> out;
   while (st.Step()) out[{st.Int(0), st.Int(1)}] = st.Text(2);
   return out;
+}
+
+bool JobStore::Purge(const std::string& id, std::string* db_error) {
+  std::lock_guard lock(mutex_);
+  std::string message;
+  if (!db_.Exec("BEGIN IMMEDIATE", &message)) {
+    if (db_error) *db_error = message;
+    return false;
+  }
+  Statement drop_trials = db_.Prepare("DELETE FROM trials WHERE job_id = ?");
+  drop_trials.Bind(1, std::string_view(id));
+  Statement drop_job = db_.Prepare(
+      "DELETE FROM jobs WHERE id = ? AND status IN ('succeeded', 'failed', 'cancelled')");
+  drop_job.Bind(1, std::string_view(id));
+  bool ok = RunWrite(db_, drop_job, &message);
+  const bool deleted = ok && db_.Changes() > 0;
+  ok = ok && (!deleted || RunWrite(db_, drop_trials, &message));
+  if (ok && deleted && db_.Exec("COMMIT", &message)) return true;
+  std::string ignored;
+  if (sqlite3_get_autocommit(db_.handle()) == 0) db_.Exec("ROLLBACK", &ignored);
+  if (db_error) *db_error = ok ? "job " + id + " is not a finished job in the store" : message;
+  return false;
+}
+
+std::int64_t JobStore::PurgeFinished(std::int64_t finished_before_ms, std::int64_t keep_finished,
+                                     std::string* db_error) {
+  std::lock_guard lock(mutex_);
+  // The doomed ids first, then their trials (a finished job has none left, but a crash
+  // between Finish's two statements cannot happen: they share a transaction) and rows.
+  Statement st = db_.Prepare(
+      "SELECT id FROM jobs WHERE status IN ('succeeded', 'failed', 'cancelled') AND "
+      "((? > 0 AND finished_ms < ?) OR "
+      " (? > 0 AND seq <= (SELECT seq FROM jobs WHERE status IN ('succeeded', 'failed', 'cancelled') "
+      "                    ORDER BY seq DESC LIMIT 1 OFFSET ?)))");
+  st.Bind(1, finished_before_ms).Bind(2, finished_before_ms).Bind(3, keep_finished);
+  st.Bind(4, keep_finished);
+  std::vector<std::string> ids;
+  while (st.Step()) ids.push_back(st.Text(0));
+  if (!st.error().empty()) {
+    *db_error = st.error();
+    return -1;
+  }
+  std::string message;
+  if (!db_.Exec("BEGIN IMMEDIATE", &message)) {
+    *db_error = message;
+    return -1;
+  }
+  Statement drop_trials = db_.Prepare("DELETE FROM trials WHERE job_id = ?");
+  Statement drop_job = db_.Prepare("DELETE FROM jobs WHERE id = ?");
+  for (const std::string& id : ids) {
+    drop_trials.Reset();
+    drop_trials.Bind(1, std::string_view(id));
+    drop_job.Reset();
+    drop_job.Bind(1, std::string_view(id));
+    if (!RunWrite(db_, drop_trials, &message) || !RunWrite(db_, drop_job, &message)) break;
+  }
+  if (message.empty() && db_.Exec("COMMIT", &message)) return static_cast<std::int64_t>(ids.size());
+  std::string ignored;
+  if (sqlite3_get_autocommit(db_.handle()) == 0) db_.Exec("ROLLBACK", &ignored);
+  *db_error = message;
+  return -1;
+}
+
+std::int64_t JobStore::ReclaimSpace(std::string* db_error) {
+  std::lock_guard lock(mutex_);
+  auto pragma = [&](const char* name) {
+    Statement st = db_.Prepare(std::string("PRAGMA ") + name);
+    return st.Step() ? st.Int(0) : -1;
+  };
+  const std::int64_t free_before = pragma("freelist_count");
+  if (free_before <= 0) return 0;
+  std::string sql;
+  if (pragma("auto_vacuum") == 2) {
+    sql = "PRAGMA incremental_vacuum";
+  } else if (free_before * 4 > pragma("page_count")) {
+    sql = "VACUUM";
+  } else {
+    return 0;
+  }
+  std::string message;
+  // incremental_vacuum returns no rows but must be stepped to the end: Exec does that.
+  if (!db_.Exec(sql, &message)) {
+    *db_error = message;
+    return -1;
+  }
+  db_.Exec("PRAGMA wal_checkpoint(TRUNCATE)", &message);
+  return free_before - std::max<std::int64_t>(0, pragma("freelist_count"));
 }
 
 std::optional<std::string> JobStore::ResultColumn(const std::string& id, const char* column) {

@@ -64,8 +64,11 @@ struct TrialRow {
 class JobStore {
  public:
   // Opens or creates the database (and its directory), enables WAL and migrates the schema to
-  // kSchemaVersion. nullptr with *error set on failure.
-  static std::unique_ptr<JobStore> Open(const std::string& path, std::string* error);
+  // kSchemaVersion. nullptr with *error set on failure. The tables must be those of the file's
+  // user_version (CheckSchema), so a foreign or half-dropped database is refused, never served
+  // as empty; `check_integrity` also runs PRAGMA quick_check first (the service does, at start).
+  static std::unique_ptr<JobStore> Open(const std::string& path, std::string* error,
+                                        bool check_integrity = false);
 
   // Inserts a queued job with a fresh id. When `job.idempotency_key` names an existing job,
   // nothing is inserted and that job is returned with *existed = true.
@@ -78,19 +81,38 @@ class JobStore {
   std::vector<JobRecord> Unfinished();
   std::map<JobStatus, std::int64_t> CountByStatus();
 
-  bool MarkRunning(const std::string& id, std::int64_t now_ms);  // keeps an earlier started_ms
-  bool MarkQueued(const std::string& id);
+  // Writes return false (with *db_error set when given) when the database refused them (disk
+  // full, I/O error, locked): the caller decides to retry (job_queue.cpp, store_retry.h).
+  bool MarkRunning(const std::string& id, std::int64_t now_ms,
+                   std::string* db_error = nullptr);  // keeps an earlier started_ms
+  bool MarkQueued(const std::string& id, std::string* db_error = nullptr);
   // A terminal transition; result texts may be empty (no result). The job's trial rows are
   // deleted with it (the result holds every trial; trials_done keeps the count).
   bool Finish(const std::string& id, JobStatus status, std::int64_t now_ms,
               const std::optional<std::string>& error, const std::string& result_json,
-              const std::string& result_csv);
+              const std::string& result_csv, std::string* db_error = nullptr);
+  // Copies the WAL into the database and truncates it (PRAGMA wal_checkpoint(TRUNCATE)), so
+  // the space the WAL held is free again; a retry after a full disk starts with this.
+  bool Checkpoint(std::string* db_error = nullptr);
 
   // Appends finished trials in one transaction and bumps each job's trials_done by the rows
   // actually added (a trial written twice counts once).
   bool AppendTrials(const std::vector<TrialRow>& rows, std::string* error);
   // Every stored trial of a job: (point, trial) -> outcome JSON.
   std::map<std::pair<std::int64_t, std::int64_t>, std::string> LoadTrials(const std::string& id);
+
+  // Retention (retention.h). Deletes one finished job with its trials and result; false when
+  // it is not finished or not there.
+  bool Purge(const std::string& id, std::string* db_error = nullptr);
+  // Deletes the finished jobs that finished before `finished_before_ms` (0: no age bound) and
+  // the oldest finished jobs beyond `keep_finished` in all (0: no count bound). Returns how
+  // many went, or -1 with *db_error.
+  std::int64_t PurgeFinished(std::int64_t finished_before_ms, std::int64_t keep_finished,
+                             std::string* db_error);
+  // Gives the pages of deleted rows back to the file system: PRAGMA incremental_vacuum when
+  // the database has auto_vacuum=INCREMENTAL (every store created since retention), else a
+  // VACUUM once more than a quarter of the file is free pages. Returns the pages released.
+  std::int64_t ReclaimSpace(std::string* db_error);
 
   std::optional<std::string> ResultJson(const std::string& id);
   std::optional<std::string> ResultCsv(const std::string& id);

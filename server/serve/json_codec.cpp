@@ -66,6 +66,8 @@ ordered_json JobToJson(const JobRecord& job, const std::optional<LiveProgress>& 
           {"cancel_requested", live ? live->cancel_requested : false},
           {"worker_pid",
            live && live->worker_pid > 0 ? ordered_json(live->worker_pid) : ordered_json(nullptr)},
+          {"store_error",
+           live && live->store_error ? ordered_json(*live->store_error) : ordered_json(nullptr)},
           {"links", JobLinks(job.id)}};
 }
 

@@ -4,7 +4,9 @@
 //           (field is null when no single field is to blame)
 //   job:    {"id", "name", "status", "progress": {"trials_done", "trials_total", "fraction",
 //            "eta_s"}, "created_at", "started_at", "finished_at" (ISO 8601 UTC or null),
-//            "error" (text or null), "cancel_requested", "links": {"self", "result", "cancel"}}
+//            "error" (text or null), "cancel_requested", "worker_pid", "store_error" (a
+//            transition the store refused and that is being retried, or null),
+//            "links": {"self", "result", "cancel"}}
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>

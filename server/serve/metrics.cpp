@@ -61,6 +61,10 @@ double Metrics::TrialsPerSecond() {
   return TrialsPerSecondLocked(Clock::now());
 }
 
+void Metrics::AddSection(std::function<std::string()> render) {
+  sections_.push_back(std::move(render));
+}
+
 std::string Metrics::Render(const std::map<JobStatus, std::int64_t>& jobs_by_status,
                             std::size_t queue_length, std::size_t running) {
   std::lock_guard lock(mutex_);
@@ -80,6 +84,12 @@ std::string Metrics::Render(const std::map<JobStatus, std::int64_t>& jobs_by_sta
   out << "# HELP mcbench_trials_per_second Trials finished per second over the last 10 s.\n"
          "# TYPE mcbench_trials_per_second gauge\nmcbench_trials_per_second "
       << TrialsPerSecondLocked(Clock::now()) << "\n";
+  out << "# HELP mcbench_store_write_failures_total Store writes the database refused (retried).\n"
+         "# TYPE mcbench_store_write_failures_total counter\nmcbench_store_write_failures_total "
+      << store_write_failures_.load() << "\n";
+  out << "# HELP mcbench_store_writes_retrying Job transitions waiting to be retried.\n"
+         "# TYPE mcbench_store_writes_retrying gauge\nmcbench_store_writes_retrying "
+      << store_writes_retrying_.load() << "\n";
   out << "# HELP mcbench_http_requests_total HTTP requests by method, route and status.\n"
          "# TYPE mcbench_http_requests_total counter\n";
   for (const auto& [key, n] : requests_) {
@@ -100,6 +110,7 @@ std::string Metrics::Render(const std::map<JobStatus, std::int64_t>& jobs_by_sta
     out << "mcbench_http_request_duration_seconds_sum{" << labels << "} " << h.sum << "\n";
     out << "mcbench_http_request_duration_seconds_count{" << labels << "} " << h.count << "\n";
   }
+  for (const auto& section : sections_) out << section();
   return out.str();
 }
 

@@ -1,6 +1,8 @@
 #include "serve/router.h"
 
+#include <cctype>
 #include <chrono>
+#include <string_view>
 #include <cstdio>
 
 #include "serve/json_codec.h"
@@ -72,10 +74,16 @@ std::string Router::PatternOf(const std::string& path) const {
 
 bool Router::Authorized(const httplib::Request& req) const {
   if (token_.empty()) return true;
+  // RFC 7235 section 2.1: the scheme is case-insensitive, then one or more spaces.
   const std::string header = req.get_header_value("Authorization");
-  const std::string prefix = "Bearer ";
-  if (header.size() <= prefix.size() || header.compare(0, prefix.size(), prefix) != 0) return false;
-  return ConstantTimeEqual(header.substr(prefix.size()), token_);
+  constexpr std::string_view kScheme = "bearer";
+  if (header.size() <= kScheme.size()) return false;
+  for (std::size_t i = 0; i < kScheme.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(header[i])) != kScheme[i]) return false;
+  std::size_t start = kScheme.size();
+  if (header[start] != ' ') return false;
+  while (start < header.size() && header[start] == ' ') ++start;
+  return ConstantTimeEqual(header.substr(start), token_);
 }
 
 void Router::Dispatch(const httplib::Request& req, httplib::Response& res) const {

@@ -26,6 +26,18 @@ struct ServeOptions {
   std::vector<std::string> plugin_dirs;  // --plugin-dir: loaded here and by every worker  // forwarded to every worker (e.g. --plugin-dir DIR)
   std::int64_t job_timeout_s = 0;        // a run longer than this fails its job; 0: none
   std::uint64_t job_memory_limit_bytes = 0;  // RLIMIT_AS of each worker; 0: none
+  // Connections (http_front.h): a whole request must arrive within request_timeout_ms; an
+  // idle kept-alive connection is closed after keep_alive_timeout_ms, or first when a limit
+  // is reached.
+  std::int64_t request_timeout_ms = 10'000;
+  std::int64_t keep_alive_timeout_ms = 5'000;
+  std::size_t max_connections = 256;
+  std::size_t max_connections_per_client = 64;
+  // Retention (retention.h): finished jobs older than retain_days, and the oldest finished
+  // jobs past max_jobs in all, are purged in the background. 0: no limit.
+  std::int64_t retain_days = 30;
+  std::int64_t max_jobs = 10'000;
+  std::int64_t retention_interval_ms = 60'000;  // how often the purge runs
 
   static JobLimits DefaultServeLimits() {
     JobLimits l;

@@ -3,7 +3,10 @@
 // and the request log.
 #include "serve/service.h"
 
+#include <algorithm>
 #include <chrono>
+#include <iterator>
+#include <string_view>
 #include <cstdlib>
 #include <exception>
 
@@ -12,6 +15,20 @@
 
 namespace mcb::serve {
 namespace {
+
+FrontOptions FrontOptionsOf(const ServeOptions& o) {
+  FrontOptions f;
+  f.request_timeout = std::chrono::milliseconds(o.request_timeout_ms);
+  f.keep_alive_timeout = std::chrono::milliseconds(o.keep_alive_timeout_ms);
+  f.limits.max_total = o.max_connections;
+  f.limits.max_per_client = o.max_connections_per_client;
+  return f;
+}
+
+// What an overflow connection (http_front.h) may ask: enough to see that the service lives.
+bool AnsweredOnOverflow(const std::string& path) {
+  return path == "/v1/health" || path == "/metrics";
+}
 
 std::string CodeForStatus(int status) {
   switch (status) {
@@ -27,10 +44,12 @@ std::string CodeForStatus(int status) {
 }  // namespace
 
 Service::Service(const ServeOptions& options, DataRoot data, ScenarioCatalog catalog,
-                 std::FILE* log, std::unique_ptr<JobStore> store, FilterRegistry filters)
-    : options_(options), data_(std::move(data)), catalog_(std::move(catalog)),
+                 std::FILE* log, std::unique_ptr<StoreLock> lock, std::unique_ptr<JobStore> store,
+                 FilterRegistry filters)
+    : lock_(std::move(lock)), options_(options), data_(std::move(data)), catalog_(std::move(catalog)),
       filters_(std::move(filters)), log_(log), store_(std::move(store)),
-      planner_(data_, catalog_, options.limits, &filters_), router_(options.token) {
+      planner_(data_, catalog_, options.limits, &filters_), router_(options.token),
+      server_(FrontOptionsOf(options)) {
   writer_ = std::make_unique<TrialWriter>(*store_, log_);
   QueueOptions q;
   q.workers = options_.workers;
@@ -47,16 +66,22 @@ Service::Service(const ServeOptions& options, DataRoot data, ScenarioCatalog cat
   q.worker.memory_limit_bytes = options_.job_memory_limit_bytes;
   q.job_timeout = std::chrono::seconds(options_.job_timeout_s);
   queue_ = std::make_unique<JobQueue>(*store_, *writer_, log_, metrics_, planner_, q);
+  retention_ = std::make_unique<Retention>(
+      *store_, log_,
+      RetentionPolicy{options_.retain_days, options_.max_jobs,
+                      std::chrono::milliseconds(options_.retention_interval_ms)});
 }
 
 std::unique_ptr<Service> Service::Create(const ServeOptions& options, DataRoot data,
                                          ScenarioCatalog catalog, std::FILE* log,
                                          std::string* error, FilterRegistry filters) {
-  auto store = JobStore::Open(options.db_path, error);
+  auto lock = StoreLock::Acquire(options.db_path, error);
+  if (!lock) return nullptr;
+  auto store = JobStore::Open(options.db_path, error, /*check_integrity=*/true);
   if (!store) return nullptr;
   std::unique_ptr<Service> s(
-      new Service(options, std::move(data), std::move(catalog), log, std::move(store),
-                  std::move(filters)));
+      new Service(options, std::move(data), std::move(catalog), log, std::move(lock),
+                  std::move(store), std::move(filters)));
   s->ConfigureServer();
   s->queue_->Start();
   return s;
@@ -67,8 +92,36 @@ Service::~Service() { Stop(); }
 void Service::ConfigureServer() {
   AddApiRoutes(router_, ApiContext{*store_, *queue_, metrics_, planner_, catalog_, filters_, options_});
   router_.Install(server_);
+  metrics_.AddSection([this] {
+    const ConnectionCounts c = server_.Counts();
+    auto metric = [](const char* name, const char* type, const char* help, std::uint64_t v) {
+      return std::string("# HELP ") + name + " " + help + "\n# TYPE " + name + " " + type + "\n" +
+             name + " " + std::to_string(v) + "\n";
+    };
+    return metric("mcbench_http_connections", "gauge", "Open HTTP connections.", c.open) +
+           metric("mcbench_http_connections_evicted_total", "counter",
+                  "Idle connections closed to make room under the connection limits.",
+                  c.evicted_total) +
+           metric("mcbench_http_connections_overflow_total", "counter",
+                  "Connections past the limits served health and metrics only.",
+                  c.overflow_total) +
+           metric("mcbench_http_connections_refused_total", "counter",
+                  "Connections refused with 503 at once.", c.refused_total) +
+           metric("mcbench_http_request_timeouts_total", "counter",
+                  "Requests closed with 408: not received within the request timeout.",
+                  server_.request_timeouts());
+  });
   server_.set_payload_max_length(options_.max_body_bytes);
-  server_.set_keep_alive_timeout(2);
+  server_.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    if (!req.has_header(HttpFront::kOverflowHeader) || AnsweredOnOverflow(req.path))
+      return httplib::Server::HandlerResponse::Unhandled;
+    res.set_header("Retry-After", "1");
+    SetError(res, 503, "too_many_connections",
+             "too many connections are open (at most " + std::to_string(options_.max_connections) +
+                 ", " + std::to_string(options_.max_connections_per_client) +
+                 " per client, none idle); only /v1/health and /metrics answer now; retry later");
+    return httplib::Server::HandlerResponse::Handled;
+  });
   server_.set_error_handler([this](const httplib::Request& req, httplib::Response& res) {
     if (!res.body.empty()) return;  // a handler already wrote an error body
     std::string message = "HTTP " + std::to_string(res.status) + " for " + req.method + " " + req.path;
@@ -115,30 +168,28 @@ void Service::LogRequest(const httplib::Request& req, const httplib::Response& r
     ms = v;
     seconds = v / 1000.0;
   }
-  metrics_.ObserveRequest(req.method, router_.PatternOf(req.path), res.status, seconds);
+  // Label values must stay few: cpp-httplib logs a request it refused (400) with whatever
+  // method the client wrote, and fuzzed methods grew the metric maps without bound.
+  static constexpr std::string_view kMethods[] = {"GET",    "HEAD",    "POST",  "PUT",
+                                                  "DELETE", "OPTIONS", "PATCH"};
+  const bool known = std::find(std::begin(kMethods), std::end(kMethods), req.method) != std::end(kMethods);
+  metrics_.ObserveRequest(known ? req.method : "other", router_.PatternOf(req.path), res.status,
+                          seconds);
   log_.Write("request",
              {{"method", req.method}, {"path", req.path}, {"status", res.status}, {"ms", ms}});
 }
 
 int Service::Bind(std::string* error) {
-  if (options_.port == 0) {
-    port_ = server_.bind_to_any_port(options_.host);
-  } else {
-    port_ = server_.bind_to_port(options_.host, options_.port) ? options_.port : -1;
-  }
-  if (port_ <= 0) {
-    *error = "cannot listen on " + options_.host + ":" + std::to_string(options_.port);
-    port_ = 0;
-  }
+  port_ = server_.Bind(options_.host, options_.port, error);
   return port_;
 }
 
-void Service::Run() { server_.listen_after_bind(); }
+void Service::Run() { server_.Serve(); }
 
 void Service::RunInBackground() {
   background_ = std::thread([this] { Run(); });
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (port_ > 0 && !server_.is_running() && std::chrono::steady_clock::now() < deadline)
+  while (port_ > 0 && !server_.serving() && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
 }
 
@@ -146,9 +197,10 @@ void Service::Stop() {
   std::lock_guard lock(stop_mutex_);
   if (stopped_) return;
   stopped_ = true;
-  server_.stop();
+  server_.Shutdown();
   if (background_.joinable()) background_.join();
   queue_->Shutdown();
+  retention_.reset();
   writer_->Flush();
   log_.Write("stopped", nlohmann::ordered_json::object());
 }

@@ -16,21 +16,26 @@
 #include "mcb/core/data_root.h"
 #include "mcb/runner/scenario_catalog.h"
 #include "serve/event_log.h"
+#include "serve/http_front.h"
 #include "serve/job_queue.h"
 #include "serve/job_store.h"
 #include "serve/metrics.h"
 #include "mcb/runner/filter_registry.h"
 #include "serve/planner.h"
+#include "serve/retention.h"
 #include "serve/router.h"
 #include "serve/serve_options.h"
+#include "serve/store_lock.h"
 #include "serve/trial_writer.h"
 
 namespace mcb::serve {
 
 class Service {
  public:
-  // Opens the store and recovers unfinished jobs (they start running at once). nullptr with
-  // *error set when the database cannot be opened or migrated. `log` may be null.
+  // Locks the store (one service per database: store_lock.h), opens it (checked: quick_check
+  // and the schema of its user_version) and recovers unfinished jobs (they start running at
+  // once). nullptr with *error set when another service holds the database or it cannot be
+  // opened, is damaged, foreign or cannot be migrated. `log` may be null.
   // `filters`: the built-in filters plus the plugins loaded from options.plugin_dirs (the
   // caller loads them; each worker process loads the same directories again).
   static std::unique_ptr<Service> Create(const ServeOptions& options, DataRoot data,
@@ -57,10 +62,11 @@ class Service {
 
  private:
   Service(const ServeOptions& options, DataRoot data, ScenarioCatalog catalog, std::FILE* log,
-          std::unique_ptr<JobStore> store, FilterRegistry filters);
+          std::unique_ptr<StoreLock> lock, std::unique_ptr<JobStore> store, FilterRegistry filters);
   void ConfigureServer();
   void LogRequest(const httplib::Request& req, const httplib::Response& res);
 
+  std::unique_ptr<StoreLock> lock_;  // first: released last
   ServeOptions options_;
   DataRoot data_;
   ScenarioCatalog catalog_;
@@ -71,8 +77,9 @@ class Service {
   Planner planner_;
   std::unique_ptr<TrialWriter> writer_;
   std::unique_ptr<JobQueue> queue_;
+  std::unique_ptr<Retention> retention_;
   Router router_;
-  httplib::Server server_;
+  HttpFront server_;
   int port_ = 0;
   std::thread background_;
   std::mutex stop_mutex_;

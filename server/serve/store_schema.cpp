@@ -2,6 +2,8 @@
 #include "serve/store_schema.h"
 
 #include <array>
+#include <optional>
+#include <set>
 
 namespace mcb::serve {
 namespace {
@@ -58,7 +60,74 @@ WHERE CASE WHEN json_valid(outcome)
 )sql",
 };
 
+// One line per schema object and column: "table jobs: id TEXT notnull=0 pk=1", "index ...".
+// nullopt with *error when the schema cannot be read.
+std::optional<std::set<std::string>> SchemaLines(const Db& db, std::string* error) {
+  Statement st = db.Prepare(
+      "SELECT m.type, m.name, m.tbl_name, p.name, p.type, p.\"notnull\", p.pk "
+      "FROM sqlite_master AS m LEFT JOIN pragma_table_info(m.name) AS p "
+      "WHERE m.name NOT LIKE 'sqlite_%'");
+  if (!st.ok()) {
+    *error = "cannot read the schema: " + db.LastError();
+    return std::nullopt;
+  }
+  std::set<std::string> lines;
+  while (st.Step()) {
+    std::string line = st.Text(0) + " " + st.Text(1) + " on " + st.Text(2);
+    if (!st.IsNull(3))
+      line += ": column " + st.Text(3) + " " + st.Text(4) + (st.Int(5) ? " NOT NULL" : "") +
+              (st.Int(6) ? " PRIMARY KEY" : "");
+    lines.insert(line);
+  }
+  if (!st.error().empty()) {
+    *error = "cannot read the schema: " + st.error();
+    return std::nullopt;
+  }
+  return lines;
+}
+
 }  // namespace
+
+bool CheckSchema(const Db& db, std::string* error) {
+  const int version = SchemaVersion(db);
+  if (version < 0 || version > kSchemaVersion) return true;  // MigrateSchema refuses it
+  auto actual = SchemaLines(db, error);
+  if (!actual) return false;
+  auto reference = Db::Open(":memory:", error);
+  if (!reference) return false;
+  if (version > 0 && !MigrateSchema(*reference, version, error)) return false;
+  auto expected = SchemaLines(*reference, error);
+  if (!expected) return false;
+  if (*actual == *expected) return true;
+  std::string missing, extra;
+  for (const std::string& line : *expected)
+    if (!actual->count(line)) missing += (missing.empty() ? "" : "; ") + line;
+  for (const std::string& line : *actual)
+    if (!expected->count(line)) extra += (extra.empty() ? "" : "; ") + line;
+  *error = "not an mcbench job store at schema version " + std::to_string(version) +
+           " (PRAGMA user_version): " +
+           (missing.empty() ? "" : "missing " + missing + (extra.empty() ? "" : "; ")) +
+           (extra.empty() ? "" : "unexpected " + extra);
+  if (error->size() > 600) *error = error->substr(0, 600) + "...";
+  return false;
+}
+
+bool CheckIntegrity(const Db& db, std::string* error) {
+  Statement st = db.Prepare("PRAGMA quick_check(5)");
+  if (!st.ok()) {
+    *error = "integrity check failed: " + db.LastError();
+    return false;
+  }
+  std::string findings;
+  while (st.Step()) findings += (findings.empty() ? "" : "; ") + st.Text(0);
+  if (!st.error().empty()) {
+    *error = "integrity check failed: " + st.error();
+    return false;
+  }
+  if (findings == "ok") return true;
+  *error = "the database is damaged (PRAGMA quick_check: " + findings + ")";
+  return false;
+}
 
 int SchemaVersion(const Db& db) {
   Statement st = db.Prepare("PRAGMA user_version");

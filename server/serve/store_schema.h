@@ -28,4 +28,13 @@ int SchemaVersion(const Db& db);
 // newer than `target`.
 bool MigrateSchema(const Db& db, int target, std::string* error);
 
+// True when the database's tables, indexes and columns are exactly those the migrations give
+// at its user_version (0: no tables at all). A dropped table, a foreign database that happens
+// to carry a user_version, or unreadable schema pages give false with *error naming what
+// differs. A version newer than kSchemaVersion is left to MigrateSchema to refuse.
+bool CheckSchema(const Db& db, std::string* error);
+
+// PRAGMA quick_check: false with *error holding SQLite's first findings when a page is damaged.
+bool CheckIntegrity(const Db& db, std::string* error);
+
 }  // namespace mcb::serve
