@@ -24,7 +24,9 @@ ConnectionTable::Admission ConnectionTable::Admit(int fd, const std::string& cli
   bool room = true;
   // Evicted connections leave the counts only when their threads Remove() them, so a limit
   // may be passed by the few being closed right now; that is what lets the newcomer in at once.
-  if (per_client_[client] >= limits_.max_per_client) room = EvictOldestIdle(client);
+  const auto mine = per_client_.find(client);
+  if (mine != per_client_.end() && mine->second >= limits_.max_per_client)
+    room = EvictOldestIdle(client);
   if (room && entries_.size() - counts_.overflow_open >= limits_.max_total)
     room = EvictOldestIdle("");
   Admission a;

@@ -24,7 +24,22 @@ std::string RawResponse(int status, const char* reason, const std::string& code,
          "Content-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body;
 }
 
+// The stream of the connection this thread serves (each connection has its own thread), for
+// the logger, which cpp-httplib calls without it.
+thread_local const DeadlineStream* t_stream = nullptr;
+
 }  // namespace
+
+void HttpFront::SetRequestLogger(httplib::Logger logger) {
+  set_logger([logger = std::move(logger)](const httplib::Request& req, const httplib::Response& res) {
+    if (t_stream != nullptr && t_stream->timed_out()) {
+      httplib::Response cut = res;
+      cut.status = 408;
+      return logger(req, cut);
+    }
+    logger(req, res);
+  });
+}
 
 HttpFront::HttpFront(FrontOptions options) : options_(options), table_(options.limits) {}
 
@@ -86,6 +101,7 @@ void HttpFront::Accept(int fd) {
 void HttpFront::ServeConnection(int fd, ConnectionTable::Admission admission) {
   const bool overflow = admission.kind == ConnectionTable::Kind::kOverflow;
   DeadlineStream stream(fd, options_.write_timeout);
+  t_stream = &stream;
   for (std::size_t served = 0; !stopping_; ++served) {
     if (!overflow) table_.SetIdle(admission.id, true);
     const bool arrived =
@@ -111,6 +127,7 @@ void HttpFront::ServeConnection(int fd, ConnectionTable::Admission admission) {
     }
     if (!ok || closed || last) break;
   }
+  t_stream = nullptr;
   table_.Remove(admission.id);
   shutdown(fd, SHUT_RDWR);
   close(fd);

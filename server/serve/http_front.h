@@ -60,6 +60,10 @@ class HttpFront : public httplib::Server {
   // seconds at most), then closes the rest and waits for their threads. Idempotent.
   void Shutdown();
 
+  // Use instead of set_logger: a request cut off by its deadline is logged as the 408 the
+  // client gets (cpp-httplib would log the 400 it meant to send).
+  void SetRequestLogger(httplib::Logger logger);
+
   ConnectionCounts Counts() { return table_.Counts(); }
   std::uint64_t request_timeouts() const { return timeouts_; }
 

@@ -154,7 +154,7 @@ void Service::ConfigureServer() {
         SetError(res, 500, "internal", "internal error while serving " + req.method + " " +
                                            req.path + " (logged)");
       });
-  server_.set_logger([this](const httplib::Request& req, const httplib::Response& res) {
+  server_.SetRequestLogger([this](const httplib::Request& req, const httplib::Response& res) {
     LogRequest(req, res);
   });
 }

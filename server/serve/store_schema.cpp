@@ -99,15 +99,29 @@ bool CheckSchema(const Db& db, std::string* error) {
   auto expected = SchemaLines(*reference, error);
   if (!expected) return false;
   if (*actual == *expected) return true;
-  std::string missing, extra;
+  // Whole objects first ("missing table jobs"), then columns of the objects both have.
+  auto object_of = [](const std::string& line) { return line.substr(0, line.find(" on ")); };
+  std::set<std::string> expected_objects, actual_objects;
+  for (const std::string& line : *expected) expected_objects.insert(object_of(line));
+  for (const std::string& line : *actual) actual_objects.insert(object_of(line));
+  std::string missing, extra, columns;
+  auto add = [](std::string& list, const std::string& item) {
+    list += (list.empty() ? "" : ", ") + item;
+  };
+  for (const std::string& o : expected_objects)
+    if (!actual_objects.count(o)) add(missing, o);
+  for (const std::string& o : actual_objects)
+    if (!expected_objects.count(o)) add(extra, o);
   for (const std::string& line : *expected)
-    if (!actual->count(line)) missing += (missing.empty() ? "" : "; ") + line;
+    if (actual_objects.count(object_of(line)) && !actual->count(line)) add(columns, "no " + line);
   for (const std::string& line : *actual)
-    if (!expected->count(line)) extra += (extra.empty() ? "" : "; ") + line;
+    if (expected_objects.count(object_of(line)) && !expected->count(line)) add(columns, "extra " + line);
+  std::string what;
+  for (const std::string& part : {missing.empty() ? "" : "missing " + missing,
+                                  extra.empty() ? "" : "unexpected " + extra, columns})
+    if (!part.empty()) what += (what.empty() ? "" : "; ") + part;
   *error = "not an mcbench job store at schema version " + std::to_string(version) +
-           " (PRAGMA user_version): " +
-           (missing.empty() ? "" : "missing " + missing + (extra.empty() ? "" : "; ")) +
-           (extra.empty() ? "" : "unexpected " + extra);
+           " (PRAGMA user_version): " + what;
   if (error->size() > 600) *error = error->substr(0, 600) + "...";
   return false;
 }

@@ -64,6 +64,26 @@ class RawConnection {
     return out;
   }
   bool closed() const { return closed_; }
+  // One response: headers, then Content-Length bytes of body (or until closed / `timeout`).
+  std::string ReadResponse(std::chrono::milliseconds timeout) {
+    std::string out;
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < deadline) {
+      const auto end = out.find("\r\n\r\n");
+      if (end != std::string::npos) {
+        const auto cl = out.find("Content-Length: ");
+        const std::size_t length = cl == std::string::npos ? 0 : std::stoul(out.substr(cl + 16));
+        if (out.size() >= end + 4 + length) break;
+      }
+      pollfd p{fd_, POLLIN, 0};
+      if (poll(&p, 1, 50) <= 0) continue;
+      char buf[4096];
+      const ssize_t n = recv(fd_, buf, sizeof buf, 0);
+      if (n <= 0) break;
+      out.append(buf, static_cast<std::size_t>(n));
+    }
+    return out;
+  }
 
  private:
   int fd_ = -1;
@@ -237,7 +257,7 @@ TEST(Connections, ManyRequestsWithOddMethodsKeepMetricsAndMemoryBounded) {
     for (int i = from; i < from + count; ++i) {
       RawConnection c(port);
       c.Send("M" + std::to_string(i) + "X /v1/health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
-      c.ReadUntilClosed(std::chrono::seconds(5));
+      EXPECT_EQ(c.ReadResponse(std::chrono::seconds(5)).rfind("HTTP/1.1 400", 0), 0u);
       if (i % 4 == 0) client.Get("/v1/health");
     }
   };
