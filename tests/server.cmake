@@ -38,6 +38,7 @@ mcb_add_test(mcb_server_reliability_tests
   server/storage_fault_test.cpp
   server/retention_test.cpp
   server/soak_test.cpp
+  server/api_fixes_test.cpp
   LIBS mcb_server_test_support nlohmann_json::nlohmann_json
   LABELS e2e
 )

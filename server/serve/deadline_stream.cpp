@@ -35,8 +35,9 @@ std::string PeerAddress(int fd, int* port) {
   return AddressOf(addr, port);
 }
 
-DeadlineStream::DeadlineStream(int fd, std::chrono::milliseconds write_timeout)
-    : fd_(fd), write_timeout_(write_timeout) {}
+DeadlineStream::DeadlineStream(int fd, std::chrono::milliseconds write_timeout,
+                               std::chrono::milliseconds idle_timeout)
+    : fd_(fd), write_timeout_(write_timeout), idle_timeout_(idle_timeout) {}
 
 void DeadlineStream::StartRequest(Clock::time_point deadline) {
   deadline_ = deadline;
@@ -67,7 +68,9 @@ bool DeadlineStream::WaitForRequest(std::chrono::milliseconds timeout) {
   return true;
 }
 
-bool DeadlineStream::is_readable() const { return begin_ < end_ || WaitFor(POLLIN, deadline_); }
+bool DeadlineStream::is_readable() const {
+  return begin_ < end_ || WaitFor(POLLIN, std::min(deadline_, Clock::now() + idle_timeout_));
+}
 
 bool DeadlineStream::is_writable() const {
   return WaitFor(POLLOUT, Clock::now() + write_timeout_);
@@ -75,7 +78,7 @@ bool DeadlineStream::is_writable() const {
 
 ssize_t DeadlineStream::read(char* ptr, size_t size) {
   if (begin_ == end_) {
-    if (!WaitFor(POLLIN, deadline_)) {
+    if (!WaitFor(POLLIN, std::min(deadline_, Clock::now() + idle_timeout_))) {
       timed_out_ = Clock::now() >= deadline_;
       return -1;
     }

@@ -18,7 +18,10 @@ namespace mcb::serve {
 class DeadlineStream : public httplib::Stream {
  public:
   using Clock = std::chrono::steady_clock;
-  DeadlineStream(int fd, std::chrono::milliseconds write_timeout);
+  // `idle_timeout`: the longest wait for any one read; missing it is a plain read failure
+  // (cpp-httplib answers it itself, e.g. 400 for a body that never comes), as in cpp-httplib.
+  DeadlineStream(int fd, std::chrono::milliseconds write_timeout,
+                 std::chrono::milliseconds idle_timeout = std::chrono::seconds(5));
 
   // Starts a request: reads from now on must finish by `deadline`.
   void StartRequest(Clock::time_point deadline);
@@ -43,7 +46,7 @@ class DeadlineStream : public httplib::Stream {
   ssize_t SendAll(const char* ptr, size_t size);
 
   const int fd_;
-  const std::chrono::milliseconds write_timeout_;
+  const std::chrono::milliseconds write_timeout_, idle_timeout_;
   Clock::time_point deadline_ = Clock::time_point::max();
   bool timed_out_ = false;
   std::array<char, 4096> buffer_{};
