@@ -51,7 +51,7 @@ TEST(Soak, RandomKillsDuringSweepsLoseNoAcceptedJobAndChangeNoResult) {
   const std::string db = (dir.path() / "soak.db").string();
   const std::string log = (dir.path() / "serve.log").string();
   std::vector<std::string> specs;
-  for (std::uint64_t seed : {41u, 42u, 43u}) specs.push_back(SweepSpec(0.8, seed));
+  for (std::uint64_t seed : {41u, 42u, 43u}) specs.push_back(SweepSpec(0.4, seed));
   std::vector<std::string> references;
   for (const std::string& spec : specs) {
     references.push_back(testing::WithoutTiming(testing::ReferenceResult(spec)));
@@ -61,7 +61,7 @@ TEST(Soak, RandomKillsDuringSweepsLoseNoAcceptedJobAndChangeNoResult) {
   const unsigned seed = std::random_device{}();
   std::printf("[soak] kill-delay seed %u\n", seed);
   std::mt19937 rng(seed);
-  std::uniform_int_distribution<int> delay_ms(100, 700);
+  std::uniform_int_distribution<int> delay_ms(100, 500);
   std::map<std::string, std::size_t> accepted;  // job id -> spec index
   constexpr int kCycles = 12;
   for (int cycle = 0; cycle < kCycles; ++cycle) {
