@@ -246,9 +246,10 @@ long RssKb() {
   return -1;
 }
 
-// Issue 13 item 10: RSS grew from 150 to 281 MB over 24,000 requests. The growth was the
-// request metrics keyed by whatever method a refused request carried (fuzzed methods made a
-// new label set each); methods are now a fixed set ("other" for the rest).
+// Issue 13 item 10: RSS grew from 150 to 281 MB over 24,000 requests. One unbounded growth
+// found: the request metrics were keyed by whatever method a refused request carried (each
+// fuzzed method made a new label set); methods are now a fixed set ("other" for the rest).
+// After a warm-up, more requests of every kind must not grow the metrics or, much, the RSS.
 TEST(Connections, ManyRequestsWithOddMethodsKeepMetricsAndMemoryBounded) {
   InProcessServer server;
   const int port = server.service().port();
@@ -258,7 +259,11 @@ TEST(Connections, ManyRequestsWithOddMethodsKeepMetricsAndMemoryBounded) {
       RawConnection c(port);
       c.Send("M" + std::to_string(i) + "X /v1/health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
       EXPECT_EQ(c.ReadResponse(std::chrono::seconds(5)).rfind("HTTP/1.1 400", 0), 0u);
-      if (i % 4 == 0) client.Get("/v1/health");
+      if (i % 4 == 0) {  // and requests the service parses: health, bad specs, bad JSON
+        client.Get("/v1/health");
+        testing::PostJob(client, testing::InvalidSpec());
+        testing::PostJob(client, "{\"version\": 1, \"trials\": " + std::to_string(i));
+      }
     }
   };
   send_batch(0, 1500);  // warm-up: thread stacks, allocator arenas, label sets
