@@ -15,6 +15,13 @@ add_library(mcb_server STATIC
   serve/router.cpp
   serve/api_routes.cpp
   serve/service.cpp
+  slurm/command_runner.cpp
+  slurm/slurm_client.cpp
+  slurm/shard_scripts.cpp
+  slurm/shard_tracker.cpp
+  slurm/shard_set.cpp
+  serve/slurm_store.cpp
+  serve/slurm_executor.cpp
 )
 target_link_libraries(mcb_server PUBLIC mcb::engine nlohmann_json::nlohmann_json PkgConfig::HTTPLIB
                                         PkgConfig::SQLITE3 Threads::Threads)
@@ -36,6 +43,7 @@ add_executable(mcbench
   cli_gate.cpp
   cli_filters.cpp
   cli_metrics.cpp
+  cli_slurm.cpp
 )
 target_link_libraries(mcbench PRIVATE mcb_server mcb::engine nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(mcbench PRIVATE ${PROJECT_SOURCE_DIR}/server ${PROJECT_SOURCE_DIR}/engine/src)

@@ -1,10 +1,12 @@
-// `mcbench merge part-*.json -o result.json`: joins the shards of one job.
+// `mcbench merge part-*.json -o result.json`: joins the shards of one job, after checking
+// that they are exactly that (slurm/shard_set.h names what is missing or given twice).
 #include <cstdio>
 
 #include "cli_args.h"
 #include "cli_common.h"
 #include "commands.h"
 #include "mcb/runner/result_json.h"
+#include "slurm/shard_set.h"
 
 namespace mcb::cli {
 
@@ -29,6 +31,11 @@ int MergeCommand(int argc, char** argv, int first) {
       return kExitBadInput;
     }
     shards.push_back(std::move(*r));
+  }
+  // The parts must be the shards of one job: same spec, same count, every index once.
+  if (auto problem = slurm::CheckShardSet(shards, args->positionals())) {
+    std::fprintf(stderr, "mcbench merge: %s\n", problem->c_str());
+    return kExitBadInput;
   }
   auto merged = MergeShards(std::move(shards));
   if (!merged.ok()) {

@@ -1,10 +1,13 @@
-// `mcbench run SPEC.json [-o result.json] [--csv trials.csv] [--data ROOT] [--threads N]`
+// `mcbench run SPEC.json [-o result.json] [--csv trials.csv] [--data ROOT] [--threads N]
+// [--shard K/N|auto]`
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <thread>
+#include <vector>
 
 #include "cli_args.h"
 #include "cli_common.h"
@@ -72,6 +75,66 @@ bool ParseShard(const std::string& value, RunOptions* options, std::string* erro
   return true;
 }
 
+// `--shard auto`: K/N from the launcher's environment: a Slurm array task (SLURM_ARRAY_TASK_ID,
+// with N from MCBENCH_SHARD_COUNT, since SLURM_ARRAY_TASK_COUNT is 1 for a resubmitted task),
+// an srun step (SLURM_PROCID/SLURM_NTASKS), Open MPI (OMPI_COMM_WORLD_RANK/SIZE), a PMI
+// launcher such as MPICH or Intel MPI (PMI_RANK/SIZE). Launchers nest (mpirun inside an sbatch
+// script sees SLURM_PROCID=0/SLURM_NTASKS=1 too), so a pair with N = 1 yields to one with
+// N > 1; two pairs with N > 1 must agree. A half-set pair or a bad number is an error.
+bool ShardFromEnvironment(RunOptions* options, std::string* error) {
+  struct Pair { const char* rank; const char* size; };
+  constexpr Pair kPairs[] = {{"SLURM_ARRAY_TASK_ID", "MCBENCH_SHARD_COUNT"},
+                             {"SLURM_PROCID", "SLURM_NTASKS"},
+                             {"OMPI_COMM_WORLD_RANK", "OMPI_COMM_WORLD_SIZE"},
+                             {"PMI_RANK", "PMI_SIZE"}};
+  struct Found { const Pair* pair; long long k, n; };
+  std::vector<Found> found;
+  for (const Pair& p : kPairs) {
+    const char* rank = std::getenv(p.rank);
+    const char* size = std::getenv(p.size);
+    if (!rank && !size) continue;
+    if (!rank || !size) {
+      *error = std::string("--shard auto: ") + (rank ? p.rank : p.size) + " is set but " +
+               (rank ? p.size : p.rank) + " is not" +
+               (std::string(p.rank) == "SLURM_ARRAY_TASK_ID"
+                    ? " (in a job array, export MCBENCH_SHARD_COUNT=N or use --shard $SLURM_ARRAY_TASK_ID/N)"
+                    : "");
+      return false;
+    }
+    std::string e1, e2;
+    auto k = ParseIntOption(p.rank, rank, 0, 1 << 20, &e1);
+    auto n = ParseIntOption(p.size, size, 1, 1 << 20, &e2);
+    if (!k || !n || *k >= *n) {
+      *error = std::string("--shard auto: ") + p.rank + "=" + rank + " and " + p.size + "=" + size +
+               " do not make a shard K/N with 0 <= K < N";
+      return false;
+    }
+    found.push_back({&p, *k, *n});
+  }
+  if (found.empty()) {
+    *error = "--shard auto: no launcher environment found (expected SLURM_ARRAY_TASK_ID with "
+             "MCBENCH_SHARD_COUNT, SLURM_PROCID/SLURM_NTASKS, OMPI_COMM_WORLD_RANK/SIZE or "
+             "PMI_RANK/PMI_SIZE)";
+    return false;
+  }
+  const Found* chosen = &found.front();
+  for (const Found& f : found) {
+    if (f.n == 1) continue;
+    if (chosen->n == 1) {
+      chosen = &f;
+    } else if (f.k != chosen->k || f.n != chosen->n) {
+      *error = std::string("--shard auto: the environment is inconsistent: ") + chosen->pair->rank + "/" +
+               chosen->pair->size + " give " + std::to_string(chosen->k) + "/" + std::to_string(chosen->n) +
+               " but " + f.pair->rank + "/" + f.pair->size + " give " + std::to_string(f.k) + "/" +
+               std::to_string(f.n);
+      return false;
+    }
+  }
+  options->shard_index = static_cast<std::uint64_t>(chosen->k);
+  options->shard_count = static_cast<std::uint64_t>(chosen->n);
+  return true;
+}
+
 }  // namespace
 
 int RunCommand(int argc, char** argv, int first) {
@@ -82,7 +145,7 @@ int RunCommand(int argc, char** argv, int first) {
                           &error);
   if (!args || args->positionals().size() != 1) {
     std::fprintf(stderr, "mcbench run: %s\nusage: mcbench run SPEC.json [-o result.json] [--csv "
-                         "trials.csv] [--data ROOT] [--threads N] [--shard K/N] [--plugin-dir DIR]... "
+                         "trials.csv] [--data ROOT] [--threads N] [--shard K/N|auto] [--plugin-dir DIR]... "
                          "[--quiet]\n",
                  args ? "expected exactly one SPEC.json" : error.c_str());
     return kExitBadInput;
@@ -96,7 +159,8 @@ int RunCommand(int argc, char** argv, int first) {
     }
     options.threads = static_cast<int>(*t);
   }
-  if (args->Has("shard") && !ParseShard(args->Get("shard"), &options, &error)) {
+  if (args->Has("shard") && !(args->Get("shard") == "auto" ? ShardFromEnvironment(&options, &error)
+                                                          : ParseShard(args->Get("shard"), &options, &error))) {
     std::fprintf(stderr, "mcbench run: %s\n", error.c_str());
     return kExitBadInput;
   }

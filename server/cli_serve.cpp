@@ -27,6 +27,8 @@ constexpr const char* kServeUsage =
     "                     [--threads 0] [--max-trials 100000] [--max-points 1000]\n"
     "                     [--max-total-trials 1000000] [--max-threads 256]\n"
     "                     [--job-timeout 0] [--job-memory-limit BYTES] [--plugin-dir DIR]...\n"
+    "                     [--executor local|slurm] [--slurm-partition P]\n"
+    "                     [--slurm-shards N | --slurm-trials-per-shard T] [--slurm-work-dir DIR]\n"
     "  --port 0 picks a free port; --token (or $MCBENCH_TOKEN) requires\n"
     "  \"Authorization: Bearer T\" on /v1/jobs* and /v1/scenarios; --threads 0 uses every core\n"
     "  Each job runs in its own worker process; a worker that crashes fails its job only.\n"
@@ -34,7 +36,17 @@ constexpr const char* kServeUsage =
     "  --job-memory-limit N    address-space limit of each worker (RLIMIT_AS), bytes or with a\n"
     "                          suffix K, M, G (1024-based), e.g. 512M, 2G (default: none)\n"
     "  --plugin-dir DIR        load estimator plugins (*.so) from DIR (repeatable; also\n"
-    "                          $MCBENCH_PLUGIN_PATH); GET /v1/filters lists every estimator\n";
+    "                          $MCBENCH_PLUGIN_PATH); GET /v1/filters lists every estimator\n"
+    "  --executor local|slurm  where jobs run: a worker process each (local, the default) or a\n"
+    "                          Slurm job array each (slurm: sbatch/sacct/scancel on PATH; the\n"
+    "                          binary, data root and work directory on a shared filesystem)\n"
+    "  --slurm-partition P     partition of the arrays (default: the cluster's default)\n"
+    "  --slurm-shards N        shards (array tasks) per job, or\n"
+    "  --slurm-trials-per-shard T  about T trials per shard (default 10000; at most 1000 shards)\n"
+    "  --slurm-work-dir DIR    one directory per job: spec, script, shard results, logs\n"
+    "                          (default: slurm/ beside the database)\n"
+    "  --slurm-max-attempts 3  runs of one shard, the first included, before the job fails\n"
+    "  --slurm-cpus-per-task 1 --slurm-time T --slurm-poll-ms 2000\n";
 
 // "512M" -> 536870912. Suffixes K, M, G, T (1024-based, optional trailing B or iB).
 std::optional<std::uint64_t> ParseByteSize(const std::string& text) {
@@ -70,7 +82,10 @@ int ServeCommand(int argc, char** argv, int first) {
                           {{"data"}, {"host"}, {"port"}, {"db"}, {"token"}, {"workers"},
                            {"max-queue"}, {"max-body-bytes"}, {"threads"}, {"max-trials"},
                            {"max-points"}, {"max-total-trials"}, {"max-threads"},
-                           {"job-timeout"}, {"job-memory-limit"}, {kPluginDirOption}},
+                           {"job-timeout"}, {"job-memory-limit"}, {kPluginDirOption},
+                           {"executor"}, {"slurm-partition"}, {"slurm-shards"},
+                           {"slurm-trials-per-shard"}, {"slurm-work-dir"}, {"slurm-max-attempts"},
+                           {"slurm-cpus-per-task"}, {"slurm-time"}, {"slurm-poll-ms"}},
                           &error);
   if (!args || !args->positionals().empty()) {
     std::fprintf(stderr, "mcbench serve: %s\n%s", args ? "takes no positional arguments" : error.c_str(),
@@ -103,6 +118,30 @@ int ServeCommand(int argc, char** argv, int first) {
   int_option("max-total-trials", 1, 1'000'000'000, &o.limits.max_total_trials);
   int_option("max-threads", 1, 1024, &o.limits.max_threads);
   int_option("job-timeout", 0, 365LL * 24 * 3600, &o.job_timeout_s);
+  int_option("slurm-shards", 1, 1000, &o.slurm_shards);
+  int_option("slurm-trials-per-shard", 1, 1'000'000'000, &o.slurm_trials_per_shard);
+  int_option("slurm-max-attempts", 1, 100, &o.slurm_max_attempts);
+  int_option("slurm-cpus-per-task", 1, 1024, &o.slurm_cpus_per_task);
+  int_option("slurm-poll-ms", 100, 3'600'000, &o.slurm_poll_ms);
+  o.executor = args->Get("executor", o.executor);
+  o.slurm_partition = args->Get("slurm-partition");
+  o.slurm_work_dir = args->Get("slurm-work-dir");
+  o.slurm_time = args->Get("slurm-time");
+  if (ok && o.executor != "local" && o.executor != "slurm") {
+    ok = false;
+    error = "option --executor expects local or slurm, got \"" + o.executor + "\"";
+  }
+  if (ok && args->Has("slurm-shards") && args->Has("slurm-trials-per-shard")) {
+    ok = false;
+    error = "options --slurm-shards and --slurm-trials-per-shard exclude each other; give one";
+  }
+  for (const char* name : {"slurm-partition", "slurm-shards", "slurm-trials-per-shard", "slurm-work-dir",
+                           "slurm-max-attempts", "slurm-cpus-per-task", "slurm-time", "slurm-poll-ms"}) {
+    if (ok && args->Has(name) && o.executor != "slurm") {
+      ok = false;
+      error = std::string("option --") + name + " needs --executor slurm";
+    }
+  }
   o.limits.max_spec_bytes = o.max_body_bytes;
   if (ok && args->Has("job-memory-limit")) {
     auto bytes = ParseByteSize(args->Get("job-memory-limit"));

@@ -13,6 +13,7 @@ int MergeCommand(int argc, char** argv, int first);      // cli_merge.cpp
 int GateCommand(int argc, char** argv, int first);       // cli_gate.cpp
 int FiltersCommand(int argc, char** argv, int first);    // cli_filters.cpp
 int MetricsCommand(int argc, char** argv, int first);    // cli_metrics.cpp
+int SlurmCommand(int argc, char** argv, int first);      // cli_slurm.cpp
 
 class Args;
 // `mcbench calibrate --robot planar`: the planar run's fitted values (cli_planar_report.cpp).

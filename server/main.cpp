@@ -13,7 +13,7 @@ constexpr const char* kUsage =
     "\n"
     "commands:\n"
     "  run SPEC.json [-o result.json] [--csv trials.csv] [--data ROOT] [--threads N]\n"
-    "      [--shard K/N] [--plugin-dir DIR]...  run a job locally (or shard K of N); summary table on stdout\n"
+    "      [--shard K/N|auto] [--plugin-dir DIR]...  run a job locally (or shard K of N); summary table on stdout\n"
     "  trace SPEC.json --trial K [--point P] -o trace.csv\n"
     "                          per-step truth, estimate, covariance of one trial\n"
     "  merge PART.json... -o result.json\n"
@@ -28,6 +28,8 @@ constexpr const char* kUsage =
     "                          the metrics: unit, better direction, default gate tolerance\n"
     "  serve [--host H] [--port P] [--db PATH] [--token T] [--data ROOT] ...\n"
     "                          the HTTP service (`mcbench serve --help` for every option)\n"
+    "  slurm SPEC.json --shards N -o result.json [--wait] [--dry-run] ...\n"
+    "                          run a job on a Slurm cluster as a job array plus a merge job\n"
     "  worker --db PATH --job ID --report-fd FD\n"
     "                          runs one job of the service (serve starts it)\n"
     "\n"
@@ -53,6 +55,7 @@ int main(int argc, char** argv) {
   if (command == "gate") return GateCommand(argc, argv, 2);
   if (command == "filters") return FiltersCommand(argc, argv, 2);
   if (command == "metrics") return MetricsCommand(argc, argv, 2);
+  if (command == "slurm") return SlurmCommand(argc, argv, 2);
   std::fprintf(stderr, "mcbench: unknown command '%s'\n\n%s", command.c_str(), kUsage);
   return kExitBadInput;
 }

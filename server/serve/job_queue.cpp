@@ -99,7 +99,9 @@ std::optional<LiveProgress> JobQueue::Live(const std::string& id) {
   std::lock_guard lock(mutex_);
   auto it = running_.find(id);
   if (it == running_.end()) return std::nullopt;
-  return Snapshot(*it->second);
+  LiveProgress p = Snapshot(*it->second);
+  if (options_.executor) p.executor_detail = options_.executor->Describe(id);
+  return p;
 }
 
 std::size_t JobQueue::QueueLength() {
@@ -234,6 +236,7 @@ void JobQueue::Supervise(WorkerProcess& worker, JobRecord& job, Running& state,
 void JobQueue::RunOne(const std::string& id, Running& state) {
   auto job = store_.Get(id);
   if (!job || IsFinished(job->status)) return;
+  if (options_.executor) return RunWithExecutor(std::move(*job), state);
   auto finish = [&](JobStatus to, const std::optional<std::string>& error,
                     std::optional<std::pair<std::string, std::string>> result) {
     if (!result) result = std::pair{std::string(), std::string()};
@@ -310,6 +313,30 @@ void JobQueue::RunOne(const std::string& id, Running& state) {
   // A partial result nobody here asked for (the worker got SIGTERM from elsewhere).
   finish(JobStatus::kCancelled, std::nullopt,
          std::pair{std::move(*report.result_json), std::move(*report.trials_csv)});
+}
+
+void JobQueue::RunWithExecutor(JobRecord job, Running& state) {
+  state.total = static_cast<std::uint64_t>(std::max<std::int64_t>(0, job.trials_total));
+  state.done = static_cast<std::uint64_t>(std::max<std::int64_t>(0, job.trials_done));
+  state.done_at_start = state.done;
+  store_.MarkRunning(job.id, NowMs());
+  Transition(job, job.status, JobStatus::kRunning, {{"executor", options_.executor->name()}});
+  const JobStatus from = JobStatus::kRunning;
+  ExecutionControl control{state.cancel, state.user_cancel, state.done};
+  ExecutionOutcome o = options_.executor->Run(job, control);
+  if (o.kind == ExecutionOutcome::Kind::kCheckpoint) {
+    log_.Write("job", {{"id", job.id}, {"checkpoint", true}, {"trials_done", state.done.load()}});
+    return;
+  }
+  const JobStatus to = o.kind == ExecutionOutcome::Kind::kSucceeded ? JobStatus::kSucceeded
+                       : o.kind == ExecutionOutcome::Kind::kCancelled ? JobStatus::kCancelled
+                                                                      : JobStatus::kFailed;
+  if (o.kind == ExecutionOutcome::Kind::kSucceeded) metrics_.AddTrials(state.total - std::min(state.total, state.done_at_start));
+  if (!o.result) o.result = std::pair{std::string(), std::string()};
+  store_.Finish(job.id, to, NowMs(), o.error, o.result->first, o.result->second);
+  nlohmann::ordered_json extra = {{"trials_done", state.done.load()}, {"executor", options_.executor->name()}};
+  if (o.error) extra["error"] = *o.error;
+  Transition(job, from, to, extra);
 }
 
 }  // namespace mcb::serve

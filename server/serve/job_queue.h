@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "serve/event_log.h"
+#include "serve/executor.h"
 #include "serve/job_store.h"
 #include "serve/metrics.h"
 #include "serve/planner.h"
@@ -45,6 +46,8 @@ struct QueueOptions {
   // memory limit); job_id and threads are filled in per job.
   WorkerLaunch worker;
   std::chrono::seconds job_timeout{0};  // per run of a job; 0: none
+  // Runs the jobs instead of local worker processes (e.g. on Slurm); null: the local ones.
+  std::shared_ptr<Executor> executor;
 };
 
 // SIGTERM to SIGKILL: for a cancel, and for a shutdown (which lets the worker write its trials).
@@ -58,6 +61,7 @@ struct LiveProgress {
   std::optional<double> eta_s;     // from this run's rate; none before the first trial
   bool cancel_requested = false;
   std::int64_t worker_pid = 0;     // the job's worker process; 0 before it starts
+  nlohmann::ordered_json executor_detail;  // Executor::Describe (null for the local executor)
 };
 
 class JobQueue {
@@ -101,6 +105,8 @@ class JobQueue {
   };
   void WorkerLoop();
   void RunOne(const std::string& id, Running& state);
+  // RunOne for QueueOptions::executor.
+  void RunWithExecutor(JobRecord job, Running& state);
   // Follows the worker until it exits: progress, cancel/shutdown signals, the timeout.
   void Supervise(WorkerProcess& worker, JobRecord& job, Running& state, bool* timed_out);
   // A result of the trials stored so far (no trial runs), for a job stopped without one.

@@ -13,7 +13,7 @@ namespace {
 
 constexpr const char* kJobColumns =
     "id, seq, name, status, spec, trials_total, trials_done, created_ms, started_ms, "
-    "finished_ms, error, idempotency_key, result_json IS NOT NULL";
+    "finished_ms, error, idempotency_key, result_json IS NOT NULL, executor";
 
 JobRecord ReadJob(const Statement& st) {
   JobRecord r;
@@ -30,6 +30,7 @@ JobRecord ReadJob(const Statement& st) {
   r.error = st.OptText(10);
   r.idempotency_key = st.OptText(11);
   r.has_result = st.Int(12) != 0;
+  r.executor = st.Text(13);
   return r;
 }
 

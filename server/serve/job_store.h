@@ -44,6 +44,7 @@ struct JobRecord {
   std::optional<std::string> error;
   std::optional<std::string> idempotency_key;
   bool has_result = false;
+  std::string executor = "local";  // what ran (or runs) it: "local" or "slurm" (schema 4)
 };
 
 struct NewJob {

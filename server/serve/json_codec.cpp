@@ -54,7 +54,7 @@ ordered_json JobToJson(const JobRecord& job, const std::optional<LiveProgress>& 
   }
   if (job.status == JobStatus::kSucceeded) eta = 0.0;
   const double fraction = total > 0 ? static_cast<double>(done) / static_cast<double>(total) : 0.0;
-  return {{"id", job.id},
+  ordered_json out = {{"id", job.id},
           {"name", job.name},
           {"status", StatusName(job.status)},
           {"progress",
@@ -66,7 +66,11 @@ ordered_json JobToJson(const JobRecord& job, const std::optional<LiveProgress>& 
           {"cancel_requested", live ? live->cancel_requested : false},
           {"worker_pid",
            live && live->worker_pid > 0 ? ordered_json(live->worker_pid) : ordered_json(nullptr)},
+          {"executor", job.executor},
           {"links", JobLinks(job.id)}};
+  // An executor's own live status (the slurm executor's shards) under its name.
+  if (live && !live->executor_detail.is_null()) out[job.executor] = live->executor_detail;
+  return out;
 }
 
 }  // namespace mcb::serve

@@ -4,7 +4,10 @@
 //           (field is null when no single field is to blame)
 //   job:    {"id", "name", "status", "progress": {"trials_done", "trials_total", "fraction",
 //            "eta_s"}, "created_at", "started_at", "finished_at" (ISO 8601 UTC or null),
-//            "error" (text or null), "cancel_requested", "links": {"self", "result", "cancel"}}
+//            "error" (text or null), "cancel_requested", "executor" ("local" | "slurm"),
+//            "links": {"self", "result", "cancel"}, and while a slurm job runs "slurm":
+//            {"shard_count", "work_dir", "arrays", "max_attempts", "shards": [{"index",
+//            "slurm_job", "state", "attempts", "trials"}]}}
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>

@@ -26,6 +26,17 @@ struct ServeOptions {
   std::vector<std::string> plugin_dirs;  // --plugin-dir: loaded here and by every worker  // forwarded to every worker (e.g. --plugin-dir DIR)
   std::int64_t job_timeout_s = 0;        // a run longer than this fails its job; 0: none
   std::uint64_t job_memory_limit_bytes = 0;  // RLIMIT_AS of each worker; 0: none
+  // --executor: "local" (a worker process per job) or "slurm" (a job array per job; the
+  // slurm_* fields, serve/slurm_executor.h).
+  std::string executor = "local";
+  std::string slurm_partition;
+  int slurm_shards = 0;                      // 0: from slurm_trials_per_shard
+  std::int64_t slurm_trials_per_shard = 10'000;
+  std::string slurm_work_dir;                // "": slurm/ beside the database
+  int slurm_max_attempts = 3;
+  int slurm_poll_ms = 2000;
+  int slurm_cpus_per_task = 1;
+  std::string slurm_time;
 
   static JobLimits DefaultServeLimits() {
     JobLimits l;

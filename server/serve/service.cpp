@@ -6,9 +6,11 @@
 #include <chrono>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
 
 #include "serve/api_routes.h"
 #include "serve/json_codec.h"
+#include "serve/slurm_executor.h"
 
 namespace mcb::serve {
 namespace {
@@ -46,7 +48,36 @@ Service::Service(const ServeOptions& options, DataRoot data, ScenarioCatalog cat
   }
   q.worker.memory_limit_bytes = options_.job_memory_limit_bytes;
   q.job_timeout = std::chrono::seconds(options_.job_timeout_s);
+  if (options_.executor == "slurm") q.executor = MakeSlurmExecutor();
   queue_ = std::make_unique<JobQueue>(*store_, *writer_, log_, metrics_, planner_, q);
+}
+
+std::shared_ptr<Executor> Service::MakeSlurmExecutor() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  SlurmExecutorOptions s;
+  s.shards = options_.slurm_shards;
+  s.trials_per_shard = options_.slurm_trials_per_shard;
+  s.work_dir = options_.slurm_work_dir.empty()
+                   ? (fs::absolute(options_.db_path, ec).parent_path() / "slurm").string()
+                   : fs::absolute(options_.slurm_work_dir, ec).string();
+  s.max_attempts = options_.slurm_max_attempts;
+  s.poll = std::chrono::milliseconds(options_.slurm_poll_ms);
+  s.script.mcbench = options_.worker_executable == "/proc/self/exe"
+                         ? fs::read_symlink("/proc/self/exe", ec).string()
+                         : fs::absolute(options_.worker_executable, ec).string();
+  s.script.data_root = fs::absolute(data_.dir(), ec).string();
+  for (const std::string& d : options_.plugin_dirs) s.script.plugin_dirs.push_back(fs::absolute(d, ec).string());
+  s.script.partition = options_.slurm_partition;
+  s.script.time_limit = options_.slurm_time;
+  s.script.cpus_per_task = options_.slurm_cpus_per_task;
+  std::string error;
+  auto store = SlurmStore::Open(options_.db_path, &error);
+  if (!store) {
+    log_.Write("slurm_store_error", {{"message", error}});
+    return nullptr;
+  }
+  return std::make_shared<SlurmExecutor>(std::move(s), std::move(store), planner_, log_);
 }
 
 std::unique_ptr<Service> Service::Create(const ServeOptions& options, DataRoot data,

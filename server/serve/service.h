@@ -59,6 +59,8 @@ class Service {
   Service(const ServeOptions& options, DataRoot data, ScenarioCatalog catalog, std::FILE* log,
           std::unique_ptr<JobStore> store, FilterRegistry filters);
   void ConfigureServer();
+  // The executor of --executor slurm (its own connection to the store).
+  std::shared_ptr<Executor> MakeSlurmExecutor();
   void LogRequest(const httplib::Request& req, const httplib::Response& res);
 
   ServeOptions options_;

@@ -56,6 +56,19 @@ WHERE CASE WHEN json_valid(outcome)
            THEN json_type(outcome, '$.m') = 'array' AND json_array_length(outcome, '$.m') = 13
            ELSE 0 END;
 )sql",
+    // 4: the executor of each job and the Slurm arrays the slurm executor submitted.
+    R"sql(
+ALTER TABLE jobs ADD COLUMN executor TEXT NOT NULL DEFAULT 'local';
+CREATE TABLE slurm_arrays (
+  job_id        TEXT NOT NULL,
+  array_id      TEXT NOT NULL,
+  shard_count   INTEGER NOT NULL,
+  indices       TEXT NOT NULL,
+  work_dir      TEXT NOT NULL,
+  submitted_ms  INTEGER NOT NULL,
+  PRIMARY KEY (job_id, array_id)
+) WITHOUT ROWID;
+)sql",
 };
 
 }  // namespace

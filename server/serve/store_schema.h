@@ -12,13 +12,16 @@
 //      trials (the new metric is absent for them) instead of running them again. Rows in the
 //      old form with the 13 metrics of versions 1-2 are rewritten by name, numbers kept as
 //      their exact text; other rows are left as they are (unreadable: their trials run again).
+//   4  jobs.executor ('local' or 'slurm': what runs the job) and slurm_arrays (one row per
+//      sbatch of a job's shard script: the Slurm array id, the task indices it ran, the shard
+//      count and work directory), so a restarted service keeps following its arrays.
 #include <string>
 
 #include "serve/sqlite_db.h"
 
 namespace mcb::serve {
 
-inline constexpr int kSchemaVersion = 3;
+inline constexpr int kSchemaVersion = 4;
 
 // PRAGMA user_version: 0 for a new, empty database.
 int SchemaVersion(const Db& db);
