@@ -18,6 +18,7 @@ include(runner.cmake)
 include(server.cmake)
 include(gate.cmake)
 include(sdk.cmake)
+include(slurm.cmake)
 
 # engine/'s folders form layers (DESIGN.md, Architecture): no include cycle, no upward edge.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

@@ -1,0 +1,62 @@
+#pragma once
+// A real one-node Slurm cluster for one test (tests/slurm/slurm_cluster.sh): started in a
+// fresh directory with its own munge key, socket and ports, so tests under `ctest -j2` each
+// have their own; SLURM_CONF is set in this process (children, the mcbench binary and the
+// Slurm commands, inherit it). Stopped, and its directory removed, on destruction.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "support/cli_runner.h"
+
+namespace mcb::testing {
+
+class SlurmCluster {
+ public:
+  SlurmCluster() {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("mcb_slurm_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    const std::string cmd = Script() + " start " + dir_.string() + " >" + (dir_ / "start.log").string() +
+                            " 2>&1";
+    started_ = std::system(cmd.c_str()) == 0;
+    if (started_) ::setenv("SLURM_CONF", (dir_ / "slurm.conf").c_str(), 1);
+  }
+  ~SlurmCluster() {
+    const std::string cmd = Script() + " stop " + dir_.string() + " >/dev/null 2>&1";
+    if (std::system(cmd.c_str()) != 0) ADD_FAILURE() << "stopping the Slurm cluster failed";
+    ::unsetenv("SLURM_CONF");
+    std::filesystem::remove_all(dir_);
+  }
+  SlurmCluster(const SlurmCluster&) = delete;
+  SlurmCluster& operator=(const SlurmCluster&) = delete;
+
+  bool started() const { return started_; }
+  // What start printed (the daemons' last log lines when it failed).
+  std::string start_log() const { return Slurp(dir_ / "start.log"); }
+  const std::filesystem::path& dir() const { return dir_; }
+
+ private:
+  static std::string Script() { return std::string(MCB_SOURCE_DIR) + "/tests/slurm/slurm_cluster.sh"; }
+  std::filesystem::path dir_;
+  bool started_ = false;
+};
+
+// Runs a shell command line; its stdout (trimmed) and exit code.
+inline std::pair<int, std::string> Shell(const std::string& cmd) {
+  std::string out;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return {-1, ""};
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  const int status = ::pclose(p);
+  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+}  // namespace mcb::testing
