@@ -71,7 +71,7 @@ int Wait(WaitContext& c) {
   bool merge_stale = false;
   int gone_merge_polls = 0;
   while (true) {
-    const auto& shards = c.tracker.Poll();
+    const std::vector<slurm::ShardStatus> shards = c.tracker.Poll();  // a copy: Resubmit changes the tracker
     int done = 0, running = 0, pending = 0;
     std::uint64_t trials_done = 0, trials_total = 0;
     for (const auto& s : shards) {

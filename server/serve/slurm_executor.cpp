@@ -146,7 +146,7 @@ ExecutionOutcome SlurmExecutor::Run(const JobRecord& job, ExecutionControl& cont
       o.kind = ExecutionOutcome::Kind::kCancelled;
       return o;
     }
-    const auto& shards = tracker.Poll();
+    const std::vector<slurm::ShardStatus> shards = tracker.Poll();  // a copy: Resubmit changes the tracker
     std::uint64_t done = 0;
     nlohmann::ordered_json list = nlohmann::ordered_json::array();
     for (const auto& s : shards) {

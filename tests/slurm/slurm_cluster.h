@@ -17,11 +17,10 @@ namespace mcb::testing {
 class SlurmCluster {
  public:
   SlurmCluster() {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("mcb_slurm_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
+    // Short: slurmd's spool sockets (SPOOL/NODE_JOB.STEP) must fit a 108-byte Unix socket path.
+    char pattern[] = "/tmp/mcbslurm.XXXXXX";
+    if (::mkdtemp(pattern) == nullptr) return;
+    dir_ = pattern;
     const std::string cmd = Script() + " start " + dir_.string() + " >" + (dir_ / "start.log").string() +
                             " 2>&1";
     started_ = std::system(cmd.c_str()) == 0;

@@ -42,6 +42,8 @@ fail() {
 }
 
 start_cluster() {
+  # slurmd makes Unix sockets SPOOL/localhost_JOB.STEP (at most 108 bytes in all).
+  [ ${#dir} -le 60 ] || fail "directory path $dir is too long for slurmd's sockets (use at most 60 characters)"
   for exe in munged mungekey slurmctld slurmd sinfo; do
     command -v "$exe" >/dev/null || PATH=$PATH:/usr/sbin
     command -v "$exe" >/dev/null || fail "$exe not found (install slurm-wlm and munge: scripts/install-deps.sh)"
