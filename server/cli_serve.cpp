@@ -38,7 +38,8 @@ constexpr const char* kServeUsage =
     "  --plugin-dir DIR        load estimator plugins (*.so) from DIR (repeatable; also\n"
     "                          $MCBENCH_PLUGIN_PATH); GET /v1/filters lists every estimator\n"
     "  --executor local|slurm  where jobs run: a worker process each (local, the default) or a\n"
-    "                          Slurm job array each (slurm: sbatch/sacct/scancel on PATH; the\n"
+    "                          Slurm job array each (--workers then defaults to 16 jobs at once;\n"
+    "                          sbatch/sacct/scancel on PATH; the\n"
     "                          binary, data root and work directory on a shared filesystem)\n"
     "  --slurm-partition P     partition of the arrays (default: the cluster's default)\n"
     "  --slurm-shards N        shards (array tasks) per job, or\n"
@@ -124,6 +125,8 @@ int ServeCommand(int argc, char** argv, int first) {
   int_option("slurm-cpus-per-task", 1, 1024, &o.slurm_cpus_per_task);
   int_option("slurm-poll-ms", 100, 3'600'000, &o.slurm_poll_ms);
   o.executor = args->Get("executor", o.executor);
+  // A slurm job waits on the cluster, not on this machine: follow many at once by default.
+  if (o.executor == "slurm" && !args->Has("workers")) o.workers = 16;
   o.slurm_partition = args->Get("slurm-partition");
   o.slurm_work_dir = args->Get("slurm-work-dir");
   o.slurm_time = args->Get("slurm-time");

@@ -219,7 +219,8 @@ int SlurmCommand(int argc, char** argv, int first) {
     return kExitOk;
   }
   if (!slurm::MakeLayoutDirs(layout, &error)) return Fail(error, kExitFailure);
-  for (int k = 0; k < layout.shard_count() + 16; ++k) fs::remove(layout.shard_result(k), ec);  // stale shards
+  for (const auto& entry : fs::directory_iterator(layout.work_dir() / "shards", ec))  // an earlier run's
+    if (entry.path().extension() == ".json") fs::remove(entry.path(), ec);
   fs::remove(output, ec);
   if (!WriteFileAtomic(layout.spec().string(), *spec_text, &error) ||
       !WriteFileAtomic(layout.shard_script().string(), array_script, &error) ||

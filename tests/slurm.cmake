@@ -17,6 +17,6 @@ mcb_add_test(mcb_slurm_cluster_tests
   slurm/slurm_cli_test.cpp
   slurm/slurm_service_test.cpp
   LIBS mcb_server_test_support nlohmann_json::nlohmann_json
-  LABELS e2e slurm
+  LABELS e2e
 )
 add_dependencies(mcb_slurm_cluster_tests mcbench)

@@ -41,6 +41,9 @@ class Executor {
   // Executor-specific live status of a job it runs (null when none), shown under the
   // executor's name in GET /v1/jobs/{id}.
   virtual nlohmann::ordered_json Describe(const std::string& job_id) = 0;
+  // A job cancelled while queued (e.g. resumed after a restart, not yet picked up): stops
+  // whatever of it still runs elsewhere.
+  virtual void CancelQueued(const std::string& job_id) = 0;
 };
 
 }  // namespace mcb::serve

@@ -69,6 +69,7 @@ JobQueue::CancelOutcome JobQueue::Cancel(const std::string& id) {
   if (IsFinished(job->status)) return CancelOutcome::kAlreadyFinished;
   // Queued (or stored as running by a previous process and not yet picked up).
   queue_.erase(std::remove(queue_.begin(), queue_.end(), id), queue_.end());
+  if (options_.executor) options_.executor->CancelQueued(id);
   store_.Finish(id, JobStatus::kCancelled, NowMs(), std::nullopt, "", "");
   Transition(*job, job->status, JobStatus::kCancelled, {{"reason", "cancelled before it ran"}});
   return CancelOutcome::kCancelled;

@@ -11,6 +11,7 @@
 #include "serve/api_routes.h"
 #include "serve/json_codec.h"
 #include "serve/slurm_executor.h"
+#include "slurm/command_runner.h"
 
 namespace mcb::serve {
 namespace {
@@ -48,7 +49,7 @@ Service::Service(const ServeOptions& options, DataRoot data, ScenarioCatalog cat
   }
   q.worker.memory_limit_bytes = options_.job_memory_limit_bytes;
   q.job_timeout = std::chrono::seconds(options_.job_timeout_s);
-  if (options_.executor == "slurm") q.executor = MakeSlurmExecutor();
+  if (options_.executor == "slurm") q.executor = slurm_executor_ = MakeSlurmExecutor();
   queue_ = std::make_unique<JobQueue>(*store_, *writer_, log_, metrics_, planner_, q);
 }
 
@@ -83,11 +84,23 @@ std::shared_ptr<Executor> Service::MakeSlurmExecutor() {
 std::unique_ptr<Service> Service::Create(const ServeOptions& options, DataRoot data,
                                          ScenarioCatalog catalog, std::FILE* log,
                                          std::string* error, FilterRegistry filters) {
+  if (options.executor == "slurm") {  // fail at start, not at the first job
+    const std::vector<std::string> probe = {"sbatch", "--version"};
+    const slurm::CommandOutput r = slurm::RunProgram(probe);
+    if (!r.ok()) {
+      *error = "--executor slurm: " + r.Describe(probe);
+      return nullptr;
+    }
+  }
   auto store = JobStore::Open(options.db_path, error);
   if (!store) return nullptr;
   std::unique_ptr<Service> s(
       new Service(options, std::move(data), std::move(catalog), log, std::move(store),
                   std::move(filters)));
+  if (options.executor == "slurm" && !s->slurm_executor_) {
+    *error = "--executor slurm: cannot open a second connection to " + options.db_path;
+    return nullptr;
+  }
   s->ConfigureServer();
   s->queue_->Start();
   return s;

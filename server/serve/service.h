@@ -72,6 +72,7 @@ class Service {
   std::unique_ptr<JobStore> store_;
   Planner planner_;
   std::unique_ptr<TrialWriter> writer_;
+  std::shared_ptr<Executor> slurm_executor_;  // --executor slurm only
   std::unique_ptr<JobQueue> queue_;
   Router router_;
   httplib::Server server_;

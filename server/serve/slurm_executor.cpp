@@ -68,6 +68,14 @@ nlohmann::ordered_json SlurmExecutor::Describe(const std::string& job_id) {
   return it == live_.end() ? nlohmann::ordered_json() : it->second;
 }
 
+void SlurmExecutor::CancelQueued(const std::string& job_id) {
+  std::vector<std::string> ids;
+  for (const StoredArray& a : store_->Arrays(job_id)) ids.push_back(a.submission.array_id);
+  std::string error;
+  if (!ids.empty() && !slurm::SlurmClient().Cancel(ids, &error))
+    log_.Write("slurm_cancel_error", {{"id", job_id}, {"message", error}});
+}
+
 ExecutionOutcome SlurmExecutor::Merge(const slurm::ShardLayout& layout) {
   std::vector<JobResult> shards;
   std::vector<std::string> names;

@@ -42,6 +42,7 @@ class SlurmExecutor final : public Executor {
   const char* name() const override { return "slurm"; }
   ExecutionOutcome Run(const JobRecord& job, ExecutionControl& control) override;
   nlohmann::ordered_json Describe(const std::string& job_id) override;
+  void CancelQueued(const std::string& job_id) override;  // scancel of its stored arrays
 
   // Shards for a job of `points` x `trials`: options.shards, or the total over
   // trials_per_shard rounded up; within [1, trials] (each shard needs a trial per point).
