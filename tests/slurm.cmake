@@ -3,6 +3,7 @@
 # slurmctld, slurmd on free ports in a temp dir), so they are safe under `ctest -j2` (e2e).
 mcb_add_test(mcb_slurm_unit_tests
   slurm/slurm_parsing_test.cpp
+  slurm/slurm_store_test.cpp
   LIBS mcb_server
 )
 target_include_directories(mcb_slurm_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/server)
