@@ -82,8 +82,10 @@ TEST_F(SlurmCliTest, TaskKilledWithScancelIsResubmittedAndTheResultIsUnchanged) 
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
   const std::string err = Slurp(err_log);
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << Slurp(out_log) << err;
-  EXPECT_NE(err.find("shard 1 (job " + task + ") cancelled without a result; resubmitted as job"),
-            std::string::npos) << err;
+  // A task cancelled while still pending may be forgotten by Slurm at once: "gone".
+  EXPECT_TRUE(std::regex_search(err, std::regex("shard 1 \\(job " + task +
+                                                "\\) (cancelled|gone) without a result; resubmitted as job [0-9]+_1")))
+      << err;
   EXPECT_NE(err.find("(attempt 2 of 3)"), std::string::npos) << err;
   EXPECT_EQ(WithoutTiming(nlohmann::json::parse(Slurp(out))), LocalResult(spec));
 }
