@@ -27,6 +27,8 @@ constexpr const char* kServeUsage =
     "                     [--threads 0] [--max-trials 100000] [--max-points 1000]\n"
     "                     [--max-total-trials 1000000] [--max-threads 256]\n"
     "                     [--job-timeout 0] [--job-memory-limit BYTES] [--plugin-dir DIR]...\n"
+    "                     [--executor local|slurm] [--slurm-partition P]\n"
+    "                     [--slurm-shards N | --slurm-trials-per-shard T] [--slurm-work-dir DIR]\n"
     "  --port 0 picks a free port; --token (or $MCBENCH_TOKEN) requires\n"
     "  \"Authorization: Bearer T\" on /v1/jobs* and /v1/scenarios; --threads 0 uses every core\n"
     "  Each job runs in its own worker process; a worker that crashes fails its job only.\n"
@@ -41,7 +43,18 @@ constexpr const char* kServeUsage =
     "                          (else 408); idle keep-alive connections close after\n"
     "                          --keep-alive-timeout S, and first when a limit is reached\n"
     "  Retention: [--retain-days 30] [--max-jobs 10000] (0: no limit); finished jobs past\n"
-    "             either are purged in the background\n";
+    "             either are purged in the background\n"
+    "  --executor local|slurm  where jobs run: a worker process each (local, the default) or a\n"
+    "                          Slurm job array each (--workers then defaults to 16 jobs at\n"
+    "                          once; sbatch, sacct/scontrol and scancel on PATH; the binary,\n"
+    "                          data root and work directory on a shared filesystem)\n"
+    "  --slurm-partition P     partition of the arrays (default: the cluster's default)\n"
+    "  --slurm-shards N        shards (array tasks) per job, or\n"
+    "  --slurm-trials-per-shard T  about T trials per shard (default 10000; at most 1000 shards)\n"
+    "  --slurm-work-dir DIR    one directory per job: spec, script, shard results, logs\n"
+    "                          (default: slurm/ beside the database)\n"
+    "  --slurm-max-attempts 3  runs of one shard, the first included, before the job fails\n"
+    "  --slurm-cpus-per-task 1 --slurm-time T --slurm-poll-ms 2000\n";
 
 // "512M" -> 536870912. Suffixes K, M, G, T (1024-based, optional trailing B or iB).
 std::optional<std::uint64_t> ParseByteSize(const std::string& text) {
@@ -79,7 +92,10 @@ int ServeCommand(int argc, char** argv, int first) {
                            {"max-points"}, {"max-total-trials"}, {"max-threads"},
                            {"job-timeout"}, {"job-memory-limit"}, {kPluginDirOption},
                            {"request-timeout"}, {"keep-alive-timeout"}, {"max-connections"},
-                           {"max-connections-per-client"}, {"retain-days"}, {"max-jobs"}},
+                           {"max-connections-per-client"}, {"retain-days"}, {"max-jobs"},
+                           {"executor"}, {"slurm-partition"}, {"slurm-shards"},
+                           {"slurm-trials-per-shard"}, {"slurm-work-dir"}, {"slurm-max-attempts"},
+                           {"slurm-cpus-per-task"}, {"slurm-time"}, {"slurm-poll-ms"}},
                           &error);
   if (!args || !args->positionals().empty()) {
     std::fprintf(stderr, "mcbench serve: %s\n%s", args ? "takes no positional arguments" : error.c_str(),
@@ -112,6 +128,32 @@ int ServeCommand(int argc, char** argv, int first) {
   int_option("max-total-trials", 1, 1'000'000'000, &o.limits.max_total_trials);
   int_option("max-threads", 1, 1024, &o.limits.max_threads);
   int_option("job-timeout", 0, 365LL * 24 * 3600, &o.job_timeout_s);
+  int_option("slurm-shards", 1, 1000, &o.slurm_shards);
+  int_option("slurm-trials-per-shard", 1, 1'000'000'000, &o.slurm_trials_per_shard);
+  int_option("slurm-max-attempts", 1, 100, &o.slurm_max_attempts);
+  int_option("slurm-cpus-per-task", 1, 1024, &o.slurm_cpus_per_task);
+  int_option("slurm-poll-ms", 100, 3'600'000, &o.slurm_poll_ms);
+  o.executor = args->Get("executor", o.executor);
+  // A slurm job waits on the cluster, not on this machine: follow many at once by default.
+  if (o.executor == "slurm" && !args->Has("workers")) o.workers = 16;
+  o.slurm_partition = args->Get("slurm-partition");
+  o.slurm_work_dir = args->Get("slurm-work-dir");
+  o.slurm_time = args->Get("slurm-time");
+  if (ok && o.executor != "local" && o.executor != "slurm") {
+    ok = false;
+    error = "option --executor expects local or slurm, got \"" + o.executor + "\"";
+  }
+  if (ok && args->Has("slurm-shards") && args->Has("slurm-trials-per-shard")) {
+    ok = false;
+    error = "options --slurm-shards and --slurm-trials-per-shard exclude each other; give one";
+  }
+  for (const char* name : {"slurm-partition", "slurm-shards", "slurm-trials-per-shard", "slurm-work-dir",
+                           "slurm-max-attempts", "slurm-cpus-per-task", "slurm-time", "slurm-poll-ms"}) {
+    if (ok && args->Has(name) && o.executor != "slurm") {
+      ok = false;
+      error = std::string("option --") + name + " needs --executor slurm";
+    }
+  }
   o.limits.max_spec_bytes = o.max_body_bytes;
   std::int64_t request_timeout_s = o.request_timeout_ms / 1000;
   std::int64_t keep_alive_timeout_s = o.keep_alive_timeout_ms / 1000;

@@ -80,6 +80,7 @@ JobQueue::CancelOutcome JobQueue::Cancel(const std::string& id) {
     return CancelOutcome::kStoreError;
   }
   queue_.erase(std::remove(queue_.begin(), queue_.end(), id), queue_.end());
+  if (options_.executor) options_.executor->CancelQueued(id);
   Transition(*job, job->status, JobStatus::kCancelled, {{"reason", "cancelled before it ran"}});
   return CancelOutcome::kCancelled;
 }
@@ -113,7 +114,9 @@ std::optional<LiveProgress> JobQueue::Live(const std::string& id) {
   std::lock_guard lock(mutex_);
   auto it = running_.find(id);
   if (it == running_.end()) return std::nullopt;
-  return Snapshot(*it->second);
+  LiveProgress p = Snapshot(*it->second);
+  if (options_.executor) p.executor_detail = options_.executor->Describe(id);
+  return p;
 }
 
 std::size_t JobQueue::QueueLength() {
@@ -268,6 +271,7 @@ bool JobQueue::StoreWrite(const std::string& id, Running& state, const std::stri
 void JobQueue::RunOne(const std::string& id, Running& state) {
   auto job = store_.Get(id);
   if (!job || IsFinished(job->status)) return;
+  if (options_.executor) return RunWithExecutor(std::move(*job), state);
   auto finish = [&](JobStatus to, const std::optional<std::string>& error,
                     std::optional<std::pair<std::string, std::string>> result) {
     if (!result) result = std::pair{std::string(), std::string()};
@@ -355,6 +359,33 @@ void JobQueue::RunOne(const std::string& id, Running& state) {
   // A partial result nobody here asked for (the worker got SIGTERM from elsewhere).
   finish(JobStatus::kCancelled, std::nullopt,
          std::pair{std::move(*report.result_json), std::move(*report.trials_csv)});
+}
+
+void JobQueue::RunWithExecutor(JobRecord job, Running& state) {
+  state.total = static_cast<std::uint64_t>(std::max<std::int64_t>(0, job.trials_total));
+  state.done = static_cast<std::uint64_t>(std::max<std::int64_t>(0, job.trials_done));
+  state.done_at_start = state.done;
+  const std::int64_t started_ms = NowMs();
+  if (!StoreWrite(job.id, state, "mark_running", [&](std::string* db_error) {
+        return store_.MarkRunning(job.id, started_ms, db_error);
+      }))
+    return;
+  Transition(job, job.status, JobStatus::kRunning, {{"executor", options_.executor->name()}});
+  const JobStatus from = JobStatus::kRunning;
+  ExecutionControl control{state.cancel, state.user_cancel, state.done};
+  ExecutionOutcome o = options_.executor->Run(job, control);
+  if (o.kind == ExecutionOutcome::Kind::kCheckpoint) {
+    log_.Write("job", {{"id", job.id}, {"checkpoint", true}, {"trials_done", state.done.load()}});
+    return;
+  }
+  const JobStatus to = o.kind == ExecutionOutcome::Kind::kSucceeded ? JobStatus::kSucceeded
+                       : o.kind == ExecutionOutcome::Kind::kCancelled ? JobStatus::kCancelled
+                                                                      : JobStatus::kFailed;
+  if (o.kind == ExecutionOutcome::Kind::kSucceeded) metrics_.AddTrials(state.total - std::min(state.total, state.done_at_start));
+  if (!o.result) o.result = std::pair{std::string(), std::string()};
+XX, state.done.load()}, {"executor", options_.executor->name()}};
+  if (o.error) extra["error"] = *o.error;
+  Transition(job, from, to, extra);
 }
 
 }  // namespace mcb::serve

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "serve/event_log.h"
+#include "serve/executor.h"
 #include "serve/job_store.h"
 #include "serve/metrics.h"
 #include "serve/planner.h"
@@ -46,6 +47,8 @@ struct QueueOptions {
   // memory limit); job_id and threads are filled in per job.
   WorkerLaunch worker;
   std::chrono::seconds job_timeout{0};  // per run of a job; 0: none
+  // Runs the jobs instead of local worker processes (e.g. on Slurm); null: the local ones.
+  std::shared_ptr<Executor> executor;
 };
 
 // SIGTERM to SIGKILL: for a cancel, and for a shutdown (which lets the worker write its trials).
@@ -60,6 +63,7 @@ struct LiveProgress {
   bool cancel_requested = false;
   std::int64_t worker_pid = 0;     // the job's worker process; 0 before it starts
   std::optional<std::string> store_error;  // a transition the store refused, being retried
+  nlohmann::ordered_json executor_detail;  // Executor::Describe (null for the local executor)
 };
 
 class JobQueue {
@@ -110,6 +114,8 @@ class JobQueue {
                   const std::function<bool(std::string*)>& write);
   void WorkerLoop();
   void RunOne(const std::string& id, Running& state);
+  // RunOne for QueueOptions::executor.
+  void RunWithExecutor(JobRecord job, Running& state);
   // Follows the worker until it exits: progress, cancel/shutdown signals, the timeout.
   void Supervise(WorkerProcess& worker, JobRecord& job, Running& state, bool* timed_out);
   // A result of the trials stored so far (no trial runs), for a job stopped without one.

@@ -6,7 +6,9 @@
 //            "eta_s"}, "created_at", "started_at", "finished_at" (ISO 8601 UTC or null),
 //            "error" (text or null), "cancel_requested", "worker_pid", "store_error" (a
 //            transition the store refused and that is being retried, or null),
-//            "links": {"self", "result", "cancel"}}
+//            "executor" ("local" | "slurm"), "links": {"self", "result", "cancel"}, and while
+//            a slurm job runs "slurm": {"shard_count", "work_dir", "arrays", "max_attempts",
+//            "shards": [{"index", "slurm_job", "state", "attempts", "trials"}]}}
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>

@@ -38,6 +38,17 @@ struct ServeOptions {
   std::int64_t retain_days = 30;
   std::int64_t max_jobs = 10'000;
   std::int64_t retention_interval_ms = 60'000;  // how often the purge runs
+  // --executor: "local" (a worker process per job) or "slurm" (a job array per job; the
+  // slurm_* fields, serve/slurm_executor.h).
+  std::string executor = "local";
+  std::string slurm_partition;
+  int slurm_shards = 0;                      // 0: from slurm_trials_per_shard
+  std::int64_t slurm_trials_per_shard = 10'000;
+  std::string slurm_work_dir;                // "": slurm/ beside the database
+  int slurm_max_attempts = 3;
+  int slurm_poll_ms = 2000;
+  int slurm_cpus_per_task = 1;
+  std::string slurm_time;
 
   static JobLimits DefaultServeLimits() {
     JobLimits l;

@@ -64,6 +64,8 @@ class Service {
   Service(const ServeOptions& options, DataRoot data, ScenarioCatalog catalog, std::FILE* log,
           std::unique_ptr<StoreLock> lock, std::unique_ptr<JobStore> store, FilterRegistry filters);
   void ConfigureServer();
+  // The executor of --executor slurm (its own connection to the store).
+  std::shared_ptr<Executor> MakeSlurmExecutor();
   void LogRequest(const httplib::Request& req, const httplib::Response& res);
 
   std::unique_ptr<StoreLock> lock_;  // first: released last
@@ -76,6 +78,7 @@ class Service {
   std::unique_ptr<JobStore> store_;
   Planner planner_;
   std::unique_ptr<TrialWriter> writer_;
+  std::shared_ptr<Executor> slurm_executor_;  // --executor slurm only
   std::unique_ptr<JobQueue> queue_;
   std::unique_ptr<Retention> retention_;
   Router router_;
