@@ -383,7 +383,14 @@ void JobQueue::RunWithExecutor(JobRecord job, Running& state) {
                                                                       : JobStatus::kFailed;
   if (o.kind == ExecutionOutcome::Kind::kSucceeded) metrics_.AddTrials(state.total - std::min(state.total, state.done_at_start));
   if (!o.result) o.result = std::pair{std::string(), std::string()};
-XX, state.done.load()}, {"executor", options_.executor->name()}};
+  const std::int64_t now_ms = NowMs();
+  if (!StoreWrite(job.id, state, "finish", [&](std::string* db_error) {
+        return store_.Finish(job.id, to, now_ms, o.error, o.result->first, o.result->second, db_error);
+      })) {
+    log_.Write("job", {{"id", job.id}, {"checkpoint", true}, {"trials_done", state.done.load()}});
+    return;
+  }
+  nlohmann::ordered_json extra = {{"trials_done", state.done.load()}, {"executor", options_.executor->name()}};
   if (o.error) extra["error"] = *o.error;
   Transition(job, from, to, extra);
 }
