@@ -11,4 +11,9 @@ target_sources(mcb_planar PRIVATE
   src/robots/planar/planar_simulator.cpp
   src/robots/planar/planar_sources.cpp
   src/robots/planar/planar_source_builder.cpp
+  src/robots/planar/mrclam_reader.cpp
+  src/robots/planar/mrclam_run.cpp
+  src/robots/planar/mrclam_noise_fit.cpp
+  src/robots/planar/mrclam_simulator.cpp
+  src/robots/planar/mrclam_source_builder.cpp
 )

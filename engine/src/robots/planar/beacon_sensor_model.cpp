@@ -102,14 +102,20 @@ SightingCounts WeighSightings(const BeaconSensorParams& prm, const BeaconMap& ma
       ++counts.rejected;
       continue;
     }
-    const double g = prm.SigmaGrowth(r_obs);
+    const double g = prm.SigmaGrowth(r_obs), gb = prm.BearingGrowth(r_obs);
     terms.inv_var_r = 1.0 / (prm.range_sigma_m * prm.range_sigma_m * g * g);
-    terms.kappa_b = 1.0 / (prm.bearing_sigma_rad * prm.bearing_sigma_rad * g * g);
+    terms.kappa_b = 1.0 / (prm.bearing_sigma_rad * prm.bearing_sigma_rad * gb * gb);
     terms.kappa_t =
         prm.use_orientation ? 1.0 / (prm.heading_sigma_rad * prm.heading_sigma_rad * g * g) : 0.0;
-    terms.range_m = r_obs;
+    terms.range_m = r_obs - prm.range_bias_m;
     terms.ux = z.x_m / r_obs;  // observed direction as a unit vector in the camera frame
     terms.uy = z.y_m / r_obs;
+    if (prm.bearing_bias_rad != 0.0) {  // rotate the observed direction by -bias
+      const double cb = std::cos(prm.bearing_bias_rad), sb = std::sin(prm.bearing_bias_rad);
+      const double ux = terms.ux, uy = terms.uy;
+      terms.ux = cb * ux + sb * uy;
+      terms.uy = -sb * ux + cb * uy;
+    }
     const double d = z.heading_rad - b->pose.heading_rad;
     terms.cos_d = std::cos(d);
     terms.sin_d = std::sin(d);

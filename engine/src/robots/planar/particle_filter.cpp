@@ -168,10 +168,14 @@ bool PlanarParticleFilter::Predict(const PlanarStep& prev, const PlanarStep& cur
   const OdometryIncrement inc = DecomposeOdometry(prev.odom, cur.odom);
   const double dt_s = std::max(0.0, cur.time_s - prev.time_s);
   const MotionModelParams& m = params_.motion;
-  bool use_odometry = m.type == MotionModelType::kOdometry;
-  if (m.type == MotionModelType::kCombined)
+  const bool velocity_odometry = std::isfinite(prev.odom_v_mps);
+  bool use_odometry = m.type == MotionModelType::kOdometry || velocity_odometry;
+  if (m.type == MotionModelType::kCombined && !velocity_odometry)
     use_odometry = OdometryAgreesWithCommands(inc, prev.v_cmd_mps, prev.w_cmd_radps, dt_s, m);
-  if (use_odometry) {
+  if (velocity_odometry) {
+    SampleVelocityOdometryMotion(prev.odom_v_mps, prev.odom_w_radps, dt_s, m.rate, particles_,
+                                 motion_scratch_, rng);
+  } else if (use_odometry) {
     SampleOdometryMotion(inc, m.odometry, particles_, motion_scratch_, rng);
   } else {
     SampleVelocityMotion(prev.v_cmd_mps, prev.w_cmd_radps, dt_s, m.velocity, particles_,

@@ -46,8 +46,30 @@ void PlanarEkf::Init(const Pose2& pose) {
 }
 
 bool PlanarEkf::Predict(const PlanarStep& prev, const PlanarStep& cur) {
-  OdometryIncrement inc = DecomposeOdometry(prev.odom, cur.odom);
   const double dt_s = std::max(0.0, cur.time_s - prev.time_s);
+  if (std::isfinite(prev.odom_v_mps)) {
+    // Velocity odometry (planar_motion_model.h, VelocityOdometryNoise): u = (d, turn) with
+    // x += d cos(h + turn / 2), y += d sin(h + turn / 2), h += turn; G = dg/dx, V = dg/du.
+    const VelocityOdometryNoise& q = params_.motion.rate;
+    const double d = q.v_scale * prev.odom_v_mps * dt_s, turn = q.w_scale * prev.odom_w_radps * dt_s;
+    const double sd_d = q.DisplacementSigma(prev.odom_v_mps, dt_s);
+    const double sd_turn = q.TurnSigma(prev.odom_w_radps, dt_s);
+    const double hm = x_[2] + 0.5 * turn, c = std::cos(hm), s = std::sin(hm);
+    Eigen::Matrix3d G = Eigen::Matrix3d::Identity();
+    G(0, 2) = -d * s;
+    G(1, 2) = d * c;
+    Eigen::Matrix<double, 3, 2> V;
+    V << c, -0.5 * d * s,  //
+        s, 0.5 * d * c,    //
+        0.0, 1.0;
+    const Eigen::Vector2d M(sd_d * sd_d, sd_turn * sd_turn);
+    x_[0] += d * c;
+    x_[1] += d * s;
+    x_[2] = WrapAngle(x_[2] + turn);
+    P_ = G * P_ * G.transpose() + V * M.asDiagonal() * V.transpose();
+    return true;
+  }
+  OdometryIncrement inc = DecomposeOdometry(prev.odom, cur.odom);
   const MotionModelParams& m = params_.motion;
   const OdometryNoise& on = m.odometry;
   bool use_odometry = m.type == MotionModelType::kOdometry ||
@@ -106,8 +128,9 @@ EkfUpdateReport PlanarEkf::Update(const BeaconSighting* sightings, int count) {
     const double dx = b->pose.x_m - pcx, dy = b->pose.y_m - pcy;
     const double q = dx * dx + dy * dy, r = std::sqrt(q);
     Eigen::Vector3d nu;
-    nu[0] = r_obs - r;
-    nu[1] = AngleDiff(std::atan2(z.y_m, z.x_m), std::atan2(dy, dx) - th - camera_in_base_.heading_rad);
+    nu[0] = r_obs - sp.range_bias_m - r;
+    nu[1] = AngleDiff(std::atan2(z.y_m, z.x_m) - sp.bearing_bias_rad,
+                      std::atan2(dy, dx) - th - camera_in_base_.heading_rad);
     nu[2] = AngleDiff(z.heading_rad, b->pose.heading_rad - th - camera_in_base_.heading_rad);
     // J_z_x: range and bearing of d = b - p_c (Thrun Eq. 7.14) through the camera offset.
     Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
@@ -118,9 +141,9 @@ EkfUpdateReport PlanarEkf::Update(const BeaconSighting* sightings, int count) {
     H(1, 1) = -dx / q;
     H(1, 2) = (dy * dpcx_dth - dx * dpcy_dth) / q - 1.0;
     H(2, 2) = -1.0;
-    const double g = sp.SigmaGrowth(r_obs);
+    const double g = sp.SigmaGrowth(r_obs), gb = sp.BearingGrowth(r_obs);
     const Eigen::Vector3d R(sp.range_sigma_m * sp.range_sigma_m * g * g,
-                            sp.bearing_sigma_rad * sp.bearing_sigma_rad * g * g,
+                            sp.bearing_sigma_rad * sp.bearing_sigma_rad * gb * gb,
                             sp.heading_sigma_rad * sp.heading_sigma_rad * g * g);
     double nis = 0.0;
     const bool accepted = dim == 3 ? Correct<3>(H, nu, R, params_.gate_nis, &x_, &P_, &nis)

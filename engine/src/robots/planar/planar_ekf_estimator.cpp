@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 
+#include "mcb/robots/planar/mrclam_noise_fit.h"
 #include "robots/planar/raw_planar_input.h"
 
 namespace mcb {
@@ -49,7 +50,13 @@ PlanarEstimatorFactory MakePlanarEkfFactory(const PlanarEkfParams& params) {
   return [params](const PlanarScenarioInfo& info,
                   const EstimatorStreams&) -> MadeEstimator<PlanarEstimator> {
     if (info.beacons == nullptr) return {nullptr, "the planar EKF needs the beacon map"};
-    return {std::make_unique<PlanarEkfEstimator>(params, info), ""};
+    PlanarEkfParams p = params;
+    if (p.fitted_noise && info.fitted_noise != nullptr)
+      ApplyMrclamNoiseFit(*info.fitted_noise, &p.sensor, &p.motion);
+    if (p.sensor.use_orientation && info.sightings == SightingKind::kRangeBearing)
+      return {nullptr, "use_orientation needs full-pose sightings; this source gives range and "
+                       "bearing only"};
+    return {std::make_unique<PlanarEkfEstimator>(p, info), ""};
   };
 }
 

@@ -165,4 +165,18 @@ void SampleVelocityMotion(double v, double w, double dt_s, const VelocityNoise& 
   MoveParticles({0.0, 1.0, 0.0, 1.0, 0.0, 1.0}, s.heading1, s.n1, s.n3, p, s);
 }
 
+void SampleVelocityOdometryMotion(double v, double w, double dt_s,
+                                  const VelocityOdometryNoise& noise, PlanarParticles& p,
+                                  MotionScratch& s, Rng& rng) {
+  const Eigen::Index n = p.size();
+  s.Resize(n);
+  const double d = noise.v_scale * v * dt_s, turn = noise.w_scale * w * dt_s;
+  const double sd_d = noise.DisplacementSigma(v, dt_s), sd_turn = noise.TurnSigma(w, dt_s);
+  FillStandardNormal(rng, s.n1.data(), static_cast<std::size_t>(n));  // turn
+  FillStandardNormal(rng, s.n2.data(), static_cast<std::size_t>(n));  // displacement
+  // Half the (noisy) turn before the move and half after: the same normal for both halves.
+  MoveParticles({0.5 * turn, 0.5 * sd_turn, d, sd_d, 0.5 * turn, 0.5 * sd_turn}, s.n1, s.n2, s.n1,
+                p, s);
+}
+
 }  // namespace mcb

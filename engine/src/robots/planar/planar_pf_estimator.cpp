@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 
+#include "mcb/robots/planar/mrclam_noise_fit.h"
 #include "robots/planar/raw_planar_input.h"
 
 namespace mcb {
@@ -58,7 +59,13 @@ PlanarEstimatorFactory MakeParticleFilterFactory(const ParticleFilterParams& par
                   const EstimatorStreams& streams) -> MadeEstimator<PlanarEstimator> {
     if (info.beacons == nullptr || streams.filter == nullptr || streams.init == nullptr)
       return {nullptr, "the particle filter needs the beacon map and both random streams"};
-    return {std::make_unique<ParticleFilterEstimator>(params, info, streams), ""};
+    ParticleFilterParams p = params;
+    if (p.fitted_noise && info.fitted_noise != nullptr)
+      ApplyMrclamNoiseFit(*info.fitted_noise, &p.sensor, &p.motion);
+    if (p.sensor.use_orientation && info.sightings == SightingKind::kRangeBearing)
+      return {nullptr, "use_orientation needs full-pose sightings; this source gives range and "
+                       "bearing only"};
+    return {std::make_unique<ParticleFilterEstimator>(p, info, streams), ""};
   };
 }
 

@@ -69,6 +69,14 @@ void AddMotion(BoundTable<P>& t, std::function<MotionModelParams&(P&)> m, bool a
            "combined model: odometry/command translation disagreement gate per step");
   t.Double("motion_gate_rad", [m](P& p) -> double& { return m(p).gate_rot_rad; }, 0, 10, "rad",
            "combined model: rotation disagreement gate per step");
+  t.Double("odometry_v_scale", [m](P& p) -> double& { return m(p).rate.v_scale; }, 0, 10, "",
+           "velocity odometry (MRCLAM): factor on the measured forward speed");
+  t.Double("odometry_w_scale", [m](P& p) -> double& { return m(p).rate.w_scale; }, 0, 10, "",
+           "velocity odometry: factor on the measured turn rate");
+  t.Double("odometry_q_v", [m](P& p) -> double& { return m(p).rate.q_v_m2ps; }, 0, 10, "m^2/s",
+           "velocity odometry: forward displacement noise per unit time");
+  t.Double("odometry_q_w", [m](P& p) -> double& { return m(p).rate.q_w_rad2ps; }, 0, 10,
+           "rad^2/s", "velocity odometry: turn noise per unit time");
 }
 
 template <class P>
@@ -87,6 +95,12 @@ void AddSensor(BoundTable<P>& t, std::function<BeaconSensorParams&(P&)> s, bool 
            "m", "range below which sigma stops shrinking");
   t.Double("max_range_m", [s](P& p) -> double& { return s(p).max_range_m; }, 0, 1000, "m",
            "sightings farther away are rejected");
+  t.Bool("bearing_grows_with_range", [s](P& p) -> bool& { return s(p).bearing_grows_with_range; },
+         "the bearing sigma grows with range too (false: constant)");
+  t.Double("range_bias_m", [s](P& p) -> double& { return s(p).range_bias_m; }, -10, 10, "m",
+           "subtracted from every measured range");
+  t.Double("bearing_bias_rad", [s](P& p) -> double& { return s(p).bearing_bias_rad; }, -1, 1,
+           "rad", "subtracted from every measured bearing");
   if (!particle) return;
   t.Double("loglik_floor", [s](P& p) -> double& { return s(p).loglik_floor; }, -1e6, 0, "",
            "robust floor of each sighting's log-likelihood");
@@ -111,6 +125,9 @@ BoundTable<ParticleFilterParams> ParticleTable() {
            "global init without a map: margin around the beacons");
   AddMotion<P>(t, [](P& p) -> MotionModelParams& { return p.motion; }, true);
   AddSensor<P>(t, [](P& p) -> BeaconSensorParams& { return p.sensor; }, true);
+  t.Bool("fitted_noise", [](P& p) -> bool& { return p.fitted_noise; },
+         "on a source that fits its noise (MRCLAM): sensor sigmas and biases, loglik_floor and "
+         "the velocity odometry's fields from the fit (held out: the other robots by default)");
   t.Enum<ResamplingScheme>("resampling", [](P& p) -> ResamplingScheme& { return p.resampling; },
                            {{"multinomial", ResamplingScheme::kMultinomial},
                             {"stratified", ResamplingScheme::kStratified},
@@ -165,6 +182,9 @@ BoundTable<PlanarEkfParams> EkfTable() {
   AddSensor<P>(t, [](P& p) -> BeaconSensorParams& { return p.sensor; }, false);
   t.Double("gate_nis", [](P& p) -> double& { return p.gate_nis; }, 0, 1e9, "",
            "chi-square gate per sighting (2 dof: 13.8 is 99.9%)");
+  t.Bool("fitted_noise", [](P& p) -> bool& { return p.fitted_noise; },
+         "on a source that fits its noise (MRCLAM): sensor sigmas and biases and the velocity "
+         "odometry's fields from the fit");
   t.Fixed("init.type", "pose", "around the first reference pose (the only init)");
   t.DoubleArray<3>("init.sigma", [](P& p) -> std::array<double, 3>& { return p.init_sigma; }, 0,
                    100, "m, m, rad", "initial belief sigma (x, y, heading)");

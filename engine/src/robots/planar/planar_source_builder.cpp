@@ -1,5 +1,7 @@
 // {"robot": "planar", "source": {...}, "events": [...]} -> PlanarSource. Field list and defaults:
 // see the report in issue 3 and the comments below; every key is validated with FieldReader.
+// "format": "enmt482" (default: run/path + beacons, below) or "mrclam" (dataset + subject:
+// mrclam_source_builder.h).
 #include "robots/planar/planar_source_builder.h"
 
 #include <cmath>
@@ -14,6 +16,7 @@
 #include "mcb/robots/planar/camera_offset.h"
 #include "mcb/robots/planar/grid_alignment.h"
 #include "mcb/robots/planar/planar_noise_fit.h"
+#include "robots/planar/mrclam_source_builder.h"
 #include "robots/planar/planar_sources.h"
 #include "core/field_reader.h"
 
@@ -153,6 +156,7 @@ Expected<std::shared_ptr<const PlanarSource>> BuildPlanarSource(const nlohmann::
   r.Accept("events");
   if (!r.failed() && r.Raw("source") == nullptr) r.Fail("source", "required field is missing");
   if (auto err = r.Finish()) return *err;
+  if (IsMrclamScenario(scenario)) return BuildMrclamSource(scenario, ctx);
 
   enum class Type { kRecorded, kSimulated };
   Type type = Type::kRecorded;
@@ -163,6 +167,10 @@ Expected<std::shared_ptr<const PlanarSource>> BuildPlanarSource(const nlohmann::
   FieldReader s(*r.Raw("source"), "/scenario/source");
   s.Enum("type", &type, {{"recorded", Type::kRecorded}, {"simulated", Type::kSimulated}},
          /*required=*/true);
+  std::string format = "enmt482";
+  s.String("format", &format);
+  if (!s.failed() && format != "enmt482")
+    s.Fail("format", "unknown format \"" + format + "\"; expected \"enmt482\" or \"mrclam\"");
   const std::string run_key = type == Type::kRecorded ? "run" : "path";
   s.String(run_key, &run_rel, /*required=*/true);
   s.String("beacons", &beacons_rel, /*required=*/true);

@@ -4,6 +4,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -78,6 +79,12 @@ class PlanarTrialRunner final : public TrialRunner {
     info.grid = source_->grid();
     info.free_space = &free_space_;
     info.init_pose = FirstPose(*run);
+    info.odometry = run->odometry_kind;
+    info.sightings = run->sighting_kind;
+    info.fitted_noise = source_->fitted_noise();
+    const bool range_bearing = run->sighting_kind == SightingKind::kRangeBearing;
+    const bool velocity = run->odometry_kind == OdometryKind::kVelocity;
+    constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
     const EstimatorStreams streams{&rng, &init_rng, ctx.trial};
     MadeEstimator<PlanarEstimator> made = factory_(info, streams);
     if (made.estimator == nullptr)
@@ -93,8 +100,13 @@ class PlanarTrialRunner final : public TrialRunner {
       sightings.resize(step.sighting_count);
       for (std::uint32_t j = 0; j < step.sighting_count; ++j) {
         const BeaconSighting& z = raw[j];
-        sightings[j] = {z.id, SightingKind::kPose, z.x_m, z.y_m, z.heading_rad,
-                        SightingRange(z), std::atan2(z.y_m, z.x_m)};
+        if (range_bearing) {
+          sightings[j] = {z.id, SightingKind::kRangeBearing, kNaN, kNaN, kNaN, SightingRange(z),
+                          std::atan2(z.y_m, z.x_m)};
+        } else {
+          sightings[j] = {z.id, SightingKind::kPose, z.x_m, z.y_m, z.heading_rad,
+                          SightingRange(z), std::atan2(z.y_m, z.x_m)};
+        }
       }
       PlanarStepInput in;
       in.index = k;
@@ -102,8 +114,12 @@ class PlanarTrialRunner final : public TrialRunner {
       in.dt_s = k == 0 ? 0.0 : step.time_s - run->steps[k - 1].time_s;
       in.v_cmd_mps = step.v_cmd_mps;
       in.w_cmd_radps = step.w_cmd_radps;
-      in.odometry = OdometryKind::kPose;
-      in.odom = step.odom;
+      in.odometry = run->odometry_kind;
+      in.odom = step.odom;  // velocity odometry: the velocities integrated (a convenience)
+      if (velocity) {
+        in.odom_v_mps = step.odom_v_mps;
+        in.odom_w_radps = step.odom_w_radps;
+      }
       in.sightings = sightings.data();
       in.sighting_count = step.sighting_count;
       in.raw_step = &step;

@@ -35,6 +35,17 @@ struct BeaconSensorParams {
   double loglik_floor = -12.5;      // per sighting; <= 0
   double max_range_m = 8.0;         // sightings farther than this are rejected (gate)
   SightingWeighting weighting = SightingWeighting::kAll;
+  // Calibration biases taken out of every sighting before weighing (fitted on MRCLAM: range
+  // measured - predicted, bearing likewise): r_used = r_obs - range_bias_m, b_used = b_obs -
+  // bearing_bias_rad.
+  double range_bias_m = 0.0;
+  double bearing_bias_rad = 0.0;
+  bool bearing_grows_with_range = true;  // false: bearing_sigma_rad at every range
+
+  // g(r_obs) for the bearing sigma.
+  double BearingGrowth(double r_obs) const {
+    return bearing_grows_with_range ? SigmaGrowth(r_obs) : 1.0;
+  }
 
   // g(r_obs): the factor on every sigma at observed range r_obs (see above).
   double SigmaGrowth(double r_obs) const {

@@ -40,6 +40,9 @@ struct ParticleFilterParams {
   RecoveryParams recovery;
   KldParams adaptive;
   InitParams init;
+  // On a source that fitted its noise (MRCLAM): use the fit for the sensor and velocity-odometry
+  // fields (ApplyMrclamNoiseFit, mrclam_noise_fit.h); false: the fields as given.
+  bool fitted_noise = true;
 };
 
 // Where uniform poses come from (global init, uniform injection): the free cells of the grid
@@ -72,7 +75,8 @@ class PlanarParticleFilter {
 
   void InitAroundPose(const Pose2& pose, Rng& rng);
   void InitGlobal(Rng& rng);
-  // Moves the particles from step `prev` to step `cur` (odometry and/or commands of prev).
+  // Moves the particles from step `prev` to step `cur` (odometry and/or commands of prev; the
+  // velocity-odometry model when prev has velocities, planar_motion_model.h).
   // Returns true when the odometry was used (false: velocity model this step).
   bool Predict(const PlanarStep& prev, const PlanarStep& cur, Rng& rng);
   // Ends by fixing the spread-recovery anchor (the mean of the updated set, when spread

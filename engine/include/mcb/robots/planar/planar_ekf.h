@@ -1,7 +1,8 @@
 #pragma once
 // EKF localisation of the planar robot with known beacon identities (Thrun, Burgard & Fox,
 // Probabilistic Robotics, Table 7.2, with the odometry motion model of Table 5.6 linearised in
-// place of the velocity model). State (x_m, y_m, heading_rad) in the map frame, covariance P.
+// place of the velocity model; on velocity odometry (MRCLAM) the per-unit-time model of
+// planar_motion_model.h). State (x_m, y_m, heading_rad) in the map frame, covariance P.
 // Each sighting is a range-bearing measurement of a mapped beacon through the camera offset
 // (optionally with the beacon's measured orientation), noise growing with range as in the
 // particle filter's sensor model; a sighting whose NIS exceeds the gate is rejected.
@@ -19,6 +20,7 @@ struct PlanarEkfParams {
   BeaconSensorParams sensor;     // sigmas, growth, max range, use_orientation (floor unused)
   double gate_nis = 13.8;        // chi-square gate on each sighting (2 dof: 99.9%)
   std::array<double, 3> init_sigma{0.1, 0.1, 0.05};
+  bool fitted_noise = true;  // as ParticleFilterParams::fitted_noise
 };
 
 struct EkfUpdateReport {

@@ -23,9 +23,9 @@ namespace mcb {
 
 class OccupancyGrid;  // robots/planar/occupancy_grid.h
 struct FreeSpace;     // robots/planar/particle_filter.h
+struct MrclamNoiseFit;  // robots/planar/mrclam_noise_fit.h
 
-enum class OdometryKind { kPose, kVelocity };
-enum class SightingKind { kPose, kRangeBearing };
+// OdometryKind, SightingKind: planar_types.h.
 
 // One sighting as an estimator sees it. kPose: the beacon's pose in the camera frame (x_m,
 // y_m, heading_rad) and the range/bearing derived from it; kRangeBearing: range and bearing
@@ -63,6 +63,12 @@ struct PlanarScenarioInfo {
   const FreeSpace* free_space = nullptr; // where a global initialisation may put particles
   Pose2 init_pose;                       // the prior: the first step's reference pose...
   std::array<double, 3> init_sigma{0.1, 0.1, 0.05};  // ...and its sigmas (m, m, rad)
+  // What the run's steps carry (the same on every step).
+  OdometryKind odometry = OdometryKind::kPose;
+  SightingKind sightings = SightingKind::kPose;
+  // The noise the source fitted from its recording (MRCLAM), or null; built-in filters use it
+  // when their fitted_noise field is true.
+  const MrclamNoiseFit* fitted_noise = nullptr;
 };
 
 class PlanarEstimator {

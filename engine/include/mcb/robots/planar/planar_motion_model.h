@@ -10,6 +10,7 @@
 // Frames: odometry poses in any one fixed frame (the increment is frame invariant); particles in
 // the map frame. Units: m, rad, s. All noise comes from the Rng& passed in.
 #include <Eigen/Core>
+#include <cmath>
 
 #include "mcb/core/random.h"
 #include "mcb/robots/planar/planar_particles.h"
@@ -46,8 +47,24 @@ struct VelocityNoise {
   double v_floor_mps = 0.01, w_floor_radps = 0.01;
 };
 
+// Velocity odometry (MRCLAM: measured forward and angular speed held over dt), noise per unit
+// time, not per step (so the result does not depend on the odometry rate): over dt the forward
+// displacement is v_scale v dt + N(0, q_v dt) and the turn w_scale w dt + N(0, q_w dt),
+// independent; the move is along heading + turn / 2. The scales take out a calibration bias of
+// the wheel odometry (fitted: mrclam_noise_fit.h).
+struct VelocityOdometryNoise {
+  double v_scale = 1.0, w_scale = 1.0;
+  double q_v_m2ps = 1e-4;     // m^2/s
+  double q_w_rad2ps = 1e-3;   // rad^2/s
+  // Standard deviations of the displacement and the turn over dt_s.
+  double DisplacementSigma(double /*v*/, double dt_s) const { return std::sqrt(q_v_m2ps * dt_s); }
+  double TurnSigma(double /*w*/, double dt_s) const { return std::sqrt(q_w_rad2ps * dt_s); }
+};
+
 struct MotionModelParams {
-  MotionModelType type = MotionModelType::kCombined;
+  MotionModelType type = MotionModelType::kCombined;  // for pose odometry; velocity odometry
+                                                      // always uses `rate` below
+  VelocityOdometryNoise rate;
   OdometryNoise odometry;
   VelocityNoise velocity;
   // Combined model: a step whose odometry translation differs from |v_cmd| dt by more than
@@ -76,6 +93,11 @@ void SampleOdometryMotion(const OdometryIncrement& inc, const OdometryNoise& noi
 // Moves every particle along the arc of the noisy command (v, w) for dt_s.
 void SampleVelocityMotion(double v_mps, double w_radps, double dt_s, const VelocityNoise& noise,
                           PlanarParticles& particles, MotionScratch& scratch, Rng& rng);
+
+// Moves every particle by velocity odometry (v, w) held over dt_s (VelocityOdometryNoise).
+void SampleVelocityOdometryMotion(double v_mps, double w_radps, double dt_s,
+                                  const VelocityOdometryNoise& noise, PlanarParticles& particles,
+                                  MotionScratch& scratch, Rng& rng);
 
 // Wraps every heading into [-pi, pi) (vectorised form of WrapAngle).
 void WrapHeadings(Eigen::ArrayXd& heading_rad);

@@ -10,6 +10,7 @@
 namespace mcb {
 
 class OccupancyGrid;  // robots/planar/occupancy_grid.h
+struct MrclamNoiseFit;  // robots/planar/mrclam_noise_fit.h
 
 class PlanarSource {
  public:
@@ -23,6 +24,8 @@ class PlanarSource {
   // Camera pose in the base frame (estimated from the recorded run, or the simulator's truth).
   virtual Pose2 camera_in_base() const = 0;
   virtual bool has_truth() const = 0;
+  // The noise fitted from the recording for the built-in filters (MRCLAM sources), else null.
+  virtual const MrclamNoiseFit* fitted_noise() const { return nullptr; }
 };
 
 }  // namespace mcb

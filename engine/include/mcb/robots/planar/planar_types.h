@@ -5,12 +5,19 @@
 // Units: m, rad, s. Angles are wrapped into [-pi, pi).
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "mcb/core/angle.h"
 
 namespace mcb {
+
+// What a run's odometry and sightings are (planar_estimator.h passes them on as they are):
+// odometry as a pose (ENMT482) or as measured velocities (MRCLAM); sightings as a full relative
+// pose (ENMT482 camera) or as range and bearing only (MRCLAM).
+enum class OdometryKind { kPose, kVelocity };
+enum class SightingKind { kPose, kRangeBearing };
 
 struct Pose2 {
   double x_m = 0.0, y_m = 0.0, heading_rad = 0.0;
@@ -58,11 +65,18 @@ struct PlanarStep {
   Pose2 reference;                // SLAM pose (recorded) or simulated truth, map frame
   bool reference_valid = false;   // false where the reference is excluded (see the reader)
   Pose2 odom;                     // odometry pose brought into the map frame
+  // Velocity odometry (run.odometry_kind == kVelocity): measured speeds from this step to the
+  // next; NaN for pose odometry.
+  double odom_v_mps = std::numeric_limits<double>::quiet_NaN();
+  double odom_w_radps = std::numeric_limits<double>::quiet_NaN();
   std::uint32_t first_sighting = 0;  // index into PlanarRun::sightings
   std::uint32_t sighting_count = 0;
 };
 
 struct PlanarRun {
+  OdometryKind odometry_kind = OdometryKind::kPose;
+  // kRangeBearing: each BeaconSighting holds r cos(b), r sin(b) and heading 0 (no orientation).
+  SightingKind sighting_kind = SightingKind::kPose;
   std::vector<PlanarStep> steps;
   std::vector<BeaconSighting> sightings;
   // How the reference was cleaned (recorded runs): counts per rule, for reports.

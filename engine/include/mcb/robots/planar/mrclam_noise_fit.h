@@ -1,0 +1,55 @@
+#pragma once
+// The planar calibration for MRCLAM runs: the sighting and odometry noise of one or more robots'
+// runs (mrclam_run.h) measured against their Vicon truth. This is what the built-in filters use
+// on an MRCLAM scenario (filter field fitted_noise) and what its simulator draws from, fitted by
+// default on the dataset's other robots (held out from the run being filtered).
+//  - Sightings (landmarks with truth at their step): range error e_r = r_obs - r_truth, bearing
+//    error e_b = wrap(b_obs - b_truth). Biases: medians. Range noise grows with range: sigma_r(r)
+//    = range_sigma_per_m * max(r, 1 m), range_sigma_per_m = 1.4826 MAD of (e_r - bias) / max(r, 1)
+//    (the Gaussian core; the heavy tail is the outlier fraction: |e_r - bias| > 3 sigma_r(r)).
+//    Bearing noise is about constant over range: 1.4826 MAD of e_b - bias.
+//  - Odometry, over windows of window_s with truth at both ends: forward displacement (along the
+//    mean heading) and turn of the truth vs the integrated velocities. Scales: least squares
+//    through the origin; noise per unit time: q = mean square of the scaled residual / window_s,
+//    after dropping residuals beyond 5 robust sigmas (Vicon glitches).
+#include <cstddef>
+#include <vector>
+
+#include "mcb/robots/planar/beacon_sensor_model.h"
+#include "mcb/robots/planar/planar_motion_model.h"
+#include "mcb/robots/planar/planar_types.h"
+
+namespace mcb {
+
+struct MrclamNoiseFit {
+  std::vector<int> subjects;        // the robots fitted on
+  std::size_t sightings = 0;        // landmark sightings with truth used
+  std::size_t windows = 0;          // odometry windows used
+  double range_bias_m = 0.0;
+  double range_sigma_per_m = 0.03;  // sigma_r(r) = this * max(r, 1 m)
+  double range_outlier_fraction = 0.0;
+  double range_p90_abs_m = 0.0;     // 90th percentile of |e_r| (the tail, for reports)
+  double bearing_bias_rad = 0.0;
+  double bearing_sigma_rad = 0.01;
+  double bearing_outlier_fraction = 0.0;
+  VelocityOdometryNoise odometry;
+  double odometry_window_s = 1.0;
+};
+
+// What the built-in filters take from a fit (filter field fitted_noise): range sigma per metre
+// of range (growing with range) and bias, bearing sigma (constant over range) and bias, the
+// velocity odometry's scales and noise per unit time; no orientation term. For the particle
+// filter also the robust floor of a sighting's log-likelihood, from the outlier fraction eps as a
+// Gaussian + uniform mixture (Thrun Sec. 6.3) approximated by its larger term: the uniform's
+// density over [0, max_range_m] relative to the Gaussian's peak at 3 m, log(eps / (1 - eps)
+// sqrt(2 pi) sigma_r(3 m) / max_range_m), kept in [-12.5, -2].
+void ApplyMrclamNoiseFit(const MrclamNoiseFit& fit, BeaconSensorParams* sensor,
+                         MotionModelParams* motion);
+
+// runs: MRCLAM runs (velocity odometry, range-bearing sightings) of `subjects`, with their truth.
+// Fields stay at their defaults when a run set has too little data (< 20 sightings / windows).
+MrclamNoiseFit FitMrclamNoise(const std::vector<const PlanarRun*>& runs,
+                              const std::vector<int>& subjects, const BeaconMap& map,
+                              double window_s = 1.0);
+
+}  // namespace mcb

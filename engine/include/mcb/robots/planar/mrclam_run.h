@@ -1,0 +1,49 @@
+#pragma once
+// An MRCLAM recording (mrclam_reader.h) as a planar run (planar_types.h), and its landmark map.
+//  - Steps: one per odometry row (about 67-100 Hz); rows with the same time as the previous one
+//    are merged into it (the later velocities win). Step k's velocities hold from its time to
+//    step k+1's: OdometryKind::kVelocity, odom_v_mps / odom_w_radps; v_cmd / w_cmd are the same
+//    velocities (MRCLAM has no commands). step.odom is the velocities integrated (midpoint rule)
+//    from the first step's truth, for consumers of pose odometry.
+//  - Sightings: SightingKind::kRangeBearing, stored as BeaconSighting{subject, r cos b, r sin b,
+//    0} (camera frame = base frame: MRCLAM gives range and bearing from the robot's centre). A
+//    measurement belongs to the step nearest its time (at most half an odometry period, 5-8 ms,
+//    away; a tie goes to the earlier step); measurements before the first odometry row are dropped. Barcodes map to
+//    subjects through Barcodes.dat; sightings of other robots (subjects 1-5) are left out unless
+//    keep_robot_sightings, unknown barcodes always (counted in the stats).
+//  - Truth: the Vicon pose interpolated linearly at the step's time (heading the short way round)
+//    between the two samples around it, when they are at most truth_max_gap_s apart; steps outside
+//    the Vicon span or inside a longer gap have reference_valid = false and are left out of the
+//    error metrics (the Vicon stream has gaps up to 0.33 s in dataset 6, one of 2 s for robot 4).
+#include <optional>
+#include <vector>
+
+#include "mcb/robots/planar/mrclam_reader.h"
+#include "mcb/robots/planar/planar_types.h"
+
+namespace mcb {
+
+struct MrclamRunOptions {
+  double truth_max_gap_s = 0.5;
+  bool keep_robot_sightings = false;
+};
+
+struct MrclamRunStats {
+  std::size_t odometry_rows_merged = 0;
+  std::size_t measurements_before_start = 0;
+  std::size_t robot_sightings_ignored = 0;
+  std::size_t unknown_barcodes = 0;
+  std::size_t steps_without_truth = 0;
+};
+
+// The Vicon pose at time t (Unix s), or nullopt (see above). truth sorted by time.
+std::optional<Pose2> InterpolateTruth(const std::vector<MrclamTruthRow>& truth, double t,
+                                      double max_gap_s);
+
+// Landmarks as beacons: id = subject, heading 0, covariance diag(sx^2, sy^2, 0).
+BeaconMap MrclamBeaconMap(const MrclamRecording& rec);
+
+PlanarRun BuildMrclamRun(const MrclamRecording& rec, const MrclamRunOptions& options,
+                         MrclamRunStats* stats = nullptr);
+
+}  // namespace mcb

@@ -1,0 +1,36 @@
+#pragma once
+// Simulated MRCLAM runs: the recorded run's Vicon path as truth and its step times, with velocity
+// odometry and range-bearing sightings drawn from a noise fit (mrclam_noise_fit.h), so a scenario
+// can be run recorded and simulated side by side.
+//  - Truth: the recorded reference at every step; steps without one (Vicon gaps) are filled by
+//    linear interpolation between the valid steps around them (held at the ends). Every
+//    simulated step has truth.
+//  - Odometry from step k to k+1 (dt): the truth's forward displacement d (along the mean
+//    heading) and turn t; measured v = (d + sqrt(q_v dt) n1) / (v_scale dt), w = (t + sqrt(q_w dt)
+//    n2) / (w_scale dt): the inverse of the filters' model, so its fitted scales are the truth.
+//  - Sightings: the recorded ones (same steps, same landmarks; the camera's real visibility),
+//    re-measured from the truth: range r + bias + sigma_r(r) n, with probability
+//    range_outlier_fraction sigma_r(r) x 5 instead (the heavy tail); bearing likewise with its
+//    sigma and outlier fraction.
+// Every random number comes from the Rng& passed in (the trial's world stream).
+#include <vector>
+
+#include "mcb/core/random.h"
+#include "mcb/robots/planar/mrclam_noise_fit.h"
+#include "mcb/robots/planar/planar_types.h"
+
+namespace mcb {
+
+class MrclamSimulator {
+ public:
+  MrclamSimulator(const PlanarRun& recorded, const BeaconMap& map, const MrclamNoiseFit& noise);
+  PlanarRun Generate(Rng& world) const;
+  const MrclamNoiseFit& noise() const { return noise_; }
+
+ private:
+  PlanarRun template_;         // the recorded run with filled-in truth
+  const BeaconMap map_;
+  MrclamNoiseFit noise_;
+};
+
+}  // namespace mcb

@@ -1,0 +1,227 @@
+// MRCLAM scenario -> PlanarSource (fields: mrclam_source_builder.h).
+#include "robots/planar/mrclam_source_builder.h"
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "core/field_reader.h"
+#include "mcb/robots/planar/mrclam_noise_fit.h"
+#include "mcb/robots/planar/mrclam_reader.h"
+#include "mcb/robots/planar/mrclam_run.h"
+#include "mcb/robots/planar/mrclam_simulator.h"
+
+namespace mcb {
+namespace {
+
+struct MrclamSpec {
+  bool simulated = false;
+  std::string dataset;
+  int subject = 0;
+  std::vector<int> fit_subjects, sim_fit_subjects;
+  MrclamRunOptions run;
+  double start_s = 0.0, duration_s = 1e12;
+  double sensor_noise_scale = 1.0, odometry_noise_scale = 1.0;
+};
+
+// A loaded run with its map (per dataset, subject and run options; cached per job).
+struct LoadedRun {
+  PlanarRun run;
+  BeaconMap map;
+};
+
+class MrclamSource final : public PlanarSource {
+ public:
+  MrclamSource(std::shared_ptr<const PlanarRun> run, std::shared_ptr<const BeaconMap> map,
+               std::shared_ptr<const MrclamNoiseFit> fit,
+               std::shared_ptr<const MrclamSimulator> sim)
+      : run_(std::move(run)), map_(std::move(map)), fit_(std::move(fit)), sim_(std::move(sim)) {}
+  std::shared_ptr<const PlanarRun> Generate(std::uint64_t seed, std::uint64_t trial) const override {
+    if (sim_ == nullptr) return run_;
+    Rng world = MakeStream(seed, trial, Purpose::kWorld);
+    return std::make_shared<const PlanarRun>(sim_->Generate(world));
+  }
+  const BeaconMap& beacons() const override { return *map_; }
+  const OccupancyGrid* grid() const override { return nullptr; }
+  Pose2 camera_in_base() const override { return {}; }  // range and bearing from the centre
+  bool has_truth() const override { return true; }
+  const MrclamNoiseFit* fitted_noise() const override { return fit_.get(); }
+
+ private:
+  std::shared_ptr<const PlanarRun> run_;
+  std::shared_ptr<const BeaconMap> map_;
+  std::shared_ptr<const MrclamNoiseFit> fit_;
+  std::shared_ptr<const MrclamSimulator> sim_;
+};
+
+void ReadSubjects(FieldReader& s, const char* key, std::vector<int>* out) {
+  std::vector<double> v;
+  s.DoubleList(key, &v, 0, 1, 5);
+  if (s.failed() || !s.Has(key)) return;
+  if (v.empty()) s.Fail(key, "expected at least one robot subject (1..5)");
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (v[i] != static_cast<int>(v[i])) {
+      s.FailAt(key, i, "expected an integer subject 1..5, got " + Num(v[i]));
+      return;
+    }
+    out->push_back(static_cast<int>(v[i]));
+  }
+  std::sort(out->begin(), out->end());
+  out->erase(std::unique(out->begin(), out->end()), out->end());
+}
+
+std::string Join(const std::vector<int>& v) {
+  std::string s;
+  for (int x : v) s += (s.empty() ? "" : ",") + std::to_string(x);
+  return s;
+}
+
+// The part [start_s, start_s + duration_s] of a run, times from its new first step.
+PlanarRun Cut(const PlanarRun& run, double start_s, double duration_s) {
+  PlanarRun out;
+  out.odometry_kind = run.odometry_kind;
+  out.sighting_kind = run.sighting_kind;
+  out.reference_rule = run.reference_rule;
+  double t0 = 0.0;
+  for (const PlanarStep& s : run.steps) {
+    if (s.time_s < start_s || s.time_s > start_s + duration_s) continue;
+    if (out.steps.empty()) t0 = s.time_s;
+    PlanarStep c = s;
+    c.time_s = s.time_s - t0;
+    c.first_sighting = static_cast<std::uint32_t>(out.sightings.size());
+    for (std::uint32_t k = 0; k < s.sighting_count; ++k)
+      out.sightings.push_back(run.sightings[s.first_sighting + k]);
+    out.steps.push_back(c);
+  }
+  return out;
+}
+
+}  // namespace
+
+bool IsMrclamScenario(const nlohmann::json& scenario) {
+  if (!scenario.is_object() || !scenario.contains("source")) return false;
+  const auto& src = scenario["source"];
+  return src.is_object() && src.contains("format") && src["format"].is_string() &&
+         src["format"].get<std::string>() == "mrclam";
+}
+
+Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::json& scenario,
+                                                                const BuildContext& ctx) {
+  FieldReader r(scenario, "/scenario");
+  r.Accept("robot");
+  r.Accept("source");
+  if (r.Has("events"))
+    r.Fail("events", "events are not supported on MRCLAM sources (a recorded truth cannot be "
+                     "kidnapped); remove \"events\"");
+  if (auto err = r.Finish()) return *err;
+
+  MrclamSpec spec;
+  FieldReader s(*r.Raw("source"), "/scenario/source");
+  s.Enum("type", &spec.simulated, {{"recorded", false}, {"simulated", true}}, /*required=*/true);
+  std::string format;
+  s.String("format", &format, /*required=*/true);
+  s.String("dataset", &spec.dataset, /*required=*/true);
+  s.Int("subject", &spec.subject, 1, 5, /*required=*/true);
+  ReadSubjects(s, "fit_subjects", &spec.fit_subjects);
+  if (spec.simulated) {
+    ReadSubjects(s, "sim_fit_subjects", &spec.sim_fit_subjects);
+    s.Double("sensor_noise_scale", &spec.sensor_noise_scale, 0.0, 100.0);
+    s.Double("odometry_noise_scale", &spec.odometry_noise_scale, 0.0, 100.0);
+  }
+  s.Double("truth_max_gap_s", &spec.run.truth_max_gap_s, 0.0, 60.0);
+  s.Bool("keep_robot_sightings", &spec.run.keep_robot_sightings);
+  s.Double("start_s", &spec.start_s, 0.0, 1e7);
+  s.Double("duration_s", &spec.duration_s, 1.0, 1e12);
+  if (auto err = s.Finish()) return *err;
+
+  auto barcodes = ctx.data.ResolveFile(spec.dataset + "/Barcodes.dat", "/scenario/source/dataset");
+  if (!barcodes) {
+    return InputError{"/scenario/source/dataset",
+                      "\"" + spec.dataset + "\" is not an MRCLAM dataset directory under the data "
+                      "root (no Barcodes.dat): " + barcodes.error().message};
+  }
+  const std::filesystem::path dir = barcodes->parent_path();
+  const std::vector<int> available = MrclamSubjects(dir);
+  auto check = [&](const std::vector<int>& subjects, const std::string& field) -> std::optional<InputError> {
+    for (int n : subjects)
+      if (std::find(available.begin(), available.end(), n) == available.end())
+        return InputError{"/scenario/source/" + field,
+                          "robot " + std::to_string(n) + " has no Robot" + std::to_string(n) +
+                              "_{Odometry,Measurement,Groundtruth}.dat in " + spec.dataset +
+                              " (robots there: " + Join(available) + ")"};
+    return std::nullopt;
+  };
+  if (auto err = check({spec.subject}, "subject")) return *err;
+  if (auto err = check(spec.fit_subjects, "fit_subjects")) return *err;
+  if (auto err = check(spec.sim_fit_subjects, "sim_fit_subjects")) return *err;
+  if (spec.fit_subjects.empty()) {
+    for (int n : available)
+      if (n != spec.subject) spec.fit_subjects.push_back(n);
+    if (spec.fit_subjects.empty()) spec.fit_subjects.push_back(spec.subject);
+  }
+  if (spec.sim_fit_subjects.empty()) spec.sim_fit_subjects.push_back(spec.subject);
+
+  const std::string run_key = dir.string() + "|" + Num(spec.run.truth_max_gap_s) + "|" +
+                              (spec.run.keep_robot_sightings ? "robots" : "landmarks") + "|";
+  auto load = [&](int subject) {
+    return ctx.cache.GetOrBuild<LoadedRun>(
+        "mrclam-run|" + run_key + std::to_string(subject),
+        [&]() -> Expected<std::shared_ptr<const LoadedRun>> {
+          for (const char* f : {"Barcodes.dat", "Landmark_Groundtruth.dat"})
+            if (auto err = ctx.data.VerifyAgainstManifest(dir / f)) return *err;
+          for (const char* kind : {"Odometry", "Measurement", "Groundtruth"}) {
+            const auto f = dir / ("Robot" + std::to_string(subject) + "_" + kind + ".dat");
+            if (auto err = ctx.data.VerifyAgainstManifest(f)) return *err;
+          }
+          auto rec = ReadMrclamRecording(dir, spec.dataset, subject);
+          if (!rec) return rec.error();
+          auto out = std::make_shared<LoadedRun>();
+          out->run = BuildMrclamRun(*rec, spec.run);
+          out->map = MrclamBeaconMap(*rec);
+          return std::shared_ptr<const LoadedRun>(std::move(out));
+        });
+  };
+  auto fit_on = [&](const std::vector<int>& subjects) -> Expected<std::shared_ptr<const MrclamNoiseFit>> {
+    return ctx.cache.GetOrBuild<MrclamNoiseFit>(
+        "mrclam-fit|" + run_key + Join(subjects),
+        [&]() -> Expected<std::shared_ptr<const MrclamNoiseFit>> {
+          std::vector<std::shared_ptr<const LoadedRun>> loaded;
+          std::vector<const PlanarRun*> runs;
+          for (int n : subjects) {
+            auto l = load(n);
+            if (!l) return l.error();
+            loaded.push_back(*l);
+            runs.push_back(&(*l)->run);
+          }
+          return std::make_shared<const MrclamNoiseFit>(
+              FitMrclamNoise(runs, subjects, loaded.front()->map));
+        });
+  };
+  auto own = load(spec.subject);
+  if (!own) return own.error();
+  auto fit = fit_on(spec.fit_subjects);
+  if (!fit) return fit.error();
+  auto run = std::make_shared<const PlanarRun>(Cut((*own)->run, spec.start_s, spec.duration_s));
+  if (run->steps.size() < 2) {
+    return InputError{"/scenario/source/start_s",
+                      "start_s = " + Num(spec.start_s) + " and duration_s = " + Num(spec.duration_s) +
+                          " leave " + std::to_string(run->steps.size()) + " steps of robot " +
+                          std::to_string(spec.subject) + "'s run (" +
+                          Num((*own)->run.steps.back().time_s) + " s long)"};
+  }
+  auto map = std::make_shared<const BeaconMap>((*own)->map);
+  if (!spec.simulated)
+    return std::shared_ptr<const PlanarSource>(std::make_shared<const MrclamSource>(run, map, *fit, nullptr));
+  auto sim_fit = fit_on(spec.sim_fit_subjects);
+  if (!sim_fit) return sim_fit.error();
+  MrclamNoiseFit noise = **sim_fit;
+  noise.range_sigma_per_m *= spec.sensor_noise_scale;
+  noise.bearing_sigma_rad *= spec.sensor_noise_scale;
+  const double q = spec.odometry_noise_scale * spec.odometry_noise_scale;
+  noise.odometry.q_v_m2ps *= q;
+  noise.odometry.q_w_rad2ps *= q;
+  auto sim = std::make_shared<const MrclamSimulator>(*run, *map, noise);
+  return std::shared_ptr<const PlanarSource>(std::make_shared<const MrclamSource>(run, map, *fit, sim));
+}
+
+}  // namespace mcb

@@ -1,0 +1,29 @@
+#pragma once
+// The MRCLAM half of the planar scenario builder: {"robot": "planar", "source": {"type":
+// "recorded" | "simulated", "format": "mrclam", "dataset": DIR, "subject": N, ...}} -> a
+// PlanarSource. Fields (every one validated; errors name the field):
+//   dataset            MRCLAM dataset directory under the data root (required)
+//   subject            the robot, 1..5, with its three RobotN_*.dat files (required)
+//   fit_subjects       robots the filters' noise is fitted on (default: the dataset's other
+//                      robots, so the run is held out; the subject itself when it is alone)
+//   sim_fit_subjects   simulated: robots the simulator's noise is fitted on (default [subject])
+//   truth_max_gap_s    longest Vicon gap interpolated across (default 0.5 s; mrclam_run.h)
+//   keep_robot_sightings  pass sightings of other robots on (default false: left out)
+//   start_s, duration_s   the part of the run used (default: all of it), from its first step
+//   sensor_noise_scale, odometry_noise_scale   simulated: factors on the simulator's sigmas
+// "events" are not supported on MRCLAM sources.
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "mcb/robots/planar/planar_source.h"
+#include "runner/point_builder.h"
+
+namespace mcb {
+
+// True when the scenario's source names "format": "mrclam".
+bool IsMrclamScenario(const nlohmann::json& scenario);
+
+Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::json& scenario,
+                                                                const BuildContext& ctx);
+
+}  // namespace mcb

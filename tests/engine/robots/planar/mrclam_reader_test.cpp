@@ -1,0 +1,187 @@
+// The MRCLAM reader and the run built from it (mrclam_reader.h, mrclam_run.h), on small
+// synthetic dataset directories the tests write themselves.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <string>
+
+#include "mcb/robots/planar/mrclam_reader.h"
+#include "mcb/robots/planar/mrclam_run.h"
+
+namespace mcb {
+namespace {
+
+namespace fs = std::filesystem;
+
+class MrclamFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("mcb-mrclam-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    files_["Barcodes.dat"] = "# Subject #    Barcode #\n 1 5\n 2 14\n 6 63\n 7 18\n";
+    files_["Landmark_Groundtruth.dat"] =
+        "# Subject # x y sx sy\n 6 2.0 0.0 0.001 0.002\n 7 0.0 3.0 0.001 0.001\n";
+    // Odometry: 1 m/s straight ahead, 10 Hz, with a repeated time at 100.2 (merged).
+    files_["Robot1_Odometry.dat"] =
+        "# Time v w\n100.0 1.0 0.0\n100.1 1.0 0.0\n100.2 0.5 0.0\n100.2 1.0 0.0\n100.3 1.0 0.0\n"
+        "100.4 1.0 0.0\n";
+    // Measurements: landmark 63 (subject 6) at 100.06 (nearest step 100.1), robot 14 (subject 2),
+    // an unknown barcode, and one before the first odometry row.
+    files_["Robot1_Measurement.dat"] =
+        "# Time barcode r b\n99.0 63 2.0 0.0\n100.06 63 1.9 0.01\n100.06 14 3.0 0.2\n"
+        "100.31 99 1.0 0.0\n100.31 18 3.1 1.5\n";
+    // Truth: 100 Hz would be usual; here samples at 100.0, 100.2, then a 0.6 s gap to 100.8.
+    files_["Robot1_Groundtruth.dat"] =
+        "# Time x y heading\n99.9 0.0 0.0 3.1\n100.2 0.3 0.0 -3.1\n100.8 0.9 0.0 -3.1\n";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  void Write() {
+    for (const auto& [name, text] : files_) std::ofstream(dir_ / name) << text;
+  }
+  Expected<MrclamRecording> Read() {
+    Write();
+    return ReadMrclamRecording(dir_, "ds", 1);
+  }
+  fs::path dir_;
+  std::map<std::string, std::string> files_;
+};
+
+TEST_F(MrclamFiles, ReadsEveryFileAndMapsBarcodesToSubjects) {
+  auto rec = Read();
+  ASSERT_TRUE(rec.ok()) << Describe(rec.error());
+  EXPECT_EQ(rec->subject_of_barcode.at(63), 6);
+  EXPECT_EQ(rec->subject_of_barcode.at(14), 2);
+  ASSERT_EQ(rec->landmarks.size(), 2u);
+  EXPECT_DOUBLE_EQ(rec->landmarks[0].y_sigma_m, 0.002);
+  EXPECT_EQ(rec->odometry.size(), 6u);
+  EXPECT_EQ(rec->measurements.size(), 5u);
+  EXPECT_EQ(rec->truth.size(), 3u);
+  EXPECT_EQ(MrclamSubjects(dir_), std::vector<int>{1});
+}
+
+TEST_F(MrclamFiles, ANonNumberIsNamedWithFileLineAndColumn) {
+  files_["Robot1_Odometry.dat"] = "# Time v w\n100.0 1.0 0.0\n100.1 fast 0.0\n";
+  auto rec = Read();
+  ASSERT_FALSE(rec.ok());
+  EXPECT_EQ(rec.error().where, "ds/Robot1_Odometry.dat:3");
+  EXPECT_NE(rec.error().message.find("'forward_velocity'"), std::string::npos) << rec.error().message;
+  EXPECT_NE(rec.error().message.find("\"fast\""), std::string::npos);
+}
+
+TEST_F(MrclamFiles, AShortOrLongRowIsNamed) {
+  files_["Robot1_Measurement.dat"] = "100.0 63 2.0\n";
+  auto rec = Read();
+  ASSERT_FALSE(rec.ok());
+  EXPECT_EQ(rec.error().where, "ds/Robot1_Measurement.dat:1");
+  EXPECT_NE(rec.error().message.find("'bearing' missing"), std::string::npos) << rec.error().message;
+  files_["Robot1_Measurement.dat"] = "100.0 63 2.0 0.1 7\n";
+  rec = Read();
+  ASSERT_FALSE(rec.ok());
+  EXPECT_NE(rec.error().message.find("found more"), std::string::npos) << rec.error().message;
+}
+
+TEST_F(MrclamFiles, DecreasingTimeAndBadValuesAreRejected) {
+  files_["Robot1_Groundtruth.dat"] = "100.0 0 0 0\n# comment\n99.0 0 0 0\n";
+  auto rec = Read();
+  ASSERT_FALSE(rec.ok());
+  EXPECT_EQ(rec.error().where, "ds/Robot1_Groundtruth.dat:3");
+  EXPECT_NE(rec.error().message.find("decreases"), std::string::npos);
+  SetUp();
+  files_["Robot1_Measurement.dat"] = "100.0 63 -2.0 0.1\n";
+  rec = Read();
+  ASSERT_FALSE(rec.ok());
+  EXPECT_NE(rec.error().message.find("'range' must be > 0"), std::string::npos);
+  SetUp();
+  files_["Barcodes.dat"] = "1 5\n2 5\n";
+  rec = Read();
+  ASSERT_FALSE(rec.ok());
+  EXPECT_EQ(rec.error().where, "ds/Barcodes.dat:2");
+  EXPECT_NE(rec.error().message.find("listed twice"), std::string::npos);
+}
+
+TEST_F(MrclamFiles, AMissingFileIsNamed) {
+  Write();
+  fs::remove(dir_ / "Landmark_Groundtruth.dat");
+  auto rec = ReadMrclamRecording(dir_, "ds", 1);
+  ASSERT_FALSE(rec.ok());
+  EXPECT_EQ(rec.error().where, "ds/Landmark_Groundtruth.dat");
+  EXPECT_TRUE(MrclamSubjects(dir_).size() == 1u);
+  fs::remove(dir_ / "Robot1_Groundtruth.dat");
+  EXPECT_TRUE(MrclamSubjects(dir_).empty());
+}
+
+TEST(MrclamTruth, InterpolatesInsideShortGapsOnlyAndTurnsTheShortWay) {
+  const std::vector<MrclamTruthRow> truth = {
+      {10.0, 0.0, 0.0, 3.0}, {10.2, 1.0, 2.0, -3.0}, {11.0, 2.0, 2.0, -3.0}};
+  const auto mid = InterpolateTruth(truth, 10.1, 0.5);
+  ASSERT_TRUE(mid.has_value());
+  EXPECT_DOUBLE_EQ(mid->x_m, 0.5);
+  EXPECT_DOUBLE_EQ(mid->y_m, 1.0);
+  // 3.0 -> -3.0 the short way (through pi), not through 0.
+  EXPECT_NEAR(std::abs(mid->heading_rad), std::numbers::pi, 1e-9);
+  EXPECT_TRUE(InterpolateTruth(truth, 10.2, 0.5).has_value());  // on a sample
+  EXPECT_FALSE(InterpolateTruth(truth, 10.5, 0.5).has_value());  // inside the 0.8 s gap
+  EXPECT_TRUE(InterpolateTruth(truth, 10.5, 1.0).has_value());
+  EXPECT_FALSE(InterpolateTruth(truth, 9.99, 0.5).has_value());  // before the span
+  EXPECT_FALSE(InterpolateTruth(truth, 11.01, 0.5).has_value()); // after it
+}
+
+TEST_F(MrclamFiles, RunHasOneStepPerOdometryTimeVelocitiesAndNearestStepSightings) {
+  auto rec = Read();
+  ASSERT_TRUE(rec.ok()) << Describe(rec.error());
+  MrclamRunStats stats;
+  const PlanarRun run = BuildMrclamRun(*rec, MrclamRunOptions{}, &stats);
+  EXPECT_EQ(run.odometry_kind, OdometryKind::kVelocity);
+  EXPECT_EQ(run.sighting_kind, SightingKind::kRangeBearing);
+  ASSERT_EQ(run.steps.size(), 5u);  // 100.2 appears twice: merged, the later row wins
+  EXPECT_EQ(stats.odometry_rows_merged, 1u);
+  EXPECT_DOUBLE_EQ(run.steps[2].odom_v_mps, 1.0);
+  EXPECT_NEAR(run.steps[1].time_s, 0.1, 1e-9);
+  // Dead reckoning from the first truth (at 100.0 interpolated: x 0.1, heading ~pi).
+  EXPECT_NEAR(run.steps[0].reference.x_m, 0.1, 1e-9);
+  EXPECT_NEAR(run.steps[0].odom.x_m, run.steps[0].reference.x_m, 1e-12);
+  EXPECT_NEAR(run.steps[4].odom.x_m, 0.1 - 0.4, 1e-3);  // 1 m/s for 0.4 s along heading ~pi
+  // Truth: steps at 100.0 .. 100.2 inside the short gaps; 100.3 and 100.4 in the 0.6 s gap.
+  EXPECT_TRUE(run.steps[2].reference_valid);
+  EXPECT_FALSE(run.steps[3].reference_valid);
+  EXPECT_FALSE(run.steps[4].reference_valid);
+  EXPECT_EQ(stats.steps_without_truth, 2u);
+  // Sightings: landmark 6 on the nearest step (100.1), robot 2 left out, the unknown barcode
+  // counted, the early one dropped, landmark 7 on step 100.3.
+  EXPECT_EQ(stats.measurements_before_start, 1u);
+  EXPECT_EQ(stats.robot_sightings_ignored, 1u);
+  EXPECT_EQ(stats.unknown_barcodes, 1u);
+  ASSERT_EQ(run.sightings.size(), 2u);
+  EXPECT_EQ(run.steps[1].sighting_count, 1u);
+  EXPECT_EQ(run.sightings[run.steps[1].first_sighting].id, 6);
+  EXPECT_NEAR(run.sightings[0].x_m, 1.9 * std::cos(0.01), 1e-12);
+  EXPECT_NEAR(run.sightings[0].y_m, 1.9 * std::sin(0.01), 1e-12);
+  EXPECT_EQ(run.steps[3].sighting_count, 1u);
+  EXPECT_EQ(run.sightings[run.steps[3].first_sighting].id, 7);
+  // Kept when asked.
+  MrclamRunOptions keep;
+  keep.keep_robot_sightings = true;
+  keep.truth_max_gap_s = 1.0;
+  const PlanarRun with_robots = BuildMrclamRun(*rec, keep);
+  EXPECT_EQ(with_robots.sightings.size(), 3u);
+  EXPECT_TRUE(with_robots.steps[4].reference_valid);
+}
+
+TEST_F(MrclamFiles, LandmarksBecomeTheBeaconMap) {
+  auto rec = Read();
+  ASSERT_TRUE(rec.ok());
+  const BeaconMap map = MrclamBeaconMap(*rec);
+  ASSERT_EQ(map.beacons.size(), 2u);
+  ASSERT_NE(map.Find(7), nullptr);
+  EXPECT_DOUBLE_EQ(map.Find(7)->pose.y_m, 3.0);
+  EXPECT_DOUBLE_EQ(map.Find(6)->covariance(1, 1), 0.002 * 0.002);
+}
+
+}  // namespace
+}  // namespace mcb

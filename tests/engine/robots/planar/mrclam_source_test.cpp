@@ -1,0 +1,204 @@
+// MRCLAM scenarios end to end on the real dataset 6 (utias-mrclam/dataset6 under the data root):
+// spec validation, the noise fit, the built-in filters on a recorded robot, the simulator, and
+// determinism across thread counts.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "mcb/core/data_cache.h"
+#include "mcb/core/data_root.h"
+#include "mcb/robots/planar/mrclam_noise_fit.h"
+#include "mcb/runner/monte_carlo.h"
+#include "mcb/runner/result_json.h"
+#include "mcb/runner/trial.h"
+#include "mcb/stats/trial_metrics.h"
+#include "robots/planar/planar_point.h"
+#include "robots/planar/planar_source_builder.h"
+#include "support/plan_fixture.h"
+
+namespace mcb {
+namespace {
+
+using nlohmann::json;
+
+json Mrclam(const char* type = "recorded", int subject = 3, json extra = json::object()) {
+  json source = {{"type", type}, {"format", "mrclam"}, {"dataset", "utias-mrclam/dataset6"},
+                 {"subject", subject}};
+  source.update(extra);
+  return {{"robot", "planar"}, {"source", source}};
+}
+
+class MrclamSource : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto r = DataRoot::Find("");
+    ASSERT_TRUE(r.ok()) << Describe(r.error());
+    root_ = std::make_unique<DataRoot>(*r);
+  }
+  Expected<std::shared_ptr<const PlanarSource>> Build(const json& scenario) {
+    return BuildPlanarSource(scenario, BuildContext{*root_, cache_});
+  }
+  std::string ErrorWhere(const json& scenario) {
+    auto s = Build(scenario);
+    EXPECT_FALSE(s.ok());
+    if (s.ok()) return "";
+    std::printf("  %s\n", Describe(s.error()).c_str());
+    return s.error().where;
+  }
+  TrialOutcome RunOne(const json& scenario, const json& filter, std::uint64_t trial = 0) {
+    auto runner = BuildPlanarPoint(scenario, filter, BuildContext{*root_, cache_});
+    EXPECT_TRUE(runner.ok()) << (runner.ok() ? "" : Describe(runner.error()));
+    if (!runner.ok()) return {};
+    return (*runner)->Run(TrialContext{2026, trial}, nullptr);
+  }
+  std::unique_ptr<DataRoot> root_;
+  DataCache cache_;
+};
+
+TEST_F(MrclamSource, EveryBadFieldIsNamed) {
+  EXPECT_EQ(ErrorWhere(Mrclam("recorded", 3, {{"subject", 6}})), "/scenario/source/subject");
+  EXPECT_EQ(ErrorWhere(Mrclam("recorded", 3, {{"subject", "three"}})), "/scenario/source/subject");
+  EXPECT_EQ(ErrorWhere(Mrclam("recorded", 3, {{"dataset", "utias-mrclam/dataset9"}})),
+            "/scenario/source/dataset");
+  EXPECT_EQ(ErrorWhere(Mrclam("recorded", 3, {{"dataset", "../etc"}})), "/scenario/source/dataset");
+  EXPECT_EQ(ErrorWhere(Mrclam("recorded", 3, {{"fit_subjects", {1, 2.5}}})),
+            "/scenario/source/fit_subjects/1");
+  EXPECT_EQ(ErrorWhere(Mrclam("recorded", 3, {{"fit_subjects", json::array()}})),
+            "/scenario/source/fit_subjects");
+  EXPECT_EQ(ErrorWhere(Mrclam("recorded", 3, {{"truth_max_gap_s", -1}})),
+            "/scenario/source/truth_max_gap_s");
+  EXPECT_EQ(ErrorWhere(Mrclam("recorded", 3, {{"sensor_noise_scale", 2}})),
+            "/scenario/source/sensor_noise_scale");  // simulated only
+  EXPECT_EQ(ErrorWhere(Mrclam("recorded", 3, {{"start_s", 5000}})), "/scenario/source/start_s");
+  EXPECT_EQ(ErrorWhere(Mrclam("recorded", 3, {{"run", "x.csv"}})), "/scenario/source/run");
+  json s = Mrclam();
+  s["source"].erase("subject");
+  EXPECT_EQ(ErrorWhere(s), "/scenario/source/subject");
+  s = Mrclam();
+  s["source"]["format"] = "mrclam2";
+  EXPECT_EQ(ErrorWhere(s), "/scenario/source/format");
+  s = Mrclam();
+  s["events"] = json::array({{{"type", "odometry_jump"}, {"step", 10}}});
+  EXPECT_EQ(ErrorWhere(s), "/scenario/events");
+}
+
+TEST_F(MrclamSource, RecordedRunCarriesVelocitiesRangeBearingAndTheFitOfTheOtherRobots) {
+  auto src = Build(Mrclam());
+  ASSERT_TRUE(src.ok()) << Describe(src.error());
+  const auto run = (*src)->Generate(1, 0);
+  EXPECT_EQ(run.get(), (*src)->Generate(1, 7).get());
+  EXPECT_GT(run->steps.size(), 55000u);
+  EXPECT_EQ(run->odometry_kind, OdometryKind::kVelocity);
+  EXPECT_EQ(run->sighting_kind, SightingKind::kRangeBearing);
+  EXPECT_EQ((*src)->beacons().beacons.size(), 15u);
+  EXPECT_GT(run->sightings.size(), 4000u);  // robot 3: 4348 landmark sightings
+  const MrclamNoiseFit* fit = (*src)->fitted_noise();
+  ASSERT_NE(fit, nullptr);
+  EXPECT_EQ(fit->subjects, (std::vector<int>{1, 2, 4, 5}));
+  std::printf("  fit on 1,2,4,5: range sigma %.4f/m bias %.4f m outliers %.3f, bearing sigma %.4f "
+              "bias %.4f, v scale %.3f q_v %.2e, w scale %.3f q_w %.2e\n",
+              fit->range_sigma_per_m, fit->range_bias_m, fit->range_outlier_fraction,
+              fit->bearing_sigma_rad, fit->bearing_bias_rad, fit->odometry.v_scale,
+              fit->odometry.q_v_m2ps, fit->odometry.w_scale, fit->odometry.q_w_rad2ps);
+  // The dataset's README: median |range error| 0.07-0.13 m at 3-4 m, bearing 0.004-0.014 rad;
+  // the odometry over-reads speed by 5-10%.
+  EXPECT_GT(fit->range_sigma_per_m, 0.01);
+  EXPECT_LT(fit->range_sigma_per_m, 0.06);
+  EXPECT_GT(fit->bearing_sigma_rad, 0.003);
+  EXPECT_LT(fit->bearing_sigma_rad, 0.02);
+  EXPECT_GT(fit->odometry.v_scale, 0.85);
+  EXPECT_LT(fit->odometry.v_scale, 0.98);
+  EXPECT_GT(fit->range_outlier_fraction, 0.01);  // the heavy tail
+  // fit_subjects chooses the robots.
+  auto self = Build(Mrclam("recorded", 3, {{"fit_subjects", {3}}}));
+  ASSERT_TRUE(self.ok());
+  EXPECT_EQ((*self)->fitted_noise()->subjects, std::vector<int>{3});
+  EXPECT_NE((*self)->fitted_noise()->range_sigma_per_m, fit->range_sigma_per_m);
+}
+
+TEST_F(MrclamSource, ParticleFilterAndEkfTrackRobot3WithinTheTargets) {
+  const TrialOutcome pf = RunOne(Mrclam(), {{"type", "particle"}, {"particles", 1000}});
+  ASSERT_FALSE(pf.error) << pf.error_message;
+  std::printf("  PF: rmse %.4f m, nees_in95 %.3f, lost %d\n", pf.Get(Metric::kPositionRmse),
+              pf.Get(Metric::kNeesIn95), pf.lost ? 1 : 0);
+  EXPECT_LE(pf.Get(Metric::kPositionRmse), 0.15);
+  EXPECT_FALSE(pf.lost);
+  const TrialOutcome ekf = RunOne(Mrclam(), {{"type", "ekf"}});
+  ASSERT_FALSE(ekf.error) << ekf.error_message;
+  std::printf("  EKF: rmse %.4f m, nees_in95 %.3f, lost %d\n", ekf.Get(Metric::kPositionRmse),
+              ekf.Get(Metric::kNeesIn95), ekf.lost ? 1 : 0);
+  EXPECT_LE(ekf.Get(Metric::kPositionRmse), 0.18);
+  EXPECT_FALSE(ekf.lost);
+  // Without sightings' fit (ENMT482 defaults) the filters still run; dead reckoning drifts.
+  const TrialOutcome orientation =
+      RunOne(Mrclam(), {{"type", "particle"}, {"particles", 10}, {"use_orientation", true}});
+  EXPECT_TRUE(orientation.error);
+  EXPECT_NE(orientation.error_message.find("range and bearing"), std::string::npos);
+}
+
+TEST_F(MrclamSource, SimulatorDrivesTheViconPathWithTheFittedNoise) {
+  auto src = Build(Mrclam("simulated"));
+  ASSERT_TRUE(src.ok()) << Describe(src.error());
+  auto recorded = Build(Mrclam());
+  ASSERT_TRUE(recorded.ok());
+  const auto rec = (*recorded)->Generate(0, 0);
+  const auto a = (*src)->Generate(4, 0), a2 = (*src)->Generate(4, 0), b = (*src)->Generate(4, 1);
+  ASSERT_EQ(a->steps.size(), rec->steps.size());
+  EXPECT_EQ(a->sightings.size(), rec->sightings.size());
+  for (const auto& s : a->steps) ASSERT_TRUE(s.reference_valid);
+  EXPECT_EQ(a->steps[1000].odom_v_mps, a2->steps[1000].odom_v_mps);  // pure in (seed, trial)
+  EXPECT_NE(a->steps[1000].odom_v_mps, b->steps[1000].odom_v_mps);
+  // Fitting the simulated run gives back the simulator's noise (its own robot's fit).
+  auto self = Build(Mrclam("recorded", 3, {{"fit_subjects", {3}}}));
+  ASSERT_TRUE(self.ok());
+  const MrclamNoiseFit& truth = *(*self)->fitted_noise();
+  const MrclamNoiseFit refit = FitMrclamNoise({a.get()}, {3}, (*src)->beacons());
+  EXPECT_NEAR(refit.range_sigma_per_m, truth.range_sigma_per_m, 0.15 * truth.range_sigma_per_m);
+  EXPECT_NEAR(refit.bearing_sigma_rad, truth.bearing_sigma_rad, 0.15 * truth.bearing_sigma_rad);
+  EXPECT_NEAR(refit.range_bias_m, truth.range_bias_m, 0.01);
+  EXPECT_NEAR(refit.odometry.v_scale, truth.odometry.v_scale, 0.01);
+  EXPECT_NEAR(refit.odometry.q_v_m2ps, truth.odometry.q_v_m2ps, 0.25 * truth.odometry.q_v_m2ps);
+  // And the particle filter tracks it.
+  const TrialOutcome pf = RunOne(Mrclam("simulated", 3, {{"duration_s", 300}}),
+                                 {{"type", "particle"}, {"particles", 500}});
+  ASSERT_FALSE(pf.error) << pf.error_message;
+  std::printf("  PF on simulated robot 3 (300 s): rmse %.4f m, nees_in95 %.3f\n",
+              pf.Get(Metric::kPositionRmse), pf.Get(Metric::kNeesIn95));
+  EXPECT_LE(pf.Get(Metric::kPositionRmse), 0.15);
+  EXPECT_FALSE(pf.lost);
+}
+
+class MrclamJob : public testing::PlanFixture {};
+
+TEST_F(MrclamJob, ResultsAreTheSameOnOneAndTwoThreads) {
+  auto plan = TryPlan(R"({"version": 1, "scenario": {"robot": "planar", "source": {"type":
+      "simulated", "format": "mrclam", "dataset": "utias-mrclam/dataset6", "subject": 2,
+      "duration_s": 60}}, "trials": 3, "seed": 8, "filter": {"type": "particle", "particles": 200},
+      "sweep": {"method": "list", "points": [{"filter.particles": 200}, {"filter": {"type": "ekf"}}]}})");
+  ASSERT_TRUE(plan.ok()) << Describe(plan.error());
+  auto run = [&](int threads) {
+    RunOptions o;
+    o.threads = threads;
+    json j = json::parse(ResultToJson(RunJob(*plan, o)));
+    j.erase("timing");
+    j.erase("engine");
+    for (auto& p : j["points"]) p.erase("timing");
+    return j;
+  };
+  const json one = run(1);
+  EXPECT_EQ(one["points"][0]["failures"]["errors"], 0);
+  EXPECT_EQ(one["points"][1]["failures"]["errors"], 0);
+  EXPECT_TRUE(one == run(2));
+}
+
+TEST_F(MrclamJob, BundledScenariosPlan) {
+  for (const char* name : {"mrclam-recorded", "mrclam-sim"}) {
+    auto plan = TryPlan(std::string(R"({"version": 1, "scenario": ")") + name +
+                        R"(", "trials": 1, "filter": {"type": "ekf"}})");
+    EXPECT_TRUE(plan.ok()) << name << ": " << (plan.ok() ? "" : Describe(plan.error()));
+  }
+}
+
+}  // namespace
+}  // namespace mcb
