@@ -57,21 +57,23 @@ void FitAxis(const std::vector<double>& truth, const std::vector<double>& odo, d
 
 }  // namespace
 
-void ApplyMrclamNoiseFit(const MrclamNoiseFit& fit, BeaconSensorParams* sensor,
-                         MotionModelParams* motion) {
-  sensor->range_sigma_m = fit.range_sigma_per_m;
+void ApplyMrclamNoiseFit(const MrclamNoiseFit& fit, double sensor_scale, double motion_scale,
+                         BeaconSensorParams* sensor, MotionModelParams* motion) {
+  sensor->range_sigma_m = fit.range_sigma_per_m * sensor_scale;
   sensor->sigma_grows_with_range = true;
   sensor->sigma_min_range_m = 1.0;
   sensor->range_bias_m = fit.range_bias_m;
-  sensor->bearing_sigma_rad = fit.bearing_sigma_rad;
+  sensor->bearing_sigma_rad = fit.bearing_sigma_rad * sensor_scale;
   sensor->bearing_grows_with_range = false;
   sensor->bearing_bias_rad = fit.bearing_bias_rad;
   sensor->use_orientation = false;
   const double eps = std::clamp(fit.range_outlier_fraction, 1e-4, 0.5);
   const double density_ratio = eps / (1.0 - eps) * std::sqrt(2.0 * 3.141592653589793) *
-                               fit.range_sigma_per_m * 3.0 / std::max(sensor->max_range_m, 1.0);
+                               sensor->range_sigma_m * 3.0 / std::max(sensor->max_range_m, 1.0);
   sensor->loglik_floor = std::clamp(std::log(density_ratio), -12.5, -2.0);
   motion->rate = fit.odometry;
+  motion->rate.q_v_m2ps *= motion_scale;
+  motion->rate.q_w_rad2ps *= motion_scale;
 }
 
 MrclamNoiseFit FitMrclamNoise(const std::vector<const PlanarRun*>& runs,

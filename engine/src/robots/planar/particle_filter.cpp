@@ -345,8 +345,12 @@ void PlanarParticleFilter::Inject(double probability, const BeaconSighting* sigh
     if (rec.injection == InjectionType::kSightings && !usable_.empty()) {
       const BeaconSighting* z = usable_[rng.Below(usable_.size())];
       const double g = params_.sensor.SigmaGrowth(SightingRange(*z));
-      p = PoseFromSighting(*map_.Find(z->id), *z, camera_in_base_, rec.injection_bearing_sigma_rad,
-                           params_.sensor.range_sigma_m * g, rng);
+      p = params_.sensor.range_bearing_only
+              ? PoseFromRangeBearing(*map_.Find(z->id), *z, camera_in_base_,
+                                     params_.sensor.range_sigma_m * g, rng)
+              : PoseFromSighting(*map_.Find(z->id), *z, camera_in_base_,
+                                 rec.injection_bearing_sigma_rad, params_.sensor.range_sigma_m * g,
+                                 rng);
     } else {
       p = free_space_.Sample(rng);
     }

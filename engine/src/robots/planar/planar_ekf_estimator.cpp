@@ -52,7 +52,8 @@ PlanarEstimatorFactory MakePlanarEkfFactory(const PlanarEkfParams& params) {
     if (info.beacons == nullptr) return {nullptr, "the planar EKF needs the beacon map"};
     PlanarEkfParams p = params;
     if (p.fitted_noise && info.fitted_noise != nullptr)
-      ApplyMrclamNoiseFit(*info.fitted_noise, &p.sensor, &p.motion);
+      ApplyMrclamNoiseFit(*info.fitted_noise, p.fitted_sensor_scale, p.fitted_motion_scale,
+                          &p.sensor, &p.motion);
     if (p.sensor.use_orientation && info.sightings == SightingKind::kRangeBearing)
       return {nullptr, "use_orientation needs full-pose sightings; this source gives range and "
                        "bearing only"};

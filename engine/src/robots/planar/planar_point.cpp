@@ -128,6 +128,10 @@ BoundTable<ParticleFilterParams> ParticleTable() {
   t.Bool("fitted_noise", [](P& p) -> bool& { return p.fitted_noise; },
          "on a source that fits its noise (MRCLAM): sensor sigmas and biases, loglik_floor and "
          "the velocity odometry's fields from the fit (held out: the other robots by default)");
+  t.Double("fitted_sensor_scale", [](P& p) -> double& { return p.fitted_sensor_scale; }, 0.01, 100,
+           "", "fitted_noise: factor on the fitted sensor sigmas");
+  t.Double("fitted_motion_scale", [](P& p) -> double& { return p.fitted_motion_scale; }, 0.01,
+           1e4, "", "fitted_noise: factor on the fitted odometry noise variances");
   t.Enum<ResamplingScheme>("resampling", [](P& p) -> ResamplingScheme& { return p.resampling; },
                            {{"multinomial", ResamplingScheme::kMultinomial},
                             {"stratified", ResamplingScheme::kStratified},
@@ -185,6 +189,10 @@ BoundTable<PlanarEkfParams> EkfTable() {
   t.Bool("fitted_noise", [](P& p) -> bool& { return p.fitted_noise; },
          "on a source that fits its noise (MRCLAM): sensor sigmas and biases and the velocity "
          "odometry's fields from the fit");
+  t.Double("fitted_sensor_scale", [](P& p) -> double& { return p.fitted_sensor_scale; }, 0.01, 100,
+           "", "fitted_noise: factor on the fitted sensor sigmas");
+  t.Double("fitted_motion_scale", [](P& p) -> double& { return p.fitted_motion_scale; }, 0.01,
+           1e4, "", "fitted_noise: factor on the fitted odometry noise variances");
   t.Fixed("init.type", "pose", "around the first reference pose (the only init)");
   t.DoubleArray<3>("init.sigma", [](P& p) -> std::array<double, 3>& { return p.init_sigma; }, 0,
                    100, "m, m, rad", "initial belief sigma (x, y, heading)");

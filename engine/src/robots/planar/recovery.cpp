@@ -36,4 +36,14 @@ Pose2 PoseFromSighting(const Beacon& beacon, const BeaconSighting& z, const Pose
   return Compose(turned, Inverse(camera_in_base));
 }
 
+Pose2 PoseFromRangeBearing(const Beacon& beacon, const BeaconSighting& z,
+                           const Pose2& camera_in_base, double range_sigma_m, Rng& rng) {
+  const double range = std::hypot(z.x_m, z.y_m) + range_sigma_m * rng.Normal();
+  const double bearing = std::atan2(z.y_m, z.x_m);
+  const double heading = rng.Uniform(-3.141592653589793, 3.141592653589793);
+  const Pose2 camera{beacon.pose.x_m - range * std::cos(heading + bearing),
+                     beacon.pose.y_m - range * std::sin(heading + bearing), heading};
+  return Compose(camera, Inverse(camera_in_base));
+}
+
 }  // namespace mcb

@@ -41,6 +41,9 @@ struct BeaconSensorParams {
   double range_bias_m = 0.0;
   double bearing_bias_rad = 0.0;
   bool bearing_grows_with_range = true;  // false: bearing_sigma_rad at every range
+  // Set by the filters from the scenario (not a spec field): sightings carry range and bearing
+  // only, so sensor resetting draws the heading (recovery.h, PoseFromRangeBearing).
+  bool range_bearing_only = false;
 
   // g(r_obs) for the bearing sigma.
   double BearingGrowth(double r_obs) const {

@@ -43,8 +43,11 @@ struct MrclamNoiseFit {
 // Gaussian + uniform mixture (Thrun Sec. 6.3) approximated by its larger term: the uniform's
 // density over [0, max_range_m] relative to the Gaussian's peak at 3 m, log(eps / (1 - eps)
 // sqrt(2 pi) sigma_r(3 m) / max_range_m), kept in [-12.5, -2].
-void ApplyMrclamNoiseFit(const MrclamNoiseFit& fit, BeaconSensorParams* sensor,
-                         MotionModelParams* motion);
+// sensor_scale multiplies the fitted sensor sigmas, motion_scale the fitted odometry noise
+// variances (the filters' fitted_sensor_scale / fitted_motion_scale fields: how much wider than
+// the fitted Gaussian core a filter's model should be, chosen on held-out robots).
+void ApplyMrclamNoiseFit(const MrclamNoiseFit& fit, double sensor_scale, double motion_scale,
+                         BeaconSensorParams* sensor, MotionModelParams* motion);
 
 // runs: MRCLAM runs (velocity odometry, range-bearing sightings) of `subjects`, with their truth.
 // Fields stay at their defaults when a run set has too little data (< 20 sightings / windows).

@@ -54,4 +54,9 @@ Pose2 PoseFromSighting(const Beacon& beacon, const BeaconSighting& sighting,
                        const Pose2& camera_in_base, double bearing_sigma_rad,
                        double range_sigma_m, Rng& rng);
 
+// The same for a range-bearing sighting (no orientation): the camera's heading is drawn
+// uniformly, the camera put at the (noisy) range from the beacon along the sighting's bearing.
+Pose2 PoseFromRangeBearing(const Beacon& beacon, const BeaconSighting& sighting,
+                           const Pose2& camera_in_base, double range_sigma_m, Rng& rng);
+
 }  // namespace mcb
