@@ -76,6 +76,75 @@ void ApplyMrclamNoiseFit(const MrclamNoiseFit& fit, double sensor_scale, double 
   motion->rate.q_w_rad2ps *= motion_scale;
 }
 
+double FitMrclamOdometryDelay(const std::vector<const MrclamRecording*>& recordings) {
+  constexpr double kDt = 0.02;
+  struct Series {
+    std::vector<double> t, rate;  // Vicon heading rate on the grid
+    const MrclamRecording* rec;
+  };
+  std::vector<Series> series;
+  for (const MrclamRecording* rec : recordings) {
+    const auto& gt = rec->truth;
+    const double lo = std::max(gt.front().time_s, rec->odometry.front().time_s) + 1.0;
+    const double hi = std::min(gt.back().time_s, rec->odometry.back().time_s) - 1.0;
+    if (!(hi > lo + 10.0)) continue;
+    Series s{{}, {}, rec};
+    std::vector<double> heading;
+    std::size_t j = 0;
+    double unwrap = 0.0, last = gt.front().heading_rad;
+    std::vector<double> unwrapped(gt.size());
+    for (std::size_t i = 0; i < gt.size(); ++i) {
+      unwrap += AngleDiff(gt[i].heading_rad, last);
+      last = gt[i].heading_rad;
+      unwrapped[i] = gt.front().heading_rad + unwrap;
+    }
+    for (double t = lo; t < hi; t += kDt) {
+      while (j + 1 < gt.size() && gt[j + 1].time_s < t) ++j;
+      const double u = (t - gt[j].time_s) / std::max(gt[j + 1].time_s - gt[j].time_s, 1e-9);
+      s.t.push_back(t);
+      heading.push_back(unwrapped[j] + u * (unwrapped[j + 1] - unwrapped[j]));
+    }
+    const std::size_t n = heading.size();
+    std::vector<double> rate(n, 0.0);
+    for (std::size_t i = 1; i + 1 < n; ++i) rate[i] = (heading[i + 1] - heading[i - 1]) / (2 * kDt);
+    s.rate.assign(n, 0.0);
+    for (std::size_t i = 5; i + 5 < n; ++i) {
+      double sum = 0.0;
+      for (std::size_t k = i - 5; k < i + 5; ++k) sum += rate[k];
+      s.rate[i] = sum / 10.0;
+    }
+    series.push_back(std::move(s));
+  }
+  double best = 0.0, best_mse = INFINITY;
+  for (int step = 0; step <= 50; ++step) {
+    const double delay = 0.01 * step;
+    double mse = 0.0;
+    std::size_t count = 0;
+    for (const Series& s : series) {
+      const auto& od = s.rec->odometry;
+      std::vector<double> w(s.t.size());
+      std::size_t j = 0;
+      for (std::size_t i = 0; i < s.t.size(); ++i) {  // the odometry row in force at t - delay
+        while (j + 1 < od.size() && od[j + 1].time_s <= s.t[i] - delay) ++j;
+        w[i] = od[j].w_radps;
+      }
+      double sxy = 0.0, sxx = 0.0;
+      for (std::size_t i = 0; i < w.size(); ++i) {
+        sxy += s.rate[i] * w[i];
+        sxx += w[i] * w[i];
+      }
+      const double a = sxx > 0.0 ? sxy / sxx : 1.0;
+      for (std::size_t i = 0; i < w.size(); ++i) mse += (s.rate[i] - a * w[i]) * (s.rate[i] - a * w[i]);
+      count += w.size();
+    }
+    if (count > 0 && mse / static_cast<double>(count) < best_mse) {
+      best_mse = mse / static_cast<double>(count);
+      best = delay;
+    }
+  }
+  return best;
+}
+
 MrclamNoiseFit FitMrclamNoise(const std::vector<const PlanarRun*>& runs,
                               const std::vector<int>& subjects, const BeaconMap& map,
                               double window_s) {

@@ -44,9 +44,12 @@ PlanarRun BuildMrclamRun(const MrclamRecording& rec, const MrclamRunOptions& opt
   run.sighting_kind = SightingKind::kRangeBearing;
   run.reference_rule = "Vicon pose interpolated at each step; steps in a Vicon gap longer than " +
                        Num(options.truth_max_gap_s) + " s or outside its span have no truth";
-  const double t0 = rec.odometry.front().time_s;
+  const double delay = options.odometry_delay_s;
+  const double t0 = rec.odometry.front().time_s + delay;
   std::vector<double> unix_time;  // of each step
-  for (const MrclamOdometryRow& row : rec.odometry) {
+  for (const MrclamOdometryRow& odometry_row : rec.odometry) {
+    MrclamOdometryRow row = odometry_row;
+    row.time_s += delay;
     if (!unix_time.empty() && row.time_s == unix_time.back()) {
       PlanarStep& s = run.steps.back();
       s.odom_v_mps = s.v_cmd_mps = row.v_mps;

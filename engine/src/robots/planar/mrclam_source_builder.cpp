@@ -129,6 +129,8 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
     s.Double("odometry_noise_scale", &spec.odometry_noise_scale, 0.0, 100.0);
   }
   s.Double("truth_max_gap_s", &spec.run.truth_max_gap_s, 0.0, 60.0);
+  spec.run.odometry_delay_s = -1.0;  // fitted
+  s.Double("odometry_delay_s", &spec.run.odometry_delay_s, 0.0, 5.0);
   s.Bool("keep_robot_sightings", &spec.run.keep_robot_sightings);
   s.Double("start_s", &spec.start_s, 0.0, 1e7);
   s.Double("duration_s", &spec.duration_s, 1.0, 1e12);
@@ -161,12 +163,11 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
   }
   if (spec.sim_fit_subjects.empty()) spec.sim_fit_subjects.push_back(spec.subject);
 
-  const std::string run_key = dir.string() + "|" + Num(spec.run.truth_max_gap_s) + "|" +
-                              (spec.run.keep_robot_sightings ? "robots" : "landmarks") + "|";
-  auto load = [&](int subject) {
-    return ctx.cache.GetOrBuild<LoadedRun>(
-        "mrclam-run|" + run_key + std::to_string(subject),
-        [&]() -> Expected<std::shared_ptr<const LoadedRun>> {
+  const std::string dir_key = dir.string() + "|";
+  auto record = [&](int subject) {
+    return ctx.cache.GetOrBuild<MrclamRecording>(
+        "mrclam-recording|" + dir_key + std::to_string(subject),
+        [&]() -> Expected<std::shared_ptr<const MrclamRecording>> {
           for (const char* f : {"Barcodes.dat", "Landmark_Groundtruth.dat"})
             if (auto err = ctx.data.VerifyAgainstManifest(dir / f)) return *err;
           for (const char* kind : {"Odometry", "Measurement", "Groundtruth"}) {
@@ -175,32 +176,67 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
           }
           auto rec = ReadMrclamRecording(dir, spec.dataset, subject);
           if (!rec) return rec.error();
+          return std::make_shared<const MrclamRecording>(std::move(*rec));
+        });
+  };
+  // The odometry delay: given, or fitted on the fit robots.
+  auto delay_of = [&](const std::vector<int>& subjects) -> Expected<double> {
+    if (spec.run.odometry_delay_s >= 0.0) return spec.run.odometry_delay_s;
+    auto d = ctx.cache.GetOrBuild<double>(
+        "mrclam-delay|" + dir_key + Join(subjects), [&]() -> Expected<std::shared_ptr<const double>> {
+          std::vector<std::shared_ptr<const MrclamRecording>> recs;
+          std::vector<const MrclamRecording*> ptrs;
+          for (int n : subjects) {
+            auto got = record(n);
+            if (!got) return got.error();
+            recs.push_back(*got);
+            ptrs.push_back(got->get());
+          }
+          return std::make_shared<const double>(FitMrclamOdometryDelay(ptrs));
+        });
+    if (!d) return d.error();
+    return **d;
+  };
+  auto load = [&](int subject, double delay) {
+    MrclamRunOptions options = spec.run;
+    options.odometry_delay_s = delay;
+    return ctx.cache.GetOrBuild<LoadedRun>(
+        "mrclam-run|" + dir_key + Num(options.truth_max_gap_s) + "|" +
+            (options.keep_robot_sightings ? "robots" : "landmarks") + "|" + Num(delay) + "|" +
+            std::to_string(subject),
+        [&]() -> Expected<std::shared_ptr<const LoadedRun>> {
+          auto rec = record(subject);
+          if (!rec) return rec.error();
           auto out = std::make_shared<LoadedRun>();
-          out->run = BuildMrclamRun(*rec, spec.run);
-          out->map = MrclamBeaconMap(*rec);
+          out->run = BuildMrclamRun(**rec, options);
+          out->map = MrclamBeaconMap(**rec);
           return std::shared_ptr<const LoadedRun>(std::move(out));
         });
   };
   auto fit_on = [&](const std::vector<int>& subjects) -> Expected<std::shared_ptr<const MrclamNoiseFit>> {
+    auto delay = delay_of(subjects);
+    if (!delay) return delay.error();
     return ctx.cache.GetOrBuild<MrclamNoiseFit>(
-        "mrclam-fit|" + run_key + Join(subjects),
+        "mrclam-fit|" + dir_key + Num(spec.run.truth_max_gap_s) + "|" + Num(*delay) + "|" +
+            (spec.run.keep_robot_sightings ? "robots" : "landmarks") + "|" + Join(subjects),
         [&]() -> Expected<std::shared_ptr<const MrclamNoiseFit>> {
           std::vector<std::shared_ptr<const LoadedRun>> loaded;
           std::vector<const PlanarRun*> runs;
           for (int n : subjects) {
-            auto l = load(n);
+            auto l = load(n, *delay);
             if (!l) return l.error();
             loaded.push_back(*l);
             runs.push_back(&(*l)->run);
           }
-          return std::make_shared<const MrclamNoiseFit>(
-              FitMrclamNoise(runs, subjects, loaded.front()->map));
+          MrclamNoiseFit f = FitMrclamNoise(runs, subjects, loaded.front()->map);
+          f.odometry_delay_s = *delay;
+          return std::make_shared<const MrclamNoiseFit>(std::move(f));
         });
   };
-  auto own = load(spec.subject);
-  if (!own) return own.error();
   auto fit = fit_on(spec.fit_subjects);
   if (!fit) return fit.error();
+  auto own = load(spec.subject, (*fit)->odometry_delay_s);
+  if (!own) return own.error();
   auto run = std::make_shared<const PlanarRun>(Cut((*own)->run, spec.start_s, spec.duration_s));
   if (run->steps.size() < 2) {
     return InputError{"/scenario/source/start_s",

@@ -118,7 +118,8 @@ TEST_F(MrclamSource, RecordedRunCarriesVelocitiesRangeBearingAndTheFitOfTheOther
 }
 
 TEST_F(MrclamSource, ParticleFilterAndEkfTrackRobot3WithinTheTargets) {
-  const TrialOutcome pf = RunOne(Mrclam(), {{"type", "particle"}, {"particles", 1000}});
+  const TrialOutcome pf =
+      RunOne(Mrclam(), {{"type", "particle"}, {"particles", 1000}, {"recovery", "none"}});
   ASSERT_FALSE(pf.error) << pf.error_message;
   std::printf("  PF: rmse %.4f m, nees_in95 %.3f, lost %d\n", pf.Get(Metric::kPositionRmse),
               pf.Get(Metric::kNeesIn95), pf.lost ? 1 : 0);
@@ -161,7 +162,7 @@ TEST_F(MrclamSource, SimulatorDrivesTheViconPathWithTheFittedNoise) {
   EXPECT_NEAR(refit.odometry.q_v_m2ps, truth.odometry.q_v_m2ps, 0.25 * truth.odometry.q_v_m2ps);
   // And the particle filter tracks it.
   const TrialOutcome pf = RunOne(Mrclam("simulated", 3, {{"duration_s", 300}}),
-                                 {{"type", "particle"}, {"particles", 500}});
+                                 {{"type", "particle"}, {"particles", 500}, {"recovery", "none"}});
   ASSERT_FALSE(pf.error) << pf.error_message;
   std::printf("  PF on simulated robot 3 (300 s): rmse %.4f m, nees_in95 %.3f\n",
               pf.Get(Metric::kPositionRmse), pf.Get(Metric::kNeesIn95));

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "mcb/robots/planar/beacon_sensor_model.h"
+#include "mcb/robots/planar/mrclam_reader.h"
 #include "mcb/robots/planar/planar_motion_model.h"
 #include "mcb/robots/planar/planar_types.h"
 
@@ -34,7 +35,15 @@ struct MrclamNoiseFit {
   double bearing_outlier_fraction = 0.0;
   VelocityOdometryNoise odometry;
   double odometry_window_s = 1.0;
+  double odometry_delay_s = 0.0;  // FitMrclamOdometryDelay on the same robots
 };
+
+// The odometry latency (mrclam_run.h, odometry_delay_s) that best lines the measured turn rate
+// up with the Vicon's: on a 0.02 s grid of each recording's common span, the Vicon heading rate
+// (central differences, 0.2 s moving average) against the odometry's w at t - delay scaled by
+// least squares; the delay in [0, 0.5] s (0.01 s steps) with the smallest pooled mean square
+// residual.
+double FitMrclamOdometryDelay(const std::vector<const MrclamRecording*>& recordings);
 
 // What the built-in filters take from a fit (filter field fitted_noise): range sigma per metre
 // of range (growing with range) and bias, bearing sigma (constant over range) and bias, the

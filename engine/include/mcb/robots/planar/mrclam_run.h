@@ -25,6 +25,10 @@ namespace mcb {
 
 struct MrclamRunOptions {
   double truth_max_gap_s = 0.5;
+  // The odometry's latency: a row stamped t describes the motion from t + odometry_delay_s
+  // (MRCLAM's velocities lead the Vicon motion by about 0.2 s; fitted: FitMrclamOdometryDelay).
+  // Steps are at the shifted times.
+  double odometry_delay_s = 0.0;
   bool keep_robot_sightings = false;
 };
 
