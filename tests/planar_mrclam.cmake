@@ -4,3 +4,8 @@ mcb_add_test(mcb_planar_mrclam_tests
   engine/robots/planar/mrclam_reader_test.cpp
   engine/robots/planar/mrclam_source_test.cpp
 )
+# Every robot of dataset 6 with both built-in filters (label statistical; about 25 s).
+mcb_add_test(mcb_planar_mrclam_targets_tests
+  engine/robots/planar/mrclam_targets_test.cpp
+  LABELS statistical
+)

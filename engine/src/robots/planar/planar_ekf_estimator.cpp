@@ -51,12 +51,12 @@ PlanarEstimatorFactory MakePlanarEkfFactory(const PlanarEkfParams& params) {
                   const EstimatorStreams&) -> MadeEstimator<PlanarEstimator> {
     if (info.beacons == nullptr) return {nullptr, "the planar EKF needs the beacon map"};
     PlanarEkfParams p = params;
-    if (p.fitted_noise && info.fitted_noise != nullptr)
-      ApplyMrclamNoiseFit(*info.fitted_noise, p.fitted_sensor_scale, p.fitted_motion_scale,
-                          &p.sensor, &p.motion);
     if (p.sensor.use_orientation && info.sightings == SightingKind::kRangeBearing)
       return {nullptr, "use_orientation needs full-pose sightings; this source gives range and "
                        "bearing only"};
+    if (p.fitted_noise && info.fitted_noise != nullptr)
+      ApplyMrclamNoiseFit(*info.fitted_noise, p.fitted_sensor_scale, p.fitted_motion_scale,
+                          &p.sensor, &p.motion);
     return {std::make_unique<PlanarEkfEstimator>(p, info), ""};
   };
 }

@@ -60,13 +60,13 @@ PlanarEstimatorFactory MakeParticleFilterFactory(const ParticleFilterParams& par
     if (info.beacons == nullptr || streams.filter == nullptr || streams.init == nullptr)
       return {nullptr, "the particle filter needs the beacon map and both random streams"};
     ParticleFilterParams p = params;
-    if (p.fitted_noise && info.fitted_noise != nullptr)
-      ApplyMrclamNoiseFit(*info.fitted_noise, p.fitted_sensor_scale, p.fitted_motion_scale,
-                          &p.sensor, &p.motion);
     p.sensor.range_bearing_only = info.sightings == SightingKind::kRangeBearing;
     if (p.sensor.use_orientation && p.sensor.range_bearing_only)
       return {nullptr, "use_orientation needs full-pose sightings; this source gives range and "
                        "bearing only"};
+    if (p.fitted_noise && info.fitted_noise != nullptr)
+      ApplyMrclamNoiseFit(*info.fitted_noise, p.fitted_sensor_scale, p.fitted_motion_scale,
+                          &p.sensor, &p.motion);
     return {std::make_unique<ParticleFilterEstimator>(p, info, streams), ""};
   };
 }
