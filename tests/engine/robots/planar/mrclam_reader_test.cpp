@@ -9,6 +9,9 @@
 #include <numbers>
 #include <string>
 
+#include "mcb/core/angle.h"
+
+#include "mcb/robots/planar/mrclam_noise_fit.h"
 #include "mcb/robots/planar/mrclam_reader.h"
 #include "mcb/robots/planar/mrclam_run.h"
 
@@ -181,6 +184,24 @@ TEST_F(MrclamFiles, LandmarksBecomeTheBeaconMap) {
   ASSERT_NE(map.Find(7), nullptr);
   EXPECT_DOUBLE_EQ(map.Find(7)->pose.y_m, 3.0);
   EXPECT_DOUBLE_EQ(map.Find(6)->covariance(1, 1), 0.002 * 0.002);
+}
+
+
+TEST(MrclamOdometryDelay, FindsTheLatencyOfTurnRatesThatLeadTheTruth) {
+  // A robot turning at w(t) = 0.5 sin(0.7 t) (Vicon at 100 Hz); its odometry reports w(t + 0.2)
+  // at 67 Hz: the velocities lead the motion by 0.2 s, as in MRCLAM dataset 6.
+  MrclamRecording rec;
+  double heading = 0.0;
+  for (int i = 0; i <= 6000; ++i) {
+    const double t = 0.01 * i;
+    rec.truth.push_back({t, 0.0, 0.0, WrapAngle(heading)});
+    heading += 0.01 * 0.5 * std::sin(0.7 * (t + 0.005));
+  }
+  for (double t = 0.0; t < 60.0; t += 0.015)
+    rec.odometry.push_back({t, 0.1, 0.5 * std::sin(0.7 * (t + 0.2))});
+  EXPECT_NEAR(FitMrclamOdometryDelay({&rec}), 0.2, 0.025);  // grid 0.01 s, hold 7 ms
+  for (auto& row : rec.odometry) row.w_radps = 0.5 * std::sin(0.7 * row.time_s);
+  EXPECT_NEAR(FitMrclamOdometryDelay({&rec}), 0.0, 0.025);
 }
 
 }  // namespace
