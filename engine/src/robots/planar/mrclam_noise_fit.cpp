@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "mcb/core/angle.h"
+#include "mcb/robots/planar/mrclam_run.h"
 
 namespace mcb {
 namespace {
@@ -139,6 +140,36 @@ double FitMrclamOdometryDelay(const std::vector<const MrclamRecording*>& recordi
     }
     if (count > 0 && mse / static_cast<double>(count) < best_mse) {
       best_mse = mse / static_cast<double>(count);
+      best = delay;
+    }
+  }
+  return best;
+}
+
+double FitMrclamSightingDelay(const std::vector<const MrclamRecording*>& recordings) {
+  double best = 0.0, best_mse = INFINITY;
+  for (int step = 0; step <= 15; ++step) {
+    const double delay = 0.01 * step;
+    double ss = 0.0;
+    std::size_t n = 0;
+    for (const MrclamRecording* rec : recordings) {
+      for (const MrclamMeasurementRow& m : rec->measurements) {
+        const auto it = rec->subject_of_barcode.find(m.barcode);
+        if (it == rec->subject_of_barcode.end() || it->second <= 5) continue;
+        const MrclamLandmark* l = nullptr;
+        for (const MrclamLandmark& c : rec->landmarks)
+          if (c.subject == it->second) l = &c;
+        const auto pose = InterpolateTruth(rec->truth, m.time_s - delay, 0.5);
+        if (l == nullptr || !pose) continue;
+        const double e = AngleDiff(m.bearing_rad, std::atan2(l->y_m - pose->y_m, l->x_m - pose->x_m) -
+                                                      pose->heading_rad);
+        if (std::abs(e) >= 0.1) continue;
+        ss += e * e;
+        ++n;
+      }
+    }
+    if (n > 0 && ss / static_cast<double>(n) < best_mse) {
+      best_mse = ss / static_cast<double>(n);
       best = delay;
     }
   }

@@ -81,7 +81,8 @@ PlanarRun BuildMrclamRun(const MrclamRecording& rec, const MrclamRunOptions& opt
   }
   // Sightings, in step order (measurement times do not decrease).
   std::size_t step = 0;
-  for (const MrclamMeasurementRow& m : rec.measurements) {
+  for (MrclamMeasurementRow m : rec.measurements) {
+    m.time_s -= options.sighting_delay_s;
     if (m.time_s < unix_time.front()) {
       ++stats.measurements_before_start;
       continue;

@@ -131,6 +131,8 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
   s.Double("truth_max_gap_s", &spec.run.truth_max_gap_s, 0.0, 60.0);
   spec.run.odometry_delay_s = -1.0;  // fitted
   s.Double("odometry_delay_s", &spec.run.odometry_delay_s, 0.0, 5.0);
+  spec.run.sighting_delay_s = -1.0;  // fitted
+  s.Double("sighting_delay_s", &spec.run.sighting_delay_s, 0.0, 5.0);
   s.Bool("keep_robot_sightings", &spec.run.keep_robot_sightings);
   s.Double("start_s", &spec.start_s, 0.0, 1e7);
   s.Double("duration_s", &spec.duration_s, 1.0, 1e12);
@@ -197,12 +199,32 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
     if (!d) return d.error();
     return **d;
   };
-  auto load = [&](int subject, double delay) {
+  auto sighting_delay_of = [&](const std::vector<int>& subjects) -> Expected<double> {
+    if (spec.run.sighting_delay_s >= 0.0) return spec.run.sighting_delay_s;
+    auto d = ctx.cache.GetOrBuild<double>(
+        "mrclam-sighting-delay|" + dir_key + Join(subjects),
+        [&]() -> Expected<std::shared_ptr<const double>> {
+          std::vector<std::shared_ptr<const MrclamRecording>> recs;
+          std::vector<const MrclamRecording*> ptrs;
+          for (int n : subjects) {
+            auto got = record(n);
+            if (!got) return got.error();
+            recs.push_back(*got);
+            ptrs.push_back(got->get());
+          }
+          return std::make_shared<const double>(FitMrclamSightingDelay(ptrs));
+        });
+    if (!d) return d.error();
+    return **d;
+  };
+  auto load = [&](int subject, double delay, double sighting_delay) {
     MrclamRunOptions options = spec.run;
     options.odometry_delay_s = delay;
+    options.sighting_delay_s = sighting_delay;
     return ctx.cache.GetOrBuild<LoadedRun>(
         "mrclam-run|" + dir_key + Num(options.truth_max_gap_s) + "|" +
             (options.keep_robot_sightings ? "robots" : "landmarks") + "|" + Num(delay) + "|" +
+            Num(sighting_delay) + "|" +
             std::to_string(subject),
         [&]() -> Expected<std::shared_ptr<const LoadedRun>> {
           auto rec = record(subject);
@@ -216,26 +238,30 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
   auto fit_on = [&](const std::vector<int>& subjects) -> Expected<std::shared_ptr<const MrclamNoiseFit>> {
     auto delay = delay_of(subjects);
     if (!delay) return delay.error();
+    auto sdelay = sighting_delay_of(subjects);
+    if (!sdelay) return sdelay.error();
     return ctx.cache.GetOrBuild<MrclamNoiseFit>(
         "mrclam-fit|" + dir_key + Num(spec.run.truth_max_gap_s) + "|" + Num(*delay) + "|" +
+            Num(*sdelay) + "|" +
             (spec.run.keep_robot_sightings ? "robots" : "landmarks") + "|" + Join(subjects),
         [&]() -> Expected<std::shared_ptr<const MrclamNoiseFit>> {
           std::vector<std::shared_ptr<const LoadedRun>> loaded;
           std::vector<const PlanarRun*> runs;
           for (int n : subjects) {
-            auto l = load(n, *delay);
+            auto l = load(n, *delay, *sdelay);
             if (!l) return l.error();
             loaded.push_back(*l);
             runs.push_back(&(*l)->run);
           }
           MrclamNoiseFit f = FitMrclamNoise(runs, subjects, loaded.front()->map);
           f.odometry_delay_s = *delay;
+          f.sighting_delay_s = *sdelay;
           return std::make_shared<const MrclamNoiseFit>(std::move(f));
         });
   };
   auto fit = fit_on(spec.fit_subjects);
   if (!fit) return fit.error();
-  auto own = load(spec.subject, (*fit)->odometry_delay_s);
+  auto own = load(spec.subject, (*fit)->odometry_delay_s, (*fit)->sighting_delay_s);
   if (!own) return own.error();
   auto run = std::make_shared<const PlanarRun>(Cut((*own)->run, spec.start_s, spec.duration_s));
   if (run->steps.size() < 2) {

@@ -10,6 +10,8 @@
 //   truth_max_gap_s    longest Vicon gap interpolated across (default 0.5 s; mrclam_run.h)
 //   odometry_delay_s   the odometry's latency (default: fitted on fit_subjects,
 //                      FitMrclamOdometryDelay; about 0.2 s on dataset 6)
+//   sighting_delay_s   the camera's latency (default: fitted on fit_subjects,
+//                      FitMrclamSightingDelay)
 //   keep_robot_sightings  pass sightings of other robots on (default false: left out)
 //   start_s, duration_s   the part of the run used (default: all of it), from its first step
 //   sensor_noise_scale, odometry_noise_scale   simulated: factors on the simulator's sigmas

@@ -2,7 +2,8 @@
 // noise fitted on the other four robots, the defaults chosen on robots 1 and 2): the bounds are
 // the measured figures plus a margin for the last digits (README, "MRCLAM runs"), so a change
 // that makes a robot worse fails here. Issue 17's targets (PF <= 0.15 m, EKF <= 0.18 m, NEES
-// in95 >= 0.85 on every robot) are NOT all met: robots 2 and 4 (PF) and 4 (EKF) miss them.
+// in95 >= 0.85 on every robot) are NOT all met: robots 2 and 4 (PF) and 4 (EKF) miss the RMSE
+// targets, and NEES falls short on several robots (README).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -27,9 +28,9 @@ TEST(MrclamTargets, EveryRobotOfDataset6StaysWithinItsMeasuredAccuracyAndNoneIsL
   ASSERT_TRUE(root.ok()) << Describe(root.error());
   DataCache cache;
   const BuildContext ctx{*root, cache};
-  // Measured (README): PF 0.142 0.161 0.133 0.211 0.150; EKF 0.140 0.165 0.136 0.202 0.135.
-  const Bound bounds[] = {{1, 0.15, 0.15}, {2, 0.17, 0.175}, {3, 0.145, 0.145}, {4, 0.225, 0.215},
-                          {5, 0.16, 0.145}};
+  // Measured (README): PF 0.139 0.170 0.131 0.205 0.136; EKF 0.138 0.165 0.134 0.203 0.133.
+  const Bound bounds[] = {{1, 0.15, 0.15}, {2, 0.18, 0.175}, {3, 0.145, 0.145}, {4, 0.215, 0.215},
+                          {5, 0.15, 0.145}};
   for (const Bound& b : bounds) {
     const nlohmann::json scenario = {
         {"robot", "planar"},

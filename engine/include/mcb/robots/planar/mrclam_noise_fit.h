@@ -36,6 +36,7 @@ struct MrclamNoiseFit {
   VelocityOdometryNoise odometry;
   double odometry_window_s = 1.0;
   double odometry_delay_s = 0.0;  // FitMrclamOdometryDelay on the same robots
+  double sighting_delay_s = 0.0;  // FitMrclamSightingDelay on the same robots
 };
 
 // The odometry latency (mrclam_run.h, odometry_delay_s) that best lines the measured turn rate
@@ -44,6 +45,11 @@ struct MrclamNoiseFit {
 // least squares; the delay in [0, 0.5] s (0.01 s steps) with the smallest pooled mean square
 // residual.
 double FitMrclamOdometryDelay(const std::vector<const MrclamRecording*>& recordings);
+
+// The camera latency (mrclam_run.h, sighting_delay_s): the delay in [0, 0.15] s (0.01 s steps)
+// whose Vicon pose at t - delay predicts the landmark bearings best (pooled mean square of the
+// bearing errors under 0.1 rad).
+double FitMrclamSightingDelay(const std::vector<const MrclamRecording*>& recordings);
 
 // What the built-in filters take from a fit (filter field fitted_noise): range sigma per metre
 // of range (growing with range) and bias, bearing sigma (constant over range) and bias, the

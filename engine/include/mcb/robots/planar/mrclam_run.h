@@ -29,6 +29,9 @@ struct MrclamRunOptions {
   // (MRCLAM's velocities lead the Vicon motion by about 0.2 s; fitted: FitMrclamOdometryDelay).
   // Steps are at the shifted times.
   double odometry_delay_s = 0.0;
+  // The camera's latency: a measurement stamped t was taken at t - sighting_delay_s and goes to
+  // the step nearest that (fitted: FitMrclamSightingDelay).
+  double sighting_delay_s = 0.0;
   bool keep_robot_sightings = false;
 };
 
