@@ -97,10 +97,11 @@ TEST_F(MrclamSource, RecordedRunCarriesVelocitiesRangeBearingAndTheFitOfTheOther
   ASSERT_NE(fit, nullptr);
   EXPECT_EQ(fit->subjects, (std::vector<int>{1, 2, 4, 5}));
   std::printf("  fit on 1,2,4,5: range sigma %.4f/m bias %.4f m outliers %.3f, bearing sigma %.4f "
-              "bias %.4f, v scale %.3f q_v %.2e, w scale %.3f q_w %.2e\n",
+              "bias %.4f, v scale %.3f q_v %.2e, w scale %.3f q_w %.2e, delays %.2f s %.2f s\n",
               fit->range_sigma_per_m, fit->range_bias_m, fit->range_outlier_fraction,
               fit->bearing_sigma_rad, fit->bearing_bias_rad, fit->odometry.v_scale,
-              fit->odometry.q_v_m2ps, fit->odometry.w_scale, fit->odometry.q_w_rad2ps);
+              fit->odometry.q_v_m2ps, fit->odometry.w_scale, fit->odometry.q_w_rad2ps,
+              fit->odometry_delay_s, fit->sighting_delay_s);
   // The dataset's README: median |range error| 0.07-0.13 m at 3-4 m, bearing 0.004-0.014 rad;
   // the odometry over-reads speed by 5-10%.
   EXPECT_GT(fit->range_sigma_per_m, 0.01);
@@ -109,7 +110,12 @@ TEST_F(MrclamSource, RecordedRunCarriesVelocitiesRangeBearingAndTheFitOfTheOther
   EXPECT_LT(fit->bearing_sigma_rad, 0.02);
   EXPECT_GT(fit->odometry.v_scale, 0.85);
   EXPECT_LT(fit->odometry.v_scale, 0.98);
-  EXPECT_GT(fit->range_outlier_fraction, 0.01);  // the heavy tail
+  // The heavy tail: beyond 3 sigma twice as often as a Gaussian's 0.27% at least.
+  EXPECT_GT(fit->range_outlier_fraction, 0.0054);
+  // The velocities lead the Vicon motion by about 0.2 s; the camera lags by less than 0.15 s.
+  EXPECT_GT(fit->odometry_delay_s, 0.15);
+  EXPECT_LT(fit->odometry_delay_s, 0.3);
+  EXPECT_LE(fit->sighting_delay_s, 0.15);
   // fit_subjects chooses the robots.
   auto self = Build(Mrclam("recorded", 3, {{"fit_subjects", {3}}}));
   ASSERT_TRUE(self.ok());
