@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 
+#include "mcb/robots/planar/mrclam_noise_fit.h"
 #include "robots/planar/raw_planar_input.h"
 
 namespace mcb {
@@ -58,7 +59,15 @@ PlanarEstimatorFactory MakeParticleFilterFactory(const ParticleFilterParams& par
                   const EstimatorStreams& streams) -> MadeEstimator<PlanarEstimator> {
     if (info.beacons == nullptr || streams.filter == nullptr || streams.init == nullptr)
       return {nullptr, "the particle filter needs the beacon map and both random streams"};
-    return {std::make_unique<ParticleFilterEstimator>(params, info, streams), ""};
+    ParticleFilterParams p = params;
+    p.sensor.range_bearing_only = info.sightings == SightingKind::kRangeBearing;
+    if (p.sensor.use_orientation && p.sensor.range_bearing_only)
+      return {nullptr, "use_orientation needs full-pose sightings; this source gives range and "
+                       "bearing only"};
+    if (p.fitted_noise && info.fitted_noise != nullptr)
+      ApplyMrclamNoiseFit(*info.fitted_noise, p.fitted_sensor_scale, p.fitted_motion_scale,
+                          &p.sensor, &p.motion);
+    return {std::make_unique<ParticleFilterEstimator>(p, info, streams), ""};
   };
 }
 
