@@ -22,10 +22,12 @@ endfunction()
 add_library(mcb_core STATIC
   src/core/random.cpp
   src/core/input_error.cpp
+  src/core/printable.cpp
   src/core/data_root.cpp
   src/core/sha256.cpp
   src/core/csv_table.cpp
   src/core/field_reader.cpp
+  src/core/json_locate.cpp
   src/core/simd_dispatch.cpp
 )
 mcb_engine_component(mcb_core)

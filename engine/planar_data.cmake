@@ -3,6 +3,7 @@ target_sources(mcb_planar PRIVATE
   src/robots/planar/planar_log_reader.cpp
   src/robots/planar/beacon_map_reader.cpp
   src/robots/planar/occupancy_grid.cpp
+  src/robots/planar/occupancy_grid_reader.cpp
   src/robots/planar/reference_cleaning.cpp
   src/robots/planar/camera_offset.cpp
   src/robots/planar/grid_alignment.cpp

@@ -4,7 +4,8 @@
 set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libtbb-dev nlohmann-json3-dev
           libcpp-httplib-dev libgtest-dev libgmock-dev libbenchmark-dev libsqlite3-dev
-          python3-numpy)
+          python3-numpy
+          clang libclang-rt-14-dev llvm)  # clang + compiler-rt: fuzzing and sanitizers (scripts/ci-hardening.sh)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cli_args.h"
+#include "cli_common.h"
 #include "commands.h"
 #include "mcb/robots/rail/calib/rail_calibration.h"
 #include "mcb/core/data_root.h"
@@ -27,7 +28,7 @@ constexpr const char* kUsage =
     "  reports the planar run's reference cleaning, camera offset and noise fit\n";
 
 int Fail(const InputError& e) {
-  std::fprintf(stderr, "mcbench calibrate: %s\n", Describe(e).c_str());
+  PrintError("calibrate", Describe(e));
   return kExitBadInput;
 }
 
@@ -49,7 +50,7 @@ int CalibrateCommand(int argc, char** argv, int first) {
                            {"help", 'h', false}},
                           &error);
   if (!args) {
-    std::fprintf(stderr, "mcbench calibrate: %s\n%s", error.c_str(), kUsage);
+    std::fprintf(stderr, "mcbench calibrate: %s\n%s", Printable(error).c_str(), kUsage);
     return kExitBadInput;
   }
   if (args->Has("help")) {
@@ -59,12 +60,12 @@ int CalibrateCommand(int argc, char** argv, int first) {
   if (args->Get("robot", "rail") == "planar") return PlanarCalibrateReport(*args);
   if (args->Get("robot", "rail") != "rail") {
     std::fprintf(stderr, "mcbench calibrate: --robot expects rail or planar, got \"%s\"\n",
-                 args->Get("robot").c_str());
+                 Printable(args->Get("robot")).c_str());
     return kExitBadInput;
   }
   if (!args->positionals().empty()) {
     std::fprintf(stderr, "mcbench calibrate: unexpected argument '%s'\n%s",
-                 args->positionals()[0].c_str(), kUsage);
+                 Printable(args->positionals()[0]).c_str(), kUsage);
     return kExitBadInput;
   }
   RailCalibrationOptions options;
@@ -99,7 +100,7 @@ int CalibrateCommand(int argc, char** argv, int first) {
     std::ofstream f(out, std::ios::binary);
     f << RailModelsToJson(*models);
     if (!f) {
-      std::fprintf(stderr, "mcbench calibrate: cannot write %s\n", out.c_str());
+      std::fprintf(stderr, "mcbench calibrate: cannot write %s\n", Printable(out).c_str());
       return kExitFailure;
     }
     std::printf("models written to %s\n", out.c_str());

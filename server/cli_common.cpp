@@ -1,6 +1,7 @@
 #include "cli_common.h"
 
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -10,6 +11,10 @@
 #include "mcb/plugin/plugin_library.h"
 
 namespace mcb::cli {
+
+void PrintError(const std::string& command, const std::string& message) {
+  std::fprintf(stderr, "mcbench %s: %s\n", command.c_str(), Printable(message).c_str());
+}
 
 std::optional<std::string> ReadFile(const std::string& path, std::string* error) {
   std::ifstream in(path, std::ios::binary);

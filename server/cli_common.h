@@ -6,11 +6,17 @@
 #include <vector>
 
 #include "mcb/core/data_root.h"
+#include "mcb/core/printable.h"
 #include "mcb/runner/filter_registry.h"
 #include "mcb/runner/job_spec.h"
 #include "mcb/runner/scenario_catalog.h"
 
 namespace mcb::cli {
+
+// Prints "mcbench COMMAND: MESSAGE" as one line on stderr, with every control character and
+// invalid UTF-8 byte of the message escaped (mcb/core/printable.h): messages echo user input
+// (spec strings, paths, arguments), which must not break the line or reach the terminal raw.
+void PrintError(const std::string& command, const std::string& message);
 
 // Whole file, or nullopt with *error set ("cannot read spec.json: No such file or directory").
 std::optional<std::string> ReadFile(const std::string& path, std::string* error);

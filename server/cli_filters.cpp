@@ -16,12 +16,12 @@ int FiltersCommand(int argc, char** argv, int first) {
   if (!args || !args->positionals().empty() || (args->Has("json") && args->Has("markdown"))) {
     std::fprintf(stderr, "mcbench filters: %s\nusage: mcbench filters [--json | --markdown] "
                          "[--plugin-dir DIR]...\n",
-                 !args ? error.c_str() : "expected no positional arguments and one format");
+                 !args ? Printable(error).c_str() : "expected no positional arguments and one format");
     return kExitBadInput;
   }
   auto filters = LoadFilters(args->GetAll(kPluginDirOption), &error);
   if (!filters) {
-    std::fprintf(stderr, "mcbench filters: %s\n", error.c_str());
+    PrintError("filters", error);
     return kExitBadInput;
   }
   const std::string out = args->Has("json")       ? FiltersJson(*filters)

@@ -22,7 +22,7 @@ constexpr const char* kGateUsage =
     "                    [--strict] [--fail-on-timing]\n";
 
 int BadInput(const std::string& message) {
-  std::fprintf(stderr, "mcbench gate: %s\n", message.c_str());
+  PrintError("gate", message);
   return kExitBadInput;
 }
 
@@ -90,11 +90,11 @@ int GateCommand(int argc, char** argv, int first) {
 
   std::fputs(gate::GateMarkdown(*report).c_str(), stdout);
   if (args->Has("json") && !WriteFileAtomic(args->Get("json"), gate::GateJson(*report), &error)) {
-    std::fprintf(stderr, "mcbench gate: %s\n", error.c_str());
+    PrintError("gate", error);
     return kExitFailure;
   }
   if (args->Has("junit") && !WriteFileAtomic(args->Get("junit"), gate::GateJunit(*report), &error)) {
-    std::fprintf(stderr, "mcbench gate: %s\n", error.c_str());
+    PrintError("gate", error);
     return kExitFailure;
   }
   if (report->failed)

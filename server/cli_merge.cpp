@@ -13,30 +13,30 @@ int MergeCommand(int argc, char** argv, int first) {
   auto args = Args::Parse(argc, argv, first, {{"output", 'o'}}, &error);
   if (!args || args->positionals().empty() || !args->Has("output")) {
     std::fprintf(stderr, "mcbench merge: %s\nusage: mcbench merge PART.json... -o result.json\n",
-                 !args ? error.c_str() : "expected shard results and -o");
+                 !args ? Printable(error).c_str() : "expected shard results and -o");
     return kExitBadInput;
   }
   std::vector<JobResult> shards;
   for (const auto& path : args->positionals()) {
     auto text = ReadFile(path, &error);
     if (!text) {
-      std::fprintf(stderr, "mcbench merge: %s\n", error.c_str());
+      PrintError("merge", error);
       return kExitBadInput;
     }
     auto r = ResultFromJson(*text, path);
     if (!r.ok()) {
-      std::fprintf(stderr, "mcbench merge: %s\n", Describe(r.error()).c_str());
+      PrintError("merge", Describe(r.error()));
       return kExitBadInput;
     }
     shards.push_back(std::move(*r));
   }
   auto merged = MergeShards(std::move(shards));
   if (!merged.ok()) {
-    std::fprintf(stderr, "mcbench merge: %s\n", Describe(merged.error()).c_str());
+    PrintError("merge", Describe(merged.error()));
     return kExitBadInput;
   }
   if (!WriteFileAtomic(args->Get("output"), ResultToJson(*merged), &error)) {
-    std::fprintf(stderr, "mcbench merge: %s\n", error.c_str());
+    PrintError("merge", error);
     return kExitFailure;
   }
   std::fputs(SummaryTable(*merged).c_str(), stdout);

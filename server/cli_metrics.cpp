@@ -5,6 +5,7 @@
 #include <string>
 
 #include "cli_args.h"
+#include "cli_common.h"
 #include "commands.h"
 #include "mcb/stats/metric_table.h"
 
@@ -27,7 +28,7 @@ int MetricsCommand(int argc, char** argv, int first) {
   auto args = Args::Parse(argc, argv, first, {{"json", 0, false}, {"markdown", 0, false}}, &error);
   if (!args || !args->positionals().empty() || (args->Has("json") && args->Has("markdown"))) {
     std::fprintf(stderr, "mcbench metrics: %s\nusage: mcbench metrics [--json | --markdown]\n",
-                 !args ? error.c_str() : args->positionals().empty() ? "give --json or --markdown, not both"
+                 !args ? Printable(error).c_str() : args->positionals().empty() ? "give --json or --markdown, not both"
                                                                       : "takes no arguments");
     return kExitBadInput;
   }

@@ -17,7 +17,7 @@ int PlanarCalibrateReport(const Args& args) {
   std::string error;
   auto data = LoadDataRoot(args.Get("data"), &error);
   if (!data) {
-    std::fprintf(stderr, "mcbench calibrate: %s\n", error.c_str());
+    PrintError("calibrate", error);
     return kExitBadInput;
   }
   const std::string run_rel = args.Get("run", "enmt482/planar/data.csv");
@@ -25,15 +25,13 @@ int PlanarCalibrateReport(const Args& args) {
   auto run_file = data->ResolveFile(run_rel, "--run");
   auto map_file = run_file.ok() ? data->ResolveFile(map_rel, "--beacons") : run_file;
   if (!run_file.ok() || !map_file.ok()) {
-    std::fprintf(stderr, "mcbench calibrate: %s\n",
-                 Describe(!run_file.ok() ? run_file.error() : map_file.error()).c_str());
+    PrintError("calibrate", Describe(!run_file.ok() ? run_file.error() : map_file.error()));
     return kExitBadInput;
   }
   auto run = ReadPlanarLog(*run_file, run_rel);
   auto map = run.ok() ? ReadBeaconMap(*map_file, map_rel) : Expected<BeaconMap>(run.error());
   if (!run.ok() || !map.ok()) {
-    std::fprintf(stderr, "mcbench calibrate: %s\n",
-                 Describe(!run.ok() ? run.error() : map.error()).c_str());
+    PrintError("calibrate", Describe(!run.ok() ? run.error() : map.error()));
     return kExitBadInput;
   }
   std::printf("Planar run %s: %zu steps, %zu sightings, %zu beacons in %s\n", run_rel.c_str(),

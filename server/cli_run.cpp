@@ -84,27 +84,27 @@ int RunCommand(int argc, char** argv, int first) {
     std::fprintf(stderr, "mcbench run: %s\nusage: mcbench run SPEC.json [-o result.json] [--csv "
                          "trials.csv] [--data ROOT] [--threads N] [--shard K/N] [--plugin-dir DIR]... "
                          "[--quiet]\n",
-                 args ? "expected exactly one SPEC.json" : error.c_str());
+                 args ? "expected exactly one SPEC.json" : Printable(error).c_str());
     return kExitBadInput;
   }
   RunOptions options;
   if (args->Has("threads")) {
     auto t = ParseIntOption("threads", args->Get("threads"), 1, 256, &error);
     if (!t) {
-      std::fprintf(stderr, "mcbench run: %s\n", error.c_str());
+      PrintError("run", error);
       return kExitBadInput;
     }
     options.threads = static_cast<int>(*t);
   }
   if (args->Has("shard") && !ParseShard(args->Get("shard"), &options, &error)) {
-    std::fprintf(stderr, "mcbench run: %s\n", error.c_str());
+    PrintError("run", error);
     return kExitBadInput;
   }
   auto filters = LoadFilters(args->GetAll(kPluginDirOption), &error);
   auto plan = filters ? LoadPlan(args->positionals()[0], args->Get("data"), *filters, &error)
                       : std::nullopt;
   if (!plan) {
-    std::fprintf(stderr, "mcbench run: %s\n", error.c_str());
+    PrintError("run", error);
     return kExitBadInput;
   }
   std::atomic<std::uint64_t> done{0};
@@ -120,11 +120,11 @@ int RunCommand(int argc, char** argv, int first) {
     result = RunJob(*plan, options);
   }
   if (args->Has("output") && !WriteFileAtomic(args->Get("output"), ResultToJson(result), &error)) {
-    std::fprintf(stderr, "mcbench run: %s\n", error.c_str());
+    PrintError("run", error);
     return kExitFailure;
   }
   if (args->Has("csv") && !WriteFileAtomic(args->Get("csv"), TrialsToCsv(result), &error)) {
-    std::fprintf(stderr, "mcbench run: %s\n", error.c_str());
+    PrintError("run", error);
     return kExitFailure;
   }
   std::fputs(SummaryTable(result).c_str(), stdout);

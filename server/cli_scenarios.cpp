@@ -13,12 +13,12 @@ int ScenariosCommand(int argc, char** argv, int first) {
   auto args = Args::Parse(argc, argv, first, {{"json", 0, false}}, &error);
   if (!args || !args->positionals().empty()) {
     std::fprintf(stderr, "mcbench scenarios: %s\nusage: mcbench scenarios [--json]\n",
-                 args ? "takes no arguments" : error.c_str());
+                 args ? "takes no arguments" : Printable(error).c_str());
     return kExitBadInput;
   }
   auto catalog = LoadCatalog(&error);
   if (!catalog) {
-    std::fprintf(stderr, "mcbench scenarios: %s\n", error.c_str());
+    PrintError("scenarios", error);
     return kExitBadInput;
   }
   if (args->Has("json")) {

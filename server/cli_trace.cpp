@@ -14,7 +14,7 @@ int TraceCommand(int argc, char** argv, int first) {
   if (!args || args->positionals().size() != 1 || !args->Has("trial") || !args->Has("output")) {
     std::fprintf(stderr, "mcbench trace: %s\nusage: mcbench trace SPEC.json --trial K [--point P] "
                          "-o trace.csv [--data ROOT] [--plugin-dir DIR]...\n",
-                 !args ? error.c_str()
+                 !args ? Printable(error).c_str()
                        : args->positionals().size() != 1 ? "expected exactly one SPEC.json"
                                                          : "--trial and -o are required");
     return kExitBadInput;
@@ -25,16 +25,16 @@ int TraceCommand(int argc, char** argv, int first) {
   auto plan = filters ? LoadPlan(args->positionals()[0], args->Get("data"), *filters, &error)
                       : std::nullopt;
   if (!plan) {
-    std::fprintf(stderr, "mcbench trace: %s\n", error.c_str());
+    PrintError("trace", error);
     return kExitBadInput;
   }
   auto csv = TraceTrial(*plan, static_cast<std::size_t>(*point), static_cast<std::uint64_t>(*trial));
   if (!csv.ok()) {
-    std::fprintf(stderr, "mcbench trace: %s\n", Describe(csv.error()).c_str());
+    PrintError("trace", Describe(csv.error()));
     return kExitBadInput;
   }
   if (!WriteFileAtomic(args->Get("output"), *csv, &error)) {
-    std::fprintf(stderr, "mcbench trace: %s\n", error.c_str());
+    PrintError("trace", error);
     return kExitFailure;
   }
   return kExitOk;

@@ -155,7 +155,7 @@ int WorkerCommand(int argc, char** argv, int first) {
   if (!args || !args->positionals().empty() || !args->Has("db") || !args->Has("job") ||
       !args->Has("report-fd")) {
     std::fprintf(stderr, "mcbench worker: %s\n%s",
-                 !args ? error.c_str() : "needs --db, --job and --report-fd", kWorkerUsage);
+                 !args ? Printable(error).c_str() : "needs --db, --job and --report-fd", kWorkerUsage);
     return kExitBadInput;
   }
   auto fd = ParseIntOption("report-fd", args->Get("report-fd"), 0, 1 << 20, &error);
@@ -163,7 +163,7 @@ int WorkerCommand(int argc, char** argv, int first) {
                      ? ParseIntOption("threads", args->Get("threads"), 0, 1024, &error)
                      : std::optional<long long>(0);
   if (!fd || !threads) {
-    std::fprintf(stderr, "mcbench worker: %s\n", error.c_str());
+    PrintError("worker", error);
     return kExitBadInput;
   }
   struct sigaction term {};

@@ -5,6 +5,7 @@
 
 #include "cli_args.h"
 #include "commands.h"
+#include "mcb/core/printable.h"
 
 namespace {
 
@@ -53,6 +54,6 @@ int main(int argc, char** argv) {
   if (command == "gate") return GateCommand(argc, argv, 2);
   if (command == "filters") return FiltersCommand(argc, argv, 2);
   if (command == "metrics") return MetricsCommand(argc, argv, 2);
-  std::fprintf(stderr, "mcbench: unknown command '%s'\n\n%s", command.c_str(), kUsage);
+  std::fprintf(stderr, "mcbench: unknown command '%s'\n\n%s", mcb::Printable(command).c_str(), kUsage);
   return kExitBadInput;
 }

@@ -5,6 +5,7 @@ mcb_add_test(mcb_core_tests
   engine/core/data_root_test.cpp
   engine/core/csv_table_test.cpp
   engine/core/field_reader_test.cpp
+  engine/core/printable_test.cpp
   engine/runner/bound_params_test.cpp
   engine/stats/summary_test.cpp
   engine/stats/trial_metrics_test.cpp
@@ -18,6 +19,7 @@ include(runner.cmake)
 include(server.cmake)
 include(gate.cmake)
 include(sdk.cmake)
+add_subdirectory(fuzz)
 
 # engine/'s folders form layers (DESIGN.md, Architecture): no include cycle, no upward edge.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

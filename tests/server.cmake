@@ -16,6 +16,7 @@ mcb_add_test(mcb_server_integration_tests
   server/jobs_lifecycle_test.cpp
   server/restart_test.cpp
   server/worker_isolation_test.cpp
+  server/api_input_test.cpp
   LIBS mcb_server_test_support
   LABELS e2e
 )

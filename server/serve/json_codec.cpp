@@ -1,5 +1,6 @@
 #include "serve/json_codec.h"
 
+#include "mcb/core/printable.h"
 #include "serve/event_log.h"
 
 namespace mcb::serve {
@@ -16,8 +17,8 @@ ordered_json OptTime(const std::optional<std::int64_t>& ms) {
 std::string ErrorBody(const HttpError& e) {
   ordered_json body = {{"error",
                         {{"code", e.code},
-                         {"message", e.message},
-                         {"field", e.field ? ordered_json(*e.field) : ordered_json(nullptr)}}}};
+                         {"message", Printable(e.message)},  // it may echo input: one line
+                         {"field", e.field ? ordered_json(Printable(*e.field)) : ordered_json(nullptr)}}}};
   return body.dump(-1, ' ', false, ordered_json::error_handler_t::replace);
 }
 

@@ -1,9 +1,13 @@
 #include "mcb/core/data_root.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <system_error>
+#include <vector>
+
+#include "mcb/core/printable.h"
 
 namespace mcb {
 namespace fs = std::filesystem;
@@ -53,22 +57,72 @@ Expected<DataRoot> DataRoot::Find(std::string_view flag) {
                     "bad_data"};
 }
 
+namespace {
+
+// `rel` below the canonical directory `dir` with every symlink on the way resolved, dangling
+// ones too (std::filesystem::weakly_canonical stops at the first missing component, so a link
+// to a missing file outside would look inside). nullopt on a loop (more than 40 links).
+std::optional<fs::path> ResolveLinks(const fs::path& dir, const fs::path& rel) {
+  std::vector<fs::path> todo(rel.begin(), rel.end());
+  std::reverse(todo.begin(), todo.end());  // a stack: next component at the back
+  fs::path at = dir;
+  int links = 0;
+  while (!todo.empty()) {
+    const fs::path part = todo.back();
+    todo.pop_back();
+    if (part.empty() || part == ".") continue;
+    if (part == "..") {
+      at = at.parent_path();
+      continue;
+    }
+    const fs::path next = at / part;
+    std::error_code ec;
+    if (!fs::is_symlink(fs::symlink_status(next, ec))) {
+      at = next;
+      continue;
+    }
+    if (++links > 40) return std::nullopt;
+    const fs::path target = fs::read_symlink(next, ec);
+    if (ec) return std::nullopt;
+    if (target.is_absolute()) at = "/";
+    std::vector<fs::path> parts(target.relative_path().begin(), target.relative_path().end());
+    for (auto it = parts.rbegin(); it != parts.rend(); ++it) todo.push_back(*it);
+  }
+  return at;
+}
+
+// `file` under `dir` as a path relative to it, for messages: the root's absolute location is
+// never shown. A file outside gives its file name only.
+std::string RelativeTo(const fs::path& dir, const fs::path& file) {
+  std::error_code ec;
+  const fs::path rel = fs::relative(file, dir, ec);
+  if (ec || rel.empty() || *rel.begin() == "..") return file.filename().string();
+  return rel.generic_string();
+}
+
+}  // namespace
+
+// Messages name the path as written and never the root's absolute location (a client of the
+// service must not learn the server's layout), and a path outside the root is refused before
+// anything is asked about the file, so the answer says nothing about files outside.
 Expected<fs::path> DataRoot::ResolveFile(std::string_view relative, std::string_view where) const {
   const std::string w(where);
   const std::string rel(relative);
   if (rel.empty()) return InputError{w, "path is empty; expected a file relative to the data root"};
+  if (rel.find('\0') != std::string::npos)
+    return InputError{w, "path '" + Printable(rel) + "' contains a NUL byte"};
   const fs::path p(rel);
   if (p.is_absolute())
-    return InputError{w, "path '" + rel + "' is absolute; expected a path relative to the data root"};
+    return InputError{w, "path '" + Printable(rel) + "' is absolute; expected a path relative to the data root"};
+  const std::optional<fs::path> full = ResolveLinks(dir_, p);
+  if (!full || !IsInside(dir_, *full))
+    return InputError{w, "path '" + Printable(rel) + "' leaves the data root"};
   std::error_code ec;
-  const fs::path full = fs::weakly_canonical(dir_ / p, ec);
-  if (ec || !IsInside(dir_, full))
-    return InputError{w, "path '" + rel + "' leaves the data root " + dir_.string()};
-  if (!fs::exists(full, ec))
-    return InputError{w, "file '" + rel + "' not found under the data root " + dir_.string()};
-  if (!fs::is_regular_file(full, ec))
-    return InputError{w, "path '" + rel + "' is not a regular file"};
-  return full;
+  if (!fs::exists(*full, ec))
+    return InputError{w, "file '" + Printable(rel) + "' not found under the data root"};
+  if (!fs::is_regular_file(*full, ec))
+    return InputError{w, "path '" + Printable(rel) + "' is not a regular file"};
+  return *full;
 }
 
 std::optional<InputError> DataRoot::VerifyAgainstManifest(const fs::path& file) const {
@@ -88,7 +142,7 @@ std::optional<InputError> DataRoot::VerifyAgainstManifest(const fs::path& file) 
     const auto expected_size = entry.value("size", std::uint64_t{0});
     const auto size = fs::file_size(file, ec);
     if (ec || size != expected_size) {
-      return InputError{file.string(),
+      return InputError{RelativeTo(dir_, file),
                         "size " + std::to_string(size) + " bytes differs from the manifest's " +
                             std::to_string(expected_size) + " (data/manifest.json): wrong or " +
                             "corrupt copy of " + rel.generic_string(),
@@ -96,7 +150,7 @@ std::optional<InputError> DataRoot::VerifyAgainstManifest(const fs::path& file) 
     }
     const auto sha = Sha256File(file);
     if (!sha || *sha != entry.value("sha256", "")) {
-      return InputError{file.string(),
+      return InputError{RelativeTo(dir_, file),
                         "SHA-256 differs from the manifest's (data/manifest.json): wrong or "
                         "corrupt copy of " + rel.generic_string(),
                         "bad_data"};

@@ -1,5 +1,7 @@
 #include "mcb/core/input_error.h"
 
+#include "mcb/core/file_error.h"
+
 #include <cstdio>
 
 namespace mcb {
@@ -7,6 +9,13 @@ namespace mcb {
 std::string Describe(const InputError& e) {
   if (e.where.empty()) return e.message;
   return e.where + ": " + e.message;
+}
+
+InputError AtFieldNamingFile(InputError e, std::string_view pointer) {
+  if (!e.where.empty() && e.where.front() == '/') return e;
+  if (!e.where.empty()) e.message = e.where + ": " + e.message;
+  e.where = std::string(pointer);
+  return e;
 }
 
 std::string Num(double v) {

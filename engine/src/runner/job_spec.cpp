@@ -9,6 +9,7 @@
 #include "mcb/core/random.h"
 #include "mcb/stats/metric_table.h"
 #include "core/field_reader.h"
+#include "core/json_locate.h"
 #include "runner/point_builder.h"
 #include "runner/sweep.h"
 
@@ -16,25 +17,6 @@ namespace mcb {
 namespace {
 
 using nlohmann::json;
-
-// nlohmann reports the byte offset of a syntax error; users want line and column.
-InputError SyntaxError(std::string_view text, const json::parse_error& e) {
-  std::size_t line = 1, column = 1;
-  const std::size_t end = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
-  for (std::size_t i = 0; i < end; ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      column = 1;
-    } else {
-      ++column;
-    }
-  }
-  std::string what = e.what();
-  // "[json.exception.parse_error.101] parse error at line 1, column 5: syntax error ..." -> tail
-  if (auto pos = what.find("syntax error"); pos != std::string::npos) what = what.substr(pos);
-  return InputError{"line " + std::to_string(line) + ", column " + std::to_string(column),
-                    "malformed JSON: " + what, "malformed_json"};
-}
 
 Expected<json> ResolveScenario(const json& spec, const ScenarioCatalog& catalog,
                                std::string* recommended_filter) {
@@ -59,16 +41,18 @@ Expected<json> ResolveScenario(const json& spec, const ScenarioCatalog& catalog,
   return s;
 }
 
-// An error inside a swept field is reported at the sweep parameter that set it; one inside a
-// whole filter or scenario a `list` point gave, at that point's object (/sweep/points/1/filter/..).
+// An error inside a swept field is reported at the spec value that set it (the sweep
+// parameter, the `list` point's key or the `oat` center); one inside a whole filter or scenario
+// a `list` point gave, at that point's object (/sweep/points/1/filter/..).
 InputError AttributeToSweep(InputError err, const SweepPoint& point) {
-  for (const auto& [path, value] : point.params) {
+  for (std::size_t i = 0; i < point.params.size(); ++i) {
+    const auto& [path, value] = point.params[i];
     if (path == "filter" || path == "scenario") continue;  // after the dotted paths below
     std::string pointer = "/" + path;
     std::replace(pointer.begin(), pointer.end(), '.', '/');
     if (err.where == pointer || err.where.rfind(pointer + "/", 0) == 0) {
       err.message = "swept value " + value + " of \"" + path + "\": " + err.message;
-      err.where = "/sweep/parameters/" + path;
+      err.where = i < point.sources.size() ? point.sources[i] : "/sweep/parameters/" + path;
       return err;
     }
   }
@@ -101,19 +85,11 @@ Expected<JobPlan> PlanJob(std::string_view spec_text, const DataRoot& data,
   return PlanJob(spec_text, data, catalog, limits, cache);
 }
 
-Expected<JobPlan> PlanJob(std::string_view spec_text, const DataRoot& data,
-                          const ScenarioCatalog& catalog, const JobLimits& limits,
-                          DataCache& cache, const FilterRegistry* filters) {
-  if (spec_text.size() > limits.max_spec_bytes) {
-    return InputError{"", "spec is " + std::to_string(spec_text.size()) + " bytes; the limit is " +
-                              std::to_string(limits.max_spec_bytes), "too_large"};
-  }
-  json spec;
-  try {
-    spec = json::parse(spec_text);
-  } catch (const json::parse_error& e) {
-    return SyntaxError(spec_text, e);
-  }
+namespace {
+
+Expected<JobPlan> PlanParsed(const json& spec, const DataRoot& data, const ScenarioCatalog& catalog,
+                             const JobLimits& limits, DataCache& cache,
+                             const FilterRegistry* filters) {
   JobPlan plan;
   FieldReader root(spec, "");
   std::int64_t version = 0;
@@ -184,6 +160,12 @@ Expected<JobPlan> PlanJob(std::string_view spec_text, const DataRoot& data,
   plan.design = points->design;
 
   const BuildContext ctx{data, cache, filters};
+  if (spec.contains("sweep")) {
+    // The spec's own scenario and filter are checked too, although every point overrides the
+    // swept fields: a bad base value ("sigma_scale": "abc") is an error, not silently unused.
+    auto base = BuildRobotPoint(*scenario, filter, ctx);
+    if (!base.ok()) return base.error();
+  }
   plan.has_truth = true;
   for (const SweepPoint& p : points->points) {
     auto runner = BuildRobotPoint(p.scenario, p.filter, ctx);
@@ -201,6 +183,26 @@ Expected<JobPlan> PlanJob(std::string_view spec_text, const DataRoot& data,
   }
   plan.spec_json = spec.dump();
   return plan;
+}
+
+}  // namespace
+
+Expected<JobPlan> PlanJob(std::string_view spec_text, const DataRoot& data,
+                          const ScenarioCatalog& catalog, const JobLimits& limits,
+                          DataCache& cache, const FilterRegistry* filters) {
+  if (spec_text.size() > limits.max_spec_bytes) {
+    return InputError{"", "spec is " + std::to_string(spec_text.size()) + " bytes; the limit is " +
+                              std::to_string(limits.max_spec_bytes), "too_large"};
+  }
+  auto spec = ParseUserJson(spec_text);
+  if (!spec.ok()) return spec.error();
+  try {
+    return PlanParsed(*spec, data, catalog, limits, cache, filters);
+  } catch (const json::exception& e) {
+    // A backstop: the readers check types before they convert, so this is a bug in a check,
+    // reported as bad input (never a crash or a 500) without naming a field it cannot know.
+    return InputError{"", std::string("the spec has a value of an unexpected type or range: ") + e.what()};
+  }
 }
 
 }  // namespace mcb

@@ -15,13 +15,17 @@ using nlohmann::json;
 
 namespace {
 
+// `centered`: values[k] is the OAT center's unless k == varied (an error in it is reported at
+// /sweep/center/<path>); otherwise every value comes from /sweep/parameters.
 std::optional<InputError> AddPoint(SweepExpansion* out, const SweepPoint& base,
                                    const std::vector<Parameter>& params,
-                                   const std::vector<json>& values) {
-  SweepPoint p{{}, base.scenario, base.filter};
+                                   const std::vector<json>& values, bool centered = false,
+                                   std::size_t varied = static_cast<std::size_t>(-1)) {
+  SweepPoint p{{}, {}, base.scenario, base.filter};
   for (std::size_t k = 0; k < params.size(); ++k) {
     if (auto err = SetPath(&p, params[k], values[k])) return err;
     p.params.emplace_back(params[k].path, values[k].dump());
+    p.sources.push_back(centered && k != varied ? "/sweep/center/" + params[k].path : params[k].pointer);
   }
   out->points.push_back(std::move(p));
   return std::nullopt;
@@ -50,14 +54,14 @@ Expected<SweepExpansion> ExpandOat(const json& sweep, const std::vector<Paramete
   if (total > max_points)
     return InputError{"/sweep/parameters", "the design has more than " + std::to_string(max_points) +
                                                " points (the limit per job)", "too_large"};
-  if (auto err = AddPoint(&out, base, params, c)) return *err;
+  if (auto err = AddPoint(&out, base, params, c, /*centered=*/true)) return *err;
   for (std::size_t k = 0; k < params.size(); ++k) {
     for (const json& v : params[k].values) {
       if (v == c[k]) continue;
       std::vector<json> values = c;
       values[k] = v;
       out.design.oat.push_back({out.points.size(), k});
-      if (auto err = AddPoint(&out, base, params, values)) return *err;
+      if (auto err = AddPoint(&out, base, params, values, /*centered=*/true, k)) return *err;
     }
   }
   out.design.reference = 0;

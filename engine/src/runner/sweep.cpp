@@ -124,7 +124,7 @@ Expected<SweepExpansion> ExpandSweep(const json& spec, const json& scenario, con
                                      std::uint64_t seed, std::int64_t max_points) {
   SweepExpansion out;
   if (!spec.contains("sweep")) {
-    out.points.push_back(SweepPoint{{}, scenario, filter});
+    out.points.push_back(SweepPoint{{}, {}, scenario, filter});
     return out;
   }
   const json& sweep = spec["sweep"];
@@ -164,10 +164,11 @@ Expected<SweepExpansion> ExpandSweep(const json& spec, const json& scenario, con
   };
 
   auto add_point = [&](std::vector<std::pair<const Parameter*, json>> values) -> std::optional<InputError> {
-    SweepPoint p{{}, scenario, filter};
+    SweepPoint p{{}, {}, scenario, filter};
     for (auto& [param, value] : values) {
       if (auto err = SetPath(&p, *param, value)) return err;
       p.params.emplace_back(param->path, value.dump());
+      p.sources.push_back(param->pointer);
     }
     out.points.push_back(std::move(p));
     return std::nullopt;
@@ -228,7 +229,7 @@ Expected<SweepExpansion> ExpandSweep(const json& spec, const json& scenario, con
     if (r.Has("reference"))
       return InputError{"/sweep/reference", "oat and morris compare against their own design points"};
     if (r.Has("samples")) return InputError{"/sweep/samples", "\"samples\" goes with random or latin"};
-    const SweepPoint base{{}, scenario, filter};
+    const SweepPoint base{{}, {}, scenario, filter};
     auto e = method == Method::kOat ? ExpandOat(sweep, params, base, max_points)
                                     : ExpandMorris(trajectories, levels, params, base, seed, max_points);
     if (!e.ok()) return e.error();

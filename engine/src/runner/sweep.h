@@ -17,6 +17,9 @@ struct SweepPoint {
   // Dotted path -> JSON value text. A `list` point may also set the bare path "filter" or
   // "scenario" to a whole object, which replaces the spec's for that point (value: the object).
   std::vector<std::pair<std::string, std::string>> params;
+  // Per params entry: the JSON pointer of the spec value it came from (/sweep/parameters/<path>,
+  // /sweep/points/<i>/<path>, /sweep/center/<path>), where an error in that value is reported.
+  std::vector<std::string> sources;
   nlohmann::json scenario;
   nlohmann::json filter;
   std::string origin = "";  // "/sweep/points/<i>" for a `list` point, else empty

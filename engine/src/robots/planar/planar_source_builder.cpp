@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "mcb/core/file_error.h"
+#include "mcb/robots/planar/occupancy_grid_reader.h"
 #include "mcb/robots/planar/beacon_map_reader.h"
 #include "mcb/robots/planar/occupancy_grid.h"
 #include "mcb/robots/planar/planar_log_reader.h"
@@ -41,7 +43,7 @@ Expected<std::shared_ptr<const T>> LoadCached(const BuildContext& ctx, const std
   return ctx.cache.GetOrBuild<T>(kind + "|" + file->string(),
                                  [&]() -> Expected<std::shared_ptr<const T>> {
                                    auto v = read(*file, rel);
-                                   if (!v) return v.error();
+                                   if (!v) return AtFieldNamingFile(v.error(), pointer);
                                    return std::make_shared<const T>(std::move(*v));
                                  });
 }
@@ -199,8 +201,8 @@ Expected<std::shared_ptr<const PlanarSource>> BuildPlanarSource(const nlohmann::
   if (!map_rel.empty()) {
     std::string grid_file;
     auto g = LoadCached<OccupancyGrid>(ctx, map_rel, "/scenario/source/map", "occupancy-grid",
-                                       [](const std::filesystem::path& f, const std::string& name) {
-                                         return ReadOccupancyGrid(f, name);
+                                       [&ctx](const std::filesystem::path& f, const std::string& name) {
+                                         return ReadOccupancyGrid(f, name, ctx.data);
                                        }, &grid_file);
     if (!g) return g.error();
     // The lab map is not in the beacon map's frame: place it under the run's reference path

@@ -22,6 +22,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "mcb/core/file_error.h"
 #include "mcb/robots/rail/calib/rail_calibration.h"
 #include "mcb/robots/rail/rail_log.h"
 #include "mcb/robots/rail/rail_models_json.h"
@@ -171,7 +172,7 @@ Expected<std::shared_ptr<const RailLog>> LoadLog(const FileRef& f, const BuildCo
   const std::string key = "rail-log|" + path->string() + "|" + RowsKey(f.rows);
   return ctx.cache.GetOrBuild<RailLog>(key, [&]() -> Expected<std::shared_ptr<const RailLog>> {
     auto log = ReadRailLog(*path, path->filename().string());
-    if (!log) return log.error();
+    if (!log) return AtFieldNamingFile(log.error(), f.where);
     if (!f.rows.empty()) {
       const auto first = static_cast<std::size_t>(f.rows[0]);
       const auto last = static_cast<std::size_t>(f.rows[1]);
@@ -196,7 +197,7 @@ Expected<std::shared_ptr<const RailModels>> LoadModels(const RailSpec& spec,
           std::ostringstream buf;
           buf << in.rdbuf();
           auto m = RailModelsFromJson(buf.str(), path->filename().string());
-          if (!m) return m.error();
+          if (!m) return AtFieldNamingFile(m.error(), spec.models.where);
           return std::make_shared<const RailModels>(std::move(*m));
         });
   }
@@ -212,7 +213,10 @@ Expected<std::shared_ptr<const RailModels>> LoadModels(const RailSpec& spec,
                           Num(o.motion.horizon_s) + "|" + Num(o.max_equiv_sigma_m);
   return ctx.cache.GetOrBuild<RailModels>(key, [&]() -> Expected<std::shared_ptr<const RailModels>> {
     auto m = CalibrateRail(**calib, **motion, o);
-    if (!m) return m.error();
+    if (!m) {  // names the log it could not fit: report it at the field that named that log
+      const bool calibration = m.error().where.rfind((*calib)->name, 0) == 0;
+      return AtFieldNamingFile(m.error(), calibration ? spec.calibration.where : spec.motion.where);
+    }
     return std::make_shared<const RailModels>(std::move(*m));
   });
 }

@@ -1,4 +1,5 @@
 #include "mcb/robots/planar/occupancy_grid.h"
+#include "mcb/robots/planar/occupancy_grid_reader.h"
 
 #include <gtest/gtest.h>
 
@@ -6,6 +7,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "mcb/core/data_root.h"
 #include "mcb/robots/planar/planar_log_reader.h"
@@ -85,6 +88,56 @@ TEST(OccupancyGrid, BadFilesNameTheProblem) {
   auto escape = ReadOccupancyGrid(dir / "b.yaml", "b.yaml");
   ASSERT_FALSE(escape.ok());
   EXPECT_EQ(escape.error().where, "b.yaml:1");
+}
+
+TEST(OccupancyGrid, ImageSymlinkLeavingTheDataRootIsRefusedWhetherOrNotItsTargetExists) {
+  // The reader rejected ".." and absolute image paths but followed a symlink out of the root
+  // (and said "cannot open image /abs/path" for a missing target, "not a PGM" for a present one).
+  const fs::path base = fs::path(MCB_BINARY_DIR) / "occupancy_grid_test" / "symlink";
+  fs::remove_all(base);
+  const fs::path root_dir = base / "root", outside = base / "outside";
+  fs::create_directories(root_dir / "maps");
+  fs::create_directories(outside);
+  std::string px(12, static_cast<char>(254));
+  std::ofstream(outside / "secret.pgm", std::ios::binary) << "P5\n4 3\n255\n" << px;
+  fs::create_symlink(outside / "secret.pgm", root_dir / "maps" / "present.pgm");
+  fs::create_symlink(outside / "missing.pgm", root_dir / "maps" / "absent.pgm");
+  fs::create_directory_symlink(outside, root_dir / "maps" / "out");
+  const DataRoot root(root_dir);
+  std::vector<std::string> messages;
+  for (const char* image : {"present.pgm", "absent.pgm", "out/secret.pgm", "out/missing.pgm"}) {
+    std::ofstream(root_dir / "maps" / "m.yaml") << "image: " << image << "\nresolution: 0.5\norigin: [0, 0, 0]\n"
+                                                << "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+    auto grid = ReadOccupancyGrid(root_dir / "maps" / "m.yaml", "maps/m.yaml", root);
+    ASSERT_FALSE(grid.ok()) << image;
+    EXPECT_EQ(grid.error().where, "maps/m.yaml:1");
+    EXPECT_NE(grid.error().message.find("leaves the data root"), std::string::npos) << grid.error().message;
+    EXPECT_EQ(grid.error().message.find(base.string()), std::string::npos) << grid.error().message;
+    std::string m = grid.error().message;
+    m.erase(0, m.find("' "));  // the rest does not depend on the image path
+    messages.push_back(m);
+  }
+  for (const auto& m : messages) EXPECT_EQ(m, messages[0]);
+  // Inside the root, a symlinked image is fine.
+  std::ofstream(root_dir / "maps" / "real.pgm", std::ios::binary) << "P5\n4 3\n255\n" << px;
+  fs::create_symlink("real.pgm", root_dir / "maps" / "alias.pgm");
+  std::ofstream(root_dir / "maps" / "m.yaml") << "image: alias.pgm\nresolution: 0.5\norigin: [0, 0, 0]\n"
+                                              << "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  EXPECT_TRUE(ReadOccupancyGrid(root_dir / "maps" / "m.yaml", "maps/m.yaml", root).ok());
+}
+
+TEST(OccupancyGrid, MissingImageIsNamedWithoutAnAbsolutePath) {
+  const fs::path dir = fs::path(MCB_BINARY_DIR) / "occupancy_grid_test" / "noimage";
+  fs::create_directories(dir);
+  std::ofstream(dir / "m.yaml") << "image: none.pgm\nresolution: 0.5\norigin: [0, 0, 0]\n"
+                                << "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  auto grid = ReadOccupancyGrid(dir / "m.yaml", "m.yaml");
+  ASSERT_FALSE(grid.ok());
+  EXPECT_NE(grid.error().message.find("none.pgm"), std::string::npos) << grid.error().message;
+  EXPECT_EQ(grid.error().message.find(MCB_BINARY_DIR), std::string::npos) << grid.error().message;
+  auto missing_yaml = ReadOccupancyGrid(dir / "nothing.yaml", "nothing.yaml");
+  ASSERT_FALSE(missing_yaml.ok());
+  EXPECT_EQ(missing_yaml.error().message.find(MCB_BINARY_DIR), std::string::npos);
 }
 
 TEST(GridAlignment, PlacesTheLabMapUnderTheRecordedPath) {
