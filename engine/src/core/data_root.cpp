@@ -85,7 +85,8 @@ std::optional<fs::path> ResolveLinks(const fs::path& dir, const fs::path& rel) {
     const fs::path target = fs::read_symlink(next, ec);
     if (ec) return std::nullopt;
     if (target.is_absolute()) at = "/";
-    std::vector<fs::path> parts(target.relative_path().begin(), target.relative_path().end());
+    const fs::path tail = target.relative_path();
+    std::vector<fs::path> parts(tail.begin(), tail.end());
     for (auto it = parts.rbegin(); it != parts.rend(); ++it) todo.push_back(*it);
   }
   return at;

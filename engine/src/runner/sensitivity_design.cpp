@@ -39,7 +39,8 @@ Expected<SweepExpansion> ExpandOat(const json& sweep, const std::vector<Paramete
   const json* center = sweep.contains("center") ? &sweep["center"] : nullptr;
   if (center == nullptr || !center->is_object())
     return InputError{"/sweep/center", "method \"oat\" needs \"center\": {\"path\": value} for every parameter"};
-  for (const auto& [path, value] : center->items()) {
+  for (const auto& item : center->items()) {  // not a structured binding: clang 14 cannot capture one
+    const std::string& path = item.key();
     const bool known = std::any_of(params.begin(), params.end(), [&](const Parameter& p) { return p.path == path; });
     if (!known) return InputError{"/sweep/center/" + path, "\"" + path + "\" is not one of the swept parameters"};
   }
