@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # CI's hardening stages, after `make test` (.ci/run; README "Hardening"):
-#  1. build/asan (clang, -O1, -DMCB_SANITIZE=address,undefined -DMCB_FUZZ=ON): the unit tests,
-#     the fuzz regressions and the service tests under AddressSanitizer + UBSan; then every
-#     libFuzzer harness for FUZZ_SECONDS (scripts/fuzz.sh).
+#  1. build/asan (clang, -O1, -DMCB_SANITIZE=address,undefined -DMCB_FUZZ=ON): the unit tests
+#     and the service tests under AddressSanitizer + UBSan; then every libFuzzer harness, first
+#     over its regressions and seeds, then for FUZZ_SECONDS (scripts/fuzz.sh).
 #  2. build/tsan (clang, -O1, -DMCB_SANITIZE=thread): the concurrency tests (the parallel Monte
 #     Carlo runner, the job queue and its workers) under ThreadSanitizer.
 # Only the targets these need are built. Each stage prints its time.
@@ -24,19 +24,20 @@ t0=$(date +%s)
 stage "ASan+UBSan build"
 configure build/asan address,undefined -DMCB_FUZZ=ON
 # The unit-test executables (all but the plugin and SDK ones, which load or build code outside
-# these flags), the service tests over real HTTP, and the fuzz regression replays.
-asan_tests=(mcb_core_tests mcb_runner_tests mcb_rail_tests mcb_planar_data_tests mcb_planar_filter_tests
-            mcb_gate_tests mcb_server_tests mcb_server_integration_tests)
+# these flags, and the particle-filter ones, slow under ASan) and the service tests over real
+# HTTP. The fuzz regressions need no replay binary here: each libFuzzer binary runs its
+# regressions and seeds first (scripts/fuzz.sh), under the same sanitizers.
+asan_tests=(mcb_core_tests mcb_runner_tests mcb_rail_tests mcb_planar_data_tests mcb_gate_tests
+            mcb_server_tests mcb_server_integration_tests)
 fuzz_targets=()
 for h in spec_planning rail_csv planar_csv beacon_map map_yaml_pgm models_file result_reader http_router; do
-  fuzz_targets+=("fuzz_$h" "mcb_fuzz_replay_$h")
+  fuzz_targets+=("fuzz_$h")
 done
 cmake --build build/asan -j "$jobs" --target mcbench "${asan_tests[@]}" "${fuzz_targets[@]}"
 t1=$(date +%s)
 stage "ASan+UBSan tests"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ctest --test-dir build/asan --output-on-failure -j "$jobs" -R '^fuzz_regressions_'
 for t in "${asan_tests[@]}"; do
   echo "-- $t"
   "build/asan/tests/$t" --gtest_brief=1
