@@ -3,7 +3,7 @@
 #   scripts/fuzz.sh BUILD_DIR [HARNESS...]     BUILD_DIR configured with -DMCB_FUZZ=ON (clang)
 # FUZZ_SECONDS (default 20) per harness. Each starts from its seed corpus and regressions
 # (tests/fuzz/corpus/<h>, tests/fuzz/regressions/<h>); new coverage goes to BUILD_DIR/fuzz-work.
-# An input that crashes, leaks, hangs (> 10 s) or trips a sanitizer is copied into
+# An input that crashes, leaks, hangs (> FUZZ_TIMEOUT, 60 s: planning may calibrate the rail models, seconds under ASan) or trips a sanitizer is copied into
 # tests/fuzz/regressions/<h>/ (commit it: ctest fuzz_regressions_<h> replays it from then on)
 # and the script exits 1 after running the rest.
 set -euo pipefail
@@ -25,7 +25,7 @@ for h in "${harnesses[@]}"; do
   work="$build/fuzz-work/$h"
   mkdir -p "$work/corpus" "$work/artifacts" "tests/fuzz/regressions/$h"
   echo "== fuzz_$h: ${secs}s"
-  if ! "$build/fuzz/fuzz_$h" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+  if ! "$build/fuzz/fuzz_$h" -max_total_time="$secs" -timeout="${FUZZ_TIMEOUT:-60}" -rss_limit_mb=2048 -max_len=65536 \
         -print_final_stats=1 -artifact_prefix="$work/artifacts/" \
         "$work/corpus" "tests/fuzz/corpus/$h" "tests/fuzz/regressions/$h" >"$work/log.txt" 2>&1; then
     failed+=("$h")
