@@ -5,6 +5,7 @@
 
 #include "cli_args.h"
 #include "commands.h"
+#include "mcb/core/printable.h"
 
 namespace {
 
@@ -56,6 +57,6 @@ int main(int argc, char** argv) {
   if (command == "filters") return FiltersCommand(argc, argv, 2);
   if (command == "metrics") return MetricsCommand(argc, argv, 2);
   if (command == "slurm") return SlurmCommand(argc, argv, 2);
-  std::fprintf(stderr, "mcbench: unknown command '%s'\n\n%s", command.c_str(), kUsage);
+  std::fprintf(stderr, "mcbench: unknown command '%s'\n\n%s", mcb::Printable(command).c_str(), kUsage);
   return kExitBadInput;
 }
