@@ -34,7 +34,7 @@ int MergeCommand(int argc, char** argv, int first) {
   }
   // The parts must be the shards of one job: same spec, same count, every index once.
   if (auto problem = slurm::CheckShardSet(shards, args->positionals())) {
-    std::fprintf(stderr, "mcbench merge: %s\n", problem->c_str());
+    PrintError("merge", *problem);
     return kExitBadInput;
   }
   auto merged = MergeShards(std::move(shards));

@@ -35,7 +35,7 @@ constexpr const char* kSlurmUsage =
     "  --sbatch-arg A  an extra \"#SBATCH A\" line in both scripts (repeatable), e.g. --sbatch-arg=--mem=2G\n";
 
 int Fail(const std::string& message, int code) {
-  std::fprintf(stderr, "mcbench slurm: %s\n", message.c_str());
+  PrintError("slurm", message);
   return code;
 }
 
@@ -169,7 +169,7 @@ int SlurmCommand(int argc, char** argv, int first) {
                           &error);
   if (!args || args->positionals().size() != 1 || !args->Has("shards") || !args->Has("output")) {
     std::fprintf(stderr, "mcbench slurm: %s\n%s",
-                 !args ? error.c_str()
+                 !args ? Printable(error).c_str()
                        : args->positionals().size() != 1 ? "expected exactly one SPEC.json"
                                                          : "--shards N and -o result.json are required",
                  kSlurmUsage);
