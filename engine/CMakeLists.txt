@@ -102,3 +102,26 @@ add_library(mcb_engine INTERFACE)
 target_link_libraries(mcb_engine INTERFACE mcb_plugin mcb_gate mcb_robots mcb_rail mcb_planar
                                            mcb_runner mcb_estimator mcb_stats mcb_core)
 add_library(mcb::engine ALIAS mcb_engine)
+
+# Plots and reports: Vega-Lite specs of results, traces and gate comparisons, and the offline
+# HTML report (above the gate; no network code: the server serves what these build).
+add_library(mcb_report STATIC
+  src/report/plot_json.cpp
+  src/report/metric_rows.cpp
+  src/report/band_plot.cpp
+  src/report/errorbar_plot.cpp
+  src/report/forest_plot.cpp
+  src/report/heatmap_plot.cpp
+  src/report/morris_plot.cpp
+  src/report/tornado_plot.cpp
+  src/report/distribution_plot.cpp
+  src/report/timing_plot.cpp
+  src/report/result_plots.cpp
+  src/report/trace_plots.cpp
+  src/report/paired_plot.cpp
+  src/report/report_html.cpp
+)
+mcb_engine_component(mcb_report)
+target_link_libraries(mcb_report PUBLIC mcb_gate mcb_runner mcb_stats mcb_core
+                                 PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(mcb_engine INTERFACE mcb_report)

@@ -23,6 +23,7 @@ ALLOWED = {
     "estimator": {"core", "stats"},
     "runner": {"core", "stats", "estimator"},
     "gate": {"core", "stats", "runner"},
+    "report": {"core", "stats", "runner", "gate"},
     "robots/rail": ROBOT_BASE,
     "robots/planar": ROBOT_BASE,
     "robots": ROBOT_BASE | {"robots/rail", "robots/planar"},

@@ -1,0 +1,103 @@
+// The trace plots on real traces (runner/trace.h) of a rail and a planar trial.
+#include "mcb/report/trace_plots.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "engine/gate/gate_results.h"
+#include "engine/report/plot_checks.h"
+#include "mcb/runner/trace.h"
+
+namespace mcb {
+namespace {
+
+using nlohmann::json;
+using testing::PrimaryRows;
+
+std::string Trace(const std::string& spec, std::size_t point, std::uint64_t trial) {
+  auto root = DataRoot::Find("");
+  auto catalog = ScenarioCatalog::Load(ScenarioCatalog::DefaultDir());
+  EXPECT_TRUE(root.ok() && catalog.ok());
+  auto plan = PlanJob(spec, *root, *catalog, JobLimits{});
+  EXPECT_TRUE(plan.ok()) << (plan.ok() ? "" : Describe(plan.error()));
+  auto csv = TraceTrial(*plan, point, trial);
+  EXPECT_TRUE(csv.ok());
+  return csv.ok() ? *csv : "";
+}
+
+const std::string& RailTrace() {
+  static const std::string t = Trace(testing::RailSpec(1, "", "", 3), 0, 2);
+  return t;
+}
+
+TEST(TracePlots, RailTraceGivesErrorWithItsTwoSigmaBandAndNeesWithTheChiSquareBand) {
+  auto plots = report::TracePlots(RailTrace(), {"rail", "trial 2", std::nullopt, {}});
+  ASSERT_TRUE(plots.ok());
+  ASSERT_EQ(plots->size(), 2U);  // no path for the rail
+  for (const auto& p : *plots) testing::ExpectWellFormed(p);
+  const auto& error = (*plots)[0];
+  EXPECT_EQ(error.kind, "error");
+  const json trace = json::parse(*report::TraceCsvToJson(RailTrace()));
+  EXPECT_EQ(error.marks, trace["rows"].size());  // every rail step has truth and sigma
+  const json e = json::parse(error.spec_json);
+  const json& rows = *PrimaryRows(e);
+  const auto& cols = trace["columns"];
+  const auto col = [&](const std::string& n) {
+    return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), n) - cols.begin());
+  };
+  const json& row10 = trace["rows"][10];
+  EXPECT_NEAR(rows[10]["e"].get<double>(),
+              row10[col("est_x_m")].get<double>() - row10[col("truth_x_m")].get<double>(), 1e-12);
+  EXPECT_NEAR(rows[10]["hi"].get<double>(), 2 * row10[col("sigma_x_m")].get<double>(), 1e-12);
+  EXPECT_EQ(e["layer"][1]["encoding"]["y"]["title"], "position error est - truth (m)");
+  EXPECT_EQ(e["layer"][1]["encoding"]["x"]["title"], "time (s)");
+
+  const auto& nees = (*plots)[1];
+  EXPECT_EQ(nees.kind, "nees");
+  const json n = json::parse(nees.spec_json);
+  for (const json& r : *PrimaryRows(n)) {
+    ASSERT_LT(r["lo"].get<double>(), r["hi"].get<double>());
+    if (r["dof"] == 2) {  // chi-square(2): 2.5% and 97.5% quantiles
+      EXPECT_NEAR(r["lo"].get<double>(), 0.0506356, 1e-6);
+      EXPECT_NEAR(r["hi"].get<double>(), 7.377759, 1e-5);
+    }
+  }
+}
+
+TEST(TracePlots, TraceAsJsonKeepsEveryCellWithEmptyOnesAsNull) {
+  auto j = report::TraceCsvToJson(RailTrace());
+  ASSERT_TRUE(j.ok());
+  const json doc = json::parse(*j);
+  EXPECT_EQ(doc["columns"][0], "step");
+  const std::size_t lines = static_cast<std::size_t>(std::count(RailTrace().begin(), RailTrace().end(), '\n'));
+  EXPECT_EQ(doc["rows"].size(), lines - 1);
+  for (const auto& row : doc["rows"]) ASSERT_EQ(row.size(), doc["columns"].size());
+  EXPECT_FALSE(report::TraceCsvToJson("step,time_s\n1,abc\n").ok());
+}
+
+TEST(TracePlots, PlanarTraceAddsThePathOverTheMapWithTheBeacons) {
+  const std::string spec = R"({"version": 1, "scenario": "lab-sim", "trials": 1, "seed": 2,
+      "filter": {"type": "particle", "particles": 200}})";
+  const std::string csv = Trace(spec, 0, 0);
+  report::TraceContext ctx{"planar", "trial 0",
+                           report::MapImage{"/v1/maps/lab-map.png", -25, -12.2, 15, 15}, {{1, 0.5, 1.5}, {2, 3, -1}}};
+  auto plots = report::TracePlots(csv, ctx);
+  ASSERT_TRUE(plots.ok());
+  ASSERT_EQ(plots->size(), 3U);
+  const auto& path = (*plots)[2];
+  EXPECT_EQ(path.kind, "path");
+  testing::ExpectWellFormed(path);
+  const json spec_json = json::parse(path.spec_json);
+  EXPECT_EQ(spec_json["layer"][0]["mark"]["type"], "image");
+  EXPECT_EQ(spec_json["layer"][0]["data"]["values"][0]["url"], "/v1/maps/lab-map.png");
+  EXPECT_EQ(spec_json["layer"].back()["data"]["values"].size(), 2U);  // the beacons
+  EXPECT_EQ(spec_json["layer"][2]["encoding"]["x"]["title"], "x (m, map frame)");
+  // Planar error: the distance, against the 2-sigma radius.
+  const json e = json::parse((*plots)[0].spec_json);
+  for (const json& r : *PrimaryRows(e)) ASSERT_GE(r["e"].get<double>(), 0.0);
+}
+
+}  // namespace
+}  // namespace mcb
