@@ -5,6 +5,7 @@ set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libtbb-dev nlohmann-json3-dev
           libcpp-httplib-dev libgtest-dev libgmock-dev libbenchmark-dev libsqlite3-dev
           python3-numpy)
+packages+=(zlib1g-dev)  # the lab map as PNG for the dashboard (server/serve/png_writer.cpp)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,5 +1,6 @@
 # The `mcbench` binary: CLI subcommands (and, later, the HTTP service) over mcb::engine.
 # The HTTP service (serve/): a static library so the server tests link the same code.
+find_package(ZLIB REQUIRED)  # png_writer.cpp: the lab map as PNG for the dashboard
 add_library(mcb_server STATIC
   serve/sqlite_db.cpp
   serve/store_schema.cpp
@@ -15,9 +16,15 @@ add_library(mcb_server STATIC
   serve/router.cpp
   serve/api_routes.cpp
   serve/service.cpp
+  serve/static_routes.cpp
+  serve/plots_routes.cpp
+  serve/png_writer.cpp
+  serve/map_image.cpp
+  serve/trace_process.cpp
+  serve/trace_routes.cpp
 )
 target_link_libraries(mcb_server PUBLIC mcb::engine nlohmann_json::nlohmann_json PkgConfig::HTTPLIB
-                                        PkgConfig::SQLITE3 Threads::Threads)
+                                        PkgConfig::SQLITE3 Threads::Threads ZLIB::ZLIB)
 target_include_directories(mcb_server PUBLIC ${PROJECT_SOURCE_DIR}/server)
 mcb_warnings(mcb_server)
 
@@ -36,6 +43,7 @@ add_executable(mcbench
   cli_gate.cpp
   cli_filters.cpp
   cli_metrics.cpp
+  cli_report.cpp
 )
 target_link_libraries(mcbench PRIVATE mcb_server mcb::engine nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(mcbench PRIVATE ${PROJECT_SOURCE_DIR}/server ${PROJECT_SOURCE_DIR}/engine/src)

@@ -34,7 +34,9 @@ constexpr const char* kServeUsage =
     "  --job-memory-limit N    address-space limit of each worker (RLIMIT_AS), bytes or with a\n"
     "                          suffix K, M, G (1024-based), e.g. 512M, 2G (default: none)\n"
     "  --plugin-dir DIR        load estimator plugins (*.so) from DIR (repeatable; also\n"
-    "                          $MCBENCH_PLUGIN_PATH); GET /v1/filters lists every estimator\n";
+    "                          $MCBENCH_PLUGIN_PATH); GET /v1/filters lists every estimator\n"
+    "  --web-dir DIR           the dashboard's files (default: web/ beside the mcbench binary)\n"
+    "  --trace-timeout SECONDS a trace (GET /v1/jobs/{id}/trace) running longer is stopped (120)\n";
 
 // "512M" -> 536870912. Suffixes K, M, G, T (1024-based, optional trailing B or iB).
 std::optional<std::uint64_t> ParseByteSize(const std::string& text) {
@@ -70,7 +72,8 @@ int ServeCommand(int argc, char** argv, int first) {
                           {{"data"}, {"host"}, {"port"}, {"db"}, {"token"}, {"workers"},
                            {"max-queue"}, {"max-body-bytes"}, {"threads"}, {"max-trials"},
                            {"max-points"}, {"max-total-trials"}, {"max-threads"},
-                           {"job-timeout"}, {"job-memory-limit"}, {kPluginDirOption}},
+                           {"job-timeout"}, {"job-memory-limit"}, {kPluginDirOption},
+                           {"web-dir"}, {"trace-timeout"}},
                           &error);
   if (!args || !args->positionals().empty()) {
     std::fprintf(stderr, "mcbench serve: %s\n%s", args ? "takes no positional arguments" : error.c_str(),
@@ -103,6 +106,8 @@ int ServeCommand(int argc, char** argv, int first) {
   int_option("max-total-trials", 1, 1'000'000'000, &o.limits.max_total_trials);
   int_option("max-threads", 1, 1024, &o.limits.max_threads);
   int_option("job-timeout", 0, 365LL * 24 * 3600, &o.job_timeout_s);
+  int_option("trace-timeout", 1, 24LL * 3600, &o.trace_timeout_s);
+  o.web_dir = args->Get("web-dir");
   o.limits.max_spec_bytes = o.max_body_bytes;
   if (ok && args->Has("job-memory-limit")) {
     auto bytes = ParseByteSize(args->Get("job-memory-limit"));
@@ -145,6 +150,7 @@ int ServeCommand(int argc, char** argv, int first) {
     return kExitFailure;
   }
   std::printf("listening on http://%s:%d\n", o.host.c_str(), service->port());
+  std::printf("dashboard: http://%s:%d/\n", o.host.c_str(), service->port());
   std::fflush(stdout);
   service->RunInBackground();
   int sig = 0;

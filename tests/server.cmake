@@ -30,3 +30,13 @@ target_compile_definitions(mcb_plugin_service_tests PRIVATE
                            MCB_TEST_PLUGIN_DIR="${MCB_TEST_PLUGIN_DIR}"
                            MCB_EXAMPLE_PLUGIN_DIR="${MCB_EXAMPLE_PLUGIN_DIR}")
 add_dependencies(mcb_plugin_service_tests mcbench mcb_test_plugins mcb_example_plugins)
+
+# The dashboard's routes (static files, plots, comparisons, traces, the map image; issue #11).
+mcb_add_test(mcb_dashboard_service_tests
+  server/dashboard_routes_test.cpp
+  server/trace_routes_test.cpp
+  LIBS mcb_server_test_support
+  LABELS e2e
+)
+target_compile_definitions(mcb_dashboard_service_tests PRIVATE MCB_TEST_PLUGIN_DIR="${MCB_TEST_PLUGIN_DIR}")
+add_dependencies(mcb_dashboard_service_tests mcbench mcb_test_plugins)

@@ -52,7 +52,7 @@ bool Router::Match(const Route& r, const std::vector<std::string>& segments,
   if (r.segments.size() != segments.size()) return false;
   captures->clear();
   for (std::size_t i = 0; i < segments.size(); ++i) {
-    if (r.segments[i] == "{id}") {
+    if (r.segments[i].size() > 2 && r.segments[i].front() == '{' && r.segments[i].back() == '}') {
       if (segments[i].empty()) return false;
       captures->push_back(segments[i]);
     } else if (r.segments[i] != segments[i]) {

@@ -1,6 +1,6 @@
 #pragma once
 // Path routing for the HTTP API on top of cpp-httplib: patterns of literal segments and
-// "{id}" captures, matched segment by segment. A path no route knows is 404; a known path with
+// "{name}" captures (any name: "{id}", "{file}"), matched segment by segment. A path no route knows is 404; a known path with
 // another method is 405 with an Allow header; routes marked `auth` need
 // "Authorization: Bearer <token>" when a token is configured (401 otherwise). Every response
 // body of an error is {"error": {...}} (json_codec.h). Each dispatched response carries a

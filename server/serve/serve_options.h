@@ -26,6 +26,10 @@ struct ServeOptions {
   std::vector<std::string> plugin_dirs;  // --plugin-dir: loaded here and by every worker  // forwarded to every worker (e.g. --plugin-dir DIR)
   std::int64_t job_timeout_s = 0;        // a run longer than this fails its job; 0: none
   std::uint64_t job_memory_limit_bytes = 0;  // RLIMIT_AS of each worker; 0: none
+  // The dashboard's files (index.html, app.js, vendor/...); "": <dir of the executable>/web.
+  std::string web_dir;
+  // A trace (GET /v1/jobs/{id}/trace) runs in a child process killed after this long.
+  std::int64_t trace_timeout_s = 120;
 
   static JobLimits DefaultServeLimits() {
     JobLimits l;

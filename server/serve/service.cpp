@@ -9,6 +9,9 @@
 
 #include "serve/api_routes.h"
 #include "serve/json_codec.h"
+#include "serve/plots_routes.h"
+#include "serve/static_routes.h"
+#include "serve/trace_routes.h"
 
 namespace mcb::serve {
 namespace {
@@ -66,6 +69,16 @@ Service::~Service() { Stop(); }
 
 void Service::ConfigureServer() {
   AddApiRoutes(router_, ApiContext{*store_, *queue_, metrics_, planner_, catalog_, filters_, options_});
+  AddPlotsRoutes(router_, PlotsContext{*store_, ScenarioCatalog::DefaultDir() / "jobs"});
+  const std::filesystem::path web_dir =
+      options_.web_dir.empty() ? DefaultWebDir() : std::filesystem::path(options_.web_dir);
+  if (!std::filesystem::is_regular_file(web_dir / "index.html"))
+    log_.Write("web_dir_missing", {{"path", (web_dir / "index.html").string()},
+                                   {"fix", "cmake --build build/release --target mcbench, or --web-dir DIR"}});
+  AddStaticRoutes(router_, web_dir);
+  maps_ = std::make_unique<MapImages>(data_);
+  AddTraceRoutes(router_, TraceContext{*store_, planner_, data_, options_, *maps_},
+                 std::make_shared<TraceCache>());
   router_.Install(server_);
   server_.set_payload_max_length(options_.max_body_bytes);
   server_.set_keep_alive_timeout(2);

@@ -18,6 +18,7 @@
 #include "serve/event_log.h"
 #include "serve/job_queue.h"
 #include "serve/job_store.h"
+#include "serve/map_image.h"
 #include "serve/metrics.h"
 #include "mcb/runner/filter_registry.h"
 #include "serve/planner.h"
@@ -71,6 +72,7 @@ class Service {
   Planner planner_;
   std::unique_ptr<TrialWriter> writer_;
   std::unique_ptr<JobQueue> queue_;
+  std::unique_ptr<MapImages> maps_;
   Router router_;
   httplib::Server server_;
   int port_ = 0;
