@@ -1,6 +1,8 @@
 // `mcbench gate --baseline B.json --current C.json [--tolerance METRIC=5%]... [--gate-file G.json]
-//  [--json verdicts.json] [--junit junit.xml] [--strict] [--fail-on-timing]`: compares two results
-// (engine/include/mcb/gate/gate.h); Markdown report on stdout. Exit 0 pass, 1 regression, 2 bad
+//  [--json verdicts.json] [--junit junit.xml] [--html gate.html] [--strict] [--fail-on-timing]`:
+// compares two results
+// (engine/include/mcb/gate/gate.h); Markdown report on stdout; --html: the same verdicts and
+// the paired plot as a self-contained offline page (report/report_html.h). Exit 0 pass, 1 regression, 2 bad
 // input (missing or unreadable file, not a result, mismatched specs, bad tolerance).
 #include <cstdio>
 #include <string>
@@ -11,6 +13,8 @@
 #include "commands.h"
 #include "mcb/gate/gate.h"
 #include "mcb/gate/gate_report.h"
+#include "mcb/report/compare_plots.h"
+#include "mcb/report/report_html.h"
 #include "mcb/runner/result_json.h"
 
 namespace mcb::cli {
@@ -19,7 +23,7 @@ namespace {
 constexpr const char* kGateUsage =
     "usage: mcbench gate --baseline B.json --current C.json [--tolerance METRIC=5%|METRIC=0.002]...\n"
     "                    [--gate-file gate.json] [--json verdicts.json] [--junit junit.xml]\n"
-    "                    [--strict] [--fail-on-timing]\n";
+    "                    [--html gate.html [--web-dir DIR]] [--strict] [--fail-on-timing]\n";
 
 int BadInput(const std::string& message) {
   std::fprintf(stderr, "mcbench gate: %s\n", message.c_str());
@@ -56,7 +60,7 @@ int GateCommand(int argc, char** argv, int first) {
   }
   std::string error;
   auto args = Args::Parse(static_cast<int>(rest.size()), rest.data(), first,
-                          {{"baseline"}, {"current"}, {"gate-file"}, {"json"}, {"junit"},
+                          {{"baseline"}, {"current"}, {"gate-file"}, {"json"}, {"junit"}, {"html"}, {"web-dir"},
                            {"strict", 0, false}, {"fail-on-timing", 0, false}, {"help", 'h', false}},
                           &error);
   if (!args) return BadInput(error + "\n" + kGateUsage);
@@ -79,6 +83,12 @@ int GateCommand(int argc, char** argv, int first) {
     if (auto err = gate::ApplyToleranceOption(t, &options.gate)) return BadInput(Describe(*err));
   if (args->Has("fail-on-timing")) options.gate.fail_on_timing = true;
 
+  std::optional<report::VendorScripts> vendor;
+  if (args->Has("html")) {  // before any work: a missing vendor dir is bad input
+    auto v = report::LoadVendorScripts(VendorDir(args->Get("web-dir")));
+    if (!v.ok()) return BadInput(Describe(v.error()));
+    vendor = std::move(*v);
+  }
   auto baseline = LoadResult(args->Get("baseline"), &error);
   if (!baseline) return BadInput("baseline: " + error);
   auto current = LoadResult(args->Get("current"), &error);
@@ -96,6 +106,15 @@ int GateCommand(int argc, char** argv, int first) {
   if (args->Has("junit") && !WriteFileAtomic(args->Get("junit"), gate::GateJunit(*report), &error)) {
     std::fprintf(stderr, "mcbench gate: %s\n", error.c_str());
     return kExitFailure;
+  }
+  if (vendor) {
+    const std::string html =
+        report::ReportHtml("mcbench gate: " + report->current_name + " against " + report->baseline_name,
+                           report::GateSummaryHtml(*report), report::ComparePlots(*report), *vendor);
+    if (!WriteFileAtomic(args->Get("html"), html, &error)) {
+      std::fprintf(stderr, "mcbench gate: %s\n", error.c_str());
+      return kExitFailure;
+    }
   }
   if (report->failed)
     std::fprintf(stderr, "mcbench gate: regression: %d accuracy row(s) failed%s\n", report->regressions,

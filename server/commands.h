@@ -1,6 +1,9 @@
 #pragma once
 // One function per `mcbench` subcommand; argv[first..) are its arguments. Each returns the
 // process exit code (cli_args.h) and prints its own errors to stderr.
+#include <filesystem>
+#include <string>
+
 namespace mcb::cli {
 
 int RunCommand(int argc, char** argv, int first);        // cli_run.cpp
@@ -13,9 +16,13 @@ int MergeCommand(int argc, char** argv, int first);      // cli_merge.cpp
 int GateCommand(int argc, char** argv, int first);       // cli_gate.cpp
 int FiltersCommand(int argc, char** argv, int first);    // cli_filters.cpp
 int MetricsCommand(int argc, char** argv, int first);    // cli_metrics.cpp
+int ReportCommand(int argc, char** argv, int first);     // cli_report.cpp
 
 class Args;
 // `mcbench calibrate --robot planar`: the planar run's fitted values (cli_planar_report.cpp).
 int PlanarCalibrateReport(const Args& args);
+
+// <web dir>/vendor: --web-dir's, else web/ beside the mcbench binary (cli_report.cpp).
+std::filesystem::path VendorDir(const std::string& web_dir_flag);
 
 }  // namespace mcb::cli

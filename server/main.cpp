@@ -24,6 +24,8 @@ constexpr const char* kUsage =
     "  filters [--json | --markdown] [--plugin-dir DIR]...\n"
     "                          list every estimator (built-in and plugins) and its parameters\n"
     "  gate --baseline B.json --current C.json [--tolerance M=5%]...  compare results; exit 1 on a regression\n"
+    "  report RESULT.json [-o report.html]\n"
+    "                          a self-contained offline HTML report with every plot\n"
     "  metrics [--json | --markdown]\n"
     "                          the metrics: unit, better direction, default gate tolerance\n"
     "  serve [--host H] [--port P] [--db PATH] [--token T] [--data ROOT] ...\n"
@@ -53,6 +55,7 @@ int main(int argc, char** argv) {
   if (command == "gate") return GateCommand(argc, argv, 2);
   if (command == "filters") return FiltersCommand(argc, argv, 2);
   if (command == "metrics") return MetricsCommand(argc, argv, 2);
+  if (command == "report") return ReportCommand(argc, argv, 2);
   std::fprintf(stderr, "mcbench: unknown command '%s'\n\n%s", command.c_str(), kUsage);
   return kExitBadInput;
 }
