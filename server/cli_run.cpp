@@ -127,7 +127,7 @@ int RunCommand(int argc, char** argv, int first) {
     std::fprintf(stderr, "mcbench run: %s\n", error.c_str());
     return kExitFailure;
   }
-  std::fputs(SummaryTable(result).c_str(), stdout);
+  if (!args->Has("quiet")) std::fputs(SummaryTable(result).c_str(), stdout);  // --quiet: files only
   return kExitOk;
 }
 

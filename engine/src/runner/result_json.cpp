@@ -1,7 +1,9 @@
 #include "mcb/runner/result_json.h"
 
+
 #include "mcb/runner/comparison.h"
 #include "mcb/runner/job_spec.h"
+#include "mcb/stats/metric_table.h"
 
 #include <algorithm>
 #include <cmath>
@@ -346,7 +348,9 @@ std::string TrialsToCsv(const JobResult& r) {
     for (const auto& [path, value] : r.points.front().params) param_names.push_back(path);
   for (const auto& n : param_names) out << ',' << n;
   for (Metric m : r.metrics) out << ',' << MetricName(m);
-  out << ",lost,diverged,error,wall_s\n";
+  // The per-trial `lost` metric is the lost flag: one column when the metric is reported.
+  const bool lost_metric = std::find(r.metrics.begin(), r.metrics.end(), Metric::kLost) != r.metrics.end();
+  out << (lost_metric ? "" : ",lost") << ",diverged,error,wall_s\n";
   char buf[64];
   for (std::size_t i = 0; i < r.points.size(); ++i) {
     const PointResult& p = r.points[i];
@@ -368,7 +372,8 @@ std::string TrialsToCsv(const JobResult& r) {
         }
       }
       std::snprintf(buf, sizeof buf, "%.6g", o.wall_s);
-      out << ',' << o.lost << ',' << o.diverged << ',' << o.error << ',' << buf << '\n';
+      if (!lost_metric) out << ',' << o.lost;
+      out << ',' << o.diverged << ',' << o.error << ',' << buf << '\n';
     }
   }
   return out.str();
@@ -379,34 +384,48 @@ std::string SummaryTable(const JobResult& r) {
   char buf[256];
   const Metric shown[] = {Metric::kPositionRmse, Metric::kPositionP95, Metric::kHeadingRmse,
                           Metric::kNeesIn95, Metric::kLost};
-  std::snprintf(buf, sizeof buf, "%-5s %-34s %7s", "point", "params", "trials");
-  out << buf;
+  // Every point's params in full (the last column), so the points of a sweep can be told apart;
+  // each metric's header carries its unit from the metric table.
+  std::vector<std::string> params;
+  for (const PointResult& p : r.points) {
+    std::string text;
+    for (const auto& [path, value] : p.params) text += (text.empty() ? "" : " ") + path + "=" + value;
+    params.push_back(text.empty() ? "-" : text);
+  }
+  std::vector<std::string> headers;
+  std::size_t width = 20;
   for (Metric m : shown) {
-    std::snprintf(buf, sizeof buf, " %24s", std::string(MetricName(m)).c_str());
+    const std::string unit(InfoOf(m).unit);
+    headers.push_back(std::string(MetricName(m)) + (unit.empty() ? "" : " (" + unit + ")"));
+    width = std::max(width, headers.back().size());
+  }
+  const int w = static_cast<int>(width);
+  std::snprintf(buf, sizeof buf, "%-5s %7s", "point", "trials");
+  out << buf;
+  for (const std::string& h : headers) {
+    std::snprintf(buf, sizeof buf, "  %*s", w, h.c_str());
     out << buf;
   }
-  out << "   trials/s\n";
+  out << "    trials/s  params\n";
   for (std::size_t i = 0; i < r.points.size(); ++i) {
     const PointResult& p = r.points[i];
-    std::string params;
-    for (const auto& [path, value] : p.params) params += (params.empty() ? "" : " ") + path + "=" + value;
-    if (params.empty()) params = "-";
-    if (params.size() > 34) params = params.substr(0, 31) + "...";
-    std::snprintf(buf, sizeof buf, "%-5zu %-34s %7zu", i, params.c_str(), p.outcomes.size());
+    std::snprintf(buf, sizeof buf, "%-5zu %7zu", i, p.outcomes.size());
     out << buf;
     for (Metric m : shown) {
       const Summary s = Summarize(Values(p, m));
+      char cell[64];
       if (s.n == 0) {
-        std::snprintf(buf, sizeof buf, " %24s", "-");
+        std::snprintf(cell, sizeof cell, "-");
       } else if (s.n == 1 || !std::isfinite(s.ci95_hi)) {
-        std::snprintf(buf, sizeof buf, " %24.4g", s.mean);
+        std::snprintf(cell, sizeof cell, "%.4g", s.mean);
       } else {
-        std::snprintf(buf, sizeof buf, " %11.4g +- %-9.2g", s.mean, s.ci95_hi - s.mean);
+        std::snprintf(cell, sizeof cell, "%.4g +- %.2g", s.mean, s.ci95_hi - s.mean);
       }
+      std::snprintf(buf, sizeof buf, "  %*s", w, cell);
       out << buf;
     }
-    std::snprintf(buf, sizeof buf, "   %8.3g\n", p.timing.trials_per_s);
-    out << buf;
+    std::snprintf(buf, sizeof buf, "  %10.3g  ", p.timing.trials_per_s);
+    out << buf << params[i] << '\n';
   }
   if (!r.points.empty()) {
     std::uint64_t lost = 0, errors = 0, trials = 0;
