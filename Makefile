@@ -24,7 +24,8 @@ build: deps $(BUILD_DIR)/CMakeCache.txt
 # The HTTP service on $(HOST):$(PORT), jobs stored in var/mcbench.db (`make run PORT=9000`).
 run: build
 	@mkdir -p var
-	@echo "mcbench serve: http://$(HOST):$(PORT)/v1/health"
+	@echo "dashboard:     http://$(HOST):$(PORT)/   (open this: submit the demo sweep, see its plots)"
+	@echo "health:        http://$(HOST):$(PORT)/v1/health"
 	@echo "submit a job:  curl -s -X POST http://$(HOST):$(PORT)/v1/jobs -H 'Content-Type: application/json' --data @scenarios/jobs/demo.json"
 	@echo "then poll:     curl -s http://$(HOST):$(PORT)/v1/jobs/<id>   and   .../v1/jobs/<id>/result"
 	$(BUILD_DIR)/mcbench serve --host $(HOST) --port $(PORT) --db var/mcbench.db
