@@ -33,6 +33,7 @@ endif()
 
 add_subdirectory(engine)
 add_subdirectory(server)
+add_subdirectory(web web-cmake)  # its pages go to ${PROJECT_BINARY_DIR}/web, beside mcbench
 include(cmake/install.cmake)
 if(MCB_BUILD_TESTS)
   enable_testing()

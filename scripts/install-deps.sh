@@ -4,17 +4,30 @@
 set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libtbb-dev nlohmann-json3-dev
           libcpp-httplib-dev libgtest-dev libgmock-dev libbenchmark-dev libsqlite3-dev
-          python3-numpy)
+          python3-numpy chromium fonts-dejavu-core)
+# Node.js for the dashboard's npm packages: Debian's nodejs + npm, unless a node is already
+# on PATH (e.g. NodeSource's nodejs, which bundles npm and conflicts with Debian's npm).
+command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-[ ${#missing[@]} -eq 0 ] && exit 0
-echo "install-deps: missing packages: ${missing[*]}"
-if [ "$(id -u)" -ne 0 ]; then
-  echo "install-deps: run as root: apt-get update && apt-get install -y ${missing[*]}" >&2
-  exit 1
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "install-deps: missing packages: ${missing[*]}"
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "install-deps: run as root: apt-get update && apt-get install -y ${missing[*]}" >&2
+    exit 1
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update
+  apt-get install -y --no-install-recommends "${missing[@]}"
 fi
-export DEBIAN_FRONTEND=noninteractive
-apt-get update
-apt-get install -y --no-install-recommends "${missing[@]}"
+# The dashboard's npm packages (Vega, Vega-Lite, vega-embed, playwright-core), exactly as
+# web/package-lock.json pins them; only when web/node_modules is missing or older than the
+# lock file, so a second run needs no network.
+web="$(cd "$(dirname "$0")/.." && pwd)/web"
+if [ ! -f "$web/node_modules/.package-lock.json" ] ||
+   [ "$web/package-lock.json" -nt "$web/node_modules/.package-lock.json" ]; then
+  echo "install-deps: npm ci in $web"
+  (cd "$web" && npm ci --no-audit --no-fund)
+fi

@@ -1,0 +1,1 @@
+// mcbench dashboard: api.js (in progress)

@@ -1,0 +1,1 @@
+// mcbench dashboard: app.js (in progress)

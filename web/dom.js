@@ -1,0 +1,1 @@
+// mcbench dashboard: dom.js (in progress)

@@ -1,0 +1,1 @@
+// mcbench dashboard: plots.js (in progress)

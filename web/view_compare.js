@@ -1,0 +1,1 @@
+// mcbench dashboard: view_compare.js (in progress)

@@ -1,0 +1,1 @@
+// mcbench dashboard: view_job.js (in progress)

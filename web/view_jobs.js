@@ -1,0 +1,1 @@
+// mcbench dashboard: view_jobs.js (in progress)

@@ -1,0 +1,1 @@
+// mcbench dashboard: view_submit.js (in progress)

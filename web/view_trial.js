@@ -1,0 +1,1 @@
+// mcbench dashboard: view_trial.js (in progress)
