@@ -22,6 +22,9 @@ set(mcb_web_pages
   style.css
   app.js
   api.js
+  nav.js
+  json_locate.js
+  metric_info.js
   dom.js
   plots.js
   view_jobs.js
@@ -54,3 +57,11 @@ add_custom_target(mcb_web ALL DEPENDS ${mcb_web_outputs})
 install(DIRECTORY ${MCB_WEB_OUT} DESTINATION bin COMPONENT runtime)
 # Building the binary builds its pages too, so `--target mcbench` gives a working dashboard.
 add_dependencies(mcbench mcb_web)
+
+# The metric table for the summary's units, from the binary itself (mcbench metrics --json).
+add_custom_command(OUTPUT ${MCB_WEB_OUT}/metrics.json
+                   COMMAND ${CMAKE_COMMAND} -DMCBENCH=$<TARGET_FILE:mcbench> -DOUT=${MCB_WEB_OUT}/metrics.json
+                           -P ${CMAKE_CURRENT_SOURCE_DIR}/metrics_json.cmake
+                   DEPENDS mcbench ${CMAKE_CURRENT_SOURCE_DIR}/metrics_json.cmake
+                   COMMENT "web: metrics.json" VERBATIM)
+add_custom_target(mcb_web_metrics ALL DEPENDS ${MCB_WEB_OUT}/metrics.json)

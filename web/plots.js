@@ -1,1 +1,77 @@
-// mcbench dashboard: plots.js (in progress)
+// Renders the server's Vega-Lite specs with vega-embed (loaded as window.vegaEmbed from
+// /static/vendor/), one <figure> per plot. The rendered view is kept on the figure
+// (figure.mcbView) and its mark count in data-rendered-marks, so tests and users can check
+// what was drawn against the "marks" the server announced.
+import {h} from './dom.js';
+
+// The items of every scenegraph mark named `name` (vega-lite names a unit's marks
+// "<layer name>_marks"; a faceted or coloured layer has one such mark per group).
+export function countMarks(view, name = 'primary_marks') {
+  let n = 0;
+  (function walk(node) {
+    if (!node) return;
+    if (node.marktype && node.name === name) n += (node.items || []).length;
+    for (const item of node.items || []) walk(item);
+  })(view.scenegraph().root);
+  return n;
+}
+
+// A figure for one plot entry {name, title, kind, marks}; call render(spec) on it.
+export function plotFigure(entry) {
+  const body = h('div', {class: 'plot-body'});
+  const status = h('p', {class: 'plot-status'}, 'Loading plot…');
+  const fig = h('figure', {class: `plot plot-${entry.kind}`, id: `plot-${entry.name}`,
+                           'data-plot': entry.name, 'data-kind': entry.kind,
+                           'data-expected-marks': entry.marks},
+                h('figcaption', {}, entry.title || entry.name), status, body);
+  fig.render = async (spec) => {
+    // The figure's width decides the plot's; a narrow screen gets a narrow plot.
+    const width = Math.max(220, Math.min(body.clientWidth || 600, 900) - 90);
+    const sized = {...spec};
+    const composite = ['facet', 'concat', 'hconcat', 'vconcat', 'repeat'].some((k) => k in spec);
+    if (!composite) {
+      if (typeof spec.width === 'number') {
+        // A spec that fixes its size (e.g. a map's aspect ratio) keeps it, shrunk to fit.
+        if (spec.width > width) {
+          sized.width = width;
+          if (typeof spec.height === 'number') sized.height = Math.round(spec.height * width / spec.width);
+        }
+      } else {
+        sized.width = width;
+        if (sized.autosize === undefined) sized.autosize = {type: 'fit-x', contains: 'padding'};
+      }
+    }
+    try {
+      const result = await window.vegaEmbed(body, sized, {
+        renderer: 'svg', actions: {export: true, source: true, compiled: false, editor: false},
+        ariaLabel: entry.title});
+      fig.mcbView = result.view;
+      fig.dataset.renderedMarks = String(countMarks(result.view));
+      status.remove();
+    } catch (err) {
+      status.textContent = `This plot could not be drawn: ${err.message}`;
+      status.classList.add('error');
+      console.error(`plot ${entry.name}:`, err);
+      fig.dataset.renderedMarks = 'error';
+    }
+  };
+  return fig;
+}
+
+// A grid of figures for entries that carry their spec inline ({..., spec}) or by href
+// (fetched with `load(href)`); resolves when all are drawn.
+export async function renderPlots(container, entries, load) {
+  const figs = entries.map((e) => plotFigure(e));
+  container.replaceChildren(...figs);
+  container.dataset.plotCount = String(entries.length);
+  await Promise.all(entries.map(async (e, i) => {
+    try {
+      const spec = e.spec || await load(e.href);
+      await figs[i].render(spec);
+    } catch (err) {
+      figs[i].querySelector('.plot-status').textContent = `This plot could not be loaded: ${err.message}`;
+      figs[i].dataset.renderedMarks = 'error';
+    }
+  }));
+  container.dataset.rendered = 'true';
+}

@@ -1,1 +1,136 @@
-// mcbench dashboard: view_job.js (in progress)
+// Job: status and live progress while it runs; once finished, the summary table (every metric
+// of every point with its 95% interval and unit), all plots of GET /v1/jobs/{id}/plots, timing
+// per point, links to each point's trials, and a comparison with another job.
+import {api, enc} from './api.js';
+import {h, fill, link, num, when, duration, paramsText, statusBadge, progressBar, table,
+        errorBox} from './dom.js';
+import {go, poll} from './nav.js';
+import {renderPlots} from './plots.js';
+import {metricInfo} from './metric_info.js';
+
+export async function jobView(main, [id]) {
+  const head = h('section', {class: 'job-head', 'aria-live': 'polite'});
+  const body = h('div', {id: 'job-body'});
+  fill(main, head, body);
+  let shown = false;
+  const load = async () => {
+    const job = await api(`/v1/jobs/${enc(id)}`);
+    document.title = `${job.name} · mcbench`;
+    renderHead(head, job, load);
+    const finished = !['queued', 'running'].includes(job.status);
+    if (finished && !shown) {
+      shown = true;
+      await renderFinished(body, job);
+    }
+    return !finished;
+  };
+  const running = await load();
+  return running ? poll(load, 1000) : undefined;
+}
+
+function renderHead(head, job, reload) {
+  const active = job.status === 'queued' || job.status === 'running';
+  const cancel = active ? h('button', {type: 'button', id: 'cancel-job', onclick: async (e) => {
+    e.target.disabled = true;
+    try { await api(`/v1/jobs/${enc(job.id)}/cancel`, {method: 'POST'}); } catch (err) { alert(err.message); }
+    reload();
+  }}, 'Cancel job') : null;
+  const p = job.progress || {};
+  fill(head,
+    h('div', {class: 'title-row'}, h('h1', {}, job.name), statusBadge(job.status), cancel),
+    h('dl', {class: 'facts'},
+      h('dt', {}, 'Job'), h('dd', {}, h('code', {}, job.id)),
+      h('dt', {}, 'Progress'), h('dd', {}, progressBar(job, 'Trials done'),
+        active && p.eta_s ? ` about ${Math.ceil(p.eta_s)} s left` : ''),
+      h('dt', {}, 'Created'), h('dd', {}, when(job.created_at)),
+      h('dt', {}, 'Started'), h('dd', {}, when(job.started_at)),
+      h('dt', {}, 'Duration'), h('dd', {}, duration(job.started_at, job.finished_at))),
+    job.error ? errorBox(job.error) : null);
+}
+
+async function renderFinished(body, job) {
+  let result;
+  try {
+    result = await api(`/v1/jobs/${enc(job.id)}/result`);
+  } catch (err) {
+    fill(body, h('p', {class: 'empty'}, `No result: ${err.message}`));
+    return;
+  }
+  const units = await metricInfo();
+  const plots = h('div', {class: 'plots', id: 'job-plots'});
+  fill(body,
+    summarySection(job, result, units),
+    h('section', {'aria-labelledby': 'plots-title'}, h('h2', {id: 'plots-title'}, 'Plots'), plots),
+    timingSection(result),
+    compareSection(job));
+  const list = await api(`/v1/jobs/${enc(job.id)}/plots`);
+  if (list.plots.length === 0) fill(plots, h('p', {class: 'empty'}, 'This job has no plots.'));
+  await renderPlots(plots, list.plots, (href) => api(href));
+}
+
+function trialLinks(job, point) {
+  const n = Math.min(point.trials || 0, 5);
+  return h('span', {class: 'trial-links'}, 'trials ',
+    Array.from({length: n}, (_, k) => [link(`/jobs/${enc(job.id)}/points/${point.index}/trials/${k}`,
+                                            String(k)), ' ']),
+    point.trials > n ? '…' : '');
+}
+
+function summarySection(job, result, units) {
+  const points = result.points || [];
+  const sections = points.map((pt) => {
+    const rows = Object.entries(pt.metrics || {}).map(([name, m]) => {
+      const info = units.get(name) || {};
+      const unit = info.unit || '';
+      return {cells: [h('span', {title: info.doc || ''}, name), num(m.mean),
+                      m.ci95 ? `${num(m.ci95[0])} … ${num(m.ci95[1])}` : '–', num(m.std), num(m.p50),
+                      num(m.p95), num(m.max), String(m.n ?? '–'), unit]};
+    });
+    const f = pt.failures || {};
+    const caption = points.length > 1 ? `Point ${pt.index}: ${paramsText(pt.params)}` : 'Summary';
+    return h('div', {class: 'point', 'data-point': pt.index},
+      points.length > 1 ? h('h3', {}, `Point ${pt.index}`, h('span', {class: 'params'}, paramsText(pt.params))) : null,
+      h('p', {class: 'point-facts'}, `${pt.trials} trials · lost ${f.lost ?? 0} · diverged ${f.diverged ?? 0} · errors ${f.errors ?? 0} · `,
+        trialLinks(job, pt)),
+      table(caption, ['Metric', 'Mean', '95% interval', 'Std', 'p50', 'p95', 'Max', 'n', 'Unit'], rows,
+            {class: 'summary'}));
+  });
+  return h('section', {'aria-labelledby': 'summary-title', id: 'summary'},
+    h('h2', {id: 'summary-title'}, 'Summary'),
+    h('p', {class: 'help'}, `${points.length} point${points.length === 1 ? '' : 's'} × ${result.trials} trials, seed ${result.seed}` +
+      (result.sweep ? `, ${result.sweep.method} sweep` : '') + '. The interval is the 95% confidence interval of the mean.'),
+    sections);
+}
+
+function timingSection(result) {
+  const rows = (result.points || []).map((pt) => {
+    const t = pt.timing || {};
+    return {cells: [String(pt.index), paramsText(pt.params), num(t.trials_per_s), num(t.particle_steps_per_s),
+                    num(t.step_ns && t.step_ns.p50), num(t.step_ns && t.step_ns.p99),
+                    num(t.trial_wall_s && (t.trial_wall_s.mean ?? t.trial_wall_s.p50)), num(t.wall_s)]};
+  });
+  const e = result.engine || {};
+  return h('section', {'aria-labelledby': 'timing-title', id: 'timing'},
+    h('h2', {id: 'timing-title'}, 'Timing'),
+    table('Timing per point', ['Point', 'Parameters', 'Trials/s', 'Particle-steps/s', 'Step p50 (ns)',
+                               'Step p99 (ns)', 'Trial wall (s)', 'Wall (s)'], rows, {class: 'timing'}),
+    h('p', {class: 'help'}, `mcbench ${e.version ?? ''} (${e.git_revision ?? ''}, ${e.build_type ?? ''}), ` +
+      `${e.threads ?? '?'} threads on ${e.cpu ?? 'unknown CPU'}; whole job ${num(result.timing && result.timing.wall_s, 's')}.`));
+}
+
+function compareSection(job) {
+  const select = h('select', {id: 'compare-with', name: 'current'}, h('option', {value: ''}, 'Loading jobs…'));
+  const button = h('button', {type: 'submit'}, 'Compare');
+  const form = h('form', {class: 'toolbar', id: 'compare-form'},
+    h('label', {for: 'compare-with'}, `Compare ${job.name} (baseline) with`), select, button);
+  form.addEventListener('submit', (e) => {
+    e.preventDefault();
+    if (select.value) go(`/compare?baseline=${enc(job.id)}&current=${enc(select.value)}`);
+  });
+  api('/v1/jobs?status=succeeded&page_size=100').then((page) => {
+    const others = page.jobs.filter((j) => j.id !== job.id);
+    fill(select, others.length ? others.map((j) => h('option', {value: j.id}, `${j.name} (${when(j.created_at)})`))
+                               : h('option', {value: ''}, 'no other finished job'));
+  }).catch((err) => fill(select, h('option', {value: ''}, err.message)));
+  return h('section', {'aria-labelledby': 'compare-title'}, h('h2', {id: 'compare-title'}, 'Compare'), form);
+}
