@@ -25,3 +25,4 @@ add_test(NAME include_layers
          COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-include-layers.py
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(include_layers PROPERTIES LABELS unit)
+include(web.cmake)

@@ -7,9 +7,11 @@ import {go, poll} from './nav.js';
 const kStatuses = ['queued', 'running', 'succeeded', 'failed', 'cancelled'];
 const kPageSize = 20;
 
-function listHref(status, pageToken) {
+// The list's address; ?page_size= (1 to 100) overrides the default page size.
+function listHref(status, pageSize, pageToken) {
   const q = new URLSearchParams();
   if (status) q.set('status', status);
+  if (pageSize !== kPageSize) q.set('page_size', String(pageSize));
   if (pageToken) q.set('page_token', pageToken);
   const s = q.toString();
   return s ? `/?${s}` : '/';
@@ -18,10 +20,12 @@ function listHref(status, pageToken) {
 export async function jobsView(main, _params, query) {
   const status = query.get('status') || '';
   const pageToken = query.get('page_token') || '';
+  const asked = Number(query.get('page_size'));
+  const pageSize = Number.isInteger(asked) && asked >= 1 && asked <= 100 ? asked : kPageSize;
   const select = h('select', {id: 'status-filter', name: 'status'},
                    h('option', {value: ''}, 'all'),
                    kStatuses.map((s) => h('option', {value: s, selected: s === status}, s)));
-  select.addEventListener('change', () => go(listHref(select.value, '')));
+  select.addEventListener('change', () => go(listHref(select.value, pageSize, '')));
   const list = h('div', {id: 'jobs-list', 'aria-live': 'polite'});
   const pager = h('nav', {class: 'pager', 'aria-label': 'Pages'});
   fill(main,
@@ -33,7 +37,7 @@ export async function jobsView(main, _params, query) {
     list, pager);
 
   const load = async () => {
-    const q = new URLSearchParams({page_size: String(kPageSize)});
+    const q = new URLSearchParams({page_size: String(pageSize)});
     if (status) q.set('status', status);
     if (pageToken) q.set('page_token', pageToken);
     let page;
@@ -45,8 +49,8 @@ export async function jobsView(main, _params, query) {
     }
     render(list, page.jobs, load);
     fill(pager,
-      pageToken ? link(listHref(status, ''), '← Newest') : null,
-      page.next_page_token ? h('a', {href: listHref(status, page.next_page_token), 'data-route': '',
+      pageToken ? link(listHref(status, pageSize, ''), '← Newest') : null,
+      page.next_page_token ? h('a', {href: listHref(status, pageSize, page.next_page_token), 'data-route': '',
                                     rel: 'next'}, 'Older →') : null);
     return page.jobs.some((j) => j.status === 'queued' || j.status === 'running');
   };

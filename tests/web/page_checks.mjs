@@ -1,0 +1,122 @@
+// Checks run inside the page (playwright page.evaluate) and the problem log every browser test
+// keeps: console errors, page errors, failed requests and HTTP errors, each named.
+import assert from 'node:assert/strict';
+import path from 'node:path';
+import {screenshotDir} from './support.mjs';
+
+// Records what went wrong on `page`. `allowStatus(response)` lets a test expect some HTTP
+// errors (e.g. the 401 of the token flow).
+export function watch(page, {allowStatus = () => false} = {}) {
+  const problems = [];
+  let navigating = false;
+  page.on('console', (m) => {
+    if (m.type() !== 'error') return;
+    // Chromium logs every HTTP error answer as "Failed to load resource: ... status of N";
+    // the 'response' handler below judges those, by URL and status.
+    if (/^Failed to load resource: the server responded with a status of \d+/.test(m.text())) return;
+    problems.push(`console error: ${m.text()}`);
+  });
+  page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
+  page.on('requestfailed', (r) => {
+    // A poll still in flight when the test itself loads another address is cut off by that.
+    if (navigating && /ERR_ABORTED/.test(r.failure()?.errorText || '')) return;
+    problems.push(`request failed: ${r.method()} ${r.url()} ${r.failure()?.errorText}`);
+  });
+  page.on('response', (r) => {
+    if (r.status() < 400) return;
+    if (allowStatus(r)) return;
+    problems.push(`HTTP ${r.status()} for ${r.request().method()} ${r.url()}`);
+  });
+  return {
+    problems,
+    async goto(url) {
+      navigating = true;
+      try { await page.goto(url, {waitUntil: 'load'}); } finally { navigating = false; }
+    },
+    async reload() {
+      navigating = true;
+      try { await page.reload({waitUntil: 'load'}); } finally { navigating = false; }
+    },
+    assertClean() { assert.deepEqual(problems, [], problems.join('\n')); },
+  };
+}
+
+// Every plot figure on the page: its name, the marks the server announced, and the marks the
+// test counts itself in the figure's vega view (items of the scenegraph marks "primary_marks")
+// and the SVG it drew.
+export async function plotsOnPage(page, containerSelector) {
+  return page.$$eval(`${containerSelector} figure[data-plot]`, (figs) => figs.map((f) => {
+    let marks = -1;
+    if (f.mcbView) {
+      marks = 0;
+      (function walk(node) {
+        if (!node) return;
+        if (node.marktype && node.name === 'primary_marks') marks += (node.items || []).length;
+        for (const item of node.items || []) walk(item);
+      })(f.mcbView.scenegraph().root);
+    }
+    const svg = f.querySelector('.plot-body svg');
+    return {name: f.dataset.plot, kind: f.dataset.kind, expected: Number(f.dataset.expectedMarks), marks,
+            svgPaths: svg ? svg.querySelectorAll('path, rect, line, image').length : 0,
+            width: svg ? svg.getBoundingClientRect().width : 0, status: f.querySelector('.plot-status')?.textContent || ''};
+  }));
+}
+
+// Asserts the page shows exactly the server's plots, each drawn with its announced marks.
+export async function assertPlots(page, containerSelector, serverPlots) {
+  await page.waitForSelector(`${containerSelector}[data-rendered="true"]`, {timeout: 120000});
+  const shown = await plotsOnPage(page, containerSelector);
+  assert.deepEqual(shown.map((p) => p.name), serverPlots.map((p) => p.name), 'the page shows every plot, in order');
+  assert.ok(shown.length > 0, 'at least one plot');
+  for (const [i, p] of shown.entries()) {
+    assert.equal(p.status, '', `plot ${p.name}: ${p.status}`);
+    assert.equal(p.expected, serverPlots[i].marks, `plot ${p.name}: the page announces the server's marks`);
+    assert.ok(p.expected > 0, `plot ${p.name} has data marks`);
+    assert.equal(p.marks, p.expected, `plot ${p.name} (${p.kind}) drew ${p.marks} marks, expected ${p.expected}`);
+    assert.ok(p.svgPaths > 0 && p.width > 100, `plot ${p.name} drew an SVG (${p.svgPaths} elements, ${p.width}px)`);
+  }
+  return shown;
+}
+
+export async function screenshot(page, name) {
+  await page.screenshot({path: path.join(screenshotDir(), `${name}.png`), fullPage: true});
+}
+
+// The page fits its width (wide tables and plots scroll inside their own boxes).
+export async function assertNoSideScroll(page, what) {
+  const {scroll, inner} = await page.evaluate(() => ({scroll: document.documentElement.scrollWidth,
+                                                        inner: window.innerWidth}));
+  assert.ok(scroll <= inner + 1, `${what}: the page is ${scroll}px wide in a ${inner}px window`);
+}
+
+// Every visible control (links, buttons, fields) has a name a screen reader reads out, and the
+// Tab key reaches each of them from the top of the page.
+export async function assertKeyboardAndLabels(page, what) {
+  const controls = await page.evaluate(() => {
+    const sel = 'a[href], button, select, input, textarea, summary';
+    const visible = (el) => { const r = el.getBoundingClientRect(); return r.width > 0 && r.height > 0 &&
+                                getComputedStyle(el).visibility !== 'hidden'; };
+    return [...document.querySelectorAll(sel)].filter((el) => visible(el) && !el.disabled &&
+                                                          !el.closest('.skip') && el.tabIndex >= 0)
+      .map((el, i) => {
+        el.dataset.kb = String(i);
+        const labelled = (el.labels && el.labels.length > 0 && [...el.labels].some((l) => l.textContent.trim())) ||
+                         (el.getAttribute('aria-label') || '').trim() || (el.getAttribute('title') || '').trim() ||
+                         (['A', 'BUTTON', 'SUMMARY'].includes(el.tagName) && el.textContent.trim());
+        return {kb: String(i), tag: el.tagName.toLowerCase(), text: (el.textContent || el.id || '').trim().slice(0, 40),
+                labelled: Boolean(labelled)};
+      });
+  });
+  assert.ok(controls.length > 0, `${what}: has controls`);
+  for (const c of controls) assert.ok(c.labelled, `${what}: ${c.tag} "${c.text}" has no label`);
+  await page.evaluate(() => { document.activeElement?.blur(); window.scrollTo(0, 0); });
+  await page.focus('body');
+  const reached = new Set();
+  for (let i = 0; i < controls.length + 15 && reached.size < controls.length; ++i) {
+    await page.keyboard.press('Tab');
+    const kb = await page.evaluate(() => document.activeElement?.dataset?.kb ?? null);
+    if (kb !== null) reached.add(kb);
+  }
+  const missed = controls.filter((c) => !reached.has(c.kb)).map((c) => `${c.tag} "${c.text}"`);
+  assert.deepEqual(missed, [], `${what}: Tab does not reach ${missed.join(', ')}`);
+}
