@@ -26,7 +26,8 @@ export function plotFigure(entry) {
                 h('figcaption', {}, entry.title || entry.name), status, body);
   fig.render = async (spec) => {
     // The figure's width decides the plot's; a narrow screen gets a narrow plot.
-    const width = Math.max(220, Math.min(body.clientWidth || 600, 900) - 90);
+    // (autosize fit-x with contains: padding makes the axes and legend part of this width.)
+    const width = Math.max(240, Math.min(body.clientWidth || 600, 1180) - 24);
     const sized = {...spec};
     const composite = ['facet', 'concat', 'hconcat', 'vconcat', 'repeat'].some((k) => k in spec);
     if (!composite) {

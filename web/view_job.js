@@ -59,8 +59,8 @@ async function renderFinished(body, job) {
   const units = await metricInfo();
   const plots = h('div', {class: 'plots', id: 'job-plots'});
   fill(body,
-    summarySection(job, result, units),
     h('section', {'aria-labelledby': 'plots-title'}, h('h2', {id: 'plots-title'}, 'Plots'), plots),
+    summarySection(job, result, units),
     timingSection(result),
     compareSection(job));
   const list = await api(`/v1/jobs/${enc(job.id)}/plots`);
@@ -76,6 +76,18 @@ function trialLinks(job, point) {
     point.trials > n ? '…' : '');
 }
 
+const kOpenPoints = 4;
+const kHeadlineMetric = 'position_rmse';
+
+// "position_rmse 0.0123 m [0.011, 0.013]" for a folded point's summary line.
+function headline(pt, units) {
+  const m = (pt.metrics || {})[kHeadlineMetric];
+  if (!m) return null;
+  const unit = (units.get(kHeadlineMetric) || {}).unit || '';
+  return h('span', {class: 'headline'}, `${kHeadlineMetric} ${num(m.mean, unit)}` +
+           (m.ci95 ? ` [${num(m.ci95[0])}, ${num(m.ci95[1])}]` : ''));
+}
+
 function summarySection(job, result, units) {
   const points = result.points || [];
   const sections = points.map((pt) => {
@@ -88,8 +100,11 @@ function summarySection(job, result, units) {
     });
     const f = pt.failures || {};
     const caption = points.length > 1 ? `Point ${pt.index}: ${paramsText(pt.params)}` : 'Summary';
-    return h('div', {class: 'point', 'data-point': pt.index},
-      points.length > 1 ? h('h3', {}, `Point ${pt.index}`, h('span', {class: 'params'}, paramsText(pt.params))) : null,
+    // A long sweep's points start folded; a few points start open.
+    return h('details', {class: 'point', 'data-point': pt.index, open: points.length <= kOpenPoints},
+      h('summary', {}, h('span', {class: 'point-name'}, points.length > 1 ? `Point ${pt.index}` : 'All trials'),
+        h('span', {class: 'params'}, points.length > 1 ? paramsText(pt.params) : ''),
+        headline(pt, units)),
       h('p', {class: 'point-facts'}, `${pt.trials} trials · lost ${f.lost ?? 0} · diverged ${f.diverged ?? 0} · errors ${f.errors ?? 0} · `,
         trialLinks(job, pt)),
       table(caption, ['Metric', 'Mean', '95% interval', 'Std', 'p50', 'p95', 'Max', 'n', 'Unit'], rows,

@@ -20,11 +20,13 @@ const kJobs = {
                 sweep: {method: 'grid', parameters: {'filter.particles': {values: [100, 200, 400]},
                                                      'filter.resampling': {values: ['systematic', 'multinomial']}}}}),
   oat: () => ({...example('rail-ekf'), name: 'render-oat', scenario: 'rail-sim', trials: 10,
-               sweep: {method: 'oat', center: {'filter.gate_nis': 9},
-                       parameters: {'filter.gate_nis': {values: [4, 9, 16]}}}}),
+               sweep: {method: 'oat', center: {'filter.process_noise_scale': 1, 'filter.sigma_scale': 1},
+                       parameters: {'filter.process_noise_scale': {values: [0.5, 1, 2]},
+                                    'filter.sigma_scale': {values: [0.5, 1, 2]}}}}),
   morris: () => ({...example('rail-ekf'), name: 'render-morris', scenario: 'rail-sim', trials: 4,
                   sweep: {method: 'morris', trajectories: 4, levels: 4,
-                          parameters: {'filter.gate_nis': {min: 4, max: 25}}}}),
+                          parameters: {'filter.process_noise_scale': {min: 0.5, max: 2},
+                                       'filter.sigma_scale': {min: 0.5, max: 2}}}}),
 };
 
 let server;
