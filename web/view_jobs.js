@@ -80,7 +80,7 @@ function render(list, jobs, reload) {
   // Keep keyboard focus across a live refresh (the table is rebuilt every second).
   const focused = document.activeElement && list.contains(document.activeElement)
       ? document.activeElement.closest('tr')?.dataset.job : null;
-  fill(list, table('Jobs, newest first', ['Name', 'Status', 'Progress', 'Created', 'Duration', ''], rows,
+  fill(list, table('Jobs, newest first', ['Name', 'Status', 'Progress', 'Created', 'Duration', 'Actions'], rows,
                    {class: 'jobs'}));
   if (focused) list.querySelector(`tr[data-job="${CSS.escape(focused)}"] a, tr[data-job="${CSS.escape(focused)}"] button`)?.focus();
 }

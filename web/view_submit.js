@@ -67,7 +67,7 @@ export async function submitView(main, _params, query) {
     h('div', {class: 'toolbar'}, h('label', {for: 'example'}, 'Start from example'), picker),
     h('label', {for: 'spec'}, 'Job spec (JSON)'),
     h('p', {id: 'spec-help', class: 'help'},
-      'Fields: version, name, scenario, filter, trials, seed, sweep, metrics, threads (README "Job spec").'),
+      'A job spec as README "Job spec" describes it; the server checks it before anything runs.'),
     h('div', {class: 'editor'}, gutter, editor),
     message,
     h('div', {class: 'actions'}, submit));
