@@ -3,6 +3,7 @@
 // (figure.mcbView) and its mark count in data-rendered-marks, so tests and users can check
 // what was drawn against the "marks" the server announced.
 import {h} from './dom.js';
+import {api} from './api.js';
 
 // The items of every scenegraph mark named `name` (vega-lite names a unit's marks
 // "<layer name>_marks"; a faceted or coloured layer has one such mark per group).
@@ -14,6 +15,22 @@ export function countMarks(view, name = 'primary_marks') {
     for (const item of node.items || []) walk(item);
   })(view.scenegraph().root);
   return n;
+}
+
+// A Vega loader that fetches the API's images (e.g. the lab map of a path plot,
+// /v1/maps/NAME.png) with the page's token and hands Vega a blob: URL; an <img> cannot send
+// the Authorization header itself.
+function tokenLoader() {
+  const base = window.vega.loader();
+  const sanitize = base.sanitize.bind(base);
+  base.sanitize = async (uri, options) => {
+    const out = await sanitize(uri, options);
+    if (options && options.context === 'image' && /^\/v1\//.test(uri)) {
+      out.href = URL.createObjectURL(await api(uri, {as: 'blob'}));
+    }
+    return out;
+  };
+  return base;
 }
 
 // A figure for one plot entry {name, title, kind, marks}; call render(spec) on it.
@@ -44,7 +61,7 @@ export function plotFigure(entry) {
     }
     try {
       const result = await window.vegaEmbed(body, sized, {
-        renderer: 'svg', actions: {export: true, source: true, compiled: false, editor: false},
+        renderer: 'svg', loader: tokenLoader(), actions: {export: true, source: true, compiled: false, editor: false},
         ariaLabel: entry.title});
       fig.mcbView = result.view;
       fig.dataset.renderedMarks = String(countMarks(result.view));

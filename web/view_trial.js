@@ -37,8 +37,9 @@ export async function trialView(main, [id, pointText, trialText]) {
     h('p', {class: 'crumbs'}, link(base, `← ${job.name}`)),
     h('h1', {}, `Trial ${trial}`, h('span', {class: 'params'}, pt ? `point ${point}: ${paramsText(pt.params)}` : `point ${point}`)),
     picker,
-    pt ? trialMetrics(pt, trial, units) : errorBox(`This job has no point ${point}.`),
-    h('section', {'aria-labelledby': 'trace-title'}, h('h2', {id: 'trace-title'}, 'Trace'), plots));
+    h('section', {'aria-labelledby': 'trace-title'}, h('h2', {id: 'trace-title'}, 'Trace'), plots),
+    h('section', {'aria-labelledby': 'trial-metrics-title'}, h('h2', {id: 'trial-metrics-title'}, 'Metrics'),
+      pt ? trialMetrics(pt, trial, units) : errorBox(`This job has no point ${point}.`)));
   if (!pt) return;
   try {
     const list = await api(`/v1/jobs/${enc(id)}/trace/plots?point=${point}&trial=${trial}`);
