@@ -56,7 +56,12 @@ export async function plotsOnPage(page, containerSelector) {
       })(f.mcbView.scenegraph().root);
     }
     const svg = f.querySelector('.plot-body svg');
-    return {name: f.dataset.plot, kind: f.dataset.kind, expected: Number(f.dataset.expectedMarks), marks,
+    // Vega's SVG renderer draws the layer as <g class="... primary_marks"> with one element
+    // per item (one path per series for a line or an area).
+    const groups = svg ? [...svg.querySelectorAll('g.primary_marks')] : [];
+    const drawn = groups.reduce((n, g) => n + g.children.length, 0);
+    const line = groups.some((g) => g.classList.contains('mark-line') || g.classList.contains('mark-area'));
+    return {name: f.dataset.plot, kind: f.dataset.kind, expected: Number(f.dataset.expectedMarks), marks, drawn, line,
             svgPaths: svg ? svg.querySelectorAll('path, rect, line, image').length : 0,
             width: svg ? svg.getBoundingClientRect().width : 0, status: f.querySelector('.plot-status')?.textContent || ''};
   }));
@@ -73,6 +78,8 @@ export async function assertPlots(page, containerSelector, serverPlots) {
     assert.equal(p.expected, serverPlots[i].marks, `plot ${p.name}: the page announces the server's marks`);
     assert.ok(p.expected > 0, `plot ${p.name} has data marks`);
     assert.equal(p.marks, p.expected, `plot ${p.name} (${p.kind}) drew ${p.marks} marks, expected ${p.expected}`);
+    if (p.line) assert.ok(p.drawn > 0, `plot ${p.name}: its line is in the SVG`);
+    else assert.equal(p.drawn, p.expected, `plot ${p.name}: ${p.drawn} marks in the SVG, expected ${p.expected}`);
     assert.ok(p.svgPaths > 0 && p.width > 100, `plot ${p.name} drew an SVG (${p.svgPaths} elements, ${p.width}px)`);
   }
   return shown;

@@ -115,11 +115,22 @@ test('the HTML of mcbench report renders all its plots in Chromium offline', asy
       return route.abort();
     });
     await page.goto(`file://${reportPath}`);
-    await page.waitForFunction((n) => document.querySelectorAll('svg.marks').length >= n, plots.length,
-                               {timeout: 60000});
-    const svgs = await page.$$eval('svg.marks', (s) => s.map((e) => e.getBoundingClientRect().width));
-    assert.equal(svgs.length, plots.length, 'one drawn plot per plot of the job');
-    for (const w of svgs) assert.ok(w > 100, `a plot ${w}px wide`);
+    await page.waitForFunction((n) => document.querySelectorAll('figure.plot svg.marks').length >= n,
+                               plots.length, {timeout: 60000});
+    // Vega's SVG renderer draws the "primary" layer as <g class="... primary_marks"> with one
+    // element per item (one path per series for a line).
+    const figs = await page.$$eval('figure.plot', (fs) => fs.map((f) => ({
+      name: f.id.replace(/^plot-/, ''), marks: Number(f.dataset.marks),
+      width: f.querySelector('svg.marks')?.getBoundingClientRect().width || 0,
+      drawn: [...f.querySelectorAll('svg.marks g.primary_marks')].reduce((n, g) => n + g.children.length, 0),
+      line: f.querySelector('svg.marks g.primary_marks')?.classList.contains('mark-line') || false})));
+    assert.deepEqual(figs.map((f) => [f.name, f.marks]), plots.map((p) => [p.name, p.marks]),
+                     'the report holds every plot of the job with its marks');
+    for (const f of figs) {
+      assert.ok(f.width > 100, `report plot ${f.name} is drawn (${f.width}px)`);
+      if (f.line) assert.ok(f.drawn > 0, `report plot ${f.name}: its line is drawn`);
+      else assert.equal(f.drawn, f.marks, `report plot ${f.name}: ${f.drawn} marks drawn, ${f.marks} announced`);
+    }
     await page.screenshot({path: path.join(screenshotDir(), 'report-1280.png'), fullPage: true});
     assert.deepEqual(problems, []);
   } finally {
