@@ -26,3 +26,4 @@ add_test(NAME include_layers
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(include_layers PROPERTIES LABELS unit)
 include(report.cmake)
+include(web.cmake)
