@@ -77,7 +77,7 @@ void Service::ConfigureServer() {
                                    {"fix", "cmake --build build/release --target mcbench, or --web-dir DIR"}});
   AddStaticRoutes(router_, web_dir);
   maps_ = std::make_unique<MapImages>(data_);
-  AddTraceRoutes(router_, TraceContext{*store_, planner_, data_, options_, *maps_},
+  AddTraceRoutes(router_, TraceContext{*store_, planner_, filters_, data_, options_, *maps_},
                  std::make_shared<TraceCache>());
   router_.Install(server_);
   server_.set_payload_max_length(options_.max_body_bytes);

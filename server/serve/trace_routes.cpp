@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mcb/report/trace_plots.h"
+#include "mcb/runner/trace.h"
 
 namespace mcb::serve {
 namespace {
@@ -76,6 +77,20 @@ std::optional<Trace> ComputeTrace(const TraceContext& ctx, TraceCache& cache, co
   const std::string key = id + "|" + std::to_string(*point) + "|" + std::to_string(*trial);
   if (auto hit = cache.Get(key)) {
     t.csv = std::move(*hit);
+    return t;
+  }
+  // Built-in estimators: here. Plugins (or a type this service does not know): a child.
+  const json filter = json::parse(plan->points[*point].filter_json, nullptr, false);
+  const std::string type = filter.is_object() ? filter.value("type", "") : "";
+  const FilterInfo* info = ctx.filters.Find(t.robot, type);
+  if (info != nullptr && info->plugin == nullptr) {
+    auto csv = TraceTrial(*plan, static_cast<std::size_t>(*point), *trial);
+    if (!csv.ok()) {
+      SetError(res, 422, "trace_failed", "trace of job " + id + ": " + Describe(csv.error()));
+      return std::nullopt;
+    }
+    cache.Put(key, *csv);
+    t.csv = std::move(*csv);
     return t;
   }
   TraceLaunch launch;

@@ -6,9 +6,11 @@
 //   GET /v1/jobs/{id}/trace/plots?point=P&trial=K
 //        {"plots": [{name, title, kind, marks, spec}]}: error, nees, path (planar)
 //   GET /v1/maps/{name}.png   the lab map in the map frame (map_image.h)
-// The job's spec is planned here (cheap, cached; it checks P and K), the trace itself runs in
-// a child process (trace_process.h) so that no estimator can crash the service; the last few
-// traces are kept in memory, so the page's trace and plot requests run it once.
+// The job's spec is planned here (cheap, cached; it checks P and K). A built-in estimator's
+// trace runs here, on the planned job (runner/trace.h, the code of `mcbench trace`); a plugin
+// estimator's runs in a child process (trace_process.h), so that no plugin can crash the
+// service. The last few traces are kept in memory, so the page's trace and plot requests of
+// one trial run it once.
 #include <list>
 #include <memory>
 #include <mutex>
@@ -16,6 +18,7 @@
 #include <utility>
 
 #include "mcb/core/data_root.h"
+#include "mcb/runner/filter_registry.h"
 #include "serve/job_store.h"
 #include "serve/map_image.h"
 #include "serve/planner.h"
@@ -28,6 +31,7 @@ namespace mcb::serve {
 struct TraceContext {
   JobStore& store;
   Planner& planner;
+  const FilterRegistry& filters;
   const DataRoot& data;
   const ServeOptions& options;
   MapImages& maps;
