@@ -46,8 +46,10 @@ class WebDir {
     Write(dir_.path() / "app.js", "console.log('app');");
     Write(dir_.path() / "style.css", "body{}");
     Write(dir_.path() / "vendor" / "vega.min.js", "var vega;");
-    Write(dir_.path().parent_path() / (dir_.path().filename().string() + "-secret.txt"), "secret");
+    // Beside the web dir, where "/static/../NAME" would point.
+    Write(dir_.path().parent_path() / "mcb-web-secret.txt", "TOP-SECRET-CONTENT");
   }
+  ~WebDir() { std::filesystem::remove(dir_.path().parent_path() / "mcb-web-secret.txt"); }
   std::string path() const { return dir_.path().string(); }
 
  private:
@@ -80,12 +82,13 @@ TEST(DashboardRoutes, EveryViewAddressServesThePageAndStaticFilesTheirTypes) {
   EXPECT_EQ(vega->status, 200);
   EXPECT_EQ(vega->get_header_value("Cache-Control"), "public, max-age=86400");
   // Nothing outside the web dir, no hidden files, nothing missing.
-  for (const char* bad : {"/static/..", "/static/../x-secret.txt", "/static/%2e%2e%2fsecret.txt", "/static/.hidden",
+  for (const char* bad : {"/static/..", "/static/../mcb-web-secret.txt", "/static/%2e%2e%2fmcb-web-secret.txt",
+                          "/static/..%2fmcb-web-secret.txt", "/static/.hidden",
                           "/static/missing.js", "/static/vendor/../app.js", "/static/vendor/..%2fapp.js"}) {
     auto res = client.Get(bad);
     ASSERT_TRUE(res) << bad;
     EXPECT_EQ(res->status, 404) << bad;
-    EXPECT_EQ(res->body.find("secret"), std::string::npos) << bad;
+    EXPECT_EQ(res->body.find("TOP-SECRET-CONTENT"), std::string::npos) << bad;
   }
   // The API still needs the token.
   EXPECT_EQ(client.Get("/v1/examples")->status, 401);
