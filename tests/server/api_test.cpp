@@ -108,7 +108,7 @@ TEST(ServeApi, UnknownJobAndUnknownRouteAre404Json) {
   ExpectErrorBody(client.Get("/v1/jobs/jnope/result"), 404, "not_found");
   ExpectErrorBody(client.Post("/v1/jobs/jnope/cancel", "", "application/json"), 404, "not_found");
   ExpectErrorBody(client.Get("/v2/anything"), 404, "not_found");
-  ExpectErrorBody(client.Get("/"), 404, "not_found");
+  ExpectErrorBody(client.Get("/no/such/page"), 404, "not_found");  // "/" is the dashboard
 }
 
 TEST(ServeApi, WrongMethodIs405WithAllow) {

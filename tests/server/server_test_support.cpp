@@ -159,6 +159,8 @@ InProcessServer::InProcessServer(ServeOptions options) : options_(std::move(opti
   // Jobs run in worker processes of the real binary (this test binary has no `worker`).
   if (options_.worker_executable == ServeOptions{}.worker_executable)
     options_.worker_executable = std::string(MCB_BINARY_DIR) + "/mcbench";
+  // The dashboard's files beside the built binary, as `mcbench serve` finds them.
+  if (options_.web_dir.empty()) options_.web_dir = std::string(MCB_BINARY_DIR) + "/web";
   std::string error;
   // The plugins of options.plugin_dirs, loaded here as `mcbench serve --plugin-dir` does.
   FilterRegistry filters = FilterRegistry::BuiltIn();
