@@ -1,5 +1,6 @@
 #include "mcb/report/report_html.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -10,21 +11,35 @@
 namespace mcb::report {
 namespace {
 
-// Text inside <script>: "</script" (any case) would end the element early; "<\/" means the
-// same in JavaScript strings and regular expressions and in JSON strings.
+// JavaScript inside <script>: only "</script" (any case) would end the element early; it can
+// only occur inside a string or a regular expression there, where "<\/script" means the same.
+// Nothing else is touched ("</" alone is common in regular expressions such as /</g).
 std::string ScriptSafe(std::string_view text) {
   std::string out;
   out.reserve(text.size());
   for (std::size_t i = 0; i < text.size(); ++i) {
-    if (text[i] == '<' && i + 1 < text.size() && text[i + 1] == '/') {
-      out += "<\\/";
-      ++i;
-    } else if (text[i] == '<' && text.substr(i, 4) == "<!--") {
-      out += "<\\!--";
-      i += 3;
-    } else {
-      out += text[i];
+    if (text[i] == '<' && i + 7 < text.size() && text[i + 1] == '/') {
+      std::string word(text.substr(i + 2, 6));
+      for (char& c : word) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      if (word == "script") {
+        out += "<\\/";
+        ++i;
+        continue;
+      }
     }
+    out += text[i];
+  }
+  return out;
+}
+
+// JSON inside <script type="application/json">: "<" occurs only in strings, where "\u003c"
+// means the same, so no tag (nor "<!--") can appear in it at all.
+std::string JsonScriptSafe(std::string_view json) {
+  std::string out;
+  out.reserve(json.size());
+  for (char c : json) {
+    if (c == '<') out += "\\u003c";
+    else out += c;
   }
   return out;
 }
@@ -152,7 +167,7 @@ std::string ReportHtml(const std::string& title, const std::string& body_html,
     out << "<figure class=\"plot\" id=\"plot-" << HtmlEscape(p.name) << "\" data-kind=\""
         << HtmlEscape(p.kind) << "\" data-marks=\"" << p.marks << "\"><figcaption>"
         << HtmlEscape(p.title) << "</figcaption><div class=\"view\"></div>\n"
-        << "<script type=\"application/json\" class=\"spec\">" << ScriptSafe(p.spec_json)
+        << "<script type=\"application/json\" class=\"spec\">" << JsonScriptSafe(p.spec_json)
         << "</script></figure>\n";
   }
   out << "<script>\nfor (const fig of document.querySelectorAll('figure.plot')) {\n"
