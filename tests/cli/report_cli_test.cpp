@@ -44,7 +44,8 @@ TEST_F(ReportCli, ReportInlinesTheVendoredVegaAndEveryPlotOfTheResult) {
   // The build's vendored scripts, inlined as they are (their "</" made script-safe).
   const std::string vega_lite = testing::Slurp(VendorDir() / "vega-lite.min.js");
   ASSERT_GT(vega_lite.size(), 10000U) << "the build did not copy web/vendor";
-  EXPECT_NE(html.find(vega_lite.substr(0, 200)), std::string::npos);
+  // Inlined whole and unchanged (it holds no "</script", the one sequence the report escapes).
+  EXPECT_NE(html.find(vega_lite), std::string::npos);
   auto plots = report::ResultPlots(testing::Slurp(result), "r.json");
   ASSERT_TRUE(plots.ok());
   ASSERT_FALSE(plots->empty());

@@ -21,7 +21,8 @@ using nlohmann::json;
 
 report::VendorScripts FakeVendor() {
   // Stand-ins with the one hazard real builds have: "</script>" inside a string.
-  return {"var vega='</script>';", "var vegaLite=1;", "function vegaEmbed(){}"};
+  // And a regular expression with "</" in it, which must stay as it is.
+  return {"var vega='</script>';", "var vegaLite=1; var re=/</g;", "function vegaEmbed(){}"};
 }
 
 TEST(ReportHtml, IsSelfContainedAndEmbedsEveryPlotSpec) {
@@ -39,6 +40,7 @@ TEST(ReportHtml, IsSelfContainedAndEmbedsEveryPlotSpec) {
   EXPECT_FALSE(std::regex_search(html, std::regex(R"(<link[^>]*\bhref=)")));
   // The vendored scripts are inlined, with "</script" made harmless.
   EXPECT_NE(html.find("var vega='<\\/script>';"), std::string::npos);
+  EXPECT_NE(html.find("var vegaLite=1; var re=/</g;"), std::string::npos);
   // Every spec is in the page and parses back to the plot's spec.
   std::size_t found = 0;
   for (const auto& p : *plots) {
