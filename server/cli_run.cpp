@@ -191,7 +191,7 @@ int RunCommand(int argc, char** argv, int first) {
     PrintError("run", error);
     return kExitFailure;
   }
-  std::fputs(SummaryTable(result).c_str(), stdout);
+  if (!args->Has("quiet")) std::fputs(SummaryTable(result).c_str(), stdout);  // --quiet: files only
   return kExitOk;
 }
 

@@ -54,7 +54,9 @@ constexpr const char* kServeUsage =
     "  --slurm-work-dir DIR    one directory per job: spec, script, shard results, logs\n"
     "                          (default: slurm/ beside the database)\n"
     "  --slurm-max-attempts 3  runs of one shard, the first included, before the job fails\n"
-    "  --slurm-cpus-per-task 1 --slurm-time T --slurm-poll-ms 2000\n";
+    "  --slurm-cpus-per-task 1 --slurm-time T --slurm-poll-ms 2000\n"
+    "  --web-dir DIR           the dashboard's files (default: web/ beside the mcbench binary)\n"
+    "  --trace-timeout SECONDS a trace (GET /v1/jobs/{id}/trace) running longer is stopped (120)\n";
 
 // "512M" -> 536870912. Suffixes K, M, G, T (1024-based, optional trailing B or iB).
 std::optional<std::uint64_t> ParseByteSize(const std::string& text) {
@@ -95,7 +97,8 @@ int ServeCommand(int argc, char** argv, int first) {
                            {"max-connections-per-client"}, {"retain-days"}, {"max-jobs"},
                            {"executor"}, {"slurm-partition"}, {"slurm-shards"},
                            {"slurm-trials-per-shard"}, {"slurm-work-dir"}, {"slurm-max-attempts"},
-                           {"slurm-cpus-per-task"}, {"slurm-time"}, {"slurm-poll-ms"}},
+                           {"slurm-cpus-per-task"}, {"slurm-time"}, {"slurm-poll-ms"},
+                           {"web-dir"}, {"trace-timeout"}},
                           &error);
   if (!args || !args->positionals().empty()) {
     std::fprintf(stderr, "mcbench serve: %s\n%s", args ? "takes no positional arguments" : error.c_str(),
@@ -154,6 +157,8 @@ int ServeCommand(int argc, char** argv, int first) {
       error = std::string("option --") + name + " needs --executor slurm";
     }
   }
+  int_option("trace-timeout", 1, 24LL * 3600, &o.trace_timeout_s);
+  o.web_dir = args->Get("web-dir");
   o.limits.max_spec_bytes = o.max_body_bytes;
   std::int64_t request_timeout_s = o.request_timeout_ms / 1000;
   std::int64_t keep_alive_timeout_s = o.keep_alive_timeout_ms / 1000;
@@ -206,6 +211,7 @@ int ServeCommand(int argc, char** argv, int first) {
     return kExitFailure;
   }
   std::printf("listening on http://%s:%d\n", o.host.c_str(), service->port());
+  std::printf("dashboard: http://%s:%d/\n", o.host.c_str(), service->port());
   std::fflush(stdout);
   service->RunInBackground();
   int sig = 0;

@@ -25,6 +25,8 @@ constexpr const char* kUsage =
     "  filters [--json | --markdown] [--plugin-dir DIR]...\n"
     "                          list every estimator (built-in and plugins) and its parameters\n"
     "  gate --baseline B.json --current C.json [--tolerance M=5%]...  compare results; exit 1 on a regression\n"
+    "  report RESULT.json [-o report.html]\n"
+    "                          a self-contained offline HTML report with every plot\n"
     "  metrics [--json | --markdown]\n"
     "                          the metrics: unit, better direction, default gate tolerance\n"
     "  serve [--host H] [--port P] [--db PATH] [--token T] [--data ROOT] ...\n"
@@ -57,6 +59,9 @@ int main(int argc, char** argv) {
   if (command == "filters") return FiltersCommand(argc, argv, 2);
   if (command == "metrics") return MetricsCommand(argc, argv, 2);
   if (command == "slurm") return SlurmCommand(argc, argv, 2);
-  std::fprintf(stderr, "mcbench: unknown command '%s'\n\n%s", mcb::Printable(command).c_str(), kUsage);
+  if (command == "report") return ReportCommand(argc, argv, 2);
+  std::fprintf(stderr, "mcbench: unknown command '%s'
+
+%s", mcb::Printable(command).c_str(), kUsage);
   return kExitBadInput;
 }

@@ -44,3 +44,12 @@ mcb_add_test(mcb_server_reliability_tests
   LABELS e2e
 )
 add_dependencies(mcb_server_reliability_tests mcbench)
+# The dashboard's routes (static files, plots, comparisons, traces, the map image; issue #11).
+mcb_add_test(mcb_dashboard_service_tests
+  server/dashboard_routes_test.cpp
+  server/trace_routes_test.cpp
+  LIBS mcb_server_test_support
+  LABELS e2e
+)
+target_compile_definitions(mcb_dashboard_service_tests PRIVATE MCB_TEST_PLUGIN_DIR="${MCB_TEST_PLUGIN_DIR}")
+add_dependencies(mcb_dashboard_service_tests mcbench mcb_test_plugins)

@@ -49,6 +49,10 @@ struct ServeOptions {
   int slurm_poll_ms = 2000;
   int slurm_cpus_per_task = 1;
   std::string slurm_time;
+  // The dashboard's files (index.html, app.js, vendor/...); "": <dir of the executable>/web.
+  std::string web_dir;
+  // A trace (GET /v1/jobs/{id}/trace) runs in a child process killed after this long.
+  std::int64_t trace_timeout_s = 120;
 
   static JobLimits DefaultServeLimits() {
     JobLimits l;

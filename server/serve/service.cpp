@@ -15,6 +15,9 @@
 #include "serve/json_codec.h"
 #include "serve/slurm_executor.h"
 #include "slurm/command_runner.h"
+#include "serve/plots_routes.h"
+#include "serve/static_routes.h"
+#include "serve/trace_routes.h"
 
 namespace mcb::serve {
 namespace {
@@ -135,6 +138,16 @@ Service::~Service() { Stop(); }
 
 void Service::ConfigureServer() {
   AddApiRoutes(router_, ApiContext{*store_, *queue_, metrics_, planner_, catalog_, filters_, options_});
+  AddPlotsRoutes(router_, PlotsContext{*store_, ScenarioCatalog::DefaultDir() / "jobs"});
+  const std::filesystem::path web_dir =
+      options_.web_dir.empty() ? DefaultWebDir() : std::filesystem::path(options_.web_dir);
+  if (!std::filesystem::is_regular_file(web_dir / "index.html"))
+    log_.Write("web_dir_missing", {{"path", (web_dir / "index.html").string()},
+                                   {"fix", "cmake --build build/release --target mcbench, or --web-dir DIR"}});
+  AddStaticRoutes(router_, web_dir);
+  maps_ = std::make_unique<MapImages>(data_);
+  AddTraceRoutes(router_, TraceContext{*store_, planner_, filters_, data_, options_, *maps_},
+                 std::make_shared<TraceCache>());
   router_.Install(server_);
   metrics_.AddSection([this] {
     const ConnectionCounts c = server_.Counts();

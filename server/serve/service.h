@@ -19,6 +19,7 @@
 #include "serve/http_front.h"
 #include "serve/job_queue.h"
 #include "serve/job_store.h"
+#include "serve/map_image.h"
 #include "serve/metrics.h"
 #include "mcb/runner/filter_registry.h"
 #include "serve/planner.h"
@@ -81,6 +82,7 @@ class Service {
   std::shared_ptr<Executor> slurm_executor_;  // --executor slurm only
   std::unique_ptr<JobQueue> queue_;
   std::unique_ptr<Retention> retention_;
+  std::unique_ptr<MapImages> maps_;
   Router router_;
   HttpFront server_;
   int port_ = 0;
