@@ -4,30 +4,23 @@
 set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libtbb-dev nlohmann-json3-dev
           libcpp-httplib-dev libgtest-dev libgmock-dev libbenchmark-dev libsqlite3-dev
-          python3-numpy chromium fonts-dejavu-core)
-# Node.js for the dashboard's npm packages: Debian's nodejs + npm, unless a node is already
-# on PATH (e.g. NodeSource's nodejs, which bundles npm and conflicts with Debian's npm).
-command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
+          python3-numpy)
 missing=()
+# The dashboard's browser tests: Debian's chromium (headless) and a font for its screenshots;
+# Node.js for the npm packages: Debian's nodejs + npm, unless a node is already on PATH (e.g.
+# NodeSource's nodejs, which bundles npm and conflicts with Debian's npm).
+packages+=(chromium fonts-dejavu-core)
+command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "install-deps: missing packages: ${missing[*]}"
-  if [ "$(id -u)" -ne 0 ]; then
-    echo "install-deps: run as root: apt-get update && apt-get install -y ${missing[*]}" >&2
-    exit 1
-  fi
-  export DEBIAN_FRONTEND=noninteractive
-  apt-get update
-  apt-get install -y --no-install-recommends "${missing[@]}"
+[ ${#missing[@]} -eq 0 ] && exec "$(dirname "$0")/install-web-deps.sh"
+echo "install-deps: missing packages: ${missing[*]}"
+if [ "$(id -u)" -ne 0 ]; then
+  echo "install-deps: run as root: apt-get update && apt-get install -y ${missing[*]}" >&2
+  exit 1
 fi
-# The dashboard's npm packages (Vega, Vega-Lite, vega-embed, playwright-core), exactly as
-# web/package-lock.json pins them; only when web/node_modules is missing or older than the
-# lock file, so a second run needs no network.
-web="$(cd "$(dirname "$0")/.." && pwd)/web"
-if [ ! -f "$web/node_modules/.package-lock.json" ] ||
-   [ "$web/package-lock.json" -nt "$web/node_modules/.package-lock.json" ]; then
-  echo "install-deps: npm ci in $web"
-  (cd "$web" && npm ci --no-audit --no-fund)
-fi
+export DEBIAN_FRONTEND=noninteractive
+apt-get update
+apt-get install -y --no-install-recommends "${missing[@]}"
+exec "$(dirname "$0")/install-web-deps.sh"  # then the dashboard's npm packages
