@@ -5,6 +5,7 @@ set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libtbb-dev nlohmann-json3-dev
           libcpp-httplib-dev libgtest-dev libgmock-dev libbenchmark-dev libsqlite3-dev
           python3-numpy)
+packages+=(zlib1g-dev)  # the lab map as PNG for the dashboard (server/serve/png_writer.cpp)
 missing=()
 # The dashboard's browser tests: Debian's chromium (headless) and a font for its screenshots;
 # Node.js for the npm packages: Debian's nodejs + npm, unless a node is already on PATH (e.g.
