@@ -43,7 +43,7 @@ function askToken(message) {
   return pendingPrompt;
 }
 
-// fetch() with the token; `as`: 'json' (default), 'text' or 'blob'. Throws ApiError on a non-2xx answer.
+// fetch() with the token; `as`: 'json' (default) or 'text'. Throws ApiError on a non-2xx answer.
 export async function api(path, {method = 'GET', body, as = 'json'} = {}) {
   for (;;) {
     const headers = {};
@@ -56,7 +56,6 @@ export async function api(path, {method = 'GET', body, as = 'json'} = {}) {
                            : 'This service needs a token (mcbench serve --token). Enter it to continue.');
       continue;
     }
-    if (as === 'blob' && res.ok) return res.blob();
     const text = await res.text();
     let data = text;
     if (as === 'json' || !res.ok) {

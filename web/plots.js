@@ -3,7 +3,6 @@
 // (figure.mcbView) and its mark count in data-rendered-marks, so tests and users can check
 // what was drawn against the "marks" the server announced.
 import {h} from './dom.js';
-import {api} from './api.js';
 
 // The items of every scenegraph mark named `name` (vega-lite names a unit's marks
 // "<layer name>_marks"; a faceted or coloured layer has one such mark per group).
@@ -15,22 +14,6 @@ export function countMarks(view, name = 'primary_marks') {
     for (const item of node.items || []) walk(item);
   })(view.scenegraph().root);
   return n;
-}
-
-// A Vega loader that fetches the API's images (e.g. the lab map of a path plot,
-// /v1/maps/NAME.png) with the page's token and hands Vega a blob: URL; an <img> cannot send
-// the Authorization header itself.
-function tokenLoader() {
-  const base = window.vega.loader();
-  const sanitize = base.sanitize.bind(base);
-  base.sanitize = async (uri, options) => {
-    const out = await sanitize(uri, options);
-    if (options && options.context === 'image' && /^\/v1\//.test(uri)) {
-      out.href = URL.createObjectURL(await api(uri, {as: 'blob'}));
-    }
-    return out;
-  };
-  return base;
 }
 
 // A figure for one plot entry {name, title, kind, marks}; call render(spec) on it.
@@ -61,7 +44,7 @@ export function plotFigure(entry) {
     }
     try {
       const result = await window.vegaEmbed(body, sized, {
-        renderer: 'svg', loader: tokenLoader(), actions: {export: true, source: true, compiled: false, editor: false},
+        renderer: 'svg', actions: {export: true, source: true, compiled: false, editor: false},
         ariaLabel: entry.title});
       fig.mcbView = result.view;
       fig.dataset.renderedMarks = String(countMarks(result.view));
@@ -76,11 +59,36 @@ export function plotFigure(entry) {
   return fig;
 }
 
-// A grid of figures for entries that carry their spec inline ({..., spec}) or by href
-// (fetched with `load(href)`); resolves when all are drawn.
+// Headings for the groups of plots, by kind (docs/dashboard-contract.md).
+const kKindTitles = {
+  band: 'Metric against a swept parameter, with the 95% band',
+  errorbar: 'Metric per parameter value, with the 95% interval',
+  heatmap: 'Heat maps of the grid',
+  forest: 'Paired difference of every point to the reference point',
+  tornado: 'One at a time: paired change from the center',
+  morris: 'Morris screening: mu* against sigma',
+  distribution: 'Per-trial values',
+  timing: 'Timing per point',
+  error: 'Position error over time',
+  nees: 'NEES over time',
+  path: 'Path over the lab map',
+  paired: 'Current against baseline',
+};
+
+// Figures for entries that carry their spec inline ({..., spec}) or by href (fetched with
+// `load(href)`), grouped by kind in the order the kinds first appear; resolves when all are
+// drawn (container.dataset.rendered = 'true').
 export async function renderPlots(container, entries, load) {
   const figs = entries.map((e) => plotFigure(e));
-  container.replaceChildren(...figs);
+  const groups = new Map();
+  entries.forEach((e, i) => {
+    if (!groups.has(e.kind)) groups.set(e.kind, []);
+    groups.get(e.kind).push(figs[i]);
+  });
+  container.replaceChildren(...[...groups].map(([kind, list]) =>
+    h('section', {class: 'plot-group', 'data-kind': kind, 'aria-label': kKindTitles[kind] || kind},
+      groups.size > 1 ? h('h3', {}, kKindTitles[kind] || kind) : null,
+      h('div', {class: 'plots'}, list))));
   container.dataset.plotCount = String(entries.length);
   await Promise.all(entries.map(async (e, i) => {
     try {

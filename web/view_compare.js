@@ -35,7 +35,7 @@ export async function compareView(main, _params, query) {
     fill(out, errorBox(`Could not compare: ${err.message}`));
     return;
   }
-  const plots = h('div', {class: 'plots', id: 'compare-plots'});
+  const plots = h('div', {class: 'plot-groups', id: 'compare-plots'});
   const rows = (report.rows || []).map((r) => ({
     attrs: {class: r.fails ? 'fails' : null, 'data-verdict': r.verdict},
     cells: [r.metric, `${r.point}${Object.keys(r.params || {}).length ? ': ' + paramsText(r.params) : ''}`,

@@ -57,7 +57,7 @@ async function renderFinished(body, job) {
     return;
   }
   const units = await metricInfo();
-  const plots = h('div', {class: 'plots', id: 'job-plots'});
+  const plots = h('div', {class: 'plot-groups', id: 'job-plots'});
   fill(body,
     h('section', {'aria-labelledby': 'plots-title'}, h('h2', {id: 'plots-title'}, 'Plots'), plots),
     summarySection(job, result, units),

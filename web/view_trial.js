@@ -32,7 +32,7 @@ export async function trialView(main, [id, pointText, trialText]) {
     go(trialHref(Number(pointInput.value) || 0, Number(trialInput.value) || 0));
   });
 
-  const plots = h('div', {class: 'plots', id: 'trial-plots'}, h('p', {class: 'plot-status'}, 'Computing the trace…'));
+  const plots = h('div', {class: 'plot-groups', id: 'trial-plots'}, h('p', {class: 'plot-status'}, 'Computing the trace…'));
   fill(main,
     h('p', {class: 'crumbs'}, link(base, `← ${job.name}`)),
     h('h1', {}, `Trial ${trial}`, h('span', {class: 'params'}, pt ? `point ${point}: ${paramsText(pt.params)}` : `point ${point}`)),

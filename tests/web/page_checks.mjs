@@ -71,11 +71,12 @@ export async function plotsOnPage(page, containerSelector) {
 export async function assertPlots(page, containerSelector, serverPlots) {
   await page.waitForSelector(`${containerSelector}[data-rendered="true"]`, {timeout: 120000});
   const shown = await plotsOnPage(page, containerSelector);
-  assert.deepEqual(shown.map((p) => p.name), serverPlots.map((p) => p.name), 'the page shows every plot, in order');
+  assert.deepEqual(shown.map((p) => p.name).sort(), serverPlots.map((p) => p.name).sort(), 'the page shows every plot');
   assert.ok(shown.length > 0, 'at least one plot');
-  for (const [i, p] of shown.entries()) {
+  const announced = new Map(serverPlots.map((p) => [p.name, p.marks]));
+  for (const p of shown) {
     assert.equal(p.status, '', `plot ${p.name}: ${p.status}`);
-    assert.equal(p.expected, serverPlots[i].marks, `plot ${p.name}: the page announces the server's marks`);
+    assert.equal(p.expected, announced.get(p.name), `plot ${p.name}: the page announces the server's marks`);
     assert.ok(p.expected > 0, `plot ${p.name} has data marks`);
     assert.equal(p.marks, p.expected, `plot ${p.name} (${p.kind}) drew ${p.marks} marks, expected ${p.expected}`);
     if (p.line) assert.ok(p.drawn > 0, `plot ${p.name}: its line is in the SVG`);
