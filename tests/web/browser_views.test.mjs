@@ -7,7 +7,7 @@ import assert from 'node:assert/strict';
 import {startServer, launchChromium, example} from './support.mjs';
 import {watch, assertPlots, screenshot, assertNoSideScroll, assertKeyboardAndLabels} from './page_checks.mjs';
 
-const kSweep = 'rail-fusion-sweep';  // scenarios/jobs/rail-fusion-sweep.json: 2 points x 100 trials
+const kSweep = 'demo';  // scenarios/jobs/demo.json: the demo sweep, a 4 x 2 grid of 50 trials
 let server, browser;
 const jobs = {};  // first, second: ids
 
@@ -72,6 +72,8 @@ test('one trial opened from the Job page shows its trace plots', async () => {
   const w = watch(page);
   await w.goto(`${server.url}/jobs/${jobs.first}`);
   await page.waitForSelector('#job-plots[data-rendered="true"]', {timeout: 60000});
+  // A sweep of 8 points starts with its points folded: open point 1, then its trial 2.
+  await page.click(`.point[data-point="1"] > summary`);
   await page.click(`.point[data-point="1"] .trial-links a >> text="2"`);
   await page.waitForURL(/\/points\/1\/trials\/2$/);
   const listed = await server.api(`/v1/jobs/${jobs.first}/trace/plots?point=1&trial=2`);
@@ -87,7 +89,7 @@ test('a second job compared with the first shows the verdict table and the paire
   const context = await browser.newContext({viewport: {width: 1280, height: 800}});
   const page = await context.newPage();
   const w = watch(page);
-  jobs.second = await submitThroughPage(page, w, (spec) => ({...spec, name: 'rail-fusion-sweep-2-sensors',
+  jobs.second = await submitThroughPage(page, w, (spec) => ({...spec, name: 'demo-two-sensors',
                                                              filter: {...spec.filter, sensors: ['sonar1', 'ir3']}}));
   await w.goto(`${server.url}/jobs/${jobs.first}`);
   await page.waitForSelector('#job-plots[data-rendered="true"]', {timeout: 60000});
