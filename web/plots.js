@@ -47,6 +47,8 @@ export function plotFigure(entry) {
         renderer: 'svg', actions: {export: true, source: true, compiled: false, editor: false},
         ariaLabel: entry.title});
       fig.mcbView = result.view;
+      // vega-embed's actions menu is a <summary> holding only an icon: give it a name.
+      body.querySelector('details > summary')?.setAttribute('aria-label', `Save or view the source of ${entry.title || entry.name}`);
       fig.dataset.renderedMarks = String(countMarks(result.view));
       status.remove();
     } catch (err) {

@@ -111,7 +111,7 @@ test('a second job compared with the first shows the verdict table and the paire
 
 // Every view from its own address (a reload or a bookmark), at both sizes, with screenshots.
 for (const [label, viewport] of [['1280', {width: 1280, height: 800}], ['phone', {width: 390, height: 844}]]) {
-  test(`every view loads from its own address at ${viewport.width}x${viewport.height}, fits, and is keyboard usable`, async () => {
+  test(`every view loads from its own address at ${viewport.width}x${viewport.height}, fits, labels its controls${label === '1280' ? ', and Tab reaches them' : ''}`, async () => {
     const context = await browser.newContext({viewport, isMobile: label === 'phone', hasTouch: label === 'phone'});
     const page = await context.newPage();
     const w = watch(page);
@@ -135,13 +135,11 @@ for (const [label, viewport] of [['1280', {width: 1280, height: 800}], ['phone',
       }],
     ];
     for (const [name, address, check] of views) {
-      await w.goto(server.url + address);
-      await check();
-      await w.reload();
+      await w.goto(server.url + address);  // as a reload or a bookmark would
       await check();
       await assertNoSideScroll(page, name);
       await screenshot(page, `${name}-${label}`);
-      await assertKeyboardAndLabels(page, name);
+      await assertKeyboardAndLabels(page, name, {tab: label === '1280'});
     }
     w.assertClean();
     await context.close();

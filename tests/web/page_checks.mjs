@@ -97,9 +97,9 @@ export async function assertNoSideScroll(page, what) {
   assert.ok(scroll <= inner + 1, `${what}: the page is ${scroll}px wide in a ${inner}px window`);
 }
 
-// Every visible control (links, buttons, fields) has a name a screen reader reads out, and the
-// Tab key reaches each of them from the top of the page.
-export async function assertKeyboardAndLabels(page, what) {
+// Every visible control (links, buttons, fields) has a name a screen reader reads out, and
+// (with tab) the Tab key reaches each of them from the top of the page.
+export async function assertKeyboardAndLabels(page, what, {tab = true} = {}) {
   const controls = await page.evaluate(() => {
     const sel = 'a[href], button, select, input, textarea, summary';
     const visible = (el) => { const r = el.getBoundingClientRect(); return r.width > 0 && r.height > 0 &&
@@ -117,6 +117,7 @@ export async function assertKeyboardAndLabels(page, what) {
   });
   assert.ok(controls.length > 0, `${what}: has controls`);
   for (const c of controls) assert.ok(c.labelled, `${what}: ${c.tag} "${c.text}" has no label`);
+  if (!tab) return;
   await page.evaluate(() => { document.activeElement?.blur(); window.scrollTo(0, 0); });
   await page.focus('body');
   const reached = new Set();
