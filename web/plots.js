@@ -25,6 +25,8 @@ export function plotFigure(entry) {
                            'data-expected-marks': entry.marks},
                 h('figcaption', {}, entry.title || entry.name), status, body);
   fig.render = async (spec) => {
+    // The spec's own title is drawn in the plot; the caption then only names it for screen readers.
+    if (spec.title) fig.querySelector('figcaption').classList.add('visually-hidden');
     // The figure's width decides the plot's; a narrow screen gets a narrow plot.
     // (autosize fit-x with contains: padding makes the axes and legend part of this width.)
     const width = Math.max(240, Math.min(body.clientWidth || 600, 1180) - 24);
@@ -87,9 +89,11 @@ export async function renderPlots(container, entries, load) {
     if (!groups.has(e.kind)) groups.set(e.kind, []);
     groups.get(e.kind).push(figs[i]);
   });
+  // Headings only when they group something (a trial's plots are one of each kind).
+  const headings = [...groups.values()].some((list) => list.length > 1);
   container.replaceChildren(...[...groups].map(([kind, list]) =>
     h('section', {class: 'plot-group', 'data-kind': kind, 'aria-label': kKindTitles[kind] || kind},
-      groups.size > 1 ? h('h3', {}, kKindTitles[kind] || kind) : null,
+      headings ? h('h3', {}, kKindTitles[kind] || kind) : null,
       h('div', {class: 'plots'}, list))));
   container.dataset.plotCount = String(entries.length);
   await Promise.all(entries.map(async (e, i) => {

@@ -2,7 +2,7 @@
 // code as `mcbench gate` (GET /v1/compare?baseline=ID&current=ID). Without both ids, a form
 // to pick them.
 import {api, enc} from './api.js';
-import {h, fill, link, num, paramsText, table, errorBox, when} from './dom.js';
+import {h, fill, link, num, table, errorBox, when} from './dom.js';
 import {go} from './nav.js';
 import {renderPlots} from './plots.js';
 
@@ -38,7 +38,7 @@ export async function compareView(main, _params, query) {
   const plots = h('div', {class: 'plot-groups', id: 'compare-plots'});
   const rows = (report.rows || []).map((r) => ({
     attrs: {class: r.fails ? 'fails' : null, 'data-verdict': r.verdict},
-    cells: [r.metric, `${r.point}${Object.keys(r.params || {}).length ? ': ' + paramsText(r.params) : ''}`,
+    cells: [r.metric, r.point,
             num(r.baseline), num(r.current), num(r.change),
             r.ci95 ? `${num(r.ci95[0])} … ${num(r.ci95[1])}` : '–', r.tolerance || '–',
             h('span', {class: `verdict verdict-${r.verdict}`}, r.verdict)]}));

@@ -1,5 +1,6 @@
 #include "mcb/report/report_html.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -10,17 +11,27 @@
 namespace mcb::report {
 namespace {
 
-// Text inside <script>: "</script" (any case) would end the element early; "<\/" means the
-// same in JavaScript strings and regular expressions and in JSON strings.
+// Text inside <script>: "</script" (any case) would end the element early, so it becomes
+// "<\/script", which means the same inside JavaScript strings and regular expressions and
+// JSON strings. Only that sequence: a bare "</" is left alone, since rewriting it breaks
+// regular expressions such as /</g in the inlined Vega builds (the "/" closes them).
+// "<!--" becomes "\u003c!--" (an HTML comment opener could start the double-escaped state;
+// the escape means "<" in JSON and JavaScript strings and in regular expressions).
 std::string ScriptSafe(std::string_view text) {
+  auto at = [&](std::size_t i, std::string_view word) {
+    if (text.size() - i < word.size()) return false;
+    for (std::size_t k = 0; k < word.size(); ++k)
+      if (std::tolower(static_cast<unsigned char>(text[i + k])) != word[k]) return false;
+    return true;
+  };
   std::string out;
   out.reserve(text.size());
   for (std::size_t i = 0; i < text.size(); ++i) {
-    if (text[i] == '<' && i + 1 < text.size() && text[i + 1] == '/') {
+    if (at(i, "</script")) {
       out += "<\\/";
       ++i;
-    } else if (text[i] == '<' && text.substr(i, 4) == "<!--") {
-      out += "<\\!--";
+    } else if (at(i, "<!--")) {
+      out += "\\u003c!--";
       i += 3;
     } else {
       out += text[i];
