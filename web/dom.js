@@ -90,7 +90,8 @@ export function table(caption, head, rows, attrs = {}) {
              h('caption', {}, caption),
              h('thead', {}, h('tr', {}, head.map((c) => h('th', {scope: 'col'}, c)))),
              h('tbody', {}, rows.map((r) => h('tr', r.attrs || {}, (r.cells || r).map((c, i) =>
-               i === 0 && !r.plainFirst ? h('th', {scope: 'row'}, c) : h('td', {}, c)))))));
+               i === 0 && !r.plainFirst ? h('th', {scope: 'row'}, c)
+                                        : h('td', {'data-label': head[i] || null}, c)))))));
 }
 
 export function errorBox(message) {

@@ -137,10 +137,10 @@ function compareSection(job) {
   const select = h('select', {id: 'compare-with', name: 'current'}, h('option', {value: ''}, 'Loading jobs…'));
   const button = h('button', {type: 'submit'}, 'Compare');
   const form = h('form', {class: 'toolbar', id: 'compare-form'},
-    h('label', {for: 'compare-with'}, `Compare ${job.name} (baseline) with`), select, button);
+    h('label', {for: 'compare-with'}, `Compare ${job.name} against the baseline`), select, button);
   form.addEventListener('submit', (e) => {
     e.preventDefault();
-    if (select.value) go(`/compare?baseline=${enc(job.id)}&current=${enc(select.value)}`);
+    if (select.value) go(`/compare?baseline=${enc(select.value)}&current=${enc(job.id)}`);
   });
   api('/v1/jobs?status=succeeded&page_size=100').then((page) => {
     const others = page.jobs.filter((j) => j.id !== job.id);

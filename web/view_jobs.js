@@ -75,7 +75,7 @@ function render(list, jobs, reload) {
     return {attrs: {'data-job': j.id, 'data-status': j.status},
             cells: [link(`/jobs/${enc(j.id)}`, j.name || j.id), statusBadge(j.status),
                     progressBar(j, `Progress of ${j.name}`), when(j.created_at),
-                    duration(j.started_at, j.finished_at), cancel || '']};
+                    duration(j.started_at, j.finished_at), cancel]};
   });
   // Keep keyboard focus across a live refresh (the table is rebuilt every second).
   const focused = document.activeElement && list.contains(document.activeElement)

@@ -33,7 +33,7 @@ async function submitThroughPage(page, w, edit) {
   return id;
 }
 
-test('a sweep submitted through the page shows its summary, timing and every plot with its marks', async () => {
+test('a sweep submitted through the page shows its summary, timing, every plot with its marks, and a trial', async () => {
   const context = await browser.newContext({viewport: {width: 1280, height: 800}});
   const page = await context.newPage();
   const w = watch(page);
@@ -62,22 +62,14 @@ test('a sweep submitted through the page shows its summary, timing and every plo
   const timingRows = await page.$$eval('#timing tbody tr', (trs) => trs.length);
   assert.equal(timingRows, result.points.length, 'timing per point');
   await screenshot(page, 'job-1280');
-  w.assertClean();
-  await context.close();
-});
 
-test('one trial opened from the Job page shows its trace plots', async () => {
-  const context = await browser.newContext({viewport: {width: 1280, height: 800}});
-  const page = await context.newPage();
-  const w = watch(page);
-  await w.goto(`${server.url}/jobs/${jobs.first}`);
-  await page.waitForSelector('#job-plots[data-rendered="true"]', {timeout: 60000});
-  // A sweep of 8 points starts with its points folded: open point 1, then its trial 2.
+  // One trial, opened from the Job page. A sweep of 8 points starts with its points folded:
+  // open point 1, then its trial 2.
   await page.click(`.point[data-point="1"] > summary`);
   await page.click(`.point[data-point="1"] .trial-links a >> text="2"`);
   await page.waitForURL(/\/points\/1\/trials\/2$/);
-  const listed = await server.api(`/v1/jobs/${jobs.first}/trace/plots?point=1&trial=2`);
-  const shown = await assertPlots(page, '#trial-plots', listed.plots);
+  const trace = await server.api(`/v1/jobs/${jobs.first}/trace/plots?point=1&trial=2`);
+  const shown = await assertPlots(page, '#trial-plots', trace.plots);
   assert.ok(shown.some((p) => p.kind === 'error') && shown.some((p) => p.kind === 'nees'), 'error and NEES over time');
   assert.ok(await page.$$eval('table.trial-metrics tbody tr', (r) => r.length) > 0, 'the trial\'s metrics');
   await screenshot(page, 'trial-1280');
@@ -91,10 +83,9 @@ test('a second job compared with the first shows the verdict table and the paire
   const w = watch(page);
   jobs.second = await submitThroughPage(page, w, (spec) => ({...spec, name: 'demo-two-sensors',
                                                              filter: {...spec.filter, sensors: ['sonar1', 'ir3']}}));
-  await w.goto(`${server.url}/jobs/${jobs.first}`);
-  await page.waitForSelector('#job-plots[data-rendered="true"]', {timeout: 60000});
-  await page.waitForSelector(`#compare-with option[value="${jobs.second}"]`, {state: 'attached'});
-  await page.selectOption('#compare-with', jobs.second);
+  // From the second job's page, against the first as the baseline.
+  await page.waitForSelector(`#compare-with option[value="${jobs.first}"]`, {state: 'attached'});
+  await page.selectOption('#compare-with', jobs.first);
   await page.click('#compare-form button[type="submit"]');
   await page.waitForURL(/\/compare\?/);
   const q = new URL(page.url()).searchParams;

@@ -104,7 +104,10 @@ export async function assertKeyboardAndLabels(page, what, {tab = true} = {}) {
     const sel = 'a[href], button, select, input, textarea, summary';
     const visible = (el) => { const r = el.getBoundingClientRect(); return r.width > 0 && r.height > 0 &&
                                 getComputedStyle(el).visibility !== 'hidden'; };
-    return [...document.querySelectorAll(sel)].filter((el) => visible(el) && !el.disabled &&
+    // Inside a folded <details> only its <summary> can take focus, until it is opened.
+    const folded = (el) => { const d = el.closest('details:not([open])');
+                             return d && !(el.tagName === 'SUMMARY' && el.parentElement === d); };
+    return [...document.querySelectorAll(sel)].filter((el) => visible(el) && !folded(el) && !el.disabled &&
                                                           !el.closest('.skip') && el.tabIndex >= 0)
       .map((el, i) => {
         el.dataset.kb = String(i);
