@@ -15,7 +15,7 @@ const vl = requireWeb('vega-lite');
 // Jobs that between them make every kind of plot (docs/dashboard-contract.md): a categorical
 // sweep, a 2-D grid with a numeric parameter, one-at-a-time and Morris sensitivity.
 const kJobs = {
-  categorical: () => example('rail-fusion-sweep'),
+  categorical: () => ({...example('rail-fusion-sweep'), trials: 20}),
   grid: () => ({...example('lab-pf-sweep'), name: 'render-grid', trials: 3,
                 sweep: {method: 'grid', parameters: {'filter.particles': {values: [100, 200, 400]},
                                                      'filter.resampling': {values: ['systematic', 'multinomial']}}}}),
