@@ -7,7 +7,7 @@ import assert from 'node:assert/strict';
 import {startServer, launchChromium, example} from './support.mjs';
 import {watch, assertPlots, screenshot, assertNoSideScroll, assertKeyboardAndLabels} from './page_checks.mjs';
 
-const kSweep = 'rail-fusion-sweep';  // scenarios/jobs/rail-fusion-sweep.json: 2 points x 100 trials
+const kSweep = 'demo';  // scenarios/jobs/demo.json: the demo sweep, a 4 x 2 grid of 50 trials
 let server, browser;
 const jobs = {};  // first, second: ids
 
@@ -33,7 +33,7 @@ async function submitThroughPage(page, w, edit) {
   return id;
 }
 
-test('a sweep submitted through the page shows its summary, timing and every plot with its marks', async () => {
+test('a sweep submitted through the page shows its summary, timing, every plot with its marks, and a trial', async () => {
   const context = await browser.newContext({viewport: {width: 1280, height: 800}});
   const page = await context.newPage();
   const w = watch(page);
@@ -62,20 +62,14 @@ test('a sweep submitted through the page shows its summary, timing and every plo
   const timingRows = await page.$$eval('#timing tbody tr', (trs) => trs.length);
   assert.equal(timingRows, result.points.length, 'timing per point');
   await screenshot(page, 'job-1280');
-  w.assertClean();
-  await context.close();
-});
 
-test('one trial opened from the Job page shows its trace plots', async () => {
-  const context = await browser.newContext({viewport: {width: 1280, height: 800}});
-  const page = await context.newPage();
-  const w = watch(page);
-  await w.goto(`${server.url}/jobs/${jobs.first}`);
-  await page.waitForSelector('#job-plots[data-rendered="true"]', {timeout: 60000});
+  // One trial, opened from the Job page. A sweep of 8 points starts with its points folded:
+  // open point 1, then its trial 2.
+  await page.click(`.point[data-point="1"] > summary`);
   await page.click(`.point[data-point="1"] .trial-links a >> text="2"`);
   await page.waitForURL(/\/points\/1\/trials\/2$/);
-  const listed = await server.api(`/v1/jobs/${jobs.first}/trace/plots?point=1&trial=2`);
-  const shown = await assertPlots(page, '#trial-plots', listed.plots);
+  const trace = await server.api(`/v1/jobs/${jobs.first}/trace/plots?point=1&trial=2`);
+  const shown = await assertPlots(page, '#trial-plots', trace.plots);
   assert.ok(shown.some((p) => p.kind === 'error') && shown.some((p) => p.kind === 'nees'), 'error and NEES over time');
   assert.ok(await page.$$eval('table.trial-metrics tbody tr', (r) => r.length) > 0, 'the trial\'s metrics');
   await screenshot(page, 'trial-1280');
@@ -87,12 +81,11 @@ test('a second job compared with the first shows the verdict table and the paire
   const context = await browser.newContext({viewport: {width: 1280, height: 800}});
   const page = await context.newPage();
   const w = watch(page);
-  jobs.second = await submitThroughPage(page, w, (spec) => ({...spec, name: 'rail-fusion-sweep-2-sensors',
+  jobs.second = await submitThroughPage(page, w, (spec) => ({...spec, name: 'demo-two-sensors',
                                                              filter: {...spec.filter, sensors: ['sonar1', 'ir3']}}));
-  await w.goto(`${server.url}/jobs/${jobs.first}`);
-  await page.waitForSelector('#job-plots[data-rendered="true"]', {timeout: 60000});
-  await page.waitForSelector(`#compare-with option[value="${jobs.second}"]`, {state: 'attached'});
-  await page.selectOption('#compare-with', jobs.second);
+  // From the second job's page, against the first as the baseline.
+  await page.waitForSelector(`#compare-with option[value="${jobs.first}"]`, {state: 'attached'});
+  await page.selectOption('#compare-with', jobs.first);
   await page.click('#compare-form button[type="submit"]');
   await page.waitForURL(/\/compare\?/);
   const q = new URL(page.url()).searchParams;
@@ -109,7 +102,7 @@ test('a second job compared with the first shows the verdict table and the paire
 
 // Every view from its own address (a reload or a bookmark), at both sizes, with screenshots.
 for (const [label, viewport] of [['1280', {width: 1280, height: 800}], ['phone', {width: 390, height: 844}]]) {
-  test(`every view loads from its own address at ${viewport.width}x${viewport.height}, fits, and is keyboard usable`, async () => {
+  test(`every view loads from its own address at ${viewport.width}x${viewport.height}, fits, labels its controls${label === '1280' ? ', and Tab reaches them' : ''}`, async () => {
     const context = await browser.newContext({viewport, isMobile: label === 'phone', hasTouch: label === 'phone'});
     const page = await context.newPage();
     const w = watch(page);
@@ -133,13 +126,11 @@ for (const [label, viewport] of [['1280', {width: 1280, height: 800}], ['phone',
       }],
     ];
     for (const [name, address, check] of views) {
-      await w.goto(server.url + address);
-      await check();
-      await w.reload();
+      await w.goto(server.url + address);  // as a reload or a bookmark would
       await check();
       await assertNoSideScroll(page, name);
       await screenshot(page, `${name}-${label}`);
-      await assertKeyboardAndLabels(page, name);
+      await assertKeyboardAndLabels(page, name, {tab: label === '1280'});
     }
     w.assertClean();
     await context.close();

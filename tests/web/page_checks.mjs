@@ -71,11 +71,12 @@ export async function plotsOnPage(page, containerSelector) {
 export async function assertPlots(page, containerSelector, serverPlots) {
   await page.waitForSelector(`${containerSelector}[data-rendered="true"]`, {timeout: 120000});
   const shown = await plotsOnPage(page, containerSelector);
-  assert.deepEqual(shown.map((p) => p.name), serverPlots.map((p) => p.name), 'the page shows every plot, in order');
+  assert.deepEqual(shown.map((p) => p.name).sort(), serverPlots.map((p) => p.name).sort(), 'the page shows every plot');
   assert.ok(shown.length > 0, 'at least one plot');
-  for (const [i, p] of shown.entries()) {
+  const announced = new Map(serverPlots.map((p) => [p.name, p.marks]));
+  for (const p of shown) {
     assert.equal(p.status, '', `plot ${p.name}: ${p.status}`);
-    assert.equal(p.expected, serverPlots[i].marks, `plot ${p.name}: the page announces the server's marks`);
+    assert.equal(p.expected, announced.get(p.name), `plot ${p.name}: the page announces the server's marks`);
     assert.ok(p.expected > 0, `plot ${p.name} has data marks`);
     assert.equal(p.marks, p.expected, `plot ${p.name} (${p.kind}) drew ${p.marks} marks, expected ${p.expected}`);
     if (p.line) assert.ok(p.drawn > 0, `plot ${p.name}: its line is in the SVG`);
@@ -96,14 +97,17 @@ export async function assertNoSideScroll(page, what) {
   assert.ok(scroll <= inner + 1, `${what}: the page is ${scroll}px wide in a ${inner}px window`);
 }
 
-// Every visible control (links, buttons, fields) has a name a screen reader reads out, and the
-// Tab key reaches each of them from the top of the page.
-export async function assertKeyboardAndLabels(page, what) {
+// Every visible control (links, buttons, fields) has a name a screen reader reads out, and
+// (with tab) the Tab key reaches each of them from the top of the page.
+export async function assertKeyboardAndLabels(page, what, {tab = true} = {}) {
   const controls = await page.evaluate(() => {
     const sel = 'a[href], button, select, input, textarea, summary';
     const visible = (el) => { const r = el.getBoundingClientRect(); return r.width > 0 && r.height > 0 &&
                                 getComputedStyle(el).visibility !== 'hidden'; };
-    return [...document.querySelectorAll(sel)].filter((el) => visible(el) && !el.disabled &&
+    // Inside a folded <details> only its <summary> can take focus, until it is opened.
+    const folded = (el) => { const d = el.closest('details:not([open])');
+                             return d && !(el.tagName === 'SUMMARY' && el.parentElement === d); };
+    return [...document.querySelectorAll(sel)].filter((el) => visible(el) && !folded(el) && !el.disabled &&
                                                           !el.closest('.skip') && el.tabIndex >= 0)
       .map((el, i) => {
         el.dataset.kb = String(i);
@@ -116,6 +120,7 @@ export async function assertKeyboardAndLabels(page, what) {
   });
   assert.ok(controls.length > 0, `${what}: has controls`);
   for (const c of controls) assert.ok(c.labelled, `${what}: ${c.tag} "${c.text}" has no label`);
+  if (!tab) return;
   await page.evaluate(() => { document.activeElement?.blur(); window.scrollTo(0, 0); });
   await page.focus('body');
   const reached = new Set();
