@@ -60,8 +60,6 @@ int main(int argc, char** argv) {
   if (command == "metrics") return MetricsCommand(argc, argv, 2);
   if (command == "slurm") return SlurmCommand(argc, argv, 2);
   if (command == "report") return ReportCommand(argc, argv, 2);
-  std::fprintf(stderr, "mcbench: unknown command '%s'
-
-%s", mcb::Printable(command).c_str(), kUsage);
+  std::fprintf(stderr, "mcbench: unknown command '%s'\n\n%s", mcb::Printable(command).c_str(), kUsage);
   return kExitBadInput;
 }
