@@ -79,7 +79,9 @@ TEST(StoreOpen, ADroppedJobsTableIsRefused) {
   }
   std::string error;
   EXPECT_EQ(JobStore::Open(path, &error, true), nullptr);
-  EXPECT_NE(error.find("not an mcbench job store at schema version 3"), std::string::npos) << error;
+  EXPECT_NE(error.find("not an mcbench job store at schema version " + std::to_string(kSchemaVersion)),
+            std::string::npos)
+      << error;
   EXPECT_NE(error.find("missing index jobs_idempotency_key, index jobs_status_seq, table jobs"),
             std::string::npos)
       << error;

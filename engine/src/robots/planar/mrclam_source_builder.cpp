@@ -182,10 +182,13 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
         });
   };
   // The odometry delay: given, or fitted on the fit robots.
-  auto delay_of = [&](const std::vector<int>& subjects) -> Expected<double> {
-    if (spec.run.odometry_delay_s >= 0.0) return spec.run.odometry_delay_s;
+  // A latency fitted on the given robots (cached per dataset and robot set), unless the spec
+  // sets it (override >= 0).
+  auto fitted_delay = [&](const std::vector<int>& subjects, double override_s, const char* key,
+                          double (*fit)(const std::vector<const MrclamRecording*>&)) -> Expected<double> {
+    if (override_s >= 0.0) return override_s;
     auto d = ctx.cache.GetOrBuild<double>(
-        "mrclam-delay|" + dir_key + Join(subjects), [&]() -> Expected<std::shared_ptr<const double>> {
+        std::string(key) + "|" + dir_key + Join(subjects), [&]() -> Expected<std::shared_ptr<const double>> {
           std::vector<std::shared_ptr<const MrclamRecording>> recs;
           std::vector<const MrclamRecording*> ptrs;
           for (int n : subjects) {
@@ -194,28 +197,16 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
             recs.push_back(*got);
             ptrs.push_back(got->get());
           }
-          return std::make_shared<const double>(FitMrclamOdometryDelay(ptrs));
+          return std::make_shared<const double>(fit(ptrs));
         });
     if (!d) return d.error();
     return **d;
   };
-  auto sighting_delay_of = [&](const std::vector<int>& subjects) -> Expected<double> {
-    if (spec.run.sighting_delay_s >= 0.0) return spec.run.sighting_delay_s;
-    auto d = ctx.cache.GetOrBuild<double>(
-        "mrclam-sighting-delay|" + dir_key + Join(subjects),
-        [&]() -> Expected<std::shared_ptr<const double>> {
-          std::vector<std::shared_ptr<const MrclamRecording>> recs;
-          std::vector<const MrclamRecording*> ptrs;
-          for (int n : subjects) {
-            auto got = record(n);
-            if (!got) return got.error();
-            recs.push_back(*got);
-            ptrs.push_back(got->get());
-          }
-          return std::make_shared<const double>(FitMrclamSightingDelay(ptrs));
-        });
-    if (!d) return d.error();
-    return **d;
+  auto delay_of = [&](const std::vector<int>& subjects) {
+    return fitted_delay(subjects, spec.run.odometry_delay_s, "mrclam-delay", &FitMrclamOdometryDelay);
+  };
+  auto sighting_delay_of = [&](const std::vector<int>& subjects) {
+    return fitted_delay(subjects, spec.run.sighting_delay_s, "mrclam-sighting-delay", &FitMrclamSightingDelay);
   };
   auto load = [&](int subject, double delay, double sighting_delay) {
     MrclamRunOptions options = spec.run;
