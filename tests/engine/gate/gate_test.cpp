@@ -120,7 +120,8 @@ TEST(Gate, NeesMeanIsJudgedByItsDistanceFromOne) {
       double& v = o.metrics[static_cast<int>(Metric::kNeesMean)];
       v = v >= 1.0 ? v + 0.5 : v - 0.5;
     }
-  const GateRow* row = Row(MustCompare(base, farther), "nees_mean");
+  const GateReport report = MustCompare(base, farther);  // Row points into it
+  const GateRow* row = Row(report, "nees_mean");
   ASSERT_NE(row, nullptr);
   EXPECT_EQ(row->verdict, Verdict::kRegressed);
 }
