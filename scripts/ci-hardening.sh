@@ -38,9 +38,14 @@ t1=$(date +%s)
 stage "ASan+UBSan tests"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+# Three service tests cannot hold under ASan, by what they test, and run in `make test` only:
+# RLIMIT_AS on a worker (ASan reserves terabytes of shadow address space), a plugin's deliberate
+# SIGSEGV (ASan reports it and exits instead of dying by the signal the test expects), and a
+# 32-client burst whose client timeouts assume optimised code.
+asan_skip='-WorkerLimits.MemoryLimit*:Signals/WorkerKilled.*SIGSEGV*:ServeJobs.BurstOfConcurrent*'
 for t in "${asan_tests[@]}"; do
   echo "-- $t"
-  "build/asan/tests/$t" --gtest_brief=1
+  "build/asan/tests/$t" --gtest_brief=1 --gtest_filter="$asan_skip"
 done
 t2=$(date +%s)
 stage "fuzzing"
