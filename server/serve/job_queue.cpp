@@ -224,9 +224,12 @@ void JobQueue::Supervise(WorkerProcess& worker, JobRecord& job, Running& state,
     const WorkerReport& r = worker.report();
     if (r.started && !announced) {
       announced = true;
-      state.total = r.trials_total;
-      state.done_at_start = r.trials_reused;
-      state.start = Clock::now();
+      {
+        std::lock_guard lock(mutex_);  // Live() reads these under it
+        state.total = r.trials_total;
+        state.done_at_start = r.trials_reused;
+        state.start = Clock::now();
+      }
       counted = r.trials_reused;
       Transition(job, job.status, JobStatus::kRunning,
                  {{"trials_reused", r.trials_reused}, {"trials_total", r.trials_total},
@@ -362,9 +365,12 @@ void JobQueue::RunOne(const std::string& id, Running& state) {
 }
 
 void JobQueue::RunWithExecutor(JobRecord job, Running& state) {
-  state.total = static_cast<std::uint64_t>(std::max<std::int64_t>(0, job.trials_total));
-  state.done = static_cast<std::uint64_t>(std::max<std::int64_t>(0, job.trials_done));
-  state.done_at_start = state.done;
+  {
+    std::lock_guard lock(mutex_);  // Live() reads these under it
+    state.total = static_cast<std::uint64_t>(std::max<std::int64_t>(0, job.trials_total));
+    state.done = static_cast<std::uint64_t>(std::max<std::int64_t>(0, job.trials_done));
+    state.done_at_start = state.done;
+  }
   const std::int64_t started_ms = NowMs();
   if (!StoreWrite(job.id, state, "mark_running", [&](std::string* db_error) {
         return store_.MarkRunning(job.id, started_ms, db_error);
