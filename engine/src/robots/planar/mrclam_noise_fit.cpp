@@ -3,6 +3,7 @@
 // Statistics, 2009, Sec. 5.1).
 #include "mcb/robots/planar/mrclam_noise_fit.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 
@@ -34,26 +35,107 @@ double Quantile(std::vector<double> v, double p) {
                                                      static_cast<double>(v.size() - 1)))];
 }
 
-// Scale through the origin and the residuals' trimmed mean square per second.
-void FitAxis(const std::vector<double>& truth, const std::vector<double>& odo, double window_s,
-             double* scale, double* q) {
-  double sxy = 0.0, sxx = 0.0;
-  for (std::size_t i = 0; i < truth.size(); ++i) {
-    sxy += truth[i] * odo[i];
-    sxx += odo[i] * odo[i];
-  }
-  *scale = sxx > 0.0 ? sxy / sxx : 1.0;
-  std::vector<double> e(truth.size());
-  for (std::size_t i = 0; i < truth.size(); ++i) e[i] = truth[i] - *scale * odo[i];
+// Indices of the residuals within 5 robust sigmas of their median (drops slips and Vicon
+// glitches).
+std::vector<std::size_t> Inliers(const std::vector<double>& e) {
   const double med = Median(e), limit = 5.0 * RobustSigma(e, med);
+  std::vector<std::size_t> keep;
+  for (std::size_t i = 0; i < e.size(); ++i)
+    if (std::abs(e[i] - med) <= limit) keep.push_back(i);
+  return keep;
+}
+
+// y ~ a x1 + b x2 by least squares, refitted on the inliers of the first fit.
+Eigen::Vector2d RobustFit2(const std::vector<double>& y, const std::vector<double>& x1,
+                           const std::vector<double>& x2) {
+  auto fit = [&](const std::vector<std::size_t>& rows) {
+    Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d b = Eigen::Vector2d::Zero();
+    for (std::size_t i : rows) {
+      const Eigen::Vector2d x(x1[i], x2[i]);
+      A += x * x.transpose();
+      b += x * y[i];
+    }
+    return Eigen::Vector2d(A.ldlt().solve(b));
+  };
+  std::vector<std::size_t> all(y.size());
+  for (std::size_t i = 0; i < y.size(); ++i) all[i] = i;
+  const Eigen::Vector2d c = fit(all);
+  std::vector<double> e(y.size());
+  for (std::size_t i = 0; i < y.size(); ++i) e[i] = y[i] - c[0] * x1[i] - c[1] * x2[i];
+  const std::vector<std::size_t> keep = Inliers(e);
+  return keep.size() >= 20 ? fit(keep) : c;
+}
+
+// The inlying residuals' mean square per second of window.
+double VariancePerSecond(const std::vector<double>& e, double window_s) {
   double ss = 0.0;
-  std::size_t n = 0;
-  for (double r : e) {
-    if (std::abs(r - med) > limit) continue;
-    ss += r * r;
-    ++n;
+  const std::vector<std::size_t> keep = Inliers(e);
+  for (std::size_t i : keep) ss += e[i] * e[i];
+  return keep.empty() ? 0.0 : ss / static_cast<double>(keep.size()) / window_s;
+}
+
+// One odometry window: the truth's forward displacement and turn over the steps [first, last)
+// of a run (whose velocities the model integrates step by step, as the filters do).
+struct Window {
+  double fwd_truth, turn_truth;
+  const PlanarStep* first;
+  const PlanarStep* last;
+};
+
+// Sums over a window's steps: the measured displacement and turn (v dt, w dt), the measured
+// |turn| signed by the direction of travel, and the model's displacement.
+struct WindowSums {
+  double fwd = 0.0, turn = 0.0, signed_abs_turn = 0.0, model_fwd = 0.0;
+};
+WindowSums Sum(const Window& w, const VelocityOdometryNoise& q) {
+  WindowSums out;
+  for (const PlanarStep* s = w.first; s != w.last; ++s) {
+    const double dt = (s + 1)->time_s - s->time_s, v = s->odom_v_mps, wr = s->odom_w_radps;
+    out.fwd += v * dt;
+    out.turn += wr * dt;
+    out.signed_abs_turn += (v > 0.0 ? 1.0 : v < 0.0 ? -1.0 : 0.0) * std::abs(wr * dt);
+    out.model_fwd += q.Displacement(v, wr, dt);
   }
-  *q = n > 0 ? ss / static_cast<double>(n) / window_s : *q;
+  return out;
+}
+
+// The velocity-odometry model (planar_motion_model.h, VelocityOdometryNoise) by least squares on
+// the windows: forward = v_scale sum(v dt) + forward_per_rad w_scale sum(|w| dt) (w_scale from a
+// first turn fit through the origin), then turn = w_scale sum(w dt) + turn_per_m sum(model
+// displacement); noise per unit time from the residuals.
+void FitOdometry(const std::vector<Window>& w, double window_s, VelocityOdometryNoise* q) {
+  const std::size_t n = w.size();
+  std::vector<double> fwd(n), turn(n), fwd_odo(n), turn_odo(n), lost(n), made_good(n);
+  std::vector<WindowSums> sums(n);
+  double sxy = 0.0, sxx = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sums[i] = Sum(w[i], *q);
+    fwd[i] = w[i].fwd_truth;
+    turn[i] = w[i].turn_truth;
+    fwd_odo[i] = sums[i].fwd;
+    turn_odo[i] = sums[i].turn;
+    sxy += turn[i] * turn_odo[i];
+    sxx += turn_odo[i] * turn_odo[i];
+  }
+  const double w_scale0 = sxx > 0.0 ? sxy / sxx : 1.0;
+  for (std::size_t i = 0; i < n; ++i) lost[i] = w_scale0 * sums[i].signed_abs_turn;
+  const Eigen::Vector2d f = RobustFit2(fwd, fwd_odo, lost);
+  q->v_scale = f[0];
+  q->forward_per_rad = std::min(0.0, f[1]);
+  q->w_scale = w_scale0;
+  for (std::size_t i = 0; i < n; ++i) made_good[i] = Sum(w[i], *q).model_fwd;
+  const Eigen::Vector2d t = RobustFit2(turn, turn_odo, made_good);
+  q->w_scale = t[0];
+  q->turn_per_m = t[1];
+  std::vector<double> e_fwd(n), e_turn(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = Sum(w[i], *q).model_fwd;
+    e_fwd[i] = fwd[i] - d;
+    e_turn[i] = turn[i] - (q->w_scale * turn_odo[i] + q->turn_per_m * d);
+  }
+  q->q_v_m2ps = VariancePerSecond(e_fwd, window_s);
+  q->q_w_rad2ps = VariancePerSecond(e_turn, window_s);
 }
 
 }  // namespace
@@ -183,7 +265,7 @@ MrclamNoiseFit FitMrclamNoise(const std::vector<const PlanarRun*>& runs,
   fit.subjects = subjects;
   fit.odometry_window_s = window_s;
   std::vector<double> er, en, eb, rr;
-  std::vector<double> fwd_truth, fwd_odo, turn_truth, turn_odo;
+  std::vector<Window> windows;
   for (const PlanarRun* run : runs) {
     for (const PlanarStep& s : run->steps) {
       if (!s.reference_valid) continue;
@@ -204,14 +286,8 @@ MrclamNoiseFit FitMrclamNoise(const std::vector<const PlanarRun*>& runs,
     const auto& st = run->steps;
     std::size_t j = 0;
     for (std::size_t k = 0; k < st.size(); k = j) {
-      double d = 0.0, turn = 0.0;
       j = k;
-      while (j + 1 < st.size() && st[j].time_s - st[k].time_s < window_s) {
-        const double dt = st[j + 1].time_s - st[j].time_s;
-        d += st[j].odom_v_mps * dt;
-        turn += st[j].odom_w_radps * dt;
-        ++j;
-      }
+      while (j + 1 < st.size() && st[j].time_s - st[k].time_s < window_s) ++j;
       if (j == k || st[j].time_s - st[k].time_s < window_s) break;
       // Only windows of about window_s (not across a long odometry gap) with truth at both ends.
       if (st[j].time_s - st[k].time_s > 1.5 * window_s) continue;
@@ -219,10 +295,8 @@ MrclamNoiseFit FitMrclamNoise(const std::vector<const PlanarRun*>& runs,
       const Pose2& a = st[k].reference;
       const Pose2& b = st[j].reference;
       const double dh = AngleDiff(b.heading_rad, a.heading_rad), hm = a.heading_rad + 0.5 * dh;
-      fwd_truth.push_back(std::cos(hm) * (b.x_m - a.x_m) + std::sin(hm) * (b.y_m - a.y_m));
-      fwd_odo.push_back(d);
-      turn_truth.push_back(dh);
-      turn_odo.push_back(turn);
+      windows.push_back({std::cos(hm) * (b.x_m - a.x_m) + std::sin(hm) * (b.y_m - a.y_m), dh,
+                         &st[k], &st[j]});
     }
   }
   fit.sightings = er.size();
@@ -244,11 +318,8 @@ MrclamNoiseFit FitMrclamNoise(const std::vector<const PlanarRun*>& runs,
     for (double e : eb) out_b += std::abs(e - fit.bearing_bias_rad) > 3.0 * fit.bearing_sigma_rad;
     fit.bearing_outlier_fraction = static_cast<double>(out_b) / static_cast<double>(eb.size());
   }
-  fit.windows = fwd_truth.size();
-  if (fwd_truth.size() >= 20) {
-    FitAxis(fwd_truth, fwd_odo, window_s, &fit.odometry.v_scale, &fit.odometry.q_v_m2ps);
-    FitAxis(turn_truth, turn_odo, window_s, &fit.odometry.w_scale, &fit.odometry.q_w_rad2ps);
-  }
+  fit.windows = windows.size();
+  if (windows.size() >= 20) FitOdometry(windows, window_s, &fit.odometry);
   return fit;
 }
 

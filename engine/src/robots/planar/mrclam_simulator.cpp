@@ -49,11 +49,20 @@ PlanarRun MrclamSimulator::Generate(Rng& rng) const {
     const double dt = st[k + 1].time_s - s.time_s;
     const double turn = AngleDiff(b.heading_rad, a.heading_rad), hm = a.heading_rad + 0.5 * turn;
     const double d = std::cos(hm) * (b.x_m - a.x_m) + std::sin(hm) * (b.y_m - a.y_m);
+    if (!(dt > 0.0) || !(q.v_scale > 0.0) || !(q.w_scale > 0.0)) {
+      s.odom_v_mps = s.v_cmd_mps = 0.0;
+      s.odom_w_radps = s.w_cmd_radps = 0.0;
+      continue;
+    }
     const double n1 = rng.Normal(), n2 = rng.Normal();
     const double d_meas = d + q.DisplacementSigma(0.0, dt) * n1;
     const double t_meas = turn + q.TurnSigma(0.0, dt) * n2;
-    s.odom_v_mps = s.v_cmd_mps = q.v_scale > 0.0 && dt > 0.0 ? d_meas / (q.v_scale * dt) : 0.0;
-    s.odom_w_radps = s.w_cmd_radps = q.w_scale > 0.0 && dt > 0.0 ? t_meas / (q.w_scale * dt) : 0.0;
+    // The filters' model inverted: the turn rate first, then the speed that gives d_meas.
+    const double t_odo = t_meas - q.turn_per_m * d_meas;
+    const double lost = q.forward_per_rad * std::abs(t_odo);
+    const double d_odo = d_meas > 0.0 ? d_meas - lost : d_meas < 0.0 ? d_meas + lost : 0.0;
+    s.odom_v_mps = s.v_cmd_mps = d_odo / (q.v_scale * dt);
+    s.odom_w_radps = s.w_cmd_radps = t_odo / (q.w_scale * dt);
   }
   for (std::size_t k = 0; k < st.size(); ++k) {
     PlanarStep& s = st[k];

@@ -51,7 +51,8 @@ bool PlanarEkf::Predict(const PlanarStep& prev, const PlanarStep& cur) {
     // Velocity odometry (planar_motion_model.h, VelocityOdometryNoise): u = (d, turn) with
     // x += d cos(h + turn / 2), y += d sin(h + turn / 2), h += turn; G = dg/dx, V = dg/du.
     const VelocityOdometryNoise& q = params_.motion.rate;
-    const double d = q.v_scale * prev.odom_v_mps * dt_s, turn = q.w_scale * prev.odom_w_radps * dt_s;
+    const double d = q.Displacement(prev.odom_v_mps, prev.odom_w_radps, dt_s);
+    const double turn = q.Turn(prev.odom_v_mps, prev.odom_w_radps, dt_s);
     const double sd_d = q.DisplacementSigma(prev.odom_v_mps, dt_s);
     const double sd_turn = q.TurnSigma(prev.odom_w_radps, dt_s);
     const double hm = x_[2] + 0.5 * turn, c = std::cos(hm), s = std::sin(hm);

@@ -170,7 +170,7 @@ void SampleVelocityOdometryMotion(double v, double w, double dt_s,
                                   MotionScratch& s, Rng& rng) {
   const Eigen::Index n = p.size();
   s.Resize(n);
-  const double d = noise.v_scale * v * dt_s, turn = noise.w_scale * w * dt_s;
+  const double d = noise.Displacement(v, w, dt_s), turn = noise.Turn(v, w, dt_s);
   const double sd_d = noise.DisplacementSigma(v, dt_s), sd_turn = noise.TurnSigma(w, dt_s);
   FillStandardNormal(rng, s.n1.data(), static_cast<std::size_t>(n));  // turn
   FillStandardNormal(rng, s.n2.data(), static_cast<std::size_t>(n));  // displacement

@@ -77,6 +77,10 @@ void AddMotion(BoundTable<P>& t, std::function<MotionModelParams&(P&)> m, bool a
            "velocity odometry: forward displacement noise per unit time");
   t.Double("odometry_q_w", [m](P& p) -> double& { return m(p).rate.q_w_rad2ps; }, 0, 10,
            "rad^2/s", "velocity odometry: turn noise per unit time");
+  t.Double("odometry_forward_per_rad", [m](P& p) -> double& { return m(p).rate.forward_per_rad; },
+           -10, 10, "m/rad", "velocity odometry: forward displacement per radian turned");
+  t.Double("odometry_turn_per_m", [m](P& p) -> double& { return m(p).rate.turn_per_m; }, -10, 10,
+           "rad/m", "velocity odometry: heading drift per metre driven (unequal wheels)");
 }
 
 template <class P>

@@ -97,19 +97,29 @@ TEST_F(MrclamSource, RecordedRunCarriesVelocitiesRangeBearingAndTheFitOfTheOther
   ASSERT_NE(fit, nullptr);
   EXPECT_EQ(fit->subjects, (std::vector<int>{1, 2, 4, 5}));
   std::printf("  fit on 1,2,4,5: range sigma %.4f/m bias %.4f m outliers %.3f, bearing sigma %.4f "
-              "bias %.4f, v scale %.3f q_v %.2e, w scale %.3f q_w %.2e, delays %.2f s %.2f s\n",
+              "bias %.4f, v scale %.3f forward per rad %.4f q_v %.2e, w scale %.3f turn per m "
+              "%.4f q_w %.2e, delays %.2f s %.2f s\n",
               fit->range_sigma_per_m, fit->range_bias_m, fit->range_outlier_fraction,
               fit->bearing_sigma_rad, fit->bearing_bias_rad, fit->odometry.v_scale,
-              fit->odometry.q_v_m2ps, fit->odometry.w_scale, fit->odometry.q_w_rad2ps,
-              fit->odometry_delay_s, fit->sighting_delay_s);
+              fit->odometry.forward_per_rad, fit->odometry.q_v_m2ps, fit->odometry.w_scale,
+              fit->odometry.turn_per_m, fit->odometry.q_w_rad2ps, fit->odometry_delay_s,
+              fit->sighting_delay_s);
   // The dataset's README: median |range error| 0.07-0.13 m at 3-4 m, bearing 0.004-0.014 rad;
-  // the odometry over-reads speed by 5-10%.
+  // the odometry reads the speed about right going straight but over-reads it in turns (the
+  // centre loses about 0.1 m per radian turned), and the robots drift right by a few hundredths
+  // of a radian per metre (measured on each robot alone: -0.02 to -0.06 on robots 1-4).
   EXPECT_GT(fit->range_sigma_per_m, 0.01);
   EXPECT_LT(fit->range_sigma_per_m, 0.06);
   EXPECT_GT(fit->bearing_sigma_rad, 0.003);
   EXPECT_LT(fit->bearing_sigma_rad, 0.02);
-  EXPECT_GT(fit->odometry.v_scale, 0.85);
-  EXPECT_LT(fit->odometry.v_scale, 0.98);
+  EXPECT_GT(fit->odometry.v_scale, 0.98);
+  EXPECT_LT(fit->odometry.v_scale, 1.08);
+  EXPECT_GT(fit->odometry.forward_per_rad, -0.15);
+  EXPECT_LT(fit->odometry.forward_per_rad, -0.05);
+  EXPECT_GT(fit->odometry.turn_per_m, -0.08);
+  EXPECT_LT(fit->odometry.turn_per_m, -0.01);
+  EXPECT_GT(fit->odometry.w_scale, 0.9);
+  EXPECT_LT(fit->odometry.w_scale, 1.0);
   // The heavy tail: beyond 3 sigma twice as often as a Gaussian's 0.27% at least.
   EXPECT_GT(fit->range_outlier_fraction, 0.0054);
   // The velocities lead the Vicon motion by about 0.2 s; the camera lags by less than 0.15 s.
@@ -167,6 +177,12 @@ TEST_F(MrclamSource, SimulatorDrivesTheViconPathWithTheFittedNoise) {
   // Per-step projections vs whole-window chords: curvature biases the refit scale by ~2%.
   EXPECT_NEAR(refit.odometry.v_scale, truth.odometry.v_scale, 0.03);
   EXPECT_NEAR(refit.odometry.q_v_m2ps, truth.odometry.q_v_m2ps, 0.25 * truth.odometry.q_v_m2ps);
+  EXPECT_NEAR(refit.odometry.forward_per_rad, truth.odometry.forward_per_rad, 0.02);
+  EXPECT_NEAR(refit.odometry.w_scale, truth.odometry.w_scale, 0.03);
+  // The simulator puts the turn noise into the measured turn rate, a regressor of the refit
+  // (errors in variables), which biases the small drift term towards zero by about a third.
+  EXPECT_NEAR(refit.odometry.turn_per_m, truth.odometry.turn_per_m, 0.025);
+  EXPECT_LT(refit.odometry.turn_per_m, 0.0);
   // And the particle filter tracks it.
   const TrialOutcome pf = RunOne(Mrclam("simulated", 3, {{"duration_s", 300}}),
                                  {{"type", "particle"}, {"particles", 500}, {"recovery", "none"}});

@@ -1,9 +1,9 @@
 // Issue 17's accuracy figures on every robot of MRCLAM dataset 6 (recorded, one trial each; the
-// noise fitted on the other four robots, the defaults chosen on robots 1 and 2): the bounds are
-// the measured figures plus a margin for the last digits (README, "MRCLAM runs"), so a change
-// that makes a robot worse fails here. Issue 17's targets (PF <= 0.15 m, EKF <= 0.18 m, NEES
-// in95 >= 0.85 on every robot) are NOT all met: robots 2 and 4 (PF) and 4 (EKF) miss the RMSE
-// targets, and NEES falls short on several robots (README).
+// noise fitted on the other four robots, the filters' noise factors chosen on robots 1 and 2):
+// the bounds are the measured figures plus a margin for the last digits (README, "MRCLAM runs"),
+// so a change that makes a robot worse fails here. Issue 17's targets (PF <= 0.15 m, EKF <= 0.18
+// m, NEES in95 >= 0.85 on every robot) are NOT all met: the PF misses 0.15 m on robot 4 (a
+// minute without a landmark in sight, README), and NEES falls short on robots 3 and 5.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -28,9 +28,9 @@ TEST(MrclamTargets, EveryRobotOfDataset6StaysWithinItsMeasuredAccuracyAndNoneIsL
   ASSERT_TRUE(root.ok()) << Describe(root.error());
   DataCache cache;
   const BuildContext ctx{*root, cache};
-  // Measured (README): PF 0.139 0.170 0.131 0.205 0.136; EKF 0.138 0.165 0.134 0.203 0.133.
-  const Bound bounds[] = {{1, 0.15, 0.15}, {2, 0.18, 0.175}, {3, 0.145, 0.145}, {4, 0.215, 0.215},
-                          {5, 0.15, 0.145}};
+  // Measured (README): PF 0.117 0.124 0.091 0.167 0.096; EKF 0.121 0.123 0.095 0.153 0.090.
+  const Bound bounds[] = {{1, 0.13, 0.135}, {2, 0.135, 0.135}, {3, 0.105, 0.105},
+                          {4, 0.18, 0.165}, {5, 0.11, 0.105}};
   for (const Bound& b : bounds) {
     const nlohmann::json scenario = {
         {"robot", "planar"},
@@ -48,7 +48,7 @@ TEST(MrclamTargets, EveryRobotOfDataset6StaysWithinItsMeasuredAccuracyAndNoneIsL
                   o.Get(Metric::kPositionRmse), o.Get(Metric::kNeesIn95));
       EXPECT_LE(o.Get(Metric::kPositionRmse), pf ? b.pf_rmse_m : b.ekf_rmse_m) << b.subject;
       EXPECT_FALSE(o.lost) << b.subject;
-      EXPECT_GE(o.Get(Metric::kNeesIn95), 0.55) << b.subject;
+      EXPECT_GE(o.Get(Metric::kNeesIn95), 0.6) << b.subject;
     }
   }
 }

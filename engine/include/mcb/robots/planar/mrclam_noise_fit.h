@@ -9,9 +9,13 @@
 //    (the Gaussian core; the heavy tail is the outlier fraction: |e_r - bias| > 3 sigma_r(r)).
 //    Bearing noise is about constant over range: 1.4826 MAD of e_b - bias.
 //  - Odometry, over windows of window_s with truth at both ends: forward displacement (along the
-//    mean heading) and turn of the truth vs the integrated velocities. Scales: least squares
-//    through the origin; noise per unit time: q = mean square of the scaled residual / window_s,
-//    after dropping residuals beyond 5 robust sigmas (Vicon glitches).
+//    mean heading) and turn of the truth vs the integrated velocities, as the model of
+//    planar_motion_model.h (VelocityOdometryNoise) by least squares, each fit repeated without
+//    the windows beyond 5 robust sigmas (slips, Vicon glitches): forward = v_scale fwd_odo +
+//    forward_per_rad |turn| (the distance not made good while turning: about -0.1 m/rad on
+//    dataset 6, so that v_scale is about 1.03 where a scale alone is 0.93), then turn = w_scale
+//    turn_odo + turn_per_m forward (the drift of unequal wheels: about -0.03 rad/m); noise per
+//    unit time q = mean square of the inlying residuals / window_s.
 #include <cstddef>
 #include <vector>
 

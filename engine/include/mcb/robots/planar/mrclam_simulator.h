@@ -6,8 +6,10 @@
 //    linear interpolation between the valid steps around them (held at the ends). Every
 //    simulated step has truth.
 //  - Odometry from step k to k+1 (dt): the truth's forward displacement d (along the mean
-//    heading) and turn t; measured v = (d + sqrt(q_v dt) n1) / (v_scale dt), w = (t + sqrt(q_w dt)
-//    n2) / (w_scale dt): the inverse of the filters' model, so its fitted scales are the truth.
+//    heading) and turn t, each with its noise (d_m = d + sqrt(q_v dt) n1, t_m = t + sqrt(q_w dt)
+//    n2), measured as the (v, w) from which the filters' model (planar_motion_model.h,
+//    VelocityOdometryNoise) predicts d_m and t_m: its fitted scales, drift and loss in turns
+//    are the truth.
 //  - Sightings: the recorded ones (same steps, same landmarks; the camera's real visibility),
 //    re-measured from the truth: range r + bias + sigma_r(r) n, with probability
 //    range_outlier_fraction sigma_r(r) x 5 instead (the heavy tail); bearing likewise with its

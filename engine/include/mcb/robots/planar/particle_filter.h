@@ -43,7 +43,7 @@ struct ParticleFilterParams {
   // On a source that fitted its noise (MRCLAM): use the fit for the sensor and velocity-odometry
   // fields (ApplyMrclamNoiseFit, mrclam_noise_fit.h); false: the fields as given.
   bool fitted_noise = true;
-  double fitted_sensor_scale = 3.0;  // factor on the fitted sensor sigmas (held-out choice)
+  double fitted_sensor_scale = 4.0;  // factor on the fitted sensor sigmas (held-out choice)
   double fitted_motion_scale = 4.0;  // factor on the fitted odometry noise variances
 };
 

@@ -21,7 +21,7 @@ struct PlanarEkfParams {
   double gate_nis = 13.8;        // chi-square gate on each sighting (2 dof: 99.9%)
   std::array<double, 3> init_sigma{0.1, 0.1, 0.05};
   bool fitted_noise = true;  // as ParticleFilterParams::fitted_noise
-  double fitted_sensor_scale = 3.0;
+  double fitted_sensor_scale = 4.0;
   double fitted_motion_scale = 4.0;
 };
 

@@ -10,6 +10,7 @@
 // Frames: odometry poses in any one fixed frame (the increment is frame invariant); particles in
 // the map frame. Units: m, rad, s. All noise comes from the Rng& passed in.
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 
 #include "mcb/core/random.h"
@@ -48,14 +49,30 @@ struct VelocityNoise {
 };
 
 // Velocity odometry (MRCLAM: measured forward and angular speed held over dt), noise per unit
-// time, not per step (so the result does not depend on the odometry rate): over dt the forward
-// displacement is v_scale v dt + N(0, q_v dt) and the turn w_scale w dt + N(0, q_w dt),
+// time, not per step (so the result does not depend on the odometry rate). Over dt the turn is
+// t = w_scale w dt and the forward displacement d = v_scale v dt + forward_per_rad |t| (towards
+// zero, never past it), plus N(0, q_v dt); the turn gains turn_per_m d plus N(0, q_w dt),
 // independent; the move is along heading + turn / 2. The scales take out a calibration bias of
-// the wheel odometry (fitted: mrclam_noise_fit.h).
+// the wheel odometry; forward_per_rad (m/rad, < 0) the distance the robot's centre does not make
+// good while it turns (the measured speed is not the centre's in a turn); turn_per_m a
+// differential drive's heading drift per metre driven from unequal wheel diameters (Borenstein &
+// Feng 1996, UMBmark's type-A error E_d). Fitted: mrclam_noise_fit.h.
 struct VelocityOdometryNoise {
   double v_scale = 1.0, w_scale = 1.0;
-  double q_v_m2ps = 1e-4;     // m^2/s
-  double q_w_rad2ps = 1e-3;   // rad^2/s
+  double forward_per_rad = 0.0;  // m/rad
+  double turn_per_m = 0.0;       // rad/m
+  double q_v_m2ps = 1e-4;        // m^2/s
+  double q_w_rad2ps = 1e-3;      // rad^2/s
+  // The mean displacement and turn over dt_s for measured (v, w).
+  double Displacement(double v, double w, double dt_s) const {
+    const double d = v_scale * v * dt_s, loss = forward_per_rad * std::abs(w_scale * w * dt_s);
+    if (d > 0.0) return std::max(0.0, d + loss);
+    if (d < 0.0) return std::min(0.0, d - loss);
+    return 0.0;
+  }
+  double Turn(double v, double w, double dt_s) const {
+    return w_scale * w * dt_s + turn_per_m * Displacement(v, w, dt_s);
+  }
   // Standard deviations of the displacement and the turn over dt_s.
   double DisplacementSigma(double /*v*/, double dt_s) const { return std::sqrt(q_v_m2ps * dt_s); }
   double TurnSigma(double /*w*/, double dt_s) const { return std::sqrt(q_w_rad2ps * dt_s); }
