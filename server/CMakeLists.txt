@@ -51,6 +51,7 @@ add_executable(mcbench
   cli_run.cpp
   cli_calibrate.cpp
   cli_planar_report.cpp
+  cli_mrclam_report.cpp
   cli_scenarios.cpp
   cli_trace.cpp
   cli_merge.cpp

@@ -25,7 +25,11 @@ constexpr const char* kUsage =
     "  PATHs are relative to the data root (defaults enmt482/rail/calibration.csv and\n"
     "  enmt482/rail/training1.csv)\n"
     "       mcbench calibrate --robot planar [--data ROOT] [--run PATH] [--beacons PATH]\n"
-    "  reports the planar run's reference cleaning, camera offset and noise fit\n";
+    "  reports the planar run's reference cleaning, camera offset and noise fit\n"
+    "       mcbench calibrate --robot planar --dataset DIR --subject N [--fit-subjects A,B]\n"
+    "                         [--data ROOT]\n"
+    "  reports an MRCLAM robot's noise fit as its scenario's filters get it (fitted on the\n"
+    "  dataset's other robots unless --fit-subjects), and the robot's own fit beside it\n";
 
 int Fail(const InputError& e) {
   PrintError("calibrate", Describe(e));
@@ -47,6 +51,7 @@ int CalibrateCommand(int argc, char** argv, int first) {
                           {{"data", 0, true}, {"output", 'o', true}, {"calibration", 0, true},
                            {"motion", 0, true}, {"outlier-rule", 0, true}, {"fit", 0, true},
                            {"robot", 0, true}, {"run", 0, true}, {"beacons", 0, true},
+                           {"dataset", 0, true}, {"subject", 0, true}, {"fit-subjects", 0, true},
                            {"help", 'h', false}},
                           &error);
   if (!args) {
@@ -57,12 +62,16 @@ int CalibrateCommand(int argc, char** argv, int first) {
     std::fputs(kUsage, stdout);
     return kExitOk;
   }
-  if (args->Get("robot", "rail") == "planar") return PlanarCalibrateReport(*args);
+  if (args->Get("robot", "rail") == "planar")
+    return args->Has("dataset") ? MrclamCalibrateReport(*args) : PlanarCalibrateReport(*args);
   if (args->Get("robot", "rail") != "rail") {
     std::fprintf(stderr, "mcbench calibrate: --robot expects rail or planar, got \"%s\"\n",
                  Printable(args->Get("robot")).c_str());
     return kExitBadInput;
   }
+  for (const char* planar_only : {"dataset", "subject", "fit-subjects", "run", "beacons"})
+    if (args->Has(planar_only))
+      return Fail({std::string("--") + planar_only, "is a planar option; add --robot planar"});
   if (!args->positionals().empty()) {
     std::fprintf(stderr, "mcbench calibrate: unexpected argument '%s'\n%s",
                  Printable(args->positionals()[0]).c_str(), kUsage);

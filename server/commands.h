@@ -22,6 +22,7 @@ int ReportCommand(int argc, char** argv, int first);     // cli_report.cpp
 class Args;
 // `mcbench calibrate --robot planar`: the planar run's fitted values (cli_planar_report.cpp).
 int PlanarCalibrateReport(const Args& args);
+int MrclamCalibrateReport(const Args& args);
 
 // <web dir>/vendor: --web-dir's, else web/ beside the mcbench binary (cli_report.cpp).
 std::filesystem::path VendorDir(const std::string& web_dir_flag);

@@ -164,4 +164,27 @@ TEST_F(Cli, PlanarCalibrationReportsCleaningCameraOffsetAndNoise) {
   EXPECT_EQ(Run("calibrate --robot planar --run ../outside.csv").exit_code, 2);
 }
 
+TEST_F(Cli, MrclamCalibrationPrintsTheHeldOutFitAndTheRobotsOwn) {
+  const CliResult r = Run("calibrate --robot planar --dataset utias-mrclam/dataset6 --subject 4");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("MRCLAM utias-mrclam/dataset6, robot 4:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("fit_subjects 1,2,3,5"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("fitted on robot(s) 1,2,3,5"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Robot 4's own fit"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("latency: odometry leads the Vicon by 0."), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("m per rad turned"), std::string::npos) << r.out;
+  const CliResult two =
+      Run("calibrate --robot planar --dataset utias-mrclam/dataset6 --subject 4 --fit-subjects 1,2");
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_NE(two.out.find("fitted on robot(s) 1,2:"), std::string::npos) << two.out;
+  const CliResult bad = Run("calibrate --robot planar --dataset utias-mrclam/dataset6 --subject 9");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--subject"), std::string::npos) << bad.err;
+  const CliResult none = Run("calibrate --robot planar --dataset utias-mrclam/nothing --subject 1");
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find("--dataset"), std::string::npos) << none.err;
+  EXPECT_EQ(Run("calibrate --robot planar --dataset utias-mrclam/dataset6").exit_code, 2);
+  EXPECT_EQ(Run("calibrate --dataset utias-mrclam/dataset6 --subject 1").exit_code, 2);
+}
+
 }  // namespace

@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "mcb/core/angle.h"
 #include "mcb/robots/planar/mrclam_run.h"
@@ -321,6 +322,42 @@ MrclamNoiseFit FitMrclamNoise(const std::vector<const PlanarRun*>& runs,
   fit.windows = windows.size();
   if (windows.size() >= 20) FitOdometry(windows, window_s, &fit.odometry);
   return fit;
+}
+
+MrclamNoiseFit CalibrateMrclam(const std::vector<const MrclamRecording*>& recordings,
+                               const std::vector<int>& subjects, MrclamRunOptions options) {
+  if (options.odometry_delay_s < 0.0) options.odometry_delay_s = FitMrclamOdometryDelay(recordings);
+  if (options.sighting_delay_s < 0.0) options.sighting_delay_s = FitMrclamSightingDelay(recordings);
+  std::vector<PlanarRun> runs;
+  runs.reserve(recordings.size());
+  for (const MrclamRecording* rec : recordings) runs.push_back(BuildMrclamRun(*rec, options));
+  std::vector<const PlanarRun*> ptrs;
+  for (const PlanarRun& r : runs) ptrs.push_back(&r);
+  MrclamNoiseFit fit = FitMrclamNoise(ptrs, subjects, MrclamBeaconMap(*recordings.front()));
+  fit.odometry_delay_s = options.odometry_delay_s;
+  fit.sighting_delay_s = options.sighting_delay_s;
+  return fit;
+}
+
+std::string MrclamNoiseFit::Describe() const {
+  std::string robots;
+  for (int n : subjects) robots += (robots.empty() ? "" : ",") + std::to_string(n);
+  const VelocityOdometryNoise& q = odometry;
+  char buf[1536];
+  std::snprintf(
+      buf, sizeof buf,
+      "fitted on robot(s) %s: %zu landmark sightings with truth, %zu odometry windows of %.1f s\n"
+      "latency: odometry leads the Vicon by %.2f s, camera lags by %.2f s\n"
+      "range: bias %+.4f m, sigma %.4f m per m of range (at least 1 m), outliers beyond 3 sigma "
+      "%.2f%%, 90th percentile |error| %.3f m\n"
+      "bearing: bias %+.4f rad, sigma %.4f rad, outliers beyond 3 sigma %.2f%%\n"
+      "odometry: forward = %.4f v dt %+.4f m per rad turned, q_v %.3g m2/s; turn = %.4f w dt "
+      "%+.4f rad per m driven, q_w %.3g rad2/s\n",
+      robots.c_str(), sightings, windows, odometry_window_s, odometry_delay_s, sighting_delay_s,
+      range_bias_m, range_sigma_per_m, 100.0 * range_outlier_fraction, range_p90_abs_m,
+      bearing_bias_rad, bearing_sigma_rad, 100.0 * bearing_outlier_fraction, q.v_scale,
+      q.forward_per_rad, q.q_v_m2ps, q.w_scale, q.turn_per_m, q.q_w_rad2ps);
+  return buf;
 }
 
 }  // namespace mcb

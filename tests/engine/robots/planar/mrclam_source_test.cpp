@@ -9,6 +9,7 @@
 #include "mcb/core/data_cache.h"
 #include "mcb/core/data_root.h"
 #include "mcb/robots/planar/mrclam_noise_fit.h"
+#include "mcb/robots/planar/mrclam_reader.h"
 #include "mcb/runner/monte_carlo.h"
 #include "mcb/runner/result_json.h"
 #include "mcb/runner/trial.h"
@@ -131,6 +132,38 @@ TEST_F(MrclamSource, RecordedRunCarriesVelocitiesRangeBearingAndTheFitOfTheOther
   ASSERT_TRUE(self.ok());
   EXPECT_EQ((*self)->fitted_noise()->subjects, std::vector<int>{3});
   EXPECT_NE((*self)->fitted_noise()->range_sigma_per_m, fit->range_sigma_per_m);
+}
+
+TEST_F(MrclamSource, CalibrateMrclamIsTheFitTheFiltersGet) {
+  // What `mcbench calibrate --dataset` prints is the fit an MRCLAM scenario hands its filters.
+  auto src = Build(Mrclam("recorded", 4));
+  ASSERT_TRUE(src.ok()) << Describe(src.error());
+  const MrclamNoiseFit& used = *(*src)->fitted_noise();
+  std::vector<MrclamRecording> recs;
+  const auto dir = root_->ResolveFile("utias-mrclam/dataset6/Barcodes.dat", "dataset")->parent_path();
+  for (int n : {1, 2, 3, 5}) {
+    auto rec = ReadMrclamRecording(dir, "utias-mrclam/dataset6", n);
+    ASSERT_TRUE(rec.ok()) << Describe(rec.error());
+    recs.push_back(std::move(*rec));
+  }
+  MrclamRunOptions options;
+  options.odometry_delay_s = options.sighting_delay_s = -1.0;  // fitted, as the scenario does
+  const MrclamNoiseFit fit =
+      CalibrateMrclam({&recs[0], &recs[1], &recs[2], &recs[3]}, {1, 2, 3, 5}, options);
+  EXPECT_EQ(fit.subjects, used.subjects);
+  EXPECT_EQ(fit.sightings, used.sightings);
+  EXPECT_EQ(fit.windows, used.windows);
+  EXPECT_EQ(fit.odometry_delay_s, used.odometry_delay_s);
+  EXPECT_EQ(fit.sighting_delay_s, used.sighting_delay_s);
+  EXPECT_EQ(fit.range_sigma_per_m, used.range_sigma_per_m);
+  EXPECT_EQ(fit.bearing_bias_rad, used.bearing_bias_rad);
+  EXPECT_EQ(fit.odometry.v_scale, used.odometry.v_scale);
+  EXPECT_EQ(fit.odometry.forward_per_rad, used.odometry.forward_per_rad);
+  EXPECT_EQ(fit.odometry.turn_per_m, used.odometry.turn_per_m);
+  EXPECT_EQ(fit.odometry.q_w_rad2ps, used.odometry.q_w_rad2ps);
+  const std::string text = fit.Describe();
+  EXPECT_NE(text.find("fitted on robot(s) 1,2,3,5"), std::string::npos) << text;
+  EXPECT_NE(text.find("m per rad turned"), std::string::npos) << text;
 }
 
 TEST_F(MrclamSource, ParticleFilterAndEkfTrackRobot3WithinTheTargets) {

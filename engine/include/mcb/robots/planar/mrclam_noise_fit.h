@@ -17,10 +17,12 @@
 //    turn_odo + turn_per_m forward (the drift of unequal wheels: about -0.03 rad/m); noise per
 //    unit time q = mean square of the inlying residuals / window_s.
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "mcb/robots/planar/beacon_sensor_model.h"
 #include "mcb/robots/planar/mrclam_reader.h"
+#include "mcb/robots/planar/mrclam_run.h"
 #include "mcb/robots/planar/planar_motion_model.h"
 #include "mcb/robots/planar/planar_types.h"
 
@@ -41,6 +43,7 @@ struct MrclamNoiseFit {
   double odometry_window_s = 1.0;
   double odometry_delay_s = 0.0;  // FitMrclamOdometryDelay on the same robots
   double sighting_delay_s = 0.0;  // FitMrclamSightingDelay on the same robots
+  std::string Describe() const;   // a multi-line human-readable report (mcbench calibrate)
 };
 
 // The odometry latency (mrclam_run.h, odometry_delay_s) that best lines the measured turn rate
@@ -73,5 +76,12 @@ void ApplyMrclamNoiseFit(const MrclamNoiseFit& fit, double sensor_scale, double 
 MrclamNoiseFit FitMrclamNoise(const std::vector<const PlanarRun*>& runs,
                               const std::vector<int>& subjects, const BeaconMap& map,
                               double window_s = 1.0);
+
+// The whole calibration of some robots' recordings, as an MRCLAM scenario's filters get it
+// (mrclam_source_builder.h): both latencies fitted on them (unless `options` sets them, >= 0),
+// their runs built with those latencies and `options`, and FitMrclamNoise on the runs.
+// recordings: one per subject of `subjects`, of one dataset (the first one's landmark map).
+MrclamNoiseFit CalibrateMrclam(const std::vector<const MrclamRecording*>& recordings,
+                               const std::vector<int>& subjects, MrclamRunOptions options);
 
 }  // namespace mcb
