@@ -40,6 +40,13 @@ constexpr std::array kTable = {
     MetricInfo{Metric::kRejectedFraction, "rejected_fraction", kTrial, "fraction of measurements",
                kInformational, kNoTolerance, false, kBothRobots,
                "fraction of measurements the filter rejected as outliers"},
+    MetricInfo{Metric::kCrlbPositionRmse, "crlb_position_rmse", kTrial, "m", kInformational, kNoTolerance, false,
+               kBothRobots,
+               "posterior Cramer-Rao bound on position_rmse: no estimator does better on average (simulated "
+               "worlds only)"},
+    MetricInfo{Metric::kEfficiency, "efficiency", kTrial, "ratio", kLower, 0.05, true, kBothRobots,
+               "position RMSE / crlb_position_rmse over the steps with a bound; 1 = optimal (simulated worlds "
+               "only)"},
     MetricInfo{Metric::kCount, "diverged", kFailure, "fraction of trials", kLower, 0.0, false, kBothRobots,
                "trials with a non-finite estimate or covariance"},
     MetricInfo{Metric::kCount, "errors", kFailure, "fraction of trials", kLower, 0.0, false, kBothRobots,

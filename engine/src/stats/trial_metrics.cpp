@@ -70,6 +70,11 @@ void TrialMetricsBuilder::Add(const StepRecord& r) {
     diverged_ = true;
     return;
   }
+  if (std::isfinite(r.bound_position_sigma_m)) {
+    bound_sq_ += r.bound_position_sigma_m * r.bound_position_sigma_m;
+    bound_err_sq_ += r.position_error_m * r.position_error_m;
+    ++bound_n_;
+  }
   position_errors_m_.push_back(r.position_error_m);
   truth_steps_.push_back(r.step);
   sq_pos_ += r.position_error_m * r.position_error_m;
@@ -108,6 +113,14 @@ TrialOutcome TrialMetricsBuilder::Finish() const {
   std::sort(sorted.begin(), sorted.end());
   set(Metric::kPositionP95, PercentileSorted(sorted, 0.95));
   set(Metric::kPositionMax, sorted.back());
+  // The bound and the efficiency over the same steps (those with truth and a bound: a kidnapped
+  // run's bound stops at the kidnap).
+  if (bound_n_ > 0 && bound_sq_ > 0.0) {
+    const double bn = static_cast<double>(bound_n_);
+    const double crlb = std::sqrt(bound_sq_ / bn);
+    set(Metric::kCrlbPositionRmse, crlb);
+    set(Metric::kEfficiency, std::sqrt(bound_err_sq_ / bn) / crlb);
+  }
   if (n_heading_ > 0) set(Metric::kHeadingRmse, std::sqrt(sq_heading_ / static_cast<double>(n_heading_)));
   if (nees_n_ > 0) {
     set(Metric::kNeesMean, nees_sum_ / static_cast<double>(nees_n_));

@@ -28,6 +28,33 @@ TEST(TrialMetrics, PositionErrorsGiveRmseMaeAndMax) {
   EXPECT_EQ(o.steps, 5u);
 }
 
+TEST(TrialMetrics, BoundAndEfficiencyUseTheStepsWithTruthAndABound) {
+  TrialMetricsBuilder b(LostRule{});
+  StepRecord r = Step(0, 0.3);
+  r.bound_position_sigma_m = 0.1;
+  b.Add(r);
+  r = Step(1, 0.4);
+  r.bound_position_sigma_m = 0.2;
+  b.Add(r);
+  b.Add(Step(2, 5.0));  // no bound here (after a kidnap): in position_rmse, not in efficiency
+  r = Step(3, 0.0, /*truth=*/false);
+  r.bound_position_sigma_m = 9.0;  // no truth: no error to compare
+  b.Add(r);
+  const TrialOutcome o = b.Finish();
+  const double crlb = std::sqrt((0.01 + 0.04) / 2);
+  EXPECT_NEAR(o.Get(Metric::kCrlbPositionRmse), crlb, 1e-15);
+  EXPECT_NEAR(o.Get(Metric::kEfficiency), std::sqrt((0.09 + 0.16) / 2) / crlb, 1e-12);
+  EXPECT_NEAR(o.Get(Metric::kPositionRmse), std::sqrt((0.09 + 0.16 + 25.0) / 3), 1e-12);
+}
+
+TEST(TrialMetrics, NoBoundLeavesTheBoundMetricsAbsent) {
+  TrialMetricsBuilder b(LostRule{});
+  for (double e : {0.3, 0.4}) b.Add(Step(0, e));
+  const TrialOutcome o = b.Finish();
+  EXPECT_TRUE(std::isnan(o.Get(Metric::kCrlbPositionRmse)));
+  EXPECT_TRUE(std::isnan(o.Get(Metric::kEfficiency)));
+}
+
 TEST(TrialMetrics, NeesInsideBoundsCountsTheChiSquareInterval) {
   TrialMetricsBuilder b(LostRule{});
   // dof 1 bounds: [0.000982, 5.0239]. 3 of 4 inside.

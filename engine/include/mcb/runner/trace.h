@@ -3,7 +3,8 @@
 // exactly what that trial did in the job (same streams, same point). Columns: step, time_s,
 // has_truth, truth_<c>, est_<c>, sigma_<c> for the robot's state components (rail: x_m, v_mps;
 // planar: x_m, y_m, heading_rad), position_error_m, heading_error_rad, nees, nees_dof, nis,
-// nis_dof, used, rejected, resampled, recovered, ess, particles.
+// nis_dof, used, rejected, resampled, recovered, ess, particles, bound_position_sigma_m,
+// bound_heading_sigma_rad (the posterior Cramer-Rao bound, StepRecord; empty where there is none).
 #include <cstdint>
 #include <string>
 

@@ -30,6 +30,11 @@ struct StepRecord {
   bool recovered = false;                // recovery (spread / injection) acted this step
   double ess = kNaN;                     // effective sample size before resampling (PF)
   std::int64_t particles = 0;            // particles this step (PF), 0 for an EKF
+  // The posterior Cramer-Rao bound at this step (stats/pcrlb.h; simulated worlds only, NaN
+  // elsewhere and after a kidnap): sqrt of the trace of the bound's position block (the RMS
+  // position error no estimator can beat) and sqrt of its heading variance (planar).
+  double bound_position_sigma_m = kNaN;
+  double bound_heading_sigma_rad = kNaN;
 };
 
 }  // namespace mcb

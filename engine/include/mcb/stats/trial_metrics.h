@@ -27,6 +27,8 @@ enum class Metric : int {
   kResamples,
   kEssMean,
   kRejectedFraction,
+  kCrlbPositionRmse,
+  kEfficiency,
   kCount
 };
 inline constexpr int kMetricCount = static_cast<int>(Metric::kCount);
@@ -83,6 +85,9 @@ class TrialMetricsBuilder {
   double ess_sum_ = 0;
   std::uint64_t ess_n_ = 0;
   std::uint64_t used_ = 0, rejected_ = 0;
+  // Steps with truth and a bound: sum of the bound's position variance and of the squared error.
+  double bound_sq_ = 0, bound_err_sq_ = 0;
+  std::uint64_t bound_n_ = 0;
   bool diverged_ = false;
 };
 
