@@ -10,6 +10,7 @@ target_sources(mcb_planar PRIVATE
   src/robots/planar/odometry_increment.cpp
   src/robots/planar/planar_noise_fit.cpp
   src/robots/planar/planar_simulator.cpp
+  src/robots/planar/planar_crlb.cpp
   src/robots/planar/planar_sources.cpp
   src/robots/planar/planar_source_builder.cpp
   src/robots/planar/mrclam_reader.cpp

@@ -6,4 +6,5 @@ mcb_add_test(mcb_planar_data_tests
   engine/robots/planar/planar_reference_cleaning_test.cpp
   engine/robots/planar/planar_source_builder_test.cpp
   engine/robots/planar/planar_simulator_test.cpp
+  engine/robots/planar/planar_crlb_test.cpp
 )

@@ -7,6 +7,7 @@
 
 #include "core/field_reader.h"
 #include "mcb/robots/planar/mrclam_noise_fit.h"
+#include "mcb/robots/planar/planar_crlb.h"
 #include "mcb/robots/planar/mrclam_reader.h"
 #include "mcb/robots/planar/mrclam_run.h"
 #include "mcb/robots/planar/mrclam_simulator.h"
@@ -46,6 +47,10 @@ class MrclamSource final : public PlanarSource {
   Pose2 camera_in_base() const override { return {}; }  // range and bearing from the centre
   bool has_truth() const override { return true; }
   const MrclamNoiseFit* fitted_noise() const override { return fit_.get(); }
+  std::vector<StepBound> Bound(const PlanarRun& run) const override {
+    if (sim_ == nullptr) return {};
+    return MrclamSimulatorBound(run, *map_, sim_->noise());
+  }
 
  private:
   std::shared_ptr<const PlanarRun> run_;

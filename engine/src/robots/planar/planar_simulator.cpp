@@ -90,6 +90,13 @@ PlanarSimulator::PlanarSimulator(const PlanarRun& path, BeaconMap beacons, Plana
   }
 }
 
+std::uint64_t PlanarSimulator::FirstKidnapStep() const {
+  std::uint64_t first = truth_.size();
+  for (const auto& e : events_)
+    if (e.type == PlanarEvent::Type::kKidnap) first = std::min(first, e.step);
+  return first;
+}
+
 PlanarRun PlanarSimulator::Generate(Rng& world) const {
   const PlanarNoiseModel& m = model_;
   const std::size_t n = truth_.size();

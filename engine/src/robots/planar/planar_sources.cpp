@@ -2,6 +2,7 @@
 // (sightings dropped with the kData stream, false odometry jumps).
 #include <utility>
 
+#include "mcb/robots/planar/planar_crlb.h"
 #include "robots/planar/planar_sources.h"
 
 namespace mcb {
@@ -71,6 +72,10 @@ class SimulatedPlanarSource final : public PlanarSource {
   const OccupancyGrid* grid() const override { return grid_.get(); }
   Pose2 camera_in_base() const override { return sim_->camera_in_base(); }
   bool has_truth() const override { return true; }
+  std::vector<StepBound> Bound(const PlanarRun& run) const override {
+    return PlanarSimulatorBound(run, sim_->beacons(), sim_->model(), sim_->camera_in_base(),
+                                sim_->FirstKidnapStep());
+  }
 
  private:
   std::shared_ptr<const PlanarSimulator> sim_;

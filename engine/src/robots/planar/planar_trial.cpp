@@ -91,6 +91,8 @@ class PlanarTrialRunner final : public TrialRunner {
       return ErrorOutcome(made.error.empty() ? "the estimator could not be made" : made.error);
     PlanarEstimator& estimator = *made.estimator;
 
+    // The bound depends on the world only: computed once per trial, outside the estimator.
+    const std::vector<StepBound> bound = source_->Bound(*run);
     TrialMetricsBuilder metrics(RobotLostRule(Robot::kPlanar));
     const bool truth = source_->has_truth();
     std::vector<PlanarSightingInput> sightings;
@@ -133,6 +135,10 @@ class PlanarTrialRunner final : public TrialRunner {
       r.step = k;
       FillRecord(step, truth, {b.mean[0], b.mean[1], b.mean[2]}, b.covariance, &r);
       CopyDiagnostics(b, &r);
+      if (k < bound.size()) {
+        r.bound_position_sigma_m = bound[k].position_sigma_m;
+        r.bound_heading_sigma_rad = bound[k].heading_sigma_rad;
+      }
       metrics.Add(r);
       if (trace != nullptr) trace->OnStep(r);
     }

@@ -59,6 +59,8 @@ class PlanarSimulator {
   const BeaconMap& beacons() const { return beacons_; }
   Pose2 camera_in_base() const { return camera_in_base_; }
   std::size_t steps() const { return truth_.size(); }
+  // The step of the first kidnap (steps() when there is none).
+  std::uint64_t FirstKidnapStep() const;
 
  private:
   std::vector<Pose2> truth_;       // after kidnaps

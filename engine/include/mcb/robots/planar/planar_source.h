@@ -4,8 +4,10 @@
 // sweep point sees the same simulated world for trial k).
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "mcb/robots/planar/planar_types.h"
+#include "mcb/stats/pcrlb.h"
 
 namespace mcb {
 
@@ -26,6 +28,9 @@ class PlanarSource {
   virtual bool has_truth() const = 0;
   // The noise fitted from the recording for the built-in filters (MRCLAM sources), else null.
   virtual const MrclamNoiseFit* fitted_noise() const { return nullptr; }
+  // The posterior Cramer-Rao bound along `run` (a run this source generated), one entry per
+  // step (robots/planar/planar_crlb.h); empty for a recorded run (there is no model to bound).
+  virtual std::vector<StepBound> Bound(const PlanarRun& /*run*/) const { return {}; }
 };
 
 }  // namespace mcb

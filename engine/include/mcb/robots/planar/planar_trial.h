@@ -16,7 +16,8 @@
 // has_truth = false and the step is left out of the error metrics); estimate = the belief's mean,
 // sigma = sqrt(diag) of its covariance; NEES over (x, y, heading), 3 dof (when the covariance is
 // positive definite); heading error wrapped into [-pi, pi). Lost rule: RobotLostRule(kPlanar)
-// (estimator/robot_lost_rule.h).
+// (estimator/robot_lost_rule.h). The bound: PlanarSource::Bound of the trial's run (simulated
+// sources; planar_crlb.h), computed once per trial before the estimator runs, in every record.
 #include <cstdint>
 #include <memory>
 
