@@ -9,5 +9,6 @@ mcb_add_test(mcb_rail_tests
   engine/robots/rail/rail_ekf_test.cpp
   engine/robots/rail/rail_point_test.cpp
   engine/robots/rail/rail_accuracy_test.cpp
+  engine/robots/rail/rail_crlb_test.cpp
   LABELS unit
 )

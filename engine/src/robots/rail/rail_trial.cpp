@@ -10,6 +10,7 @@
 
 #include "mcb/robots/rail/calib/delay.h"
 #include "mcb/core/random.h"
+#include "mcb/robots/rail/rail_crlb.h"
 #include "mcb/robots/rail/rail_ekf_estimator.h"
 
 namespace mcb {
@@ -93,6 +94,10 @@ TrialOutcome RailTrialRunner::Run(const TrialContext& context, StepSink* trace) 
     return ErrorOutcome(made.error.empty() ? "the estimator could not be made" : made.error);
   RailEstimator& estimator = *made.estimator;
 
+  // The bound of a simulated world (rail_crlb.h), from the prior every estimator is given;
+  // computed once per trial, outside the estimator.
+  std::vector<StepBound> bound;
+  if (setup_.simulated) bound = RailSimulatorBound(run.time_s, sim_truth, *setup_.models, info.init_sigma_m);
   TrialMetricsBuilder metrics(setup_.lost_rule);
   StepRecord r;
   for (std::size_t k = 0; k < n; ++k) {
@@ -130,6 +135,7 @@ TrialOutcome RailTrialRunner::Run(const TrialContext& context, StepSink* trace) 
     r.step = k;
     r.time_s = run.time_s[k];
     CopyDiagnostics(b, &r);
+    if (k < bound.size()) r.bound_position_sigma_m = bound[k].position_sigma_m;
     r.estimate = {x, b.mean[1], kNaN};
     r.sigma = {std::sqrt(var_x), std::sqrt(b.covariance(1, 1)), kNaN};
     if (truth) {

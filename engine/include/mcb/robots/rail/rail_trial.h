@@ -23,7 +23,8 @@
 // drives sensor i: z = h(x(t - delay)) + sigma(x) n, replaced with probability outlier_rate by a
 // draw from the distribution of outlier readings seen in calibration (its 5% quantiles). Each
 // sensor has its own stream, so trial k sees the same world whatever sensors the estimator uses
-// (common random numbers).
+// (common random numbers). The world's posterior Cramer-Rao bound (rail_crlb.h) is computed once
+// per simulated trial from its truth and the prior, and goes into every step record.
 #include <memory>
 #include <vector>
 

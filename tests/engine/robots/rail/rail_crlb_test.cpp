@@ -1,0 +1,107 @@
+// The simulated rail world's posterior Cramer-Rao bound (robots/rail/rail_crlb.h): a world of
+// linear sensors without delay or outliers is linear-Gaussian, where the bound is the Kalman
+// filter's covariance (checked against the textbook equations); trials of rail-sim carry the
+// bound whatever sensors the estimator reads, and recorded runs carry none.
+#include "mcb/robots/rail/rail_crlb.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "mcb/stats/trial_metrics.h"
+#include "robots/rail/rail_point.h"
+#include "runner/point_builder.h"
+
+namespace mcb {
+namespace {
+
+TEST(RailCrlb, LinearSensorsGiveTheKalmanCovarianceOfTheWorldsModel) {
+  RailModels models;
+  models.motion.gm_tau_s = 2.0;
+  models.motion.gm_sigma_mps = 0.05;
+  models.motion.q_white_m2_per_s = 1e-4;
+  for (int s = 0; s < kRailSensorCount; ++s) {
+    RailSensorModel& m = models.sensors[static_cast<std::size_t>(s)];
+    m.curve = RailCurve::kPolynomial;
+    m.params = {0.1, 1.0 + 0.5 * s};  // h(x) = 0.1 + (1 + s/2) x: slope 1 + s/2
+    m.sigma0 = 0.02 * (s + 1);
+    m.sigma1 = 0.0;
+    m.outlier_rate = s == 5 ? 1.0 : 0.0;  // sensor 5 reads only outliers: no information
+  }
+  std::vector<double> t, x;
+  for (int k = 0; k < 100; ++k) {
+    t.push_back(0.1 * k);
+    x.push_back(1.0 + 0.01 * k);
+  }
+  const double sigma0 = 0.2;
+  const std::vector<StepBound> b = RailSimulatorBound(t, x, models, sigma0);
+  ASSERT_EQ(b.size(), t.size());
+  // The Kalman filter of the same linear model, readings processed one at a time.
+  Eigen::Matrix2d P = Eigen::Vector2d(sigma0 * sigma0, 0.05 * 0.05).asDiagonal();
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (k > 0) {
+      const double a = std::exp(-0.1 / 2.0);
+      Eigen::Matrix2d F;
+      F << 1.0, 0.1, 0.0, a;
+      P = F * P * F.transpose() + Eigen::Matrix2d(Eigen::Vector2d(1e-5, 0.0025 * (1 - a * a)).asDiagonal());
+    }
+    for (int s = 0; s < 5; ++s) {
+      const Eigen::RowVector2d H(1.0 + 0.5 * s, 0.0);
+      const double R = std::pow(0.02 * (s + 1), 2);
+      const Eigen::Vector2d K = P * H.transpose() / ((H * P * H.transpose())(0, 0) + R);
+      P = (Eigen::Matrix2d::Identity() - K * H) * P;
+    }
+    EXPECT_NEAR(b[k].position_sigma_m, std::sqrt(P(0, 0)), 1e-12) << "step " << k;
+    EXPECT_TRUE(std::isnan(b[k].heading_sigma_rad));
+  }
+}
+
+DataCache& Cache() {
+  static DataCache cache;
+  return cache;
+}
+
+TrialOutcome RunRail(const char* type, const nlohmann::json& sensors, std::vector<double>* bound) {
+  static const DataRoot root = *DataRoot::Find("");
+  const nlohmann::json scenario = {
+      {"robot", "rail"},
+      {"source", {{"type", type}, {std::string(type) == "recorded" ? "run" : "profile", "enmt482/rail/training1.csv"}}}};
+  auto runner = BuildRailPoint(scenario, {{"type", "ekf"}, {"sensors", sensors}}, BuildContext{root, Cache()});
+  EXPECT_TRUE(runner.ok()) << (runner.ok() ? "" : Describe(runner.error()));
+  if (!runner.ok()) return ErrorOutcome("not built");
+  struct Sink : StepSink {
+    std::vector<double>* out;
+    void OnStep(const StepRecord& r) override { out->push_back(r.bound_position_sigma_m); }
+  } sink;
+  sink.out = bound;
+  TrialOutcome o = (*runner)->Run(TrialContext{5, 0}, &sink);
+  EXPECT_FALSE(o.error) << o.error_message;
+  return o;
+}
+
+TEST(RailCrlb, SimulatedTrialsCarryTheBoundWhateverTheEstimatorReads) {
+  std::vector<double> three, one;
+  const TrialOutcome a = RunRail("simulated", {"sonar1", "ir3", "ir4"}, &three);
+  const TrialOutcome b = RunRail("simulated", {"sonar1"}, &one);
+  ASSERT_GT(three.size(), 1000u);
+  EXPECT_EQ(three, one);
+  for (double s : three) ASSERT_TRUE(std::isfinite(s) && s > 0.0);
+  EXPECT_EQ(a.Get(Metric::kCrlbPositionRmse), b.Get(Metric::kCrlbPositionRmse));
+  // One sensor leaves more of the world's information unused than three.
+  EXPECT_GT(b.Get(Metric::kEfficiency), a.Get(Metric::kEfficiency));
+  EXPECT_GT(a.Get(Metric::kEfficiency), 0.9);  // a bound: no estimator beats it beyond noise
+}
+
+TEST(RailCrlb, RecordedRunsHaveNoBound) {
+  std::vector<double> bound;
+  const TrialOutcome o = RunRail("recorded", {"sonar1", "ir3", "ir4"}, &bound);
+  EXPECT_TRUE(std::isfinite(o.Get(Metric::kPositionRmse)));
+  EXPECT_TRUE(std::isnan(o.Get(Metric::kCrlbPositionRmse)));
+  EXPECT_TRUE(std::isnan(o.Get(Metric::kEfficiency)));
+  for (double s : bound) ASSERT_TRUE(std::isnan(s));
+}
+
+}  // namespace
+}  // namespace mcb
