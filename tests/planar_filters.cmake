@@ -14,3 +14,7 @@ mcb_add_test(mcb_planar_filter_recorded_tests
   engine/robots/planar/planar_filter_recorded_test.cpp
   LABELS statistical
 )
+mcb_add_test(mcb_planar_crlb_efficiency_tests
+  engine/robots/planar/planar_crlb_efficiency_test.cpp
+  LABELS statistical
+)

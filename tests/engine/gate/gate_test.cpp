@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "engine/gate/gate_results.h"
 
 namespace mcb::gate {
@@ -159,6 +161,32 @@ TEST(Gate, MissingPointsFailAndNewPointsAreReported) {
   const GateReport added = MustCompare(one_point, two_points);
   EXPECT_EQ(Row(added, "(point)", "filter.sigma_scale=2")->verdict, Verdict::kNew);
   EXPECT_FALSE(added.failed);
+}
+
+// A baseline written before a metric existed (here: the bound's crlb_position_rmse and
+// efficiency, taken out of a real result file) gates the new metric as "new": reported, never a
+// failure, also with --strict; once both results have it, it is gated like any other.
+TEST(Gate, AMetricTheBaselineLacksIsNewAndNeverFails) {
+  const std::string text = testing::ResultText(RailSpec(7));
+  nlohmann::json old = nlohmann::json::parse(text);
+  for (auto& p : old["points"])
+    for (const char* m : {"crlb_position_rmse", "efficiency"}) {
+      ASSERT_TRUE(p["metrics"].contains(m)) << m;
+      p["metrics"].erase(m);
+      p["per_trial"].erase(m);
+    }
+  auto baseline = ResultFromJson(old.dump(), "old.json");
+  ASSERT_TRUE(baseline.ok()) << Describe(baseline.error());
+  const JobResult current = RunResult(RailSpec(7));
+  const GateReport report = MustCompare(*baseline, current, CompareOptions{DefaultGateOptions(), /*strict=*/true});
+  EXPECT_FALSE(report.failed);
+  ASSERT_NE(Row(report, "efficiency"), nullptr);
+  EXPECT_EQ(Row(report, "efficiency")->verdict, Verdict::kNew);
+  EXPECT_EQ(Row(report, "position_rmse")->method, Method::kIdentical);
+  const GateReport both = MustCompare(current, current, CompareOptions{DefaultGateOptions(), true});
+  EXPECT_EQ(Row(both, "efficiency")->method, Method::kIdentical);
+  EXPECT_EQ(Row(both, "efficiency")->verdict, Verdict::kPass);
+  EXPECT_EQ(Row(both, "crlb_position_rmse")->verdict, Verdict::kInfo);
 }
 
 TEST(Gate, ResultsOfDifferentScenariosAreBadInput) {
