@@ -4,37 +4,70 @@
 #include "mcb/robots/rail/rail_crlb.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
-#include "mcb/robots/rail/calib/delay.h"
 
 namespace mcb {
 
 std::vector<StepBound> RailSimulatorBound(const std::vector<double>& time_s,
                                           const std::vector<double>& truth_m, const RailModels& models,
                                           double initial_sigma_m) {
+  // Pcrlb<2>'s Predict and AddInformation written out for the 2x2 case (p00, p01, p11), with the
+  // delayed positions found by a forward scan (the times increase): the bound runs in every
+  // simulated rail trial, and the generic form cost a third of an EKF trial. Same arithmetic
+  // (rail_crlb_test.cpp checks it against the Kalman filter).
   const RailMotionModel& m = models.motion;
   const std::size_t n = std::min(time_s.size(), truth_m.size());
   std::vector<StepBound> out(n);
-  Pcrlb<2> bound(Eigen::Vector2d(initial_sigma_m * initial_sigma_m, m.gm_sigma_mps * m.gm_sigma_mps).asDiagonal());
+  if (n == 0) return out;
+  const double tau = std::max(m.gm_tau_s, 1e-6), gm_var = m.gm_sigma_mps * m.gm_sigma_mps;
+  double p00 = initial_sigma_m * initial_sigma_m, p01 = 0.0, p11 = gm_var;
+  std::array<std::size_t, kRailSensorCount> next{};  // per sensor: first index with time > t - delay
+  double last_dt = -1.0, a = 1.0;
   for (std::size_t k = 0; k < n; ++k) {
     if (k > 0) {
+      // x <- x + dt e + w, e <- a e + v: P <- F P F' + Q, F = [1 dt; 0 a].
       const double dt = time_s[k] - time_s[k - 1];
-      const double a = std::exp(-dt / std::max(m.gm_tau_s, 1e-6));
-      Eigen::Matrix2d F;
-      F << 1.0, dt, 0.0, a;
-      const Eigen::Matrix2d Q =
-          Eigen::Vector2d(m.q_white_m2_per_s * dt, m.gm_sigma_mps * m.gm_sigma_mps * (1.0 - a * a)).asDiagonal();
-      bound.Predict(F, Q);
+      if (dt != last_dt) {
+        a = std::exp(-dt / tau);
+        last_dt = dt;
+      }
+      const double q0 = m.q_white_m2_per_s * dt, q1 = gm_var * (1.0 - a * a);
+      const double n00 = p00 + 2.0 * dt * p01 + dt * dt * p11 + q0;
+      const double n01 = a * (p01 + dt * p11);
+      p11 = a * a * p11 + q1;
+      p00 = n00;
+      p01 = n01;
     }
-    for (const RailSensorModel& s : models.sensors) {
-      const double xd = s.delay_s > 0 ? InterpolateAt(time_s, truth_m, time_s[k] - s.delay_s) : truth_m[k];
+    for (std::size_t i = 0; i < models.sensors.size(); ++i) {
+      const RailSensorModel& s = models.sensors[i];
+      double xd = truth_m[k];
+      if (s.delay_s > 0) {  // InterpolateAt (calib/delay.h) with a forward scan
+        const double t = time_s[k] - s.delay_s;
+        std::size_t& j = next[i];
+        while (j < n && time_s[j] <= t) ++j;
+        if (t <= time_s.front()) {
+          xd = truth_m.front();
+        } else if (t >= time_s[n - 1]) {
+          xd = truth_m[n - 1];
+        } else {
+          const double u = (t - time_s[j - 1]) / (time_s[j] - time_s[j - 1]);
+          xd = truth_m[j - 1] + u * (truth_m[j] - truth_m[j - 1]);
+        }
+      }
       const double slope = s.JacobianX(xd), sigma = s.Sigma(xd);
-      if (!std::isfinite(slope) || !(sigma > 0.0)) continue;
-      const Eigen::Matrix<double, 1, 2> H(slope, -s.delay_s * slope);
-      bound.AddInformation<1>(H, Eigen::Matrix<double, 1, 1>((1.0 - s.outlier_rate) / (sigma * sigma)));
+      const double w = (1.0 - s.outlier_rate) / (sigma * sigma);
+      if (!std::isfinite(slope) || !(w > 0.0)) continue;
+      // H = slope [1, -delay]; P <- P - P H' H P / (H P H' + 1/w).
+      const double b0 = slope * (p00 - s.delay_s * p01), b1 = slope * (p01 - s.delay_s * p11);
+      const double hb = slope * (b0 - s.delay_s * b1);
+      const double inv = 1.0 / (hb + 1.0 / w);
+      p00 -= b0 * b0 * inv;
+      p01 -= b0 * b1 * inv;
+      p11 -= b1 * b1 * inv;
     }
-    out[k].position_sigma_m = std::sqrt(std::max(0.0, bound.bound()(0, 0)));
+    out[k].position_sigma_m = std::sqrt(std::max(0.0, p00));
   }
   return out;
 }
