@@ -53,7 +53,7 @@ TEST_F(GateCli, AWorseFilterExitsOneWithTheRegressionInTheTable) {
   EXPECT_NE(r.out.find("❌ regressed"), std::string::npos);
   // A generous command-line tolerance lets it through.
   std::string loose_args;
-  for (const char* m : {"position_rmse", "position_mae", "position_p95", "position_max", "converged_step"})
+  for (const char* m : {"position_rmse", "position_mae", "position_p95", "position_max", "converged_step", "efficiency"})
     loose_args += std::string(" --tolerance ") + m + "=1e6%";
   for (const char* m : {"nees_mean", "nees_in95", "nis_mean", "lost"}) loose_args += std::string(" --tolerance=") + m + "=1e6";
   const CliResult loose = Run("--baseline " + P("base.json") + " --current " + P("worse.json") + loose_args);
