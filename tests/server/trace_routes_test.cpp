@@ -120,6 +120,39 @@ TEST(TraceRoutes, PlanarTracePlotsDrawThePathOverTheMapImage) {
   EXPECT_EQ(client.Get("/v1/maps/lab-map.pgm")->status, 404);
 }
 
+// A plugin's trace runs in a child process (`mcbench trace`) and carries the odometry too: the
+// good test plugin's odom-echo returns the odometry pose it is given as its estimate, so its
+// trace's estimate is the odom_* columns, to the digit.
+TEST(TraceRoutes, APluginsTraceFromTheChildProcessCarriesTheOdometry) {
+  ServeOptions o;
+  o.plugin_dirs = {std::string(MCB_TEST_PLUGIN_DIR) + "/good"};
+  InProcessServer server(o);
+  auto client = server.Client();
+  const std::string id = Finished(client, R"({"version": 1, "scenario": "lab-sim", "trials": 1, "seed": 2,
+      "filter": {"type": "odom-echo"}})");
+  auto res = client.Get("/v1/jobs/" + id + "/trace?point=0&trial=0");
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 200) << res->body;
+  const json doc = json::parse(res->body);
+  const auto& cols = doc["columns"];
+  const auto at = [&](const std::string& n) {
+    return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), n) - cols.begin());
+  };
+  ASSERT_LT(at("odom_heading_rad"), cols.size());
+  ASSERT_GT(doc["rows"].size(), 100U);
+  for (const json& row : doc["rows"]) {
+    ASSERT_FALSE(row[at("odom_x_m")].is_null());
+    EXPECT_EQ(row[at("est_x_m")], row[at("odom_x_m")]);
+    EXPECT_EQ(row[at("est_y_m")], row[at("odom_y_m")]);
+    EXPECT_EQ(row[at("est_heading_rad")], row[at("odom_heading_rad")]);
+  }
+  auto plots = client.Get("/v1/jobs/" + id + "/trace/plots?point=0&trial=0");
+  ASSERT_TRUE(plots);
+  ASSERT_EQ(plots->status, 200) << plots->body;
+  const json path = json::parse(plots->body)["plots"][2]["spec"];
+  EXPECT_EQ(path["usermeta"]["mcbench"]["series"]["odometry"].get<std::size_t>(), doc["rows"].size());
+}
+
 TEST(TraceRoutes, APluginThatCrashesInATraceFailsTheRequestNotTheService) {
   ServeOptions o;
   o.plugin_dirs = {std::string(MCB_TEST_PLUGIN_DIR) + "/segv_at_step"};

@@ -19,7 +19,9 @@ class CsvTraceSink : public StepSink {
     *out_ << ',' << Fmt(r.position_error_m) << ',' << Fmt(r.heading_error_rad) << ','
           << Fmt(r.nees) << ',' << r.nees_dof << ',' << Fmt(r.nis) << ',' << r.nis_dof << ','
           << r.measurements_used << ',' << r.measurements_rejected << ',' << (r.resampled ? 1 : 0)
-          << ',' << (r.recovered ? 1 : 0) << ',' << Fmt(r.ess) << ',' << r.particles << '\n';
+          << ',' << (r.recovered ? 1 : 0) << ',' << Fmt(r.ess) << ',' << r.particles;
+    for (int c = 0; c < components_; ++c) *out_ << ',' << Fmt(r.odometry[c]);  // odom_<c>
+    *out_ << '\n';
   }
 
  private:
@@ -53,7 +55,9 @@ Expected<std::string> TraceTrial(const JobPlan& plan, std::size_t point, std::ui
   for (const char* prefix : {"truth_", "est_", "sigma_"})
     for (const auto& c : comps) out << ',' << prefix << c;
   out << ",position_error_m,heading_error_rad,nees,nees_dof,nis,nis_dof,used,rejected,resampled,"
-         "recovered,ess,particles\n";
+         "recovered,ess,particles";
+  for (const auto& c : comps) out << ",odom_" << c;
+  out << '\n';
   CsvTraceSink sink(&out, static_cast<int>(comps.size()));
   const TrialOutcome o = p.runner->Run(TrialContext{plan.seed, trial}, &sink);
   if (o.error) return InputError{"trial " + std::to_string(trial), o.error_message, "trial_error"};

@@ -3,7 +3,10 @@
 // exactly what that trial did in the job (same streams, same point). Columns: step, time_s,
 // has_truth, truth_<c>, est_<c>, sigma_<c> for the robot's state components (rail: x_m, v_mps;
 // planar: x_m, y_m, heading_rad), position_error_m, heading_error_rad, nees, nees_dof, nis,
-// nis_dof, used, rejected, resampled, recovered, ess, particles.
+// nis_dof, used, rejected, resampled, recovered, ess, particles, then odom_<c>: the odometry
+// alone, dead-reckoned from the first reference pose (planar: the odometry pose in the map frame;
+// rail, which has no odometry sensor: the motion model's speed of the commands integrated;
+// stats/step_record.h).
 #include <cstdint>
 #include <string>
 

@@ -30,6 +30,11 @@ struct StepRecord {
   bool recovered = false;                // recovery (spread / injection) acted this step
   double ess = kNaN;                     // effective sample size before resampling (PF)
   std::int64_t particles = 0;            // particles this step (PF), 0 for an EKF
+
+  // Odometry alone, for traces: dead reckoning started at the run's first reference pose.
+  // Planar: the odometry pose in the map frame [x_m, y_m, heading_rad]. Rail (no odometry
+  // sensor): the motion model's speed of the commands integrated, [x_m, v_mps, -].
+  std::array<double, 3> odometry{kNaN, kNaN, kNaN};
 };
 
 }  // namespace mcb

@@ -133,6 +133,7 @@ class PlanarTrialRunner final : public TrialRunner {
       r.step = k;
       FillRecord(step, truth, {b.mean[0], b.mean[1], b.mean[2]}, b.covariance, &r);
       CopyDiagnostics(b, &r);
+      r.odometry = {step.odom.x_m, step.odom.y_m, step.odom.heading_rad};
       metrics.Add(r);
       if (trace != nullptr) trace->OnStep(r);
     }

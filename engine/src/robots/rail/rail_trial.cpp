@@ -95,7 +95,11 @@ TrialOutcome RailTrialRunner::Run(const TrialContext& context, StepSink* trace) 
 
   TrialMetricsBuilder metrics(setup_.lost_rule);
   StepRecord r;
+  // Odometry alone (the trace's odom_* columns): the modelled speed of the commands integrated
+  // from the first reference position (the prior's mean without one).
+  double odom_x = truth ? (setup_.simulated ? sim_truth[0] : run.range_m[0]) : cfg.init_x_m;
   for (std::size_t k = 0; k < n; ++k) {
+    if (k > 0) odom_x += (run.time_s[k] - run.time_s[k - 1]) * model_speed_[k - 1];
     RailStepInput in;
     in.index = k;
     in.time_s = run.time_s[k];
@@ -132,6 +136,7 @@ TrialOutcome RailTrialRunner::Run(const TrialContext& context, StepSink* trace) 
     CopyDiagnostics(b, &r);
     r.estimate = {x, b.mean[1], kNaN};
     r.sigma = {std::sqrt(var_x), std::sqrt(b.covariance(1, 1)), kNaN};
+    r.odometry = {odom_x, model_speed_[k], kNaN};
     if (truth) {
       const double xt = setup_.simulated ? sim_truth[k] : run.range_m[k];
       const double vt = setup_.simulated ? sim_velocity[k] : truth_velocity_[k];
