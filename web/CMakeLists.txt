@@ -27,6 +27,7 @@ set(mcb_web_pages
   metric_info.js
   dom.js
   plots.js
+  plot_filter.js
   view_jobs.js
   view_submit.js
   view_job.js

@@ -81,9 +81,21 @@ const kKindTitles = {
 
 // Figures for entries that carry their spec inline ({..., spec}) or by href (fetched with
 // `load(href)`), grouped by kind in the order the kinds first appear; resolves when all are
-// drawn (container.dataset.rendered = 'true').
-export async function renderPlots(container, entries, load) {
-  const figs = entries.map((e) => plotFigure(e));
+// drawn (container.dataset.rendered = 'true'). With a `cache` (a Map kept by the caller), a
+// figure drawn once is reused when its entry is shown again (the Job page's plot filter), and
+// only the latest call on a container marks it rendered.
+export async function renderPlots(container, entries, load, cache = new Map()) {
+  const generation = (container.mcbGeneration || 0) + 1;
+  container.mcbGeneration = generation;
+  container.dataset.rendered = 'false';
+  const figs = entries.map((e) => {
+    let fig = cache.get(e.name);
+    if (!fig) {
+      fig = plotFigure(e);
+      cache.set(e.name, fig);
+    }
+    return fig;
+  });
   const groups = new Map();
   entries.forEach((e, i) => {
     if (!groups.has(e.kind)) groups.set(e.kind, []);
@@ -96,14 +108,20 @@ export async function renderPlots(container, entries, load) {
       headings ? h('h3', {}, kKindTitles[kind] || kind) : null,
       h('div', {class: 'plots'}, list))));
   container.dataset.plotCount = String(entries.length);
-  await Promise.all(entries.map(async (e, i) => {
-    try {
-      const spec = e.spec || await load(e.href);
-      await figs[i].render(spec);
-    } catch (err) {
-      figs[i].querySelector('.plot-status').textContent = `This plot could not be loaded: ${err.message}`;
-      figs[i].dataset.renderedMarks = 'error';
-    }
+  await Promise.all(entries.map((e, i) => {
+    const fig = figs[i];
+    fig.drawn ||= (async () => {
+      try {
+        const spec = e.spec || await load(e.href);
+        await fig.render(spec);
+      } catch (err) {
+        fig.querySelector('.plot-status').textContent = `This plot could not be loaded: ${err.message}`;
+        fig.dataset.renderedMarks = 'error';
+      }
+    })();
+    return fig.drawn;
   }));
-  container.dataset.rendered = 'true';
+  if (container.mcbGeneration === generation) container.dataset.rendered = 'true';
 }
+
+export {kKindTitles};

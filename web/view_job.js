@@ -1,14 +1,16 @@
 // Job: status and live progress while it runs; once finished, the summary table (every metric
-// of every point with its 95% interval and unit), all plots of GET /v1/jobs/{id}/plots, timing
-// per point, links to each point's trials, and a comparison with another job.
+// of every point with its 95% interval and unit), the plots of GET /v1/jobs/{id}/plots that
+// the plot filter (plot_filter.js, in the address) shows, timing per point, links to each
+// point's trials, and a comparison with another job.
 import {api, enc} from './api.js';
 import {h, fill, link, num, when, duration, paramsText, statusBadge, progressBar, table,
         errorBox} from './dom.js';
 import {go, poll} from './nav.js';
 import {renderPlots} from './plots.js';
 import {metricInfo} from './metric_info.js';
+import {filterFromQuery, filterQuery, filterControls, shown} from './plot_filter.js';
 
-export async function jobView(main, [id]) {
+export async function jobView(main, [id], query) {
   const head = h('section', {class: 'job-head', 'aria-live': 'polite'});
   const body = h('div', {id: 'job-body'});
   fill(main, head, body);
@@ -20,7 +22,7 @@ export async function jobView(main, [id]) {
     const finished = !['queued', 'running'].includes(job.status);
     if (finished && !shown) {
       shown = true;
-      await renderFinished(body, job);
+      await renderFinished(body, job, query);
     }
     return !finished;
   };
@@ -48,7 +50,7 @@ function renderHead(head, job, reload) {
     job.error ? errorBox(job.error) : null);
 }
 
-async function renderFinished(body, job) {
+async function renderFinished(body, job, query) {
   let result;
   try {
     result = await api(`/v1/jobs/${enc(job.id)}/result`);
@@ -58,14 +60,37 @@ async function renderFinished(body, job) {
   }
   const units = await metricInfo();
   const plots = h('div', {class: 'plot-groups', id: 'job-plots'});
+  const filterSlot = h('div');
   fill(body,
-    h('section', {'aria-labelledby': 'plots-title'}, h('h2', {id: 'plots-title'}, 'Plots'), plots),
+    h('section', {'aria-labelledby': 'plots-title'}, h('h2', {id: 'plots-title'}, 'Plots'), filterSlot, plots),
     summarySection(job, result, units),
     timingSection(result),
     compareSection(job));
   const list = await api(`/v1/jobs/${enc(job.id)}/plots`);
-  if (list.plots.length === 0) fill(plots, h('p', {class: 'empty'}, 'This job has no plots.'));
-  await renderPlots(plots, list.plots, (href) => api(href));
+  if (list.plots.length === 0) {
+    fill(plots, h('p', {class: 'empty'}, 'This job has no plots.'));
+    plots.dataset.rendered = 'true';
+    return;
+  }
+  const load = (href) => api(href);
+  const cache = new Map();
+  const filter = filterFromQuery(query, list.plots);
+  const draw = () => {
+    const entries = shown(list.plots, filter);
+    if (entries.length > 0) return renderPlots(plots, entries, load, cache);
+    fill(plots, h('p', {class: 'empty'}, 'No plot matches the filter: choose a metric or a plot kind above.'));
+    plots.mcbGeneration = (plots.mcbGeneration || 0) + 1;
+    plots.dataset.plotCount = '0';
+    plots.dataset.rendered = 'true';
+    return undefined;
+  };
+  // A change is a new address (back returns to the previous filter), without reloading the page.
+  fill(filterSlot, filterControls(filter, list.plots, () => {
+    const q = filterQuery(filter);
+    history.pushState(null, '', `/jobs/${enc(job.id)}${q ? `?${q}` : ''}`);
+    draw();
+  }));
+  await draw();
 }
 
 function trialLinks(job, point) {

@@ -8,6 +8,9 @@ import {screenshotDir} from './support.mjs';
 // errors (e.g. the 401 of the token flow).
 export function watch(page, {allowStatus = () => false} = {}) {
   const problems = [];
+  // A loaded machine (ctest -j2 beside other builds) can take long to load a page: waits are on
+  // conditions, and a navigation may take as long as a plot does.
+  page.setDefaultNavigationTimeout(120000);
   let navigating = false;
   page.on('console', (m) => {
     if (m.type() !== 'error') return;
@@ -44,17 +47,21 @@ export function watch(page, {allowStatus = () => false} = {}) {
 // Every plot figure on the page: its name, the marks the server announced, and the marks the
 // test counts itself in the figure's vega view (items of the scenegraph marks "primary_marks")
 // and the SVG it drew.
-export async function plotsOnPage(page, containerSelector) {
-  return page.$$eval(`${containerSelector} figure[data-plot]`, (figs) => figs.map((f) => {
-    let marks = -1;
-    if (f.mcbView) {
-      marks = 0;
+// `layers`: further layer names whose items to count too (in `series`, by name).
+export async function plotsOnPage(page, containerSelector, layers = []) {
+  return page.$$eval(`${containerSelector} figure[data-plot]`, (figs, layers) => figs.map((f) => {
+    const count = (name) => {
+      if (!f.mcbView) return -1;
+      let n = 0;
       (function walk(node) {
         if (!node) return;
-        if (node.marktype && node.name === 'primary_marks') marks += (node.items || []).length;
+        if (node.marktype && node.name === name) n += (node.items || []).length;
         for (const item of node.items || []) walk(item);
       })(f.mcbView.scenegraph().root);
-    }
+      return n;
+    };
+    const marks = count('primary_marks');
+    const series = Object.fromEntries(layers.map((l) => [l, count(`${l}_marks`)]));
     const svg = f.querySelector('.plot-body svg');
     // Vega's SVG renderer draws the layer as <g class="... primary_marks"> with one element
     // per item (one path per series for a line or an area).
@@ -63,14 +70,19 @@ export async function plotsOnPage(page, containerSelector) {
     const line = groups.some((g) => g.classList.contains('mark-line') || g.classList.contains('mark-area'));
     return {name: f.dataset.plot, kind: f.dataset.kind, expected: Number(f.dataset.expectedMarks), marks, drawn, line,
             svgPaths: svg ? svg.querySelectorAll('path, rect, line, image').length : 0,
-            width: svg ? svg.getBoundingClientRect().width : 0, status: f.querySelector('.plot-status')?.textContent || ''};
-  }));
+            width: svg ? svg.getBoundingClientRect().width : 0, status: f.querySelector('.plot-status')?.textContent || '',
+            series};
+  }), layers);
 }
 
-// Asserts the page shows exactly the server's plots, each drawn with its announced marks.
+// Asserts the page shows exactly the server's plots, each drawn with its announced marks; a
+// plot whose spec the server gave inline with usermeta.mcbench.series (the path: reference,
+// odometry, beacons) also drew that many items in each of those layers.
 export async function assertPlots(page, containerSelector, serverPlots) {
   await page.waitForSelector(`${containerSelector}[data-rendered="true"]`, {timeout: 120000});
-  const shown = await plotsOnPage(page, containerSelector);
+  const announcedSeries = new Map(serverPlots.map((p) => [p.name, p.spec?.usermeta?.mcbench?.series || {}]));
+  const layers = [...new Set([...announcedSeries.values()].flatMap((s) => Object.keys(s)))];
+  const shown = await plotsOnPage(page, containerSelector, layers);
   assert.deepEqual(shown.map((p) => p.name).sort(), serverPlots.map((p) => p.name).sort(), 'the page shows every plot');
   assert.ok(shown.length > 0, 'at least one plot');
   const announced = new Map(serverPlots.map((p) => [p.name, p.marks]));
@@ -82,6 +94,8 @@ export async function assertPlots(page, containerSelector, serverPlots) {
     if (p.line) assert.ok(p.drawn > 0, `plot ${p.name}: its line is in the SVG`);
     else assert.equal(p.drawn, p.expected, `plot ${p.name}: ${p.drawn} marks in the SVG, expected ${p.expected}`);
     assert.ok(p.svgPaths > 0 && p.width > 100, `plot ${p.name} drew an SVG (${p.svgPaths} elements, ${p.width}px)`);
+    for (const [layer, n] of Object.entries(announcedSeries.get(p.name)))
+      assert.equal(p.series[layer], n, `plot ${p.name}: layer ${layer} drew ${p.series[layer]} items, the server announced ${n}`);
   }
   return shown;
 }

@@ -45,7 +45,7 @@ void AddBandPlots(const Json& result, const SweepShape& s, std::vector<Plot>* ou
       if (series)
         for (Json* layer : {&band, &line, &points}) (*layer)["encoding"]["color"] = color;
       spec["layer"] = {band, line, points};
-      out->push_back(MakePlot(name, "band", title, rows.size(), spec));
+      out->push_back(MakePlot(name, "band", title, rows.size(), spec, metric));
     }
   }
 }

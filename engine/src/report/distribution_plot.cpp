@@ -47,7 +47,7 @@ void AddDistributionPlots(const Json& result, const SweepShape& s, std::vector<P
                {"scale", {{"zero", false}}}}},
         {"tooltip", Json::array({{{"field", "label"}, {"title", "point"}}, {{"field", "trial"}},
                                  {{"field", "value"}, {"format", ".4g"}}})}};
-    out->push_back(MakePlot(name, "distribution", title, rows.size(), spec));
+    out->push_back(MakePlot(name, "distribution", title, rows.size(), spec, metric));
   }
 }
 

@@ -40,7 +40,7 @@ void AddErrorbarPlots(const Json& result, const SweepShape& s, std::vector<Plot>
         }
       }
       spec["layer"] = {rule, points};
-      out->push_back(MakePlot(name, "errorbar", title, rows.size(), spec));
+      out->push_back(MakePlot(name, "errorbar", title, rows.size(), spec, metric));
     }
   }
 }

@@ -51,7 +51,7 @@ void AddForestPlots(const Json& result, const SweepShape& s, std::vector<Plot>* 
                                             {{"field", "hi"}, {"type", "quantitative"}, {"format", ".4g"}},
                                             {{"field", "n"}, {"type", "quantitative"}, {"title", "paired trials"}}})}}}};
     spec["layer"] = {zero, ci, dots};
-    out->push_back(MakePlot(name, "forest", title, rows.size(), spec));
+    out->push_back(MakePlot(name, "forest", title, rows.size(), spec, metric));
   }
 }
 

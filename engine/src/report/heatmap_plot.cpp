@@ -38,7 +38,7 @@ void AddHeatmapPlots(const Json& result, const SweepShape& s, std::vector<Plot>*
                                {"text", {{"field", "mean"}, {"type", "quantitative"}, {"format", ".3g"}}},
                                {"color", {{"value", "#fff"}}}}}};
     spec["layer"] = {cells, text};
-    out->push_back(MakePlot(name, "heatmap", title, rows.size(), spec));
+    out->push_back(MakePlot(name, "heatmap", title, rows.size(), spec, metric));
   }
 }
 

@@ -48,7 +48,7 @@ void AddMorrisPlots(const Json& result, const SweepShape& s, std::vector<Plot>* 
     Json labels = {{"mark", {{"type", "text"}, {"dx", 8}, {"align", "left"}}},
                    {"encoding", {{"x", x}, {"y", y}, {"text", {{"field", "parameter"}}}}}};
     spec["layer"] = {ci, dots, labels};
-    out->push_back(MakePlot(name, "morris", title, rows.size(), spec));
+    out->push_back(MakePlot(name, "morris", title, rows.size(), spec, metric));
   }
 }
 

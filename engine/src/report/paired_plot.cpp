@@ -53,7 +53,7 @@ std::vector<Plot> ComparePlots(const gate::GateReport& report) {
                                           {{"field", "change_pct"}, {"format", ".3g"}, {"title", "change (%)"}},
                                           {{"field", "verdict"}}})}}}};
   spec["layer"] = {zero, ci, dots};
-  return {MakePlot("paired", "paired", title, rows.size(), spec)};
+  return {MakePlot("paired", "paired", title, rows.size(), spec, "")};
 }
 
 }  // namespace mcb::report

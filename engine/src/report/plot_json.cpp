@@ -21,8 +21,11 @@ Json SpecSkeleton(const std::string& name, const std::string& kind, const std::s
 }
 
 Plot MakePlot(const std::string& name, const std::string& kind, const std::string& title,
-              std::size_t marks, const Json& spec) {
-  return Plot{name, title, kind, marks, spec.dump()};
+              std::size_t marks, const Json& spec, const std::string& metric) {
+  if (metric.empty()) return Plot{name, title, kind, marks, spec.dump(), metric};
+  Json tagged = spec;
+  tagged["usermeta"]["mcbench"]["metric"] = metric;
+  return Plot{name, title, kind, marks, tagged.dump(), metric};
 }
 
 std::string MetricUnit(const std::string& metric) {
@@ -94,17 +97,23 @@ Json Finite(const Json& v) {
 
 std::string PlotIndexJson(const std::vector<Plot>& plots, const std::string& href_prefix) {
   Json list = Json::array();
-  for (const Plot& p : plots)
-    list.push_back({{"name", p.name}, {"title", p.title}, {"kind", p.kind}, {"marks", p.marks},
-                    {"href", href_prefix + p.name}});
+  for (const Plot& p : plots) {
+    Json entry = {{"name", p.name}, {"title", p.title}, {"kind", p.kind}, {"marks", p.marks}};
+    if (!p.metric.empty()) entry["metric"] = p.metric;
+    entry["href"] = href_prefix + p.name;
+    list.push_back(std::move(entry));
+  }
   return Json{{"plots", list}}.dump();
 }
 
 std::string PlotsWithSpecsJson(const std::vector<Plot>& plots) {
   Json list = Json::array();
-  for (const Plot& p : plots)
-    list.push_back({{"name", p.name}, {"title", p.title}, {"kind", p.kind}, {"marks", p.marks},
-                    {"spec", Json::parse(p.spec_json)}});
+  for (const Plot& p : plots) {
+    Json entry = {{"name", p.name}, {"title", p.title}, {"kind", p.kind}, {"marks", p.marks}};
+    if (!p.metric.empty()) entry["metric"] = p.metric;
+    entry["spec"] = Json::parse(p.spec_json);
+    list.push_back(std::move(entry));
+  }
   return Json{{"plots", list}}.dump();
 }
 

@@ -17,8 +17,9 @@ inline constexpr const char* kVegaLiteSchema = "https://vega.github.io/schema/ve
 // kind, marks}}, "config"}; the caller adds data, encoding and layers.
 Json SpecSkeleton(const std::string& name, const std::string& kind, const std::string& title,
                   const std::string& subtitle, std::size_t marks);
+// `metric`: the result metric the plot shows ("" when none); also put in usermeta.mcbench.
 Plot MakePlot(const std::string& name, const std::string& kind, const std::string& title,
-              std::size_t marks, const Json& spec);
+              std::size_t marks, const Json& spec, const std::string& metric);
 
 // "position_rmse (m)"; a name the metric table does not know is returned as it is.
 std::string MetricAxisTitle(const std::string& metric);

@@ -26,7 +26,7 @@ void AddOne(const Json& result, const std::string& field, const std::string& tit
       {"y", {{"field", "value"}, {"type", "quantitative"}, {"title", axis}}},
       {"tooltip", Json::array({{{"field", "label"}, {"title", "point"}},
                                {{"field", "value"}, {"format", ".4g"}}})}};
-  out->push_back(MakePlot(name, "timing", title, rows.size(), spec));
+  out->push_back(MakePlot(name, "timing", title, rows.size(), spec, ""));
 }
 
 }  // namespace

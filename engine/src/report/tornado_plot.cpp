@@ -51,7 +51,7 @@ void AddTornadoPlots(const Json& result, const SweepShape& s, std::vector<Plot>*
                {"encoding", {{"y", y}, {"x", {{"field", "lo"}, {"type", "quantitative"}, {"title", axis}}},
                              {"x2", {{"field", "hi"}}}}}};
     spec["layer"] = {bars, ci};
-    out->push_back(MakePlot(name, "tornado", title, rows.size(), spec));
+    out->push_back(MakePlot(name, "tornado", title, rows.size(), spec, metric));
   }
 }
 

@@ -68,7 +68,7 @@ Plot ErrorPlot(const Columns& c, const TraceContext& ctx) {
                {"encoding", {{"x", TimeAxis()},
                              {"y", {{"field", "e"}, {"type", "quantitative"}, {"title", axis}}}}}};
   spec["layer"] = {band, line};
-  return MakePlot("error", "error", title, rows.size(), spec);
+  return MakePlot("error", "error", title, rows.size(), spec, "");
 }
 
 Plot NeesPlot(const Columns& c, const TraceContext& ctx) {
@@ -97,7 +97,7 @@ Plot NeesPlot(const Columns& c, const TraceContext& ctx) {
                {"encoding", {{"x", TimeAxis()},
                              {"y", {{"field", "nees"}, {"type", "quantitative"}, {"title", axis}}}}}};
   spec["layer"] = {band, line};
-  return MakePlot("nees", "nees", title, rows.size(), spec);
+  return MakePlot("nees", "nees", title, rows.size(), spec, "");
 }
 
 Plot PathPlot(const Columns& c, const TraceContext& ctx) {
@@ -119,6 +119,15 @@ Plot PathPlot(const Columns& c, const TraceContext& ctx) {
       grow(ex, ey);
     }
   }
+  // The odometry alone: drawn but not part of the extent (a drifting or jumping odometry would
+  // shrink the map to a corner); clipped at the plot's edge.
+  Json odometry = Json::array();
+  if (c.Has("odom_x_m") && c.Has("odom_y_m"))
+    for (std::size_t i = 0; i < c.rows; ++i) {
+      const double ox = c["odom_x_m"][i], oy = c["odom_y_m"][i];
+      if (std::isfinite(ox) && std::isfinite(oy))
+        odometry.push_back({{"step", i}, {"x", ox}, {"y", oy}, {"series", "odometry"}});
+    }
   Json beacons = Json::array();
   for (const BeaconMark& b : ctx.beacons) {
     beacons.push_back({{"id", b.id}, {"x", b.x_m}, {"y", b.y_m}, {"series", "beacon"}});
@@ -132,6 +141,8 @@ Plot PathPlot(const Columns& c, const TraceContext& ctx) {
   const Json x_domain = {cx - span / 2, cx + span / 2}, y_domain = {cy - span / 2, cy + span / 2};
   const std::string title = "Path over the lab map";
   Json spec = SpecSkeleton("path", "path", title, ctx.title, estimate.size());
+  spec["usermeta"]["mcbench"]["series"] = {{"reference", reference.size()}, {"odometry", odometry.size()},
+                                           {"beacons", beacons.size()}};
   spec["width"] = 520;
   spec["height"] = 520;
   const Json x = {{"field", "x"}, {"type", "quantitative"}, {"title", "x (m, map frame)"},
@@ -139,8 +150,8 @@ Plot PathPlot(const Columns& c, const TraceContext& ctx) {
   const Json y = {{"field", "y"}, {"type", "quantitative"}, {"title", "y (m, map frame)"},
                   {"scale", {{"domain", y_domain}, {"nice", false}}}};
   const Json color = {{"field", "series"}, {"type", "nominal"}, {"title", ""},
-                      {"scale", {{"domain", {"reference", "estimate", "beacon"}},
-                                 {"range", {"#54a24b", "#e45756", "#4c78a8"}}}}};
+                      {"scale", {{"domain", {"reference", "estimate", "odometry", "beacon"}},
+                                 {"range", {"#54a24b", "#e45756", "#f58518", "#4c78a8"}}}}};
   Json layers = Json::array();
   if (ctx.map) {
     const MapImage& m = *ctx.map;
@@ -150,7 +161,14 @@ Plot PathPlot(const Columns& c, const TraceContext& ctx) {
                       {"encoding", {{"x", x}, {"x2", {{"field", "x2"}}}, {"y", y}, {"y2", {{"field", "y2"}}},
                                     {"url", {{"field", "url"}, {"type", "nominal"}}}}}});
   }
-  layers.push_back({{"data", {{"values", reference}}},
+  const Json by_step = {{"field", "step"}, {"type", "quantitative"}};
+  if (!odometry.empty())
+    layers.push_back({{"name", "odometry"},
+                      {"data", {{"values", odometry}}},
+                      {"mark", {{"type", "line"}, {"strokeWidth", 1.5}, {"strokeDash", {4, 3}}, {"clip", true}}},
+                      {"encoding", {{"x", x}, {"y", y}, {"order", by_step}, {"color", color}}}});
+  layers.push_back({{"name", "reference"},
+                    {"data", {{"values", reference}}},
                     {"mark", {{"type", "line"}, {"strokeWidth", 1.5}, {"clip", true}}},
                     {"encoding", {{"x", x}, {"y", y}, {"order", {{"field", "step"}, {"type", "quantitative"}}},
                                   {"color", color}}}});
@@ -160,12 +178,13 @@ Plot PathPlot(const Columns& c, const TraceContext& ctx) {
                     {"encoding", {{"x", x}, {"y", y}, {"order", {{"field", "step"}, {"type", "quantitative"}}},
                                   {"color", color}}}});
   if (!beacons.empty())
-    layers.push_back({{"data", {{"values", beacons}}},
+    layers.push_back({{"name", "beacons"},
+                      {"data", {{"values", beacons}}},
                       {"mark", {{"type", "point"}, {"shape", "square"}, {"filled", true}, {"size", 60}}},
                       {"encoding", {{"x", x}, {"y", y}, {"color", color},
                                     {"tooltip", Json::array({{{"field", "id"}, {"title", "beacon"}}})}}}});
   spec["layer"] = std::move(layers);
-  return MakePlot("path", "path", title, estimate.size(), spec);
+  return MakePlot("path", "path", title, estimate.size(), spec, "");
 }
 
 }  // namespace

@@ -31,6 +31,7 @@ inline void ExpectWellFormed(const report::Plot& p) {
   EXPECT_EQ(spec["usermeta"]["mcbench"]["name"], p.name);
   EXPECT_EQ(spec["usermeta"]["mcbench"]["kind"], p.kind);
   EXPECT_EQ(spec["usermeta"]["mcbench"]["marks"].get<std::size_t>(), p.marks);
+  EXPECT_EQ(spec["usermeta"]["mcbench"].value("metric", ""), p.metric);
   const nlohmann::json* rows = PrimaryRows(spec);
   ASSERT_NE(rows, nullptr) << "no layer named primary";
   EXPECT_EQ(rows->size(), p.marks);

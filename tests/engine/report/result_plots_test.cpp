@@ -40,6 +40,33 @@ TEST(ResultPlots, EveryPlotIsAVegaLiteSpecWhosePrimaryLayerHoldsItsMarks) {
   }
 }
 
+// The Job page filters plots by metric (web/plot_filter.js): every plot of a metric says which,
+// in the listing and in the spec; timing plots have none.
+TEST(ResultPlots, EveryMetricPlotNamesItsMetricAndTheListingCarriesIt) {
+  const auto plots = PlotsOf(GridResult());
+  const json result = json::parse(GridResult());
+  std::set<std::string> metrics;
+  for (const auto& [name, m] : result["points"][0]["metrics"].items()) metrics.insert(name);
+  std::set<std::string> tagged;
+  for (const auto& p : plots) {
+    SCOPED_TRACE(p.name);
+    if (p.kind == "timing") {
+      EXPECT_EQ(p.metric, "");
+      continue;
+    }
+    EXPECT_EQ(metrics.count(p.metric), 1U);
+    EXPECT_EQ(p.name.rfind(p.kind + "-" + p.metric, 0), 0U);
+    tagged.insert(p.metric);
+  }
+  EXPECT_EQ(tagged, metrics);  // every metric has plots
+  const json index = json::parse(report::PlotIndexJson(plots, "/v1/jobs/x/plots/"));
+  ASSERT_EQ(index["plots"].size(), plots.size());
+  for (std::size_t i = 0; i < plots.size(); ++i) {
+    EXPECT_EQ(index["plots"][i].value("metric", ""), plots[i].metric);
+    EXPECT_EQ(index["plots"][i].contains("metric"), !plots[i].metric.empty());
+  }
+}
+
 TEST(ResultPlots, BandPlotShowsEachPointOfANumericParameterWithItsIntervalAndUnit) {
   const auto plots = PlotsOf(GridResult());
   const report::Plot* band = report::FindPlot(plots, "band-position_rmse-filter.sigma_scale");

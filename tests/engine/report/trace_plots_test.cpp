@@ -99,5 +99,77 @@ TEST(TracePlots, PlanarTraceAddsThePathOverTheMapWithTheBeacons) {
   for (const json& r : *PrimaryRows(e)) ASSERT_GE(r["e"].get<double>(), 0.0);
 }
 
+// Column `name` of a trace as numbers (NaN for empty cells).
+std::vector<double> Col(const std::string& csv, const std::string& name) {
+  const json doc = json::parse(*report::TraceCsvToJson(csv));
+  const auto& cols = doc["columns"];
+  const auto at = static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin());
+  EXPECT_LT(at, cols.size()) << "no column " << name;
+  std::vector<double> out;
+  if (at >= cols.size()) return out;
+  for (const json& row : doc["rows"]) out.push_back(row[at].is_null() ? NAN : row[at].get<double>());
+  return out;
+}
+
+// Odometry alone (the trace's odom_* columns): the recorded lab loop's odometry brought into the
+// map frame starts at the reference's first pose and then drifts away from it.
+TEST(TracePlots, PlanarTraceCarriesTheOdometryInTheMapFrameFromTheFirstReferencePose) {
+  const std::string csv = Trace(R"({"version": 1, "scenario": "lab-recorded", "trials": 1, "seed": 1,
+      "filter": {"type": "ekf"}})", 0, 0);
+  const auto ox = Col(csv, "odom_x_m"), oy = Col(csv, "odom_y_m"), oh = Col(csv, "odom_heading_rad");
+  const auto tx = Col(csv, "truth_x_m"), ty = Col(csv, "truth_y_m"), th = Col(csv, "truth_heading_rad");
+  const auto ex = Col(csv, "est_x_m");
+  ASSERT_GT(ox.size(), 1000U);
+  EXPECT_NEAR(ox[0], tx[0], 1e-9);  // 10 printed digits
+  EXPECT_NEAR(oy[0], ty[0], 1e-9);
+  EXPECT_NEAR(oh[0], th[0], 1e-9);
+  double largest_gap = 0, largest_from_estimate = 0;
+  for (std::size_t i = 0; i < ox.size(); ++i) {
+    ASSERT_TRUE(std::isfinite(ox[i]) && std::isfinite(oy[i]) && std::isfinite(oh[i])) << "step " << i;
+    if (std::isfinite(tx[i])) largest_gap = std::max(largest_gap, std::hypot(ox[i] - tx[i], oy[i] - ty[i]));
+    largest_from_estimate = std::max(largest_from_estimate, std::abs(ox[i] - ex[i]));
+  }
+  EXPECT_GT(largest_gap, 0.1);  // the odometry drifts: it is not the reference
+  EXPECT_GT(largest_from_estimate, 0.01);  // nor the filter's estimate
+
+  // The path draws it as its own series, every step with odometry one vertex.
+  report::TraceContext ctx{"planar", "trial 0", std::nullopt, {{1, 0.5, 1.5}}};
+  auto plots = report::TracePlots(csv, ctx);
+  ASSERT_TRUE(plots.ok());
+  const json path = json::parse((*plots)[2].spec_json);
+  const json* odometry = nullptr;
+  for (const json& layer : path["layer"])
+    if (layer.value("name", "") == "odometry") odometry = &layer;
+  ASSERT_NE(odometry, nullptr);
+  const json& rows = (*odometry)["data"]["values"];
+  ASSERT_EQ(rows.size(), ox.size());
+  EXPECT_DOUBLE_EQ(rows[500]["x"].get<double>(), ox[500]);
+  EXPECT_DOUBLE_EQ(rows[500]["y"].get<double>(), oy[500]);
+  EXPECT_EQ(rows[500]["series"], "odometry");
+  const json& series = path["usermeta"]["mcbench"]["series"];
+  EXPECT_EQ(series["odometry"].get<std::size_t>(), ox.size());
+  EXPECT_EQ(series["beacons"].get<std::size_t>(), 1U);
+  std::size_t with_truth = 0;
+  for (double v : tx) with_truth += std::isfinite(v) ? 1 : 0;
+  EXPECT_EQ(series["reference"].get<std::size_t>(), with_truth);
+  EXPECT_EQ(path["layer"][1]["encoding"]["color"]["scale"]["domain"][2], "odometry");
+}
+
+// The rail has no odometry sensor: odom_x_m is the motion model's speed of the commands
+// (odom_v_mps) integrated from the first reference position.
+TEST(TracePlots, RailTraceCarriesTheCommandsDeadReckonedFromTheFirstPosition) {
+  const auto t = Col(RailTrace(), "time_s"), ox = Col(RailTrace(), "odom_x_m"), ov = Col(RailTrace(), "odom_v_mps");
+  const auto tx = Col(RailTrace(), "truth_x_m");
+  ASSERT_GT(ox.size(), 100U);
+  EXPECT_NEAR(ox[0], tx[0], 1e-9);
+  double moved = 0;
+  for (std::size_t k = 1; k < ox.size(); ++k) {
+    // 10 printed digits: time_s near 400 s keeps 7 decimals, so dt is good to about 1e-7 s.
+    ASSERT_NEAR(ox[k], ox[k - 1] + (t[k] - t[k - 1]) * ov[k - 1], 2e-7) << "step " << k;
+    moved = std::max(moved, std::abs(ox[k] - ox[0]));
+  }
+  EXPECT_GT(moved, 0.1);  // the robot drives
+}
+
 }  // namespace
 }  // namespace mcb

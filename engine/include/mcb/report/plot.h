@@ -16,11 +16,13 @@ struct Plot {
                       // error, nees, path, paired
   std::size_t marks = 0;
   std::string spec_json;  // the Vega-Lite spec
+  std::string metric;     // the result metric it shows; "" for timing, trace and compare plots
 };
 
-// {"plots": [{name, title, kind, marks, href: href_prefix + name}]}: the listing without specs.
+// {"plots": [{name, title, kind, marks, [metric,] href: href_prefix + name}]}: the listing
+// without specs (metric only when the plot has one).
 std::string PlotIndexJson(const std::vector<Plot>& plots, const std::string& href_prefix);
-// {"plots": [{name, title, kind, marks, spec}]}: the specs inline.
+// {"plots": [{name, title, kind, marks, [metric,] spec}]}: the specs inline.
 std::string PlotsWithSpecsJson(const std::vector<Plot>& plots);
 // The plot called `name`, or nullptr.
 const Plot* FindPlot(const std::vector<Plot>& plots, const std::string& name);

@@ -6,8 +6,10 @@
 //    the 2-sigma radius 2 sqrt(sigma_x^2 + sigma_y^2)); marks: one line item per step with both;
 //  - `nees`: NEES over time with the two-sided 95% chi-square band for the step's dof; marks:
 //    one line item per step with a NEES;
-//  - `path` (planar): the reference and the estimate over the lab map image, with the beacons;
-//    marks: one line item per step with an estimate.
+//  - `path` (planar): the reference, the estimate and the odometry alone (the trace's odom_*
+//    columns, dashed; clipped to the extent of the others) over the lab map image, with the
+//    beacons; marks: one line item per step with an estimate. The other series are the layers
+//    `reference`, `odometry`, `beacons`, their item counts in usermeta.mcbench.series.
 #include <optional>
 #include <string>
 #include <string_view>
