@@ -54,8 +54,17 @@ export async function startServer(extra = []) {
       const headers = {};
       if (token) headers.Authorization = `Bearer ${token}`;
       if (body !== undefined) headers['Content-Type'] = 'application/json';
-      const res = await fetch(url + p, {method, headers,
-                                        body: body === undefined || typeof body === 'string' ? body : JSON.stringify(body)});
+      const send = () => fetch(url + p, {method, headers,
+                                         body: body === undefined || typeof body === 'string' ? body : JSON.stringify(body)});
+      let res;
+      try {
+        res = await send();
+      } catch (err) {
+        // A kept-alive connection the service closed (--keep-alive-timeout) while this process
+        // was busy rendering: a GET is sent again on a new one, as a browser does.
+        if (method !== 'GET' || err.cause?.code !== 'UND_ERR_SOCKET') throw err;
+        res = await send();
+      }
       const text = await res.text();
       if (!res.ok) throw Object.assign(new Error(`${method} ${p}: ${res.status} ${text}`), {status: res.status, text});
       return text ? JSON.parse(text) : null;
