@@ -21,6 +21,7 @@ class CsvTraceSink : public StepSink {
           << r.measurements_used << ',' << r.measurements_rejected << ',' << (r.resampled ? 1 : 0)
           << ',' << (r.recovered ? 1 : 0) << ',' << Fmt(r.ess) << ',' << r.particles;
     *out_ << ',' << Fmt(r.bound_position_sigma_m) << ',' << Fmt(r.bound_heading_sigma_rad);
+    for (int c = 0; c < components_; ++c) *out_ << ',' << Fmt(r.odometry[c]);  // odom_<c>
     *out_ << '\n';
   }
 
@@ -57,6 +58,7 @@ Expected<std::string> TraceTrial(const JobPlan& plan, std::size_t point, std::ui
   out << ",position_error_m,heading_error_rad,nees,nees_dof,nis,nis_dof,used,rejected,resampled,"
          "recovered,ess,particles";
   out << ",bound_position_sigma_m,bound_heading_sigma_rad";
+  for (const auto& c : comps) out << ",odom_" << c;
   out << '\n';
   CsvTraceSink sink(&out, static_cast<int>(comps.size()));
   const TrialOutcome o = p.runner->Run(TrialContext{plan.seed, trial}, &sink);

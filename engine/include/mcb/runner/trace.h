@@ -4,7 +4,11 @@
 // has_truth, truth_<c>, est_<c>, sigma_<c> for the robot's state components (rail: x_m, v_mps;
 // planar: x_m, y_m, heading_rad), position_error_m, heading_error_rad, nees, nees_dof, nis,
 // nis_dof, used, rejected, resampled, recovered, ess, particles, bound_position_sigma_m,
-// bound_heading_sigma_rad (the posterior Cramer-Rao bound, StepRecord; empty where there is none).
+// bound_heading_sigma_rad (the posterior Cramer-Rao bound, StepRecord; empty where there is none),
+// then odom_<c>: the odometry
+// alone, dead-reckoned from the first reference pose (planar: the odometry pose in the map frame;
+// rail, which has no odometry sensor: the motion model's speed of the commands integrated;
+// stats/step_record.h).
 #include <cstdint>
 #include <string>
 

@@ -35,6 +35,11 @@ struct StepRecord {
   // position error no estimator can beat) and sqrt of its heading variance (planar).
   double bound_position_sigma_m = kNaN;
   double bound_heading_sigma_rad = kNaN;
+
+  // Odometry alone, for traces: dead reckoning started at the run's first reference pose.
+  // Planar: the odometry pose in the map frame [x_m, y_m, heading_rad]. Rail (no odometry
+  // sensor): the motion model's speed of the commands integrated, [x_m, v_mps, -].
+  std::array<double, 3> odometry{kNaN, kNaN, kNaN};
 };
 
 }  // namespace mcb

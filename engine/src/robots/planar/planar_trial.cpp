@@ -139,6 +139,7 @@ class PlanarTrialRunner final : public TrialRunner {
         r.bound_position_sigma_m = bound[k].position_sigma_m;
         r.bound_heading_sigma_rad = bound[k].heading_sigma_rad;
       }
+      r.odometry = {step.odom.x_m, step.odom.y_m, step.odom.heading_rad};
       metrics.Add(r);
       if (trace != nullptr) trace->OnStep(r);
     }
