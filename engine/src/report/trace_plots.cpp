@@ -42,6 +42,7 @@ Json TimeAxis() { return {{"field", "t"}, {"type", "quantitative"}, {"title", "t
 Plot ErrorPlot(const Columns& c, const TraceContext& ctx) {
   const bool planar = ctx.robot == "planar" && c.Has("sigma_y_m");
   Json rows = Json::array();
+  std::size_t bound_rows = 0;
   for (std::size_t i = 0; i < c.rows; ++i) {
     double e, band;
     if (planar) {
@@ -52,10 +53,20 @@ Plot ErrorPlot(const Columns& c, const TraceContext& ctx) {
       band = 2.0 * c["sigma_x_m"][i];
     }
     if (!std::isfinite(e) || !std::isfinite(band)) continue;
-    rows.push_back({{"t", c["time_s"][i]}, {"e", e}, {"lo", planar ? 0.0 : -band}, {"hi", band}});
+    Json row = {{"t", c["time_s"][i]}, {"e", e}, {"lo", planar ? 0.0 : -band}, {"hi", band}};
+    // The posterior Cramer-Rao bound (simulated worlds): the RMS position error no estimator
+    // can beat at this step; the rail's signed error gets it on both sides.
+    const double b = c.Has("bound_position_sigma_m") ? c["bound_position_sigma_m"][i] : NAN;
+    if (std::isfinite(b)) {
+      row["bound"] = b;
+      if (!planar) row["bound_lo"] = -b;
+      ++bound_rows;
+    }
+    rows.push_back(std::move(row));
   }
-  const std::string title = planar ? "Position error and the filter's 2-sigma radius"
-                                   : "Position error and the filter's +-2 sigma band";
+  const std::string title = std::string(planar ? "Position error and the filter's 2-sigma radius"
+                                               : "Position error and the filter's +-2 sigma band") +
+                            (bound_rows > 0 ? ", dashed: the Cramer-Rao bound" : "");
   Json spec = SpecSkeleton("error", "error", title, ctx.title, rows.size());
   spec["data"] = {{"values", rows}};
   const std::string axis = planar ? "position error |p_est - p_true| (m)" : "position error est - truth (m)";
@@ -68,6 +79,17 @@ Plot ErrorPlot(const Columns& c, const TraceContext& ctx) {
                {"encoding", {{"x", TimeAxis()},
                              {"y", {{"field", "e"}, {"type", "quantitative"}, {"title", axis}}}}}};
   spec["layer"] = {band, line};
+  if (bound_rows > 0) {
+    const Json dashed = {{"type", "line"}, {"color", "#222222"}, {"strokeWidth", 1}, {"strokeDash", {4, 3}}};
+    for (const char* field : {"bound", "bound_lo"}) {
+      if (planar && std::string(field) == "bound_lo") continue;
+      spec["layer"].push_back({{"name", field},
+                               {"mark", dashed},
+                               {"encoding", {{"x", TimeAxis()},
+                                             {"y", {{"field", field}, {"type", "quantitative"}, {"title", axis}}}}}});
+    }
+    spec["usermeta"]["mcbench"]["series"] = {{"bound", bound_rows}};
+  }
   return MakePlot("error", "error", title, rows.size(), spec, "");
 }
 

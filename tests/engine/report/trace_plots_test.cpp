@@ -32,6 +32,18 @@ const std::string& RailTrace() {
   return t;
 }
 
+// Column `name` of a trace as numbers (NaN for empty cells).
+std::vector<double> Col(const std::string& csv, const std::string& name) {
+  const json doc = json::parse(*report::TraceCsvToJson(csv));
+  const auto& cols = doc["columns"];
+  const auto at = static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin());
+  EXPECT_LT(at, cols.size()) << "no column " << name;
+  std::vector<double> out;
+  if (at >= cols.size()) return out;
+  for (const json& row : doc["rows"]) out.push_back(row[at].is_null() ? NAN : row[at].get<double>());
+  return out;
+}
+
 TEST(TracePlots, RailTraceGivesErrorWithItsTwoSigmaBandAndNeesWithTheChiSquareBand) {
   auto plots = report::TracePlots(RailTrace(), {"rail", "trial 2", std::nullopt, {}});
   ASSERT_TRUE(plots.ok());
@@ -94,21 +106,32 @@ TEST(TracePlots, PlanarTraceAddsThePathOverTheMapWithTheBeacons) {
   EXPECT_EQ(spec_json["layer"][0]["data"]["values"][0]["url"], "/v1/maps/lab-map.png");
   EXPECT_EQ(spec_json["layer"].back()["data"]["values"].size(), 2U);  // the beacons
   EXPECT_EQ(spec_json["layer"][2]["encoding"]["x"]["title"], "x (m, map frame)");
-  // Planar error: the distance, against the 2-sigma radius.
+  // Planar error: the distance, against the 2-sigma radius, and the Cramer-Rao bound of the
+  // simulated world as a dashed line (its own layer, after the primary one), row for row.
   const json e = json::parse((*plots)[0].spec_json);
   for (const json& r : *PrimaryRows(e)) ASSERT_GE(r["e"].get<double>(), 0.0);
+  ASSERT_EQ(e["layer"].size(), 3U);
+  EXPECT_EQ(e["layer"][2]["name"], "bound");
+  EXPECT_EQ(e["layer"][2]["encoding"]["y"]["field"], "bound");
+  const auto bound = Col(csv, "bound_position_sigma_m");
+  const json& rows = *PrimaryRows(e);
+  ASSERT_EQ(rows.size(), bound.size());  // every simulated step has truth and sigma
+  EXPECT_EQ(e["usermeta"]["mcbench"]["series"]["bound"], bound.size());
+  for (std::size_t i = 0; i < rows.size(); i += 97) {
+    ASSERT_TRUE(std::isfinite(bound[i]) && bound[i] > 0) << "step " << i;
+    EXPECT_NEAR(rows[i]["bound"].get<double>(), bound[i], 1e-12) << "step " << i;
+  }
 }
 
-// Column `name` of a trace as numbers (NaN for empty cells).
-std::vector<double> Col(const std::string& csv, const std::string& name) {
-  const json doc = json::parse(*report::TraceCsvToJson(csv));
-  const auto& cols = doc["columns"];
-  const auto at = static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin());
-  EXPECT_LT(at, cols.size()) << "no column " << name;
-  std::vector<double> out;
-  if (at >= cols.size()) return out;
-  for (const json& row : doc["rows"]) out.push_back(row[at].is_null() ? NAN : row[at].get<double>());
-  return out;
+TEST(TracePlots, ARecordedRunHasNoBoundLine) {
+  const std::string csv = Trace(R"({"version": 1, "scenario": "lab-recorded", "trials": 1, "seed": 1,
+      "filter": {"type": "ekf"}})", 0, 0);
+  auto plots = report::TracePlots(csv, {"planar", "trial 0", std::nullopt, {}});
+  ASSERT_TRUE(plots.ok());
+  const json e = json::parse((*plots)[0].spec_json);
+  EXPECT_EQ(e["layer"].size(), 2U);  // band and error only
+  EXPECT_FALSE(e["usermeta"]["mcbench"].contains("series"));
+  for (const json& r : *PrimaryRows(e)) ASSERT_FALSE(r.contains("bound"));
 }
 
 // Odometry alone (the trace's odom_* columns): the recorded lab loop's odometry brought into the
