@@ -39,6 +39,7 @@ add_library(mcb_stats STATIC
   src/stats/chi_square.cpp
   src/stats/trial_metrics.cpp
   src/stats/metric_table.cpp
+  src/stats/consistency.cpp
 )
 mcb_engine_component(mcb_stats)
 target_link_libraries(mcb_stats PUBLIC mcb_core)

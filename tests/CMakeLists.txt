@@ -10,6 +10,7 @@ mcb_add_test(mcb_core_tests
   engine/stats/summary_test.cpp
   engine/stats/trial_metrics_test.cpp
   engine/stats/metric_table_test.cpp
+  engine/stats/consistency_test.cpp
 )
 
 include(rail.cmake)

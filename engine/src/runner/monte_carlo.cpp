@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <mutex>
 #include <thread>
 
 #include "core/simd_dispatch.h"
@@ -63,6 +64,19 @@ PointTiming Timing(const std::vector<TrialOutcome>& outcomes, double wall_s) {
   return t;
 }
 
+// Adds a finished trial's per-step NEES to its point's sums (integers: the order trials finish
+// in does not matter) and drops the series, so a point of a million trials stays small.
+void KeepStepNees(TrialOutcome* o, StepNeesSums* sums, std::mutex* mutex) {
+  if (o->nees_micro.empty()) return;
+  if (mutex != nullptr) {
+    std::lock_guard<std::mutex> lock(*mutex);
+    sums->Add(*o);
+  } else {
+    sums->Add(*o);
+  }
+  o->nees_micro = {};
+}
+
 }  // namespace
 
 EngineInfo CurrentEngineInfo(int threads) {
@@ -109,10 +123,12 @@ JobResult RunJob(const JobPlan& plan, const RunOptions& options) {
         auto it = options.completed->find({point_index, indices[i]});
         if (it == options.completed->end()) continue;
         outcomes[i] = it->second;
+        KeepStepNees(&outcomes[i], &pr.step_nees, nullptr);
         ran[i] = 1;
         if (options.trials_done != nullptr) options.trials_done->fetch_add(1, std::memory_order_relaxed);
       }
     }
+    std::mutex sums_mutex;
     const auto point_start = Clock::now();
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, indices.size(), 1),
@@ -125,6 +141,7 @@ JobResult RunJob(const JobPlan& plan, const RunOptions& options) {
           outcomes[i].wall_s = std::chrono::duration<double>(Clock::now() - start).count();
           ran[i] = 1;
           if (options.on_trial) options.on_trial(point_index, indices[i], outcomes[i]);
+          KeepStepNees(&outcomes[i], &pr.step_nees, &sums_mutex);
           if (options.trials_done != nullptr) options.trials_done->fetch_add(1, std::memory_order_relaxed);
         }
       });

@@ -48,6 +48,63 @@ ordered ParamsJson(const PointResult& p) {
   return j;
 }
 
+// The consistency block of a point (stats/consistency.h); the per-step sums are what merging
+// needs, the rest is derived from them and the per-trial metrics.
+ordered ConsistencyJson(const JobResult& r, const PointResult& p) {
+  auto has = [&](Metric m) { return std::find(r.metrics.begin(), r.metrics.end(), m) != r.metrics.end(); };
+  const PointConsistency c = TestPoint(p.outcomes, p.step_nees);
+  ordered out = ordered::object();
+  auto test = [](const ChiSquareMeanTest& t, const char* value_name, const char* samples_name) {
+    return ordered{{value_name, Number(t.mean_per_dof)},
+                   {samples_name, t.samples},
+                   {"chi2_dof", t.dof},
+                   {"interval95", {Number(t.interval.lo), Number(t.interval.hi)}},
+                   {"verdict", VerdictName(t.verdict)}};
+  };
+  if (has(Metric::kNeesMean) && has(Metric::kNeesDof) && c.nees.verdict != Verdict::kNone)
+    out["nees"] = test(c.nees, "anees", "trials");
+  if (has(Metric::kNisMean) && has(Metric::kNisDof) && c.nis.verdict != Verdict::kNone)
+    out["nis"] = test(c.nis, "anis", "dof");
+  if (has(Metric::kNisAutocorr) && has(Metric::kNisPairs) && c.whiteness.trials > 0) {
+    out["nis_whiteness"] = {{"autocorr", Number(c.whiteness.autocorr)},
+                            {"bound95", Number(c.whiteness.bound95)},
+                            {"trials", c.whiteness.trials},
+                            {"verdict", c.whiteness.white ? "white" : "correlated"}};
+  }
+  if (!p.step_nees.empty() && p.step_nees.dof > 0) {
+    ordered step = ordered::array(), trials = ordered::array(), sums = ordered::array(), anees = ordered::array();
+    for (const auto& [k, cell] : p.step_nees.steps) {
+      step.push_back(k);
+      trials.push_back(cell.trials);
+      sums.push_back(cell.sum_micro);
+      anees.push_back(cell.trials == 0 ? ordered(nullptr)
+                                       : Number(static_cast<double>(cell.sum_micro) * 1e-6 /
+                                                static_cast<double>(cell.trials)));
+    }
+    out["nees_per_step"] = {{"dof", p.step_nees.dof},     {"steps", c.steps.steps},
+                            {"inside95", Number(c.steps.fraction)},
+                            {"step", std::move(step)},   {"trials", std::move(trials)},
+                            {"anees", std::move(anees)}, {"sum_micro", std::move(sums)}};
+  }
+  return out;
+}
+
+// Reads `consistency.nees_per_step` back into sums; returns an error text or "".
+std::string ReadStepNees(const json& c, const std::string& where, StepNeesSums* sums) {
+  if (!c.contains("nees_per_step")) return "";
+  const json& s = c["nees_per_step"];
+  if (!s.is_object() || !s.contains("step") || !s.contains("trials") || !s.contains("sum_micro"))
+    return "expected {dof, step, trials, sum_micro}";
+  const json &step = s["step"], &trials = s["trials"], &sum = s["sum_micro"];
+  if (!step.is_array() || !trials.is_array() || !sum.is_array() || step.size() != trials.size() ||
+      step.size() != sum.size())
+    return "step, trials and sum_micro must be arrays of one length (" + where + ")";
+  sums->dof = s.value("dof", 0);
+  for (std::size_t i = 0; i < step.size(); ++i)
+    sums->steps[step[i].get<std::uint64_t>()] = StepNeesCell{sum[i].get<std::int64_t>(), trials[i].get<std::uint64_t>()};
+  return "";
+}
+
 Expected<JobResult> ReadResult(const json& doc, const std::string& name) {
   auto bad = [&](const std::string& where, const std::string& what) {
     return InputError{name + ": " + where, what, "bad_result"};
@@ -111,6 +168,10 @@ Expected<JobResult> ReadResult(const json& doc, const std::string& name) {
           if (m == Metric::kLost) o.lost = v.is_number() && v.get<double>() != 0.0;
         }
       }
+    }
+    if (pj.contains("consistency") && pj["consistency"].is_object()) {
+      auto steps = ReadStepNees(pj["consistency"], where + "/consistency/nees_per_step", &p.step_nees);
+      if (!steps.empty()) return bad(where + "/consistency/nees_per_step", steps);
     }
     if (pj.contains("timing") && pj["timing"].is_object()) {
       p.timing.wall_s = pj["timing"].value("wall_s", 0.0);
@@ -211,6 +272,8 @@ Expected<JobResult> MergeShards(std::vector<JobResult> shards) {
         all.emplace_back(r.points[i].trial_indices[k], &r.points[i].outcomes[k]);
     std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     PointResult& p = merged.points[i];
+    p.step_nees = StepNeesSums{};
+    for (const auto& r : shards) p.step_nees.Merge(r.points[i].step_nees);
     p.trial_indices.clear();
     std::vector<TrialOutcome> outcomes;
     for (const auto& [t, o] : all) {
@@ -234,6 +297,10 @@ std::string TrialOutcomeToJson(const TrialOutcome& o) {
   j["steps"] = o.steps;
   j["particle_steps"] = o.particle_steps;
   j["wall_s"] = o.wall_s;
+  if (!o.nees_micro.empty()) {
+    j["nees_stride"] = o.nees_stride;
+    j["nees_micro"] = o.nees_micro;
+  }
   return j.dump();
 }
 
@@ -256,6 +323,10 @@ Expected<TrialOutcome> TrialOutcomeFromJson(std::string_view text) {
   o.steps = j.value("steps", std::uint64_t{0});
   o.particle_steps = j.value("particle_steps", std::uint64_t{0});
   o.wall_s = j.value("wall_s", 0.0);
+  if (j.contains("nees_micro") && j["nees_micro"].is_array()) {
+    o.nees_stride = j.value("nees_stride", std::uint64_t{0});
+    o.nees_micro = j["nees_micro"].get<std::vector<std::int64_t>>();
+  }
   return o;
 }
 
@@ -307,6 +378,7 @@ std::string ResultToJson(const JobResult& r) {
     pj["metrics"] = std::move(metrics);
     pj["failures"] = {{"lost", lost}, {"diverged", diverged}, {"errors", errors}};
     if (!error_messages.empty()) pj["errors"] = std::move(error_messages);
+    if (ordered c = ConsistencyJson(r, p); !c.empty()) pj["consistency"] = std::move(c);
     if (!r.sweep_method.empty() && r.points.size() > 1 && i != r.design.reference &&
         r.design.reference < r.points.size()) {
       ordered paired = {{"reference", r.design.reference}};

@@ -40,6 +40,17 @@ constexpr std::array kTable = {
     MetricInfo{Metric::kRejectedFraction, "rejected_fraction", kTrial, "fraction of measurements",
                kInformational, kNoTolerance, false, kBothRobots,
                "fraction of measurements the filter rejected as outliers"},
+    // Inputs of the point's consistency tests (stats/consistency.h; README "Consistency").
+    MetricInfo{Metric::kNeesDof, "nees_dof", kTrial, "dof", kInformational, kNoTolerance, false, kBothRobots,
+               "degrees of freedom of each step's NEES (rail 1: position; planar 3: x, y, heading)"},
+    MetricInfo{Metric::kNisDof, "nis_dof", kTrial, "dof", kInformational, kNoTolerance, false, kBothRobots,
+               "total dimension of the accepted measurements the trial's NIS sums over"},
+    MetricInfo{Metric::kNisAutocorr, "nis_autocorr", kTrial, "-", kInformational, kNoTolerance, false,
+               kBothRobots,
+               "lag-1 autocorrelation of the standardised NIS sequence; near 0 (within 1.96/sqrt(nis_pairs)) "
+               "when the innovations are white"},
+    MetricInfo{Metric::kNisPairs, "nis_pairs", kTrial, "count", kInformational, kNoTolerance, false, kBothRobots,
+               "consecutive pairs of updates nis_autocorr averages over"},
     MetricInfo{Metric::kCount, "diverged", kFailure, "fraction of trials", kLower, 0.0, false, kBothRobots,
                "trials with a non-finite estimate or covariance"},
     MetricInfo{Metric::kCount, "errors", kFailure, "fraction of trials", kLower, 0.0, false, kBothRobots,

@@ -29,6 +29,32 @@ const Chi2Bounds& Bounds() {
   return b;
 }
 
+// Lag-1 autocorrelation of a sequence around its own mean (Box and Jenkins 1976, 2.1.5): for
+// independent values it is about N(0, 1/K) (K values).
+struct NisAutocorrelation {
+  double rho = kNaN;
+  std::uint64_t pairs = 0;
+};
+NisAutocorrelation LagOneAutocorrelation(const std::vector<double>& u) {
+  double mean = 0.0;
+  for (double v : u) mean += v;
+  mean /= static_cast<double>(u.size());
+  double c0 = 0.0, c1 = 0.0;
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    c0 += (u[k] - mean) * (u[k] - mean);
+    if (k + 1 < u.size()) c1 += (u[k] - mean) * (u[k + 1] - mean);
+  }
+  NisAutocorrelation a;
+  a.pairs = u.size() - 1;
+  if (c0 > 0.0) a.rho = c1 / c0;
+  return a;
+}
+
+// NEES per dof in millionths, capped at 1e6 per dof so that sums over a million trials fit.
+std::int64_t NeesMicro(double per_dof) {
+  return static_cast<std::int64_t>(std::llround(std::min(per_dof, 1e6) * 1e6));
+}
+
 }  // namespace
 
 std::string_view MetricName(Metric m) { return InfoOf(m).name; }
@@ -61,9 +87,12 @@ void TrialMetricsBuilder::Add(const StepRecord& r) {
   }
   for (double e : r.estimate)
     if (std::isinf(e)) diverged_ = true;
+  max_step_ = std::max(max_step_, r.step);
   if (r.nis_dof > 0 && std::isfinite(r.nis)) {
     nis_sum_ += r.nis;
     nis_n_ += static_cast<std::uint64_t>(r.nis_dof);
+    // NIS of d dof has mean d and variance 2 d for a consistent filter (chi-square).
+    nis_standardized_.push_back((r.nis - r.nis_dof) / std::sqrt(2.0 * r.nis_dof));
   }
   if (!r.has_truth) return;
   if (!std::isfinite(r.position_error_m)) {
@@ -81,6 +110,8 @@ void TrialMetricsBuilder::Add(const StepRecord& r) {
   if (r.nees_dof >= 1 && r.nees_dof <= 6 && std::isfinite(r.nees)) {
     nees_sum_ += r.nees / r.nees_dof;
     ++nees_n_;
+    nees_dof_ = std::max(nees_dof_, r.nees_dof);
+    nees_by_step_.emplace_back(r.step, r.nees / r.nees_dof);
     const auto& b = Bounds();
     if (r.nees >= b.lo[r.nees_dof] && r.nees <= b.hi[r.nees_dof]) ++nees_in_;
   }
@@ -98,7 +129,28 @@ TrialOutcome TrialMetricsBuilder::Finish() const {
   }
   if (used_ + rejected_ > 0)
     set(Metric::kRejectedFraction, static_cast<double>(rejected_) / static_cast<double>(used_ + rejected_));
-  if (nis_n_ > 0) set(Metric::kNisMean, nis_sum_ / static_cast<double>(nis_n_));
+  if (nis_n_ > 0) {
+    set(Metric::kNisMean, nis_sum_ / static_cast<double>(nis_n_));
+    set(Metric::kNisDof, static_cast<double>(nis_n_));
+  }
+  if (nis_standardized_.size() >= 3) {
+    const NisAutocorrelation a = LagOneAutocorrelation(nis_standardized_);
+    if (std::isfinite(a.rho)) {
+      set(Metric::kNisAutocorr, a.rho);
+      set(Metric::kNisPairs, static_cast<double>(a.pairs));
+    }
+  }
+  if (!nees_by_step_.empty()) {
+    // Checkpoints at every stride-th step, at most kNeesCheckpoints of them; the same steps in
+    // every trial of a run with the same number of steps.
+    const std::uint64_t total = max_step_ + 1;
+    out.nees_stride = std::max<std::uint64_t>(1, (total + kNeesCheckpoints - 1) / kNeesCheckpoints);
+    out.nees_micro.assign((total + out.nees_stride - 1) / out.nees_stride, -1);
+    for (const auto& [step, per_dof] : nees_by_step_) {
+      if (step % out.nees_stride != 0) continue;
+      out.nees_micro[step / out.nees_stride] = NeesMicro(per_dof);
+    }
+  }
   const std::size_t n = position_errors_m_.size();
   if (n == 0) return out;
   const double dn = static_cast<double>(n);
@@ -110,6 +162,7 @@ TrialOutcome TrialMetricsBuilder::Finish() const {
   set(Metric::kPositionMax, sorted.back());
   if (n_heading_ > 0) set(Metric::kHeadingRmse, std::sqrt(sq_heading_ / static_cast<double>(n_heading_)));
   if (nees_n_ > 0) {
+    set(Metric::kNeesDof, static_cast<double>(nees_dof_));
     set(Metric::kNeesMean, nees_sum_ / static_cast<double>(nees_n_));
     set(Metric::kNeesIn95, static_cast<double>(nees_in_) / static_cast<double>(nees_n_));
   }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "mcb/runner/job_spec.h"
+#include "mcb/stats/consistency.h"
 #include "mcb/stats/summary.h"
 #include "mcb/stats/trial_metrics.h"
 
@@ -44,6 +45,9 @@ struct PointResult {
   std::vector<std::pair<std::string, std::string>> params;  // dotted path -> JSON value text
   std::vector<std::uint64_t> trial_indices;                 // ascending
   std::vector<TrialOutcome> outcomes;                       // parallel to trial_indices
+  // The outcomes' per-step NEES summed per step (RunJob), or read from a result (shards keep
+  // it, not the per-trial series, and MergeShards adds it).
+  StepNeesSums step_nees;
   PointTiming timing;
 };
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace mcb {
@@ -27,9 +28,15 @@ enum class Metric : int {
   kResamples,
   kEssMean,
   kRejectedFraction,
+  kNeesDof,
+  kNisDof,
+  kNisAutocorr,
+  kNisPairs,
   kCount
 };
 inline constexpr int kMetricCount = static_cast<int>(Metric::kCount);
+// Most per-step NEES values a trial keeps for the per-step test (TrialOutcome::nees_micro).
+inline constexpr std::uint64_t kNeesCheckpoints = 512;
 
 // "position_rmse", ... in enum order (from the metric table, metric_table.h).
 std::string_view MetricName(Metric m);
@@ -45,6 +52,11 @@ struct TrialOutcome {
   std::uint64_t steps = 0;
   std::uint64_t particle_steps = 0;          // sum over steps of the particle count
   double wall_s = 0.0;                       // set by the runner
+  // Per-dof NEES of every `nees_stride`-th step (entry i is step i * nees_stride), in
+  // millionths, -1 where that step had none: the trial's part of the per-step across-trial
+  // test (stats/consistency.h). At most kNeesCheckpoints entries; empty without NEES.
+  std::uint64_t nees_stride = 0;
+  std::vector<std::int64_t> nees_micro;
 
   TrialOutcome();
   double Get(Metric m) const { return metrics[static_cast<int>(m)]; }
@@ -77,12 +89,16 @@ class TrialMetricsBuilder {
   std::uint64_t n_heading_ = 0;
   double nees_sum_ = 0;
   std::uint64_t nees_n_ = 0, nees_in_ = 0;
+  int nees_dof_ = 0;
+  std::vector<std::pair<std::uint64_t, double>> nees_by_step_;  // (step, NEES per dof)
+  std::vector<double> nis_standardized_;  // (NIS - d) / sqrt(2 d) per step with an update
   double nis_sum_ = 0;
   std::uint64_t nis_n_ = 0;
   std::uint64_t resamples_ = 0, steps_ = 0, particle_steps_ = 0;
   double ess_sum_ = 0;
   std::uint64_t ess_n_ = 0;
   std::uint64_t used_ = 0, rejected_ = 0;
+  std::uint64_t max_step_ = 0;
   bool diverged_ = false;
 };
 
