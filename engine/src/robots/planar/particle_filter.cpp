@@ -3,6 +3,7 @@
 // Chen 1995; Doucet, Godsill & Andrieu 2000); KLD-sampling after Fox (2003), Table 1.
 #include "mcb/robots/planar/particle_filter.h"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -237,11 +238,15 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
   ess_ = report.ess;
   const bool inject = inject_p * static_cast<double>(n) >= 1.0;
   if (report.ess < params_.resample_threshold * static_cast<double>(n) || inject) {
+    const bool regularize = params_.regularization > 0.0;
+    Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();
+    if (regularize) spread = Estimate().covariance;  // of the weighted set, before resampling
     if (params_.adaptive.enabled) {
       ResampleKld(rng);
     } else {
       Resample(n, rng);
     }
+    if (regularize) Regularize(spread, rng);
     report.resampled = true;
     if (inject) {
       Inject(inject_p, sightings, count, rng);
@@ -253,6 +258,27 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
   }
   UpdateSpreadAnchor();
   return report;
+}
+
+void PlanarParticleFilter::Regularize(const Eigen::Matrix3d& covariance, Rng& rng) {
+  // Post-resampling regularisation (Musso, Oudjane and Le Gland, "Improving regularised
+  // particle filters", in Doucet et al., Sequential Monte Carlo Methods in Practice, 2001,
+  // ch. 12): each resampled particle moves by h L e, e ~ N(0, I_3), L L' the weighted
+  // covariance before resampling and h = regularization * (4 / (N (d + 2)))^(1 / (d + 4)), the
+  // Gaussian kernel's optimal bandwidth for d = 3. It restores the spread that resampling
+  // duplicates lose, so the set's covariance does not shrink below the posterior's.
+  const Eigen::Index n = particles_.size();
+  const Eigen::LLT<Eigen::Matrix3d> llt(covariance);
+  if (llt.info() != Eigen::Success || n < 2) return;
+  const Eigen::Matrix3d L = llt.matrixL();
+  const double h = params_.regularization * std::pow(4.0 / (static_cast<double>(n) * 5.0), 1.0 / 7.0);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const Eigen::Vector3d d = h * (L * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()));
+    particles_.x_m[k] += d[0];
+    particles_.y_m[k] += d[1];
+    particles_.heading_rad[k] = WrapAngle(particles_.heading_rad[k] + d[2]);
+  }
+  trig_valid_ = false;
 }
 
 void PlanarParticleFilter::UpdateSpreadAnchor() {

@@ -140,6 +140,9 @@ BoundTable<ParticleFilterParams> ParticleTable() {
                            "resampling scheme");
   t.Double("resample_threshold", [](P& p) -> double& { return p.resample_threshold; }, 0, 1, "",
            "resample when ESS < this * N (1: every step)");
+  t.Double("regularization", [](P& p) -> double& { return p.regularization; }, 0, 10, "",
+           "after resampling, jitter by this times the optimal kernel bandwidth (Musso et al. 2001); "
+           "0: off");
   t.Enum<RecoveryType>("recovery", [](P& p) -> RecoveryType& { return p.recovery.type; },
                        {{"none", RecoveryType::kNone},
                         {"spread", RecoveryType::kSpread},

@@ -40,6 +40,9 @@ struct ParticleFilterParams {
   RecoveryParams recovery;
   KldParams adaptive;
   InitParams init;
+  // Post-resampling regularisation: factor on the optimal kernel bandwidth (particle_filter.cpp,
+  // Regularize); 0 = off.
+  double regularization = 0.0;
   // On a source that fitted its noise (MRCLAM): use the fit for the sensor and velocity-odometry
   // fields (ApplyMrclamNoiseFit, mrclam_noise_fit.h); false: the fields as given.
   bool fitted_noise = true;
@@ -99,6 +102,7 @@ class PlanarParticleFilter {
   void Spread(const Pose2& around, Rng& rng);
   void Inject(double probability, const BeaconSighting* sightings, int count, Rng& rng);
   void ResetWeights();
+  void Regularize(const Eigen::Matrix3d& covariance, Rng& rng);
   void UpdateSpreadAnchor();
 
   ParticleFilterParams params_;
