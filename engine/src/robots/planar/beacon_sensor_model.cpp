@@ -102,11 +102,9 @@ SightingCounts WeighSightings(const BeaconSensorParams& prm, const BeaconMap& ma
       ++counts.rejected;
       continue;
     }
-    const double g = prm.SigmaGrowth(r_obs), gb = prm.BearingGrowth(r_obs);
-    terms.inv_var_r = 1.0 / (prm.range_sigma_m * prm.range_sigma_m * g * g);
-    terms.kappa_b = 1.0 / (prm.bearing_sigma_rad * prm.bearing_sigma_rad * gb * gb);
-    terms.kappa_t =
-        prm.use_orientation ? 1.0 / (prm.heading_sigma_rad * prm.heading_sigma_rad * g * g) : 0.0;
+    terms.inv_var_r = 1.0 / prm.RangeVariance(r_obs);
+    terms.kappa_b = 1.0 / prm.BearingVariance(r_obs);
+    terms.kappa_t = prm.use_orientation ? 1.0 / prm.HeadingVariance(r_obs) : 0.0;
     terms.range_m = r_obs - prm.range_bias_m;
     terms.ux = z.x_m / r_obs;  // observed direction as a unit vector in the camera frame
     terms.uy = z.y_m / r_obs;

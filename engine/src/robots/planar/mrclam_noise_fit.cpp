@@ -61,6 +61,7 @@ void FitAxis(const std::vector<double>& truth, const std::vector<double>& odo, d
 void ApplyMrclamNoiseFit(const MrclamNoiseFit& fit, double sensor_scale, double motion_scale,
                          BeaconSensorParams* sensor, MotionModelParams* motion) {
   sensor->range_sigma_m = fit.range_sigma_per_m * sensor_scale;
+  sensor->range_sigma_per_m = sensor->bearing_sigma_per_m = sensor->heading_sigma_per_m = 0.0;
   sensor->sigma_grows_with_range = true;
   sensor->sigma_min_range_m = 1.0;
   sensor->range_bias_m = fit.range_bias_m;

@@ -370,13 +370,11 @@ void PlanarParticleFilter::Inject(double probability, const BeaconSighting* sigh
     Pose2 p;
     if (rec.injection == InjectionType::kSightings && !usable_.empty()) {
       const BeaconSighting* z = usable_[rng.Below(usable_.size())];
-      const double g = params_.sensor.SigmaGrowth(SightingRange(*z));
+      const double sr = params_.sensor.RangeSigma(SightingRange(*z));
       p = params_.sensor.range_bearing_only
-              ? PoseFromRangeBearing(*map_.Find(z->id), *z, camera_in_base_,
-                                     params_.sensor.range_sigma_m * g, rng)
+              ? PoseFromRangeBearing(*map_.Find(z->id), *z, camera_in_base_, sr, rng)
               : PoseFromSighting(*map_.Find(z->id), *z, camera_in_base_,
-                                 rec.injection_bearing_sigma_rad, params_.sensor.range_sigma_m * g,
-                                 rng);
+                                 rec.injection_bearing_sigma_rad, sr, rng);
     } else {
       p = free_space_.Sample(rng);
     }

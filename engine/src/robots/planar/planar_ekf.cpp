@@ -141,10 +141,7 @@ EkfUpdateReport PlanarEkf::Update(const BeaconSighting* sightings, int count) {
     H(1, 1) = -dx / q;
     H(1, 2) = (dy * dpcx_dth - dx * dpcy_dth) / q - 1.0;
     H(2, 2) = -1.0;
-    const double g = sp.SigmaGrowth(r_obs), gb = sp.BearingGrowth(r_obs);
-    const Eigen::Vector3d R(sp.range_sigma_m * sp.range_sigma_m * g * g,
-                            sp.bearing_sigma_rad * sp.bearing_sigma_rad * gb * gb,
-                            sp.heading_sigma_rad * sp.heading_sigma_rad * g * g);
+    const Eigen::Vector3d R(sp.RangeVariance(r_obs), sp.BearingVariance(r_obs), sp.HeadingVariance(r_obs));
     double nis = 0.0;
     const bool accepted = dim == 3 ? Correct<3>(H, nu, R, params_.gate_nis, &x_, &P_, &nis)
                                    : Correct<2>(H, nu, R, params_.gate_nis, &x_, &P_, &nis);

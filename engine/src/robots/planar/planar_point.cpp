@@ -87,6 +87,12 @@ void AddSensor(BoundTable<P>& t, std::function<BeaconSensorParams&(P&)> s, bool 
            "rad", "bearing noise at 1 m");
   t.Double("orientation_sigma_rad", [s](P& p) -> double& { return s(p).heading_sigma_rad; }, 1e-6,
            10, "rad", "beacon orientation noise at 1 m");
+  t.Double("range_sigma_per_m", [s](P& p) -> double& { return s(p).range_sigma_per_m; }, 0, 10, "m/m",
+           "added to the range sigma per m of range (sigma = a + b r with growth off)");
+  t.Double("bearing_sigma_per_m", [s](P& p) -> double& { return s(p).bearing_sigma_per_m; }, 0, 10,
+           "rad/m", "added to the bearing sigma per m of range");
+  t.Double("orientation_sigma_per_m", [s](P& p) -> double& { return s(p).heading_sigma_per_m; }, 0, 10,
+           "rad/m", "added to the orientation sigma per m of range");
   t.Bool("use_orientation", [s](P& p) -> bool& { return s(p).use_orientation; },
          "weigh the beacon's measured orientation too");
   t.Bool("sigma_grows_with_range", [s](P& p) -> bool& { return s(p).sigma_grows_with_range; },

@@ -52,6 +52,9 @@ Moments Kalman(const std::vector<double>& z) {
 Moments Particles(const std::vector<double>& z, int n) {
   ParticleFilterParams p;
   p.particles = n;
+  p.motion = MotionModelParams{};  // the plain bootstrap filter, none of the defaults' extras
+  p.sensor = BeaconSensorParams{};
+  p.regularization = 0.0;
   p.motion.type = MotionModelType::kOdometry;
   p.motion.odometry = {0.0, 0.0, 0.0, 0.0, 0.0, kQ};
   p.sensor.range_sigma_m = kR;

@@ -97,24 +97,32 @@ TEST(PlanarParticleFilterRecorded, DefaultsHoldThroughAFalseOdometryJump) {
   EXPECT_EQ(s.lost, 0);
 }
 
-// Odometry-only motion (so the jump reaches the particles): 200 steps after a 2 m false jump,
-// augmented MCL has re-localised from the sightings (error < 0.3 m) while the filter without
-// recovery is still about a metre off (seed fixed; both are deterministic).
+// Odometry-only motion (so the jump reaches the particles): from 200 steps after a 2 m false
+// jump to the end, augmented MCL has re-localised from the sightings (mean error < 0.3 m) while
+// the filter without recovery is still far off (seed fixed; both are deterministic). Regularisation is
+// off in both: its jitter alone brings the filter without recovery back to about 0.33 m.
 TEST(PlanarParticleFilterRecorded, AugmentedRecoveryRelocalisesAfterATwoMetreOdometryJump) {
   const nlohmann::json jump = {{{"type", "odometry_jump"}, {"step", 1500}, {"dx_m", 2.0}}};
-  auto error_at_1700 = [&](const char* recovery, Summary* s) {
+  auto mean_error_from_1700 = [&](const char* recovery, Summary* s) {
     std::vector<double> errors;
     *s = RunTrials(Scenario({}, jump),
-                   {{"type", "particle"}, {"motion_model", "odometry"}, {"recovery", recovery}}, 1,
+                   {{"type", "particle"}, {"motion_model", "odometry"}, {"recovery", recovery},
+                    {"regularization", 0.0}},
+                   1,
                    &errors);
     EXPECT_GT(errors.size(), 1800u);
+    double sum = 0.0;
+    int n = 0;
     for (std::size_t k = 1700; k < errors.size(); ++k)
-      if (errors[k] >= 0.0) return errors[k];
-    return std::numeric_limits<double>::infinity();
+      if (errors[k] >= 0.0) {
+        sum += errors[k];
+        ++n;
+      }
+    return n > 0 ? sum / n : std::numeric_limits<double>::infinity();
   };
   Summary augmented, none;
-  const double e_augmented = error_at_1700("augmented", &augmented);
-  const double e_none = error_at_1700("none", &none);
+  const double e_augmented = mean_error_from_1700("augmented", &augmented);
+  const double e_none = mean_error_from_1700("none", &none);
   EXPECT_LT(e_augmented, 0.3);
   EXPECT_GT(e_none, 0.5);
   EXPECT_EQ(augmented.lost, 0);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -10,6 +11,9 @@
 #include "mcb/robots/planar/planar_log_reader.h"
 #include "mcb/robots/planar/camera_offset.h"
 #include "mcb/robots/planar/planar_noise_fit.h"
+#include "mcb/robots/planar/lab_calibrated_noise.h"
+#include "mcb/robots/planar/particle_filter.h"
+#include "mcb/robots/planar/planar_ekf.h"
 
 namespace mcb {
 namespace {
@@ -217,6 +221,40 @@ TEST(PlanarSimulator, SimulatedOdometryDriftsLikeTheRecordedOne) {
   // drift is one realisation): within a factor of 3.
   EXPECT_GT(sum / kTrials, recorded / 3.0);
   EXPECT_LT(sum / kTrials, recorded * 3.0);
+}
+
+}  // namespace
+}  // namespace mcb
+
+namespace mcb {
+namespace {
+
+// The planar filters' default noise (lab_calibrated_noise.h) is the fit of the bundled run, the
+// model the simulated lab runs draw from: refit it and compare (the defaults are rounded to 3
+// significant digits, so 1% relative, or 2e-4 absolute for the near-zero terms).
+TEST(LabCalibratedNoise, FilterDefaultsAreTheBundledRunsFit) {
+  const PlanarNoiseModel& m = LoadBundled().fit.model;
+  auto near = [](double fitted, double set_value) {
+    return std::fabs(fitted - set_value) <= std::max(0.01 * std::fabs(fitted), 2e-4);
+  };
+  const BeaconSensorParams s = LabCalibratedSensor();
+  EXPECT_TRUE(near(m.range_sigma.a, s.range_sigma_m)) << m.range_sigma.a;
+  EXPECT_TRUE(near(m.range_sigma.b, s.range_sigma_per_m)) << m.range_sigma.b;
+  EXPECT_TRUE(near(m.bearing_sigma.a, s.bearing_sigma_rad)) << m.bearing_sigma.a;
+  EXPECT_TRUE(near(m.bearing_sigma.b, s.bearing_sigma_per_m)) << m.bearing_sigma.b;
+  EXPECT_TRUE(near(m.orientation_sigma.b, s.heading_sigma_per_m)) << m.orientation_sigma.b;
+  EXPECT_FALSE(s.sigma_grows_with_range);
+  EXPECT_FALSE(s.bearing_grows_with_range);
+  const OdometryNoise o = LabCalibratedOdometry();
+  EXPECT_TRUE(near(m.alpha1, o.alpha1)) << m.alpha1;
+  EXPECT_TRUE(near(m.alpha2, o.alpha2)) << m.alpha2;
+  EXPECT_TRUE(near(m.alpha3, o.alpha3)) << m.alpha3;
+  EXPECT_TRUE(near(m.alpha4, o.alpha4)) << m.alpha4;
+  EXPECT_EQ(o.rot_floor_rad, 0.0);
+  EXPECT_EQ(o.trans_floor_m, 0.0);
+  // Both filters take them as their defaults.
+  EXPECT_EQ(ParticleFilterParams{}.sensor.range_sigma_per_m, s.range_sigma_per_m);
+  EXPECT_EQ(PlanarEkfParams{}.motion.odometry.alpha3, o.alpha3);
 }
 
 }  // namespace

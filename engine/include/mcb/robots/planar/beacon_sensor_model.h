@@ -44,6 +44,48 @@ struct BeaconSensorParams {
   // Set by the filters from the scenario (not a spec field): sightings carry range and bearing
   // only, so sensor resetting draws the heading (recovery.h, PoseFromRangeBearing).
   bool range_bearing_only = false;
+  // Linear growth added to each sigma: sigma(r) = sigma g(r) + per_m r_obs. With
+  // sigma_grows_with_range and bearing_grows_with_range false this is the fitted form
+  // sigma(r) = a + b r of the simulator's noise model (planar_noise_fit.h). 0: off.
+  double range_sigma_per_m = 0.0;
+  double bearing_sigma_per_m = 0.0;
+  double heading_sigma_per_m = 0.0;
+
+  // The sigmas at observed range r_obs (the one rule for the PF, the EKF and recovery).
+  double RangeSigma(double r_obs) const { return range_sigma_m * SigmaGrowth(r_obs) + range_sigma_per_m * r_obs; }
+  double BearingSigma(double r_obs) const {
+    return bearing_sigma_rad * BearingGrowth(r_obs) + bearing_sigma_per_m * r_obs;
+  }
+  double HeadingSigma(double r_obs) const {
+    return heading_sigma_rad * SigmaGrowth(r_obs) + heading_sigma_per_m * r_obs;
+  }
+
+  // Their squares; without linear growth in the product form the filters have always used
+  // (so results without it stay bit-identical).
+  double RangeVariance(double r_obs) const {
+    if (range_sigma_per_m == 0.0) {
+      const double g = SigmaGrowth(r_obs);
+      return range_sigma_m * range_sigma_m * g * g;
+    }
+    const double s = RangeSigma(r_obs);
+    return s * s;
+  }
+  double BearingVariance(double r_obs) const {
+    if (bearing_sigma_per_m == 0.0) {
+      const double g = BearingGrowth(r_obs);
+      return bearing_sigma_rad * bearing_sigma_rad * g * g;
+    }
+    const double s = BearingSigma(r_obs);
+    return s * s;
+  }
+  double HeadingVariance(double r_obs) const {
+    if (heading_sigma_per_m == 0.0) {
+      const double g = SigmaGrowth(r_obs);
+      return heading_sigma_rad * heading_sigma_rad * g * g;
+    }
+    const double s = HeadingSigma(r_obs);
+    return s * s;
+  }
 
   // g(r_obs) for the bearing sigma.
   double BearingGrowth(double r_obs) const {

@@ -13,6 +13,7 @@
 #include "mcb/core/random.h"
 #include "mcb/robots/planar/beacon_sensor_model.h"
 #include "mcb/robots/planar/kld_sampling.h"
+#include "mcb/robots/planar/lab_calibrated_noise.h"
 #include "mcb/robots/planar/planar_motion_model.h"
 #include "mcb/robots/planar/planar_particles.h"
 #include "mcb/robots/planar/recovery.h"
@@ -33,16 +34,18 @@ struct InitParams {
 
 struct ParticleFilterParams {
   int particles = 1000;  // fixed count, or the maximum with KLD-sampling
-  MotionModelParams motion;
-  BeaconSensorParams sensor;
+  // Noise defaults: the lab calibration (lab_calibrated_noise.h).
+  MotionModelParams motion = LabCalibratedMotion();
+  BeaconSensorParams sensor = LabCalibratedSensor();
   ResamplingScheme resampling = ResamplingScheme::kSystematic;
   double resample_threshold = 0.5;  // resample when ESS < this * N
   RecoveryParams recovery;
   KldParams adaptive;
   InitParams init;
   // Post-resampling regularisation: factor on the optimal kernel bandwidth (particle_filter.cpp,
-  // Regularize); 0 = off.
-  double regularization = 0.0;
+  // Regularize); 0 = off. Half the bandwidth: on the linear-Gaussian check
+  // (planar_consistency_test.cpp) the full one over-spreads and none under-spreads.
+  double regularization = 0.5;
   // On a source that fitted its noise (MRCLAM): use the fit for the sensor and velocity-odometry
   // fields (ApplyMrclamNoiseFit, mrclam_noise_fit.h); false: the fields as given.
   bool fitted_noise = true;

@@ -10,14 +10,18 @@
 #include <array>
 
 #include "mcb/robots/planar/beacon_sensor_model.h"
+#include "mcb/robots/planar/lab_calibrated_noise.h"
 #include "mcb/robots/planar/planar_motion_model.h"
 #include "mcb/robots/planar/planar_types.h"
 
 namespace mcb {
 
 struct PlanarEkfParams {
-  MotionModelParams motion;      // kOdometry, or kCombined (velocity on implausible odometry)
-  BeaconSensorParams sensor;     // sigmas, growth, max range, use_orientation (floor unused)
+  // Noise defaults: the lab calibration (lab_calibrated_noise.h).
+  MotionModelParams motion = LabCalibratedMotion();    // kOdometry, or kCombined (velocity on
+                                                       // implausible odometry)
+  BeaconSensorParams sensor = LabCalibratedSensor();  // sigmas, growth, max range,
+                                                       // use_orientation (floor unused)
   double gate_nis = 13.8;        // chi-square gate on each sighting (2 dof: 99.9%)
   std::array<double, 3> init_sigma{0.1, 0.1, 0.05};
   bool fitted_noise = true;  // as ParticleFilterParams::fitted_noise
