@@ -93,14 +93,20 @@ TrialOutcome SomeOutcome() {
 TEST(StoreMigration, VersionThreeRewritesPositionalTrialOutcomesByNameBitExactly) {
   TempDir dir;
   const std::string path = (dir.path() / "v2.db").string();
-  const TrialOutcome want = SomeOutcome();
+  // Versions 1-2 stored the 13 metrics of their time positionally; later metrics are NaN.
+  constexpr int kVersion2Metrics = 13;
+  TrialOutcome want = SomeOutcome();
+  for (int i = kVersion2Metrics; i < kMetricCount; ++i) want.metrics[i] = kNaN;
   std::string error;
   {
     auto db = Db::Open(path, &error);
     ASSERT_TRUE(db.has_value()) << error;
     ASSERT_TRUE(MigrateSchema(*db, 2, &error)) << error;
     nlohmann::json m = nlohmann::json::array();  // the positional form of versions 1-2
-    for (double v : want.metrics) m.push_back(std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr));
+    for (int i = 0; i < kVersion2Metrics; ++i) {
+      const double v = want.metrics[i];
+      m.push_back(std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr));
+    }
     const std::string old = nlohmann::json{{"m", m}, {"lost", false}, {"diverged", false}, {"steps", 12},
                                            {"particle_steps", 0}, {"wall_s", 0.5}}.dump();
     Statement st = db->Prepare("INSERT INTO trials VALUES ('j', 0, ?, ?)");
