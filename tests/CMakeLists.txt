@@ -11,6 +11,7 @@ mcb_add_test(mcb_core_tests
   engine/stats/trial_metrics_test.cpp
   engine/stats/metric_table_test.cpp
   engine/stats/pcrlb_test.cpp
+  engine/stats/consistency_test.cpp
 )
 
 include(rail.cmake)
