@@ -6,8 +6,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
+#include "mcb/core/file_read.h"
 #include "mcb/plugin/plugin_library.h"
 
 namespace mcb::cli {
@@ -17,14 +17,14 @@ void PrintError(const std::string& command, const std::string& message) {
 }
 
 std::optional<std::string> ReadFile(const std::string& path, std::string* error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    *error = "cannot read " + path + ": " + std::strerror(errno);
+  // A pipe is fine here (`mcbench run <(jq ... spec.json)`); a directory or a read that fails
+  // part way is an error naming the file, never an empty or short spec or result.
+  auto bytes = ReadFileBytes(path, path, NonRegularFile::kRead);
+  if (!bytes) {
+    *error = path + ": " + bytes.error().message;
     return std::nullopt;
   }
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return buf.str();
+  return std::move(*bytes);
 }
 
 bool WriteFileAtomic(const std::string& path, const std::string& content, std::string* error) {

@@ -18,7 +18,8 @@ namespace mcb::cli {
 // (spec strings, paths, arguments), which must not break the line or reach the terminal raw.
 void PrintError(const std::string& command, const std::string& message);
 
-// Whole file, or nullopt with *error set ("cannot read spec.json: No such file or directory").
+// Whole file, or nullopt with *error set ("spec.json: cannot open the file: No such file or
+// directory"; ReadFileBytes: a directory or a read failing part way is an error too).
 std::optional<std::string> ReadFile(const std::string& path, std::string* error);
 // Writes via a temporary file and rename, so a reader never sees half a file.
 bool WriteFileAtomic(const std::string& path, const std::string& content, std::string* error);

@@ -5,6 +5,7 @@
 #include <system_error>
 #include <thread>
 
+#include "mcb/core/file_read.h"
 #include "mcb/runner/result_json.h"
 #include "slurm/shard_set.h"
 #include "slurm/shard_tracker.h"
@@ -81,9 +82,9 @@ ExecutionOutcome SlurmExecutor::Merge(const slurm::ShardLayout& layout) {
   std::vector<std::string> names;
   for (int k = 0; k < layout.shard_count(); ++k) {
     const fs::path path = layout.shard_result(k);
-    std::ifstream in(path, std::ios::binary);
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    auto r = ResultFromJson(text, path.string());
+    auto text = ReadFileBytes(path, path.string());
+    if (!text) return Failed("shard " + std::to_string(k) + ": " + ::mcb::Describe(text.error()));
+    auto r = ResultFromJson(*text, path.string());
     if (!r.ok()) return Failed("shard " + std::to_string(k) + ": " + ::mcb::Describe(r.error()));
     shards.push_back(std::move(*r));
     names.push_back(path.string());

@@ -1,9 +1,12 @@
 // The `mcbench` binary on hostile specs (issue 13): a number beyond the double range aborted
-// `mcbench run` (SIGABRT); control characters from a spec were echoed raw into the error line.
+// `mcbench run` (SIGABRT); control characters from a spec were echoed raw into the error line;
+// a spec or result that opened but failed while being read (a directory: read() fails with
+// EISDIR) was read as empty and reported as "not valid JSON".
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "support/cli_fixture.h"
@@ -47,6 +50,39 @@ TEST_F(Cli, ControlCharactersInArgumentsAreEscapedToo) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_FALSE(HasControl(r.err)) << r.err;
   EXPECT_NE(r.err.find("--no-such\\x1bx"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, ASpecOrResultThatFailsWhileBeingReadIsNamedWithTheReason) {
+  std::filesystem::create_directories(dir_ / "spec.json");
+  const CliResult spec = Run("run " + (dir_ / "spec.json").string());
+  EXPECT_EQ(spec.exit_code, 2) << spec.err;
+  EXPECT_NE(spec.err.find("spec.json: cannot read the file: it is a directory"), std::string::npos)
+      << spec.err;
+  // /proc/self/mem opens, then its first read fails with EIO.
+  const CliResult gate = Run("gate --baseline /proc/self/mem --current /proc/self/mem");
+  EXPECT_EQ(gate.exit_code, 2) << gate.err;
+  EXPECT_NE(gate.err.find("/proc/self/mem: cannot read the file after 0 bytes: Input/output error"),
+            std::string::npos)
+      << gate.err;
+}
+
+TEST_F(Cli, ATruncatedResultIsNamedAsEndingInsideTheDocument) {
+  const auto spec = Write("s.json", R"({"version": 1, "scenario": "rail-sim", "trials": 2, "seed": 4})");
+  ASSERT_EQ(Run("run " + spec.string() + " -o " + (dir_ / "r.json").string() + " --quiet").exit_code, 0);
+  const std::string whole = mcb::testing::Slurp(dir_ / "r.json");
+  ASSERT_GT(whole.size(), 100u);
+  std::ofstream(dir_ / "cut.json", std::ios::binary) << whole.substr(0, whole.size() / 2);
+  for (const std::string& command :
+       {"merge " + (dir_ / "cut.json").string() + " -o " + (dir_ / "m.json").string(),
+        "gate --baseline " + (dir_ / "r.json").string() + " --current " + (dir_ / "cut.json").string()}) {
+    const CliResult r = Run(command);
+    EXPECT_EQ(r.exit_code, 2) << command << "\n" << r.err;
+    EXPECT_NE(r.err.find("cut.json: not valid JSON: the text ends after " +
+                         std::to_string(whole.size() / 2) + " bytes, inside the document"),
+              std::string::npos)
+        << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "m.json"));
 }
 
 }  // namespace

@@ -2,9 +2,9 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <limits>
-#include <sstream>
+
+#include "mcb/core/file_read.h"
 
 namespace mcb {
 namespace {
@@ -39,11 +39,9 @@ std::string Quote(std::string_view s) {
 }  // namespace
 
 Expected<CsvTable> CsvTable::Read(const std::filesystem::path& file, std::string display_name) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return InputError{display_name, "cannot open file " + file.string(), "bad_data"};
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return Parse(buf.str(), std::move(display_name));
+  auto text = ReadFileBytes(file, display_name);
+  if (!text) return text.error();
+  return Parse(*text, std::move(display_name));
 }
 
 Expected<CsvTable> CsvTable::Parse(std::string_view text, std::string display_name) {

@@ -150,7 +150,11 @@ std::optional<InputError> DataRoot::VerifyAgainstManifest(const fs::path& file) 
                         "bad_data"};
     }
     const auto sha = Sha256File(file);
-    if (!sha || *sha != entry.value("sha256", "")) {
+    if (!sha) {
+      return InputError{RelativeTo(dir_, file),
+                        "cannot read the file to check it against data/manifest.json", "bad_data"};
+    }
+    if (*sha != entry.value("sha256", "")) {
       return InputError{RelativeTo(dir_, file),
                         "SHA-256 differs from the manifest's (data/manifest.json): wrong or "
                         "corrupt copy of " + rel.generic_string(),

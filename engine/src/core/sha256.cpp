@@ -105,6 +105,7 @@ std::optional<std::string> Sha256File(const std::filesystem::path& file) {
     s.Update(reinterpret_cast<const unsigned char*>(buf.data()),
              static_cast<std::size_t>(in.gcount()));
   }
+  if (in.bad()) return std::nullopt;  // a read failed part way: no digest of a prefix
   return s.HexDigest();
 }
 

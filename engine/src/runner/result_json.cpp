@@ -166,8 +166,18 @@ ordered SensitivityJson(const JobResult& r) {
 }  // namespace
 
 Expected<JobResult> ResultFromJson(std::string_view text, const std::string& display_name) {
-  json doc = json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (doc.is_discarded()) return InputError{display_name, "not valid JSON", "bad_result"};
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    // A result cut short (a copy that stopped, a disk that filled) ends inside the document.
+    if (e.byte >= text.size())
+      return InputError{display_name, "not valid JSON: the text ends after " + std::to_string(text.size()) +
+                                          " bytes, inside the document (a truncated file?)", "bad_result"};
+    return InputError{display_name, "not valid JSON at byte " + std::to_string(e.byte), "bad_result"};
+  } catch (const json::exception&) {  // e.g. a number beyond the range of a double
+    return InputError{display_name, "not valid JSON", "bad_result"};
+  }
   try {
     return ReadResult(doc, display_name);
   } catch (const json::exception& e) {  // a value of the wrong type deep inside

@@ -2,11 +2,10 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "mcb/core/data_root.h"
+#include "mcb/core/file_read.h"
 
 namespace mcb {
 namespace fs = std::filesystem;
@@ -27,10 +26,9 @@ Expected<ScenarioCatalog> ScenarioCatalog::Load(const fs::path& dir) {
     if (e.is_regular_file() && e.path().extension() == ".json") files.push_back(e.path());
   std::sort(files.begin(), files.end());
   for (const auto& file : files) {
-    std::ifstream in(file);
-    std::stringstream buf;
-    buf << in.rdbuf();
-    nlohmann::json j = nlohmann::json::parse(buf.str(), nullptr, false);
+    auto text = ReadFileBytes(file, file.string());
+    if (!text) return text.error();
+    nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
     if (j.is_discarded() || !j.is_object())
       return InputError{file.string(), "scenario file is not a JSON object", "bad_data"};
     ScenarioEntry s;

@@ -5,10 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <initializer_list>
 #include <optional>
 #include <sstream>
+
+#include "mcb/core/file_read.h"
 
 namespace mcb {
 namespace {
@@ -18,9 +19,10 @@ namespace {
 template <class OnRow>
 std::optional<InputError> ReadTable(const std::filesystem::path& file, const std::string& label,
                                     std::initializer_list<const char*> columns, OnRow on_row) {
-  std::ifstream in(file);
-  if (!in)
-    return InputError{label, "cannot open " + file.string() + " (MRCLAM file missing?)", "bad_data"};
+  // Whole, so that a read that fails part way is an error, not the end of the table.
+  auto text = ReadFileBytes(file, label);
+  if (!text) return text.error();
+  std::istringstream in(std::move(*text));
   const std::vector<const char*> names(columns);
   std::vector<double> values(names.size());
   std::string line;

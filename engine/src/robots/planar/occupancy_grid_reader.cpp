@@ -8,6 +8,7 @@
 
 #include "mcb/robots/planar/occupancy_grid_reader.h"
 
+#include "mcb/core/file_read.h"
 #include "mcb/core/printable.h"
 
 namespace mcb {
@@ -190,20 +191,12 @@ Expected<OccupancyGrid> ParsePgm(std::string_view bytes, const MapYaml& m, const
   return OccupancyGrid(width, height, m.resolution, m.origin[0], m.origin[1], std::move(cells));
 }
 
-std::optional<std::string> ReadBytes(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return buf.str();
-}
-
 // The image must resolve (symlinks followed) inside `bound`; `rel_dir` is the YAML's directory
 // relative to it. A path outside is refused before the file is looked at.
 Expected<OccupancyGrid> ReadUnder(const std::filesystem::path& yaml_path, const std::string& display_name,
                                   const DataRoot& bound, const std::filesystem::path& rel_dir) {
-  const auto yaml = ReadBytes(yaml_path);
-  if (!yaml) return InputError{display_name, "cannot open the file", "bad_data"};
+  const auto yaml = ReadFileBytes(yaml_path, display_name);
+  if (!yaml) return yaml.error();
   auto m = ParseMapYaml(*yaml, display_name);
   if (!m) return m.error();
   auto image = bound.ResolveFile((rel_dir / m->image).generic_string(), m->image_where);
@@ -212,8 +205,12 @@ Expected<OccupancyGrid> ReadUnder(const std::filesystem::path& yaml_path, const 
     e.code = "bad_data";
     return e;
   }
-  const auto bytes = ReadBytes(*image);
-  if (!bytes) return InputError{m->image_where, "cannot open image '" + Printable(m->image.string()) + "'", "bad_data"};
+  const auto bytes = ReadFileBytes(*image, m->image_where);
+  if (!bytes) {
+    InputError e = bytes.error();
+    e.message = "image '" + Printable(m->image.string()) + "': " + e.message;
+    return e;
+  }
   return ParsePgm(*bytes, *m, m->image.filename().string());
 }
 

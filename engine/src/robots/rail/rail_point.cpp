@@ -19,10 +19,9 @@
 // Lost and converged: RobotLostRule(Robot::kRail). NEES is on position only (dof 1).
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "mcb/core/file_error.h"
+#include "mcb/core/file_read.h"
 #include "mcb/robots/rail/calib/rail_calibration.h"
 #include "mcb/robots/rail/rail_log.h"
 #include "mcb/robots/rail/rail_models_json.h"
@@ -193,10 +192,9 @@ Expected<std::shared_ptr<const RailModels>> LoadModels(const RailSpec& spec,
     if (!path) return path.error();
     return ctx.cache.GetOrBuild<RailModels>(
         "rail-models-file|" + path->string(), [&]() -> Expected<std::shared_ptr<const RailModels>> {
-          std::ifstream in(*path, std::ios::binary);
-          std::ostringstream buf;
-          buf << in.rdbuf();
-          auto m = RailModelsFromJson(buf.str(), path->filename().string());
+          auto text = ReadFileBytes(*path, path->filename().string());
+          if (!text) return AtFieldNamingFile(text.error(), spec.models.where);
+          auto m = RailModelsFromJson(*text, path->filename().string());
           if (!m) return AtFieldNamingFile(m.error(), spec.models.where);
           return std::make_shared<const RailModels>(std::move(*m));
         });
