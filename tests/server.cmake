@@ -43,7 +43,9 @@ mcb_add_test(mcb_server_reliability_tests
   LIBS mcb_server_test_support nlohmann_json::nlohmann_json
   LABELS e2e
 )
-add_dependencies(mcb_server_reliability_tests mcbench)
+# api_fixes_test runs a job of the slow_step plugin (tests/plugins/) for Retry-After.
+target_compile_definitions(mcb_server_reliability_tests PRIVATE MCB_TEST_PLUGIN_DIR="${MCB_TEST_PLUGIN_DIR}")
+add_dependencies(mcb_server_reliability_tests mcbench mcb_test_plugins)
 # The dashboard's routes (static files, plots, comparisons, traces, the map image; issue #11).
 mcb_add_test(mcb_dashboard_service_tests
   server/dashboard_routes_test.cpp
