@@ -154,8 +154,9 @@ TEST_F(FileRead, EveryRecordedDataReaderReportsAFailedReadAtTheFile) {
              return r.error();
            }},
       };
-  for (const auto& [name, read] : readers) {
-    SCOPED_TRACE(name);
+  for (const auto& reader : readers) {
+    SCOPED_TRACE(reader.first);
+    const auto& read = reader.second;  // not a structured binding: lambdas capture it (clang 14)
     auto dir = read(dir_ / "a_directory.csv");
     ASSERT_TRUE(dir.has_value());
     ExpectReadError(*dir, "data.csv", "is a directory");
