@@ -46,3 +46,4 @@ if(MCB_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+include(cmake/precompiled_headers.cmake)  # -DMCB_PCH=ON: after every target exists

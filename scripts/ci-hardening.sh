@@ -5,7 +5,10 @@
 #     over its regressions and seeds, then for FUZZ_SECONDS (scripts/fuzz.sh).
 #  2. build/tsan (clang, -O1, -DMCB_SANITIZE=thread): the concurrency tests (the parallel Monte
 #     Carlo runner, the job queue and its workers) under ThreadSanitizer.
-# Only the targets these need are built. Each stage prints its time.
+# Only the targets these need are built, with precompiled headers (-DMCB_PCH=ON) and line
+# tables only (-gline-tables-only: file:line in every sanitizer report); test binaries and
+# fuzzers run JOBS at a time (default: the number of cores). Each stage prints its time; README
+# "Hardening" has the measured times.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${JOBS:-$(nproc)}
@@ -14,12 +17,45 @@ command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -
 configure() {  # DIR SANITIZERS EXTRA...
   local dir=$1 san=$2
   shift 2
-  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g" -DCMAKE_C_FLAGS="-O1 -g" \
-    -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DMCB_BUILD_BENCH=OFF \
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1" -DCMAKE_C_FLAGS="-O1" \
+    -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DMCB_BUILD_BENCH=OFF -DMCB_PCH=ON \
     -DMCB_SANITIZE="$san" "${launcher[@]}" "$@" >/dev/null
 }
 stage() { echo "== ci-hardening: $1 ($(date -u +%T))"; }
-t0=$(date +%s)
+# CPU seconds (user + sys) used by this script's finished children so far: on a loaded machine
+# the stage's CPU time, halved for the stages that keep both cores busy, estimates its idle wall
+# time better than the wall clock does.
+cpu_file=$(mktemp)
+trap 'rm -f "$cpu_file"' EXIT
+cpu() {  # sets CPU; `times` runs in this shell (in $(...) it would count a subshell's children)
+  times >"$cpu_file"
+  CPU=$(tail -n 1 "$cpu_file" | awk '{ t = 0; for (i = 1; i <= 2; i++) { split($i, a, "m"); t += a[1] * 60 + a[2] } printf "%d", t }')
+}
+# Runs each "BINARY FILTER" line of stdin, `jobs` at a time, each into DIR/logs/BINARY.log;
+# prints a failing binary's log, and the slowest tests of all. Exit 1 if any failed.
+run_tests() {  # DIR
+  local dir=$1
+  mkdir -p "$dir/logs"
+  local failed=0 pids=() names=()
+  while read -r bin filter; do
+    "$dir/tests/$bin" --gtest_filter="$filter" >"$dir/logs/$bin.log" 2>&1 & pids+=("$!") names+=("$bin")
+    while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do sleep 0.2; done
+  done
+  for i in "${!pids[@]}"; do
+    if wait "${pids[$i]}"; then
+      echo "-- ${names[$i]}: $(grep -E '^\[  PASSED  \]' "$dir/logs/${names[$i]}.log")"
+    else
+      failed=1
+      echo "-- ${names[$i]}: FAILED"
+      grep -vE '^\[ +(RUN|OK) +\]' "$dir/logs/${names[$i]}.log" | tail -n 80
+    fi
+  done
+  echo "slowest tests:"
+  cat "$dir"/logs/*.log | grep -E '^\[       OK \] .* \([0-9]+ ms\)$' |
+    sed -E 's/^\[       OK \] (.*) \(([0-9]+) ms\)$/\2 \1/' | sort -rn | head -n 8 | sed 's/^/   /' || true
+  return $failed
+}
+cpu; t0=$(date +%s) c0=$CPU
 
 stage "ASan+UBSan build"
 configure build/asan address,undefined -DMCB_FUZZ=ON
@@ -34,7 +70,7 @@ for h in spec_planning rail_csv planar_csv beacon_map map_yaml_pgm models_file r
   fuzz_targets+=("fuzz_$h")
 done
 cmake --build build/asan -j "$jobs" --target mcbench "${asan_tests[@]}" "${fuzz_targets[@]}"
-t1=$(date +%s)
+cpu; t1=$(date +%s) c1=$CPU
 stage "ASan+UBSan tests"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
@@ -43,24 +79,25 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # SIGSEGV (ASan reports it and exits instead of dying by the signal the test expects), and a
 # 32-client burst whose client timeouts assume optimised code.
 asan_skip='-WorkerLimits.MemoryLimit*:Signals/WorkerKilled.*SIGSEGV*:ServeJobs.BurstOfConcurrent*'
-for t in "${asan_tests[@]}"; do
-  echo "-- $t"
-  "build/asan/tests/$t" --gtest_brief=1 --gtest_filter="$asan_skip"
-done
-t2=$(date +%s)
+# The slowest binaries first, so that the last one to start is a short one.
+printf '%s\n' mcb_server_integration_tests mcb_gate_tests mcb_rail_tests mcb_core_tests \
+    mcb_runner_tests mcb_planar_data_tests mcb_server_tests | sed "s/\$/ $asan_skip/" | run_tests build/asan
+cpu; t2=$(date +%s) c2=$CPU
 stage "fuzzing"
-scripts/fuzz.sh build/asan
-t3=$(date +%s)
+FUZZ_JOBS=$jobs scripts/fuzz.sh build/asan
+cpu; t3=$(date +%s) c3=$CPU
 
 stage "TSan build"
 configure build/tsan thread
 cmake --build build/tsan -j "$jobs" --target mcbench mcb_runner_e2e_tests mcb_server_integration_tests
-t4=$(date +%s)
+cpu; t4=$(date +%s) c4=$CPU
 stage "TSan tests"
 export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/scripts/tsan.supp"
-build/tsan/tests/mcb_runner_e2e_tests --gtest_brief=1 \
-  --gtest_filter='MonteCarloRunner.SameSeed*:MonteCarloRunner.ParticleFilterIsDeterministic*:MonteCarloRunner.Cancel*'
-build/tsan/tests/mcb_server_integration_tests --gtest_brief=1 --gtest_filter='ServeJobs.*'
-t5=$(date +%s)
-echo "ci-hardening: asan build $((t1 - t0))s, asan tests $((t2 - t1))s, fuzz $((t3 - t2))s," \
-     "tsan build $((t4 - t3))s, tsan tests $((t5 - t4))s; total $((t5 - t0))s"
+printf '%s\n' \
+  "mcb_server_integration_tests ServeJobs.*" \
+  "mcb_runner_e2e_tests MonteCarloRunner.SameSeed*:MonteCarloRunner.ParticleFilterIsDeterministic*:MonteCarloRunner.Cancel*" |
+  run_tests build/tsan
+cpu; t5=$(date +%s) c5=$CPU
+echo "ci-hardening (wall s / CPU s): asan build $((t1 - t0))/$((c1 - c0)), asan tests $((t2 - t1))/$((c2 - c1))," \
+     "fuzz $((t3 - t2))/$((c3 - c2)), tsan build $((t4 - t3))/$((c4 - c3)), tsan tests $((t5 - t4))/$((c5 - c4));" \
+     "total $((t5 - t0))/$((c5 - c0))"

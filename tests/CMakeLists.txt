@@ -1,5 +1,14 @@
 # Tests mirror engine/: tests/engine/<area>/<file>_test.cpp. Labels: unit (fast), statistical
 # (Monte Carlo checks, slower), e2e (whole runs over the recorded data, the CLI binary).
+# The fuzzers need coverage instrumentation only in the code they drive (the engine and the
+# server, built before this directory). It costs about a fifth of a file's compile time (22%
+# on server/serve/api_routes.cpp, clang 14, ASan+UBSan -O1), for nothing in a test.
+if(MCB_FUZZ)
+  get_directory_property(test_options COMPILE_OPTIONS)
+  list(REMOVE_ITEM test_options -fsanitize=fuzzer-no-link)
+  set_directory_properties(PROPERTIES COMPILE_OPTIONS "${test_options}")
+endif()
+
 mcb_add_test(mcb_core_tests
   engine/core/random_test.cpp
   engine/core/data_root_test.cpp
