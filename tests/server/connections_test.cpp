@@ -15,6 +15,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <chrono>
 #include <thread>
 #include <vector>
 
@@ -190,6 +191,13 @@ TEST(Connections, TwoHundredIdleSocketsDoNotDelayHealth) {
   ASSERT_TRUE(metrics);
   EXPECT_GE(MetricValue(metrics->body, "mcbench_http_connections_evicted_total"), 168.0)
       << metrics->body;
+  // An evicted connection is counted until its handler has closed it, which on a loaded
+  // machine may be after this request: the count must come down to the cap, not be there yet.
+  for (int i = 0; i < 100 && MetricValue(metrics->body, "mcbench_http_connections") > 40.0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    metrics = client.Get("/metrics");
+    ASSERT_TRUE(metrics);
+  }
   EXPECT_LE(MetricValue(metrics->body, "mcbench_http_connections"), 40.0) << metrics->body;
 }
 

@@ -105,7 +105,9 @@ TEST(PluginService, APluginThatSegfaultsFailsItsJobNamingTheSignal) {
 
 TEST(PluginService, APluginInAnEndlessLoopIsStoppedByTheJobTimeout) {
   ServeOptions o = WithPlugins();
-  o.job_timeout_s = 3;
+  // Long enough for the good job after it (a lab-sim plan in a fresh worker) on a loaded
+  // machine: at 3 s that job, too, was killed by the timeout.
+  o.job_timeout_s = 10;
   InProcessServer server(o);
   auto client = server.Client();
   const std::string id = Submit(client, LabSpec(R"({"type": "endless"})", 1));
