@@ -238,7 +238,7 @@ TEST(ServeApi, OddBodiesGetErrorBodiesAndTheServerStaysUp) {
 
 TEST(ServeApi, IdempotencyKeyReturnsTheSameJobAndRejectsAnotherSpec) {
   auto spec = RunnableSpec(2, 7);
-  if (!spec) GTEST_SKIP() << "no robot can run a job yet";
+  ASSERT_TRUE(spec) << "RunnableSpec: no bundled robot can run a job";
   InProcessServer server;
   auto client = server.Client();
   auto first = PostJob(client, *spec, {{"Idempotency-Key", "abc-1"}});
@@ -258,7 +258,7 @@ TEST(ServeApi, IdempotencyKeyReturnsTheSameJobAndRejectsAnotherSpec) {
 
 TEST(ServeApi, ListPagesThroughEveryJobOnceNewestFirst) {
   auto spec = RunnableSpec(1, 3);
-  if (!spec) GTEST_SKIP() << "no robot can run a job yet";
+  ASSERT_TRUE(spec) << "RunnableSpec: no bundled robot can run a job";
   InProcessServer server;
   auto client = server.Client();
   std::vector<std::string> ids;

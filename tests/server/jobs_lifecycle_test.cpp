@@ -28,7 +28,7 @@ constexpr std::int64_t kLongTrials = 100'000;
 
 TEST(ServeJobs, SubmitPollAndResultEqualRunJobOfTheSameSpec) {
   auto spec = RunnableSpec(6, 42);
-  if (!spec) GTEST_SKIP() << "no robot can run a job yet";
+  ASSERT_TRUE(spec) << "RunnableSpec: no bundled robot can run a job";
   InProcessServer server;
   auto client = server.Client();
   auto res = PostJob(client, *spec);
@@ -68,7 +68,7 @@ TEST(ServeJobs, SubmitPollAndResultEqualRunJobOfTheSameSpec) {
 
 TEST(ServeJobs, ResultIs409UntilTheJobHasFinished) {
   auto spec = RunnableSpec(kLongTrials, 1);
-  if (!spec) GTEST_SKIP() << "no robot can run a job yet";
+  ASSERT_TRUE(spec) << "RunnableSpec: no bundled robot can run a job";
   InProcessServer server;
   auto client = server.Client();
   const std::string id = Submit(client, *spec);
@@ -81,7 +81,7 @@ TEST(ServeJobs, ResultIs409UntilTheJobHasFinished) {
 
 TEST(ServeJobs, CancelStopsARunningJobAndKeepsTheTrialsDone) {
   auto spec = RunnableSpec(kLongTrials, 5);
-  if (!spec) GTEST_SKIP() << "no robot can run a job yet";
+  ASSERT_TRUE(spec) << "RunnableSpec: no bundled robot can run a job";
   InProcessServer server;
   auto client = server.Client();
   const std::string id = Submit(client, *spec);
@@ -111,7 +111,7 @@ TEST(ServeJobs, CancelStopsARunningJobAndKeepsTheTrialsDone) {
 
 TEST(ServeJobs, FullQueueGives429WithRetryAfterAndQueuedJobsCanBeCancelled) {
   auto spec = RunnableSpec(kLongTrials, 9);
-  if (!spec) GTEST_SKIP() << "no robot can run a job yet";
+  ASSERT_TRUE(spec) << "RunnableSpec: no bundled robot can run a job";
   ServeOptions options;
   options.max_queue = 2;
   InProcessServer server(options);
@@ -141,7 +141,7 @@ TEST(ServeJobs, FullQueueGives429WithRetryAfterAndQueuedJobsCanBeCancelled) {
 
 TEST(ServeJobs, BurstOfConcurrentSubmissionsGets202Or429AndEveryAcceptedJobSucceeds) {
   auto spec = RunnableSpec(2, 11);
-  if (!spec) GTEST_SKIP() << "no robot can run a job yet";
+  ASSERT_TRUE(spec) << "RunnableSpec: no bundled robot can run a job";
   ServeOptions options;
   options.max_queue = 8;
   options.workers = 2;

@@ -83,7 +83,7 @@ void SubmitAndWaitUntilRunning(ServerProcess& server, const std::string& spec, s
 }
 
 TEST(ServeRestart, SigkillMidJobThenRestartResumesToTheUninterruptedResult) {
-  if (!RunnableSpec(1, 1)) GTEST_SKIP() << "no robot can run a job yet";
+  ASSERT_TRUE(RunnableSpec(1, 1)) << "RunnableSpec: no bundled robot can run a job";
   // 4 s of work: long enough that the job cannot finish in the 400 ms between reaching a third
   // of its trials and the kill even when the pilot run was measured on a busy machine.
   const std::int64_t trials = TrialsLasting(4.0);
@@ -125,7 +125,7 @@ TEST(ServeRestart, SigkillMidJobThenRestartResumesToTheUninterruptedResult) {
 }
 
 TEST(ServeRestart, SigtermCheckpointsTheRunningJobAndExitsZero) {
-  if (!RunnableSpec(1, 1)) GTEST_SKIP() << "no robot can run a job yet";
+  ASSERT_TRUE(RunnableSpec(1, 1)) << "RunnableSpec: no bundled robot can run a job";
   const std::int64_t trials = TrialsLasting(1.5);
   const std::string spec = *RunnableSpec(trials, 77);
   TempDir dir;

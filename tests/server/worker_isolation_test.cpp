@@ -49,7 +49,7 @@ class WorkerKilled : public ::testing::TestWithParam<int> {};
 
 TEST_P(WorkerKilled, FailsTheJobNamingTheSignalAndTheServiceRunsTheNextJob) {
   auto spec = RunnableSpec(kLongTrials, 5);
-  if (!spec) GTEST_SKIP() << "no robot can run a job yet";
+  ASSERT_TRUE(spec) << "RunnableSpec: no bundled robot can run a job";
   InProcessServer server;
   auto client = server.Client();
   const std::string id = Submit(client, *spec);
@@ -73,7 +73,7 @@ INSTANTIATE_TEST_SUITE_P(Signals, WorkerKilled, ::testing::Values(SIGSEGV, SIGKI
 
 TEST(WorkerLimits, JobTimeoutKillsALongJobAndNamesTheTimeout) {
   auto spec = RunnableSpec(kLongTrials, 6);
-  if (!spec) GTEST_SKIP() << "no robot can run a job yet";
+  ASSERT_TRUE(spec) << "RunnableSpec: no bundled robot can run a job";
   ServeOptions options;
   options.job_timeout_s = 1;
   InProcessServer server(options);
@@ -89,7 +89,7 @@ TEST(WorkerLimits, JobTimeoutKillsALongJobAndNamesTheTimeout) {
 }
 
 TEST(WorkerLimits, MemoryLimitFailsAJobThatNeedsMoreAndTheServiceRunsTheNextJob) {
-  if (!RunnableSpec(1, 1)) GTEST_SKIP() << "no robot can run a job yet";
+  ASSERT_TRUE(RunnableSpec(1, 1)) << "RunnableSpec: no bundled robot can run a job";
   // A million particles need well over 64 MiB of address space.
   const json big = {
       {"version", 1}, {"name", "too-big"}, {"trials", 2}, {"seed", 3},
@@ -104,7 +104,7 @@ TEST(WorkerLimits, MemoryLimitFailsAJobThatNeedsMoreAndTheServiceRunsTheNextJob)
   auto client = server.Client();
   auto res = PostJob(client, big.dump());
   ASSERT_TRUE(res);
-  if (res->status != 202) GTEST_SKIP() << "the planar particle job is not accepted: " << res->body;
+  ASSERT_EQ(res->status, 202) << "the planar particle job is not accepted: " << res->body;
   const std::string id = json::parse(res->body)["id"];
   const json job = WaitForJob(client, id, IsFinishedJson);
   ASSERT_EQ(job["status"], "failed") << job.dump();
@@ -115,7 +115,7 @@ TEST(WorkerLimits, MemoryLimitFailsAJobThatNeedsMoreAndTheServiceRunsTheNextJob)
 
 TEST(WorkerCancel, CancelStopsTheWorkerQuicklyAndTheJobIsCancelled) {
   auto spec = RunnableSpec(kLongTrials, 8);
-  if (!spec) GTEST_SKIP() << "no robot can run a job yet";
+  ASSERT_TRUE(spec) << "RunnableSpec: no bundled robot can run a job";
   InProcessServer server;
   auto client = server.Client();
   const std::string id = Submit(client, *spec);
