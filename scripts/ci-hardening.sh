@@ -81,7 +81,7 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 asan_skip='-WorkerLimits.MemoryLimit*:Signals/WorkerKilled.*SIGSEGV*:ServeJobs.BurstOfConcurrent*'
 # The slowest binaries first, so that the last one to start is a short one.
 printf '%s\n' mcb_server_integration_tests mcb_gate_tests mcb_rail_tests mcb_core_tests \
-    mcb_runner_tests mcb_planar_data_tests mcb_server_tests | sed "s/\$/ $asan_skip/" | run_tests build/asan
+    mcb_runner_tests mcb_planar_data_tests mcb_server_tests | sed "s|\$| $asan_skip|" | run_tests build/asan
 cpu; t2=$(date +%s) c2=$CPU
 stage "fuzzing"
 FUZZ_JOBS=$jobs scripts/fuzz.sh build/asan
