@@ -54,18 +54,22 @@ export async function startServer(extra = []) {
       const headers = {};
       if (token) headers.Authorization = `Bearer ${token}`;
       if (body !== undefined) headers['Content-Type'] = 'application/json';
-      const send = () => fetch(url + p, {method, headers,
-                                         body: body === undefined || typeof body === 'string' ? body : JSON.stringify(body)});
-      let res;
+      const send = async () => {
+        const r = await fetch(url + p, {method, headers,
+                                        body: body === undefined || typeof body === 'string' ? body : JSON.stringify(body)});
+        return [r, await r.text()];
+      };
+      let res, text;
       try {
-        res = await send();
+        [res, text] = await send();
       } catch (err) {
         // A kept-alive connection the service closed (--keep-alive-timeout) while this process
-        // was busy rendering: a GET is sent again on a new one, as a browser does.
+        // was busy rendering, or a response it stopped sending because this process did not read
+        // it within the service's send deadline: a GET is sent again on a new connection, as a
+        // browser does.
         if (method !== 'GET' || err.cause?.code !== 'UND_ERR_SOCKET') throw err;
-        res = await send();
+        [res, text] = await send();
       }
-      const text = await res.text();
       if (!res.ok) throw Object.assign(new Error(`${method} ${p}: ${res.status} ${text}`), {status: res.status, text});
       return text ? JSON.parse(text) : null;
     },

@@ -118,7 +118,7 @@ TEST(TracePlots, PlanarTraceAddsThePathOverTheMapWithTheBeacons) {
   ASSERT_EQ(rows.size(), bound.size());  // every simulated step has truth and sigma
   EXPECT_EQ(e["usermeta"]["mcbench"]["series"]["bound"], bound.size());
   for (std::size_t i = 0; i < rows.size(); i += 97) {
-    ASSERT_TRUE(std::isfinite(bound[i]) && bound[i] > 0) << "step " << i;
+    ASSERT_TRUE(std::isfinite(bound[i]) && bound[i] >= 0) << "step " << i;  // 0 at the given first pose
     EXPECT_NEAR(rows[i]["bound"].get<double>(), bound[i], 1e-12) << "step " << i;
   }
 }

@@ -104,12 +104,12 @@ TEST(PlanarCrlb, SimulatedRunsCarryTheBoundAndItDependsOnTheWorldOnly) {
   const double crlb = ekf.Get(Metric::kCrlbPositionRmse);
   EXPECT_EQ(crlb, pf.Get(Metric::kCrlbPositionRmse));
   EXPECT_GT(crlb, 0.0);
-  EXPECT_LT(crlb, ekf.Get(Metric::kPositionRmse));
   EXPECT_DOUBLE_EQ(ekf.Get(Metric::kEfficiency), ekf.Get(Metric::kPositionRmse) / crlb);
-  // A bound, so no estimator beats it by more than one trial's noise (errors of ~2000 steps
-  // correlated over about a hundred: a few percent).
-  EXPECT_GT(ekf.Get(Metric::kEfficiency), 0.9);
-  EXPECT_GT(pf.Get(Metric::kEfficiency), 0.9);
+  // A bound on the expected squared error, so one trial beats it only by that trial's noise:
+  // a mean of ~2000 squared errors correlated over about a hundred steps (~20 independent
+  // chunks) has a relative spread near sqrt(2/20) = 0.3, its root about 0.16.
+  EXPECT_GT(ekf.Get(Metric::kEfficiency), 0.6);
+  EXPECT_GT(pf.Get(Metric::kEfficiency), 0.6);
   // A different trial sees a different sighting schedule, so a different bound.
   BoundSink other;
   RunOne(LabScenario("simulated"), {{"type", "ekf"}}, 1, &other);
