@@ -52,38 +52,30 @@ struct BeaconSensorParams {
   double heading_sigma_per_m = 0.0;
 
   // The sigmas at observed range r_obs (the one rule for the PF, the EKF and recovery).
-  double RangeSigma(double r_obs) const { return range_sigma_m * SigmaGrowth(r_obs) + range_sigma_per_m * r_obs; }
+  double RangeSigma(double r_obs) const { return Grown(range_sigma_m, SigmaGrowth(r_obs), range_sigma_per_m, r_obs); }
   double BearingSigma(double r_obs) const {
-    return bearing_sigma_rad * BearingGrowth(r_obs) + bearing_sigma_per_m * r_obs;
+    return Grown(bearing_sigma_rad, BearingGrowth(r_obs), bearing_sigma_per_m, r_obs);
   }
   double HeadingSigma(double r_obs) const {
-    return heading_sigma_rad * SigmaGrowth(r_obs) + heading_sigma_per_m * r_obs;
+    return Grown(heading_sigma_rad, SigmaGrowth(r_obs), heading_sigma_per_m, r_obs);
   }
 
-  // Their squares; without linear growth in the product form the filters have always used
-  // (so results without it stay bit-identical).
+  // Their squares.
   double RangeVariance(double r_obs) const {
-    if (range_sigma_per_m == 0.0) {
-      const double g = SigmaGrowth(r_obs);
-      return range_sigma_m * range_sigma_m * g * g;
-    }
-    const double s = RangeSigma(r_obs);
-    return s * s;
+    return GrownVariance(range_sigma_m, SigmaGrowth(r_obs), range_sigma_per_m, r_obs);
   }
   double BearingVariance(double r_obs) const {
-    if (bearing_sigma_per_m == 0.0) {
-      const double g = BearingGrowth(r_obs);
-      return bearing_sigma_rad * bearing_sigma_rad * g * g;
-    }
-    const double s = BearingSigma(r_obs);
-    return s * s;
+    return GrownVariance(bearing_sigma_rad, BearingGrowth(r_obs), bearing_sigma_per_m, r_obs);
   }
   double HeadingVariance(double r_obs) const {
-    if (heading_sigma_per_m == 0.0) {
-      const double g = SigmaGrowth(r_obs);
-      return heading_sigma_rad * heading_sigma_rad * g * g;
-    }
-    const double s = HeadingSigma(r_obs);
+    return GrownVariance(heading_sigma_rad, SigmaGrowth(r_obs), heading_sigma_per_m, r_obs);
+  }
+  static double Grown(double sigma, double g, double per_m, double r_obs) { return sigma * g + per_m * r_obs; }
+  // Without linear growth in the product form the filters have always used (so results without
+  // it stay bit-identical).
+  static double GrownVariance(double sigma, double g, double per_m, double r_obs) {
+    if (per_m == 0.0) return sigma * sigma * g * g;
+    const double s = Grown(sigma, g, per_m, r_obs);
     return s * s;
   }
 
