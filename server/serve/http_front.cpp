@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <system_error>
 #include <thread>
@@ -129,7 +130,23 @@ void HttpFront::ServeConnection(int fd, ConnectionTable::Admission admission) {
   }
   t_stream = nullptr;
   table_.Remove(admission.id);
-  shutdown(fd, SHUT_RDWR);
+  if (stream.timed_out()) {
+    // The client may still be sending (a dribbled header, a slow body): closing with its bytes
+    // unread would reset the connection, and a reset can discard the 408 before the client
+    // reads it. Lingering close (RFC 9112 9.6): end our side, read and drop what still comes
+    // for a bounded time, then close.
+    shutdown(fd, SHUT_WR);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
+    char drain[4096];
+    for (;;) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
+      pollfd p{fd, POLLIN, 0};
+      if (left.count() <= 0 || poll(&p, 1, static_cast<int>(left.count())) <= 0) break;
+      if (recv(fd, drain, sizeof drain, MSG_DONTWAIT) <= 0) break;
+    }
+  } else {
+    shutdown(fd, SHUT_RDWR);
+  }
   close(fd);
   std::lock_guard lock(threads_mutex_);
   --threads_;
