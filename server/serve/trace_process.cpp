@@ -19,6 +19,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "mcb/core/file_read.h"
 #include "serve/worker_process.h"
 
 namespace mcb::serve {
@@ -152,12 +153,10 @@ TraceOutcome RunTraceProcess(const TraceLaunch& launch) {
     out.message = "the trace process failed (exit " + std::to_string(WEXITSTATUS(status)) +
                   "): " + LastLine(output);
   } else {
-    std::ifstream f(csv_file, std::ios::binary);
-    std::ostringstream s;
-    s << f.rdbuf();
-    out.csv = s.str();
-    out.status = f ? TraceOutcome::Status::kOk : TraceOutcome::Status::kFailed;
-    if (!f) out.message = "the trace process wrote no trace";
+    auto csv = ReadFileBytes(csv_file, "the trace process's output");
+    out.status = csv.ok() ? TraceOutcome::Status::kOk : TraceOutcome::Status::kFailed;
+    if (csv.ok()) out.csv = std::move(*csv);
+    else out.message = "the trace process wrote no trace: " + csv.error().message;
   }
   return out;
 }
