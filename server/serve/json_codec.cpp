@@ -44,7 +44,10 @@ ordered_json JobLinks(const std::string& id) {
   return {{"self", self}, {"result", self + "/result"}, {"cancel", self + "/cancel"}};
 }
 
-ordered_json JobToJson(const JobRecord& job, const std::optional<LiveProgress>& live) {
+ordered_json JobToJson(const JobRecord& job, const std::optional<LiveProgress>& running) {
+  // A finished job in the store is finished: its queue entry may live a moment longer (the
+  // transition's log line, a retried write's error being cleared), but nothing of it is shown.
+  const std::optional<LiveProgress> live = IsFinished(job.status) ? std::nullopt : running;
   std::uint64_t done = static_cast<std::uint64_t>(std::max<std::int64_t>(0, job.trials_done));
   std::uint64_t total = static_cast<std::uint64_t>(std::max<std::int64_t>(0, job.trials_total));
   ordered_json eta = nullptr;

@@ -284,5 +284,34 @@ TEST(JsonCodec, SpecErrorsMapToTheDocumentedStatusCodes) {
   EXPECT_EQ(body["error"]["message"], "bad");
 }
 
+// The queue's live state of a job outlives the store's final write by a moment (the transition's
+// log line, a retried write's error being cleared): a job the store holds as finished shows none
+// of it. Seen once under load: "succeeded" with the full-disk store_error still set.
+TEST(JsonCodec, AFinishedJobShowsNoLiveStateLeftFromItsLastMoment) {
+  LiveProgress live;
+  live.trials_done = 3;
+  live.trials_total = 4;
+  live.worker_pid = 4242;
+  live.cancel_requested = true;
+  live.store_error = "the store refused finish: database or disk is full; retrying (attempt 2)";
+  JobRecord job;
+  job.id = "j1";
+  job.trials_total = 4;
+  job.trials_done = 4;
+  job.status = JobStatus::kRunning;
+  const auto running = JobToJson(job, live);
+  EXPECT_EQ(running["store_error"], *live.store_error);
+  EXPECT_EQ(running["worker_pid"], 4242);
+  EXPECT_EQ(running["progress"]["trials_done"], 3);
+  for (JobStatus finished : {JobStatus::kSucceeded, JobStatus::kFailed, JobStatus::kCancelled}) {
+    job.status = finished;
+    const auto shown = JobToJson(job, live);
+    EXPECT_TRUE(shown["store_error"].is_null()) << shown.dump();
+    EXPECT_TRUE(shown["worker_pid"].is_null()) << shown.dump();
+    EXPECT_EQ(shown["cancel_requested"], false) << shown.dump();
+    EXPECT_EQ(shown["progress"]["trials_done"], 4) << shown.dump();
+  }
+}
+
 }  // namespace
 }  // namespace mcb::serve

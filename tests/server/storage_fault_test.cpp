@@ -10,7 +10,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -34,6 +36,22 @@ std::string ReadAll(const std::string& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// The log once it holds every one of `lines` (the service writes a transition's line just after
+// the store took it, so a client can see the new state a moment before the line is written), or
+// as it is after `timeout`.
+std::string WaitForLog(const std::string& path, const std::vector<std::string>& lines,
+                       std::chrono::seconds timeout = std::chrono::seconds(10)) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    std::string text = ReadAll(path);
+    const bool all = std::all_of(lines.begin(), lines.end(), [&](const std::string& line) {
+      return text.find(line) != std::string::npos;
+    });
+    if (all || std::chrono::steady_clock::now() > until) return text;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
 }
 
 // A tmpfs of `size` mounted at `dir` for the test's life (the suite runs as root, as CI does).
@@ -126,9 +144,10 @@ TEST(StorageFaults, AFullDiskDelaysTheFinishVisiblyAndTheJobCompletesWhenSpaceRe
   job = testing::WaitForJob(client, id, testing::IsFinishedJson, std::chrono::seconds(60));
   ASSERT_EQ(job["status"], "succeeded") << job.dump();
   EXPECT_TRUE(job["store_error"].is_null());
-  const std::string text = ReadAll(log);
+  const std::string recovered = "\"event\":\"store_recovered\"";
+  const std::string text = WaitForLog(log, {claimed, recovered});
   EXPECT_NE(text.find(claimed), std::string::npos) << text;
-  EXPECT_NE(text.find("\"event\":\"store_recovered\""), std::string::npos) << text;
+  EXPECT_NE(text.find(recovered), std::string::npos) << text;
   auto result = client.Get(("/v1/jobs/" + id + "/result").c_str());
   ASSERT_TRUE(result);
   ASSERT_EQ(result->status, 200) << result->body;
