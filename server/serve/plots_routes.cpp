@@ -1,10 +1,9 @@
 #include "serve/plots_routes.h"
 
 #include <algorithm>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
+#include "mcb/core/file_read.h"
 #include "mcb/gate/gate.h"
 #include "mcb/gate/gate_report.h"
 #include "mcb/report/compare_plots.h"
@@ -31,10 +30,9 @@ ordered_json Examples(const std::filesystem::path& dir) {
   std::sort(files.begin(), files.end());
   ordered_json list = ordered_json::array();
   for (const auto& f : files) {
-    std::ifstream in(f);
-    std::ostringstream s;
-    s << in.rdbuf();
-    ordered_json spec = ordered_json::parse(s.str(), nullptr, false);
+    const auto text = ReadFileBytes(f, f.filename().string());
+    if (!text.ok()) continue;  // as an unparsable one: a test of the bundled files reads them all
+    ordered_json spec = ordered_json::parse(*text, nullptr, false);
     if (spec.is_discarded()) continue;  // a test of the bundled files checks they parse
     list.push_back({{"name", f.stem().string()}, {"file", f.filename().string()}, {"spec", spec}});
   }

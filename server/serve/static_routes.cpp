@@ -1,10 +1,10 @@
 #include "serve/static_routes.h"
 
 #include <cctype>
-#include <fstream>
 #include <optional>
-#include <sstream>
 #include <system_error>
+
+#include "mcb/core/file_read.h"
 
 namespace mcb::serve {
 namespace {
@@ -18,13 +18,9 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
 }
 
 std::optional<std::string> ReadWhole(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) return std::nullopt;
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  auto bytes = ReadFileBytes(file, file.filename().string());
+  if (!bytes.ok()) return std::nullopt;
+  return std::move(*bytes);
 }
 
 void MissingPage(Response& res, const std::filesystem::path& index) {

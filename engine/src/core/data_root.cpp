@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <system_error>
 #include <vector>
 
+#include "mcb/core/file_read.h"
 #include "mcb/core/printable.h"
 
 namespace mcb {
@@ -128,9 +128,11 @@ Expected<fs::path> DataRoot::ResolveFile(std::string_view relative, std::string_
 
 std::optional<InputError> DataRoot::VerifyAgainstManifest(const fs::path& file) const {
   const fs::path manifest_path = SourceDir() / "data" / "manifest.json";
-  std::ifstream in(manifest_path);
-  if (!in) return std::nullopt;  // no manifest: nothing to check against
-  const nlohmann::json manifest = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  std::error_code exists_ec;
+  if (!fs::exists(manifest_path, exists_ec)) return std::nullopt;  // no manifest: nothing to check
+  const auto text = ReadFileBytes(manifest_path, manifest_path.string());
+  if (!text.ok()) return text.error();
+  const nlohmann::json manifest = nlohmann::json::parse(*text, nullptr, /*allow_exceptions=*/false);
   if (manifest.is_discarded() || !manifest.contains("files")) {
     return InputError{manifest_path.string(), "manifest is not valid JSON with a 'files' list",
                       "bad_data"};

@@ -3,9 +3,9 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <sstream>
 
+#include "mcb/core/file_read.h"
 #include "report/plot_json.h"
 
 namespace mcb::report {
@@ -79,15 +79,15 @@ Expected<VendorScripts> LoadVendorScripts(const std::filesystem::path& dir) {
   VendorScripts v;
   for (auto [file, text] : {std::pair{"vega.min.js", &v.vega}, std::pair{"vega-lite.min.js", &v.vega_lite},
                             std::pair{"vega-embed.min.js", &v.vega_embed}}) {
-    std::ifstream in(dir / file, std::ios::binary);
-    if (!in)
+    std::error_code ec;
+    if (!std::filesystem::exists(dir / file, ec))
       return InputError{(dir / file).string(),
                         "missing; the build copies the vendored Vega scripts there "
                         "(cmake --build build/release --target mcbench, after scripts/install-deps.sh)",
                         "missing_vendor"};
-    std::ostringstream s;
-    s << in.rdbuf();
-    *text = s.str();
+    auto bytes = ReadFileBytes(dir / file, (dir / file).string());
+    if (!bytes.ok()) return bytes.error();
+    *text = std::move(*bytes);
   }
   return v;
 }
