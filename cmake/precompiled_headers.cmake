@@ -1,10 +1,17 @@
-# Precompiled headers (-DMCB_PCH=ON; scripts/ci-hardening.sh turns it on for its two clang
-# builds). Most of a cold sanitizer build goes into the same third-party headers in every file
+# Precompiled headers. Most of a cold build goes into the same third-party headers in every file
 # (nlohmann/json, Eigen, cpp-httplib, GoogleTest): with this each target of the project parses
-# and instantiates them once, in its own precompiled header, instead of once per source file.
-# Off by default: the Release build keeps ccache's cross-worktree hits (ccache caches PCH users
-# only with extra sloppiness settings), and a file that forgets an #include still fails there.
-option(MCB_PCH "Precompile the heavy third-party headers once per target" OFF)
+# and instantiates them once, in its own precompiled header, instead of once per source file
+# (gcc 12, Release, the 31 files of mcb_planar: 138 CPU s without, 85 s with).
+# On by default, off when ccache is the compiler launcher: ccache caches PCH users only with
+# extra sloppiness settings, so a developer's incremental and cross-worktree hits are worth more
+# there, and a file that forgets an #include still fails in that build. A cold build (a new
+# machine, CI, scripts/ci-hardening.sh's two clang builds) gets the precompiled headers.
+if(CMAKE_CXX_COMPILER_LAUNCHER MATCHES "ccache")
+  set(mcb_pch_default OFF)
+else()
+  set(mcb_pch_default ON)
+endif()
+option(MCB_PCH "Precompile the heavy third-party headers once per target" ${mcb_pch_default})
 
 # Every C++ library and executable of the project under `dir` (and its subdirectories) with at
 # least two source files (one file gains nothing) gets a precompiled header of the standard and

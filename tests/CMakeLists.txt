@@ -42,3 +42,14 @@ add_test(NAME include_layers
 set_tests_properties(include_layers PROPERTIES LABELS unit)
 include(report.cmake)
 include(web.cmake)
+
+# ctest -j starts tests in descending order of cost, which it learns only from earlier runs in the
+# same build directory: in a new one (CI, a newcomer's first `make test`) it would start them in
+# declaration order, and the slowest (the browser views, the soak, the SDK build) late, at the
+# tail of the run. ctest_costs.txt holds the slowest tests' seconds (`name runs seconds`, from a
+# `ctest -j2` on 2 cores); it seeds the cost file when the build has none, and ctest keeps it
+# up to date from then on.
+set(mcb_cost_file ${PROJECT_BINARY_DIR}/Testing/Temporary/CTestCostData.txt)
+if(NOT EXISTS ${mcb_cost_file})
+  configure_file(ctest_costs.txt ${mcb_cost_file} COPYONLY)
+endif()
