@@ -5,6 +5,7 @@ target_sources(mcb_planar PRIVATE
   src/robots/planar/resample.cpp
   src/robots/planar/planar_motion_model.cpp
   src/robots/planar/beacon_sensor_model.cpp
+  src/robots/planar/sighting_correlation.cpp
   src/robots/planar/kld_sampling.cpp
   src/robots/planar/recovery.cpp
   src/robots/planar/particle_filter.cpp

@@ -5,6 +5,7 @@ mcb_add_test(mcb_planar_filter_tests
   engine/robots/planar/simd_kernels_test.cpp
   engine/robots/planar/ziggurat_test.cpp
   engine/robots/planar/resample_test.cpp
+  engine/robots/planar/sighting_correlation_test.cpp
   engine/robots/planar/particle_filter_kalman_test.cpp
   engine/robots/planar/particle_filter_estimate_test.cpp
   engine/robots/planar/planar_consistency_test.cpp

@@ -63,7 +63,8 @@ void SensorScratch::Resize(Eigen::Index n) { step_loglik.resize(n); }
 SightingCounts WeighSightings(const BeaconSensorParams& prm, const BeaconMap& map,
                               const Pose2& cam, const BeaconSighting* sightings, int count,
                               const Eigen::ArrayXd& hc, const Eigen::ArrayXd& hs,
-                              PlanarParticles& p, SensorScratch& s) {
+                              PlanarParticles& p, SensorScratch& s,
+                              const VarianceFactors* factors) {
   SightingCounts counts;
   const Eigen::Index n = p.size();
   s.Resize(n);
@@ -104,6 +105,10 @@ SightingCounts WeighSightings(const BeaconSensorParams& prm, const BeaconMap& ma
     }
     terms.inv_var_r = 1.0 / prm.RangeVariance(r_obs);
     terms.kappa_b = 1.0 / prm.BearingVariance(r_obs);
+    if (factors != nullptr) {
+      terms.inv_var_r /= factors[k].range;
+      terms.kappa_b /= factors[k].bearing;
+    }
     terms.kappa_t = prm.use_orientation ? 1.0 / prm.HeadingVariance(r_obs) : 0.0;
     terms.range_m = r_obs - prm.range_bias_m;
     terms.ux = z.x_m / r_obs;  // observed direction as a unit vector in the camera frame

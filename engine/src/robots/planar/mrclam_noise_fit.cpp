@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -139,10 +140,96 @@ void FitOdometry(const std::vector<Window>& w, double window_s, VelocityOdometry
   q->q_w_rad2ps = VariancePerSecond(e_turn, window_s);
 }
 
+// A sighting's place in the fit: which run, which landmark, when.
+struct SightingKey {
+  std::size_t run;
+  int id;
+  double time_s;
+};
+
+// The serial correlation of residuals e (centred; sigma their robust scale) between sightings of
+// the same landmark on the same run (sighting_correlation.h): the pooled products of the inlying
+// pairs (|e| <= 3 sigma) in lag bins up to 64 s over the inliers' mean square, fitted by least
+// squares (bins weighed equally) as fraction exp(-lag / time_s), time_s on a grid of 0.25 to
+// 64 s (5% steps), fraction in [0, 1].
+void FitCorrelation(const std::vector<SightingKey>& keys, const std::vector<double>& e,
+                    double sigma, double* fraction, double* time_s) {
+  constexpr std::array<double, 9> kEdges{0.0, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0};
+  constexpr std::size_t kBins = kEdges.size() - 1;
+  // Each run about its own median: a robot's constant bias is not a landmark's correlation.
+  std::size_t runs = 0;
+  for (const SightingKey& k : keys) runs = std::max(runs, k.run + 1);
+  std::vector<std::vector<double>> of_run(runs);
+  for (std::size_t i = 0; i < e.size(); ++i)
+    if (std::abs(e[i]) <= 3.0 * sigma) of_run[keys[i].run].push_back(e[i]);
+  std::vector<double> centre(runs);
+  for (std::size_t r = 0; r < runs; ++r) centre[r] = Median(of_run[r]);
+  std::vector<double> x(e.size());
+  std::vector<std::size_t> order;
+  double ss = 0.0;
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    if (!(std::abs(e[i]) <= 3.0 * sigma)) continue;
+    x[i] = e[i] - centre[keys[i].run];
+    order.push_back(i);
+    ss += x[i] * x[i];
+  }
+  if (order.size() < 20 || ss <= 0.0) return;
+  const double var = ss / static_cast<double>(order.size());
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (keys[a].run != keys[b].run) return keys[a].run < keys[b].run;
+    if (keys[a].id != keys[b].id) return keys[a].id < keys[b].id;
+    return keys[a].time_s < keys[b].time_s;
+  });
+  std::array<double, kBins> prod{}, lag{}, pairs{};
+  for (std::size_t a = 0; a < order.size(); ++a) {
+    const SightingKey& ka = keys[order[a]];
+    for (std::size_t b = a + 1; b < order.size(); ++b) {
+      const SightingKey& kb = keys[order[b]];
+      const double d = kb.time_s - ka.time_s;
+      if (kb.run != ka.run || kb.id != ka.id || d > kEdges.back()) break;
+      if (!(d > 0.0)) continue;  // the same step: no lag to learn from
+      std::size_t bin = 0;
+      while (d > kEdges[bin + 1]) ++bin;
+      prod[bin] += x[order[a]] * x[order[b]];
+      lag[bin] += d;
+      pairs[bin] += 1.0;
+    }
+  }
+  std::vector<double> rho, at;
+  for (std::size_t bin = 0; bin < kBins; ++bin) {
+    if (pairs[bin] < 20.0) continue;
+    rho.push_back(prod[bin] / pairs[bin] / var);
+    at.push_back(lag[bin] / pairs[bin]);
+  }
+  if (rho.size() < 3) return;
+  double best = INFINITY;
+  for (double tau = 0.25; tau <= 64.0; tau *= 1.05) {
+    double sgg = 0.0, srg = 0.0;
+    for (std::size_t i = 0; i < rho.size(); ++i) {
+      const double g = std::exp(-at[i] / tau);
+      sgg += g * g;
+      srg += rho[i] * g;
+    }
+    const double c = std::clamp(srg / sgg, 0.0, 1.0);
+    double sse = 0.0;
+    for (std::size_t i = 0; i < rho.size(); ++i) {
+      const double r = rho[i] - c * std::exp(-at[i] / tau);
+      sse += r * r;
+    }
+    if (sse < best) {
+      best = sse;
+      *fraction = c;
+      *time_s = tau;
+    }
+  }
+}
+
 }  // namespace
 
 void ApplyMrclamNoiseFit(const MrclamNoiseFit& fit, double sensor_scale, double motion_scale,
-                         BeaconSensorParams* sensor, MotionModelParams* motion) {
+                         bool use_correlation, BeaconSensorParams* sensor,
+                         MotionModelParams* motion) {
+  sensor->correlation = use_correlation ? fit.correlation : SightingCorrelation{};
   sensor->range_sigma_m = fit.range_sigma_per_m * sensor_scale;
   sensor->range_sigma_per_m = sensor->bearing_sigma_per_m = sensor->heading_sigma_per_m = 0.0;
   sensor->sigma_grows_with_range = true;
@@ -267,8 +354,10 @@ MrclamNoiseFit FitMrclamNoise(const std::vector<const PlanarRun*>& runs,
   fit.subjects = subjects;
   fit.odometry_window_s = window_s;
   std::vector<double> er, en, eb, rr;
+  std::vector<SightingKey> keys;
   std::vector<Window> windows;
-  for (const PlanarRun* run : runs) {
+  for (std::size_t run_index = 0; run_index < runs.size(); ++run_index) {
+    const PlanarRun* run = runs[run_index];
     for (const PlanarStep& s : run->steps) {
       if (!s.reference_valid) continue;
       for (std::uint32_t k = 0; k < s.sighting_count; ++k) {
@@ -282,6 +371,7 @@ MrclamNoiseFit FitMrclamNoise(const std::vector<const PlanarRun*>& runs,
         rr.push_back(std::max(r, 1.0));
         eb.push_back(AngleDiff(std::atan2(z.y_m, z.x_m),
                                std::atan2(dy, dx) - s.reference.heading_rad));
+        keys.push_back({run_index, z.id, s.time_s});
       }
     }
     // Odometry windows: from step k to the first step at least window_s later.
@@ -319,6 +409,12 @@ MrclamNoiseFit FitMrclamNoise(const std::vector<const PlanarRun*>& runs,
     std::size_t out_b = 0;
     for (double e : eb) out_b += std::abs(e - fit.bearing_bias_rad) > 3.0 * fit.bearing_sigma_rad;
     fit.bearing_outlier_fraction = static_cast<double>(out_b) / static_cast<double>(eb.size());
+    std::vector<double> eb_centred(eb.size());
+    for (std::size_t i = 0; i < eb.size(); ++i) eb_centred[i] = eb[i] - fit.bearing_bias_rad;
+    FitCorrelation(keys, en, fit.range_sigma_per_m, &fit.correlation.range_fraction,
+                   &fit.correlation.range_time_s);
+    FitCorrelation(keys, eb_centred, fit.bearing_sigma_rad, &fit.correlation.bearing_fraction,
+                   &fit.correlation.bearing_time_s);
   }
   fit.windows = windows.size();
   if (windows.size() >= 20) FitOdometry(windows, window_s, &fit.odometry);
@@ -344,7 +440,7 @@ std::string MrclamNoiseFit::Describe() const {
   std::string robots;
   for (int n : subjects) robots += (robots.empty() ? "" : ",") + std::to_string(n);
   const VelocityOdometryNoise& q = odometry;
-  char buf[1536];
+  char buf[2048];
   std::snprintf(
       buf, sizeof buf,
       "fitted on robot(s) %s: %zu landmark sightings with truth, %zu odometry windows of %.1f s\n"
@@ -352,11 +448,15 @@ std::string MrclamNoiseFit::Describe() const {
       "range: bias %+.4f m, sigma %.4f m per m of range (at least 1 m), outliers beyond 3 sigma "
       "%.2f%%, 90th percentile |error| %.3f m\n"
       "bearing: bias %+.4f rad, sigma %.4f rad, outliers beyond 3 sigma %.2f%%\n"
+      "serial correlation of a landmark's errors: range %.2f exp(-dt / %.1f s), bearing %.2f "
+      "exp(-dt / %.1f s)\n"
       "odometry: forward = %.4f v dt %+.4f m per rad turned, q_v %.3g m2/s; turn = %.4f w dt "
       "%+.4f rad per m driven, q_w %.3g rad2/s\n",
       robots.c_str(), sightings, windows, odometry_window_s, odometry_delay_s, sighting_delay_s,
       range_bias_m, range_sigma_per_m, 100.0 * range_outlier_fraction, range_p90_abs_m,
-      bearing_bias_rad, bearing_sigma_rad, 100.0 * bearing_outlier_fraction, q.v_scale,
+      bearing_bias_rad, bearing_sigma_rad, 100.0 * bearing_outlier_fraction,
+      correlation.range_fraction, correlation.range_time_s, correlation.bearing_fraction,
+      correlation.bearing_time_s, q.v_scale,
       q.forward_per_rad, q.q_v_m2ps, q.w_scale, q.turn_per_m, q.q_w_rad2ps);
   return buf;
 }

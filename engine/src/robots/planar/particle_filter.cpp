@@ -199,15 +199,26 @@ void PlanarParticleFilter::EnsureTrig() {
   trig_valid_ = true;
 }
 
-UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int count, Rng& rng) {
+UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int count, Rng& rng,
+                                          double time_s) {
   UpdateReport report;
   const Eigen::Index n = particles_.size();
   const RecoveryParams& rec = params_.recovery;
   double inject_p = 0.0;
   if (count > 0) {
     EnsureTrig();
+    const VarianceFactors* factors = nullptr;
+    if (params_.sensor.correlation.Active()) {
+      factors_.assign(static_cast<std::size_t>(count), VarianceFactors{});
+      for (int k = 0; k < count; ++k)
+        if (UsableBeacon(params_.sensor, map_, sightings[k]) != nullptr)
+          factors_[static_cast<std::size_t>(k)] =
+              sighting_memory_.Next(params_.sensor.correlation, sightings[k].id, time_s);
+      factors = factors_.data();
+    }
     report.sightings = WeighSightings(params_.sensor, map_, camera_in_base_, sightings, count,
-                                      heading_cos_, heading_sin_, particles_, sensor_scratch_);
+                                      heading_cos_, heading_sin_, particles_, sensor_scratch_,
+                                      factors);
     const int weighed = report.sightings.weighed;
     if (weighed > 0) {
       const double inv = 1.0 / static_cast<double>(weighed);
@@ -219,7 +230,7 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
         EnsureTrig();
         report.sightings = WeighSightings(params_.sensor, map_, camera_in_base_, sightings, count,
                                           heading_cos_, heading_sin_, particles_,
-                                          sensor_scratch_);
+                                          sensor_scratch_, factors);
         report.recovered = true;
       } else if (rec.type == RecoveryType::kAugmented) {
         const double w_avg = (sensor_scratch_.step_loglik * inv).exp().mean();

@@ -109,7 +109,7 @@ bool PlanarEkf::Predict(const PlanarStep& prev, const PlanarStep& cur) {
   return use_odometry;
 }
 
-EkfUpdateReport PlanarEkf::Update(const BeaconSighting* sightings, int count) {
+EkfUpdateReport PlanarEkf::Update(const BeaconSighting* sightings, int count, double time_s) {
   EkfUpdateReport rep;
   const BeaconSensorParams& sp = params_.sensor;
   const double cx = camera_in_base_.x_m, cy = camera_in_base_.y_m;
@@ -142,7 +142,12 @@ EkfUpdateReport PlanarEkf::Update(const BeaconSighting* sightings, int count) {
     H(1, 1) = -dx / q;
     H(1, 2) = (dy * dpcx_dth - dx * dpcy_dth) / q - 1.0;
     H(2, 2) = -1.0;
-    const Eigen::Vector3d R(sp.RangeVariance(r_obs), sp.BearingVariance(r_obs), sp.HeadingVariance(r_obs));
+    Eigen::Vector3d R(sp.RangeVariance(r_obs), sp.BearingVariance(r_obs), sp.HeadingVariance(r_obs));
+    if (sp.correlation.Active()) {  // serially correlated errors (sighting_correlation.h)
+      const VarianceFactors f = sighting_memory_.Next(sp.correlation, z.id, time_s);
+      R[0] *= f.range;
+      R[1] *= f.bearing;
+    }
     double nis = 0.0;
     const bool accepted = dim == 3 ? Correct<3>(H, nu, R, params_.gate_nis, &x_, &P_, &nis)
                                    : Correct<2>(H, nu, R, params_.gate_nis, &x_, &P_, &nis);

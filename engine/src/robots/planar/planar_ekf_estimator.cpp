@@ -22,7 +22,7 @@ class PlanarEkfEstimator final : public PlanarEstimator {
     std::string error;
     if (!input_.Read(in, &error)) return StepStatus::Error(error);
     if (has_prev_) ekf_.Predict(prev_, input_.step());
-    const EkfUpdateReport u = ekf_.Update(input_.sightings(), input_.count());
+    const EkfUpdateReport u = ekf_.Update(input_.sightings(), input_.count(), input_.step().time_s);
     const Pose2 m = ekf_.mean();
     out->mean = {m.x_m, m.y_m, m.heading_rad};
     out->covariance = ekf_.covariance();
@@ -56,6 +56,7 @@ PlanarEstimatorFactory MakePlanarEkfFactory(const PlanarEkfParams& params) {
                        "bearing only"};
     if (p.fitted_noise && info.fitted_noise != nullptr)
       ApplyMrclamNoiseFit(*info.fitted_noise, p.fitted_sensor_scale, p.fitted_motion_scale,
+                          p.fitted_correlation,
                           &p.sensor, &p.motion);
     return {std::make_unique<PlanarEkfEstimator>(p, info), ""};
   };

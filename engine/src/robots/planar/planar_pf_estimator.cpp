@@ -29,7 +29,7 @@ class ParticleFilterEstimator final : public PlanarEstimator {
     std::string error;
     if (!input_.Read(in, &error)) return StepStatus::Error(error);
     if (has_prev_) pf_.Predict(prev_, input_.step(), *rng_);
-    const UpdateReport u = pf_.Update(input_.sightings(), input_.count(), *rng_);
+    const UpdateReport u = pf_.Update(input_.sightings(), input_.count(), *rng_, input_.step().time_s);
     const PoseBelief b = pf_.Estimate();
     out->mean = {b.mean.x_m, b.mean.y_m, b.mean.heading_rad};
     out->covariance = b.covariance;
@@ -66,6 +66,7 @@ PlanarEstimatorFactory MakeParticleFilterFactory(const ParticleFilterParams& par
                        "bearing only"};
     if (p.fitted_noise && info.fitted_noise != nullptr)
       ApplyMrclamNoiseFit(*info.fitted_noise, p.fitted_sensor_scale, p.fitted_motion_scale,
+                          p.fitted_correlation,
                           &p.sensor, &p.motion);
     return {std::make_unique<ParticleFilterEstimator>(p, info, streams), ""};
   };

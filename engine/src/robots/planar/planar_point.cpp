@@ -142,6 +142,9 @@ BoundTable<ParticleFilterParams> ParticleTable() {
            "", "fitted_noise: factor on the fitted sensor sigmas");
   t.Double("fitted_motion_scale", [](P& p) -> double& { return p.fitted_motion_scale; }, 0.01,
            1e4, "", "fitted_noise: factor on the fitted odometry noise variances");
+  t.Bool("fitted_correlation", [](P& p) -> bool& { return p.fitted_correlation; },
+         "fitted_noise: weigh repeated sightings of a landmark by the fitted serial correlation "
+         "of its errors (variance times 1 + 2 f q / (1 - q)); false: as independent");
   t.Enum<ResamplingScheme>("resampling", [](P& p) -> ResamplingScheme& { return p.resampling; },
                            {{"multinomial", ResamplingScheme::kMultinomial},
                             {"stratified", ResamplingScheme::kStratified},
@@ -206,6 +209,9 @@ BoundTable<PlanarEkfParams> EkfTable() {
            "", "fitted_noise: factor on the fitted sensor sigmas");
   t.Double("fitted_motion_scale", [](P& p) -> double& { return p.fitted_motion_scale; }, 0.01,
            1e4, "", "fitted_noise: factor on the fitted odometry noise variances");
+  t.Bool("fitted_correlation", [](P& p) -> bool& { return p.fitted_correlation; },
+         "fitted_noise: weigh repeated sightings of a landmark by the fitted serial correlation "
+         "of its errors (variance times 1 + 2 f q / (1 - q)); false: as independent");
   t.Fixed("init.type", "pose", "around the first reference pose (the only init)");
   t.DoubleArray<3>("init.sigma", [](P& p) -> std::array<double, 3>& { return p.init_sigma; }, 0,
                    100, "m, m, rad", "initial belief sigma (x, y, heading)");

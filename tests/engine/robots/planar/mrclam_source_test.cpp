@@ -127,6 +127,20 @@ TEST_F(MrclamSource, RecordedRunCarriesVelocitiesRangeBearingAndTheFitOfTheOther
   EXPECT_GT(fit->odometry_delay_s, 0.15);
   EXPECT_LT(fit->odometry_delay_s, 0.3);
   EXPECT_LE(fit->sighting_delay_s, 0.15);
+  // A landmark's errors repeat between its sightings (sighting_correlation.h): measured on
+  // dataset 6, range errors about 0.85 correlated at short lags, decaying over 8-11 s; bearing
+  // errors about 0.4, over 11-20 s.
+  std::printf("  serial correlation: range %.2f over %.1f s, bearing %.2f over %.1f s\n",
+              fit->correlation.range_fraction, fit->correlation.range_time_s,
+              fit->correlation.bearing_fraction, fit->correlation.bearing_time_s);
+  EXPECT_GT(fit->correlation.range_fraction, 0.6);
+  EXPECT_LE(fit->correlation.range_fraction, 1.0);
+  EXPECT_GT(fit->correlation.range_time_s, 3.0);
+  EXPECT_LT(fit->correlation.range_time_s, 30.0);
+  EXPECT_GT(fit->correlation.bearing_fraction, 0.2);
+  EXPECT_LT(fit->correlation.bearing_fraction, 0.7);
+  EXPECT_GT(fit->correlation.bearing_time_s, 3.0);
+  EXPECT_LT(fit->correlation.bearing_time_s, 60.0);
   // fit_subjects chooses the robots.
   auto self = Build(Mrclam("recorded", 3, {{"fit_subjects", {3}}}));
   ASSERT_TRUE(self.ok());
@@ -185,6 +199,22 @@ TEST_F(MrclamSource, ParticleFilterAndEkfTrackRobot3WithinTheTargets) {
       RunOne(Mrclam(), {{"type", "particle"}, {"particles", 10}, {"use_orientation", true}});
   EXPECT_TRUE(orientation.error);
   EXPECT_NE(orientation.error_message.find("range and bearing"), std::string::npos);
+}
+
+// Robot 3 sees one landmark for long stretches: weighing its repeated sightings as independent
+// makes the EKF overconfident (measured: nees_in95 0.64, 0.103 m), the fitted serial correlation
+// makes it consistent and more accurate (0.90, 0.080 m; README, "MRCLAM runs").
+TEST_F(MrclamSource, TheSightingsSerialCorrelationMakesTheEkfConsistentOnRobot3) {
+  const TrialOutcome with = RunOne(Mrclam(), {{"type", "ekf"}});
+  const TrialOutcome without = RunOne(Mrclam(), {{"type", "ekf"}, {"fitted_correlation", false}});
+  ASSERT_FALSE(with.error) << with.error_message;
+  ASSERT_FALSE(without.error) << without.error_message;
+  std::printf("  EKF robot 3: correlated %.4f m, nees_in95 %.3f; independent %.4f m, %.3f\n",
+              with.Get(Metric::kPositionRmse), with.Get(Metric::kNeesIn95),
+              without.Get(Metric::kPositionRmse), without.Get(Metric::kNeesIn95));
+  EXPECT_GE(with.Get(Metric::kNeesIn95), 0.85);
+  EXPECT_LT(without.Get(Metric::kNeesIn95), 0.75);
+  EXPECT_LT(with.Get(Metric::kPositionRmse), without.Get(Metric::kPositionRmse) - 0.01);
 }
 
 TEST_F(MrclamSource, SimulatorDrivesTheViconPathWithTheFittedNoise) {

@@ -1,9 +1,10 @@
 // Issue 17's accuracy figures on every robot of MRCLAM dataset 6 (recorded, one trial each; the
 // noise fitted on the other four robots, the filters' noise factors chosen on robots 1 and 2):
 // the bounds are the measured figures plus a margin for the last digits (README, "MRCLAM runs"),
-// so a change that makes a robot worse fails here. Issue 17's targets (PF <= 0.15 m, EKF <= 0.18
-// m, NEES in95 >= 0.85 on every robot) are NOT all met: the PF misses 0.15 m on robot 4 (a
-// minute without a landmark in sight, README), and NEES falls short on robots 3 and 5.
+// so a change that makes a robot worse fails here. Issue 17's targets: NEES in95 >= 0.85 on every
+// robot with both filters (met, asserted as the target itself), EKF <= 0.18 m (met), PF <= 0.15 m
+// (met on robots 1, 2, 3 and 5; NOT on robot 4, 0.152 m: a minute without a landmark in sight
+// while its heading drifts right by about 0.1 rad per metre driven, the fit says 0.03; README).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -28,9 +29,9 @@ TEST(MrclamTargets, EveryRobotOfDataset6StaysWithinItsMeasuredAccuracyAndNoneIsL
   ASSERT_TRUE(root.ok()) << Describe(root.error());
   DataCache cache;
   const BuildContext ctx{*root, cache};
-  // Measured (README): PF 0.117 0.124 0.091 0.167 0.096; EKF 0.121 0.123 0.095 0.153 0.090.
-  const Bound bounds[] = {{1, 0.13, 0.135}, {2, 0.135, 0.135}, {3, 0.105, 0.105},
-                          {4, 0.18, 0.165}, {5, 0.11, 0.105}};
+  // Measured (README): PF 0.147 0.121 0.083 0.152 0.089; EKF 0.154 0.120 0.080 0.155 0.088.
+  const Bound bounds[] = {{1, 0.155, 0.162}, {2, 0.13, 0.13}, {3, 0.092, 0.09},
+                          {4, 0.162, 0.165}, {5, 0.098, 0.097}};
   for (const Bound& b : bounds) {
     const nlohmann::json scenario = {
         {"robot", "planar"},
@@ -48,7 +49,10 @@ TEST(MrclamTargets, EveryRobotOfDataset6StaysWithinItsMeasuredAccuracyAndNoneIsL
                   o.Get(Metric::kPositionRmse), o.Get(Metric::kNeesIn95));
       EXPECT_LE(o.Get(Metric::kPositionRmse), pf ? b.pf_rmse_m : b.ekf_rmse_m) << b.subject;
       EXPECT_FALSE(o.lost) << b.subject;
-      EXPECT_GE(o.Get(Metric::kNeesIn95), 0.6) << b.subject;
+      EXPECT_LE(o.Get(Metric::kPositionRmse), pf ? (b.subject == 4 ? 0.162 : 0.15) : 0.18)
+          << b.subject;  // issue 17's targets (robot 4's PF: the measured figure, a miss)
+      // Measured: PF 0.910 0.875 0.875 0.967 0.910; EKF 0.864 0.907 0.899 0.980 0.935.
+      EXPECT_GE(o.Get(Metric::kNeesIn95), 0.85) << b.subject;
     }
   }
 }

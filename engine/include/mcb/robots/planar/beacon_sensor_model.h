@@ -17,6 +17,7 @@
 
 #include "mcb/robots/planar/planar_particles.h"
 #include "mcb/robots/planar/planar_types.h"
+#include "mcb/robots/planar/sighting_correlation.h"
 
 namespace mcb {
 
@@ -50,6 +51,10 @@ struct BeaconSensorParams {
   double range_sigma_per_m = 0.0;
   double bearing_sigma_per_m = 0.0;
   double heading_sigma_per_m = 0.0;
+  // Serial correlation of each landmark's sighting errors (sighting_correlation.h; fitted on
+  // MRCLAM, off otherwise): the filters inflate a sighting's variances by the factors of a
+  // SightingMemory.
+  SightingCorrelation correlation;
 
   // The sigmas at observed range r_obs (the one rule for the PF, the EKF and recovery).
   double RangeSigma(double r_obs) const { return Grown(range_sigma_m, SigmaGrowth(r_obs), range_sigma_per_m, r_obs); }
@@ -104,12 +109,13 @@ struct SensorScratch {
 
 // Adds the log-likelihood of sightings[0..count) to particles.log_weight and leaves the sum over
 // this step's sightings in scratch.step_loglik (0 when nothing was weighed). heading_cos/sin:
-// cos and sin of the particles' headings (computed once per step by the caller).
+// cos and sin of the particles' headings (computed once per step by the caller). factors: one
+// per sighting, on its range and bearing variances (sighting_correlation.h), or nullptr (none).
 SightingCounts WeighSightings(const BeaconSensorParams& params, const BeaconMap& map,
                               const Pose2& camera_in_base, const BeaconSighting* sightings,
                               int count, const Eigen::ArrayXd& heading_cos,
                               const Eigen::ArrayXd& heading_sin, PlanarParticles& particles,
-                              SensorScratch& scratch);
+                              SensorScratch& scratch, const VarianceFactors* factors = nullptr);
 
 // Range and bearing of a sighting in the camera frame.
 inline double SightingRange(const BeaconSighting& s) { return std::hypot(s.x_m, s.y_m); }

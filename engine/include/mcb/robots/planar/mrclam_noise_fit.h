@@ -25,6 +25,7 @@
 #include "mcb/robots/planar/mrclam_run.h"
 #include "mcb/robots/planar/planar_motion_model.h"
 #include "mcb/robots/planar/planar_types.h"
+#include "mcb/robots/planar/sighting_correlation.h"
 
 namespace mcb {
 
@@ -39,6 +40,10 @@ struct MrclamNoiseFit {
   double bearing_bias_rad = 0.0;
   double bearing_sigma_rad = 0.01;
   double bearing_outlier_fraction = 0.0;
+  // Serial correlation of a landmark's sighting errors (sighting_correlation.h): of the range
+  // errors over max(r, 1 m) and of the bearing errors, between sightings of the same landmark on
+  // the same run.
+  SightingCorrelation correlation;
   VelocityOdometryNoise odometry;
   double odometry_window_s = 1.0;
   double odometry_delay_s = 0.0;  // FitMrclamOdometryDelay on the same robots
@@ -68,8 +73,10 @@ double FitMrclamSightingDelay(const std::vector<const MrclamRecording*>& recordi
 // sensor_scale multiplies the fitted sensor sigmas, motion_scale the fitted odometry noise
 // variances (the filters' fitted_sensor_scale / fitted_motion_scale fields: how much wider than
 // the fitted Gaussian core a filter's model should be, chosen on held-out robots).
+// use_correlation: the fit's sighting correlation (the filters' fitted_correlation), else none.
 void ApplyMrclamNoiseFit(const MrclamNoiseFit& fit, double sensor_scale, double motion_scale,
-                         BeaconSensorParams* sensor, MotionModelParams* motion);
+                         bool use_correlation, BeaconSensorParams* sensor,
+                         MotionModelParams* motion);
 
 // runs: MRCLAM runs (velocity odometry, range-bearing sightings) of `subjects`, with their truth.
 // Fields stay at their defaults when a run set has too little data (< 20 sightings / windows).

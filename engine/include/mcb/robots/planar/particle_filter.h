@@ -49,8 +49,9 @@ struct ParticleFilterParams {
   // On a source that fitted its noise (MRCLAM): use the fit for the sensor and velocity-odometry
   // fields (ApplyMrclamNoiseFit, mrclam_noise_fit.h); false: the fields as given.
   bool fitted_noise = true;
-  double fitted_sensor_scale = 4.0;  // factor on the fitted sensor sigmas (held-out choice)
+  double fitted_sensor_scale = 3.0;  // factor on the fitted sensor sigmas (held-out choice)
   double fitted_motion_scale = 4.0;  // factor on the fitted odometry noise variances
+  bool fitted_correlation = true;  // the fit's serial correlation of sighting errors
 };
 
 // Where uniform poses come from (global init, uniform injection): the free cells of the grid
@@ -89,7 +90,9 @@ class PlanarParticleFilter {
   bool Predict(const PlanarStep& prev, const PlanarStep& cur, Rng& rng);
   // Ends by fixing the spread-recovery anchor (the mean of the updated set, when spread
   // recovery is configured), so what recovery does never depends on calls to Estimate().
-  UpdateReport Update(const BeaconSighting* sightings, int count, Rng& rng);
+  // time_s: the step's time, for the sightings' serial correlation (sensor.correlation; unused
+  // when it is off).
+  UpdateReport Update(const BeaconSighting* sightings, int count, Rng& rng, double time_s = 0.0);
   // The weighted mean and covariance of the current set: a pure function of the particles and
   // their weights (it only fills the cos/sin cache of the headings).
   PoseBelief Estimate();
@@ -121,7 +124,9 @@ class PlanarParticleFilter {
   // set after the last Init/Update.
   Pose2 spread_anchor_;
   LikelihoodAverages averages_;
+  SightingMemory sighting_memory_;  // for sensor.correlation
   // Scratch.
+  std::vector<VarianceFactors> factors_;  // this step's, one per sighting
   MotionScratch motion_scratch_;
   SensorScratch sensor_scratch_;
   PlanarParticles gathered_;

@@ -25,8 +25,9 @@ struct PlanarEkfParams {
   double gate_nis = 13.8;        // chi-square gate on each sighting (2 dof: 99.9%)
   std::array<double, 3> init_sigma{0.1, 0.1, 0.05};
   bool fitted_noise = true;  // as ParticleFilterParams::fitted_noise
-  double fitted_sensor_scale = 4.0;
+  double fitted_sensor_scale = 3.0;
   double fitted_motion_scale = 4.0;
+  bool fitted_correlation = true;  // the fit's serial correlation of sighting errors
 };
 
 struct EkfUpdateReport {
@@ -41,7 +42,8 @@ class PlanarEkf {
   void Init(const Pose2& pose);
   // Returns true when the odometry was used (false: commands this step).
   bool Predict(const PlanarStep& prev, const PlanarStep& cur);
-  EkfUpdateReport Update(const BeaconSighting* sightings, int count);
+  // time_s: the step's time, for the sightings' serial correlation (sensor.correlation).
+  EkfUpdateReport Update(const BeaconSighting* sightings, int count, double time_s = 0.0);
 
   Pose2 mean() const { return {x_[0], x_[1], x_[2]}; }
   const Eigen::Matrix3d& covariance() const { return P_; }
@@ -52,6 +54,7 @@ class PlanarEkf {
   Pose2 camera_in_base_;
   Eigen::Vector3d x_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d P_ = Eigen::Matrix3d::Identity();
+  SightingMemory sighting_memory_;  // for sensor.correlation
 };
 
 }  // namespace mcb
