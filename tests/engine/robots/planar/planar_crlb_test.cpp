@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -148,12 +149,16 @@ nlohmann::json Mrclam(const char* type) {
 
 TEST(PlanarCrlb, MrclamSimulatorCarriesTheBoundAndTheRecordingDoesNot) {
   BoundSink sim, recorded;
-  const TrialOutcome s = RunOne(Mrclam("simulated"), {{"type", "ekf"}}, 0, &sim);
+  // The simulator draws independent sighting errors, so the EKF weighs them as independent
+  // (fitted_correlation false: the recorded robots' serial correlation is not in this world).
+  const TrialOutcome s =
+      RunOne(Mrclam("simulated"), {{"type", "ekf"}, {"fitted_correlation", false}}, 0, &sim);
   const TrialOutcome r = RunOne(Mrclam("recorded"), {{"type", "ekf"}}, 0, &recorded);
   ASSERT_GT(sim.bound.size(), 1000u);
   for (double b : sim.bound) ASSERT_TRUE(std::isfinite(b) && b >= 0.0);  // 0 at the given first pose
   for (double b : recorded.bound) ASSERT_TRUE(std::isnan(b));
   EXPECT_GT(s.Get(Metric::kCrlbPositionRmse), 0.0);
+  std::printf("  mrclam-sim EKF: efficiency %.3f\n", s.Get(Metric::kEfficiency));
   EXPECT_GT(s.Get(Metric::kEfficiency), 0.9);
   EXPECT_TRUE(std::isnan(r.Get(Metric::kEfficiency)));
 }
