@@ -5,6 +5,7 @@ target_sources(mcb_planar PRIVATE
   src/robots/planar/occupancy_grid.cpp
   src/robots/planar/occupancy_grid_reader.cpp
   src/robots/planar/reference_cleaning.cpp
+  src/robots/planar/reference_scatter.cpp
   src/robots/planar/camera_offset.cpp
   src/robots/planar/grid_alignment.cpp
   src/robots/planar/odometry_increment.cpp

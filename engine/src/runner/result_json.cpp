@@ -63,6 +63,8 @@ ordered ConsistencyJson(const JobResult& r, const PointResult& p) {
   };
   if (has(Metric::kNeesMean) && has(Metric::kNeesDof) && c.nees.verdict != Verdict::kNone)
     out["nees"] = test(c.nees, "anees", "trials");
+  if (has(Metric::kNeesRefMean) && has(Metric::kNeesDof) && c.nees_reference.verdict != Verdict::kNone)
+    out["nees_reference"] = test(c.nees_reference, "anees", "trials");
   if (has(Metric::kNisMean) && has(Metric::kNisDof) && c.nis.verdict != Verdict::kNone)
     out["nis"] = test(c.nis, "anis", "dof");
   if (has(Metric::kNisAutocorr) && has(Metric::kNisPairs) && c.whiteness.trials > 0) {

@@ -101,8 +101,8 @@ StepNeesTest TestSteps(const StepNeesSums& sums) {
 
 PointConsistency TestPoint(std::span<const TrialOutcome> outcomes, const StepNeesSums& sums) {
   PointConsistency pc;
-  double nees_sum = 0.0, nis_weighted = 0.0, nis_dof = 0.0, rho_sum = 0.0, inv_pairs = 0.0;
-  std::uint64_t nees_trials = 0, rho_trials = 0;
+  double nees_sum = 0.0, nees_ref_sum = 0.0, nis_weighted = 0.0, nis_dof = 0.0, rho_sum = 0.0, inv_pairs = 0.0;
+  std::uint64_t nees_trials = 0, nees_ref_trials = 0, rho_trials = 0;
   int nees_dof = 0;
   for (const TrialOutcome& o : outcomes) {
     const double nees = o.Get(Metric::kNeesMean), n = o.Get(Metric::kNeesDof);
@@ -110,6 +110,10 @@ PointConsistency TestPoint(std::span<const TrialOutcome> outcomes, const StepNee
       nees_sum += nees;
       ++nees_trials;
       nees_dof = std::max(nees_dof, static_cast<int>(n));
+      if (const double ref = o.Get(Metric::kNeesRefMean); std::isfinite(ref)) {
+        nees_ref_sum += ref;
+        ++nees_ref_trials;
+      }
     }
     const double nis = o.Get(Metric::kNisMean), d = o.Get(Metric::kNisDof);
     if (std::isfinite(nis) && d >= 1.0) {
@@ -127,6 +131,11 @@ PointConsistency TestPoint(std::span<const TrialOutcome> outcomes, const StepNee
     pc.nees = TestMeanPerDof(nees_sum / static_cast<double>(nees_trials),
                              nees_trials * static_cast<std::uint64_t>(nees_dof));
     pc.nees.samples = nees_trials;
+  }
+  if (nees_ref_trials > 0) {
+    pc.nees_reference = TestMeanPerDof(nees_ref_sum / static_cast<double>(nees_ref_trials),
+                                       nees_ref_trials * static_cast<std::uint64_t>(nees_dof));
+    pc.nees_reference.samples = nees_ref_trials;
   }
   if (nis_dof > 0.0) {
     const auto dof = static_cast<std::uint64_t>(std::llround(nis_dof));

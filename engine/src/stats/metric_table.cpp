@@ -58,6 +58,12 @@ constexpr std::array kTable = {
                "when the innovations are white"},
     MetricInfo{Metric::kNisPairs, "nis_pairs", kTrial, "count", kInformational, kNoTolerance, false, kBothRobots,
                "consecutive pairs of updates nis_autocorr averages over"},
+    // Against a reference that has errors of its own (README "Consistency: a reference that is not truth").
+    MetricInfo{Metric::kNeesRefMean, "nees_ref_mean", kTrial, "per dof", kCloserToOne, 0.1, false, kPlanarRobot,
+               "nees_mean with the reference's own covariance added to the filter's (recorded runs whose "
+               "reference has an estimated error: the SLAM pose)"},
+    MetricInfo{Metric::kNeesRefIn95, "nees_ref_in95", kTrial, "fraction of steps", kHigher, 0.02, false,
+               kPlanarRobot, "nees_in95 with the reference's own covariance added to the filter's"},
     MetricInfo{Metric::kCount, "diverged", kFailure, "fraction of trials", kLower, 0.0, false, kBothRobots,
                "trials with a non-finite estimate or covariance"},
     MetricInfo{Metric::kCount, "errors", kFailure, "fraction of trials", kLower, 0.0, false, kBothRobots,

@@ -119,6 +119,11 @@ void TrialMetricsBuilder::Add(const StepRecord& r) {
     nees_by_step_.emplace_back(r.step, r.nees / r.nees_dof);
     const auto& b = Bounds();
     if (r.nees >= b.lo[r.nees_dof] && r.nees <= b.hi[r.nees_dof]) ++nees_in_;
+    if (std::isfinite(r.nees_reference)) {
+      nees_ref_sum_ += r.nees_reference / r.nees_dof;
+      ++nees_ref_n_;
+      if (r.nees_reference >= b.lo[r.nees_dof] && r.nees_reference <= b.hi[r.nees_dof]) ++nees_ref_in_;
+    }
   }
 }
 
@@ -178,6 +183,10 @@ TrialOutcome TrialMetricsBuilder::Finish() const {
     set(Metric::kNeesDof, static_cast<double>(nees_dof_));
     set(Metric::kNeesMean, nees_sum_ / static_cast<double>(nees_n_));
     set(Metric::kNeesIn95, static_cast<double>(nees_in_) / static_cast<double>(nees_n_));
+  }
+  if (nees_ref_n_ > 0) {
+    set(Metric::kNeesRefMean, nees_ref_sum_ / static_cast<double>(nees_ref_n_));
+    set(Metric::kNeesRefIn95, static_cast<double>(nees_ref_in_) / static_cast<double>(nees_ref_n_));
   }
   // Lost: mean error over the last `tail_steps` steps with truth above the threshold.
   const std::size_t tail = std::min<std::size_t>(n, static_cast<std::size_t>(std::max(1, rule_.tail_steps)));

@@ -78,6 +78,9 @@ struct ScalarCase {
   double q_filter = 1.0, r_filter = 1.0;
   int steps = 200;
   int trials = 100;
+  // > 0: the errors are taken against a reference x + u, u ~ N(0, reference_sigma^2) (a recorded
+  // run's reference is not truth), with nees_reference against p + reference_sigma^2.
+  double reference_sigma = 0.0;
 };
 
 PointConsistency RunScalarKalman(const ScalarCase& c, std::uint64_t seed) {
@@ -85,6 +88,7 @@ PointConsistency RunScalarKalman(const ScalarCase& c, std::uint64_t seed) {
   StepNeesSums sums;
   for (int t = 0; t < c.trials; ++t) {
     Rng world = MakeStream(seed, static_cast<std::uint64_t>(t), Purpose::kWorld);
+    Rng reference = MakeStream(seed, static_cast<std::uint64_t>(t), Purpose::kData);
     double x = world.Normal(0.0, std::sqrt(c.p0)), xe = 0.0, p = c.p0;
     TrialMetricsBuilder b(LostRule{1e9, 1, 1e9});
     for (int k = 0; k < c.steps; ++k) {
@@ -101,9 +105,12 @@ PointConsistency RunScalarKalman(const ScalarCase& c, std::uint64_t seed) {
       xe += gain * v;
       p *= 1.0 - gain;
       r.has_truth = true;
-      r.position_error_m = std::fabs(xe - x);
-      r.nees = (xe - x) * (xe - x) / p;
+      const double xr = c.reference_sigma > 0.0 ? x + reference.Normal(0.0, c.reference_sigma) : x;
+      r.position_error_m = std::fabs(xe - xr);
+      r.nees = (xe - xr) * (xe - xr) / p;
       r.nees_dof = 1;
+      if (c.reference_sigma > 0.0)
+        r.nees_reference = (xe - xr) * (xe - xr) / (p + c.reference_sigma * c.reference_sigma);
       b.Add(r);
     }
     outcomes.push_back(b.Finish());
@@ -151,6 +158,22 @@ TEST(ScalarKalmanConsistency, ProcessNoiseOverFourIsJudgedOptimistic) {
   EXPECT_FALSE(c.whiteness.white) << "autocorr " << c.whiteness.autocorr;
   EXPECT_GT(c.whiteness.autocorr, 0.0);
   EXPECT_LT(c.steps.fraction, 0.2);
+}
+
+// Against a reference with errors of its own (sigma 0.8, variance 0.64 beside P = 0.618) the
+// matched filter looks optimistic (ANEES about (0.618 + 0.64) / 0.618 = 2.0); with the
+// reference's variance added to P the test judges it consistent again. Without a reference
+// error there is no reference test at all.
+TEST(ScalarKalmanConsistency, AReferenceWithErrorsIsJudgedWithItsCovarianceAdded) {
+  ScalarCase sc;
+  sc.reference_sigma = 0.8;
+  const PointConsistency c = RunScalarKalman(sc, 7);
+  EXPECT_EQ(c.nees.verdict, Verdict::kOptimistic) << "ANEES " << c.nees.mean_per_dof;
+  EXPECT_NEAR(c.nees.mean_per_dof, 2.0, 0.3);
+  EXPECT_EQ(c.nees_reference.verdict, Verdict::kConsistent) << "ANEES " << c.nees_reference.mean_per_dof;
+  EXPECT_EQ(c.nees_reference.samples, 100u);
+  EXPECT_EQ(c.nees_reference.dof, 100u);
+  EXPECT_EQ(RunScalarKalman(ScalarCase{}, 7).nees_reference.verdict, Verdict::kNone);
 }
 
 }  // namespace

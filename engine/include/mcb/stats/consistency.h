@@ -80,6 +80,9 @@ struct WhitenessTest {
 
 struct PointConsistency {
   ChiSquareMeanTest nees, nis;
+  // The ANEES test of nees_ref_mean (NEES against the filter's plus the reference's covariance,
+  // recorded runs whose reference has an estimated error); verdict kNone elsewhere.
+  ChiSquareMeanTest nees_reference;
   StepNeesTest steps;
   WhitenessTest whiteness;
 };

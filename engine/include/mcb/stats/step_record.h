@@ -22,6 +22,9 @@ struct StepRecord {
   double heading_error_rad = kNaN;       // wrapped into [-pi, pi); planar only
   double nees = kNaN;                    // e' P^-1 e over the `nees_dof` compared components
   int nees_dof = 0;
+  // NEES of the same error against the filter's covariance plus the reference's own (recorded
+  // runs whose reference has a known error, e.g. the SLAM pose); NaN elsewhere. Same dof.
+  double nees_reference = kNaN;
   double nis = kNaN;                     // sum of accepted innovations' v' S^-1 v this step
   int nis_dof = 0;                       // their total dimension
   int measurements_used = 0;

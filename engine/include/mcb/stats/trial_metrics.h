@@ -34,6 +34,8 @@ enum class Metric : int {
   kNisDof,
   kNisAutocorr,
   kNisPairs,
+  kNeesRefMean,
+  kNeesRefIn95,
   kCount
 };
 inline constexpr int kMetricCount = static_cast<int>(Metric::kCount);
@@ -91,6 +93,8 @@ class TrialMetricsBuilder {
   std::uint64_t n_heading_ = 0;
   double nees_sum_ = 0;
   std::uint64_t nees_n_ = 0, nees_in_ = 0;
+  double nees_ref_sum_ = 0;  // against P plus the reference's covariance (recorded runs)
+  std::uint64_t nees_ref_n_ = 0, nees_ref_in_ = 0;
   int nees_dof_ = 0;
   std::vector<std::pair<std::uint64_t, double>> nees_by_step_;  // (step, NEES per dof)
   std::vector<double> nis_standardized_;  // (NIS - d) / sqrt(2 d) per step with an update

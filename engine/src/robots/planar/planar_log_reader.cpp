@@ -5,6 +5,7 @@
 
 #include "mcb/core/angle.h"
 #include "mcb/robots/planar/reference_cleaning.h"
+#include "mcb/robots/planar/reference_scatter.h"
 
 namespace mcb {
 namespace {
@@ -106,7 +107,11 @@ Expected<PlanarRun> ReadPlanarLog(const std::filesystem::path& file, std::string
   if (!table) return table.error();
   auto raw = ParsePlanarLog(*table);
   if (!raw) return raw.error();
-  return PreparePlanarRun(std::move(*raw), ReferenceCleaningOptions{});
+  PlanarRun run = PreparePlanarRun(std::move(*raw), ReferenceCleaningOptions{});
+  const ReferenceScatter scatter = EstimateReferenceScatter(run, ReferenceScatterOptions{});
+  run.reference_error_known = scatter.residuals > 0;
+  run.reference_covariance = scatter.covariance;
+  return run;
 }
 
 }  // namespace mcb

@@ -19,9 +19,18 @@ namespace mcb {
 
 namespace {
 
-// Fills truth, estimate, sigma, errors and NEES of a record.
+// e' M^-1 e when M is positive definite, else NaN.
+double Nees(const Eigen::Vector3d& e, const Eigen::Matrix3d& M) {
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(M);
+  if (ldlt.info() == Eigen::Success && ldlt.isPositive() && (ldlt.vectorD().array() > 0.0).all())
+    return e.dot(ldlt.solve(e));
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+// Fills truth, estimate, sigma, errors and NEES of a record; with the reference's own
+// covariance (recorded SLAM reference) also the NEES against P plus it.
 void FillRecord(const PlanarStep& step, bool source_has_truth, const Pose2& est,
-                const Eigen::Matrix3d& P, StepRecord* r) {
+                const Eigen::Matrix3d& P, const PlanarRun& run, StepRecord* r) {
   r->time_s = step.time_s;
   r->estimate = {est.x_m, est.y_m, est.heading_rad};
   for (int i = 0; i < 3; ++i) r->sigma[static_cast<std::size_t>(i)] = std::sqrt(std::max(0.0, P(i, i)));
@@ -32,10 +41,10 @@ void FillRecord(const PlanarStep& step, bool source_has_truth, const Pose2& est,
   const Eigen::Vector3d e(est.x_m - t.x_m, est.y_m - t.y_m, AngleDiff(est.heading_rad, t.heading_rad));
   r->position_error_m = std::hypot(e[0], e[1]);
   r->heading_error_rad = e[2];
-  const Eigen::LDLT<Eigen::Matrix3d> ldlt(P);
-  if (ldlt.info() == Eigen::Success && ldlt.isPositive() && (ldlt.vectorD().array() > 0.0).all()) {
-    r->nees = e.dot(ldlt.solve(e));
+  if (const double nees = Nees(e, P); std::isfinite(nees)) {
+    r->nees = nees;
     r->nees_dof = 3;
+    if (run.reference_error_known) r->nees_reference = Nees(e, P + run.reference_covariance);
   }
 }
 
@@ -133,7 +142,7 @@ class PlanarTrialRunner final : public TrialRunner {
         return ErrorOutcome("step " + std::to_string(k) + ": " + problem);
       StepRecord r;
       r.step = k;
-      FillRecord(step, truth, {b.mean[0], b.mean[1], b.mean[2]}, b.covariance, &r);
+      FillRecord(step, truth, {b.mean[0], b.mean[1], b.mean[2]}, b.covariance, *run, &r);
       CopyDiagnostics(b, &r);
       if (k < bound.size()) {
         r.bound_position_sigma_m = bound[k].position_sigma_m;

@@ -156,6 +156,19 @@ TEST(PlanarEkfRecorded, MeetsTheRmseTarget) {
   const Summary s = RunTrials(Scenario(), {{"type", "ekf"}}, 1);
   EXPECT_LE(s.mean_rmse, 0.25);
   EXPECT_EQ(s.lost, 0);
+  // The SLAM reference has errors of its own: the NEES against the filter's covariance plus
+  // the reference's is reported beside the plain one and is smaller at every step (P + R >= P),
+  // so its mean is smaller and its in-band fraction differs.
+  ASSERT_EQ(s.outcomes.size(), 1u);
+  const TrialOutcome& o = s.outcomes[0];
+  const double plain = o.Get(Metric::kNeesMean), with_ref = o.Get(Metric::kNeesRefMean);
+  std::printf("  EKF vs SLAM: nees_mean %.3f, nees_ref_mean %.3f; in95 %.3f, %.3f\n", plain, with_ref,
+              o.Get(Metric::kNeesIn95), o.Get(Metric::kNeesRefIn95));
+  ASSERT_TRUE(std::isfinite(with_ref));
+  EXPECT_LT(with_ref, plain);
+  EXPECT_GT(with_ref, 0.0);
+  EXPECT_TRUE(std::isfinite(o.Get(Metric::kNeesRefIn95)));
+  EXPECT_NE(o.Get(Metric::kNeesRefIn95), o.Get(Metric::kNeesIn95));
 }
 
 TEST(PlanarParticleFilterRecorded, GlobalInitWith20000ParticlesConverges) {
@@ -194,6 +207,10 @@ TEST(PlanarBundledScenarios, SimulatedAndKidnappedRunsEndLocalised) {
   Summary s = RunTrials(LoadBundled("lab_sim.json", &filter), filter, 1);
   EXPECT_EQ(s.lost, 0);
   EXPECT_LT(s.mean_rmse, 0.2);
+  // The simulated truth is exact: no reference-corrected NEES.
+  ASSERT_EQ(s.outcomes.size(), 1u);
+  EXPECT_TRUE(std::isfinite(s.outcomes[0].Get(Metric::kNeesMean)));
+  EXPECT_TRUE(std::isnan(s.outcomes[0].Get(Metric::kNeesRefMean)));
   s = RunTrials(LoadBundled("lab_kidnapped.json", &filter), filter, 1);
   EXPECT_EQ(s.lost, 0);
   ASSERT_EQ(s.outcomes.size(), 1u);

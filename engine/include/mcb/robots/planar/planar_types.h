@@ -83,6 +83,11 @@ struct PlanarRun {
   std::uint64_t reference_jumps_excluded = 0;    // the 2 m rule
   std::uint64_t reference_glitches_excluded = 0; // other rules (heading/position vs odometry)
   std::string reference_rule;                    // one-line description of the rules used
+  // The reference's own error (recorded SLAM reference: robots/planar/reference_scatter.h), of
+  // (x, y, heading); reference_error_known false where the reference is exact (simulated truth,
+  // motion capture), and then no reference-corrected NEES is reported.
+  bool reference_error_known = false;
+  Eigen::Matrix3d reference_covariance = Eigen::Matrix3d::Zero();
 };
 
 }  // namespace mcb
