@@ -166,9 +166,9 @@ void PlanarParticleFilter::InitGlobal(Rng& rng) {
 }
 
 bool PlanarParticleFilter::Predict(const PlanarStep& prev, const PlanarStep& cur, Rng& rng) {
-  const OdometryIncrement inc = DecomposeOdometry(prev.odom, cur.odom);
-  const double dt_s = std::max(0.0, cur.time_s - prev.time_s);
   const MotionModelParams& m = params_.motion;
+  const OdometryIncrement inc = RemoveOdometryBias(DecomposeOdometry(prev.odom, cur.odom), m.odometry);
+  const double dt_s = std::max(0.0, cur.time_s - prev.time_s);
   const bool velocity_odometry = std::isfinite(prev.odom_v_mps);
   bool use_odometry = m.type == MotionModelType::kOdometry || velocity_odometry;
   if (m.type == MotionModelType::kCombined && !velocity_odometry)

@@ -70,8 +70,8 @@ bool PlanarEkf::Predict(const PlanarStep& prev, const PlanarStep& cur) {
     P_ = G * P_ * G.transpose() + V * M.asDiagonal() * V.transpose();
     return true;
   }
-  OdometryIncrement inc = DecomposeOdometry(prev.odom, cur.odom);
   const MotionModelParams& m = params_.motion;
+  OdometryIncrement inc = RemoveOdometryBias(DecomposeOdometry(prev.odom, cur.odom), m.odometry);
   const OdometryNoise& on = m.odometry;
   bool use_odometry = m.type == MotionModelType::kOdometry ||
                       (m.type == MotionModelType::kCombined &&

@@ -49,6 +49,10 @@ void AddMotion(BoundTable<P>& t, std::function<MotionModelParams&(P&)> m, bool a
            "rad", "per-step rotation noise floor (std dev)");
   t.Double("trans_floor_m", [m](P& p) -> double& { return m(p).odometry.trans_floor_m; }, 0, 1,
            "m", "per-step translation noise floor (std dev)");
+  t.Double("odometry_translation_bias", [m](P& p) -> double& { return m(p).odometry.translation_bias; },
+           -0.5, 0.5, "", "odometry reports (1 + this) x the true translation; taken out of each increment");
+  t.Double("odometry_rotation_bias", [m](P& p) -> double& { return m(p).odometry.rotation_bias; }, -0.5, 0.5,
+           "", "odometry reports (1 + this) x the true rotations; taken out of each increment");
   t.Double("velocity_alpha1", [m](P& p) -> double& { return m(p).velocity.alpha1; }, 0, 10, "",
            "velocity model noise (Thrun Table 5.3)");
   t.Double("velocity_alpha2", [m](P& p) -> double& { return m(p).velocity.alpha2; }, 0, 10, "",

@@ -12,6 +12,7 @@
 #include "mcb/core/data_cache.h"
 #include "mcb/core/data_root.h"
 #include "mcb/runner/trial.h"
+#include "mcb/stats/consistency.h"
 #include "mcb/stats/trial_metrics.h"
 #include "robots/planar/planar_point.h"
 #include "runner/point_builder.h"
@@ -198,6 +199,34 @@ TEST(PlanarBundledScenarios, EveryPlanarScenarioBuildsWithItsRecommendedFilter) 
     auto runner = BuildPlanarPoint(scenario, filter, BuildContext{*root, cache});
     EXPECT_TRUE(runner.ok()) << f << ": " << (runner.ok() ? "" : Describe(runner.error()));
   }
+}
+
+// The simulated lab odometry reports 1.43% more distance than the robot drives (the bias the
+// calibration fits); the filters take it out by default. 100 EKF trials (about 2 s): with the
+// correction the ANEES test (chi2(300)/300 = [0.85, 1.17]) judges the EKF consistent and each
+// trial keeps >= 0.9 of its steps inside the 3-dof band; without it (the previous default) the
+// ANEES is larger on the same worlds and the RMSE worse (seed 21: 1.18 vs 1.09, 0.066 vs 0.056 m).
+TEST(PlanarBundledScenarios, OdometryBiasCorrectionMakesTheEkfConsistentOnLabSim) {
+  nlohmann::json filter;
+  const nlohmann::json scenario = LoadBundled("lab_sim.json", &filter);
+  auto judge = [](const Summary& s) {
+    StepNeesSums sums;
+    for (const auto& o : s.outcomes) sums.Add(o);
+    return TestPoint(s.outcomes, sums);
+  };
+  const Summary with = RunTrials(scenario, {{"type", "ekf"}}, 100);
+  const Summary without = RunTrials(
+      scenario, {{"type", "ekf"}, {"odometry_translation_bias", 0.0}, {"odometry_rotation_bias", 0.0}}, 100);
+  const PointConsistency c = judge(with), c0 = judge(without);
+  std::printf("  ANEES with the bias correction %.3f (%s), without %.3f (%s)\n", c.nees.mean_per_dof,
+              std::string(VerdictName(c.nees.verdict)).c_str(), c0.nees.mean_per_dof,
+              std::string(VerdictName(c0.nees.verdict)).c_str());
+  EXPECT_EQ(c.nees.verdict, Verdict::kConsistent) << c.nees.mean_per_dof;
+  double in95 = 0.0;
+  for (const auto& o : with.outcomes) in95 += o.Get(Metric::kNeesIn95) / 100.0;
+  EXPECT_GE(in95, 0.90);
+  EXPECT_GT(c0.nees.mean_per_dof, c.nees.mean_per_dof + 0.03);
+  EXPECT_LT(with.mean_rmse, without.mean_rmse);
 }
 
 // Simulated world: the recommended particle filter tracks; after the kidnap (step 1500, ~17 m)

@@ -252,7 +252,11 @@ TEST(LabCalibratedNoise, FilterDefaultsAreTheBundledRunsFit) {
   EXPECT_TRUE(near(m.alpha4, o.alpha4)) << m.alpha4;
   EXPECT_EQ(o.rot_floor_rad, 0.0);
   EXPECT_EQ(o.trans_floor_m, 0.0);
+  EXPECT_TRUE(near(m.translation_bias, o.translation_bias)) << m.translation_bias;
+  EXPECT_TRUE(near(m.rotation_bias, o.rotation_bias)) << m.rotation_bias;
   // Both filters take them as their defaults.
+  EXPECT_EQ(ParticleFilterParams{}.motion.odometry.translation_bias, o.translation_bias);
+  EXPECT_EQ(PlanarEkfParams{}.motion.odometry.rotation_bias, o.rotation_bias);
   EXPECT_EQ(ParticleFilterParams{}.sensor.range_sigma_per_m, s.range_sigma_per_m);
   EXPECT_EQ(PlanarEkfParams{}.motion.odometry.alpha3, o.alpha3);
 }

@@ -5,7 +5,8 @@
 // filter's model is the calibration by construction, not a hand-tuned choice; a test refits the
 // run and checks these numbers (lab_calibrated_noise_test.cpp).
 //  - sightings: sigma(r) = a + b r for range and bearing (orientation: b r), no other growth;
-//  - odometry: the fitted rot1-trans-rot2 alphas, no per-step floors (the fit has none).
+//  - odometry: the fitted rot1-trans-rot2 alphas, no per-step floors (the fit has none), and the
+//    fitted scale biases (translation +1.43%, rotation -0.34%), taken out of each increment.
 // The course's hand-set values (range 0.07 m and bearing 0.05 rad per m of range beyond 1 m,
 // alphas 5e-4, 5e-4, 5e-4, 1e-4, floors 0.002) stay the BeaconSensorParams / OdometryNoise
 // struct defaults and are the named variant scenarios/jobs/lab-{ekf,pf}-course-noise.json.
@@ -37,6 +38,8 @@ inline OdometryNoise LabCalibratedOdometry() {
   o.alpha4 = 1.88e-5;
   o.rot_floor_rad = 0.0;
   o.trans_floor_m = 0.0;
+  o.translation_bias = 0.0143;
+  o.rotation_bias = -0.0034;
   return o;
 }
 

@@ -30,7 +30,21 @@ struct OdometryNoise {
   double alpha4 = 0.0001;  // m^2 of translation noise per rad^2 of rotation
   double rot_floor_rad = 0.002;   // standard deviation added to each rotation every step
   double trans_floor_m = 0.002;   // standard deviation added to the translation every step
+  // Systematic scale error of the odometry: it reports (1 + bias) times the true translation and
+  // rotations (planar_noise_fit.h fits both; the simulator draws with them). The filters divide
+  // each increment by (1 + bias) before using it (RemoveOdometryBias). 0: no correction.
+  double translation_bias = 0.0;
+  double rotation_bias = 0.0;
 };
+
+// The increment with the odometry's scale bias taken out: rot1, rot2 / (1 + rotation_bias),
+// trans / (1 + translation_bias).
+inline OdometryIncrement RemoveOdometryBias(OdometryIncrement inc, const OdometryNoise& noise) {
+  inc.rot1_rad /= 1.0 + noise.rotation_bias;
+  inc.trans_m /= 1.0 + noise.translation_bias;
+  inc.rot2_rad /= 1.0 + noise.rotation_bias;
+  return inc;
+}
 
 // The standard deviations of an increment's noise (Table 5.6 lines 5-7 plus the floors):
 // sd_rot1 = sqrt(a1 rot1^2 + a2 trans^2) + rot_floor, sd_trans = sqrt(a3 trans^2 + a4 (rot1^2 +
