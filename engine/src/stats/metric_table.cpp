@@ -64,6 +64,10 @@ constexpr std::array kTable = {
                "reference has an estimated error: the SLAM pose)"},
     MetricInfo{Metric::kNeesRefIn95, "nees_ref_in95", kTrial, "fraction of steps", kHigher, 0.02, false,
                kPlanarRobot, "nees_in95 with the reference's own covariance added to the filter's"},
+    MetricInfo{Metric::kNeesConvergedMean, "nees_converged_mean", kTrial, "per dof", kCloserToOne, 0.1, false,
+               kBothRobots,
+               "nees_mean over the steps from converged_step on (global localisation: the covariance once "
+               "the filter has found the robot)"},
     MetricInfo{Metric::kCount, "diverged", kFailure, "fraction of trials", kLower, 0.0, false, kBothRobots,
                "trials with a non-finite estimate or covariance"},
     MetricInfo{Metric::kCount, "errors", kFailure, "fraction of trials", kLower, 0.0, false, kBothRobots,

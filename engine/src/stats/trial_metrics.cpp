@@ -200,7 +200,18 @@ TrialOutcome TrialMetricsBuilder::Finish() const {
     if (position_errors_m_[i] >= rule_.converged_within_m) break;
     first_good = i;
   }
-  if (first_good < n) set(Metric::kConvergedStep, static_cast<double>(truth_steps_[first_good]));
+  if (first_good < n) {
+    const std::uint64_t converged = truth_steps_[first_good];
+    set(Metric::kConvergedStep, static_cast<double>(converged));
+    double sum = 0.0;
+    std::uint64_t count = 0;
+    for (const auto& [step, per_dof] : nees_by_step_) {
+      if (step < converged) continue;
+      sum += per_dof;
+      ++count;
+    }
+    if (count > 0) set(Metric::kNeesConvergedMean, sum / static_cast<double>(count));
+  }
   return out;
 }
 

@@ -93,6 +93,30 @@ TEST(TrialMetrics, ConvergedStepIsWhereTheErrorStaysInsideTheBound) {
   EXPECT_TRUE(std::isnan(never.Finish().Get(Metric::kConvergedStep)));
 }
 
+// Global localisation: the NEES before convergence (a cloud spread over the map, its mean
+// between modes) says nothing about the covariance once the robot is found; the converged mean
+// starts at converged_step.
+TEST(TrialMetrics, ConvergedNeesMeanStartsAtTheConvergedStep) {
+  LostRule rule;
+  rule.converged_within_m = 0.5;
+  TrialMetricsBuilder b(rule);
+  const double errs[] = {5.0, 0.2, 0.9, 0.3, 0.1, 0.2};
+  const double nees[] = {3000.0, 3.0, 300.0, 1.5, 3.0, 4.5};  // per dof 1000, 1, 100, 0.5, 1, 1.5
+  for (std::uint64_t k = 0; k < 6; ++k) {
+    StepRecord r = Step(10 + k, errs[k]);
+    r.nees = nees[k];
+    r.nees_dof = 3;
+    b.Add(r);
+  }
+  const TrialOutcome o = b.Finish();
+  EXPECT_EQ(o.Get(Metric::kConvergedStep), 13.0);
+  EXPECT_NEAR(o.Get(Metric::kNeesConvergedMean), 1.0, 1e-12);  // steps 13-15
+  EXPECT_NEAR(o.Get(Metric::kNeesMean), 1104.0 / 6.0, 1e-9);
+  TrialMetricsBuilder never(rule);
+  never.Add(Step(0, 2.0));
+  EXPECT_TRUE(std::isnan(never.Finish().Get(Metric::kNeesConvergedMean)));
+}
+
 TEST(TrialMetrics, NonFiniteErrorMarksTheTrialDivergedAndLost) {
   TrialMetricsBuilder b(LostRule{});
   b.Add(Step(0, 0.1));

@@ -36,6 +36,7 @@ enum class Metric : int {
   kNisPairs,
   kNeesRefMean,
   kNeesRefIn95,
+  kNeesConvergedMean,
   kCount
 };
 inline constexpr int kMetricCount = static_cast<int>(Metric::kCount);

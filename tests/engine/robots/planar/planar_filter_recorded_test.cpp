@@ -229,6 +229,25 @@ TEST(PlanarBundledScenarios, OdometryBiasCorrectionMakesTheEkfConsistentOnLabSim
   EXPECT_LT(with.mean_rmse, without.mean_rmse);
 }
 
+// Global localisation on a simulated world (exact truth), N = 5000, 2 trials: before convergence
+// the NEES is in the thousands (a cloud over the map, its mean between modes); once the filter
+// has found the robot its covariance covers the error (seed 21, 4 trials: NEES per dof 1.09
+// after step 203 in the slowest, in95 0.96). Bounds: a time average over about 3000 steps of a
+// 3-dof NEES, within 0.7-1.5 of 1.
+TEST(PlanarBundledScenarios, AfterGlobalInitTheCovarianceCoversTheErrorOnceConverged) {
+  nlohmann::json filter;
+  const nlohmann::json scenario = LoadBundled("lab_sim.json", &filter);
+  const Summary s = RunTrials(scenario, {{"type", "particle"}, {"particles", 5000}, {"init", {{"type", "global"}}}}, 2);
+  ASSERT_EQ(s.converged, s.trials);
+  for (const auto& o : s.outcomes) {
+    const double after = o.Get(Metric::kNeesConvergedMean);
+    std::printf("  converged at step %.0f: NEES per dof %.3f over the run, %.3f from there on\n",
+                o.Get(Metric::kConvergedStep), o.Get(Metric::kNeesMean), after);
+    EXPECT_GT(after, 0.7);
+    EXPECT_LT(after, 1.5);
+  }
+}
+
 // Simulated world: the recommended particle filter tracks; after the kidnap (step 1500, ~17 m)
 // it re-localises within 200 steps and stays localised.
 TEST(PlanarBundledScenarios, SimulatedAndKidnappedRunsEndLocalised) {
