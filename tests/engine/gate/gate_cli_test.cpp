@@ -55,7 +55,7 @@ TEST_F(GateCli, AWorseFilterExitsOneWithTheRegressionInTheTable) {
   std::string loose_args;
   for (const char* m : {"position_rmse", "position_mae", "position_p95", "position_max", "converged_step", "efficiency"})
     loose_args += std::string(" --tolerance ") + m + "=1e6%";
-  for (const char* m : {"nees_mean", "nees_in95", "nis_mean", "lost"}) loose_args += std::string(" --tolerance=") + m + "=1e6";
+  for (const char* m : {"nees_mean", "nees_in95", "nis_mean", "lost", "nees_converged_mean"}) loose_args += std::string(" --tolerance=") + m + "=1e6";
   const CliResult loose = Run("--baseline " + P("base.json") + " --current " + P("worse.json") + loose_args);
   EXPECT_EQ(loose.exit_code, 0) << loose.out;
 }
