@@ -119,6 +119,11 @@ void TrialMetricsBuilder::Add(const StepRecord& r) {
     nees_by_step_.emplace_back(r.step, r.nees / r.nees_dof);
     const auto& b = Bounds();
     if (r.nees >= b.lo[r.nees_dof] && r.nees <= b.hi[r.nees_dof]) ++nees_in_;
+    if (std::isfinite(r.nees_reference)) {
+      nees_ref_sum_ += r.nees_reference / r.nees_dof;
+      ++nees_ref_n_;
+      if (r.nees_reference >= b.lo[r.nees_dof] && r.nees_reference <= b.hi[r.nees_dof]) ++nees_ref_in_;
+    }
   }
 }
 
@@ -179,6 +184,10 @@ TrialOutcome TrialMetricsBuilder::Finish() const {
     set(Metric::kNeesMean, nees_sum_ / static_cast<double>(nees_n_));
     set(Metric::kNeesIn95, static_cast<double>(nees_in_) / static_cast<double>(nees_n_));
   }
+  if (nees_ref_n_ > 0) {
+    set(Metric::kNeesRefMean, nees_ref_sum_ / static_cast<double>(nees_ref_n_));
+    set(Metric::kNeesRefIn95, static_cast<double>(nees_ref_in_) / static_cast<double>(nees_ref_n_));
+  }
   // Lost: mean error over the last `tail_steps` steps with truth above the threshold.
   const std::size_t tail = std::min<std::size_t>(n, static_cast<std::size_t>(std::max(1, rule_.tail_steps)));
   double tail_sum = 0.0;
@@ -191,7 +200,18 @@ TrialOutcome TrialMetricsBuilder::Finish() const {
     if (position_errors_m_[i] >= rule_.converged_within_m) break;
     first_good = i;
   }
-  if (first_good < n) set(Metric::kConvergedStep, static_cast<double>(truth_steps_[first_good]));
+  if (first_good < n) {
+    const std::uint64_t converged = truth_steps_[first_good];
+    set(Metric::kConvergedStep, static_cast<double>(converged));
+    double sum = 0.0;
+    std::uint64_t count = 0;
+    for (const auto& [step, per_dof] : nees_by_step_) {
+      if (step < converged) continue;
+      sum += per_dof;
+      ++count;
+    }
+    if (count > 0) set(Metric::kNeesConvergedMean, sum / static_cast<double>(count));
+  }
   return out;
 }
 

@@ -12,6 +12,7 @@
 #include "mcb/core/data_cache.h"
 #include "mcb/core/data_root.h"
 #include "mcb/runner/trial.h"
+#include "mcb/stats/consistency.h"
 #include "mcb/stats/trial_metrics.h"
 #include "robots/planar/planar_point.h"
 #include "runner/point_builder.h"
@@ -156,6 +157,19 @@ TEST(PlanarEkfRecorded, MeetsTheRmseTarget) {
   const Summary s = RunTrials(Scenario(), {{"type", "ekf"}}, 1);
   EXPECT_LE(s.mean_rmse, 0.25);
   EXPECT_EQ(s.lost, 0);
+  // The SLAM reference has errors of its own: the NEES against the filter's covariance plus
+  // the reference's is reported beside the plain one and is smaller at every step (P + R >= P),
+  // so its mean is smaller and its in-band fraction differs.
+  ASSERT_EQ(s.outcomes.size(), 1u);
+  const TrialOutcome& o = s.outcomes[0];
+  const double plain = o.Get(Metric::kNeesMean), with_ref = o.Get(Metric::kNeesRefMean);
+  std::printf("  EKF vs SLAM: nees_mean %.3f, nees_ref_mean %.3f; in95 %.3f, %.3f\n", plain, with_ref,
+              o.Get(Metric::kNeesIn95), o.Get(Metric::kNeesRefIn95));
+  ASSERT_TRUE(std::isfinite(with_ref));
+  EXPECT_LT(with_ref, plain);
+  EXPECT_GT(with_ref, 0.0);
+  EXPECT_TRUE(std::isfinite(o.Get(Metric::kNeesRefIn95)));
+  EXPECT_NE(o.Get(Metric::kNeesRefIn95), o.Get(Metric::kNeesIn95));
 }
 
 TEST(PlanarParticleFilterRecorded, GlobalInitWith20000ParticlesConverges) {
@@ -187,6 +201,53 @@ TEST(PlanarBundledScenarios, EveryPlanarScenarioBuildsWithItsRecommendedFilter) 
   }
 }
 
+// The simulated lab odometry reports 1.43% more distance than the robot drives (the bias the
+// calibration fits); the filters take it out by default. 100 EKF trials (about 2 s): with the
+// correction the ANEES test (chi2(300)/300 = [0.85, 1.17]) judges the EKF consistent and each
+// trial keeps >= 0.9 of its steps inside the 3-dof band; without it (the previous default) the
+// ANEES is larger on the same worlds and the RMSE worse (seed 21: 1.18 vs 1.09, 0.066 vs 0.056 m).
+TEST(PlanarBundledScenarios, OdometryBiasCorrectionMakesTheEkfConsistentOnLabSim) {
+  nlohmann::json filter;
+  const nlohmann::json scenario = LoadBundled("lab_sim.json", &filter);
+  auto judge = [](const Summary& s) {
+    StepNeesSums sums;
+    for (const auto& o : s.outcomes) sums.Add(o);
+    return TestPoint(s.outcomes, sums);
+  };
+  const Summary with = RunTrials(scenario, {{"type", "ekf"}}, 100);
+  const Summary without = RunTrials(
+      scenario, {{"type", "ekf"}, {"odometry_translation_bias", 0.0}, {"odometry_rotation_bias", 0.0}}, 100);
+  const PointConsistency c = judge(with), c0 = judge(without);
+  std::printf("  ANEES with the bias correction %.3f (%s), without %.3f (%s)\n", c.nees.mean_per_dof,
+              std::string(VerdictName(c.nees.verdict)).c_str(), c0.nees.mean_per_dof,
+              std::string(VerdictName(c0.nees.verdict)).c_str());
+  EXPECT_EQ(c.nees.verdict, Verdict::kConsistent) << c.nees.mean_per_dof;
+  double in95 = 0.0;
+  for (const auto& o : with.outcomes) in95 += o.Get(Metric::kNeesIn95) / 100.0;
+  EXPECT_GE(in95, 0.90);
+  EXPECT_GT(c0.nees.mean_per_dof, c.nees.mean_per_dof + 0.03);
+  EXPECT_LT(with.mean_rmse, without.mean_rmse);
+}
+
+// Global localisation on a simulated world (exact truth), N = 5000, 2 trials: before convergence
+// the NEES is in the thousands (a cloud over the map, its mean between modes); once the filter
+// has found the robot its covariance covers the error (seed 21, 4 trials: NEES per dof 1.09
+// after step 203 in the slowest, in95 0.96). Bounds: a time average over about 3000 steps of a
+// 3-dof NEES, within 0.7-1.5 of 1.
+TEST(PlanarBundledScenarios, AfterGlobalInitTheCovarianceCoversTheErrorOnceConverged) {
+  nlohmann::json filter;
+  const nlohmann::json scenario = LoadBundled("lab_sim.json", &filter);
+  const Summary s = RunTrials(scenario, {{"type", "particle"}, {"particles", 5000}, {"init", {{"type", "global"}}}}, 2);
+  ASSERT_EQ(s.converged, s.trials);
+  for (const auto& o : s.outcomes) {
+    const double after = o.Get(Metric::kNeesConvergedMean);
+    std::printf("  converged at step %.0f: NEES per dof %.3f over the run, %.3f from there on\n",
+                o.Get(Metric::kConvergedStep), o.Get(Metric::kNeesMean), after);
+    EXPECT_GT(after, 0.7);
+    EXPECT_LT(after, 1.5);
+  }
+}
+
 // Simulated world: the recommended particle filter tracks; after the kidnap (step 1500, ~17 m)
 // it re-localises within 200 steps and stays localised.
 TEST(PlanarBundledScenarios, SimulatedAndKidnappedRunsEndLocalised) {
@@ -194,6 +255,10 @@ TEST(PlanarBundledScenarios, SimulatedAndKidnappedRunsEndLocalised) {
   Summary s = RunTrials(LoadBundled("lab_sim.json", &filter), filter, 1);
   EXPECT_EQ(s.lost, 0);
   EXPECT_LT(s.mean_rmse, 0.2);
+  // The simulated truth is exact: no reference-corrected NEES.
+  ASSERT_EQ(s.outcomes.size(), 1u);
+  EXPECT_TRUE(std::isfinite(s.outcomes[0].Get(Metric::kNeesMean)));
+  EXPECT_TRUE(std::isnan(s.outcomes[0].Get(Metric::kNeesRefMean)));
   s = RunTrials(LoadBundled("lab_kidnapped.json", &filter), filter, 1);
   EXPECT_EQ(s.lost, 0);
   ASSERT_EQ(s.outcomes.size(), 1u);
