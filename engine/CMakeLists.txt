@@ -30,6 +30,7 @@ add_library(mcb_core STATIC
   src/core/field_reader.cpp
   src/core/json_locate.cpp
   src/core/simd_dispatch.cpp
+  src/core/disk_cache.cpp
 )
 mcb_engine_component(mcb_core)
 target_link_libraries(mcb_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)

@@ -7,6 +7,7 @@ target_sources(mcb_planar PRIVATE
   src/robots/planar/reference_cleaning.cpp
   src/robots/planar/camera_offset.cpp
   src/robots/planar/grid_alignment.cpp
+  src/robots/planar/grid_alignment_cache.cpp
   src/robots/planar/odometry_increment.cpp
   src/robots/planar/planar_noise_fit.cpp
   src/robots/planar/planar_simulator.cpp

@@ -87,7 +87,7 @@ std::optional<JobPlan> LoadPlan(const std::string& spec_path, const std::string&
   auto data = text ? LoadDataRoot(data_flag, error) : std::nullopt;
   auto catalog = data ? LoadCatalog(error) : std::nullopt;
   if (!catalog) return std::nullopt;
-  DataCache cache;
+  DataCache cache(DiskCache::Find());  // the lab grid's alignment is computed once per input
   auto plan = PlanJob(*text, *data, *catalog, JobLimits{}, cache, &filters);
   if (!plan.ok()) {
     *error = "bad spec " + spec_path + ": " + Describe(plan.error());

@@ -7,7 +7,7 @@ Expected<JobPlan> Planner::Plan(std::string_view spec_text) {
   {
     std::lock_guard lock(mutex_);
     if (++plans_ > plans_per_cache_) {
-      cache_ = std::make_shared<DataCache>();  // plans made earlier keep what they share
+      cache_ = std::make_shared<DataCache>(DiskCache::Find());  // plans made earlier keep what they share
       plans_ = 1;
     }
     cache = cache_;

@@ -2,7 +2,8 @@
 // Plans job specs for the service (PlanJob with the service's limits) through one long-lived
 // DataCache, so that parsed logs and fitted models are built once, not per request. The cache
 // is replaced every `plans_per_cache` plans so that specs naming many different inputs cannot
-// grow it without bound. Thread-safe.
+// grow it without bound. Its on-disk part (core/disk_cache.h) is the environment's directory,
+// shared with CLI runs. Thread-safe.
 #include <memory>
 #include <mutex>
 #include <string_view>
@@ -31,7 +32,7 @@ class Planner {
   const FilterRegistry* const filters_;
   const int plans_per_cache_;
   std::mutex mutex_;
-  std::shared_ptr<DataCache> cache_ = std::make_shared<DataCache>();
+  std::shared_ptr<DataCache> cache_ = std::make_shared<DataCache>(DiskCache::Find());
   int plans_ = 0;
 };
 

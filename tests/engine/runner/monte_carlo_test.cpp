@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <filesystem>
 #include <sstream>
+#include <unistd.h>
 
 #include "mcb/runner/result_json.h"
 #include "mcb/runner/trace.h"
@@ -126,6 +128,34 @@ TEST_F(MonteCarloRunner, ParticleFilterIsDeterministicAcrossThreads) {
   const JobPlan plan = Plan(R"({"version": 1, "scenario": "lab-sim", "trials": 4, "seed": 5,
       "filter": {"type": "particle", "particles": 200, "init": {"type": "pose"}}})");
   EXPECT_TRUE(Deterministic(Run(plan, 1)) == Deterministic(Run(plan, 2)));
+}
+
+// The lab grid's alignment from the on-disk cache (robots/planar/grid_alignment_cache.h) gives
+// the same result, byte for byte, as computing it: on a miss that stores it, on a hit, and
+// without a cache.
+TEST_F(MonteCarloRunner, LabJobIsTheSameWithAndWithoutACachedGridAlignment) {
+  const std::string spec = R"({"version": 1, "scenario": "lab-global", "trials": 1, "seed": 3,
+      "filter": {"type": "particle", "particles": 300}})";
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("mcb_monte_carlo_cache_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  auto run_with = [&](const DiskCache& disk) {
+    DataCache cache(disk);
+    auto plan = PlanJob(spec, *data_, *catalog_, JobLimits{}, cache);
+    EXPECT_TRUE(plan.ok()) << Describe(plan.error());
+    return plan.ok() ? Deterministic(Run(*plan, 1)) : std::string();
+  };
+  const std::string uncached = run_with(DiskCache());
+  const std::string miss = run_with(DiskCache(dir));
+  int entries = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
+    entries += e.path().extension() == ".entry";
+  EXPECT_EQ(entries, 1);  // the alignment was stored
+  const std::string hit = run_with(DiskCache(dir));
+  std::filesystem::remove_all(dir);
+  ASSERT_FALSE(uncached.empty());
+  EXPECT_TRUE(miss == uncached);
+  EXPECT_TRUE(hit == uncached);
 }
 
 TEST_F(MonteCarloRunner, PairedDifferenceToTheReferenceIsReported) {

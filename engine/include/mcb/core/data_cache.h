@@ -2,19 +2,26 @@
 // Memoises expensive, immutable products of input files within one job (parsed logs, fitted
 // models), so that 100 sweep points over the same run read and fit it once. Keys name the
 // inputs and options completely ("rail-models|calibration.csv|training1.csv|irls"). Errors are
-// not cached. Thread-safe; values are shared as const.
+// not cached. Thread-safe; values are shared as const. It also carries the on-disk cache
+// (core/disk_cache.h; off unless given) for the few products worth keeping across processes.
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
 #include <utility>
 
+#include "mcb/core/disk_cache.h"
 #include "mcb/core/input_error.h"
 
 namespace mcb {
 
 class DataCache {
  public:
+  DataCache() = default;
+  explicit DataCache(DiskCache disk) : disk_(std::move(disk)) {}
+
+  const DiskCache& disk() const { return disk_; }
+
   // build: () -> Expected<std::shared_ptr<const T>>. Called at most once per key on success.
   template <class T, class Build>
   Expected<std::shared_ptr<const T>> GetOrBuild(const std::string& key, Build&& build) {
@@ -31,6 +38,7 @@ class DataCache {
   }
 
  private:
+  const DiskCache disk_;
   std::mutex mu_;
   std::map<std::string, std::shared_ptr<const void>> entries_;
 };

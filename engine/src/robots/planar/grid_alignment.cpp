@@ -58,25 +58,33 @@ GridAlignment AlignGridToPath(const OccupancyGrid& grid, const PlanarRun& run,
   for (const Point& p : pts) { cx += p.x; cy += p.y; }
   cx /= static_cast<double>(pts.size());
   cy /= static_cast<double>(pts.size());
-  // Coarse free cells (majority of the fine cells free), in grid-frame metres.
+  // Coarse cells (f x f fine cells) vote +1 when most of their fine cells are free,
+  // -kOccupiedPenalty when any is occupied: the weight image w (nr x nc, row-major), with each
+  // row's span of non-zero columns. Cell centres in grid-frame metres.
   const int f = std::max(1, static_cast<int>(std::lround(o.coarse_cell_m / grid.resolution_m())));
   const double cell = f * grid.resolution_m();
-  // Coarse cells vote +1 when most of their fine cells are free, -kOccupiedPenalty when any is
-  // occupied.
-  std::vector<Point> coarse_free, coarse_occupied;
-  for (int row = 0; row + f <= grid.height(); row += f) {
-    for (int col = 0; col + f <= grid.width(); col += f) {
+  const int nr = grid.height() / f, nc = grid.width() / f;
+  std::vector<std::int32_t> w(static_cast<std::size_t>(nr) * static_cast<std::size_t>(nc), 0);
+  std::vector<int> span_lo(static_cast<std::size_t>(nr), nc), span_hi(static_cast<std::size_t>(nr), -1);
+  std::vector<double> centre_x(static_cast<std::size_t>(nc)), centre_y(static_cast<std::size_t>(nr));
+  for (int c = 0; c < nc; ++c)
+    centre_x[static_cast<std::size_t>(c)] = grid.origin_x_m() + (c * f + 0.5 * f) * grid.resolution_m();
+  for (int r = 0; r < nr; ++r)
+    centre_y[static_cast<std::size_t>(r)] = grid.origin_y_m() + (r * f + 0.5 * f) * grid.resolution_m();
+  for (int r = 0; r < nr; ++r) {
+    for (int c = 0; c < nc; ++c) {
       int n = 0, occ = 0;
-      for (int r = 0; r < f; ++r)
-        for (int c = 0; c < f; ++c) {
-          const OccupancyGrid::Cell cl = grid.CellAt(col + c, row + r);
+      for (int dr = 0; dr < f; ++dr)
+        for (int dc = 0; dc < f; ++dc) {
+          const OccupancyGrid::Cell cl = grid.CellAt(c * f + dc, r * f + dr);
           n += cl == OccupancyGrid::Cell::kFree;
           occ += cl == OccupancyGrid::Cell::kOccupied;
         }
-      const Point centre{grid.origin_x_m() + (col + 0.5 * f) * grid.resolution_m(),
-                         grid.origin_y_m() + (row + 0.5 * f) * grid.resolution_m()};
-      if (occ > 0) coarse_occupied.push_back(centre);
-      else if (2 * n > f * f) coarse_free.push_back(centre);
+      const std::int32_t v = occ > 0 ? -static_cast<std::int32_t>(kOccupiedPenalty) : 2 * n > f * f ? 1 : 0;
+      if (v == 0) continue;
+      w[static_cast<std::size_t>(r) * static_cast<std::size_t>(nc) + static_cast<std::size_t>(c)] = v;
+      span_lo[static_cast<std::size_t>(r)] = std::min(span_lo[static_cast<std::size_t>(r)], c);
+      span_hi[static_cast<std::size_t>(r)] = std::max(span_hi[static_cast<std::size_t>(r)], c);
     }
   }
   // Translation accumulator covering grid extent +- path extent.
@@ -90,24 +98,47 @@ GridAlignment AlignGridToPath(const OccupancyGrid& grid, const PlanarRun& run,
   std::vector<double> best_score(static_cast<std::size_t>(n_heading), 0.0);
   std::vector<Point> best_t(static_cast<std::size_t>(n_heading));
   std::vector<Point> q(pts.size());
+  std::vector<int> bin_x(static_cast<std::size_t>(nc)), bin_y(static_cast<std::size_t>(nr));
   for (int h = 0; h < n_heading; ++h) {
     const double th = h * o.coarse_heading_rad;
     const double c = std::cos(th), s = std::sin(th);
     for (std::size_t i = 0; i < pts.size(); ++i)
       q[i] = {c * (pts[i].x - cx) - s * (pts[i].y - cy), s * (pts[i].x - cx) + c * (pts[i].y - cy)};
     std::fill(acc.begin(), acc.end(), 0);
-    auto vote = [&](const std::vector<Point>& cells, std::int32_t weight) {
-      for (const Point& g : cells) {
-        for (const Point& p : q) {
-          const int ix = static_cast<int>((g.x - p.x - x0) / cell);
-          const int iy = static_cast<int>((g.y - p.y - y0) / cell);
-          if (ix < 0 || iy < 0 || ix >= nx || iy >= ny) continue;
-          acc[static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(ix)] += weight;
+    // Cell g votes for point p at bin ((g.x - p.x - x0) / cell, (g.y - p.y - y0) / cell),
+    // truncated; bins outside the accumulator are dropped. The bins of a point depend on the
+    // column and the row separately: per point, the column bins are tabled, and where they are
+    // the column plus one offset (nearly always) a row's votes are one contiguous add.
+    for (const Point& p : q) {
+      int lo = nc, hi = -1;
+      for (int col = 0; col < nc; ++col) {
+        const int ix = static_cast<int>((centre_x[static_cast<std::size_t>(col)] - p.x - x0) / cell);
+        bin_x[static_cast<std::size_t>(col)] = ix;
+        if (ix < 0 || ix >= nx) continue;
+        lo = std::min(lo, col);
+        hi = std::max(hi, col);
+      }
+      if (hi < 0) continue;
+      bool shifted = true;  // bin_x[col] == col + offset on [lo, hi] (in range there: monotone)
+      const int offset = bin_x[static_cast<std::size_t>(lo)] - lo;
+      for (int col = lo; col <= hi; ++col) shifted = shifted && bin_x[static_cast<std::size_t>(col)] == col + offset;
+      for (int row = 0; row < nr; ++row) {
+        const int iy = static_cast<int>((centre_y[static_cast<std::size_t>(row)] - p.y - y0) / cell);
+        if (iy < 0 || iy >= ny) continue;
+        const int a = std::max(lo, span_lo[static_cast<std::size_t>(row)]);
+        const int b = std::min(hi, span_hi[static_cast<std::size_t>(row)]);
+        if (a > b) continue;
+        const std::int32_t* src = w.data() + static_cast<std::size_t>(row) * static_cast<std::size_t>(nc);
+        std::int32_t* dst = acc.data() + static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx);
+        if (shifted) {
+          std::int32_t* d = dst + (a + offset);
+          const std::int32_t* v = src + a;
+          for (int k = 0; k <= b - a; ++k) d[k] += v[k];
+        } else {
+          for (int col = a; col <= b; ++col) dst[bin_x[static_cast<std::size_t>(col)]] += src[col];
         }
       }
-    };
-    vote(coarse_free, 1);
-    vote(coarse_occupied, -static_cast<std::int32_t>(kOccupiedPenalty));
+    }
     const auto top_it = std::max_element(acc.begin(), acc.end());
     const std::int32_t top = *top_it;
     const auto top_i = static_cast<std::size_t>(top_it - acc.begin());

@@ -16,7 +16,7 @@
 #include "mcb/robots/planar/occupancy_grid.h"
 #include "mcb/robots/planar/planar_log_reader.h"
 #include "mcb/robots/planar/camera_offset.h"
-#include "mcb/robots/planar/grid_alignment.h"
+#include "mcb/robots/planar/grid_alignment_cache.h"
 #include "mcb/robots/planar/planar_noise_fit.h"
 #include "robots/planar/mrclam_source_builder.h"
 #include "robots/planar/planar_sources.h"
@@ -214,13 +214,14 @@ Expected<std::shared_ptr<const PlanarSource>> BuildPlanarSource(const nlohmann::
                                        }, &grid_file);
     if (!g) return g.error();
     // The lab map is not in the beacon map's frame: place it under the run's reference path
-    // (once per job), unless the spec says where it is.
+    // (once per input: in the on-disk cache, robots/planar/grid_alignment_cache.h), unless the spec
+    // says where it is.
     std::string key = "occupancy-grid-placed|" + grid_file + "|";
     key += map_pose.empty() ? "aligned-to|" + run_file
                             : Num(map_pose[0]) + "," + Num(map_pose[1]) + "," + Num(map_pose[2]);
     auto placed = ctx.cache.GetOrBuild<OccupancyGrid>(
         key, [&]() -> Expected<std::shared_ptr<const OccupancyGrid>> {
-          const Pose2 pose = map_pose.empty() ? AlignGridToPath(**g, **run).grid_in_map
+          const Pose2 pose = map_pose.empty() ? CachedAlignGridToPath(**g, **run, ctx.cache.disk()).grid_in_map
                                               : Pose2{map_pose[0], map_pose[1], WrapAngle(map_pose[2])};
           return std::make_shared<const OccupancyGrid>((*g)->Placed(pose));
         });

@@ -158,6 +158,11 @@ TEST(GridAlignment, PlacesTheLabMapUnderTheRecordedPath) {
   // Placed, the start of the run is in free space.
   const OccupancyGrid placed = grid->Placed(a.grid_in_map);
   EXPECT_TRUE(placed.IsFree(run->steps[0].reference.x_m, run->steps[0].reference.y_m));
+  // The coarse vote adds a point's votes a row at a time; the placement is the one the plain
+  // per-cell, per-point vote found (these bits), so lab results did not change.
+  EXPECT_EQ(a.grid_in_map.x_m, -0x1.d267c718438d8p-2);
+  EXPECT_EQ(a.grid_in_map.y_m, -0x1.95d8ec2a5949dp-1);
+  EXPECT_EQ(a.grid_in_map.heading_rad, 0x1.cf8f38123ece4p+0);
 }
 
 }  // namespace

@@ -42,6 +42,8 @@ class OccupancyGrid {
   const Pose2& grid_in_map() const { return grid_in_map_; }
   // A copy of this grid placed in the map frame at `grid_in_map`.
   OccupancyGrid Placed(const Pose2& grid_in_map) const;
+  // All cells, row-major with row 0 at the bottom.
+  const std::vector<Cell>& cells() const { return cells_; }
   // The class of cell (col, row from the bottom); kUnknown outside.
   Cell CellAt(int col, int row) const;
 
