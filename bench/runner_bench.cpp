@@ -2,6 +2,9 @@
 // iteration, single-threaded: BM_Trial/<scenario>. Counters: steps and particle-steps per second.
 #include <benchmark/benchmark.h>
 
+#include <unistd.h>
+
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -59,6 +62,34 @@ void BM_Trial(benchmark::State& state, std::string name, mcb::ScenarioEntry entr
     state.counters["particle_steps_per_s"] =
         benchmark::Counter(static_cast<double>(particle_steps), benchmark::Counter::kIsRate);
 }
+
+// Planning a one-trial lab job (reading and fitting the recorded run, placing the lab grid):
+// /0 without the on-disk cache (the grid alignment computed every time), /1 with a warm one
+// (a fresh DataCache per iteration, as each CLI run has).
+void BM_PlanLabJob(benchmark::State& state) {
+  auto data = mcb::DataRoot::Find("");
+  auto catalog = mcb::ScenarioCatalog::Load(mcb::ScenarioCatalog::DefaultDir());
+  if (!data.ok() || !catalog.ok()) {
+    state.SkipWithError("no data root or scenario catalog");
+    return;
+  }
+  const std::string spec = R"({"version": 1, "scenario": "lab-recorded", "trials": 1,
+      "filter": {"type": "particle", "particles": 1000, "init": {"type": "pose"}}})";
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("mcb_bench_cache_" + std::to_string(::getpid()));
+  const mcb::DiskCache disk = state.range(0) == 1 ? mcb::DiskCache(dir) : mcb::DiskCache();
+  for (auto _ : state) {
+    mcb::DataCache cache(disk);
+    auto plan = mcb::PlanJob(spec, *data, *catalog, mcb::JobLimits{}, cache);
+    if (!plan.ok()) {
+      state.SkipWithError(mcb::Describe(plan.error()).c_str());
+      break;
+    }
+    benchmark::DoNotOptimize(plan->points.size());
+  }
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_PlanLabJob)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

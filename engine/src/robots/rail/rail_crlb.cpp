@@ -25,49 +25,67 @@ std::vector<StepBound> RailSimulatorBound(const std::vector<double>& time_s,
   double p00 = initial_sigma_m * initial_sigma_m, p01 = 0.0, p11 = gm_var;
   std::array<std::size_t, kRailSensorCount> next{};  // per sensor: first index with time > t - delay
   double last_dt = -1.0, a = 1.0;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (k > 0) {
-      // x <- x + dt e + w, e <- a e + v: P <- F P F' + Q, F = [1 dt; 0 a].
-      const double dt = time_s[k] - time_s[k - 1];
-      if (dt != last_dt) {
-        a = std::exp(-dt / tau);
-        last_dt = dt;
-      }
-      const double q0 = m.q_white_m2_per_s * dt, q1 = gm_var * (1.0 - a * a);
-      const double n00 = p00 + 2.0 * dt * p01 + dt * dt * p11 + q0;
-      const double n01 = a * (p01 + dt * p11);
-      p11 = a * a * p11 + q1;
-      p00 = n00;
-      p01 = n01;
-    }
-    for (std::size_t i = 0; i < models.sensors.size(); ++i) {
+  // In blocks of steps: per sensor, the delayed positions, then the slope and sigma there as
+  // columns (vectorised), then the recursion over the block's steps.
+  constexpr std::size_t kBlock = 256;
+  const std::size_t n_sensors = std::min<std::size_t>(models.sensors.size(), kRailSensorCount);
+  std::array<std::array<double, kBlock>, kRailSensorCount> slope, sigma;
+  std::array<double, kBlock> xd;
+  for (std::size_t k0 = 0; k0 < n; k0 += kBlock) {
+    const std::size_t len = std::min(kBlock, n - k0);
+    for (std::size_t i = 0; i < n_sensors; ++i) {
       const RailSensorModel& s = models.sensors[i];
-      double xd = truth_m[k];
-      if (s.delay_s > 0) {  // InterpolateAt (calib/delay.h) with a forward scan
-        const double t = time_s[k] - s.delay_s;
-        std::size_t& j = next[i];
-        while (j < n && time_s[j] <= t) ++j;
-        if (t <= time_s.front()) {
-          xd = truth_m.front();
-        } else if (t >= time_s[n - 1]) {
-          xd = truth_m[n - 1];
-        } else {
-          const double u = (t - time_s[j - 1]) / (time_s[j] - time_s[j - 1]);
-          xd = truth_m[j - 1] + u * (truth_m[j] - truth_m[j - 1]);
+      for (std::size_t b = 0; b < len; ++b) {
+        const std::size_t k = k0 + b;
+        xd[b] = truth_m[k];
+        if (s.delay_s > 0) {  // InterpolateAt (calib/delay.h) with a forward scan
+          const double t = time_s[k] - s.delay_s;
+          std::size_t& j = next[i];
+          while (j < n && time_s[j] <= t) ++j;
+          if (t <= time_s.front()) {
+            xd[b] = truth_m.front();
+          } else if (t >= time_s[n - 1]) {
+            xd[b] = truth_m[n - 1];
+          } else {
+            const double u = (t - time_s[j - 1]) / (time_s[j] - time_s[j - 1]);
+            xd[b] = truth_m[j - 1] + u * (truth_m[j] - truth_m[j - 1]);
+          }
         }
       }
-      const double slope = s.JacobianX(xd), sigma = s.Sigma(xd);
-      const double w = (1.0 - s.outlier_rate) / (sigma * sigma);
-      if (!std::isfinite(slope) || !(w > 0.0)) continue;
-      // H = slope [1, -delay]; P <- P - P H' H P / (H P H' + 1/w).
-      const double b0 = slope * (p00 - s.delay_s * p01), b1 = slope * (p01 - s.delay_s * p11);
-      const double hb = slope * (b0 - s.delay_s * b1);
-      const double inv = 1.0 / (hb + 1.0 / w);
-      p00 -= b0 * b0 * inv;
-      p01 -= b0 * b1 * inv;
-      p11 -= b1 * b1 * inv;
+      s.JacobianXColumn(xd.data(), slope[i].data(), len);
+      s.SigmaColumn(xd.data(), sigma[i].data(), len);
     }
-    out[k].position_sigma_m = std::sqrt(std::max(0.0, p00));
+    for (std::size_t b = 0; b < len; ++b) {
+      const std::size_t k = k0 + b;
+      if (k > 0) {
+        // x <- x + dt e + w, e <- a e + v: P <- F P F' + Q, F = [1 dt; 0 a].
+        const double dt = time_s[k] - time_s[k - 1];
+        if (dt != last_dt) {
+          a = std::exp(-dt / tau);
+          last_dt = dt;
+        }
+        const double q0 = m.q_white_m2_per_s * dt, q1 = gm_var * (1.0 - a * a);
+        const double n00 = p00 + 2.0 * dt * p01 + dt * dt * p11 + q0;
+        const double n01 = a * (p01 + dt * p11);
+        p11 = a * a * p11 + q1;
+        p00 = n00;
+        p01 = n01;
+      }
+      for (std::size_t i = 0; i < n_sensors; ++i) {
+        const RailSensorModel& s = models.sensors[i];
+        const double sl = slope[i][b], sg = sigma[i][b];
+        const double w = (1.0 - s.outlier_rate) / (sg * sg);
+        if (!std::isfinite(sl) || !(w > 0.0)) continue;
+        // H = slope [1, -delay]; P <- P - P H' H P / (H P H' + 1/w).
+        const double b0 = sl * (p00 - s.delay_s * p01), b1 = sl * (p01 - s.delay_s * p11);
+        const double hb = sl * (b0 - s.delay_s * b1);
+        const double inv = 1.0 / (hb + 1.0 / w);
+        p00 -= b0 * b0 * inv;
+        p01 -= b0 * b1 * inv;
+        p11 -= b1 * b1 * inv;
+      }
+      out[k].position_sigma_m = std::sqrt(std::max(0.0, p00));
+    }
   }
   return out;
 }

@@ -24,6 +24,37 @@ double EvalRailCurveSlope(RailCurve curve, const std::vector<double>& p, double 
   return s;
 }
 
+void EvalRailCurveColumn(RailCurve curve, const std::vector<double>& p, const double* x_m,
+                         double* out, std::size_t n) {
+  if (curve == RailCurve::kInverse) {
+    const double p0 = p[0], p1 = p[1], p2 = p[2], p3 = p[3];
+    for (std::size_t k = 0; k < n; ++k) out[k] = p0 / (p1 + x_m[k]) + p2 + p3 * x_m[k];
+    return;
+  }
+  for (std::size_t k = 0; k < n; ++k) out[k] = 0.0;
+  for (std::size_t i = p.size(); i-- > 0;) {  // Horner, one coefficient per pass
+    const double c = p[i];
+    for (std::size_t k = 0; k < n; ++k) out[k] = out[k] * x_m[k] + c;
+  }
+}
+
+void EvalRailCurveSlopeColumn(RailCurve curve, const std::vector<double>& p, const double* x_m,
+                              double* out, std::size_t n) {
+  if (curve == RailCurve::kInverse) {
+    const double p0 = p[0], p1 = p[1], p3 = p[3];
+    for (std::size_t k = 0; k < n; ++k) {
+      const double d = p1 + x_m[k];
+      out[k] = -p0 / (d * d) + p3;
+    }
+    return;
+  }
+  for (std::size_t k = 0; k < n; ++k) out[k] = 0.0;
+  for (std::size_t i = p.size(); i-- > 1;) {
+    const double c = static_cast<double>(i) * p[i];
+    for (std::size_t k = 0; k < n; ++k) out[k] = out[k] * x_m[k] + c;
+  }
+}
+
 void EvalRailCurveParamJacobian(RailCurve curve, const std::vector<double>& p, double x_m,
                                 double* J_h_p) {
   if (curve == RailCurve::kInverse) {

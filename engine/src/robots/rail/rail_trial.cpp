@@ -8,7 +8,6 @@
 #include <cmath>
 #include <string>
 
-#include "mcb/robots/rail/calib/delay.h"
 #include "mcb/core/random.h"
 #include "mcb/robots/rail/rail_crlb.h"
 #include "mcb/robots/rail/rail_ekf_estimator.h"
@@ -48,15 +47,69 @@ void RailTrialRunner::SimulateTruth(const TrialContext& context, std::vector<dou
   Rng rng = MakeStream(context.seed, context.trial, Purpose::kWorld, 0);
   double x = run.has_truth() ? run.range_m[0] : 0.1;
   double e = m.gm_sigma_mps * rng.Normal();
+  // The recorded profile's time step is nearly always the same: the factors of a step are
+  // recomputed only when it changes (the same numbers).
+  double last_dt = kNaN, w_sigma = 0.0, a = 0.0, e_sigma = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     (*truth)[k] = x;
     (*velocity)[k] = model_speed_[k] + e;
     if (k + 1 == n) break;
     const double dt = run.time_s[k + 1] - run.time_s[k];
-    const double w = std::sqrt(m.q_white_m2_per_s * dt) * rng.Normal();
+    if (!(dt == last_dt)) {
+      last_dt = dt;
+      w_sigma = std::sqrt(m.q_white_m2_per_s * dt);
+      a = std::exp(-dt / std::max(m.gm_tau_s, 1e-6));
+      e_sigma = m.gm_sigma_mps * std::sqrt(1.0 - a * a);
+    }
+    const double w = w_sigma * rng.Normal();
     x = std::clamp(x + dt * (model_speed_[k] + e) + w, rail_lo_m_, rail_hi_m_);
-    const double a = std::exp(-dt / std::max(m.gm_tau_s, 1e-6));
-    e = a * e + m.gm_sigma_mps * std::sqrt(1.0 - a * a) * rng.Normal();
+    e = a * e + e_sigma * rng.Normal();
+  }
+}
+
+void RailTrialRunner::SimulateReadings(const TrialContext& context, int sensor,
+                                       const std::vector<double>& truth,
+                                       std::vector<double>* z) const {
+  const RailLog& run = *setup_.run;
+  const RailSensorModel& m = setup_.models->sensors[sensor];
+  const std::size_t n = truth.size();
+  Rng g = MakeStream(context.seed, context.trial, Purpose::kWorld,
+                     1 + static_cast<std::uint32_t>(sensor));
+  z->resize(n);
+  constexpr std::size_t kBlock = 256;
+  std::array<double, kBlock> u, nz, o, xd, sigma;
+  std::size_t j = 0;  // first index with time > t - delay (the times increase)
+  for (std::size_t k0 = 0; k0 < n; k0 += kBlock) {
+    const std::size_t len = std::min(kBlock, n - k0);
+    for (std::size_t i = 0; i < len; ++i) {  // the stream's order: u, n, o per step
+      u[i] = g.Uniform();
+      nz[i] = g.Normal();
+      o[i] = g.Uniform();
+    }
+    for (std::size_t i = 0; i < len; ++i) {
+      const std::size_t k = k0 + i;
+      if (!(m.delay_s > 0)) {
+        xd[i] = truth[k];
+        continue;
+      }
+      // InterpolateAt(run.time_s, truth, t) (calib/delay.h) by a forward scan.
+      const double t = run.time_s[k] - m.delay_s;
+      while (j < n && run.time_s[j] <= t) ++j;
+      if (t <= run.time_s.front()) {
+        xd[i] = truth.front();
+      } else if (t >= run.time_s.back()) {
+        xd[i] = truth.back();
+      } else {
+        const double a = (t - run.time_s[j - 1]) / (run.time_s[j] - run.time_s[j - 1]);
+        xd[i] = truth[j - 1] + a * (truth[j] - truth[j - 1]);
+      }
+    }
+    double* out = z->data() + k0;
+    m.PredictColumn(xd.data(), out, len);
+    m.SigmaColumn(xd.data(), sigma.data(), len);
+    for (std::size_t i = 0; i < len; ++i) out[i] = out[i] + sigma[i] * nz[i];
+    for (std::size_t i = 0; i < len; ++i)
+      if (u[i] < m.outlier_rate) out[i] = m.OutlierAt(o[i]);
   }
 }
 
@@ -65,14 +118,13 @@ TrialOutcome RailTrialRunner::Run(const TrialContext& context, StepSink* trace) 
   const RailFilterConfig& cfg = setup_.filter;
   const std::size_t n = run.size();
   std::vector<double> sim_truth, sim_velocity;
-  // Per sensor: its (simulated) stream.
-  std::vector<Rng> sensor_rng;
+  // Per sensor the estimator reads: its simulated readings, every step.
+  std::array<std::vector<double>, kRailSensorCount> sim_readings;
   if (setup_.simulated) {
-    sensor_rng.reserve(kRailSensorCount);
-    for (int s = 0; s < kRailSensorCount; ++s)
-      sensor_rng.push_back(MakeStream(context.seed, context.trial, Purpose::kWorld,
-                                      1 + static_cast<std::uint32_t>(s)));
     SimulateTruth(context, &sim_truth, &sim_velocity);
+    for (int s = 0; s < kRailSensorCount; ++s)
+      if ((setup_.readings_used & (1u << s)) != 0)
+        SimulateReadings(context, s, sim_truth, &sim_readings[static_cast<std::size_t>(s)]);
   }
   const bool truth = has_truth();
 
@@ -116,13 +168,7 @@ TrialOutcome RailTrialRunner::Run(const TrialContext& context, StepSink* trace) 
       if ((setup_.readings_used & (1u << s)) == 0) {
         z = kNaN;
       } else if (setup_.simulated) {
-        const RailSensorModel& m = setup_.models->sensors[s];
-        Rng& g = sensor_rng[static_cast<std::size_t>(s)];
-        const double xd = m.delay_s > 0
-                              ? InterpolateAt(run.time_s, sim_truth, run.time_s[k] - m.delay_s)
-                              : sim_truth[k];
-        const double u = g.Uniform(), nz = g.Normal(), o = g.Uniform();
-        z = u < m.outlier_rate ? m.OutlierAt(o) : m.Predict(xd) + m.Sigma(xd) * nz;
+        z = sim_readings[static_cast<std::size_t>(s)][k];
       } else {
         const std::vector<double>& readings = run.reading[static_cast<std::size_t>(s)];
         z = k < readings.size() ? readings[k] : kNaN;

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <vector>
+
 #include "mcb/robots/rail/calib/rail_calibration.h"
 #include "mcb/core/data_root.h"
 
@@ -40,6 +43,27 @@ TEST_P(RailSensorJacobian, MatchesCentralDifferencesOverTheUsableRange) {
       lo[j] -= kH;
       const double d = (EvalRailCurve(m.curve, hi, x) - EvalRailCurve(m.curve, lo, x)) / (2 * kH);
       EXPECT_NEAR(J[j], d, 1e-5 * (1 + std::abs(d))) << RailSensorName(m.sensor) << " p" << j;
+    }
+  }
+}
+
+// The column forms (simulator, bound) give the scalar functions' bits, also off the usable range
+// and at odd lengths (the vector loops' remainders).
+TEST_P(RailSensorJacobian, ColumnFormsAreTheScalarFunctionsBitForBit) {
+  const RailSensorModel& m = Fitted().sensors[GetParam()];
+  std::vector<double> x;
+  for (int i = 0; i <= 300; ++i) x.push_back(-0.5 + 6.0 * i / 299.0 + 1e-3 * (i % 7));
+  for (std::size_t n : {x.size(), std::size_t{1}, std::size_t{7}}) {
+    std::vector<double> h(n), slope(n), sigma(n);
+    m.PredictColumn(x.data(), h.data(), n);
+    m.JacobianXColumn(x.data(), slope.data(), n);
+    m.SigmaColumn(x.data(), sigma.data(), n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const double want[] = {m.Predict(x[k]), m.JacobianX(x[k]), m.Sigma(x[k])};
+      const double got[] = {h[k], slope[k], sigma[k]};
+      for (int f = 0; f < 3; ++f)
+        EXPECT_EQ(std::memcmp(&want[f], &got[f], sizeof(double)), 0)
+            << RailSensorName(m.sensor) << " function " << f << " at x = " << x[k];
     }
   }
 }

@@ -7,6 +7,7 @@
 //   kInverse:    h(x) = k1 / (k2 + x) + k3 + k4 x            (Sharp IR; readings in V)
 //   sigma(x) = max(sigma_min, s0 + s1 x)                     (in reading units)
 #include <algorithm>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,12 @@ enum class RailCurve { kPolynomial, kInverse };
 // and k2 + x > 0.
 double EvalRailCurve(RailCurve curve, const std::vector<double>& p, double x_m);
 double EvalRailCurveSlope(RailCurve curve, const std::vector<double>& p, double x_m);
+// Column forms for the simulator and the bound: out[k] = EvalRailCurve(curve, p, x[k]) (the
+// slope), the same arithmetic per element, in loops the compiler vectorises.
+void EvalRailCurveColumn(RailCurve curve, const std::vector<double>& p, const double* x_m,
+                         double* out, std::size_t n);
+void EvalRailCurveSlopeColumn(RailCurve curve, const std::vector<double>& p, const double* x_m,
+                              double* out, std::size_t n);
 // d h / d p_i, written to J_h_p (size p.size()).
 void EvalRailCurveParamJacobian(RailCurve curve, const std::vector<double>& p, double x_m,
                                 double* J_h_p);
@@ -45,6 +52,16 @@ struct RailSensorModel {
   // An outlier reading for a uniform draw u in [0, 1) (inverse CDF, linear between quantiles).
   double OutlierAt(double u) const;
   double Sigma(double x_m) const { return std::max(sigma_min, sigma0 + sigma1 * x_m); }
+  // out[k] = Predict(x[k]), JacobianX(x[k]), Sigma(x[k]) (bit for bit).
+  void PredictColumn(const double* x_m, double* out, std::size_t n) const {
+    EvalRailCurveColumn(curve, params, x_m, out, n);
+  }
+  void JacobianXColumn(const double* x_m, double* out, std::size_t n) const {
+    EvalRailCurveSlopeColumn(curve, params, x_m, out, n);
+  }
+  void SigmaColumn(const double* x_m, double* out, std::size_t n) const {
+    for (std::size_t k = 0; k < n; ++k) out[k] = std::max(sigma_min, sigma0 + sigma1 * x_m[k]);
+  }
   bool InRange(double x_m, double margin_m = 0.0) const {
     return x_m >= usable_lo_m - margin_m && x_m <= usable_hi_m + margin_m;
   }

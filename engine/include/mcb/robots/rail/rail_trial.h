@@ -4,7 +4,8 @@
 // robots/rail/rail_ekf_estimator.h, or a plugin), made per trial by a RailEstimatorFactory and run
 // by one loop. Everything that does not depend on the trial (modelled speeds, truth velocity)
 // is computed once in the constructor; Run() allocates only the per-trial truth of a simulated
-// world.
+// world and the readings of the sensors the estimator reads (synthesised before the steps, in
+// blocks: the draws, then h and sigma as vectorised columns).
 //
 // Per step k the estimator gets t_k, dt (0 at step 0), the command, the fitted motion model's
 // speed s_k and all six raw readings (the recorded ones, NaN where absent, or the simulated
@@ -82,6 +83,10 @@ class RailTrialRunner final : public TrialRunner {
   // Fills truth (size n) of a simulated world for trial `context`.
   void SimulateTruth(const TrialContext& context, std::vector<double>* truth,
                      std::vector<double>* velocity) const;
+  // Fills z (size of truth) with simulated sensor `sensor`'s readings of that truth: a block of
+  // draws from its stream, then the delayed truth, h, sigma and the outliers as columns.
+  void SimulateReadings(const TrialContext& context, int sensor, const std::vector<double>& truth,
+                        std::vector<double>* z) const;
 
   RailTrialSetup setup_;
   std::vector<double> model_speed_;               // s_k of the fitted model (world, input)
