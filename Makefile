@@ -38,12 +38,15 @@ test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
 
 # Micro-benchmarks, always a Release build in build/release (short runs, about 2 minutes; more
-# precise: `make bench BENCH_MIN_TIME=1`), then the PF throughput against the numpy peer.
+# precise: `make bench BENCH_MIN_TIME=1`), then bench/side_by_side.sh: the PF against the numpy
+# peer at N = 100, 1000, 10^4 and thread scaling of a sweep and of one N = 10^6 trial (a few
+# minutes more; `make bench BIG_N=100000` for a shorter big trial).
 BENCH_MIN_TIME ?= 0.05
+BIG_N ?= 1000000
 bench:
 	$(MAKE) build BUILD_TYPE=Release BUILD_DIR=build/release
 	build/release/bench/mcb_bench --benchmark_min_time=$(BENCH_MIN_TIME) $(BENCH_ARGS)
-	bench/compare_peer.sh build/release
+	BIG_N=$(BIG_N) bench/side_by_side.sh build/release
 
 clean:
 	rm -rf build
