@@ -6,6 +6,9 @@
 #include <cmath>
 #include <numbers>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 namespace mcb {
 namespace {
 
@@ -93,59 +96,64 @@ GridAlignment AlignGridToPath(const OccupancyGrid& grid, const PlanarRun& run,
   const double x0 = grid.origin_x_m() - ext, y0 = grid.origin_y_m() - ext;
   const int nx = static_cast<int>(std::ceil((grid.width() * grid.resolution_m() + 2 * ext) / cell)) + 1;
   const int ny = static_cast<int>(std::ceil((grid.height() * grid.resolution_m() + 2 * ext) / cell)) + 1;
-  std::vector<std::int32_t> acc(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny));
   const int n_heading = static_cast<int>(std::ceil(2.0 * std::numbers::pi / o.coarse_heading_rad));
   std::vector<double> best_score(static_cast<std::size_t>(n_heading), 0.0);
   std::vector<Point> best_t(static_cast<std::size_t>(n_heading));
-  std::vector<Point> q(pts.size());
-  std::vector<int> bin_x(static_cast<std::size_t>(nc)), bin_y(static_cast<std::size_t>(nr));
-  for (int h = 0; h < n_heading; ++h) {
-    const double th = h * o.coarse_heading_rad;
-    const double c = std::cos(th), s = std::sin(th);
-    for (std::size_t i = 0; i < pts.size(); ++i)
-      q[i] = {c * (pts[i].x - cx) - s * (pts[i].y - cy), s * (pts[i].x - cx) + c * (pts[i].y - cy)};
-    std::fill(acc.begin(), acc.end(), 0);
-    // Cell g votes for point p at bin ((g.x - p.x - x0) / cell, (g.y - p.y - y0) / cell),
-    // truncated; bins outside the accumulator are dropped. The bins of a point depend on the
-    // column and the row separately: per point, the column bins are tabled, and where they are
-    // the column plus one offset (nearly always) a row's votes are one contiguous add.
-    for (const Point& p : q) {
-      int lo = nc, hi = -1;
-      for (int col = 0; col < nc; ++col) {
-        const int ix = static_cast<int>((centre_x[static_cast<std::size_t>(col)] - p.x - x0) / cell);
-        bin_x[static_cast<std::size_t>(col)] = ix;
-        if (ix < 0 || ix >= nx) continue;
-        lo = std::min(lo, col);
-        hi = std::max(hi, col);
-      }
-      if (hi < 0) continue;
-      bool shifted = true;  // bin_x[col] == col + offset on [lo, hi] (in range there: monotone)
-      const int offset = bin_x[static_cast<std::size_t>(lo)] - lo;
-      for (int col = lo; col <= hi; ++col) shifted = shifted && bin_x[static_cast<std::size_t>(col)] == col + offset;
-      for (int row = 0; row < nr; ++row) {
-        const int iy = static_cast<int>((centre_y[static_cast<std::size_t>(row)] - p.y - y0) / cell);
-        if (iy < 0 || iy >= ny) continue;
-        const int a = std::max(lo, span_lo[static_cast<std::size_t>(row)]);
-        const int b = std::min(hi, span_hi[static_cast<std::size_t>(row)]);
-        if (a > b) continue;
-        const std::int32_t* src = w.data() + static_cast<std::size_t>(row) * static_cast<std::size_t>(nc);
-        std::int32_t* dst = acc.data() + static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx);
-        if (shifted) {
-          std::int32_t* d = dst + (a + offset);
-          const std::int32_t* v = src + a;
-          for (int k = 0; k <= b - a; ++k) d[k] += v[k];
-        } else {
-          for (int col = a; col <= b; ++col) dst[bin_x[static_cast<std::size_t>(col)]] += src[col];
+  // Headings are independent: in parallel chunks, each with its own accumulator, each writing
+  // only its headings' best (the same numbers on any thread count).
+  tbb::parallel_for(tbb::blocked_range<int>(0, n_heading, 8),
+                    [&](const tbb::blocked_range<int>& range) {
+    std::vector<std::int32_t> acc(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny));
+    std::vector<Point> q(pts.size());
+    std::vector<int> bin_x(static_cast<std::size_t>(nc));
+    for (int h = range.begin(); h < range.end(); ++h) {
+      const double th = h * o.coarse_heading_rad;
+      const double c = std::cos(th), s = std::sin(th);
+      for (std::size_t i = 0; i < pts.size(); ++i)
+        q[i] = {c * (pts[i].x - cx) - s * (pts[i].y - cy), s * (pts[i].x - cx) + c * (pts[i].y - cy)};
+      std::fill(acc.begin(), acc.end(), 0);
+      // Cell g votes for point p at bin ((g.x - p.x - x0) / cell, (g.y - p.y - y0) / cell),
+      // truncated; bins outside the accumulator are dropped. The bins of a point depend on the
+      // column and the row separately: per point, the column bins are tabled, and where they are
+      // the column plus one offset (nearly always) a row's votes are one contiguous add.
+      for (const Point& p : q) {
+        int lo = nc, hi = -1;
+        for (int col = 0; col < nc; ++col) {
+          const int ix = static_cast<int>((centre_x[static_cast<std::size_t>(col)] - p.x - x0) / cell);
+          bin_x[static_cast<std::size_t>(col)] = ix;
+          if (ix < 0 || ix >= nx) continue;
+          lo = std::min(lo, col);
+          hi = std::max(hi, col);
+        }
+        if (hi < 0) continue;
+        bool shifted = true;  // bin_x[col] == col + offset on [lo, hi] (in range there: monotone)
+        const int offset = bin_x[static_cast<std::size_t>(lo)] - lo;
+        for (int col = lo; col <= hi; ++col) shifted = shifted && bin_x[static_cast<std::size_t>(col)] == col + offset;
+        for (int row = 0; row < nr; ++row) {
+          const int iy = static_cast<int>((centre_y[static_cast<std::size_t>(row)] - p.y - y0) / cell);
+          if (iy < 0 || iy >= ny) continue;
+          const int a = std::max(lo, span_lo[static_cast<std::size_t>(row)]);
+          const int b = std::min(hi, span_hi[static_cast<std::size_t>(row)]);
+          if (a > b) continue;
+          const std::int32_t* src = w.data() + static_cast<std::size_t>(row) * static_cast<std::size_t>(nc);
+          std::int32_t* dst = acc.data() + static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx);
+          if (shifted) {
+            std::int32_t* d = dst + (a + offset);
+            const std::int32_t* v = src + a;
+            for (int k = 0; k <= b - a; ++k) d[k] += v[k];
+          } else {
+            for (int col = a; col <= b; ++col) dst[bin_x[static_cast<std::size_t>(col)]] += src[col];
+          }
         }
       }
+      const auto top_it = std::max_element(acc.begin(), acc.end());
+      const std::int32_t top = *top_it;
+      const auto top_i = static_cast<std::size_t>(top_it - acc.begin());
+      best_score[static_cast<std::size_t>(h)] = static_cast<double>(top) / static_cast<double>(pts.size());
+      best_t[static_cast<std::size_t>(h)] = {x0 + (static_cast<double>(top_i % static_cast<std::size_t>(nx)) + 0.5) * cell,
+                                             y0 + (static_cast<double>(top_i / static_cast<std::size_t>(nx)) + 0.5) * cell};
     }
-    const auto top_it = std::max_element(acc.begin(), acc.end());
-    const std::int32_t top = *top_it;
-    const auto top_i = static_cast<std::size_t>(top_it - acc.begin());
-    best_score[static_cast<std::size_t>(h)] = static_cast<double>(top) / static_cast<double>(pts.size());
-    best_t[static_cast<std::size_t>(h)] = {x0 + (static_cast<double>(top_i % static_cast<std::size_t>(nx)) + 0.5) * cell,
-                                           y0 + (static_cast<double>(top_i / static_cast<std::size_t>(nx)) + 0.5) * cell};
-  }
+  });
   const auto h_best = static_cast<int>(std::max_element(best_score.begin(), best_score.end()) - best_score.begin());
   out.coarse_score = best_score[static_cast<std::size_t>(h_best)];
   for (int h = 0; h < n_heading; ++h) {
