@@ -25,11 +25,13 @@ add_library(mcb_core STATIC
   src/core/printable.cpp
   src/core/data_root.cpp
   src/core/sha256.cpp
+  src/core/sha256_blocks.cpp
   src/core/file_read.cpp
   src/core/csv_table.cpp
   src/core/field_reader.cpp
   src/core/json_locate.cpp
   src/core/simd_dispatch.cpp
+  src/core/disk_cache.cpp
 )
 mcb_engine_component(mcb_core)
 target_link_libraries(mcb_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
