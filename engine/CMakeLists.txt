@@ -41,6 +41,8 @@ add_library(mcb_stats STATIC
   src/stats/trial_metrics.cpp
   src/stats/metric_table.cpp
   src/stats/consistency.cpp
+  src/stats/map_metrics.cpp
+  src/stats/trajectory_error.cpp
 )
 mcb_engine_component(mcb_stats)
 target_link_libraries(mcb_stats PUBLIC mcb_core)

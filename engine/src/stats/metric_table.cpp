@@ -58,6 +58,31 @@ constexpr std::array kTable = {
                "when the innovations are white"},
     MetricInfo{Metric::kNisPairs, "nis_pairs", kTrial, "count", kInformational, kNoTolerance, false, kBothRobots,
                "consecutive pairs of updates nis_autocorr averages over"},
+    // Mapping (filter type grid-mapping; README "Mapping"): the built map against the truth map, both
+    // thresholded as map_server does; "covered" cells are known (free or occupied) in both.
+    MetricInfo{Metric::kMapCoverage, "map_coverage", kTrial, "fraction of cells", kHigher, 0.02, false,
+               kPlanarRobot, "fraction of the truth map's known cells the built map knows too"},
+    MetricInfo{Metric::kMapAccuracy, "map_accuracy", kTrial, "fraction of cells", kHigher, 0.01, false,
+               kPlanarRobot, "fraction of covered cells whose class (free/occupied) matches the truth"},
+    MetricInfo{Metric::kMapPrecision, "map_precision", kTrial, "fraction of cells", kHigher, 0.02, false,
+               kPlanarRobot, "covered cells occupied in both / covered cells occupied in the built map"},
+    MetricInfo{Metric::kMapRecall, "map_recall", kTrial, "fraction of cells", kHigher, 0.02, false,
+               kPlanarRobot, "covered cells occupied in both / covered cells occupied in the truth"},
+    MetricInfo{Metric::kMapIou, "map_iou", kTrial, "fraction of cells", kHigher, 0.02, false, kPlanarRobot,
+               "intersection over union of the occupied cells, over the covered cells"},
+    MetricInfo{Metric::kMapKappa, "map_kappa", kTrial, "-", kHigher, 0.02, false, kPlanarRobot,
+               "Cohen's kappa of occupied/free over the covered cells (1 perfect, 0 chance)"},
+    MetricInfo{Metric::kMapScore, "map_score", kTrial, "bits per cell", kHigher, 0.02, false, kPlanarRobot,
+               "Moravec-Martin map score, 1 + log2 P(agree) averaged over the truth's known cells (1 "
+               "perfect, 0 unobserved)"},
+    MetricInfo{Metric::kMapNnError, "map_nn_error_m", kTrial, "m", kLower, 0.05, true, kPlanarRobot,
+               "mean of the nearest-neighbour distances covered truth walls -> map walls and map walls -> "
+               "truth walls"},
+    MetricInfo{Metric::kAteRmse, "ate_rmse", kTrial, "m", kLower, 0.05, true, kPlanarRobot,
+               "absolute trajectory error of the mapper's pose source after rigid alignment (Sturm et al. "
+               "2012)"},
+    MetricInfo{Metric::kRpeRmse, "rpe_rmse", kTrial, "m", kLower, 0.05, true, kPlanarRobot,
+               "relative pose error of the pose source over 1 s, translation RMSE (Sturm et al. 2012)"},
     MetricInfo{Metric::kCount, "diverged", kFailure, "fraction of trials", kLower, 0.0, false, kBothRobots,
                "trials with a non-finite estimate or covariance"},
     MetricInfo{Metric::kCount, "errors", kFailure, "fraction of trials", kLower, 0.0, false, kBothRobots,

@@ -34,6 +34,17 @@ enum class Metric : int {
   kNisDof,
   kNisAutocorr,
   kNisPairs,
+  // Mapping (grid-mapping: stats/map_metrics.h, stats/trajectory_error.h).
+  kMapCoverage,
+  kMapAccuracy,
+  kMapPrecision,
+  kMapRecall,
+  kMapIou,
+  kMapKappa,
+  kMapScore,
+  kMapNnError,
+  kAteRmse,
+  kRpeRmse,
   kCount
 };
 inline constexpr int kMetricCount = static_cast<int>(Metric::kCount);

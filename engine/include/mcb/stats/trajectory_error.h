@@ -1,0 +1,24 @@
+#pragma once
+// Trajectory errors of an estimated planar path against the truth (Sturm et al., "A benchmark
+// for the evaluation of RGB-D SLAM systems", IROS 2012, section VI), on matched samples (entry i
+// of both paths is the same time). Units m, rad, s.
+//   ATE: the estimate is first aligned to the truth by the rigid motion (rotation and
+//        translation, no scale) minimising the squared position residuals (Horn 1987's closed
+//        form, in 2-D), then RMSE of the position residuals (Sturm eq. 3-4).
+//   RPE: for each i, j the first sample at least delta_s after i, the relative pose error
+//        E_i = (Q_i^-1 Q_j)^-1 (P_i^-1 P_j) (Q truth, P estimate; Sturm eq. 1); the RMSE of its
+//        translation over all such pairs (eq. 2). The drift of the estimate over delta_s.
+// Both are NaN when there are too few samples (ATE: 2; RPE: one pair).
+#include <span>
+
+namespace mcb {
+
+struct TimedPose2 {
+  double time_s = 0.0, x_m = 0.0, y_m = 0.0, heading_rad = 0.0;
+};
+
+double AbsoluteTrajectoryRmse(std::span<const TimedPose2> truth, std::span<const TimedPose2> estimate);
+double RelativePoseRmse(std::span<const TimedPose2> truth, std::span<const TimedPose2> estimate,
+                        double delta_s);
+
+}  // namespace mcb

@@ -1,0 +1,139 @@
+// Map comparison (map_metrics.h): confusion counts, Cohen's kappa, the Moravec-Martin score, and
+// the nearest-neighbour error through an exact squared Euclidean distance transform
+// (Felzenszwalb and Huttenlocher, "Distance transforms of sampled functions", ToC 2012, Alg. 1).
+#include "mcb/stats/map_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "mcb/core/input_error.h"
+
+namespace mcb {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double Ratio(double a, double b) { return b > 0.0 ? a / b : kNaN; }
+
+// A large finite "no cell here" value: the parabola algorithm needs finite samples, and any
+// real squared distance on a grid is far below it.
+constexpr double kFar = 1e20;
+
+// 1-D squared distance transform of f (lower envelope of parabolas, Felzenszwalb and
+// Huttenlocher Alg. 1), into d; v, z: work arrays of n and n + 1.
+void Dt1d(const double* f, int n, double* d, int* v, double* z) {
+  int k = 0;
+  v[0] = 0;
+  z[0] = -kInf;
+  z[1] = kInf;
+  for (int q = 1; q < n; ++q) {
+    double s = ((f[q] + 1.0 * q * q) - (f[v[k]] + 1.0 * v[k] * v[k])) / (2.0 * q - 2.0 * v[k]);
+    while (s <= z[k]) {
+      --k;
+      s = ((f[q] + 1.0 * q * q) - (f[v[k]] + 1.0 * v[k] * v[k])) / (2.0 * q - 2.0 * v[k]);
+    }
+    ++k;
+    v[k] = q;
+    z[k] = s;
+    z[k + 1] = kInf;
+  }
+  k = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[k + 1] < q) ++k;
+    const double dq = q - v[k];
+    d[q] = dq * dq + f[v[k]];
+  }
+}
+
+// Squared distance (in cells) from every cell to the nearest cell with mask set.
+std::vector<double> SquaredDistanceTransform(const std::vector<char>& mask, int w, int h) {
+  std::vector<double> g(mask.size());
+  for (std::size_t i = 0; i < mask.size(); ++i) g[i] = mask[i] ? 0.0 : kFar;
+  const int n = std::max(w, h);
+  std::vector<double> f(static_cast<std::size_t>(n)), d(static_cast<std::size_t>(n)),
+      z(static_cast<std::size_t>(n) + 1);
+  std::vector<int> v(static_cast<std::size_t>(n));
+  const auto W = static_cast<std::size_t>(w);
+  for (int c = 0; c < w; ++c) {  // columns
+    for (int r = 0; r < h; ++r) f[static_cast<std::size_t>(r)] = g[static_cast<std::size_t>(r) * W + static_cast<std::size_t>(c)];
+    Dt1d(f.data(), h, d.data(), v.data(), z.data());
+    for (int r = 0; r < h; ++r) g[static_cast<std::size_t>(r) * W + static_cast<std::size_t>(c)] = d[static_cast<std::size_t>(r)];
+  }
+  for (int r = 0; r < h; ++r) {  // rows
+    double* row = g.data() + static_cast<std::size_t>(r) * W;
+    std::copy(row, row + w, f.begin());
+    Dt1d(f.data(), w, d.data(), v.data(), z.data());
+    std::copy(d.begin(), d.begin() + w, row);
+  }
+  return g;
+}
+
+}  // namespace
+
+MapCell ClassifyProbability(double p, const MapThresholds& t) {
+  if (p > t.occupied) return MapCell::kOccupied;
+  if (p < t.free) return MapCell::kFree;
+  return MapCell::kUnknown;
+}
+
+MapScores CompareMaps(std::span<const MapCell> truth, std::span<const double> map_probability,
+                      int width, int height, double resolution_m, const MapThresholds& thresholds) {
+  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  MCB_ASSERT(truth.size() == n && map_probability.size() == n, "both maps must have width * height cells");
+  double tp = 0, fp = 0, fn = 0, tn = 0, known = 0, score = 0;
+  std::vector<char> map_occ(n, 0), truth_occ(n, 0), truth_occ_covered(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const MapCell t = truth[i];
+    const MapCell m = ClassifyProbability(map_probability[i], thresholds);
+    map_occ[i] = m == MapCell::kOccupied;
+    truth_occ[i] = t == MapCell::kOccupied;
+    if (t == MapCell::kUnknown) continue;
+    ++known;
+    const double p = std::clamp(map_probability[i], 1e-12, 1.0 - 1e-12);
+    score += 1.0 + std::log2(t == MapCell::kOccupied ? p : 1.0 - p);
+    if (m == MapCell::kUnknown) continue;
+    const bool to = t == MapCell::kOccupied, mo = m == MapCell::kOccupied;
+    truth_occ_covered[i] = to;
+    if (to && mo) ++tp;
+    else if (mo) ++fp;
+    else if (to) ++fn;
+    else ++tn;
+  }
+  const double covered = tp + fp + fn + tn;
+  MapScores s{};
+  s.truth_known = static_cast<std::uint64_t>(known);
+  s.covered = static_cast<std::uint64_t>(covered);
+  s.coverage = Ratio(covered, known);
+  s.accuracy = Ratio(tp + tn, covered);
+  s.precision = Ratio(tp, tp + fp);
+  s.recall = Ratio(tp, tp + fn);
+  s.iou = Ratio(tp, tp + fp + fn);
+  if (covered > 0) {
+    const double po = (tp + tn) / covered;
+    const double pe = ((tp + fp) * (tp + fn) + (fn + tn) * (fp + tn)) / (covered * covered);
+    s.kappa = pe < 1.0 ? (po - pe) / (1.0 - pe) : kNaN;
+  } else {
+    s.kappa = kNaN;
+  }
+  s.score = Ratio(score, known);
+  s.nn_error_m = kNaN;
+  const bool any_map = std::find(map_occ.begin(), map_occ.end(), 1) != map_occ.end();
+  const bool any_truth = std::find(truth_occ.begin(), truth_occ.end(), 1) != truth_occ.end();
+  const bool any_covered = std::find(truth_occ_covered.begin(), truth_occ_covered.end(), 1) != truth_occ_covered.end();
+  if (any_map && any_truth && any_covered) {
+    const std::vector<double> to_map = SquaredDistanceTransform(map_occ, width, height);
+    const std::vector<double> to_truth = SquaredDistanceTransform(truth_occ, width, height);
+    double a = 0, na = 0, b = 0, nb = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (truth_occ_covered[i]) { a += std::sqrt(to_map[i]); ++na; }
+      if (map_occ[i]) { b += std::sqrt(to_truth[i]); ++nb; }
+    }
+    s.nn_error_m = 0.5 * (a / na + b / nb) * resolution_m;
+  }
+  return s;
+}
+
+}  // namespace mcb
