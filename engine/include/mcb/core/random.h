@@ -20,6 +20,7 @@ enum class Purpose : std::uint32_t {
   kInit = 3,    // initial belief / initial particle set
   kData = 4,    // recorded-data perturbations (e.g. dropped sightings)
   kSweep = 5,   // random / latin sweep sampling (trial index 0)
+  kLaser = 6,   // simulated laser readings: one Philox block per (scan, beam), laser_simulator.h
 };
 
 struct StreamKey {

@@ -17,8 +17,10 @@
 #include "mcb/robots/planar/planar_log_reader.h"
 #include "mcb/robots/planar/camera_offset.h"
 #include "mcb/robots/planar/grid_alignment.h"
+#include "mcb/robots/planar/laser_simulator.h"
 #include "mcb/robots/planar/planar_noise_fit.h"
 #include "robots/planar/mrclam_source_builder.h"
+#include "robots/planar/laser_source.h"
 #include "robots/planar/planar_sources.h"
 #include "core/field_reader.h"
 
@@ -187,7 +189,20 @@ Expected<std::shared_ptr<const PlanarSource>> BuildPlanarSource(const nlohmann::
   } else {
     ReadOverrides(s, &overrides);
   }
+  // The laser and the speed factor (laser_source.h): simulated sources only.
+  const nlohmann::json* laser_json = nullptr;
+  double speed = 1.0;
+  LaserParams laser_params;
+  if (type == Type::kSimulated) {
+    s.Accept("laser");
+    laser_json = s.Raw("laser");
+    s.Double("speed", &speed, 0.05, 20.0);
+    if (laser_json != nullptr && !s.failed() && map_rel.empty())
+      s.Fail("laser", "the laser is simulated in the occupancy grid; it needs \"map\"");
+  }
   if (auto err = s.Finish()) return *err;
+  if (laser_json != nullptr)
+    if (auto err = ReadLaserParams(*laser_json, "/scenario/source/laser", &laser_params)) return *err;
 
   std::vector<EventSpec> events;
   if (const nlohmann::json* ev = r.Raw("events"); ev != nullptr)
@@ -270,7 +285,11 @@ Expected<std::shared_ptr<const PlanarSource>> BuildPlanarSource(const nlohmann::
   auto sim = std::make_shared<const PlanarSimulator>(
       **run, **beacons, ApplyOverrides((*fit)->noise.model, overrides), camera_in_base,
       std::move(plain));
-  return MakeSimulatedPlanarSource(std::move(sim), *beacons, grid);
+  auto simulated = MakeSimulatedPlanarSource(std::move(sim), *beacons, grid);
+  if (laser_json == nullptr && speed == 1.0) return simulated;
+  std::shared_ptr<const LaserSimulator> laser;
+  if (laser_json != nullptr) laser = std::make_shared<const LaserSimulator>(grid, laser_params);
+  return MakeLaserPlanarSource(std::move(simulated), std::move(laser), speed);
 }
 
 }  // namespace mcb

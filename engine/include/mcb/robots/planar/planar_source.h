@@ -13,6 +13,7 @@ namespace mcb {
 
 class OccupancyGrid;  // robots/planar/occupancy_grid.h
 struct MrclamNoiseFit;  // robots/planar/mrclam_noise_fit.h
+class LaserSimulator;  // robots/planar/laser_simulator.h
 
 class PlanarSource {
  public:
@@ -31,6 +32,9 @@ class PlanarSource {
   // The posterior Cramer-Rao bound along `run` (a run this source generated), one entry per
   // step (robots/planar/planar_crlb.h); empty for a recorded run (there is no model to bound).
   virtual std::vector<StepBound> Bound(const PlanarRun& /*run*/) const { return {}; }
+  // The simulated laser when the source has one (`"laser": {...}`), else null. Scans are drawn
+  // on demand from the truth of a generated run (laser_simulator.h), not stored in the run.
+  virtual const LaserSimulator* laser() const { return nullptr; }
 };
 
 }  // namespace mcb
