@@ -2,3 +2,4 @@
 include(planar_data.cmake)
 include(planar_filters.cmake)
 include(planar_mrclam.cmake)
+include(planar_mapping.cmake)

@@ -12,6 +12,7 @@
 #include "mcb/robots/planar/planar_trial.h"
 #include "runner/bound_params.h"
 #include "core/field_reader.h"
+#include "robots/planar/grid_mapping_point.h"
 #include "robots/planar/planar_source_builder.h"
 #include "robots/planar/planar_point.h"
 #include "runner/point_builder.h"
@@ -244,6 +245,7 @@ std::vector<FilterInfo> PlanarFilterInfos() {
                  ParticleTable().Describe(ParticleFilterParams{}), "built-in", nullptr, {}},
       FilterInfo{"planar", "ekf", "EKF localisation with known beacon identities",
                  EkfTable().Describe(PlanarEkfParams{}), "built-in", nullptr, {}},
+      GridMappingFilterInfo(),
   };
 }
 
@@ -268,6 +270,7 @@ Expected<TrialRunnerPtr> BuildPlanarPoint(const nlohmann::json& scenario,
     if (!source) return source.error();
     return MakePlanarEkfTrialRunner(*source, *params);
   }
+  if (type == "grid-mapping") return BuildGridMappingPoint(scenario, filter, ctx);
   const auto* make = std::any_cast<PlanarEstimatorMaker>(&(*info)->make_estimator);
   if (make == nullptr)
     return InputError{"/filter/type", "filter type \"" + type + "\" has no planar estimator"};

@@ -1,0 +1,218 @@
+// grid-mapping on the bundled lab-mapping scenario (the recorded path, the aligned lab map, the
+// simulated laser): the known cases of issue 16, determinism, and spec errors at their pointer.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "mcb/runner/monte_carlo.h"
+#include "mcb/runner/result_json.h"
+#include "support/plan_fixture.h"
+
+namespace mcb {
+namespace {
+
+// Fewer beams than the default keep the tests fast; the path and the map are the real ones.
+nlohmann::json Scenario(const nlohmann::json& laser) {
+  return {{"robot", "planar"},
+          {"source", {{"type", "simulated"},
+                      {"path", "enmt482/planar/data.csv"},
+                      {"beacons", "enmt482/planar/beacon_map.csv"},
+                      {"map", "enmt482/lab-map/map.yaml"},
+                      {"laser", laser}}}};
+}
+
+std::string Spec(const nlohmann::json& scenario, const nlohmann::json& filter, int trials,
+                 const nlohmann::json& sweep = nullptr) {
+  nlohmann::json j = {{"version", 1}, {"name", "mapping"}, {"scenario", scenario},
+                      {"filter", filter}, {"trials", trials}, {"seed", 16}};
+  if (!sweep.is_null()) j["sweep"] = sweep;
+  return j.dump();
+}
+
+std::string Deterministic(const std::string& result_json) {
+  nlohmann::json j = nlohmann::json::parse(result_json);
+  j.erase("timing");
+  j.erase("engine");
+  for (auto& p : j["points"]) p.erase("timing");
+  return j.dump();
+}
+
+class GridMapping : public testing::PlanFixture {
+ protected:
+  JobResult Run(const std::string& spec, int threads = 2) {
+    auto plan = TryPlan(spec);
+    EXPECT_TRUE(plan.ok()) << Describe(plan.error());
+    if (!plan.ok()) return {};
+    RunOptions o;
+    o.threads = threads;
+    return RunJob(*plan, o);
+  }
+  InputError Error(const std::string& spec) {
+    auto plan = TryPlan(spec);
+    EXPECT_FALSE(plan.ok());
+    return plan.ok() ? InputError{} : plan.error();
+  }
+};
+
+TEST_F(GridMapping, TruePosesAndNoiselessBeamsGiveKappaAbove095OverTheCoveredCells) {
+  const nlohmann::json noiseless = {{"beams", 90}, {"sigma_hit_m", 0.0}, {"z_short", 0.0},
+                                    {"z_max", 0.0}, {"z_rand", 0.0}};
+  const JobResult r = Run(Spec(Scenario(noiseless), {{"type", "grid-mapping"}, {"pose_source", "truth"}}, 1));
+  ASSERT_EQ(r.points.size(), 1u);
+  const TrialOutcome& o = r.points[0].outcomes.at(0);
+  ASSERT_FALSE(o.error) << o.error_message;
+  EXPECT_GT(o.Get(Metric::kMapKappa), 0.95);
+  EXPECT_GT(o.Get(Metric::kMapAccuracy), 0.97);
+  // The run covers a real part of the lab, not a handful of cells.
+  EXPECT_GT(o.Get(Metric::kMapCoverage), 0.2);
+  EXPECT_LT(o.Get(Metric::kMapNnError), 0.05);  // one cell
+  EXPECT_NEAR(o.Get(Metric::kAteRmse), 0.0, 1e-12);  // the pose source is the truth
+  EXPECT_EQ(o.Get(Metric::kPositionRmse), 0.0);
+}
+
+TEST_F(GridMapping, OdometryAloneGivesAClearlyWorseMapPairedOverTrials) {
+  // The same worlds (common random numbers) mapped from the truth and from the odometry: every
+  // trial's kappa must drop, and the mean drop must exceed 4 standard errors of the paired
+  // differences (a one-sided test at far below 1%).
+  const nlohmann::json sweep = {{"method", "grid"},
+                                {"parameters", {{"filter.pose_source", {{"values", {"truth", "odometry"}}}}}}};
+  const int n = 4;
+  const JobResult r = Run(Spec(Scenario({{"beams", 90}}), {{"type", "grid-mapping"}}, n, sweep));
+  ASSERT_EQ(r.points.size(), 2u);
+  double sum = 0, sq = 0;
+  for (int k = 0; k < n; ++k) {
+    const double truth = r.points[0].outcomes.at(k).Get(Metric::kMapKappa);
+    const double odom = r.points[1].outcomes.at(k).Get(Metric::kMapKappa);
+    EXPECT_LT(odom, truth) << "trial " << k;
+    EXPECT_GT(r.points[1].outcomes.at(k).Get(Metric::kAteRmse), 0.05) << "trial " << k;
+    sum += truth - odom;
+    sq += (truth - odom) * (truth - odom);
+  }
+  const double mean = sum / n, sd = std::sqrt((sq - n * mean * mean) / (n - 1));
+  EXPECT_GT(mean, 4.0 * sd / std::sqrt(n)) << "mean drop " << mean << ", sd " << sd;
+  EXPECT_GT(mean, 0.05);
+}
+
+TEST_F(GridMapping, ResultsAreIdenticalOnOneAndTwoThreadsAndAcrossShards) {
+  const std::string spec = Spec(Scenario({{"beams", 45}}), {{"type", "grid-mapping"}, {"pose_source", "odometry"}}, 3);
+  auto plan = TryPlan(spec);
+  ASSERT_TRUE(plan.ok()) << Describe(plan.error());
+  auto run = [&](int threads, std::uint64_t shard, std::uint64_t of) {
+    RunOptions o;
+    o.threads = threads;
+    o.shard_index = shard;
+    o.shard_count = of;
+    return ResultToJson(RunJob(*plan, o));
+  };
+  const std::string one = Deterministic(run(1, 0, 1));
+  EXPECT_TRUE(one == Deterministic(run(2, 0, 1)));
+  std::vector<JobResult> parts;
+  for (std::uint64_t k = 0; k < 2; ++k) {
+    auto part = ResultFromJson(run(2, k, 2), "part");
+    ASSERT_TRUE(part.ok()) << Describe(part.error());
+    parts.push_back(*part);
+  }
+  auto merged = MergeShards(parts);
+  ASSERT_TRUE(merged.ok()) << Describe(merged.error());
+  EXPECT_TRUE(Deterministic(ResultToJson(*merged)) == one);
+  EXPECT_NE(one.find("\"map_kappa\""), std::string::npos);
+}
+
+TEST_F(GridMapping, ASpeedFactorGivesFewerScansPerMetreAndTheSameTruthPath) {
+  // Twice as fast: the same poses in half the time; with the scan rate fixed the map sees half
+  // as many scans, so its coverage can only stay or fall a little, never rise much.
+  const nlohmann::json f = {{"type", "grid-mapping"}, {"pose_source", "truth"}};
+  nlohmann::json fast = Scenario({{"beams", 45}});
+  fast["source"]["speed"] = 2.0;
+  const JobResult a = Run(Spec(Scenario({{"beams", 45}}), f, 1));
+  const JobResult b = Run(Spec(fast, f, 1));
+  ASSERT_EQ(a.points.size(), 1u);
+  ASSERT_EQ(b.points.size(), 1u);
+  const TrialOutcome& slow = a.points[0].outcomes.at(0);
+  const TrialOutcome& quick = b.points[0].outcomes.at(0);
+  EXPECT_EQ(slow.steps, quick.steps);
+  EXPECT_NE(slow.Get(Metric::kMapScore), quick.Get(Metric::kMapScore));
+  EXPECT_LE(quick.Get(Metric::kMapCoverage), slow.Get(Metric::kMapCoverage) + 0.01);
+}
+
+TEST_F(GridMapping, TheBundledScenarioRunsWithItsRecommendedFilter) {
+  const JobResult r = Run(R"({"version": 1, "name": "m", "scenario": "lab-mapping", "trials": 1, "seed": 1,
+                              "filter": {"type": "grid-mapping", "pose_source": "odometry"}})");
+  ASSERT_EQ(r.points.size(), 1u);
+  const TrialOutcome& o = r.points[0].outcomes.at(0);
+  ASSERT_FALSE(o.error) << o.error_message;
+  EXPECT_GT(o.Get(Metric::kMapKappa), 0.0);
+  EXPECT_GT(o.Get(Metric::kRpeRmse), 0.0);
+}
+
+TEST_F(GridMapping, BadLaserFieldsAreRejectedAtTheirPointer) {
+  const nlohmann::json f = {{"type", "grid-mapping"}};
+  EXPECT_EQ(Error(Spec(Scenario({{"beams", 0}}), f, 1)).where, "/scenario/source/laser/beams");
+  EXPECT_EQ(Error(Spec(Scenario({{"max_range_m", -1.0}}), f, 1)).where, "/scenario/source/laser/max_range_m");
+  EXPECT_EQ(Error(Spec(Scenario({{"fov_rad", 7.0}}), f, 1)).where, "/scenario/source/laser/fov_rad");
+  EXPECT_EQ(Error(Spec(Scenario({{"rate_hz", "fast"}}), f, 1)).where, "/scenario/source/laser/rate_hz");
+  const InputError typo = Error(Spec(Scenario({{"bemas", 10}}), f, 1));
+  EXPECT_EQ(typo.where, "/scenario/source/laser/bemas");
+  EXPECT_NE(typo.message.find("beams"), std::string::npos) << typo.message;
+  const InputError zero = Error(Spec(Scenario({{"z_hit", 0}, {"z_short", 0}, {"z_max", 0}, {"z_rand", 0}}), f, 1));
+  EXPECT_EQ(zero.where, "/scenario/source/laser/z_hit");
+  EXPECT_NE(zero.message.find("z_rand"), std::string::npos) << zero.message;
+  EXPECT_EQ(Error(Spec(Scenario(42), f, 1)).where, "/scenario/source/laser");
+  nlohmann::json no_map = Scenario(nlohmann::json::object());
+  no_map["source"].erase("map");
+  const InputError map = Error(Spec(no_map, f, 1));
+  EXPECT_EQ(map.where, "/scenario/source/laser");
+  EXPECT_NE(map.message.find("map"), std::string::npos) << map.message;
+  nlohmann::json slow = Scenario(nlohmann::json::object());
+  slow["source"]["speed"] = 0.0;
+  EXPECT_EQ(Error(Spec(slow, f, 1)).where, "/scenario/source/speed");
+}
+
+TEST_F(GridMapping, NeedsALaserAndAKnownPoseSource) {
+  const InputError no_laser = Error(Spec("lab-sim", {{"type", "grid-mapping"}}, 1));
+  EXPECT_EQ(no_laser.where, "/scenario/source");
+  EXPECT_NE(no_laser.message.find("laser"), std::string::npos) << no_laser.message;
+  const InputError pose = Error(Spec("lab-mapping", {{"type", "grid-mapping"}, {"pose_source", "gps"}}, 1));
+  EXPECT_EQ(pose.where, "/filter/pose_source");
+  const InputError thresh = Error(Spec("lab-mapping", {{"type", "grid-mapping"}, {"free_thresh", 0.7}}, 1));
+  EXPECT_EQ(thresh.where, "/filter/free_thresh");
+}
+
+TEST_F(GridMapping, AnEstimatorsPosesMapTheSameTrialItLocalisesIn) {
+  // pose_source "estimate": the particle filter runs first on the same trial, so the mapping
+  // trial's position metrics are exactly the filter's own; and a localising filter maps better
+  // than the odometry it corrects (paired, same worlds).
+  const nlohmann::json pf = {{"type", "particle"}, {"particles", 300}};
+  const nlohmann::json scenario = Scenario({{"beams", 45}});
+  const JobResult alone = Run(Spec(scenario, pf, 2));
+  const JobResult mapped = Run(Spec(scenario, {{"type", "grid-mapping"}, {"pose_source", "estimate"}, {"estimator", pf}}, 2));
+  const JobResult odom = Run(Spec(scenario, {{"type", "grid-mapping"}, {"pose_source", "odometry"}}, 2));
+  ASSERT_EQ(alone.points.size(), 1u);
+  ASSERT_EQ(mapped.points.size(), 1u);
+  ASSERT_EQ(odom.points.size(), 1u);
+  for (int k = 0; k < 2; ++k) {
+    const TrialOutcome& a = alone.points[0].outcomes.at(k);
+    const TrialOutcome& m = mapped.points[0].outcomes.at(k);
+    ASSERT_FALSE(m.error) << m.error_message;
+    EXPECT_EQ(a.Get(Metric::kPositionRmse), m.Get(Metric::kPositionRmse)) << "trial " << k;
+    EXPECT_EQ(a.Get(Metric::kNeesMean), m.Get(Metric::kNeesMean)) << "trial " << k;
+    EXPECT_GT(m.Get(Metric::kMapKappa), odom.points[0].outcomes.at(k).Get(Metric::kMapKappa)) << "trial " << k;
+    EXPECT_LT(m.Get(Metric::kAteRmse), odom.points[0].outcomes.at(k).Get(Metric::kAteRmse)) << "trial " << k;
+  }
+}
+
+TEST_F(GridMapping, TheEstimatorIsCheckedAtItsOwnPointer) {
+  const nlohmann::json s = Scenario(nlohmann::json::object());
+  const InputError bad = Error(Spec(s, {{"type", "grid-mapping"}, {"pose_source", "estimate"},
+                                        {"estimator", {{"type", "particle"}, {"particles", 0}}}}, 1));
+  EXPECT_EQ(bad.where, "/filter/estimator/particles");
+  EXPECT_EQ(Error(Spec(s, {{"type", "grid-mapping"}, {"pose_source", "estimate"}}, 1)).where, "/filter/pose_source");
+  EXPECT_EQ(Error(Spec(s, {{"type", "grid-mapping"}, {"estimator", {{"type", "ekf"}}}}, 1)).where, "/filter/estimator");
+  EXPECT_EQ(Error(Spec(s, {{"type", "grid-mapping"}, {"pose_source", "estimate"},
+                           {"estimator", {{"type", "grid-mapping"}}}}, 1)).where, "/filter/estimator");
+}
+
+}  // namespace
+}  // namespace mcb
