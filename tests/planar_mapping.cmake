@@ -5,3 +5,10 @@ mcb_add_test(mcb_planar_mapping_tests
   engine/stats/trajectory_error_test.cpp
   engine/robots/planar/grid_mapping_test.cpp
 )
+# The lab-mapping scenario through the service and the CLI (the mcbench binary runs the jobs).
+mcb_add_test(mcb_mapping_service_tests
+  server/mapping_service_test.cpp
+  LIBS mcb_server_test_support nlohmann_json::nlohmann_json
+  LABELS e2e
+)
+add_dependencies(mcb_mapping_service_tests mcbench)
