@@ -1,7 +1,9 @@
 // {"robot": "planar", "source": {...}, "events": [...]} -> PlanarSource. Field list and defaults:
 // see the report in issue 3 and the comments below; every key is validated with FieldReader.
 // "format": "enmt482" (default: run/path + beacons, below) or "mrclam" (dataset + subject:
-// mrclam_source_builder.h).
+// mrclam_source_builder.h). A simulated source may add "laser": {...} (needs "map"; fields and
+// defaults: laser_simulator.h, read by laser_source.h) and "speed" (default 1, 0.05..20: the
+// path driven that many times faster, laser_source.h).
 #include "robots/planar/planar_source_builder.h"
 
 #include <cmath>

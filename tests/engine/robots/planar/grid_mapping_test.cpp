@@ -5,6 +5,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 
 #include "mcb/runner/monte_carlo.h"
 #include "mcb/runner/result_json.h"
@@ -120,21 +121,36 @@ TEST_F(GridMapping, ResultsAreIdenticalOnOneAndTwoThreadsAndAcrossShards) {
   EXPECT_NE(one.find("\"map_kappa\""), std::string::npos);
 }
 
-TEST_F(GridMapping, ASpeedFactorGivesFewerScansPerMetreAndTheSameTruthPath) {
-  // Twice as fast: the same poses in half the time; with the scan rate fixed the map sees half
-  // as many scans, so its coverage can only stay or fall a little, never rise much.
-  const nlohmann::json f = {{"type", "grid-mapping"}, {"pose_source", "truth"}};
-  nlohmann::json fast = Scenario({{"beams", 45}});
-  fast["source"]["speed"] = 2.0;
-  const JobResult a = Run(Spec(Scenario({{"beams", 45}}), f, 1));
-  const JobResult b = Run(Spec(fast, f, 1));
-  ASSERT_EQ(a.points.size(), 1u);
-  ASSERT_EQ(b.points.size(), 1u);
-  const TrialOutcome& slow = a.points[0].outcomes.at(0);
-  const TrialOutcome& quick = b.points[0].outcomes.at(0);
-  EXPECT_EQ(slow.steps, quick.steps);
-  EXPECT_NE(slow.Get(Metric::kMapScore), quick.Get(Metric::kMapScore));
-  EXPECT_LE(quick.Get(Metric::kMapCoverage), slow.Get(Metric::kMapCoverage) + 0.01);
+// The report's speed claim (Part C: map quality falls as the robot drives faster) as a paired
+// statement: the same worlds at 1x and 2x speed (scenario.source.speed), map_kappa's mean paired
+// difference with its 95% t interval (n = 4, t = 3.182). In this simulation the claim does NOT
+// hold: the path and the odometry increments are the same at 2x and the scan rate is fixed, so
+// the only change is half as many scans per metre; coverage falls a little (the rarely seen,
+// grazing cells drop out) and kappa over the covered cells rises (measured 2026-12-18: +0.035,
+// interval [0.032, 0.039]; with the default 360 beams and 8 trials +0.032 [0.029, 0.035], and
+// +0.054 mapping from a 300-particle filter's estimate). What makes speed hurt a real map (scan
+// skew while turning, slip growing with speed, scan matching) is not simulated; a test that
+// fails here means the mapper or the laser changed what speed does.
+TEST_F(GridMapping, TwiceTheSpeedLowersCoverageAndRaisesKappaPairedOverTrials) {
+  const nlohmann::json sweep = {{"method", "grid"},
+                                {"parameters", {{"scenario.source.speed", {{"values", {1, 2}}}}}}};
+  const int n = 4;
+  const JobResult r = Run(Spec(Scenario({{"beams", 90}}), {{"type", "grid-mapping"}, {"pose_source", "truth"}}, n, sweep));
+  ASSERT_EQ(r.points.size(), 2u);
+  auto paired = [&](Metric m) {
+    double sum = 0, sq = 0;
+    for (int k = 0; k < n; ++k) {
+      EXPECT_EQ(r.points[0].outcomes.at(k).steps, r.points[1].outcomes.at(k).steps);
+      const double d = r.points[1].outcomes.at(k).Get(m) - r.points[0].outcomes.at(k).Get(m);
+      sum += d;
+      sq += d * d;
+    }
+    const double mean = sum / n, half = 3.182 * std::sqrt((sq - n * mean * mean) / (n - 1) / n);
+    return std::pair<double, double>{mean - half, mean + half};
+  };
+  const auto kappa = paired(Metric::kMapKappa), coverage = paired(Metric::kMapCoverage);
+  EXPECT_GT(kappa.first, 0.0) << "map_kappa 2x - 1x: [" << kappa.first << ", " << kappa.second << "]";
+  EXPECT_LT(coverage.second, 0.0) << "map_coverage 2x - 1x: [" << coverage.first << ", " << coverage.second << "]";
 }
 
 TEST_F(GridMapping, TheBundledScenarioRunsWithItsRecommendedFilter) {
