@@ -25,7 +25,8 @@ TEST(FilterRegistry, BuiltInHasTheRailEkfAndThePlanarParticleFilterAndEkf) {
   ASSERT_NE(r.Find("planar", "particle"), nullptr);
   ASSERT_NE(r.Find("planar", "ekf"), nullptr);
   EXPECT_EQ(r.Find("rail", "particle"), nullptr);
-  EXPECT_EQ(r.TypesFor("planar"), (std::vector<std::string>{"particle", "ekf"}));
+  ASSERT_NE(r.Find("planar", "grid-mapping"), nullptr);
+  EXPECT_EQ(r.TypesFor("planar"), (std::vector<std::string>{"particle", "ekf", "grid-mapping"}));
 }
 
 TEST(FilterRegistry, RefusesATypeAlreadyTakenForThatRobotAndNamesTheOwner) {
@@ -73,7 +74,7 @@ TEST(FilterRegistry, EveryBuiltInParameterHasADocAndAValidDefault) {
 
 TEST(FiltersJson, ListsEveryFilterWithItsSchemaAndOrigin) {
   const auto j = nlohmann::json::parse(FiltersJson(FilterRegistry::BuiltIn()));
-  ASSERT_EQ(j["filters"].size(), 3U);
+  ASSERT_EQ(j["filters"].size(), 4U);  // rail ekf; planar particle, ekf, grid-mapping
   const auto& pf = j["filters"][1];
   EXPECT_EQ(pf["robot"], "planar");
   EXPECT_EQ(pf["type"], "particle");
