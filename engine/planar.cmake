@@ -6,3 +6,4 @@ target_link_libraries(mcb_planar PUBLIC mcb_runner mcb_estimator mcb_stats mcb_c
                                  PRIVATE TBB::tbb nlohmann_json::nlohmann_json)
 include(planar_data.cmake)
 include(planar_filters.cmake)
+include(planar_mapping.cmake)
