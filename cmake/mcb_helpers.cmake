@@ -3,12 +3,14 @@ function(mcb_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
                                            -Wold-style-cast -Wcast-align -Woverloaded-virtual)
   # GCC 12 reports -Wrestrict inside std::string's operator+ at -O2 (a false positive,
-  # GCC bug 105329), and -Wstringop-overflow in the same place ("specified bound between
-  # 9223372036854775809 and 18446744073709551615" for a short string's insert, where inlining
-  # differs: with precompiled headers in json_locate.cpp, in a unity build in the MRCLAM files);
-  # neither is about our code, so both are off for GCC 12 only.
+  # GCC bug 105329), and, where its inlining differs (a precompiled header is enough:
+  # `"/" + std::to_string(i)` in json_locate.cpp and param_table.cpp), -Wstringop-overflow and
+  # -Warray-bounds in the same libstdc++ code ("specified bound between 9223372036854775810 and
+  # 18446744073709551615", "pointer overflow between offset [2, 9223372036854775807]"). None is
+  # about our code, so the three are off for GCC 12 only; clang's builds (scripts/ci-hardening.sh)
+  # keep their own -Warray-bounds, and ASan checks every access at run time.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-    target_compile_options(${target} PRIVATE -Wno-restrict -Wno-stringop-overflow)
+    target_compile_options(${target} PRIVATE -Wno-restrict -Wno-stringop-overflow -Wno-array-bounds)
   endif()
   if(MCB_WERROR)
     target_compile_options(${target} PRIVATE -Werror)

@@ -39,11 +39,13 @@ class PathTracker {
     std::string p;
     for (const Frame& f : frames_) {
       if (f.array) {
-        p += "/" + std::to_string(f.index);
+        p += '/';
+        p += std::to_string(f.index);
       } else if (f.has_key) {
         std::string token;
         for (char c : f.key) token += c == '~' ? std::string("~0") : c == '/' ? std::string("~1") : std::string(1, c);
-        p += "/" + token;
+        p += '/';
+        p += token;
       }
     }
     return p;
