@@ -4,8 +4,7 @@
 #     and the service tests under AddressSanitizer + UBSan; then every libFuzzer harness, first
 #     over its regressions and seeds, then for FUZZ_SECONDS (scripts/fuzz.sh).
 #  2. build/tsan (clang, -O1, -DMCB_SANITIZE=thread): the concurrency tests (the parallel Monte
-#     Carlo runner; the service's job queue, HTTP threads and store in process, its workers from
-#     build/release, which must exist) under ThreadSanitizer.
+#     Carlo runner, the job queue and its workers) under ThreadSanitizer.
 # Only the targets these need are built, with precompiled headers (-DMCB_PCH=ON) and line
 # tables only (-gline-tables-only: file:line in every sanitizer report); test binaries and
 # fuzzers run JOBS at a time (default: the number of cores). Each stage prints its time; README
@@ -89,16 +88,8 @@ FUZZ_JOBS=$jobs scripts/fuzz.sh build/asan
 cpu; t3=$(date +%s) c3=$CPU
 
 stage "TSan build"
-# The service's concurrency runs inside the test binary (InProcessServer); its jobs' workers are
-# the Release build's mcbench (the runner's threads are checked in-process by the runner tests),
-# so the command-line program is not built a third time.
-release_mcbench=$PWD/build/release/mcbench
-if [ ! -x "$release_mcbench" ]; then
-  echo "ci-hardening: $release_mcbench is missing: build it first (make build)" >&2
-  exit 1
-fi
-configure build/tsan thread -DMCB_TEST_MCBENCH="$release_mcbench"
-cmake --build build/tsan -j "$jobs" --target mcb_runner_e2e_tests mcb_server_integration_tests
+configure build/tsan thread
+cmake --build build/tsan -j "$jobs" --target mcbench mcb_runner_e2e_tests mcb_server_integration_tests
 cpu; t4=$(date +%s) c4=$CPU
 stage "TSan tests"
 export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/scripts/tsan.supp"

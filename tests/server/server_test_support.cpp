@@ -158,7 +158,7 @@ InProcessServer::InProcessServer(ServeOptions options) : options_(std::move(opti
   options_.db_path = db_path_;
   // Jobs run in worker processes of the real binary (this test binary has no `worker`).
   if (options_.worker_executable == ServeOptions{}.worker_executable)
-    options_.worker_executable = std::string(MCB_TEST_MCBENCH);
+    options_.worker_executable = std::string(MCB_BINARY_DIR) + "/mcbench";
   // The dashboard's files beside the built binary, as `mcbench serve` finds them.
   if (options_.web_dir.empty()) options_.web_dir = std::string(MCB_BINARY_DIR) + "/web";
   std::string error;
@@ -197,7 +197,7 @@ ServerProcess::ServerProcess(const std::string& db_path, const std::string& stde
                              std::vector<std::string> extra_args) {
   int out[2];
   if (pipe(out) != 0) std::abort();
-  std::vector<std::string> args = {std::string(MCB_TEST_MCBENCH), "serve", "--port", "0",
+  std::vector<std::string> args = {std::string(MCB_BINARY_DIR) + "/mcbench", "serve", "--port", "0",
                                    "--db", db_path};
   args.insert(args.end(), extra_args.begin(), extra_args.end());
   pid_ = fork();
