@@ -7,6 +7,7 @@
 #include <cstring>
 
 #if defined(__x86_64__) && defined(__GNUC__)
+#include <cpuid.h>
 #include <immintrin.h>
 #define MCB_HAVE_SHA_NI 1
 #else
@@ -111,8 +112,15 @@ __attribute__((target("sha,sse4.1"))) void CompressShaNi(std::uint32_t state[8],
   _mm_storeu_si128(reinterpret_cast<__m128i*>(state + 4), state1);
 }
 
+// CPUID: SSE4.1 is leaf 1 ECX bit 19, the SHA extensions leaf 7 (subleaf 0) EBX bit 29. Read
+// directly: clang 14's __builtin_cpu_supports does not know "sha" (the sanitizer builds).
 bool HaveShaNi() {
-  static const bool have = __builtin_cpu_supports("sha") && __builtin_cpu_supports("sse4.1");
+  static const bool have = [] {
+    unsigned a = 0, b = 0, c = 0, d = 0;
+    if (!__get_cpuid(1, &a, &b, &c, &d) || (c & (1u << 19)) == 0) return false;
+    if (!__get_cpuid_count(7, 0, &a, &b, &c, &d)) return false;
+    return (b & (1u << 29)) != 0;
+  }();
   return have;
 }
 #else
