@@ -38,7 +38,7 @@ class DataCache {
   }
 
  private:
-  const DiskCache disk_;
+  const DiskCache disk_{};  // {}: a const member needs an initializer for clang (no user-provided DiskCache())
   std::mutex mu_;
   std::map<std::string, std::shared_ptr<const void>> entries_;
 };
