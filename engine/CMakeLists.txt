@@ -45,6 +45,7 @@ add_library(mcb_stats STATIC
   src/stats/consistency.cpp
   src/stats/map_metrics.cpp
   src/stats/trajectory_error.cpp
+  src/stats/robust.cpp
 )
 mcb_engine_component(mcb_stats)
 target_link_libraries(mcb_stats PUBLIC mcb_core)

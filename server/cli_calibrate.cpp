@@ -18,7 +18,7 @@
 namespace mcb::cli {
 namespace {
 
-constexpr const char* kUsage =
+constexpr const char* kCalibrateUsage =
     "usage: mcbench calibrate [--data ROOT] [-o models.json] [--calibration PATH]\n"
     "                         [--motion PATH] [--outlier-rule irls|modified_z]\n"
     "                         [--fit lm|gradient_descent]\n"
@@ -55,11 +55,11 @@ int CalibrateCommand(int argc, char** argv, int first) {
                            {"help", 'h', false}},
                           &error);
   if (!args) {
-    std::fprintf(stderr, "mcbench calibrate: %s\n%s", Printable(error).c_str(), kUsage);
+    std::fprintf(stderr, "mcbench calibrate: %s\n%s", Printable(error).c_str(), kCalibrateUsage);
     return kExitBadInput;
   }
   if (args->Has("help")) {
-    std::fputs(kUsage, stdout);
+    std::fputs(kCalibrateUsage, stdout);
     return kExitOk;
   }
   if (args->Get("robot", "rail") == "planar")
@@ -74,7 +74,7 @@ int CalibrateCommand(int argc, char** argv, int first) {
       return Fail({std::string("--") + planar_only, "is a planar option; add --robot planar"});
   if (!args->positionals().empty()) {
     std::fprintf(stderr, "mcbench calibrate: unexpected argument '%s'\n%s",
-                 Printable(args->positionals()[0]).c_str(), kUsage);
+                 Printable(args->positionals()[0]).c_str(), kCalibrateUsage);
     return kExitBadInput;
   }
   RailCalibrationOptions options;

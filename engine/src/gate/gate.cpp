@@ -9,12 +9,12 @@
 
 #include "mcb/gate/two_sample.h"
 #include "mcb/stats/summary.h"
+#include "mcb/core/nan.h"
 
 namespace mcb::gate {
 namespace {
 
 using nlohmann::json;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string PointLabel(const std::vector<std::pair<std::string, std::string>>& params) {
   if (params.empty()) return "-";

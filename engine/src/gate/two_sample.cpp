@@ -8,11 +8,11 @@
 
 #include "mcb/stats/chi_square.h"
 #include "mcb/stats/summary.h"
+#include "mcb/core/nan.h"
 
 namespace mcb::gate {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 RunningMoments Moments(std::span<const double> v) {
   RunningMoments m;

@@ -9,11 +9,11 @@
 #include <vector>
 
 #include "mcb/core/input_error.h"
+#include "mcb/core/nan.h"
 
 namespace mcb {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double Ratio(double a, double b) { return b > 0.0 ? a / b : kNaN; }

@@ -5,10 +5,10 @@
 #include <limits>
 
 #include "mcb/stats/chi_square.h"
+#include "mcb/core/nan.h"
 
 namespace mcb {
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }
 
 double RunningMoments::mean() const { return n_ == 0 ? kNaN : mean_; }

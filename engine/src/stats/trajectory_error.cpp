@@ -6,11 +6,11 @@
 #include <limits>
 
 #include "mcb/core/input_error.h"
+#include "mcb/core/nan.h"
 
 namespace mcb {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct Se2 {
   double x, y, c, s;  // translation, cos and sin of the rotation

@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <limits>
 
-namespace mcb {
+#include "mcb/core/nan.h"
 
-inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+namespace mcb {
 
 // What one filter step reports, for metrics and traces. Units: m, m/s, rad.
 // Rail: state [x_m, v_mps, -]; planar: [x_m, y_m, heading_rad] in the map frame.

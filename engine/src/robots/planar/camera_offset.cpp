@@ -45,7 +45,8 @@ Eigen::Vector3d Residual(const Use& u, const Eigen::Vector3d& c, const CameraOff
           w * AngleDiff(pred.heading_rad, u.beacon.heading_rad)};
 }
 
-double Median(std::vector<double> v) {
+// The upper of the two middle values for an even size (empty -> 0).
+double UpperMedian(std::vector<double> v) {
   if (v.empty()) return 0.0;
   const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
   std::nth_element(v.begin(), mid, v.end());
@@ -61,10 +62,10 @@ void Moments(const std::vector<double>& e, double* mean, double* rms, double* ro
   }
   *mean = s / static_cast<double>(e.size());
   *rms = std::sqrt(s2 / static_cast<double>(e.size()));
-  const double med = Median(e);
+  const double med = UpperMedian(e);
   std::vector<double> dev(e.size());
   for (std::size_t i = 0; i < e.size(); ++i) dev[i] = std::abs(e[i] - med);
-  *robust = 1.4826 * Median(dev);
+  *robust = 1.4826 * UpperMedian(dev);
 }
 
 }  // namespace

@@ -15,7 +15,8 @@
 namespace mcb {
 namespace {
 
-double Median(std::vector<double> v) {
+// Median of v (empty -> 0: a run with no sighting has no offset).
+double MedianOrZero(std::vector<double> v) {
   if (v.empty()) return 0.0;
   const std::size_t mid = v.size() / 2;
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
@@ -27,7 +28,7 @@ double Median(std::vector<double> v) {
 double RobustSigma(const std::vector<double>& v, double center) {
   std::vector<double> dev(v.size());
   for (std::size_t i = 0; i < v.size(); ++i) dev[i] = std::abs(v[i] - center);
-  return 1.4826 * Median(std::move(dev));
+  return 1.4826 * MedianOrZero(std::move(dev));
 }
 
 double Quantile(std::vector<double> v, double p) {
@@ -40,7 +41,7 @@ double Quantile(std::vector<double> v, double p) {
 // Indices of the residuals within 5 robust sigmas of their median (drops slips and Vicon
 // glitches).
 std::vector<std::size_t> Inliers(const std::vector<double>& e) {
-  const double med = Median(e), limit = 5.0 * RobustSigma(e, med);
+  const double med = MedianOrZero(e), limit = 5.0 * RobustSigma(e, med);
   std::vector<std::size_t> keep;
   for (std::size_t i = 0; i < e.size(); ++i)
     if (std::abs(e[i] - med) <= limit) keep.push_back(i);
@@ -163,7 +164,7 @@ void FitCorrelation(const std::vector<SightingKey>& keys, const std::vector<doub
   for (std::size_t i = 0; i < e.size(); ++i)
     if (std::abs(e[i]) <= 3.0 * sigma) of_run[keys[i].run].push_back(e[i]);
   std::vector<double> centre(runs);
-  for (std::size_t r = 0; r < runs; ++r) centre[r] = Median(of_run[r]);
+  for (std::size_t r = 0; r < runs; ++r) centre[r] = MedianOrZero(of_run[r]);
   std::vector<double> x(e.size());
   std::vector<std::size_t> order;
   double ss = 0.0;
@@ -393,9 +394,9 @@ MrclamNoiseFit FitMrclamNoise(const std::vector<const PlanarRun*>& runs,
   }
   fit.sightings = er.size();
   if (er.size() >= 20) {
-    fit.range_bias_m = Median(er);
+    fit.range_bias_m = MedianOrZero(er);
     for (std::size_t i = 0; i < er.size(); ++i) en.push_back((er[i] - fit.range_bias_m) / rr[i]);
-    fit.range_sigma_per_m = RobustSigma(en, Median(en));
+    fit.range_sigma_per_m = RobustSigma(en, MedianOrZero(en));
     std::size_t out_r = 0;
     std::vector<double> abs_er(er.size());
     for (std::size_t i = 0; i < er.size(); ++i) {
@@ -404,7 +405,7 @@ MrclamNoiseFit FitMrclamNoise(const std::vector<const PlanarRun*>& runs,
     }
     fit.range_outlier_fraction = static_cast<double>(out_r) / static_cast<double>(er.size());
     fit.range_p90_abs_m = Quantile(abs_er, 0.9);
-    fit.bearing_bias_rad = Median(eb);
+    fit.bearing_bias_rad = MedianOrZero(eb);
     fit.bearing_sigma_rad = RobustSigma(eb, fit.bearing_bias_rad);
     std::size_t out_b = 0;
     for (double e : eb) out_b += std::abs(e - fit.bearing_bias_rad) > 3.0 * fit.bearing_sigma_rad;

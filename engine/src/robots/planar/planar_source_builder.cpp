@@ -26,11 +26,11 @@
 #include "robots/planar/laser_source.h"
 #include "robots/planar/planar_sources.h"
 #include "core/field_reader.h"
+#include "mcb/core/nan.h"
 
 namespace mcb {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // What a recorded run yields once per job: the camera offset and the noise model.
 struct PlanarRunFit {

@@ -9,24 +9,10 @@
 
 #include "mcb/core/angle.h"
 #include "mcb/core/input_error.h"
+#include "mcb/stats/robust.h"
 
 namespace mcb {
 namespace {
-
-double Median(std::vector<double> v) {
-  const std::size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
-  const double hi = v[mid];
-  if (v.size() % 2 == 1) return hi;
-  return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid)));
-}
-
-double RobustSigma(const std::vector<double>& r) {
-  const double m = Median(r);
-  std::vector<double> dev(r.size());
-  for (std::size_t i = 0; i < r.size(); ++i) dev[i] = std::fabs(r[i] - m);
-  return 1.4826 * Median(std::move(dev));
-}
 
 }  // namespace
 
@@ -71,7 +57,7 @@ ReferenceScatter EstimateReferenceScatter(const PlanarRun& run, const ReferenceS
   if (res[0].size() < 10) return out;
   out.residuals = res[0].size();
   for (int i = 0; i < 3; ++i) {
-    const double sigma = RobustSigma(res[static_cast<std::size_t>(i)]);
+    const double sigma = MadSigma(res[static_cast<std::size_t>(i)]);
     out.covariance(i, i) = sigma * sigma;
   }
   return out;

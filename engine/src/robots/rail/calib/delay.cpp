@@ -9,12 +9,9 @@
 
 #include "mcb/robots/rail/calib/outlier_rules.h"
 #include "mcb/robots/rail/calib/smallest_adequate.h"
+#include "mcb/core/nan.h"
 
 namespace mcb {
-
-namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-}  // namespace
 
 double InterpolateAt(const std::vector<double>& time_s, const std::vector<double>& x_m, double t) {
   if (t <= time_s.front()) return x_m.front();

@@ -1,13 +1,12 @@
 #pragma once
-// Robust statistics and outlier rules used by the calibration fits.
+// Robust weights and outlier rules used by the calibration fits (Median and MadSigma:
+// mcb/stats/robust.h).
 #include <vector>
+
+#include "mcb/stats/robust.h"
 
 namespace mcb {
 
-// Median of v (copied; empty -> NaN).
-double Median(std::vector<double> v);
-// 1.4826 * median(|v - median(v)|): a consistent estimate of a Gaussian's sigma.
-double MadSigma(const std::vector<double>& v);
 // Huber weight min(1, c / |u|) for a standardised residual u (Huber 1964; c = 1.345 gives 95%
 // efficiency at the Gaussian).
 double HuberWeight(double u, double c = 1.345);
