@@ -2,8 +2,21 @@
 add_library(mcb_server_test_support STATIC server/server_test_support.cpp)
 target_link_libraries(mcb_server_test_support PUBLIC mcb_server)
 target_include_directories(mcb_server_test_support PUBLIC ${PROJECT_SOURCE_DIR}/tests/server
+                                                          ${PROJECT_SOURCE_DIR}/tests
                                                           ${PROJECT_SOURCE_DIR}/engine/src)
-target_compile_definitions(mcb_server_test_support PRIVATE MCB_BINARY_DIR="${PROJECT_BINARY_DIR}")
+# The mcbench the service tests start (`mcbench serve`) and whose `worker` runs their jobs: this
+# build's, or the one MCB_TEST_MCBENCH names. scripts/ci-hardening.sh's TSan stage names the
+# ASan build's (the same compiler and -O1, so the same results): the service under test runs
+# inside the test binary (TSan-built), the runner in the workers is TSan-checked in-process by
+# mcb_runner_e2e_tests, so that stage need not build the command-line program a third time.
+set(MCB_TEST_MCBENCH "" CACHE FILEPATH "mcbench binary for the service tests (default: this build's)")
+if(MCB_TEST_MCBENCH)
+  set(mcb_test_mcbench ${MCB_TEST_MCBENCH})
+else()
+  set(mcb_test_mcbench ${PROJECT_BINARY_DIR}/mcbench)
+endif()
+target_compile_definitions(mcb_server_test_support PRIVATE MCB_BINARY_DIR="${PROJECT_BINARY_DIR}"
+                                                           MCB_TEST_MCBENCH="${mcb_test_mcbench}")
 mcb_warnings(mcb_server_test_support)
 
 mcb_add_test(mcb_server_tests
@@ -21,7 +34,9 @@ mcb_add_test(mcb_server_integration_tests
   LIBS mcb_server_test_support
   LABELS e2e
 )
-add_dependencies(mcb_server_integration_tests mcbench)
+if(NOT MCB_TEST_MCBENCH)
+  add_dependencies(mcb_server_integration_tests mcbench)
+endif()
 
 mcb_add_test(mcb_plugin_service_tests
   server/plugin_service_test.cpp

@@ -26,6 +26,7 @@ namespace {
 
 using nlohmann::json;
 using testing::InProcessServer;
+using testing::MetricValue;
 
 // A raw TCP connection to the service; closed on destruction.
 class RawConnection {
@@ -123,11 +124,6 @@ httplib::Client QuickClient(int port) {
   c.set_connection_timeout(5, 0);
   c.set_read_timeout(5, 0);
   return c;
-}
-
-double MetricValue(const std::string& text, const std::string& name) {
-  const auto pos = text.find("\n" + name + " ");
-  return pos == std::string::npos ? -1.0 : std::stod(text.substr(pos + name.size() + 2));
 }
 
 TEST(Connections, EightSlowClientsDoNotStopHealthOrTheApi) {

@@ -32,13 +32,6 @@ std::string GridSpec(const std::string& extra_filter = "") {
                                                  "filter.fusion": {"values": ["sequential", "blue"]}}}})";
 }
 
-std::string Finished(httplib::Client& client, const std::string& spec) {
-  const std::string id = Submit(client, spec);
-  const json job = WaitForJob(client, id, IsFinishedJson, std::chrono::seconds(120));
-  EXPECT_EQ(job["status"], "succeeded") << job.dump();
-  return id;
-}
-
 class WebDir {
  public:
   WebDir() {
@@ -138,7 +131,7 @@ TEST(DashboardRoutes, ExamplesAreTheBundledJobSpecs) {
 TEST(DashboardRoutes, PlotsOfAFinishedSweepAreTheReportBuildersSpecsOfItsResult) {
   InProcessServer server;
   auto client = server.Client();
-  const std::string id = Finished(client, GridSpec());
+  const std::string id = testing::SubmitAndFinish(client, GridSpec());
   auto list = client.Get("/v1/jobs/" + id + "/plots");
   ASSERT_TRUE(list);
   ASSERT_EQ(list->status, 200) << list->body;
@@ -190,8 +183,8 @@ TEST(DashboardRoutes, PlotsAndComparisonOfAnUnfinishedJobAre409) {
 TEST(DashboardRoutes, CompareGivesTheGateVerdictsAndAPairedPlot) {
   InProcessServer server;
   auto client = server.Client();
-  const std::string baseline = Finished(client, GridSpec());
-  const std::string current = Finished(client, GridSpec(R"(, "gate_probability": 0.9)"));
+  const std::string baseline = testing::SubmitAndFinish(client, GridSpec());
+  const std::string current = testing::SubmitAndFinish(client, GridSpec(R"(, "gate_probability": 0.9)"));
   auto res = client.Get("/v1/compare?baseline=" + baseline + "&current=" + current);
   ASSERT_TRUE(res);
   ASSERT_EQ(res->status, 200) << res->body;

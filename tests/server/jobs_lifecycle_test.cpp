@@ -19,13 +19,12 @@ using nlohmann::json;
 using testing::InProcessServer;
 using testing::IsFinishedJson;
 using testing::PostJob;
-using testing::Submit;
 using testing::RunnableSpec;
+using testing::Submit;
 using testing::WaitForJob;
+using testing::kLongTrials;
 
 // A job far too long to finish during a test (cancelled by the test).
-constexpr std::int64_t kLongTrials = 100'000;
-
 TEST(ServeJobs, SubmitPollAndResultEqualRunJobOfTheSameSpec) {
   auto spec = RunnableSpec(6, 42);
   ASSERT_TRUE(spec) << "RunnableSpec: no bundled robot can run a job";

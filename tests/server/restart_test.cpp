@@ -22,6 +22,7 @@ namespace {
 using nlohmann::json;
 using testing::IsFinishedJson;
 using testing::PostJob;
+using testing::ReadAll;
 using testing::RunnableSpec;
 using testing::ServerProcess;
 using testing::TempDir;
@@ -33,13 +34,6 @@ std::int64_t TrialsLasting(double seconds) {
   const double per_trial = std::max(1e-5, testing::SecondsPerTrial());
   const double cores = std::max(1u, std::thread::hardware_concurrency());
   return std::clamp<std::int64_t>(static_cast<std::int64_t>(seconds * cores / per_trial), 40, 100'000);
-}
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // The largest "trials_reused" a log reports for a job start.

@@ -7,7 +7,9 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <thread>
 
 #include "mcb/core/data_root.h"
@@ -141,16 +143,6 @@ double SecondsPerTrial() {
   return seconds;
 }
 
-std::string WithoutTiming(const std::string& result_json) {
-  ordered_json doc = ordered_json::parse(result_json, nullptr, /*allow_exceptions=*/false);
-  if (doc.is_discarded()) return "not JSON: " + result_json.substr(0, 200);
-  doc.erase("timing");
-  doc.erase("engine");
-  if (doc.contains("points"))
-    for (auto& p : doc["points"]) p.erase("timing");
-  return doc.dump();
-}
-
 InProcessServer::InProcessServer(ServeOptions options) : options_(std::move(options)) {
   options_.host = "127.0.0.1";
   options_.port = 0;
@@ -158,7 +150,7 @@ InProcessServer::InProcessServer(ServeOptions options) : options_(std::move(opti
   options_.db_path = db_path_;
   // Jobs run in worker processes of the real binary (this test binary has no `worker`).
   if (options_.worker_executable == ServeOptions{}.worker_executable)
-    options_.worker_executable = std::string(MCB_BINARY_DIR) + "/mcbench";
+    options_.worker_executable = std::string(MCB_TEST_MCBENCH);
   // The dashboard's files beside the built binary, as `mcbench serve` finds them.
   if (options_.web_dir.empty()) options_.web_dir = std::string(MCB_BINARY_DIR) + "/web";
   std::string error;
@@ -197,7 +189,7 @@ ServerProcess::ServerProcess(const std::string& db_path, const std::string& stde
                              std::vector<std::string> extra_args) {
   int out[2];
   if (pipe(out) != 0) std::abort();
-  std::vector<std::string> args = {std::string(MCB_BINARY_DIR) + "/mcbench", "serve", "--port", "0",
+  std::vector<std::string> args = {std::string(MCB_TEST_MCBENCH), "serve", "--port", "0",
                                    "--db", db_path};
   args.insert(args.end(), extra_args.begin(), extra_args.end());
   pid_ = fork();
@@ -287,6 +279,25 @@ std::string Submit(httplib::Client& client, const std::string& spec) {
     return "";
   }
   return nlohmann::json::parse(res->body)["id"];
+}
+
+std::string SubmitAndFinish(httplib::Client& client, const std::string& spec) {
+  const std::string id = Submit(client, spec);
+  const nlohmann::json job = WaitForJob(client, id, IsFinishedJson, std::chrono::seconds(120));
+  EXPECT_EQ(job["status"], "succeeded") << job.dump();
+  return id;
+}
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+double MetricValue(const std::string& metrics_text, const std::string& name) {
+  const auto pos = metrics_text.find("\n" + name + " ");
+  return pos == std::string::npos ? -1.0 : std::stod(metrics_text.substr(pos + name.size() + 2));
 }
 
 }  // namespace mcb::serve::testing

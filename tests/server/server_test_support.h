@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "serve/service.h"
+#include "support/result_compare.h"
 
 namespace mcb::serve::testing {
 
@@ -43,9 +44,7 @@ std::string ReferenceCsvWithoutWallTime(const std::string& spec);
 std::string WithoutLastColumn(const std::string& csv);
 // Seconds one trial of RunnableSpec takes here, measured on a small pilot run.
 double SecondsPerTrial();
-// The result without its "timing" and "engine" members (top level and per point), re-dumped
-// in document order: equal strings mean byte-identical documents outside those members.
-std::string WithoutTiming(const std::string& result_json);
+using mcb::testing::WithoutTiming;  // support/result_compare.h
 
 // An in-process Service on 127.0.0.1, any free port, a temp database; its jobs run in worker
 // processes of the built `mcbench` binary.
@@ -90,6 +89,16 @@ bool IsFinishedJson(const nlohmann::json& job);
 
 // POST /v1/jobs expecting 202; returns the job id ("" and a test failure otherwise).
 std::string Submit(httplib::Client& client, const std::string& spec);
+// Submit, then wait (up to 120 s) for the job to finish, expecting "succeeded"; returns its id.
+std::string SubmitAndFinish(httplib::Client& client, const std::string& spec);
+// Trials enough to keep a job running far longer than any test waits (it is cancelled, killed
+// or timed out).
+inline constexpr std::int64_t kLongTrials = 100'000;
+
+// The whole file at `path` ("" when it cannot be read: a log not written yet).
+std::string ReadAll(const std::string& path);
+// The value of the Prometheus sample `name` (no labels) in /metrics text; -1 when absent.
+double MetricValue(const std::string& metrics_text, const std::string& name);
 // POST /v1/jobs; returns the response (status, headers, body).
 httplib::Result PostJob(httplib::Client& client, const std::string& spec,
                         const httplib::Headers& headers = {});

@@ -22,14 +22,8 @@ namespace mcb::serve {
 namespace {
 
 using nlohmann::json;
+using testing::ReadAll;
 using testing::ServerProcess;
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // A two-point list sweep over the runnable spec's filter, sized to run about `seconds`.
 std::string SweepSpec(double seconds, std::uint64_t seed) {

@@ -28,15 +28,10 @@ namespace mcb::serve {
 namespace {
 
 using nlohmann::json;
+using testing::MetricValue;
+using testing::ReadAll;
 using testing::ServerProcess;
 using testing::TempDir;
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // The log once it holds every one of `lines` (the service writes a transition's line just after
 // the store took it, so a client can see the new state a moment before the line is written), or
@@ -91,11 +86,6 @@ std::int64_t TrialsLasting(double seconds) {
   const double per_trial = std::max(1e-5, testing::SecondsPerTrial());
   const double cores = std::max(1u, std::thread::hardware_concurrency());
   return std::clamp<std::int64_t>(static_cast<std::int64_t>(seconds * cores / per_trial), 40, 100'000);
-}
-
-double MetricValue(const std::string& text, const std::string& name) {
-  const auto pos = text.find("\n" + name + " ");
-  return pos == std::string::npos ? -1.0 : std::stod(text.substr(pos + name.size() + 2));
 }
 
 TEST(StorageFaults, AFullDiskDelaysTheFinishVisiblyAndTheJobCompletesWhenSpaceReturns) {

@@ -23,16 +23,10 @@ const std::string kRailSweep = R"({"version": 1, "name": "trace", "scenario": "r
     "seed": 9, "filter": {"type": "ekf"},
     "sweep": {"method": "grid", "parameters": {"filter.sigma_scale": {"values": [0.5, 2]}}}})";
 
-std::string Finished(httplib::Client& client, const std::string& spec) {
-  const std::string id = Submit(client, spec);
-  (void)WaitForJob(client, id, IsFinishedJson, std::chrono::seconds(120));
-  return id;
-}
-
 TEST(TraceRoutes, TraceIsWhatMcbenchTraceWritesAsCsvAndAsJson) {
   InProcessServer server;
   auto client = server.Client();
-  const std::string id = Finished(client, kRailSweep);
+  const std::string id = testing::SubmitAndFinish(client, kRailSweep);
   auto csv = client.Get("/v1/jobs/" + id + "/trace?point=1&trial=2&format=csv");
   ASSERT_TRUE(csv);
   ASSERT_EQ(csv->status, 200) << csv->body;
@@ -56,7 +50,7 @@ TEST(TraceRoutes, TraceIsWhatMcbenchTraceWritesAsCsvAndAsJson) {
 TEST(TraceRoutes, BadPointTrialOrFormatIs400NamingTheField) {
   InProcessServer server;
   auto client = server.Client();
-  const std::string id = Finished(client, kRailSweep);
+  const std::string id = testing::SubmitAndFinish(client, kRailSweep);
   const std::pair<const char*, const char*> cases[] = {
       {"point=2&trial=0", "point"}, {"point=0&trial=3", "trial"}, {"trial=0", "point"},
       {"point=0", "trial"},         {"point=x&trial=0", "point"}, {"point=0&trial=-1", "trial"},
@@ -77,7 +71,7 @@ TEST(TraceRoutes, BadPointTrialOrFormatIs400NamingTheField) {
 TEST(TraceRoutes, RailTracePlotsAreErrorAndNees) {
   InProcessServer server;
   auto client = server.Client();
-  const std::string id = Finished(client, kRailSweep);
+  const std::string id = testing::SubmitAndFinish(client, kRailSweep);
   auto res = client.Get("/v1/jobs/" + id + "/trace/plots?point=0&trial=1");
   ASSERT_TRUE(res);
   ASSERT_EQ(res->status, 200) << res->body;
@@ -97,7 +91,7 @@ TEST(TraceRoutes, RailTracePlotsAreErrorAndNees) {
 TEST(TraceRoutes, PlanarTracePlotsDrawThePathOverTheMapImage) {
   InProcessServer server;
   auto client = server.Client();
-  const std::string id = Finished(client, R"({"version": 1, "scenario": "lab-sim", "trials": 1, "seed": 2,
+  const std::string id = testing::SubmitAndFinish(client, R"({"version": 1, "scenario": "lab-sim", "trials": 1, "seed": 2,
       "filter": {"type": "particle", "particles": 100}})");
   auto res = client.Get("/v1/jobs/" + id + "/trace/plots?point=0&trial=0");
   ASSERT_TRUE(res);
@@ -128,7 +122,7 @@ TEST(TraceRoutes, APluginsTraceFromTheChildProcessCarriesTheOdometry) {
   o.plugin_dirs = {std::string(MCB_TEST_PLUGIN_DIR) + "/good"};
   InProcessServer server(o);
   auto client = server.Client();
-  const std::string id = Finished(client, R"({"version": 1, "scenario": "lab-sim", "trials": 1, "seed": 2,
+  const std::string id = testing::SubmitAndFinish(client, R"({"version": 1, "scenario": "lab-sim", "trials": 1, "seed": 2,
       "filter": {"type": "odom-echo"}})");
   auto res = client.Get("/v1/jobs/" + id + "/trace?point=0&trial=0");
   ASSERT_TRUE(res);
@@ -158,7 +152,7 @@ TEST(TraceRoutes, APluginThatCrashesInATraceFailsTheRequestNotTheService) {
   o.plugin_dirs = {std::string(MCB_TEST_PLUGIN_DIR) + "/segv_at_step"};
   InProcessServer server(o);
   auto client = server.Client();
-  const std::string id = Finished(client, R"({"version": 1, "scenario": "lab-sim", "trials": 1, "seed": 2,
+  const std::string id = testing::SubmitAndFinish(client, R"({"version": 1, "scenario": "lab-sim", "trials": 1, "seed": 2,
       "filter": {"type": "segv-at-step", "step": 3}})");
   auto res = client.Get("/v1/jobs/" + id + "/trace?point=0&trial=0");
   ASSERT_TRUE(res);

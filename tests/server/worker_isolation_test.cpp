@@ -20,13 +20,12 @@ using nlohmann::json;
 using testing::InProcessServer;
 using testing::IsFinishedJson;
 using testing::PostJob;
-using testing::Submit;
 using testing::RunnableSpec;
+using testing::Submit;
 using testing::WaitForJob;
+using testing::kLongTrials;
 
 // Far too long to finish during a test.
-constexpr std::int64_t kLongTrials = 100'000;
-
 // Waits until the job's worker is running and has finished a trial; returns the job.
 json WaitUntilWorking(httplib::Client& client, const std::string& id) {
   return WaitForJob(client, id, [](const json& j) {

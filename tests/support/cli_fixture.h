@@ -11,16 +11,9 @@
 #include <string>
 
 #include "support/cli_runner.h"
+#include "support/result_compare.h"
 
 namespace mcb::testing {
-
-// A result document without its "timing" and "engine" members (top level and per point).
-inline std::string WithoutTiming(nlohmann::json j) {
-  j.erase("timing");
-  j.erase("engine");
-  for (auto& p : j["points"]) p.erase("timing");
-  return j.dump();
-}
 
 class CliTest : public ::testing::Test {
  protected:

@@ -6,9 +6,12 @@
 #include <string>
 
 #include "mcb/runner/job_spec.h"
+#include "support/build_context.h"
 
 namespace mcb::testing {
 
+// Plans with the test binary's one DataCache (support/build_context.h), as the service plans
+// every job with one: each bundled input is read and fitted once for all the binary's tests.
 class PlanFixture : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -20,7 +23,7 @@ class PlanFixture : public ::testing::Test {
     catalog_ = std::make_unique<ScenarioCatalog>(*catalog);
   }
   Expected<JobPlan> TryPlan(const std::string& spec, const JobLimits& limits = {}) const {
-    return PlanJob(spec, *data_, *catalog_, limits);
+    return PlanJob(spec, *data_, *catalog_, limits, TestDataCache());
   }
   std::unique_ptr<DataRoot> data_;
   std::unique_ptr<ScenarioCatalog> catalog_;

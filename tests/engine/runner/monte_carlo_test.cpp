@@ -13,18 +13,10 @@
 #include "mcb/runner/result_json.h"
 #include "mcb/runner/trace.h"
 #include "support/plan_fixture.h"
+#include "support/result_compare.h"
 
 namespace mcb {
 namespace {
-
-// The result without the members that may differ between runs.
-std::string Deterministic(const std::string& result_json) {
-  nlohmann::json j = nlohmann::json::parse(result_json);
-  j.erase("timing");
-  j.erase("engine");
-  for (auto& p : j["points"]) p.erase("timing");
-  return j.dump();
-}
 
 class MonteCarloRunner : public testing::PlanFixture {
  protected:
@@ -49,9 +41,9 @@ const char* kRailSweep = R"({"version": 1, "name": "det", "scenario": "rail-sim"
 TEST_F(MonteCarloRunner, SameSeedGivesIdenticalResultsOnOneAndTwoThreads) {
   const JobPlan plan = Plan(kRailSweep);
   ASSERT_EQ(plan.points.size(), 2u);
-  const std::string one = Deterministic(Run(plan, 1));
-  EXPECT_TRUE(one == Deterministic(Run(plan, 2)));
-  EXPECT_TRUE(one == Deterministic(Run(plan, 2)));  // and across repeated runs
+  const std::string one = testing::WithoutTiming(Run(plan, 1));
+  EXPECT_TRUE(one == testing::WithoutTiming(Run(plan, 2)));
+  EXPECT_TRUE(one == testing::WithoutTiming(Run(plan, 2)));  // and across repeated runs
 }
 
 TEST_F(MonteCarloRunner, ShardsMergeToTheUnsplitResult) {
@@ -64,7 +56,7 @@ TEST_F(MonteCarloRunner, ShardsMergeToTheUnsplitResult) {
   }
   auto merged = MergeShards(parts);
   ASSERT_TRUE(merged.ok()) << Describe(merged.error());
-  EXPECT_TRUE(Deterministic(ResultToJson(*merged)) == Deterministic(Run(plan, 2)));
+  EXPECT_TRUE(testing::WithoutTiming(ResultToJson(*merged)) == testing::WithoutTiming(Run(plan, 2)));
   parts.pop_back();
   EXPECT_FALSE(MergeShards(parts).ok());  // a missing shard is an error, not a short result
 }
@@ -74,7 +66,7 @@ TEST_F(MonteCarloRunner, DifferentSeedsGiveDifferentWorlds) {
   std::string other = kRailSweep;
   other.replace(other.find("\"seed\": 99"), 10, "\"seed\": 98");
   const JobPlan b = Plan(other);
-  EXPECT_TRUE(Deterministic(Run(a, 2)) != Deterministic(Run(b, 2)));
+  EXPECT_TRUE(testing::WithoutTiming(Run(a, 2)) != testing::WithoutTiming(Run(b, 2)));
 }
 
 // Column `name` of a trace CSV.
@@ -127,7 +119,7 @@ TEST_F(MonteCarloRunner, TraceReproducesTheTrialOfTheJob) {
 TEST_F(MonteCarloRunner, ParticleFilterIsDeterministicAcrossThreads) {
   const JobPlan plan = Plan(R"({"version": 1, "scenario": "lab-sim", "trials": 4, "seed": 5,
       "filter": {"type": "particle", "particles": 200, "init": {"type": "pose"}}})");
-  EXPECT_TRUE(Deterministic(Run(plan, 1)) == Deterministic(Run(plan, 2)));
+  EXPECT_TRUE(testing::WithoutTiming(Run(plan, 1)) == testing::WithoutTiming(Run(plan, 2)));
 }
 
 // The lab grid's alignment from the on-disk cache (robots/planar/grid_alignment_cache.h) gives
@@ -143,7 +135,7 @@ TEST_F(MonteCarloRunner, LabJobIsTheSameWithAndWithoutACachedGridAlignment) {
     DataCache cache(disk);
     auto plan = PlanJob(spec, *data_, *catalog_, JobLimits{}, cache);
     EXPECT_TRUE(plan.ok()) << Describe(plan.error());
-    return plan.ok() ? Deterministic(Run(*plan, 1)) : std::string();
+    return plan.ok() ? testing::WithoutTiming(Run(*plan, 1)) : std::string();
   };
   const std::string uncached = run_with(DiskCache());
   const std::string miss = run_with(DiskCache(dir));

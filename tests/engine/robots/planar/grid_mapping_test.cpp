@@ -10,6 +10,7 @@
 #include "mcb/runner/monte_carlo.h"
 #include "mcb/runner/result_json.h"
 #include "support/plan_fixture.h"
+#include "support/result_compare.h"
 
 namespace mcb {
 namespace {
@@ -29,14 +30,6 @@ std::string Spec(const nlohmann::json& scenario, const nlohmann::json& filter, i
   nlohmann::json j = {{"version", 1}, {"name", "mapping"}, {"scenario", scenario},
                       {"filter", filter}, {"trials", trials}, {"seed", 16}};
   if (!sweep.is_null()) j["sweep"] = sweep;
-  return j.dump();
-}
-
-std::string Deterministic(const std::string& result_json) {
-  nlohmann::json j = nlohmann::json::parse(result_json);
-  j.erase("timing");
-  j.erase("engine");
-  for (auto& p : j["points"]) p.erase("timing");
   return j.dump();
 }
 
@@ -107,8 +100,8 @@ TEST_F(GridMapping, ResultsAreIdenticalOnOneAndTwoThreadsAndAcrossShards) {
     o.shard_count = of;
     return ResultToJson(RunJob(*plan, o));
   };
-  const std::string one = Deterministic(run(1, 0, 1));
-  EXPECT_TRUE(one == Deterministic(run(2, 0, 1)));
+  const std::string one = testing::WithoutTiming(run(1, 0, 1));
+  EXPECT_TRUE(one == testing::WithoutTiming(run(2, 0, 1)));
   std::vector<JobResult> parts;
   for (std::uint64_t k = 0; k < 2; ++k) {
     auto part = ResultFromJson(run(2, k, 2), "part");
@@ -117,7 +110,7 @@ TEST_F(GridMapping, ResultsAreIdenticalOnOneAndTwoThreadsAndAcrossShards) {
   }
   auto merged = MergeShards(parts);
   ASSERT_TRUE(merged.ok()) << Describe(merged.error());
-  EXPECT_TRUE(Deterministic(ResultToJson(*merged)) == one);
+  EXPECT_TRUE(testing::WithoutTiming(ResultToJson(*merged)) == one);
   EXPECT_NE(one.find("\"map_kappa\""), std::string::npos);
 }
 

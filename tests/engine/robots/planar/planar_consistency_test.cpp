@@ -22,7 +22,7 @@ namespace {
 constexpr double kDt = 0.1, kV = 0.3, kW = 0.15;
 constexpr double kQv = 1e-3, kQw = 1e-3;          // m^2/s, rad^2/s
 constexpr double kRange = 0.05, kBearing = 0.03;  // m, rad
-constexpr int kSteps = 150;
+constexpr int kRunSteps = 150;
 
 BeaconMap Beacons() {
   BeaconMap map;
@@ -44,7 +44,7 @@ World Simulate(const BeaconMap& map, const Pose2& start, const std::array<double
   World w;
   Pose2 x{start.x_m + init_sigma[0] * rng.Normal(), start.y_m + init_sigma[1] * rng.Normal(),
           WrapAngle(start.heading_rad + init_sigma[2] * rng.Normal())};
-  for (int k = 0; k < kSteps; ++k) {
+  for (int k = 0; k < kRunSteps; ++k) {
     if (k > 0) {
       const double d = kV * kDt + std::sqrt(kQv * kDt) * rng.Normal();
       const double turn = kW * kDt + std::sqrt(kQw * kDt) * rng.Normal();
@@ -135,7 +135,7 @@ PointConsistency RunPlanar(FilterKind kind, const Scales& s, int trials, std::ui
       p.fitted_noise = false;
       PlanarEkf ekf(p, map, Pose2{});
       ekf.Init(start);
-      for (int k = 0; k < kSteps; ++k) {
+      for (int k = 0; k < kRunSteps; ++k) {
         if (k > 0) ekf.Predict(w.steps[k - 1], w.steps[k]);
         const auto& z = w.sightings[k];
         const EkfUpdateReport u = ekf.Update(z.data(), static_cast<int>(z.size()));
@@ -153,7 +153,7 @@ PointConsistency RunPlanar(FilterKind kind, const Scales& s, int trials, std::ui
       Rng init = MakeStream(seed, static_cast<std::uint64_t>(t), Purpose::kInit);
       Rng rng = MakeStream(seed, static_cast<std::uint64_t>(t), Purpose::kFilter);
       pf.InitAroundPose(start, init);
-      for (int k = 0; k < kSteps; ++k) {
+      for (int k = 0; k < kRunSteps; ++k) {
         if (k > 0) pf.Predict(w.steps[k - 1], w.steps[k], rng);
         const auto& z = w.sightings[k];
         pf.Update(z.data(), static_cast<int>(z.size()), rng);

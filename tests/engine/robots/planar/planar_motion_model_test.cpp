@@ -13,7 +13,6 @@
 namespace mcb {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 // A path with turns, a reverse segment, a stop and a crossing of the +-pi heading seam.
 std::vector<Pose2> TestPath() {
@@ -91,21 +90,21 @@ TEST(PlanarMotionModel, OdometryNoiseSpreadsParticlesAsTheAlphasPredict) {
 
 TEST(PlanarMotionModel, WrapHeadingsFoldsIntoHalfOpenInterval) {
   Eigen::ArrayXd h(8);
-  h << kPi, -kPi, 3 * kPi, -3 * kPi, kPi - 1e-12, -kPi + 1e-12, 7.0, -7.0;
+  h << std::numbers::pi, -std::numbers::pi, 3 * std::numbers::pi, -3 * std::numbers::pi, std::numbers::pi - 1e-12, -std::numbers::pi + 1e-12, 7.0, -7.0;
   WrapHeadings(h);
   for (Eigen::Index i = 0; i < h.size(); ++i) {
-    EXPECT_GE(h[i], -kPi);
-    EXPECT_LT(h[i], kPi);
+    EXPECT_GE(h[i], -std::numbers::pi);
+    EXPECT_LT(h[i], std::numbers::pi);
   }
-  EXPECT_EQ(h[0], -kPi);
-  EXPECT_EQ(h[1], -kPi);
-  EXPECT_NEAR(h[4], kPi - 1e-12, 1e-15);
-  EXPECT_NEAR(h[6], 7.0 - 2 * kPi, 1e-12);
-  EXPECT_NEAR(h[7], -7.0 + 2 * kPi, 1e-12);
+  EXPECT_EQ(h[0], -std::numbers::pi);
+  EXPECT_EQ(h[1], -std::numbers::pi);
+  EXPECT_NEAR(h[4], std::numbers::pi - 1e-12, 1e-15);
+  EXPECT_NEAR(h[6], 7.0 - 2 * std::numbers::pi, 1e-12);
+  EXPECT_NEAR(h[7], -7.0 + 2 * std::numbers::pi, 1e-12);
 }
 
 TEST(PlanarMotionModel, DecomposeAcrossThePiSeamGivesASmallTurn) {
-  const Pose2 a{0.0, 0.0, kPi - 0.01}, b{0.0, 0.0, -kPi + 0.01};
+  const Pose2 a{0.0, 0.0, std::numbers::pi - 0.01}, b{0.0, 0.0, -std::numbers::pi + 0.01};
   const OdometryIncrement inc = DecomposeOdometry(a, b);
   EXPECT_NEAR(inc.rot1_rad + inc.rot2_rad, 0.02, 1e-12);
 }
@@ -113,8 +112,8 @@ TEST(PlanarMotionModel, DecomposeAcrossThePiSeamGivesASmallTurn) {
 TEST(FastMath, SinCosMatchesLibmToAFewUlp) {
   std::vector<double> a;
   for (int i = -20000; i <= 20000; ++i) a.push_back(i * 0.00731);
-  a.push_back(kPi);
-  a.push_back(-kPi);
+  a.push_back(std::numbers::pi);
+  a.push_back(-std::numbers::pi);
   a.push_back(1e5);
   std::vector<double> s(a.size()), c(a.size());
   SinCos(a.data(), s.data(), c.data(), a.size());

@@ -3,10 +3,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "mcb/core/data_cache.h"
-#include "mcb/core/data_root.h"
 #include "robots/planar/planar_point.h"
 #include "runner/point_builder.h"
+#include "support/build_context.h"
 
 namespace mcb {
 namespace {
@@ -18,10 +17,7 @@ const nlohmann::json kScenario = {
                 {"beacons", "enmt482/planar/beacon_map.csv"}}}};
 
 Expected<TrialRunnerPtr> Build(const nlohmann::json& filter) {
-  auto root = DataRoot::Find("");
-  EXPECT_TRUE(root.ok());
-  static DataCache cache;
-  return BuildPlanarPoint(kScenario, filter, BuildContext{*root, cache});
+  return BuildPlanarPoint(kScenario, filter, testing::TestBuildContext());
 }
 
 TEST(PlanarPoint, RejectsAnUnknownFieldWithASuggestion) {

@@ -19,7 +19,6 @@
 namespace mcb {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 bool HaveAvx2() {
 #if MCB_HAVE_AVX2_VARIANTS
@@ -57,11 +56,11 @@ std::vector<double> TestAngles() {
   Rng rng = MakeStream(5, 0, Purpose::kFilter);
   std::vector<double> a = Uniform(rng, 4001, -1e5, 1e5);
   for (int k = -40; k <= 40; ++k) {
-    a.push_back(k * kPi / 4);
-    a.push_back(std::nextafter(k * kPi / 4, 1e9));
-    a.push_back(std::nextafter(k * kPi / 4, -1e9));
+    a.push_back(k * std::numbers::pi / 4);
+    a.push_back(std::nextafter(k * std::numbers::pi / 4, 1e9));
+    a.push_back(std::nextafter(k * std::numbers::pi / 4, -1e9));
   }
-  for (double x : {0.0, -0.0, kPi, -kPi, 1e-300, 1e6, -1e6}) a.push_back(x);
+  for (double x : {0.0, -0.0, std::numbers::pi, -std::numbers::pi, 1e-300, 1e6, -1e6}) a.push_back(x);
   return a;
 }
 
@@ -97,7 +96,7 @@ struct MoveCase {
 
 MoveCase RunMove(bool avx2, const simd::MoveTerms& m, std::size_t n, std::uint64_t seed) {
   Rng rng = MakeStream(seed, 0, Purpose::kFilter);
-  MoveCase c{Uniform(rng, n, -5, 5), Uniform(rng, n, -5, 5), Uniform(rng, n, -kPi, kPi),
+  MoveCase c{Uniform(rng, n, -5, 5), Uniform(rng, n, -5, 5), Uniform(rng, n, -std::numbers::pi, std::numbers::pi),
              std::vector<double>(n), std::vector<double>(n)};
   const std::vector<double> n1 = Normals(rng, n), n2 = Normals(rng, n), n3 = Normals(rng, n);
   (avx2 ? simd::MoveParticlesAvx2 : simd::MoveParticlesBaseline)(m, n1.data(), n2.data(), n3.data(),
@@ -114,8 +113,8 @@ TEST(SimdKernels, MoveVariantsAgreeBitForBitAndGiveTheTrigOfTheNewHeading) {
   for (const simd::MoveTerms& m : {small, large}) {
     const MoveCase b = RunMove(false, m, 1003, 8);
     for (std::size_t i = 0; i < b.h.size(); ++i) {
-      ASSERT_GE(b.h[i], -kPi);
-      ASSERT_LT(b.h[i], kPi);
+      ASSERT_GE(b.h[i], -std::numbers::pi);
+      ASSERT_LT(b.h[i], std::numbers::pi);
       ASSERT_NEAR(b.cos_h[i], std::cos(b.h[i]), 2e-15);
       ASSERT_NEAR(b.sin_h[i], std::sin(b.h[i]), 2e-15);
     }
@@ -169,7 +168,7 @@ TEST(SimdKernels, SightingLogLikVariantsAgreeBitForBit) {
   const std::size_t n = 1003;
   Rng rng = MakeStream(11, 0, Purpose::kFilter);
   const std::vector<double> x = Uniform(rng, n, -4, 4), y = Uniform(rng, n, -4, 4),
-                            h = Uniform(rng, n, -kPi, kPi);
+                            h = Uniform(rng, n, -std::numbers::pi, std::numbers::pi);
   std::vector<double> c(n), s(n);
   simd::SinCosBaseline(h.data(), s.data(), c.data(), n);
   simd::SightingTerms z;
@@ -213,8 +212,8 @@ TEST(FastMath, WrapToPiMatchesWrapAngle) {
   for (double a : TestAngles()) {
     if (std::abs(a) > 1e5) continue;
     const double w = fast::WrapToPi(a);
-    ASSERT_GE(w, -kPi) << a;
-    ASSERT_LT(w, kPi) << a;
+    ASSERT_GE(w, -std::numbers::pi) << a;
+    ASSERT_LT(w, std::numbers::pi) << a;
     ASSERT_NEAR(AngleDiff(w, WrapAngle(a)), 0.0, 1e-10) << a;
   }
 }

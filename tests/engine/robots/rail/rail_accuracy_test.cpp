@@ -7,6 +7,8 @@
 
 #include "robots/rail/rail_point.h"
 #include "runner/point_builder.h"
+#include "support/build_context.h"
+#include "support/rail_filters.h"
 
 namespace mcb {
 namespace {
@@ -18,11 +20,7 @@ struct Point {
 
 Point RunPoint(const nlohmann::json& scenario, const nlohmann::json& filter,
                std::uint64_t trial = 0) {
-  auto root = DataRoot::Find("");
-  EXPECT_TRUE(root.ok());
-  static DataCache cache;  // shared across tests: the fits are done once
-  BuildContext ctx{*root, cache};
-  auto point = BuildRailPoint(scenario, filter, ctx);
+  auto point = BuildRailPoint(scenario, filter, testing::TestBuildContext());
   EXPECT_TRUE(point.ok()) << (point.ok() ? "" : Describe(point.error()));
   if (!point.ok()) return {};
   Point p{(*point)->Run(TrialContext{1, trial}, nullptr), (*point)->has_truth()};
@@ -36,7 +34,7 @@ Point RunPoint(const nlohmann::json& scenario, const nlohmann::json& filter,
 nlohmann::json Recorded(const std::string& run) {
   return {{"robot", "rail"}, {"source", {{"type", "recorded"}, {"run", run}}}};
 }
-const nlohmann::json kEkf = {{"type", "ekf"}, {"sensors", {"sonar1", "ir3", "ir4"}}};
+using testing::kRailEkf;
 
 void ExpectTargets(const TrialOutcome& o) {
   EXPECT_LE(o.Get(Metric::kPositionRmse), 0.006);
@@ -47,7 +45,7 @@ void ExpectTargets(const TrialOutcome& o) {
 }
 
 TEST(RailAccuracy, Training1MeetsTargetsWithSonar1Ir3Ir4) {
-  ExpectTargets(RunPoint(Recorded("enmt482/rail/training1.csv"), kEkf).outcome);
+  ExpectTargets(RunPoint(Recorded("enmt482/rail/training1.csv"), kRailEkf).outcome);
 }
 
 // The first half moves at 0.04 m/s only, the second up to 0.53 m/s: a lag or sensor delay the
@@ -57,20 +55,20 @@ TEST(RailAccuracy, SecondHalfMeetsTargetsWithMotionFittedOnFirstHalf) {
   nlohmann::json s = Recorded("enmt482/rail/training1.csv");
   s["source"]["rows"] = {2410, 4819};
   s["source"]["motion_rows"] = {0, 2410};
-  ExpectTargets(RunPoint(s, kEkf).outcome);
+  ExpectTargets(RunPoint(s, kRailEkf).outcome);
 }
 
 TEST(RailAccuracy, FirstHalfMeetsTargetsWithMotionFittedOnSecondHalf) {
   nlohmann::json s = Recorded("enmt482/rail/training1.csv");
   s["source"]["rows"] = {0, 2410};
   s["source"]["motion_rows"] = {2410, 4819};
-  ExpectTargets(RunPoint(s, kEkf).outcome);
+  ExpectTargets(RunPoint(s, kRailEkf).outcome);
 }
 
 TEST(RailAccuracy, CalibrationRunMeetsTargetsWithSensorsFittedOnTraining1) {
   nlohmann::json s = Recorded("enmt482/rail/calibration.csv");
   s["source"]["calibration"] = "enmt482/rail/training1.csv";
-  ExpectTargets(RunPoint(s, kEkf).outcome);
+  ExpectTargets(RunPoint(s, kRailEkf).outcome);
 }
 
 TEST(RailAccuracy, DeadReckoningOnCommandsIsFarWorse) {
@@ -83,7 +81,7 @@ TEST(RailAccuracy, DeadReckoningOnCommandsIsFarWorse) {
 TEST(RailAccuracy, VariantsRunAndStayReasonable) {
   for (const char* fusion : {"sequential", "blue"}) {
     for (const char* motion : {"fitted", "report"}) {
-      nlohmann::json f = kEkf;
+      nlohmann::json f = kRailEkf;
       f["fusion"] = fusion;
       f["motion_model"] = motion;
       std::printf("  fusion %s motion %s\n", fusion, motion);
@@ -92,7 +90,7 @@ TEST(RailAccuracy, VariantsRunAndStayReasonable) {
     }
   }
   {
-    nlohmann::json f = kEkf;
+    nlohmann::json f = kRailEkf;
     f["fit"] = "gradient_descent";
     std::printf("  outlier_rule irls fit gradient_descent\n");
     const TrialOutcome o = RunPoint(Recorded("enmt482/rail/training1.csv"), f).outcome;
@@ -102,7 +100,7 @@ TEST(RailAccuracy, VariantsRunAndStayReasonable) {
   // and biases h; what the comparison measures is how much worse it is. Here: it runs, stays
   // on the rail and beats dead reckoning (0.19 m) clearly.
   for (const char* fit : {"lm", "gradient_descent"}) {
-    nlohmann::json f = kEkf;
+    nlohmann::json f = kRailEkf;
     f["outlier_rule"] = "modified_z";
     f["fit"] = fit;
     std::printf("  outlier_rule modified_z fit %s\n", fit);
@@ -114,7 +112,7 @@ TEST(RailAccuracy, VariantsRunAndStayReasonable) {
 }
 
 TEST(RailAccuracy, TestRunWithoutTruthRunsWithoutAccuracyMetrics) {
-  const Point p = RunPoint(Recorded("enmt482/rail/test.csv"), kEkf);
+  const Point p = RunPoint(Recorded("enmt482/rail/test.csv"), kRailEkf);
   EXPECT_FALSE(p.has_truth);
   EXPECT_TRUE(std::isnan(p.outcome.Get(Metric::kPositionRmse)));
   EXPECT_TRUE(std::isnan(p.outcome.Get(Metric::kNeesIn95)));
@@ -129,7 +127,7 @@ TEST(RailAccuracy, SimulatedSourceReachesASimilarRmse) {
   double sum = 0.0, in95 = 0.0;
   constexpr int kTrials = 10;
   for (int t = 0; t < kTrials; ++t) {
-    const TrialOutcome o = RunPoint(s, kEkf, static_cast<std::uint64_t>(t)).outcome;
+    const TrialOutcome o = RunPoint(s, kRailEkf, static_cast<std::uint64_t>(t)).outcome;
     sum += o.Get(Metric::kPositionRmse);
     in95 += o.Get(Metric::kNeesIn95);
   }

@@ -13,6 +13,7 @@
 #include "mcb/stats/trial_metrics.h"
 #include "robots/rail/rail_point.h"
 #include "runner/point_builder.h"
+#include "support/build_context.h"
 
 namespace mcb {
 namespace {
@@ -58,17 +59,11 @@ TEST(RailCrlb, LinearSensorsGiveTheKalmanCovarianceOfTheWorldsModel) {
   }
 }
 
-DataCache& Cache() {
-  static DataCache cache;
-  return cache;
-}
-
 TrialOutcome RunRail(const char* type, const nlohmann::json& sensors, std::vector<double>* bound) {
-  static const DataRoot root = *DataRoot::Find("");
   const nlohmann::json scenario = {
       {"robot", "rail"},
       {"source", {{"type", type}, {std::string(type) == "recorded" ? "run" : "profile", "enmt482/rail/training1.csv"}}}};
-  auto runner = BuildRailPoint(scenario, {{"type", "ekf"}, {"sensors", sensors}}, BuildContext{root, Cache()});
+  auto runner = BuildRailPoint(scenario, {{"type", "ekf"}, {"sensors", sensors}}, testing::TestBuildContext());
   EXPECT_TRUE(runner.ok()) << (runner.ok() ? "" : Describe(runner.error()));
   if (!runner.ok()) return ErrorOutcome("not built");
   struct Sink : StepSink {

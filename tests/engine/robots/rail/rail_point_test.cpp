@@ -9,18 +9,14 @@
 #include "mcb/robots/rail/rail_models_json.h"
 #include "robots/rail/rail_point.h"
 #include "runner/point_builder.h"
+#include "support/build_context.h"
+#include "support/rail_filters.h"
 
 namespace mcb {
 namespace {
 
-DataCache& Cache() {
-  static DataCache cache;
-  return cache;
-}
-
 Expected<TrialRunnerPtr> Build(const nlohmann::json& scenario, const nlohmann::json& filter) {
-  static const DataRoot root = *DataRoot::Find("");
-  return BuildRailPoint(scenario, filter, BuildContext{root, Cache()});
+  return BuildRailPoint(scenario, filter, testing::TestBuildContext());
 }
 
 const nlohmann::json kRecorded = {
@@ -28,10 +24,10 @@ const nlohmann::json kRecorded = {
 const nlohmann::json kSimulated = {
     {"robot", "rail"},
     {"source", {{"type", "simulated"}, {"profile", "enmt482/rail/training1.csv"}}}};
-const nlohmann::json kEkf = {{"type", "ekf"}, {"sensors", {"sonar1", "ir3", "ir4"}}};
+using testing::kRailEkf;
 
 TEST(RailPointSpec, RejectsAnUnknownFilterFieldWithASuggestion) {
-  nlohmann::json f = kEkf;
+  nlohmann::json f = kRailEkf;
   f["fusoin"] = "blue";
   auto p = Build(kRecorded, f);
   ASSERT_FALSE(p.ok());
@@ -40,7 +36,7 @@ TEST(RailPointSpec, RejectsAnUnknownFilterFieldWithASuggestion) {
 }
 
 TEST(RailPointSpec, RejectsAnUnknownSensorAndNamesItsIndex) {
-  nlohmann::json f = kEkf;
+  nlohmann::json f = kRailEkf;
   f["sensors"] = {"sonar1", "ir5"};
   auto p = Build(kRecorded, f);
   ASSERT_FALSE(p.ok());
@@ -52,24 +48,24 @@ TEST(RailPointSpec, RejectsAnUnknownSensorAndNamesItsIndex) {
 }
 
 TEST(RailPointSpec, RejectsBadEnumValuesRangesAndSources) {
-  nlohmann::json f = kEkf;
+  nlohmann::json f = kRailEkf;
   f["fusion"] = "kalman";
   EXPECT_EQ(Build(kRecorded, f).error().where, "/filter/fusion");
-  f = kEkf;
+  f = kRailEkf;
   f["gate_probability"] = 1.5;
   EXPECT_EQ(Build(kRecorded, f).error().where, "/filter/gate_probability");
   nlohmann::json s = kRecorded;
   s["source"]["run"] = "enmt482/rail/missing.csv";
-  EXPECT_EQ(Build(s, kEkf).error().where, "/scenario/source/run");
+  EXPECT_EQ(Build(s, kRailEkf).error().where, "/scenario/source/run");
   s = kRecorded;
   s["source"]["run"] = "../../etc/passwd";
-  EXPECT_FALSE(Build(s, kEkf).ok());
+  EXPECT_FALSE(Build(s, kRailEkf).ok());
   s = kRecorded;
   s["source"]["models"] = "nope.json";
-  EXPECT_EQ(Build(s, kEkf).error().where, "/scenario/source/models");
+  EXPECT_EQ(Build(s, kRailEkf).error().where, "/scenario/source/models");
   s = kRecorded;
   s["robot"] = "planar";
-  EXPECT_EQ(Build(s, kEkf).error().where, "/scenario/robot");
+  EXPECT_EQ(Build(s, kRailEkf).error().where, "/scenario/robot");
 }
 
 TEST(RailPointSpec, EmptyFilterObjectGetsTheDocumentedDefaults) {
@@ -105,8 +101,8 @@ struct TruthRecorder : StepSink {
 };
 
 TEST(RailSimulation, SameTrialIsDeterministicAndSharesItsWorldAcrossFilters) {
-  auto a = Build(kSimulated, kEkf);
-  nlohmann::json other = kEkf;
+  auto a = Build(kSimulated, kRailEkf);
+  nlohmann::json other = kRailEkf;
   other["sensors"] = {"sonar1", "sonar2"};
   other["fusion"] = "blue";
   auto b = Build(kSimulated, other);
