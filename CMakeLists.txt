@@ -46,4 +46,4 @@ if(MCB_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
-include(cmake/precompiled_headers.cmake)  # -DMCB_PCH=ON: after every target exists
+include(cmake/cold_build.cmake)  # MCB_PCH, MCB_UNITY: after every target exists

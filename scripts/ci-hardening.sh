@@ -4,11 +4,12 @@
 #     and the service tests under AddressSanitizer + UBSan; then every libFuzzer harness, first
 #     over its regressions and seeds, then for FUZZ_SECONDS (scripts/fuzz.sh).
 #  2. build/tsan (clang, -O1, -DMCB_SANITIZE=thread): the concurrency tests (the parallel Monte
-#     Carlo runner, the job queue and its workers) under ThreadSanitizer.
-# Only the targets these need are built, with precompiled headers (-DMCB_PCH=ON) and line
-# tables only (-gline-tables-only: file:line in every sanitizer report); test binaries and
-# fuzzers run JOBS at a time (default: the number of cores). Each stage prints its time; README
-# "Hardening" has the measured times.
+#     Carlo runner; the service's job queue, HTTP threads and store in process, its workers
+#     the ASan build's mcbench) under ThreadSanitizer.
+# Only the targets these need are built, unity-built with precompiled headers (-DMCB_UNITY=ON
+# -DMCB_PCH=ON, cmake/cold_build.cmake) and line tables only (-gline-tables-only: file:line in
+# every sanitizer report); test binaries and fuzzers run JOBS at a time (default: the number of
+# cores). Each stage prints its time; README "Hardening" has the measured times.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${JOBS:-$(nproc)}
@@ -18,7 +19,7 @@ configure() {  # DIR SANITIZERS EXTRA...
   local dir=$1 san=$2
   shift 2
   cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1" -DCMAKE_C_FLAGS="-O1" \
-    -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DMCB_BUILD_BENCH=OFF -DMCB_PCH=ON \
+    -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DMCB_BUILD_BENCH=OFF -DMCB_PCH=ON -DMCB_UNITY=ON \
     -DMCB_SANITIZE="$san" "${launcher[@]}" "$@" >/dev/null
 }
 stage() { echo "== ci-hardening: $1 ($(date -u +%T))"; }
@@ -88,8 +89,13 @@ FUZZ_JOBS=$jobs scripts/fuzz.sh build/asan
 cpu; t3=$(date +%s) c3=$CPU
 
 stage "TSan build"
-configure build/tsan thread
-cmake --build build/tsan -j "$jobs" --target mcbench mcb_runner_e2e_tests mcb_server_integration_tests
+# The service's concurrency runs inside the test binary (InProcessServer); its jobs' workers are
+# the ASan build's mcbench (the runner's threads are checked in-process by the runner tests), so
+# the command-line program is not built a third time. That binary comes from the same compiler
+# at the same -O1 as this stage's in-process reference results, and sanitizers change no
+# floating-point operation (-ffp-contract=off), so ServeJobs still compares like with like.
+configure build/tsan thread -DMCB_TEST_MCBENCH="$PWD/build/asan/mcbench"
+cmake --build build/tsan -j "$jobs" --target mcb_runner_e2e_tests mcb_server_integration_tests
 cpu; t4=$(date +%s) c4=$CPU
 stage "TSan tests"
 export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/scripts/tsan.supp"

@@ -1,0 +1,69 @@
+# What makes a cold build (a new machine, CI, scripts/ci-hardening.sh's two clang builds) cheap.
+# Most of it goes into the same third-party headers in every file (nlohmann/json, Eigen,
+# cpp-httplib, GoogleTest) and into instantiating the same templates from them:
+#  - MCB_PCH: each target parses those headers once, in its own precompiled header, instead of
+#    once per source file (gcc 12, Release, the 31 files of mcb_planar: 138 CPU s without, 85 s
+#    with);
+#  - MCB_UNITY: each target's sources are compiled eight at a time as one translation unit
+#    (CMake's unity build), so the templates they share are instantiated and optimised once per
+#    eight files (gcc 12, Release, the 12 files of mcb_runner: 74 CPU s one by one, 46 s in two
+#    unity files, precompiled header built already). File-local names (anonymous namespaces)
+#    therefore have to be unique within a target; ctest and the layer check see the same code.
+# Both on by default, off when ccache is the compiler launcher: ccache caches PCH users only
+# with extra sloppiness settings, a unity file misses the cache whenever any of its eight files
+# changes, so a developer's incremental and cross-worktree hits are worth more there; and that
+# build still compiles every file alone, so a file that forgets an #include fails there.
+if(CMAKE_CXX_COMPILER_LAUNCHER MATCHES "ccache")
+  set(mcb_cold_default OFF)
+else()
+  set(mcb_cold_default ON)
+endif()
+option(MCB_PCH "Precompile the heavy third-party headers once per target" ${mcb_cold_default})
+option(MCB_UNITY "Compile each target's sources in unity batches of eight" ${mcb_cold_default})
+
+# Every C++ library and executable of the project under `dir` (and its subdirectories) with at
+# least two source files (one file gains nothing) gets a precompiled header of the standard and
+# third-party headers it can see: Eigen and nlohmann/json everywhere, cpp-httplib where the
+# target links it (through mcb_server), GoogleTest in the tests; and is unity-built. Plugins
+# (MODULE libraries, built as a user builds them) and targets with C sources are left alone.
+function(mcb_cold_build_under dir)
+  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  foreach(sub IN LISTS subdirs)
+    mcb_cold_build_under(${sub})
+  endforeach()
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(t IN LISTS targets)
+    get_target_property(type ${t} TYPE)
+    get_target_property(sources ${t} SOURCES)
+    set(c_sources ${sources})
+    list(FILTER sources INCLUDE REGEX "\\.cpp$")
+    list(FILTER c_sources INCLUDE REGEX "\\.c$")
+    list(LENGTH sources n)
+    if(NOT type MATCHES "^(STATIC_LIBRARY|EXECUTABLE)$" OR NOT t MATCHES "^(mcb_|mcbench$)" OR n LESS 2
+       OR c_sources)
+      continue()
+    endif()
+    get_target_property(libs ${t} LINK_LIBRARIES)
+    set(headers <algorithm> <cmath> <filesystem> <functional> <map> <memory> <mutex> <optional>
+                <sstream> <string> <thread> <vector> <Eigen/Core> <nlohmann/json.hpp>)
+    if(libs MATCHES "mcb_server|PkgConfig::HTTPLIB")
+      list(APPEND headers <httplib.h>)
+    endif()
+    if(libs MATCHES "GTest::")
+      list(APPEND headers <gtest/gtest.h>)
+    endif()
+    if(MCB_PCH)
+      target_precompile_headers(${t} PRIVATE ${headers})
+    endif()
+    if(MCB_UNITY)
+      set_target_properties(${t} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+      if(NOT MCB_PCH)
+        # The precompiled header puts Eigen first; without it a unity file could see
+        # cpp-httplib's <resolv.h> (it defines _res, a parameter name in Eigen) before Eigen.
+        set_target_properties(${t} PROPERTIES UNITY_BUILD_CODE_BEFORE_INCLUDE "#include <Eigen/Core>")
+      endif()
+    endif()
+  endforeach()
+endfunction()
+
+mcb_cold_build_under(${PROJECT_SOURCE_DIR})
