@@ -26,6 +26,7 @@ add_library(mcb_core STATIC
   src/core/data_root.cpp
   src/core/sha256.cpp
   src/core/sha256_blocks.cpp
+  src/core/philox_blocks.cpp
   src/core/file_read.cpp
   src/core/csv_table.cpp
   src/core/field_reader.cpp

@@ -14,6 +14,7 @@ mcb_add_test(mcb_core_tests
   engine/core/data_root_test.cpp
   engine/core/disk_cache_test.cpp
   engine/core/sha256_blocks_test.cpp
+  engine/core/philox_blocks_test.cpp
   engine/core/csv_table_test.cpp
   engine/core/file_read_test.cpp
   engine/core/field_reader_test.cpp

@@ -8,6 +8,7 @@ mcb_add_test(mcb_planar_filter_tests
   engine/robots/planar/sighting_correlation_test.cpp
   engine/robots/planar/particle_filter_kalman_test.cpp
   engine/robots/planar/particle_filter_estimate_test.cpp
+  engine/robots/planar/particle_filter_allocation_test.cpp
   engine/robots/planar/planar_consistency_test.cpp
   engine/robots/planar/planar_trial_test.cpp
   engine/robots/planar/planar_point_test.cpp

@@ -104,23 +104,35 @@ TEST_F(Cli, ShardsMergeToTheUnsplitResult) {
   EXPECT_EQ(Run("merge " + (dir_ / "part-0.json").string() + " -o " + (dir_ / "m2.json").string()).exit_code, 2);
 }
 
-// The particle filter's kernels have baseline (SSE2) and AVX2 variants that must give the same
-// bits (engine/src/core/simd_dispatch.h); MCBENCH_SIMD=baseline forces the first. On a CPU
-// without AVX2 both runs take the baseline and the test holds trivially.
-TEST_F(Cli, ParticleFilterResultsAreIdenticalOnTheBaselineAndAvx2Kernels) {
+// The particle filter's kernels have baseline (SSE2), AVX2 and AVX-512 variants that must give
+// the same bits (engine/src/core/simd_dispatch.h); MCBENCH_SIMD=baseline or avx2 caps the
+// variant. On a CPU without the wider ones the capped runs take what it has and the comparison
+// of those holds trivially (the development machine has all three).
+TEST_F(Cli, ParticleFilterResultsAreIdenticalOnEveryKernelVariant) {
   const auto spec = Write("pf.json", R"({"version": 1, "scenario": "lab-recorded", "trials": 2,
       "seed": 3, "threads": 1, "filter": {"type": "particle", "particles": 300}})");
   ASSERT_EQ(Run("run " + spec.string() + " -o " + (dir_ / "native.json").string()).exit_code, 0);
-  ::setenv("MCBENCH_SIMD", "baseline", 1);
-  const CliResult b = Run("run " + spec.string() + " -o " + (dir_ / "baseline.json").string());
-  ::unsetenv("MCBENCH_SIMD");
-  ASSERT_EQ(b.exit_code, 0) << b.err;
   const auto native = nlohmann::json::parse(Slurp(dir_ / "native.json"));
   const std::string simd = native["engine"]["simd"];
-  EXPECT_TRUE(simd == "avx2" || simd == "baseline") << simd;  // the variant is recorded
-  EXPECT_EQ(nlohmann::json::parse(Slurp(dir_ / "baseline.json"))["engine"]["simd"], "baseline");
-  EXPECT_EQ(WithoutTiming(nlohmann::json::parse(Slurp(dir_ / "baseline.json"))),
-            WithoutTiming(nlohmann::json::parse(Slurp(dir_ / "native.json"))));
+  // The variant is recorded: the widest the CPU has.
+  EXPECT_TRUE(simd == "avx512" || simd == "avx2" || simd == "baseline") << simd;
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+      __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw")) {
+    EXPECT_EQ(simd, "avx512");
+  }
+  for (const std::string cap : {"baseline", "avx2"}) {
+    SCOPED_TRACE(cap);
+    ::setenv("MCBENCH_SIMD", cap.c_str(), 1);
+    const auto out = dir_ / (cap + ".json");
+    const CliResult b = Run("run " + spec.string() + " -o " + out.string());
+    ::unsetenv("MCBENCH_SIMD");
+    ASSERT_EQ(b.exit_code, 0) << b.err;
+    const auto capped = nlohmann::json::parse(Slurp(out));
+    if (cap == "baseline" || __builtin_cpu_supports("avx2")) {
+      EXPECT_EQ(capped["engine"]["simd"], cap);
+    }
+    EXPECT_EQ(WithoutTiming(capped), WithoutTiming(native));
+  }
 }
 
 TEST_F(Cli, TraceWritesOneRowPerStep) {

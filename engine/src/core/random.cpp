@@ -1,51 +1,27 @@
-// Philox4x64-10: constants and round function from Random123 (Salmon et al., SC'11, Table 2).
+// Philox4x64-10 streams: the block function in core/philox_blocks.h (constants and round function
+// from Random123, Salmon et al., SC'11, Table 2).
 #include "mcb/core/random.h"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
+
+#include "core/philox_blocks.h"
+#include "core/simd_dispatch.h"
 
 namespace mcb {
 namespace {
 
 __extension__ typedef unsigned __int128 U128;  // GCC/Clang 128-bit product
 
-constexpr std::uint64_t kM0 = 0xD2E7470EE14C6C93ULL;
-constexpr std::uint64_t kM1 = 0xCA5A826395121157ULL;
-constexpr std::uint64_t kW0 = 0x9E3779B97F4A7C15ULL;  // golden ratio
-constexpr std::uint64_t kW1 = 0xBB67AE8584CAA73BULL;  // sqrt(3) - 1
-
 constexpr double kTwoPow53Inv = 1.0 / 9007199254740992.0;
-
-// Philox4x64-10 of counter (c0, c1, c2, c3) under key (k0, k1) into out[0..4). Scalars in and
-// out, inlined into its callers: the block then stays in registers (passing the counter as a
-// std::array by value through the stack made a block ~3x slower).
-[[gnu::always_inline]] inline void PhiloxBlock(std::uint64_t c0, std::uint64_t c1, std::uint64_t c2,
-                                               std::uint64_t c3, std::uint64_t k0, std::uint64_t k1,
-                                               std::uint64_t* out) {
-  for (int round = 0; round < 10; ++round) {
-    const U128 p0 = static_cast<U128>(kM0) * c0;
-    const U128 p1 = static_cast<U128>(kM1) * c2;
-    const auto hi0 = static_cast<std::uint64_t>(p0 >> 64), lo0 = static_cast<std::uint64_t>(p0);
-    const auto hi1 = static_cast<std::uint64_t>(p1 >> 64), lo1 = static_cast<std::uint64_t>(p1);
-    c0 = hi1 ^ c1 ^ k0;
-    c1 = lo1;
-    c2 = hi0 ^ c3 ^ k1;
-    c3 = lo0;
-    k0 += kW0;
-    k1 += kW1;
-  }
-  out[0] = c0;
-  out[1] = c1;
-  out[2] = c2;
-  out[3] = c3;
-}
 
 }  // namespace
 
 std::array<std::uint64_t, 4> Philox4x64(std::array<std::uint64_t, 4> c,
                                         std::array<std::uint64_t, 2> k) {
   std::array<std::uint64_t, 4> out;
-  PhiloxBlock(c[0], c[1], c[2], c[3], k[0], k[1], out.data());
+  philox::Block(c[0], c[1], c[2], c[3], k[0], k[1], out.data());
   return out;
 }
 
@@ -54,7 +30,8 @@ Rng::Rng(const StreamKey& key)
       counter_{0, 0, key.purpose, key.substream} {}
 
 void Rng::Refill() {
-  PhiloxBlock(counter_[0], counter_[1], counter_[2], counter_[3], key_[0], key_[1], block_.data());
+  philox::Block(counter_[0], counter_[1], counter_[2], counter_[3], key_[0], key_[1],
+                block_.data());
   if (++counter_[0] == 0) ++counter_[1];
   next_ = 0;
 }
@@ -62,11 +39,20 @@ void Rng::Refill() {
 void Rng::FillU64(std::uint64_t* out, std::size_t n) {
   std::size_t k = 0;
   while (k < n && next_ < 4) out[k++] = block_[static_cast<std::size_t>(next_++)];
-  // Whole blocks: the counter sequence of Refill(), written in place, the counter in registers.
+  // Whole blocks: the counter sequence of Refill(), written in place, several blocks at a time
+  // in vector lanes (philox_blocks.h) where counter_[0] does not wrap on the way.
+  const std::size_t blocks = (n - k) / 4;
+  if (blocks > 0 && counter_[0] <= std::numeric_limits<std::uint64_t>::max() - blocks) {
+    simd::Dispatch(simd::PhiloxBlocksBaseline, simd::PhiloxBlocksAvx2, simd::PhiloxBlocksAvx512,
+                   counter_[0], counter_[1], counter_[2], counter_[3], key_[0], key_[1], out + k,
+                   blocks);
+    counter_[0] += blocks;
+    k += 4 * blocks;
+  }
   std::uint64_t c0 = counter_[0], c1 = counter_[1];
   const std::uint64_t c2 = counter_[2], c3 = counter_[3], k0 = key_[0], k1 = key_[1];
   for (; k + 4 <= n; k += 4) {
-    PhiloxBlock(c0, c1, c2, c3, k0, k1, out + k);
+    philox::Block(c0, c1, c2, c3, k0, k1, out + k);
     if (++c0 == 0) ++c1;
   }
   counter_[0] = c0;

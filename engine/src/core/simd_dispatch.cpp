@@ -10,8 +10,12 @@ namespace {
 
 Level Detect() {
   const char* forced = std::getenv("MCBENCH_SIMD");
-  if (forced != nullptr && std::string_view(forced) == "baseline") return Level::kBaseline;
+  const std::string_view cap = forced == nullptr ? "" : forced;
+  if (cap == "baseline") return Level::kBaseline;
 #if MCB_HAVE_AVX2_VARIANTS
+  if (cap != "avx2" && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+      __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw"))
+    return Level::kAvx512;
   if (__builtin_cpu_supports("avx2")) return Level::kAvx2;
 #endif
   return Level::kBaseline;
@@ -24,6 +28,16 @@ Level ActiveLevel() {
   return level;
 }
 
-const char* LevelName(Level level) { return level == Level::kAvx2 ? "avx2" : "baseline"; }
+const char* LevelName(Level level) {
+  switch (level) {
+    case Level::kAvx512:
+      return "avx512";
+    case Level::kAvx2:
+      return "avx2";
+    case Level::kBaseline:
+      break;
+  }
+  return "baseline";
+}
 
 }  // namespace mcb::simd

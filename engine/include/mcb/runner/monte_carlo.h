@@ -54,7 +54,7 @@ struct PointResult {
 struct EngineInfo {
   std::string version, git_revision, build_type, compiler, cpu;
   int threads = 0;
-  // The particle filter's kernel variant in this process, "avx2" or "baseline"
+  // The particle filter's kernel variant in this process: "avx512", "avx2" or "baseline"
   // (core/simd_dispatch.h): results are the same with either, timings are not.
   std::string simd;
 };

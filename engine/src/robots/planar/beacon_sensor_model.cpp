@@ -16,10 +16,14 @@ namespace {
 
 // One sighting over every particle: the camera pose of the particle (p (+) camera_in_base, from
 // cos/sin of its heading), the beacon in that camera frame, and the floored log-likelihood.
+// The step's first sighting starts the sum (0 + v, what adding to a zeroed column gives, so no
+// pass zeroes it) and its last adds the sum to the log-weights in the same pass.
+template <bool kFirst, bool kLast>
 MCB_KERNEL_INLINE bool SightingColumns(const simd::SightingTerms& z, const double* __restrict x,
                                        const double* __restrict y, const double* __restrict cos_h,
                                        const double* __restrict sin_h,
-                                       double* __restrict step_loglik, std::size_t n) {
+                                       double* __restrict step_loglik,
+                                       double* __restrict log_weight, std::size_t n) {
   std::uint64_t above_floor = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double hc = cos_h[i], hs = sin_h[i];
@@ -38,9 +42,24 @@ MCB_KERNEL_INLINE bool SightingColumns(const simd::SightingTerms& z, const doubl
     const double ll =
         -0.5 * er * er * z.inv_var_r + z.kappa_b * (cos_eb - 1.0) + z.kappa_t * (cos_et - 1.0);
     above_floor |= ll > z.floor ? 1 : 0;
-    step_loglik[i] += std::max(ll, z.floor);
+    const double sum = (kFirst ? 0.0 : step_loglik[i]) + std::max(ll, z.floor);
+    step_loglik[i] = sum;
+    if constexpr (kLast) log_weight[i] += sum;
   }
   return above_floor != 0;
+}
+
+MCB_KERNEL_INLINE bool SightingBody(const simd::SightingTerms& z, const double* x, const double* y,
+                                    const double* cos_h, const double* sin_h, double* step_loglik,
+                                    double* log_weight, bool first, std::size_t n) {
+  if (first) {
+    return log_weight != nullptr
+               ? SightingColumns<true, true>(z, x, y, cos_h, sin_h, step_loglik, log_weight, n)
+               : SightingColumns<true, false>(z, x, y, cos_h, sin_h, step_loglik, log_weight, n);
+  }
+  return log_weight != nullptr
+             ? SightingColumns<false, true>(z, x, y, cos_h, sin_h, step_loglik, log_weight, n)
+             : SightingColumns<false, false>(z, x, y, cos_h, sin_h, step_loglik, log_weight, n);
 }
 
 }  // namespace
@@ -48,13 +67,20 @@ MCB_KERNEL_INLINE bool SightingColumns(const simd::SightingTerms& z, const doubl
 namespace simd {
 bool AddSightingLogLikBaseline(const SightingTerms& z, const double* x, const double* y,
                                const double* cos_h, const double* sin_h, double* step_loglik,
-                               std::size_t n) {
-  return SightingColumns(z, x, y, cos_h, sin_h, step_loglik, n);
+                               double* log_weight, bool first, std::size_t n) {
+  return SightingBody(z, x, y, cos_h, sin_h, step_loglik, log_weight, first, n);
 }
 MCB_TARGET_AVX2 bool AddSightingLogLikAvx2(const SightingTerms& z, const double* x, const double* y,
                                            const double* cos_h, const double* sin_h,
-                                           double* step_loglik, std::size_t n) {
-  return SightingColumns(z, x, y, cos_h, sin_h, step_loglik, n);
+                                           double* step_loglik, double* log_weight, bool first,
+                                           std::size_t n) {
+  return SightingBody(z, x, y, cos_h, sin_h, step_loglik, log_weight, first, n);
+}
+MCB_TARGET_AVX512 bool AddSightingLogLikAvx512(const SightingTerms& z, const double* x,
+                                               const double* y, const double* cos_h,
+                                               const double* sin_h, double* step_loglik,
+                                               double* log_weight, bool first, std::size_t n) {
+  return SightingBody(z, x, y, cos_h, sin_h, step_loglik, log_weight, first, n);
 }
 }  // namespace simd
 
@@ -68,8 +94,10 @@ SightingCounts WeighSightings(const BeaconSensorParams& prm, const BeaconMap& ma
   SightingCounts counts;
   const Eigen::Index n = p.size();
   s.Resize(n);
-  s.step_loglik.setZero();
-  if (count <= 0) return counts;
+  if (count <= 0) {
+    s.step_loglik.setZero();
+    return counts;
+  }
 
   // Which sightings take part.
   int first = 0, last = count;  // [first, last)
@@ -84,9 +112,21 @@ SightingCounts WeighSightings(const BeaconSensorParams& prm, const BeaconMap& ma
       }
     }
     counts.rejected = best < 0 ? count : count - 1;
-    if (best < 0) return counts;
+    if (best < 0) {
+      s.step_loglik.setZero();
+      return counts;
+    }
     first = best;
     last = best + 1;
+  }
+  // The last usable sighting adds the step's sum to the log-weights (SightingColumns).
+  int last_usable = -1;
+  for (int k = first; k < last; ++k)
+    if (UsableBeacon(prm, map, sightings[k]) != nullptr) last_usable = k;
+  if (last_usable < 0) {
+    s.step_loglik.setZero();
+    counts.rejected += last - first;
+    return counts;
   }
 
   simd::SightingTerms terms;
@@ -125,8 +165,10 @@ SightingCounts WeighSightings(const BeaconSensorParams& prm, const BeaconMap& ma
     terms.beacon_x_m = b->pose.x_m;
     terms.beacon_y_m = b->pose.y_m;
     const bool any_above_floor = simd::Dispatch(
-        simd::AddSightingLogLikBaseline, simd::AddSightingLogLikAvx2, terms, p.x_m.data(),
-        p.y_m.data(), hc.data(), hs.data(), s.step_loglik.data(), static_cast<std::size_t>(n));
+        simd::AddSightingLogLikBaseline, simd::AddSightingLogLikAvx2,
+        simd::AddSightingLogLikAvx512, terms, p.x_m.data(), p.y_m.data(), hc.data(), hs.data(),
+        s.step_loglik.data(), k == last_usable ? p.log_weight.data() : nullptr,
+        counts.weighed == 0, static_cast<std::size_t>(n));
     ++counts.weighed;
     if (any_above_floor) {
       ++counts.used;
@@ -134,7 +176,6 @@ SightingCounts WeighSightings(const BeaconSensorParams& prm, const BeaconMap& ma
       ++counts.rejected;
     }
   }
-  p.log_weight += s.step_loglik;
   return counts;
 }
 

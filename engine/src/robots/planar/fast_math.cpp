@@ -1,6 +1,6 @@
 // Column sin/cos for the particle filter: the scalar core (fast_math_inline.h: Cephes sin.c
 // polynomials, Moshier 1989, three-part Cody-Waite reduction) over a column, in the baseline and
-// AVX2 variants of simd_dispatch.h. Normals: ziggurat.cpp.
+// AVX2 and AVX-512 variants of simd_dispatch.h. Normals: ziggurat.cpp.
 #include "mcb/robots/planar/fast_math.h"
 
 #include "robots/planar/fast_math_inline.h"
@@ -22,10 +22,13 @@ void SinCosBaseline(const double* a, double* s, double* c, std::size_t n) {
 MCB_TARGET_AVX2 void SinCosAvx2(const double* a, double* s, double* c, std::size_t n) {
   SinCosColumn(a, s, c, n);
 }
+MCB_TARGET_AVX512 void SinCosAvx512(const double* a, double* s, double* c, std::size_t n) {
+  SinCosColumn(a, s, c, n);
+}
 }  // namespace simd
 
 void SinCos(const double* a, double* s, double* c, std::size_t n) {
-  simd::Dispatch(simd::SinCosBaseline, simd::SinCosAvx2, a, s, c, n);
+  simd::Dispatch(simd::SinCosBaseline, simd::SinCosAvx2, simd::SinCosAvx512, a, s, c, n);
 }
 
 }  // namespace mcb

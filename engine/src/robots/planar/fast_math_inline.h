@@ -124,4 +124,26 @@ MCB_KERNEL_INLINE double ExpNonPositive(double x) {
   return in_range ? y * two_k : 0.0;
 }
 
+// ExpNonPositive four lanes at a time: the same operations lane by lane, so the same bits (for
+// fused loops that also sum what they store).
+MCB_KERNEL_INLINE V4d ExpNonPositive4(const V4d& x) {
+  using V4u = std::uint64_t __attribute__((vector_size(32)));
+  constexpr double kLog2e = 1.44269504088896338700e+00;
+  constexpr double kLn2Hi = 6.93147180369123816490e-01, kLn2Lo = 1.90821492927058770002e-10;
+  constexpr double P1 = 1.66666666666666019037e-01, P2 = -2.77777777770155933842e-03,
+                   P3 = 6.61375632143793436117e-05, P4 = -1.65339022054652515390e-06,
+                   P5 = 4.13813679705723846039e-08;
+  const V4d zero{};
+  const V4m in_range = x >= -707.0;
+  const V4d xc = in_range ? x : zero;
+  const V4d k = RoundToInt<V4d>(xc * kLog2e);
+  const V4d hi = xc - k * kLn2Hi, lo = k * kLn2Lo;
+  const V4d r = hi - lo;
+  const V4d t = r * r;
+  const V4d c = r - t * (P1 + t * (P2 + t * (P3 + t * (P4 + t * P5))));
+  const V4d y = 1.0 - ((lo - (r * c) / (2.0 - c)) - hi);
+  const V4d two_k = std::bit_cast<V4d>(std::bit_cast<V4u>(k + (1023.0 + 6755399441055744.0)) << 52);
+  return in_range ? y * two_k : zero;
+}
+
 }  // namespace mcb::fast

@@ -19,13 +19,11 @@ namespace mcb {
 namespace {
 constexpr double kPi = std::numbers::pi;
 
-// Weighted mean (circular for the heading), then the covariance about it: two passes, sums per
-// lane (fast::V4d), a column's tail padded with zero weight.
-MCB_KERNEL_INLINE void PoseMomentsColumns(const double* __restrict w, const double* __restrict x,
-                                          const double* __restrict y, const double* __restrict h,
-                                          const double* __restrict cos_h,
-                                          const double* __restrict sin_h, std::size_t n,
-                                          double out[9]) {
+// The weighted sums of x, y, cos h and sin h (NormalizeFilterWeights gives the same in its last
+// pass): sums per lane (fast::V4d), a column's tail padded with zero weight.
+MCB_KERNEL_INLINE void MeanSums(const double* __restrict w, const double* __restrict x,
+                                const double* __restrict y, const double* __restrict cos_h,
+                                const double* __restrict sin_h, std::size_t n, double sums[4]) {
   using fast::V4d;
   V4d sx{}, sy{}, sc{}, ss{};
   auto add_means = [&](const V4d& wv, const V4d& xv, const V4d& yv, const V4d& cv, const V4d& sv) {
@@ -44,8 +42,29 @@ MCB_KERNEL_INLINE void PoseMomentsColumns(const double* __restrict w, const doub
               fast::LoadTail4(y + i, r, 0.0), fast::LoadTail4(cos_h + i, r, 0.0),
               fast::LoadTail4(sin_h + i, r, 0.0));
   }
-  const double mx = fast::Total(sx), my = fast::Total(sy);
-  const double mh = std::atan2(fast::Total(ss), fast::Total(sc));
+  sums[0] = fast::Total(sx);
+  sums[1] = fast::Total(sy);
+  sums[2] = fast::Total(sc);
+  sums[3] = fast::Total(ss);
+}
+
+// Weighted mean (circular for the heading), then the covariance about it: two passes (one when
+// the mean's sums are given), sums per lane (fast::V4d), a column's tail padded with zero weight.
+MCB_KERNEL_INLINE void PoseMomentsColumns(const double* __restrict w, const double* __restrict x,
+                                          const double* __restrict y, const double* __restrict h,
+                                          const double* __restrict cos_h,
+                                          const double* __restrict sin_h, std::size_t n,
+                                          const double* given_sums, double out[9]) {
+  using fast::V4d;
+  double sums[4];
+  if (given_sums != nullptr) {
+    for (int k = 0; k < 4; ++k) sums[k] = given_sums[k];
+  } else {
+    MeanSums(w, x, y, cos_h, sin_h, n, sums);
+  }
+  const double mx = sums[0], my = sums[1];
+  const double mh = std::atan2(sums[3], sums[2]);
+  std::size_t i = 0;
   V4d xx{}, yy{}, hh{}, xy{}, xh{}, yh{};
   auto add_covariance = [&](const V4d& wv, const V4d& xv, const V4d& yv, const V4d& hv) {
     const V4d dx = xv - mx, dy = yv - my, dh = fast::WrapToPi<V4d>(hv - mh);
@@ -80,13 +99,20 @@ MCB_KERNEL_INLINE void PoseMomentsColumns(const double* __restrict w, const doub
 
 namespace simd {
 void PoseMomentsBaseline(const double* w, const double* x, const double* y, const double* h,
-                         const double* cos_h, const double* sin_h, std::size_t n, double out[9]) {
-  PoseMomentsColumns(w, x, y, h, cos_h, sin_h, n, out);
+                         const double* cos_h, const double* sin_h, std::size_t n,
+                         const double* mean_sums, double out[9]) {
+  PoseMomentsColumns(w, x, y, h, cos_h, sin_h, n, mean_sums, out);
 }
 MCB_TARGET_AVX2 void PoseMomentsAvx2(const double* w, const double* x, const double* y,
                                      const double* h, const double* cos_h, const double* sin_h,
-                                     std::size_t n, double out[9]) {
-  PoseMomentsColumns(w, x, y, h, cos_h, sin_h, n, out);
+                                     std::size_t n, const double* mean_sums, double out[9]) {
+  PoseMomentsColumns(w, x, y, h, cos_h, sin_h, n, mean_sums, out);
+}
+MCB_TARGET_AVX512 void PoseMomentsAvx512(const double* w, const double* x, const double* y,
+                                         const double* h, const double* cos_h,
+                                         const double* sin_h, std::size_t n,
+                                         const double* mean_sums, double out[9]) {
+  PoseMomentsColumns(w, x, y, h, cos_h, sin_h, n, mean_sums, out);
 }
 }  // namespace simd
 
@@ -139,6 +165,7 @@ void PlanarParticleFilter::ResetWeights() {
   particles_.log_weight.setZero(n);
   weight_.setConstant(n, 1.0 / static_cast<double>(n));
   ess_ = static_cast<double>(n);
+  mean_sums_valid_ = false;
 }
 
 void PlanarParticleFilter::InitAroundPose(const Pose2& pose, Rng& rng) {
@@ -186,6 +213,7 @@ bool PlanarParticleFilter::Predict(const PlanarStep& prev, const PlanarStep& cur
   heading_cos_.swap(motion_scratch_.c);
   heading_sin_.swap(motion_scratch_.s);
   trig_valid_ = true;
+  mean_sums_valid_ = false;
   return use_odometry;
 }
 
@@ -244,8 +272,17 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
     UpdateSpreadAnchor();
     return report;
   }
+  // The weights, the log-weights renormalised (kept when there is no resampling, so that they
+  // stay bounded) and the estimate's weighted sums, in three passes.
+  EnsureTrig();
+  weight_.resize(n);
   double log_normalizer = 0.0;
-  report.ess = NormalizeWeights(particles_.log_weight, &weight_, &log_normalizer);
+  report.ess = simd::Dispatch(
+      simd::NormalizeFilterWeightsBaseline, simd::NormalizeFilterWeightsAvx2,
+      simd::NormalizeFilterWeightsAvx512, particles_.log_weight.data(), weight_.data(),
+      particles_.x_m.data(), particles_.y_m.data(), heading_cos_.data(), heading_sin_.data(),
+      static_cast<std::size_t>(n), &log_normalizer, mean_sums_);
+  mean_sums_valid_ = !std::isnan(log_normalizer);
   ess_ = report.ess;
   const bool inject = inject_p * static_cast<double>(n) >= 1.0;
   if (report.ess < params_.resample_threshold * static_cast<double>(n) || inject) {
@@ -263,9 +300,6 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
       Inject(inject_p, sightings, count, rng);
       report.recovered = true;
     }
-  } else {
-    // Keep the normalised weights as log-weights so they stay bounded.
-    RenormalizeLogWeights(log_normalizer, &particles_.log_weight);
   }
   UpdateSpreadAnchor();
   return report;
@@ -290,6 +324,7 @@ void PlanarParticleFilter::Regularize(const Eigen::Matrix3d& covariance, Rng& rn
     particles_.heading_rad[k] = WrapAngle(particles_.heading_rad[k] + d[2]);
   }
   trig_valid_ = false;
+  mean_sums_valid_ = false;
 }
 
 void PlanarParticleFilter::UpdateSpreadAnchor() {
@@ -394,15 +429,17 @@ void PlanarParticleFilter::Inject(double probability, const BeaconSighting* sigh
     particles_.heading_rad[i] = p.heading_rad;
   }
   trig_valid_ = false;
+  mean_sums_valid_ = false;
 }
 
 PoseBelief PlanarParticleFilter::Estimate() {
   EnsureTrig();
   double m[9];
-  simd::Dispatch(simd::PoseMomentsBaseline, simd::PoseMomentsAvx2, weight_.data(),
-                 particles_.x_m.data(), particles_.y_m.data(), particles_.heading_rad.data(),
-                 heading_cos_.data(), heading_sin_.data(),
-                 static_cast<std::size_t>(particles_.size()), m);
+  simd::Dispatch(simd::PoseMomentsBaseline, simd::PoseMomentsAvx2, simd::PoseMomentsAvx512,
+                 weight_.data(), particles_.x_m.data(), particles_.y_m.data(),
+                 particles_.heading_rad.data(), heading_cos_.data(), heading_sin_.data(),
+                 static_cast<std::size_t>(particles_.size()),
+                 mean_sums_valid_ ? mean_sums_ : nullptr, m);
   PoseBelief b;
   b.mean = {m[0], m[1], m[2]};
   Eigen::Matrix3d& c = b.covariance;

@@ -80,8 +80,8 @@ MCB_KERNEL_INLINE void MoveBody(const simd::MoveTerms& m, const double* n1, cons
 
 void MoveParticles(const simd::MoveTerms& m, const Eigen::ArrayXd& n1, const Eigen::ArrayXd& n2,
                    const Eigen::ArrayXd& n3, PlanarParticles& p, MotionScratch& s) {
-  simd::Dispatch(simd::MoveParticlesBaseline, simd::MoveParticlesAvx2, m, n1.data(), n2.data(),
-                 n3.data(), p.x_m.data(), p.y_m.data(), p.heading_rad.data(), s.c.data(),
+  simd::Dispatch(simd::MoveParticlesBaseline, simd::MoveParticlesAvx2, simd::MoveParticlesAvx512,
+                 m, n1.data(), n2.data(), n3.data(), p.x_m.data(), p.y_m.data(), p.heading_rad.data(), s.c.data(),
                  s.s.data(), static_cast<std::size_t>(p.size()));
 }
 }  // namespace
@@ -95,6 +95,11 @@ void MoveParticlesBaseline(const MoveTerms& m, const double* n1, const double* n
 MCB_TARGET_AVX2 void MoveParticlesAvx2(const MoveTerms& m, const double* n1, const double* n2,
                                        const double* n3, double* x, double* y, double* h,
                                        double* cos_h, double* sin_h, std::size_t n) {
+  MoveBody(m, n1, n2, n3, x, y, h, cos_h, sin_h, n);
+}
+MCB_TARGET_AVX512 void MoveParticlesAvx512(const MoveTerms& m, const double* n1, const double* n2,
+                                           const double* n3, double* x, double* y, double* h,
+                                           double* cos_h, double* sin_h, std::size_t n) {
   MoveBody(m, n1, n2, n3, x, y, h, cos_h, sin_h, n);
 }
 }  // namespace simd

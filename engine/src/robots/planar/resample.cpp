@@ -14,19 +14,38 @@ namespace mcb {
 
 namespace {
 
-// Sums and the maximum per lane (fast::V4d); the exponentials in a plain loop (vectorised).
-MCB_KERNEL_INLINE double NormalizeColumn(const double* __restrict lw, double* __restrict w,
-                                         std::size_t n, double* log_normalizer) {
+constexpr double kLogWeightFloor = -690.7755278982137;  // log(1e-300)
+
+// The filter's extras in the normalising pass (NormalizeFilterWeights, simd_kernels.h): lw to
+// renormalise in place and the pose columns whose weighted sums the estimate starts from.
+struct FilterColumns {
+  double* lw = nullptr;
+  const double *x = nullptr, *y = nullptr, *cos_h = nullptr, *sin_h = nullptr;
+  double* mean_sums = nullptr;
+};
+
+MCB_KERNEL_INLINE double RenormalizedLogWeight(double lw, double log_normalizer) {
+  const double v = lw - log_normalizer;
+  return v >= kLogWeightFloor ? v : kLogWeightFloor;  // NaN (also from a NaN normaliser): floor
+}
+
+// Sums and the maximum per lane (fast::V4d), lane l taking elements l mod 4, the tail padded
+// (-inf for the maximum, 0 for sums); three passes: the maximum, exp and its sum, the scaling
+// (with the ESS's squares and, for the filter, the renormalised log-weights and the weighted
+// sums of the pose columns).
+template <bool kFilter>
+MCB_KERNEL_INLINE double NormalizeColumn(const double* lw_in, double* __restrict w, std::size_t n,
+                                         double* log_normalizer, const FilterColumns& f) {
   using fast::V4d;
   // Largest log-weight (NaN never compares greater; any order gives the same maximum).
   V4d lane_max = {-INFINITY, -INFINITY, -INFINITY, -INFINITY};
   std::size_t i = 0;
   for (; i + 4 <= n; i += 4) {
-    const V4d v = fast::Load4(lw + i);
+    const V4d v = fast::Load4(lw_in + i);
     lane_max = v > lane_max ? v : lane_max;
   }
   if (i < n) {
-    const V4d v = fast::LoadTail4(lw + i, n - i, -INFINITY);
+    const V4d v = fast::LoadTail4(lw_in + i, n - i, -INFINITY);
     lane_max = v > lane_max ? v : lane_max;
   }
   const double max_lw =
@@ -34,28 +53,69 @@ MCB_KERNEL_INLINE double NormalizeColumn(const double* __restrict lw, double* __
   if (!std::isfinite(max_lw)) {
     for (i = 0; i < n; ++i) w[i] = 1.0 / static_cast<double>(n);
     *log_normalizer = NAN;
+    if constexpr (kFilter) {
+      for (i = 0; i < n; ++i) f.lw[i] = kLogWeightFloor;
+      for (int k = 0; k < 4; ++k) f.mean_sums[k] = NAN;  // not summed (simd_kernels.h)
+    }
     return static_cast<double>(n);
   }
   // exp(lw - max): 0 for -inf and NaN; >= 1 in total (the largest gives exp(0)).
-  for (i = 0; i < n; ++i) w[i] = fast::ExpNonPositive(lw[i] - max_lw);
   V4d sum{};
-  for (i = 0; i + 4 <= n; i += 4) sum += fast::Load4(w + i);
-  if (i < n) sum += fast::LoadTail4(w + i, n - i, 0.0);
+  for (i = 0; i + 4 <= n; i += 4) {
+    const V4d e = fast::ExpNonPositive4(fast::Load4(lw_in + i) - max_lw);
+    fast::Store4(w + i, e);
+    sum += e;
+  }
+  if (i < n) {
+    for (std::size_t k = i; k < n; ++k) w[k] = fast::ExpNonPositive(lw_in[k] - max_lw);
+    sum += fast::LoadTail4(w + i, n - i, 0.0);
+  }
   const double total = fast::Total(sum);
-  *log_normalizer = max_lw + std::log(total);
+  const double log_norm = max_lw + std::log(total);
+  *log_normalizer = log_norm;
   const double inv_total = 1.0 / total;
-  V4d square{};
+  V4d square{}, sx{}, sy{}, sc{}, ss{};
+  auto add_means = [&](const V4d& v, std::size_t at, std::size_t count) {
+    if constexpr (kFilter) {
+      const bool whole = count == 4;
+      sx += v * (whole ? fast::Load4(f.x + at) : fast::LoadTail4(f.x + at, count, 0.0));
+      sy += v * (whole ? fast::Load4(f.y + at) : fast::LoadTail4(f.y + at, count, 0.0));
+      sc += v * (whole ? fast::Load4(f.cos_h + at) : fast::LoadTail4(f.cos_h + at, count, 0.0));
+      ss += v * (whole ? fast::Load4(f.sin_h + at) : fast::LoadTail4(f.sin_h + at, count, 0.0));
+    }
+  };
   for (i = 0; i + 4 <= n; i += 4) {
     const V4d v = fast::Load4(w + i) * inv_total;
     fast::Store4(w + i, v);
     square += v * v;
+    add_means(v, i, 4);
+    if constexpr (kFilter) {
+      for (std::size_t k = i; k < i + 4; ++k) f.lw[k] = RenormalizedLogWeight(f.lw[k], log_norm);
+    }
   }
   if (i < n) {
     for (std::size_t k = i; k < n; ++k) w[k] *= inv_total;
     const V4d v = fast::LoadTail4(w + i, n - i, 0.0);
     square += v * v;
+    add_means(v, i, n - i);
+    if constexpr (kFilter) {
+      for (std::size_t k = i; k < n; ++k) f.lw[k] = RenormalizedLogWeight(f.lw[k], log_norm);
+    }
+  }
+  if constexpr (kFilter) {
+    f.mean_sums[0] = fast::Total(sx);
+    f.mean_sums[1] = fast::Total(sy);
+    f.mean_sums[2] = fast::Total(sc);
+    f.mean_sums[3] = fast::Total(ss);
   }
   return 1.0 / fast::Total(square);
+}
+
+MCB_KERNEL_INLINE double FilterBody(double* lw, double* w, const double* x, const double* y,
+                                    const double* cos_h, const double* sin_h, std::size_t n,
+                                    double* log_normalizer, double mean_sums[4]) {
+  return NormalizeColumn<true>(lw, w, n, log_normalizer,
+                               FilterColumns{lw, x, y, cos_h, sin_h, mean_sums});
 }
 
 }  // namespace
@@ -63,11 +123,33 @@ MCB_KERNEL_INLINE double NormalizeColumn(const double* __restrict lw, double* __
 namespace simd {
 double NormalizeWeightsBaseline(const double* lw, double* w, std::size_t n,
                                 double* log_normalizer) {
-  return NormalizeColumn(lw, w, n, log_normalizer);
+  return NormalizeColumn<false>(lw, w, n, log_normalizer, {});
 }
 MCB_TARGET_AVX2 double NormalizeWeightsAvx2(const double* lw, double* w, std::size_t n,
                                             double* log_normalizer) {
-  return NormalizeColumn(lw, w, n, log_normalizer);
+  return NormalizeColumn<false>(lw, w, n, log_normalizer, {});
+}
+MCB_TARGET_AVX512 double NormalizeWeightsAvx512(const double* lw, double* w, std::size_t n,
+                                                double* log_normalizer) {
+  return NormalizeColumn<false>(lw, w, n, log_normalizer, {});
+}
+double NormalizeFilterWeightsBaseline(double* lw, double* w, const double* x, const double* y,
+                                      const double* cos_h, const double* sin_h, std::size_t n,
+                                      double* log_normalizer, double mean_sums[4]) {
+  return FilterBody(lw, w, x, y, cos_h, sin_h, n, log_normalizer, mean_sums);
+}
+MCB_TARGET_AVX2 double NormalizeFilterWeightsAvx2(double* lw, double* w, const double* x,
+                                                  const double* y, const double* cos_h,
+                                                  const double* sin_h, std::size_t n,
+                                                  double* log_normalizer, double mean_sums[4]) {
+  return FilterBody(lw, w, x, y, cos_h, sin_h, n, log_normalizer, mean_sums);
+}
+MCB_TARGET_AVX512 double NormalizeFilterWeightsAvx512(double* lw, double* w, const double* x,
+                                                      const double* y, const double* cos_h,
+                                                      const double* sin_h, std::size_t n,
+                                                      double* log_normalizer,
+                                                      double mean_sums[4]) {
+  return FilterBody(lw, w, x, y, cos_h, sin_h, n, log_normalizer, mean_sums);
 }
 }  // namespace simd
 
@@ -79,19 +161,17 @@ double NormalizeWeights(const Eigen::ArrayXd& log_weight, Eigen::ArrayXd* weight
   const double ess = n == 0
                          ? 0.0
                          : simd::Dispatch(simd::NormalizeWeightsBaseline,
-                                          simd::NormalizeWeightsAvx2, log_weight.data(),
+                                          simd::NormalizeWeightsAvx2, simd::NormalizeWeightsAvx512,
+                                          log_weight.data(),
                                           weight->data(), static_cast<std::size_t>(n), &log_norm);
   if (log_normalizer != nullptr) *log_normalizer = log_norm;
   return ess;
 }
 
 void RenormalizeLogWeights(double log_normalizer, Eigen::ArrayXd* log_weight) {
-  constexpr double kFloor = -690.7755278982137;  // log(1e-300)
   double* lw = log_weight->data();
-  for (Eigen::Index i = 0; i < log_weight->size(); ++i) {
-    const double v = lw[i] - log_normalizer;
-    lw[i] = v >= kFloor ? v : kFloor;  // NaN (also from a NaN normaliser) -> the floor
-  }
+  for (Eigen::Index i = 0; i < log_weight->size(); ++i)
+    lw[i] = RenormalizedLogWeight(lw[i], log_normalizer);
 }
 
 void CumulativeWeights(const Eigen::ArrayXd& weight, Eigen::ArrayXd* cumulative) {

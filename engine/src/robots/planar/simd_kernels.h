@@ -1,6 +1,7 @@
 #pragma once
-// The particle filter's multiversioned kernels (simd_dispatch.h): each in a baseline and an AVX2
-// variant that give bit-identical results, declared here so that the tests can run both. The
+// The particle filter's multiversioned kernels (simd_dispatch.h): each in a baseline, an AVX2 and
+// an AVX-512 variant that give bit-identical results, declared here so that the tests can run
+// every one. The
 // engine calls them through the public functions named in each comment. Columns are raw arrays
 // of n doubles that do not overlap.
 #include <cstddef>
@@ -13,6 +14,7 @@ namespace mcb::simd {
 // SinCos (fast_math.h): s[i] = sin(a[i]), c[i] = cos(a[i]).
 void SinCosBaseline(const double* a, double* s, double* c, std::size_t n);
 void SinCosAvx2(const double* a, double* s, double* c, std::size_t n);
+void SinCosAvx512(const double* a, double* s, double* c, std::size_t n);
 
 // FillStandardNormal (ziggurat.cpp), fast path: out[k] = u x[i] of the candidate in the k-th
 // 32-bit half of words[] (low half first; (n + 1) / 2 words), its ziggurat value when it lies in
@@ -22,6 +24,8 @@ std::size_t ZigguratCandidatesBaseline(const std::uint64_t* words, std::size_t n
                                        std::uint32_t* rejected);
 std::size_t ZigguratCandidatesAvx2(const std::uint64_t* words, std::size_t n, double* out,
                                    std::uint32_t* rejected);
+std::size_t ZigguratCandidatesAvx512(const std::uint64_t* words, std::size_t n, double* out,
+                                     std::uint32_t* rejected);
 
 // SampleOdometryMotion / SampleVelocityMotion (planar_motion_model.h), the move itself: per
 // particle heading1 = h + rot1 + sd_rot1 n1, trans = trans + sd_trans n2, rot2 = rot2 +
@@ -36,22 +40,50 @@ void MoveParticlesBaseline(const MoveTerms& m, const double* n1, const double* n
 void MoveParticlesAvx2(const MoveTerms& m, const double* n1, const double* n2, const double* n3,
                        double* x, double* y, double* h, double* cos_h, double* sin_h,
                        std::size_t n);
+void MoveParticlesAvx512(const MoveTerms& m, const double* n1, const double* n2, const double* n3,
+                         double* x, double* y, double* h, double* cos_h, double* sin_h,
+                         std::size_t n);
 
 // NormalizeWeights (resample.h): w = exp(lw - max lw) / sum, *log_normalizer = max + log(sum)
 // (NaN when no log-weight is finite: then w is uniform); returns the ESS 1 / sum(w^2).
 double NormalizeWeightsBaseline(const double* lw, double* w, std::size_t n, double* log_normalizer);
 double NormalizeWeightsAvx2(const double* lw, double* w, std::size_t n, double* log_normalizer);
+double NormalizeWeightsAvx512(const double* lw, double* w, std::size_t n, double* log_normalizer);
+
+// PlanarParticleFilter::Update, after the sightings: NormalizeWeights of lw into w and, in the
+// same passes, lw renormalised in place (RenormalizeLogWeights with that normaliser: the floor
+// everywhere when it is NaN) and mean_sums = {sum w x, sum w y, sum w cos_h, sum w sin_h} under
+// the normalised w, summed lane by lane exactly as PoseMoments sums them (so that the estimate
+// can start from them; NaN, not summed, when the normaliser is NaN). Three passes: the maximum;
+// exp and its sum; the scaling with everything else.
+double NormalizeFilterWeightsBaseline(double* lw, double* w, const double* x, const double* y,
+                                      const double* cos_h, const double* sin_h, std::size_t n,
+                                      double* log_normalizer, double mean_sums[4]);
+double NormalizeFilterWeightsAvx2(double* lw, double* w, const double* x, const double* y,
+                                  const double* cos_h, const double* sin_h, std::size_t n,
+                                  double* log_normalizer, double mean_sums[4]);
+double NormalizeFilterWeightsAvx512(double* lw, double* w, const double* x, const double* y,
+                                    const double* cos_h, const double* sin_h, std::size_t n,
+                                    double* log_normalizer, double mean_sums[4]);
 
 // PlanarParticleFilter::Estimate: out = {mean x, mean y, mean heading (circular, from the
 // weighted sums of sin_h and cos_h), then the covariance xx, yy, hh, xy, xh, yh} under the
-// normalised weights w, heading deviations wrapped about the mean.
+// normalised weights w, heading deviations wrapped about the mean. mean_sums: those four sums
+// when already known (NormalizeFilterWeights), so one pass instead of two; nullptr: summed here.
 void PoseMomentsBaseline(const double* w, const double* x, const double* y, const double* h,
-                         const double* cos_h, const double* sin_h, std::size_t n, double out[9]);
+                         const double* cos_h, const double* sin_h, std::size_t n,
+                         const double* mean_sums, double out[9]);
 void PoseMomentsAvx2(const double* w, const double* x, const double* y, const double* h,
-                     const double* cos_h, const double* sin_h, std::size_t n, double out[9]);
+                     const double* cos_h, const double* sin_h, std::size_t n,
+                     const double* mean_sums, double out[9]);
+void PoseMomentsAvx512(const double* w, const double* x, const double* y, const double* h,
+                       const double* cos_h, const double* sin_h, std::size_t n,
+                       const double* mean_sums, double out[9]);
 
 // WeighSightings (beacon_sensor_model.h), one sighting: step_loglik[i] += max(ll_i, floor) for
-// the sighting's log-likelihood ll_i under particle i; returns whether any ll_i > floor.
+// the sighting's log-likelihood ll_i under particle i (first: step_loglik[i] = 0 + max(...),
+// its old contents unread); when log_weight is not null (the step's last sighting), also
+// log_weight[i] += step_loglik[i]. Returns whether any ll_i > floor.
 struct SightingTerms {
   double cam_x_m = 0.0, cam_y_m = 0.0, cam_cos = 1.0, cam_sin = 0.0;  // camera in the base frame
   double beacon_x_m = 0.0, beacon_y_m = 0.0;                          // beacon in the map
@@ -61,9 +93,12 @@ struct SightingTerms {
 };
 bool AddSightingLogLikBaseline(const SightingTerms& z, const double* x, const double* y,
                                const double* cos_h, const double* sin_h, double* step_loglik,
-                               std::size_t n);
+                               double* log_weight, bool first, std::size_t n);
 bool AddSightingLogLikAvx2(const SightingTerms& z, const double* x, const double* y,
                            const double* cos_h, const double* sin_h, double* step_loglik,
-                           std::size_t n);
+                           double* log_weight, bool first, std::size_t n);
+bool AddSightingLogLikAvx512(const SightingTerms& z, const double* x, const double* y,
+                             const double* cos_h, const double* sin_h, double* step_loglik,
+                             double* log_weight, bool first, std::size_t n);
 
 }  // namespace mcb::simd

@@ -169,9 +169,48 @@ MCB_TARGET_AVX2 std::size_t ZigguratCandidatesAvx2(const std::uint64_t* words, s
   }
   return count + CandidatesScalar(words, k, n, t, out, rejected + count);
 }
+
+// _mm512_cvtepi32_pd through its zero-masked form: the same conversion, but GCC 12 warns that
+// the plain form's undefined pass-through register "may be used uninitialized".
+MCB_TARGET_AVX512 inline __m512d Int32ToDouble8(__m256i v) {
+  return _mm512_maskz_cvtepi32_pd(0xFF, v);
+}
+
+// The same 8 candidates at a time (4 words, in memory order lo, hi, lo, hi, ...): one 8 x int32
+// -> 8 x double conversion, the same scaling, multiply and compare, the lookups again scalar.
+MCB_TARGET_AVX512 std::size_t ZigguratCandidatesAvx512(const std::uint64_t* words, std::size_t n,
+                                                       double* out, std::uint32_t* rejected) {
+  const ZigguratTables& t = Tables();
+  const __m512d scale = _mm512_set1_pd(0x1p-23), one = _mm512_set1_pd(1.0);
+  std::size_t count = 0;
+  std::size_t k = 0;
+  for (; k + 8 <= n; k += 8) {
+    const std::uint64_t* w = words + k / 2;
+    const __m256i bits = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(w));
+    std::size_t i[8];
+    for (int b = 0; b < 8; ++b) i[b] = (w[b / 2] >> (32 * (b % 2))) & 0x7F;
+    const __m512d u =
+        _mm512_sub_pd(_mm512_mul_pd(Int32ToDouble8(_mm256_srli_epi32(bits, 8)), scale), one);
+    const __m512d xi = _mm512_set_pd(t.x[i[7]], t.x[i[6]], t.x[i[5]], t.x[i[4]], t.x[i[3]],
+                                     t.x[i[2]], t.x[i[1]], t.x[i[0]]);
+    const __m512d ri = _mm512_set_pd(t.ratio[i[7]], t.ratio[i[6]], t.ratio[i[5]], t.ratio[i[4]],
+                                     t.ratio[i[3]], t.ratio[i[2]], t.ratio[i[1]], t.ratio[i[0]]);
+    _mm512_storeu_pd(out + k, _mm512_mul_pd(u, xi));
+    const unsigned inside = _mm512_cmp_pd_mask(_mm512_abs_pd(u), ri, _CMP_LT_OQ);
+    for (unsigned b = 0; b < 8; ++b) {  // branch-free, as in CandidatesScalar
+      rejected[count] = static_cast<std::uint32_t>(k) + b;
+      count += ((inside >> b) & 1U) ^ 1U;
+    }
+  }
+  return count + CandidatesScalar(words, k, n, t, out, rejected + count);
+}
 #else
 std::size_t ZigguratCandidatesAvx2(const std::uint64_t* words, std::size_t n, double* out,
                                    std::uint32_t* rejected) {
+  return ZigguratCandidatesBaseline(words, n, out, rejected);
+}
+std::size_t ZigguratCandidatesAvx512(const std::uint64_t* words, std::size_t n, double* out,
+                                     std::uint32_t* rejected) {
   return ZigguratCandidatesBaseline(words, n, out, rejected);
 }
 #endif
@@ -187,8 +226,9 @@ void FillStandardNormal(Rng& rng, double* out, std::size_t n) {
     const std::size_t m = std::min(kChunk, n - begin);
     rng.FillU64(words, (m + 1) / 2);  // an odd m leaves the last high half unused
     double* chunk = out + begin;
-    const std::size_t count = simd::Dispatch(
-        simd::ZigguratCandidatesBaseline, simd::ZigguratCandidatesAvx2, words, m, chunk, rejected);
+    const std::size_t count =
+        simd::Dispatch(simd::ZigguratCandidatesBaseline, simd::ZigguratCandidatesAvx2,
+                       simd::ZigguratCandidatesAvx512, words, m, chunk, rejected);
     for (std::size_t r = 0; r < count; ++r) {
       const std::uint32_t k = rejected[r];
       chunk[k] = FinishRejected(rng, t, static_cast<std::uint32_t>(words[k / 2] >> (32 * (k % 2))));

@@ -1,13 +1,17 @@
-// The multiversioned kernels (engine/src/robots/planar/simd_kernels.h): the baseline (SSE2) and AVX2
-// variants give the same bits on the same inputs, including large angles, non-finite values and
-// column lengths that are not a multiple of the vector width; and the shared scalar cores agree
-// with libm to a few ulp. AVX2 comparisons are skipped on a CPU without AVX2.
+// The multiversioned kernels (engine/src/robots/planar/simd_kernels.h): the baseline (SSE2), AVX2
+// and AVX-512 variants give the same bits on the same inputs, including large angles, non-finite
+// values and column lengths that are not a multiple of the vector width (of 4 or 8); the fused
+// passes give what the separate ones gave; and the shared scalar cores agree with libm to a few
+// ulp. A variant the CPU cannot run is left out of the comparison (the development machine has
+// all three).
 #include "robots/planar/simd_kernels.h"
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
 #include <bit>
 #include <cmath>
+#include <cstdlib>
 #include <cstdint>
 #include <numbers>
 #include <vector>
@@ -15,6 +19,7 @@
 #include "robots/planar/fast_math_inline.h"
 #include "mcb/core/angle.h"
 #include "mcb/core/random.h"
+#include "mcb/robots/planar/resample.h"
 
 namespace mcb {
 namespace {
@@ -29,8 +34,40 @@ bool HaveAvx2() {
 #endif
 }
 
+bool HaveAvx512() {
+#if MCB_HAVE_AVX2_VARIANTS
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+         __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw");
+#else
+  return false;
+#endif
+}
+
 #define MCB_REQUIRE_AVX2() \
   if (!HaveAvx2()) GTEST_SKIP() << "this CPU has no AVX2"
+
+// A kernel's variants that this CPU runs, the baseline first.
+template <class Fn>
+struct Variant {
+  const char* name;
+  Fn* fn;
+};
+template <class Fn>
+std::vector<Variant<Fn>> Variants(Fn* baseline, Fn* avx2, Fn* avx512) {
+  std::vector<Variant<Fn>> v{{"baseline", baseline}};
+  if (HaveAvx2()) v.push_back({"avx2", avx2});
+  if (HaveAvx512()) v.push_back({"avx512", avx512});
+  return v;
+}
+
+TEST(SimdKernels, TheWidestVariantTheCpuHasIsActive) {
+  const char* forced = std::getenv("MCBENCH_SIMD");
+  if (forced != nullptr) GTEST_SKIP() << "MCBENCH_SIMD is set";
+  const simd::Level expected = HaveAvx512() ? simd::Level::kAvx512
+                               : HaveAvx2() ? simd::Level::kAvx2
+                                            : simd::Level::kBaseline;
+  EXPECT_EQ(simd::ActiveLevel(), expected) << simd::LevelName(simd::ActiveLevel());
+}
 
 // Bitwise equality, so that -0 vs +0 and NaN payloads count too.
 void ExpectSameBits(const std::vector<double>& a, const std::vector<double>& b, const char* what) {
@@ -68,26 +105,39 @@ std::vector<double> TestAngles() {
 TEST(SimdKernels, SinCosVariantsAgreeBitForBit) {
   MCB_REQUIRE_AVX2();
   const std::vector<double> a = TestAngles();
-  std::vector<double> s0(a.size()), c0(a.size()), s1(a.size()), c1(a.size());
+  std::vector<double> s0(a.size()), c0(a.size());
   simd::SinCosBaseline(a.data(), s0.data(), c0.data(), a.size());
-  simd::SinCosAvx2(a.data(), s1.data(), c1.data(), a.size());
-  ExpectSameBits(s0, s1, "sin");
-  ExpectSameBits(c0, c1, "cos");
+  for (const auto& v : Variants(simd::SinCosBaseline, simd::SinCosAvx2, simd::SinCosAvx512)) {
+    SCOPED_TRACE(v.name);
+    std::vector<double> s1(a.size()), c1(a.size());
+    v.fn(a.data(), s1.data(), c1.data(), a.size());
+    ExpectSameBits(s0, s1, "sin");
+    ExpectSameBits(c0, c1, "cos");
+  }
 }
 
 TEST(SimdKernels, ZigguratCandidateVariantsAgreeBitForBit) {
   MCB_REQUIRE_AVX2();
-  for (std::size_t n : {1u, 3u, 4u, 7u, 512u, 1001u}) {
+  for (std::size_t n : {1u, 3u, 4u, 7u, 8u, 9u, 15u, 512u, 1001u}) {
     Rng rng = MakeStream(6, n, Purpose::kFilter);
     std::vector<std::uint64_t> words((n + 1) / 2);
     rng.FillU64(words.data(), words.size());
-    std::vector<double> v0(n), v1(n);
-    std::vector<std::uint32_t> r0(n), r1(n);
+    std::vector<double> v0(n);
+    std::vector<std::uint32_t> r0(n);
     const std::size_t k0 = simd::ZigguratCandidatesBaseline(words.data(), n, v0.data(), r0.data());
-    const std::size_t k1 = simd::ZigguratCandidatesAvx2(words.data(), n, v1.data(), r1.data());
-    ExpectSameBits(v0, v1, "candidate");
-    ASSERT_EQ(k0, k1) << n;
-    for (std::size_t r = 0; r < k0; ++r) EXPECT_EQ(r0[r], r1[r]);
+    if (n == 1001) {
+      EXPECT_GT(k0, 0u);  // the rejection path is exercised
+    }
+    for (const auto& v : Variants(simd::ZigguratCandidatesBaseline, simd::ZigguratCandidatesAvx2,
+                                  simd::ZigguratCandidatesAvx512)) {
+      SCOPED_TRACE(v.name);
+      std::vector<double> v1(n);
+      std::vector<std::uint32_t> r1(n);
+      const std::size_t k1 = v.fn(words.data(), n, v1.data(), r1.data());
+      ExpectSameBits(v0, v1, "candidate");
+      ASSERT_EQ(k0, k1) << n;
+      for (std::size_t r = 0; r < k0; ++r) EXPECT_EQ(r0[r], r1[r]);
+    }
   }
 }
 
@@ -95,14 +145,14 @@ struct MoveCase {
   std::vector<double> x, y, h, cos_h, sin_h;
 };
 
-MoveCase RunMove(bool avx2, const simd::MoveTerms& m, std::size_t n, std::uint64_t seed) {
+using MoveFn = decltype(simd::MoveParticlesBaseline);
+MoveCase RunMove(MoveFn* move, const simd::MoveTerms& m, std::size_t n, std::uint64_t seed) {
   Rng rng = MakeStream(seed, 0, Purpose::kFilter);
   MoveCase c{Uniform(rng, n, -5, 5), Uniform(rng, n, -5, 5), Uniform(rng, n, -kPi, kPi),
              std::vector<double>(n), std::vector<double>(n)};
   const std::vector<double> n1 = Normals(rng, n), n2 = Normals(rng, n), n3 = Normals(rng, n);
-  (avx2 ? simd::MoveParticlesAvx2 : simd::MoveParticlesBaseline)(m, n1.data(), n2.data(), n3.data(),
-                                                                 c.x.data(), c.y.data(), c.h.data(),
-                                                                 c.cos_h.data(), c.sin_h.data(), n);
+  move(m, n1.data(), n2.data(), n3.data(), c.x.data(), c.y.data(), c.h.data(), c.cos_h.data(),
+       c.sin_h.data(), n);
   return c;
 }
 
@@ -112,66 +162,137 @@ TEST(SimdKernels, MoveVariantsAgreeBitForBitAndGiveTheTrigOfTheNewHeading) {
   const simd::MoveTerms small{0.05, 0.01, 0.3, 0.02, -0.04, 0.01};
   const simd::MoveTerms large{0.05, 0.01, 0.3, 0.02, 2.5, 0.5};
   for (const simd::MoveTerms& m : {small, large}) {
-    const MoveCase b = RunMove(false, m, 1003, 8);
+    const MoveCase b = RunMove(simd::MoveParticlesBaseline, m, 1003, 8);
     for (std::size_t i = 0; i < b.h.size(); ++i) {
       ASSERT_GE(b.h[i], -kPi);
       ASSERT_LT(b.h[i], kPi);
       ASSERT_NEAR(b.cos_h[i], std::cos(b.h[i]), 2e-15);
       ASSERT_NEAR(b.sin_h[i], std::sin(b.h[i]), 2e-15);
     }
-    if (!HaveAvx2()) continue;
-    const MoveCase a = RunMove(true, m, 1003, 8);
-    ExpectSameBits(b.x, a.x, "x");
-    ExpectSameBits(b.y, a.y, "y");
-    ExpectSameBits(b.h, a.h, "h");
-    ExpectSameBits(b.cos_h, a.cos_h, "cos_h");
-    ExpectSameBits(b.sin_h, a.sin_h, "sin_h");
+    for (const auto& v : Variants(simd::MoveParticlesBaseline, simd::MoveParticlesAvx2,
+                                  simd::MoveParticlesAvx512)) {
+      SCOPED_TRACE(v.name);
+      const MoveCase a = RunMove(v.fn, m, 1003, 8);
+      ExpectSameBits(b.x, a.x, "x");
+      ExpectSameBits(b.y, a.y, "y");
+      ExpectSameBits(b.h, a.h, "h");
+      ExpectSameBits(b.cos_h, a.cos_h, "cos_h");
+      ExpectSameBits(b.sin_h, a.sin_h, "sin_h");
+    }
   }
+}
+
+std::vector<double> TestLogWeights(std::size_t n) {
+  Rng rng = MakeStream(9, n, Purpose::kFilter);
+  std::vector<double> lw = Uniform(rng, n, -800, 0);
+  if (n > 10) {
+    lw[3] = -INFINITY;
+    lw[10] = NAN;
+  }
+  if (n > 500) lw[500] = 12.0;
+  return lw;
 }
 
 TEST(SimdKernels, NormalizeWeightsVariantsAgreeBitForBit) {
   MCB_REQUIRE_AVX2();
-  Rng rng = MakeStream(9, 0, Purpose::kFilter);
-  std::vector<double> lw = Uniform(rng, 1001, -800, 0);
-  lw[3] = -INFINITY;
-  lw[10] = NAN;
-  lw[500] = 12.0;
-  for (std::size_t n : {1u, 2u, 5u, 1001u}) {
-    std::vector<double> w0(n), w1(n);
-    double ln0 = 0, ln1 = 0;
+  for (std::size_t n : {1u, 2u, 5u, 9u, 1001u}) {
+    const std::vector<double> lw = TestLogWeights(n);
+    std::vector<double> w0(n);
+    double ln0 = 0;
     const double e0 = simd::NormalizeWeightsBaseline(lw.data(), w0.data(), n, &ln0);
-    const double e1 = simd::NormalizeWeightsAvx2(lw.data(), w1.data(), n, &ln1);
-    ExpectSameBits(w0, w1, "w");
-    EXPECT_EQ(std::bit_cast<std::uint64_t>(e0), std::bit_cast<std::uint64_t>(e1)) << n;
-    EXPECT_EQ(std::bit_cast<std::uint64_t>(ln0), std::bit_cast<std::uint64_t>(ln1)) << n;
+    for (const auto& v : Variants(simd::NormalizeWeightsBaseline, simd::NormalizeWeightsAvx2,
+                                  simd::NormalizeWeightsAvx512)) {
+      SCOPED_TRACE(v.name);
+      std::vector<double> w1(n);
+      double ln1 = 0;
+      const double e1 = v.fn(lw.data(), w1.data(), n, &ln1);
+      ExpectSameBits(w0, w1, "w");
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(e0), std::bit_cast<std::uint64_t>(e1)) << n;
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(ln0), std::bit_cast<std::uint64_t>(ln1)) << n;
+    }
   }
+}
+
+struct PoseColumns {
+  std::vector<double> w, x, y, h, c, s;
+};
+PoseColumns TestPoses(std::size_t n, std::uint64_t seed) {
+  Rng rng = MakeStream(10, seed * 10000 + n, Purpose::kFilter);
+  PoseColumns p{Uniform(rng, n, 0, 1), Uniform(rng, n, -3, 3), Uniform(rng, n, -3, 3),
+                Uniform(rng, n, 2.9, 3.5), std::vector<double>(n), std::vector<double>(n)};
+  for (double& a : p.h) a = WrapAngle(a);  // straddles the seam
+  simd::SinCosBaseline(p.h.data(), p.s.data(), p.c.data(), n);
+  return p;
 }
 
 TEST(SimdKernels, PoseMomentsVariantsAgreeBitForBit) {
   MCB_REQUIRE_AVX2();
-  for (std::size_t n : {1u, 6u, 1001u}) {
-    Rng rng = MakeStream(10, n, Purpose::kFilter);
-    std::vector<double> w = Uniform(rng, n, 0, 1), x = Uniform(rng, n, -3, 3),
-                        y = Uniform(rng, n, -3, 3), h = Uniform(rng, n, 2.9, 3.5);
-    std::vector<double> c(n), s(n);
-    for (double& a : h) a = WrapAngle(a);  // straddles the seam
-    simd::SinCosBaseline(h.data(), s.data(), c.data(), n);
-    std::vector<double> m0(9), m1(9);
-    simd::PoseMomentsBaseline(w.data(), x.data(), y.data(), h.data(), c.data(), s.data(), n,
-                              m0.data());
-    simd::PoseMomentsAvx2(w.data(), x.data(), y.data(), h.data(), c.data(), s.data(), n, m1.data());
-    ExpectSameBits(m0, m1, "moments");
+  for (std::size_t n : {1u, 6u, 9u, 1001u}) {
+    const PoseColumns p = TestPoses(n, 1);
+    std::vector<double> m0(9);
+    simd::PoseMomentsBaseline(p.w.data(), p.x.data(), p.y.data(), p.h.data(), p.c.data(),
+                              p.s.data(), n, nullptr, m0.data());
+    for (const auto& v : Variants(simd::PoseMomentsBaseline, simd::PoseMomentsAvx2,
+                                  simd::PoseMomentsAvx512)) {
+      SCOPED_TRACE(v.name);
+      std::vector<double> m1(9);
+      v.fn(p.w.data(), p.x.data(), p.y.data(), p.h.data(), p.c.data(), p.s.data(), n, nullptr,
+           m1.data());
+      ExpectSameBits(m0, m1, "moments");
+    }
   }
 }
 
-TEST(SimdKernels, SightingLogLikVariantsAgreeBitForBit) {
-  MCB_REQUIRE_AVX2();
-  const std::size_t n = 1003;
-  Rng rng = MakeStream(11, 0, Purpose::kFilter);
-  const std::vector<double> x = Uniform(rng, n, -4, 4), y = Uniform(rng, n, -4, 4),
-                            h = Uniform(rng, n, -kPi, kPi);
-  std::vector<double> c(n), s(n);
-  simd::SinCosBaseline(h.data(), s.data(), c.data(), n);
+// The fused normalisation of the filter (three passes) gives what NormalizeWeights, then
+// RenormalizeLogWeights, then the estimate's own first pass gave, bit for bit, in every variant.
+TEST(SimdKernels, FusedFilterNormalisationEqualsTheSeparatePasses) {
+  for (std::size_t n : {1u, 2u, 5u, 9u, 1001u}) {
+    const std::vector<double> lw = TestLogWeights(n);
+    const PoseColumns p = TestPoses(n, 2);
+    // The separate passes (the public functions, as the filter called them before).
+    Eigen::ArrayXd lw_ref = Eigen::Map<const Eigen::ArrayXd>(lw.data(), Eigen::Index(n));
+    Eigen::ArrayXd w_ref;
+    double ln_ref = 0;
+    const double ess_ref = NormalizeWeights(lw_ref, &w_ref, &ln_ref);
+    RenormalizeLogWeights(ln_ref, &lw_ref);
+    std::vector<double> m_ref(9);
+    simd::PoseMomentsBaseline(w_ref.data(), p.x.data(), p.y.data(), p.h.data(), p.c.data(),
+                              p.s.data(), n, nullptr, m_ref.data());
+    for (const auto& v :
+         Variants(simd::NormalizeFilterWeightsBaseline, simd::NormalizeFilterWeightsAvx2,
+                  simd::NormalizeFilterWeightsAvx512)) {
+      SCOPED_TRACE(v.name);
+      std::vector<double> l1 = lw, w1(n);
+      double ln1 = 0, sums[4];
+      const double ess = v.fn(l1.data(), w1.data(), p.x.data(), p.y.data(), p.c.data(),
+                              p.s.data(), n, &ln1, sums);
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(ess), std::bit_cast<std::uint64_t>(ess_ref)) << n;
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(ln1), std::bit_cast<std::uint64_t>(ln_ref)) << n;
+      ExpectSameBits(std::vector<double>(w_ref.begin(), w_ref.end()), w1, "w");
+      ExpectSameBits(std::vector<double>(lw_ref.begin(), lw_ref.end()), l1, "renormalised lw");
+      std::vector<double> m1(9);
+      simd::PoseMomentsBaseline(w1.data(), p.x.data(), p.y.data(), p.h.data(), p.c.data(),
+                                p.s.data(), n, sums, m1.data());
+      ExpectSameBits(m_ref, m1, "moments from the fused sums");
+    }
+  }
+  // No finite log-weight: uniform weights, every log-weight at the floor, no sums.
+  std::vector<double> lw(7, -INFINITY), w(7);
+  lw[2] = NAN;
+  const PoseColumns p = TestPoses(7, 3);
+  double ln = 0, sums[4];
+  EXPECT_EQ(simd::NormalizeFilterWeightsBaseline(lw.data(), w.data(), p.x.data(), p.y.data(),
+                                                 p.c.data(), p.s.data(), 7, &ln, sums),
+            7.0);
+  EXPECT_TRUE(std::isnan(ln));
+  EXPECT_TRUE(std::isnan(sums[0]));
+  for (std::size_t i = 0; i < 7; ++i) {
+    EXPECT_EQ(w[i], 1.0 / 7.0);
+    EXPECT_NEAR(lw[i], std::log(1e-300), 1e-12);
+  }
+}
+
+simd::SightingTerms TestSighting() {
   simd::SightingTerms z;
   z.cam_x_m = 0.1;
   z.cam_y_m = -0.02;
@@ -188,14 +309,84 @@ TEST(SimdKernels, SightingLogLikVariantsAgreeBitForBit) {
   z.kappa_b = 1.0 / (0.05 * 0.05 * 4);
   z.kappa_t = 1.0 / (0.3 * 0.3 * 4);
   z.floor = -12.5;
-  std::vector<double> l0(n, 0.5), l1(n, 0.5);
-  const bool a0 =
-      simd::AddSightingLogLikBaseline(z, x.data(), y.data(), c.data(), s.data(), l0.data(), n);
-  const bool a1 =
-      simd::AddSightingLogLikAvx2(z, x.data(), y.data(), c.data(), s.data(), l1.data(), n);
-  ExpectSameBits(l0, l1, "loglik");
-  EXPECT_EQ(a0, a1);
-  EXPECT_TRUE(a0);
+  return z;
+}
+
+TEST(SimdKernels, SightingLogLikVariantsAgreeBitForBit) {
+  MCB_REQUIRE_AVX2();
+  const std::size_t n = 1003;
+  Rng rng = MakeStream(11, 0, Purpose::kFilter);
+  const std::vector<double> x = Uniform(rng, n, -4, 4), y = Uniform(rng, n, -4, 4),
+                            h = Uniform(rng, n, -kPi, kPi), lw = Uniform(rng, n, -3, 0);
+  std::vector<double> c(n), s(n);
+  simd::SinCosBaseline(h.data(), s.data(), c.data(), n);
+  const simd::SightingTerms z = TestSighting();
+  for (const bool first : {false, true}) {
+    for (const bool last : {false, true}) {
+      std::vector<double> l0(n, 0.5), w0 = lw;
+      const bool a0 = simd::AddSightingLogLikBaseline(z, x.data(), y.data(), c.data(), s.data(),
+                                                      l0.data(), last ? w0.data() : nullptr,
+                                                      first, n);
+      EXPECT_TRUE(a0);
+      for (const auto& v : Variants(simd::AddSightingLogLikBaseline, simd::AddSightingLogLikAvx2,
+                                    simd::AddSightingLogLikAvx512)) {
+        SCOPED_TRACE(v.name);
+        std::vector<double> l1(n, 0.5), w1 = lw;
+        const bool a1 = v.fn(z, x.data(), y.data(), c.data(), s.data(), l1.data(),
+                             last ? w1.data() : nullptr, first, n);
+        ExpectSameBits(l0, l1, "loglik");
+        ExpectSameBits(w0, w1, "log-weight");
+        EXPECT_EQ(a0, a1);
+      }
+    }
+  }
+}
+
+// The first sighting's pass writes 0 + ll (its old contents unread), the last one also adds the
+// step's sum to the log-weights: the same bits as zeroing, adding every sighting, then adding
+// the sum to the log-weights (what WeighSightings did in separate passes).
+TEST(SimdKernels, SightingPassesFuseTheZeroingAndTheLogWeightUpdate) {
+  const std::size_t n = 1003;
+  Rng rng = MakeStream(12, 0, Purpose::kFilter);
+  const std::vector<double> x = Uniform(rng, n, -4, 4), y = Uniform(rng, n, -4, 4),
+                            h = Uniform(rng, n, -kPi, kPi), lw = Uniform(rng, n, -3, 0);
+  std::vector<double> c(n), s(n);
+  simd::SinCosBaseline(h.data(), s.data(), c.data(), n);
+  simd::SightingTerms z2 = TestSighting();
+  z2.beacon_x_m = -1.0;
+  z2.range_m = 3.1;
+  const simd::SightingTerms zs[3] = {TestSighting(), z2, TestSighting()};
+  std::vector<double> step_ref(n, 0.0), lw_ref = lw;
+  for (const simd::SightingTerms& z : zs)
+    simd::AddSightingLogLikBaseline(z, x.data(), y.data(), c.data(), s.data(), step_ref.data(),
+                                    nullptr, false, n);
+  for (std::size_t i = 0; i < n; ++i) lw_ref[i] += step_ref[i];
+  for (const auto& v : Variants(simd::AddSightingLogLikBaseline, simd::AddSightingLogLikAvx2,
+                                simd::AddSightingLogLikAvx512)) {
+    SCOPED_TRACE(v.name);
+    std::vector<double> step(n, 123.0), w = lw;  // stale contents must not matter
+    for (int k = 0; k < 3; ++k)
+      v.fn(zs[k], x.data(), y.data(), c.data(), s.data(), step.data(), k == 2 ? w.data() : nullptr,
+           k == 0, n);
+    ExpectSameBits(step_ref, step, "step log-likelihood");
+    ExpectSameBits(lw_ref, w, "log-weight");
+  }
+}
+
+TEST(FastMath, FourLaneExpEqualsTheScalarOneBitForBit) {
+  std::vector<double> xs;
+  for (double x = -720.0; x <= 0.0; x += 0.0137) xs.push_back(x);
+  for (double x : {0.0, -0.0, -707.0, std::nextafter(-707.0, 0.0), -double(INFINITY),
+                   double(NAN)})
+    xs.push_back(x);
+  while (xs.size() % 4 != 0) xs.push_back(-1.0);
+  for (std::size_t i = 0; i < xs.size(); i += 4) {
+    const fast::V4d e = fast::ExpNonPositive4(fast::Load4(xs.data() + i));
+    for (std::size_t l = 0; l < 4; ++l)
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(e[l]),
+                std::bit_cast<std::uint64_t>(fast::ExpNonPositive(xs[i + l])))
+          << xs[i + l];
+  }
 }
 
 TEST(FastMath, ExpOfNonPositiveArgumentsIsWithinAnUlpOfLibm) {

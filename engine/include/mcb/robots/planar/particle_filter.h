@@ -120,6 +120,10 @@ class PlanarParticleFilter {
   double ess_ = 0.0;                    // effective sample size of weight_
   Eigen::ArrayXd heading_cos_, heading_sin_;
   bool trig_valid_ = false;
+  // The estimate's weighted sums of x, y, cos h, sin h, from the weights' normalisation (Update);
+  // valid until the particles or their weights change.
+  double mean_sums_[4] = {0.0, 0.0, 0.0, 0.0};
+  bool mean_sums_valid_ = false;
   // Spread recovery scatters around this: the initial pose (pose init), else the mean of the
   // set after the last Init/Update.
   Pose2 spread_anchor_;

@@ -1,0 +1,123 @@
+// Once sized, a particle filter step (Predict, Update with several sightings, resampling or not,
+// Estimate) allocates nothing: every heap allocation of this test binary is counted, through
+// malloc and realloc themselves (Eigen's arrays call malloc directly, std::vector through
+// operator new, which calls malloc), or through the sanitizers' allocation hook when the binary
+// runs under ASan or TSan (which provide malloc themselves).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstddef>
+#include <cstdlib>
+
+#include "mcb/robots/planar/particle_filter.h"
+
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define MCB_TEST_SANITIZED 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define MCB_TEST_SANITIZED 1
+#endif
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+#ifdef MCB_TEST_SANITIZED
+#include <sanitizer/allocator_interface.h>
+namespace {
+void CountAllocation(const volatile void*, std::size_t) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+}
+void IgnoreFree(const volatile void*) {}
+const int g_hooked = __sanitizer_install_malloc_and_free_hooks(CountAllocation, IgnoreFree);
+}  // namespace
+#else
+// glibc's own entry points, under the names it exports for interposers like this one.
+extern "C" void* __libc_malloc(std::size_t n);
+extern "C" void* __libc_realloc(void* p, std::size_t n);
+extern "C" void* malloc(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(n);
+}
+extern "C" void* realloc(void* p, std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(p, n);
+}
+#endif
+
+namespace mcb {
+namespace {
+
+struct Counts {
+  long allocations = 0;
+  int resampled = 0, kept = 0, recovered = 0;
+};
+
+// A robot driving a circle between four beacons, seeing three of them every step.
+Counts StepAndCount(RecoveryType recovery) {
+  ParticleFilterParams p;
+  p.particles = 500;
+  p.motion.type = MotionModelType::kOdometry;
+  p.recovery.type = recovery;
+  p.recovery.alpha_fast = 0.5;  // augmented: react within the test's steps
+  BeaconMap map;
+  map.beacons.push_back({0, {3.0, 0.0, 0.0}, Eigen::Matrix3d::Zero()});
+  map.beacons.push_back({1, {0.0, 3.0, 1.0}, Eigen::Matrix3d::Zero()});
+  map.beacons.push_back({2, {-3.0, 0.0, 2.0}, Eigen::Matrix3d::Zero()});
+  map.beacons.push_back({3, {0.0, -3.0, -1.0}, Eigen::Matrix3d::Zero()});
+  PlanarParticleFilter pf(p, map, Pose2{}, MakeFreeSpace(nullptr, map, 1.0));
+  Rng init = MakeStream(7, 0, Purpose::kInit);
+  Rng rng = MakeStream(7, 0, Purpose::kFilter);
+  pf.InitAroundPose(Pose2{1.0, 0.0, 1.5707963}, init);
+  Counts c;
+  PlanarStep prev;
+  prev.odom = {1.0, 0.0, 1.5707963};
+  for (int k = 1; k <= 60; ++k) {
+    if (k == 20) c.allocations = -g_allocations.load();  // after the warm-up steps
+    const double a = 0.05 * k;
+    PlanarStep cur;
+    cur.time_s = 0.1 * k;
+    cur.odom = {std::cos(a), std::sin(a), a + 1.5707963};
+    pf.Predict(prev, cur, rng);
+    BeaconSighting s[3];
+    for (int b = 0; b < 3; ++b) {
+      const Pose2& beacon = map.beacons[static_cast<std::size_t>((k + b) % 4)].pose;
+      // The beacon in the robot frame (camera at the base), a little off every few steps.
+      const double dx = beacon.x_m - cur.odom.x_m, dy = beacon.y_m - cur.odom.y_m;
+      const double h = cur.odom.heading_rad + (k % 7 == 0 ? 0.3 : 0.0);
+      s[b] = {map.beacons[static_cast<std::size_t>((k + b) % 4)].id,
+              std::cos(h) * dx + std::sin(h) * dy, -std::sin(h) * dx + std::cos(h) * dy,
+              beacon.heading_rad - h};
+    }
+    const UpdateReport u = pf.Update(s, 3, rng, cur.time_s);
+    pf.Estimate();
+    if (k >= 20) {
+      (u.resampled ? c.resampled : c.kept) += 1;
+      c.recovered += u.recovered ? 1 : 0;
+    }
+    prev = cur;
+  }
+  c.allocations += g_allocations.load();
+  return c;
+}
+
+TEST(ParticleFilterAllocation, AStepAllocatesNothingOnceSized) {
+  for (const RecoveryType recovery : {RecoveryType::kNone, RecoveryType::kAugmented}) {
+    SCOPED_TRACE(static_cast<int>(recovery));
+    const Counts c = StepAndCount(recovery);
+    EXPECT_EQ(c.allocations, 0);
+    EXPECT_GT(c.resampled, 0);  // both paths of the update ran in the counted steps
+    EXPECT_GT(c.kept, 0);
+  }
+  // And the counter counts.
+  const long before = g_allocations.load();
+  Eigen::ArrayXd a(100);
+  a.setZero();
+  EXPECT_GE(g_allocations.load(), before + 1);
+  EXPECT_EQ(a.sum(), 0.0);
+}
+
+}  // namespace
+}  // namespace mcb
