@@ -31,7 +31,8 @@ void CountAllocation(const volatile void*, std::size_t) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
 }
 void IgnoreFree(const volatile void*) {}
-const int g_hooked = __sanitizer_install_malloc_and_free_hooks(CountAllocation, IgnoreFree);
+[[maybe_unused]] const int g_hooked =
+    __sanitizer_install_malloc_and_free_hooks(CountAllocation, IgnoreFree);
 }  // namespace
 #else
 // glibc's own entry points, under the names it exports for interposers like this one.
