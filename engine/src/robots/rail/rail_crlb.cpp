@@ -12,7 +12,8 @@ namespace mcb {
 
 std::vector<StepBound> RailSimulatorBound(const std::vector<double>& time_s,
                                           const std::vector<double>& truth_m, const RailModels& models,
-                                          double initial_sigma_m) {
+                                          double initial_sigma_m,
+                                          const std::vector<double>& speed_mps) {
   // Pcrlb<2>'s Predict and AddInformation written out for the 2x2 case (p00, p01, p11), with the
   // delayed positions found by a forward scan (the times increase): the bound runs in every
   // simulated rail trial, and the generic form cost a third of an EKF trial. Same arithmetic
@@ -21,7 +22,9 @@ std::vector<StepBound> RailSimulatorBound(const std::vector<double>& time_s,
   const std::size_t n = std::min(time_s.size(), truth_m.size());
   std::vector<StepBound> out(n);
   if (n == 0) return out;
-  const double tau = std::max(m.gm_tau_s, 1e-6), gm_var = m.gm_sigma_mps * m.gm_sigma_mps;
+  // The drift model of rail_models.h: speed s + c e, c = DriftScale(m, s).
+  const double tau = std::max(m.gm_tau_s, 1e-6), gm_var = DriftSigma(m) * DriftSigma(m);
+
   double p00 = initial_sigma_m * initial_sigma_m, p01 = 0.0, p11 = gm_var;
   std::array<std::size_t, kRailSensorCount> next{};  // per sensor: first index with time > t - delay
   double last_dt = -1.0, a = 1.0;
@@ -58,15 +61,18 @@ std::vector<StepBound> RailSimulatorBound(const std::vector<double>& time_s,
     for (std::size_t b = 0; b < len; ++b) {
       const std::size_t k = k0 + b;
       if (k > 0) {
-        // x <- x + dt e + w, e <- a e + v: P <- F P F' + Q, F = [1 dt; 0 a].
+        // x <- x + c dt e + w, e <- a e + v: P <- F P F' + Q, F = [1 c dt; 0 a].
         const double dt = time_s[k] - time_s[k - 1];
         if (dt != last_dt) {
           a = std::exp(-dt / tau);
           last_dt = dt;
         }
-        const double q0 = m.q_white_m2_per_s * dt, q1 = gm_var * (1.0 - a * a);
-        const double n00 = p00 + 2.0 * dt * p01 + dt * dt * p11 + q0;
-        const double n01 = a * (p01 + dt * p11);
+        const double s = k - 1 < speed_mps.size() ? speed_mps[k - 1] : 0.0;
+        const double cdt = DriftScale(m, s) * dt;
+        const double q0 = (m.q_white_m2_per_s + m.q_white_m2_per_m * std::abs(s)) * dt;
+        const double q1 = gm_var * (1.0 - a * a);
+        const double n00 = p00 + 2.0 * cdt * p01 + cdt * cdt * p11 + q0;
+        const double n01 = a * (p01 + cdt * p11);
         p11 = a * a * p11 + q1;
         p00 = n00;
         p01 = n01;
@@ -76,9 +82,10 @@ std::vector<StepBound> RailSimulatorBound(const std::vector<double>& time_s,
         const double sl = slope[i][b], sg = sigma[i][b];
         const double w = (1.0 - s.outlier_rate) / (sg * sg);
         if (!std::isfinite(sl) || !(w > 0.0)) continue;
-        // H = slope [1, -delay]; P <- P - P H' H P / (H P H' + 1/w).
-        const double b0 = sl * (p00 - s.delay_s * p01), b1 = sl * (p01 - s.delay_s * p11);
-        const double hb = sl * (b0 - s.delay_s * b1);
+        // H = slope [1, -delay c]; P <- P - P H' H P / (H P H' + 1/w).
+        const double dc = s.delay_s * DriftScale(m, k < speed_mps.size() ? speed_mps[k] : 0.0);
+        const double b0 = sl * (p00 - dc * p01), b1 = sl * (p01 - dc * p11);
+        const double hb = sl * (b0 - dc * b1);
         const double inv = 1.0 / (hb + 1.0 / w);
         p00 -= b0 * b0 * inv;
         p01 -= b0 * b1 * inv;

@@ -60,8 +60,10 @@ class RailEkfEstimator final : public RailEstimator {
     noise_.velocity_state = cfg.velocity_state;
     if (cfg.velocity_state) {
       noise_.q_m2_per_s = cfg.motion.q_white_m2_per_s;
+      noise_.q_m2_per_m = cfg.motion.q_white_m2_per_m;
+      noise_.proportional = cfg.motion.gm_sigma_rel > 0.0;
       noise_.tau_s = std::max(cfg.motion.gm_tau_s, 1e-3);
-      noise_.sigma_e_mps = cfg.motion.gm_sigma_mps;
+      noise_.sigma_e_mps = DriftSigma(cfg.motion);
       b_.P11 = noise_.sigma_e_mps * noise_.sigma_e_mps;
     } else {
       noise_.q_m2_per_s = cfg.motion.q_m2_per_s;
@@ -83,7 +85,8 @@ class RailEkfEstimator final : public RailEstimator {
       const double du = in.v_cmd_mps - prev_v_cmd_mps_;
       if (du != 0.0) {  // the response to a command step is uncertain
         const double v = cfg.motion.step_sigma_per_mps * du;
-        if (cfg.velocity_state) b_.P11 += v * v; else b_.P_m2 += v * v * 0.25;  // ~0.5 s of it
+        // ~0.5 s of it on the position; on e where e is in m/s.
+        if (cfg.velocity_state && !noise_.proportional) b_.P11 += v * v; else b_.P_m2 += v * v * 0.25;
       }
     }
     prev_v_cmd_mps_ = in.v_cmd_mps;
@@ -153,11 +156,12 @@ class RailEkfEstimator final : public RailEstimator {
       b_.P01 *= cfg.lockout_inflation;
       b_.P11 *= cfg.lockout_inflation;
     }
-    out->mean = {b_.x_m, plan_->speed[k] + b_.e_mps, 0.0};
+    const double c = noise_.proportional ? plan_->speed[k] : 1.0;  // speed error = c e
+    out->mean = {b_.x_m, plan_->speed[k] + c * b_.e_mps, 0.0};
     out->covariance.setZero();
     out->covariance(0, 0) = b_.P_m2;
-    out->covariance(0, 1) = out->covariance(1, 0) = b_.P01;
-    out->covariance(1, 1) = cfg.velocity_state ? b_.P11 : kNaN;
+    out->covariance(0, 1) = out->covariance(1, 0) = c * b_.P01;
+    out->covariance(1, 1) = cfg.velocity_state ? c * c * b_.P11 : kNaN;
     out->measurements_used = used;
     out->measurements_rejected = rejected;
     if (nis_dof > 0) {

@@ -40,6 +40,8 @@ std::string RailModelsToJson(const RailModels& models) {
                  {"gm_tau_s", mm.gm_tau_s},
                  {"gm_sigma_mps", mm.gm_sigma_mps},
                  {"q_white_m2_per_s", mm.q_white_m2_per_s},
+                 {"gm_sigma_rel", mm.gm_sigma_rel},
+                 {"q_white_m2_per_m", mm.q_white_m2_per_m},
                  {"wall_stop_m", mm.wall_stop_m},
                  {"far_stop_m", mm.far_stop_m},
                  {"step_sigma_per_mps", mm.step_sigma_per_mps}};
@@ -102,6 +104,9 @@ Expected<RailModels> RailModelsFromJson(std::string_view text, const std::string
     mr.Double("gm_tau_s", &mm.gm_tau_s, 1e-6, 1e6, true);
     mr.Double("gm_sigma_mps", &mm.gm_sigma_mps, 0, 10, true);
     mr.Double("q_white_m2_per_s", &mm.q_white_m2_per_s, 0, 10, true);
+    // Optional: files written before the speed-proportional drift have the absolute one.
+    mr.Double("gm_sigma_rel", &mm.gm_sigma_rel, 0, 10);
+    mr.Double("q_white_m2_per_m", &mm.q_white_m2_per_m, 0, 10);
     mr.Double("wall_stop_m", &mm.wall_stop_m, -10, 10, true);
     mr.Double("far_stop_m", &mm.far_stop_m, -10, 100, true);
     mr.Double("step_sigma_per_mps", &mm.step_sigma_per_mps, 0, 100, true);

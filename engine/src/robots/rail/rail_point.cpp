@@ -121,6 +121,12 @@ BoundTable<RailSpec> RailEkfTable() {
            "", "multiplies every process noise variance");
   t.Double("process_noise_horizon_s", [](P& p) -> double& { return p.calib.motion.horizon_s; }, 0,
            60, "s", "drift horizon q is fitted at");
+  t.Enum<RailDrift>("drift_model", [](P& p) -> RailDrift& { return p.calib.motion.drift; },
+                    {{"absolute", RailDrift::kAbsolute}, {"per_metre", RailDrift::kPerMetre},
+                     {"proportional", RailDrift::kProportional}},
+                    "position_velocity's fitted drift: absolute (Gauss-Markov speed error in m/s, "
+                    "white noise per second); per_metre (plus white noise per metre driven); "
+                    "proportional (relative speed error, white per second and per metre)");
   t.Double("sigma_scale", [](P& p) -> double& { return p.sigma_scale; }, 1e-3, 1e3, "",
            "multiplies every sensor's fitted sigma(x)");
   t.Double("max_equiv_sigma_m", [](P& p) -> double& { return p.calib.max_equiv_sigma_m; }, 1e-3,
@@ -208,7 +214,8 @@ Expected<std::shared_ptr<const RailModels>> LoadModels(const RailSpec& spec,
                           RowsKey(spec.motion.rows) + "|" +
                           std::to_string(static_cast<int>(o.fit.rule)) + "|" +
                           std::to_string(static_cast<int>(o.fit.method)) + "|" +
-                          Num(o.motion.horizon_s) + "|" + Num(o.max_equiv_sigma_m);
+                          Num(o.motion.horizon_s) + "|" + Num(o.max_equiv_sigma_m) + "|" +
+                          std::to_string(static_cast<int>(o.motion.drift));
   return ctx.cache.GetOrBuild<RailModels>(key, [&]() -> Expected<std::shared_ptr<const RailModels>> {
     auto m = CalibrateRail(**calib, **motion, o);
     if (!m) {  // names the log it could not fit: report it at the field that named that log
@@ -257,7 +264,8 @@ Expected<TrialRunnerPtr> BuildRailPoint(const nlohmann::json& scenario,
   setup.filter = spec.filter;
   setup.filter.gate_chi2 = ChiSquareQuantile(spec.gate_probability, 1);
   if (spec.motion_kind == (*models)->motion.kind &&
-      spec.calib.motion.horizon_s == (*models)->motion.horizon_s) {
+      spec.calib.motion.horizon_s == (*models)->motion.horizon_s &&
+      (spec.models.path.empty() || spec.calib.motion.drift == RailDrift::kAbsolute)) {
     setup.filter.motion = (*models)->motion;
   } else {  // another speed model (or horizon): its own q from the training run
     auto motion_log = LoadLog(spec.motion, ctx);
@@ -266,7 +274,7 @@ Expected<TrialRunnerPtr> BuildRailPoint(const nlohmann::json& scenario,
     mo.kind = spec.motion_kind;
     const std::string key = "rail-motion|" + spec.motion.path + "|" + RowsKey(spec.motion.rows) +
                             "|" + std::to_string(static_cast<int>(mo.kind)) + "|" +
-                            Num(mo.horizon_s);
+                            Num(mo.horizon_s) + "|" + std::to_string(static_cast<int>(mo.drift));
     auto mm = ctx.cache.GetOrBuild<RailMotionModel>(
         key, [&]() -> Expected<std::shared_ptr<const RailMotionModel>> {
           auto m = FitRailMotion(**motion_log, mo);
@@ -280,7 +288,9 @@ Expected<TrialRunnerPtr> BuildRailPoint(const nlohmann::json& scenario,
   if (spec.process_noise > 0) fm.q_m2_per_s = fm.q_white_m2_per_s = spec.process_noise;
   fm.q_m2_per_s *= spec.process_noise_scale;
   fm.q_white_m2_per_s *= spec.process_noise_scale;
+  fm.q_white_m2_per_m *= spec.process_noise_scale;
   fm.gm_sigma_mps *= std::sqrt(spec.process_noise_scale);
+  fm.gm_sigma_rel *= std::sqrt(spec.process_noise_scale);
   if (spec.sigma_scale != 1.0) {  // a private copy of the models with scaled noise
     auto scaled = std::make_shared<RailModels>(**models);
     for (RailSensorModel& m : scaled->sensors) {

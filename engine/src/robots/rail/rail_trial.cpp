@@ -46,23 +46,28 @@ void RailTrialRunner::SimulateTruth(const TrialContext& context, std::vector<dou
   velocity->resize(n);
   Rng rng = MakeStream(context.seed, context.trial, Purpose::kWorld, 0);
   double x = run.has_truth() ? run.range_m[0] : 0.1;
-  double e = m.gm_sigma_mps * rng.Normal();
+  // The drift model of rail_models.h: speed s + c e, c = DriftScale(m, s).
+  double e = DriftSigma(m) * rng.Normal();
   // The recorded profile's time step is nearly always the same: the factors of a step are
   // recomputed only when it changes (the same numbers).
   double last_dt = kNaN, w_sigma = 0.0, a = 0.0, e_sigma = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     (*truth)[k] = x;
-    (*velocity)[k] = model_speed_[k] + e;
+    (*velocity)[k] = model_speed_[k] + DriftScale(m, model_speed_[k]) * e;
     if (k + 1 == n) break;
     const double dt = run.time_s[k + 1] - run.time_s[k];
     if (!(dt == last_dt)) {
       last_dt = dt;
       w_sigma = std::sqrt(m.q_white_m2_per_s * dt);
       a = std::exp(-dt / std::max(m.gm_tau_s, 1e-6));
-      e_sigma = m.gm_sigma_mps * std::sqrt(1.0 - a * a);
+      e_sigma = DriftSigma(m) * std::sqrt(1.0 - a * a);
     }
-    const double w = w_sigma * rng.Normal();
-    x = std::clamp(x + dt * (model_speed_[k] + e) + w, rail_lo_m_, rail_hi_m_);
+    const double w = (m.q_white_m2_per_m > 0.0
+                          ? std::sqrt((m.q_white_m2_per_s +
+                                       m.q_white_m2_per_m * std::abs(model_speed_[k])) * dt)
+                          : w_sigma) *
+                     rng.Normal();
+    x = std::clamp(x + dt * (*velocity)[k] + w, rail_lo_m_, rail_hi_m_);
     e = a * e + e_sigma * rng.Normal();
   }
 }
@@ -149,7 +154,7 @@ TrialOutcome RailTrialRunner::Run(const TrialContext& context, StepSink* trace) 
   // The bound of a simulated world (rail_crlb.h), from the prior every estimator is given;
   // computed once per trial, outside the estimator.
   std::vector<StepBound> bound;
-  if (setup_.simulated) bound = RailSimulatorBound(run.time_s, sim_truth, *setup_.models, info.init_sigma_m);
+  if (setup_.simulated) bound = RailSimulatorBound(run.time_s, sim_truth, *setup_.models, info.init_sigma_m, model_speed_);
   TrialMetricsBuilder metrics(setup_.lost_rule);
   StepRecord r;
   // Odometry alone (the trace's odom_* columns): the modelled speed of the commands integrated

@@ -2,14 +2,15 @@
 // The posterior Cramer-Rao bound (stats/pcrlb.h) of the simulated rail world (rail_trial.h),
 // along one trial's true trajectory. State [x_m, e_mps] (position and the Gauss-Markov speed
 // error), the world's own linear motion
-//   x_{k+1} = x_k + dt (s_k + e_k) + w_k, Var w = q_white dt;  e_{k+1} = a e_k + v_k,
-//   a = exp(-dt / tau), Var v = sigma^2 (1 - a^2)
+//   x_{k+1} = x_k + dt (s_k + c_k e_k) + w_k, Var w = (q_white + q_white_per_m |s_k|) dt;
+//   e_{k+1} = a e_k + v_k, a = exp(-dt / tau), Var v = sigma^2 (1 - a^2)
+// with c_k = DriftScale (rail_models.h: s_k for speed-proportional drift, else 1)
 // (the clamp at the rail's ends is left out), from the initial belief every rail estimator is
 // given (Var x_0 = initial_sigma_m^2, the trial setup's) and the world's Var e_0 = sigma^2.
 // Measurements: all six sensors of the world, every step (the world synthesises them whatever
 // an estimator reads, so an estimator that reads fewer leaves information unused), each with
-// H = h'(x(t - delay)) [1, -delay] at the true delayed position (x(t - delay) ~ x_t - delay
-// (s + e): the process noise over the delay is left out, which makes a reading look more
+// H = h'(x(t - delay)) [1, -delay c_k] at the true delayed position (x(t - delay) ~ x_t - delay
+// (s + c e): the process noise over the delay is left out, which makes a reading look more
 // informative, so the bound stays a bound) and information (1 - outlier_rate) / sigma(x)^2: an
 // outlier reading is drawn independently of x and carries none, and Fisher information is convex
 // in the density, so the mixture carries at most that. The bound is the Kalman filter's
@@ -23,9 +24,11 @@
 namespace mcb {
 
 // One entry per step of `time_s` (position sigma only; heading NaN). `truth_m` has the same
-// size (the simulated truth).
+// size (the simulated truth); `speed_mps` the world's modelled speeds s_k (ModelledSpeeds),
+// needed with speed-proportional drift (missing entries count as 0).
 std::vector<StepBound> RailSimulatorBound(const std::vector<double>& time_s,
                                           const std::vector<double>& truth_m, const RailModels& models,
-                                          double initial_sigma_m);
+                                          double initial_sigma_m,
+                                          const std::vector<double>& speed_mps = {});
 
 }  // namespace mcb

@@ -3,8 +3,10 @@
 // modelled speed s (the motion model's prediction from the command):
 //   kPosition (1 state, e = 0):  x <- x + s dt,              P <- P + q dt
 //   kPositionVelocity (2 states, e a Gauss-Markov process with time constant tau):
-//            x <- x + (s + e) dt, e <- a e, a = exp(-dt/tau), F = [1 dt; 0 a],
-//            P <- F P F' + diag(q_w dt, sigma_e^2 (1 - a^2))
+//            x <- x + (s + c e) dt, e <- a e, a = exp(-dt/tau), F = [1 c dt; 0 a],
+//            P <- F P F' + diag((q_w + q_m |s|) dt, sigma_e^2 (1 - a^2))
+//            c = s with speed-proportional drift (e the relative speed error), else c = 1 (e the
+//            speed error in m/s); rail_models.h
 //   update   H = [h'(x'), 0], S = H P H' + R, v = z - h(x'), v^2/S > gate -> rejected, else
 //            K = P H'/S, state += K v, P <- (I - K H) P   (Thrun et al., "Probabilistic
 //            Robotics" (2005), Table 3.3)
@@ -20,7 +22,8 @@ namespace mcb {
 
 struct RailBelief {
   double x_m = 1.5;
-  double e_mps = 0.0;                  // speed error (kPositionVelocity only)
+  double e_mps = 0.0;                  // speed error (kPositionVelocity only; relative when
+                                       // RailProcessNoise::proportional, then not in m/s)
   double P_m2 = 4.0;                   // P00 = Var[x]
   double P01 = 0.0, P11 = 0.0;         // Cov[x, e], Var[e]
 };
@@ -28,6 +31,8 @@ struct RailBelief {
 struct RailProcessNoise {
   bool velocity_state = false;
   double q_m2_per_s = 1e-4;            // position random walk (1 state) or q_w (2 states)
+  double q_m2_per_m = 0.0;             // 2 states: white position variance per metre driven
+  bool proportional = false;           // 2 states: speed error = s e (c = s), else e (c = 1)
   double tau_s = 5.0, sigma_e_mps = 0.0;
   double x_min_m = -1e9;               // the wall stop: the belief's mean is kept >= this
   double x_max_m = 1e9;                // the far end: ... and <= this
@@ -46,17 +51,19 @@ inline void RailPredict(RailBelief* b, double speed_mps, double dt_s, const Rail
   // Projection onto the constraint x >= wall stop (Simon, "Kalman filtering with state
   // constraints: a survey", IET Control Theory Appl. 4(8), 2010, estimate projection).
   // At the stop the speed mismatch is the stop's, not a speed error: e is reset there.
-  b->x_m += (speed_mps + b->e_mps) * dt_s;
+  const double c = q.proportional ? speed_mps : 1.0;
+  b->x_m += (speed_mps + c * b->e_mps) * dt_s;
   b->e_mps *= a;
   if (b->x_m < q.x_min_m || b->x_m > q.x_max_m) {
     b->x_m = std::clamp(b->x_m, q.x_min_m, q.x_max_m);
     b->e_mps = 0.0;
   }
-  // F P F' with F = [1 dt; 0 a].
-  const double p00 = b->P_m2 + 2 * dt_s * b->P01 + dt_s * dt_s * b->P11;
-  const double p01 = a * (b->P01 + dt_s * b->P11);
+  // F P F' with F = [1 c dt; 0 a].
+  const double cdt = c * dt_s;
+  const double p00 = b->P_m2 + 2 * cdt * b->P01 + cdt * cdt * b->P11;
+  const double p01 = a * (b->P01 + cdt * b->P11);
   const double p11 = a * a * b->P11;
-  b->P_m2 = p00 + q.q_m2_per_s * dt_s;
+  b->P_m2 = p00 + (q.q_m2_per_s + q.q_m2_per_m * std::abs(speed_mps)) * dt_s;
   b->P01 = p01;
   b->P11 = p11 + q.sigma_e_mps * q.sigma_e_mps * (1 - a * a);
 }

@@ -9,7 +9,16 @@
 //             0 for u_k = 0, t_i += 0.01 while u_k == u_{k-1}, else t_i = 0 (report Eq. 3)
 //   kCommand: s_k = u_k                                          (dead reckoning on commands)
 // q is fitted per kind from the training run's drift at `horizon_s` (robots/rail/calib/rail_motion_fit.h).
-// For simulation the speed error is a Gauss-Markov process (tau, sigma) plus white q_white.
+// Drift model of the two-state filter and of the simulator: the true speed is s_k + c_k g_k and
+// the position gets white noise of variance (q_white + q_white_per_m |s_k|) dt_k, where g is a
+// Gauss-Markov process (tau, sigma) and c_k its scale:
+//   speed-proportional (gm_sigma_rel > 0, what calibrate fits): c_k = s_k, g the relative speed
+//     error with stationary sigma gm_sigma_rel. The error grows with the distance driven, not
+//     with time (Chong and Kleeman, "Accurate odometry and error modelling for a mobile robot",
+//     ICRA 1997: wheel-displacement variance proportional to the distance): a model fitted on
+//     a slow run then holds on a fast one, and a stopped robot does not drift.
+//   absolute (gm_sigma_rel = 0, models files written before it): c_k = 1, g the speed error in
+//     m/s with sigma gm_sigma_mps, whatever the speed.
 #include <array>
 #include <string>
 #include <vector>
@@ -30,8 +39,10 @@ struct RailMotionModel {
   double q_m2_per_s = 1e-4;        // random-walk process noise density for the filter
   double horizon_s = 0.5;          // the drift horizon q was fitted at
   double residual_rms_mps = 0.0;   // RMS of measured - modelled speed (report)
-  // Simulation: speed error e = Gauss-Markov(tau_s, sigma_mps) + white noise of density q_white.
+  // The drift model above (filter's two-state form and simulator).
   double gm_tau_s = 5.0, gm_sigma_mps = 0.0, q_white_m2_per_s = 0.0;
+  double gm_sigma_rel = 0.0;       // > 0: speed-proportional drift (gm_sigma_mps unused)
+  double q_white_m2_per_m = 0.0;   // white position variance per metre driven
   // The wall stop: the closest the robot came to the wall in the training run (its bumper
   // touches the stop there; commands cannot push it closer).
   double wall_stop_m = 0.0;
@@ -43,6 +54,15 @@ struct RailMotionModel {
   // mean speed residual over the half second after each change.
   double step_sigma_per_mps = 0.0;
 };
+
+// c_k of the drift model above: s for speed-proportional drift, 1 for absolute.
+inline double DriftScale(const RailMotionModel& m, double speed_mps) {
+  return m.gm_sigma_rel > 0.0 ? speed_mps : 1.0;
+}
+// The stationary sigma of g.
+inline double DriftSigma(const RailMotionModel& m) {
+  return m.gm_sigma_rel > 0.0 ? m.gm_sigma_rel : m.gm_sigma_mps;
+}
 
 // The modelled speed s_k for every interval [t_k, t_{k+1}] of a command profile (the last
 // entry repeats the one before). Preconditions: time_s increasing, same size as command_mps.

@@ -62,6 +62,45 @@ TEST(RailMotionFit, KeepsNoLagThatASlowRunCannotShow) {
   EXPECT_GE(small, 9);
 }
 
+// A run whose speed error is relative (gain * u (1 + g), g Gauss-Markov, tau 3 s, sigma 0.05)
+// plus white position noise of 2e-4 m^2 per metre driven, at speeds 0.05 to 0.4 m/s and
+// standing still: the speed-proportional fit finds both (rail_models.h), the absolute one has
+// no per-metre term.
+TEST(RailMotionFit, RecoversSpeedProportionalDrift) {
+  RailLog log;
+  log.name = "synthetic.csv";
+  Rng rng = MakeStream(3, 0, Purpose::kData);
+  const int n = 6000;
+  const double speeds[] = {0.0, 0.05, -0.2, 0.4, -0.05, 0.2, -0.4};
+  for (int k = 0; k < n; ++k) {
+    log.time_s.push_back(0.06 * k);
+    log.command_mps.push_back(speeds[(k / 60) % 7]);
+  }
+  const double a = std::exp(-0.06 / 3.0);
+  double x = 1.5, g = 0.05 * rng.Normal();
+  for (int k = 0; k < n; ++k) {
+    log.range_m.push_back(x);
+    const double s = 0.9 * log.command_mps[static_cast<std::size_t>(k)];
+    x += 0.06 * s * (1 + g) + std::sqrt(2e-4 * std::abs(s) * 0.06) * rng.Normal();
+    g = a * g + 0.05 * std::sqrt(1 - a * a) * rng.Normal();
+  }
+  RailMotionFitOptions o;
+  o.drift = RailDrift::kProportional;
+  auto m = FitRailMotion(log, o);
+  ASSERT_TRUE(m.ok());
+  EXPECT_NEAR(m->gain, 0.9, 0.02);  // it takes up the run's mean g (about 0.007 sd)
+  EXPECT_EQ(m->gm_sigma_mps, 0.0);
+  EXPECT_NEAR(m->gm_sigma_rel, 0.05, 0.02);
+  EXPECT_NEAR(m->q_white_m2_per_m, 2e-4, 0.7e-4);
+  EXPECT_LT(m->q_white_m2_per_s, 1e-6);
+  o.drift = RailDrift::kAbsolute;
+  auto abs = FitRailMotion(log, o);
+  ASSERT_TRUE(abs.ok());
+  EXPECT_EQ(abs->gm_sigma_rel, 0.0);
+  EXPECT_EQ(abs->q_white_m2_per_m, 0.0);
+  EXPECT_GT(abs->gm_sigma_mps, 0.0);
+}
+
 TEST(RailMotionFit, NeedsTruth) {
   RailLog log = SyntheticRun(0.1, 4.0, 1.0, 0.0, 2);
   log.range_m.clear();

@@ -1,15 +1,24 @@
 #pragma once
 // Fits the rail motion model (robots/rail/rail_models.h) from a run with truth: measured speed vs
 // commanded speed. Gain and lag (kFitted) by least squares over a grid of lags; process noise
-// q from the drift of the position residual over `horizon_s`; the Gauss-Markov speed error used
-// by the simulator from the drift curve over horizons 1..64 steps.
+// q from the drift of the position residual over `horizon_s`; the drift model of the two-state
+// filter and the simulator (RailDrift below, rail_models.h) from the drift curve over horizons
+// 1..64 steps.
 #include "mcb/core/input_error.h"
 #include "mcb/robots/rail/rail_log.h"
 #include "mcb/robots/rail/rail_models.h"
 
 namespace mcb {
 
+// The drift model fitted for the two-state filter and the simulator (rail_models.h):
+//   kAbsolute:     speed error Gauss-Markov in m/s plus white noise per second (the default);
+//   kPerMetre:     the same plus white noise per metre driven (Chong and Kleeman 1997);
+//   kProportional: relative speed error (speed-proportional) plus white noise per second and
+//                  per metre driven.
+enum class RailDrift { kAbsolute, kPerMetre, kProportional };
+
 struct RailMotionFitOptions {
+  RailDrift drift = RailDrift::kAbsolute;
   RailMotionKind kind = RailMotionKind::kFitted;
   // The filter integrates the model between corrections over about this long; q is the
   // residual drift variance at this horizon divided by it (white-noise q under-states a
