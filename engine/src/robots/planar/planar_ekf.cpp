@@ -153,8 +153,11 @@ EkfUpdateReport PlanarEkf::Update(const BeaconSighting* sightings, int count, do
                                    : Correct<2>(H, nu, R, params_.gate_nis, &x_, &P_, &nis);
     if (!accepted) {
       ++rep.rejected;
+      if (params_.reacquire_after > 0 && ++gated_run_ >= params_.reacquire_after)
+        P_ *= params_.reacquire_inflation;
       continue;
     }
+    gated_run_ = 0;
     ++rep.used;
     rep.nis += nis;
     rep.nis_dof += dim;

@@ -207,6 +207,11 @@ BoundTable<PlanarEkfParams> EkfTable() {
   AddSensor<P>(t, [](P& p) -> BeaconSensorParams& { return p.sensor; }, false);
   t.Double("gate_nis", [](P& p) -> double& { return p.gate_nis; }, 0, 1e9, "",
            "chi-square gate per sighting (2 dof: 13.8 is 99.9%)");
+  t.Int<int>("reacquire_after", [](P& p) -> int& { return p.reacquire_after; }, 0, 1000000, "",
+             "gated-out sightings in a row after which P is inflated at each further one, "
+             "until one passes (0: never)");
+  t.Double("reacquire_inflation", [](P& p) -> double& { return p.reacquire_inflation; }, 1, 1e6,
+           "", "factor on P per further gated-out sighting (reacquire_after)");
   t.Bool("fitted_noise", [](P& p) -> bool& { return p.fitted_noise; },
          "on a source that fits its noise (MRCLAM): sensor sigmas and biases and the velocity "
          "odometry's fields from the fit");

@@ -188,6 +188,41 @@ TEST(PlanarEkfConsistency, ProcessNoiseOverFourIsJudgedOptimistic) {
   EXPECT_EQ(p.nis.verdict, Verdict::kOptimistic) << "ANIS " << p.nis.mean_per_dof;
 }
 
+// A gate that cannot lock the filter out: started 0.5 m and 0.4 rad off with a covariance that
+// says 2 cm and 0.01 rad, the EKF gates every sighting out. Without re-acquisition it never uses one (the gate rejects
+// the sightings that would pull it back); with it (the default, after 3 in a row) P is inflated
+// until a sighting passes, and the filter converges onto the truth.
+TEST(PlanarEkfConsistency, ReacquiresAfterItsGateLockedItOut) {
+  const BeaconMap map = Beacons();
+  const Pose2 start{1.5, 0.0, 1.57};
+  Rng world_rng = MakeStream(7, 0, Purpose::kWorld);
+  const World w = Simulate(map, start, {0.0, 0.0, 0.0}, world_rng);
+  for (const int after : {0, PlanarEkfParams{}.reacquire_after}) {
+    PlanarEkfParams p;
+    p.motion = Motion({});
+    p.sensor = Sensor({});
+    p.init_sigma = {0.02, 0.02, 0.01};
+    p.fitted_noise = false;
+    p.reacquire_after = after;
+    PlanarEkf ekf(p, map, Pose2{});
+    ekf.Init({start.x_m + 0.4, start.y_m - 0.3, start.heading_rad + 0.4});
+    int used = 0;
+    for (int k = 0; k < kSteps; ++k) {
+      if (k > 0) ekf.Predict(w.steps[k - 1], w.steps[k]);
+      const auto& z = w.sightings[k];
+      used += ekf.Update(z.data(), static_cast<int>(z.size())).used;
+    }
+    const double error = std::hypot(ekf.mean().x_m - w.truth.back().x_m,
+                                    ekf.mean().y_m - w.truth.back().y_m);
+    if (after == 0) {
+      EXPECT_EQ(used, 0);  // locked out to the end (it dead-reckons)
+    } else {
+      EXPECT_GT(used, kSteps);  // most sightings used once it is back
+      EXPECT_LT(error, 0.1);
+    }
+  }
+}
+
 // The particle filter with its default resampling and recovery; 40 trials (chi2(120)/120 =
 // [0.76, 1.27]) keep each test at about a second. The likelihood of four sightings is narrow
 // against the predicted spread, so resampling duplicates particles and the set's spread falls

@@ -23,6 +23,13 @@ struct PlanarEkfParams {
   BeaconSensorParams sensor = LabCalibratedSensor();  // sigmas, growth, max range,
                                                        // use_orientation (floor unused)
   double gate_nis = 13.8;        // chi-square gate on each sighting (2 dof: 99.9%)
+  // Re-acquisition: after this many gated-out sightings in a row, P is multiplied by
+  // reacquire_inflation at each further one, until a sighting passes (0: never). A consistent
+  // filter gates a good sighting out with probability 0.1%, so three in a row (1e-9) means the
+  // estimate is off and P too small to say so (an outlier let through); without it the gate
+  // rejects the good sightings that would pull it back.
+  int reacquire_after = 3;
+  double reacquire_inflation = 2.0;
   std::array<double, 3> init_sigma{0.1, 0.1, 0.05};
   bool fitted_noise = true;  // as ParticleFilterParams::fitted_noise
   double fitted_sensor_scale = 3.0;
@@ -55,6 +62,7 @@ class PlanarEkf {
   Eigen::Vector3d x_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d P_ = Eigen::Matrix3d::Identity();
   SightingMemory sighting_memory_;  // for sensor.correlation
+  int gated_run_ = 0;               // consecutive gated-out sightings
 };
 
 }  // namespace mcb
