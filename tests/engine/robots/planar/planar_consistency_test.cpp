@@ -207,7 +207,7 @@ TEST(PlanarEkfConsistency, ReacquiresAfterItsGateLockedItOut) {
     PlanarEkf ekf(p, map, Pose2{});
     ekf.Init({start.x_m + 0.4, start.y_m - 0.3, start.heading_rad + 0.4});
     int used = 0;
-    for (int k = 0; k < kSteps; ++k) {
+    for (int k = 0; k < kRunSteps; ++k) {
       if (k > 0) ekf.Predict(w.steps[k - 1], w.steps[k]);
       const auto& z = w.sightings[k];
       used += ekf.Update(z.data(), static_cast<int>(z.size())).used;
@@ -217,7 +217,7 @@ TEST(PlanarEkfConsistency, ReacquiresAfterItsGateLockedItOut) {
     if (after == 0) {
       EXPECT_EQ(used, 0);  // locked out to the end (it dead-reckons)
     } else {
-      EXPECT_GT(used, kSteps);  // most sightings used once it is back
+      EXPECT_GT(used, kRunSteps);  // most sightings used once it is back
       EXPECT_LT(error, 0.1);
     }
   }
