@@ -77,12 +77,20 @@ double VariancePerSecond(const std::vector<double>& e, double window_s) {
   return keep.empty() ? 0.0 : ss / static_cast<double>(keep.size()) / window_s;
 }
 
+// A sighting's place in the fit: which run, which landmark, when.
+struct SightingKey {
+  std::size_t run;
+  int id;
+  double time_s;
+};
+
 // One odometry window: the truth's forward displacement and turn over the steps [first, last)
 // of a run (whose velocities the model integrates step by step, as the filters do).
 struct Window {
   double fwd_truth, turn_truth;
   const PlanarStep* first;
   const PlanarStep* last;
+  std::size_t run;  // which run, for the residuals' serial correlation
 };
 
 // Sums over a window's steps: the measured displacement and turn (v dt, w dt), the measured
@@ -102,11 +110,28 @@ WindowSums Sum(const Window& w, const VelocityOdometryNoise& q) {
   return out;
 }
 
+void FitCorrelation(const std::vector<SightingKey>& keys, const std::vector<double>& e,
+                    double sigma, double* fraction, double* time_s);
+
+// The serial correlation of the odometry model's residuals between the (consecutive) windows of
+// a run, as for sightings (FitCorrelation; one "landmark" per run, a window's time its start):
+// the slowly varying part of the odometry error (drift and scale that change along a run).
+void FitSlowOdometryError(const std::vector<Window>& w, const std::vector<double>& e_fwd,
+                          const std::vector<double>& e_turn, OdometryCorrelation* slow) {
+  std::vector<SightingKey> keys(w.size());
+  for (std::size_t i = 0; i < w.size(); ++i) keys[i] = {w[i].run, 0, w[i].first->time_s};
+  FitCorrelation(keys, e_fwd, RobustSigma(e_fwd, Median(e_fwd)), &slow->forward_fraction,
+                 &slow->forward_time_s);
+  FitCorrelation(keys, e_turn, RobustSigma(e_turn, Median(e_turn)), &slow->turn_fraction,
+                 &slow->turn_time_s);
+}
+
 // The velocity-odometry model (planar_motion_model.h, VelocityOdometryNoise) by least squares on
 // the windows: forward = v_scale sum(v dt) + forward_per_rad w_scale sum(|w| dt) (w_scale from a
 // first turn fit through the origin), then turn = w_scale sum(w dt) + turn_per_m sum(model
 // displacement); noise per unit time from the residuals.
-void FitOdometry(const std::vector<Window>& w, double window_s, VelocityOdometryNoise* q) {
+void FitOdometry(const std::vector<Window>& w, double window_s, VelocityOdometryNoise* q,
+                 OdometryCorrelation* slow) {
   const std::size_t n = w.size();
   std::vector<double> fwd(n), turn(n), fwd_odo(n), turn_odo(n), lost(n), made_good(n);
   std::vector<WindowSums> sums(n);
@@ -138,14 +163,9 @@ void FitOdometry(const std::vector<Window>& w, double window_s, VelocityOdometry
   }
   q->q_v_m2ps = VariancePerSecond(e_fwd, window_s);
   q->q_w_rad2ps = VariancePerSecond(e_turn, window_s);
+  FitSlowOdometryError(w, e_fwd, e_turn, slow);
 }
 
-// A sighting's place in the fit: which run, which landmark, when.
-struct SightingKey {
-  std::size_t run;
-  int id;
-  double time_s;
-};
 
 // The serial correlation of residuals e (centred; sigma their robust scale) between sightings of
 // the same landmark on the same run (sighting_correlation.h): the pooled products of the inlying
@@ -388,7 +408,7 @@ MrclamNoiseFit FitMrclamNoise(const std::vector<const PlanarRun*>& runs,
       const Pose2& b = st[j].reference;
       const double dh = AngleDiff(b.heading_rad, a.heading_rad), hm = a.heading_rad + 0.5 * dh;
       windows.push_back({std::cos(hm) * (b.x_m - a.x_m) + std::sin(hm) * (b.y_m - a.y_m), dh,
-                         &st[k], &st[j]});
+                         &st[k], &st[j], run_index});
     }
   }
   fit.sightings = er.size();
@@ -417,7 +437,7 @@ MrclamNoiseFit FitMrclamNoise(const std::vector<const PlanarRun*>& runs,
                    &fit.correlation.bearing_time_s);
   }
   fit.windows = windows.size();
-  if (windows.size() >= 20) FitOdometry(windows, window_s, &fit.odometry);
+  if (windows.size() >= 20) FitOdometry(windows, window_s, &fit.odometry, &fit.odometry_correlation);
   return fit;
 }
 
@@ -451,13 +471,17 @@ std::string MrclamNoiseFit::Describe() const {
       "serial correlation of a landmark's errors: range %.2f exp(-dt / %.1f s), bearing %.2f "
       "exp(-dt / %.1f s)\n"
       "odometry: forward = %.4f v dt %+.4f m per rad turned, q_v %.3g m2/s; turn = %.4f w dt "
-      "%+.4f rad per m driven, q_w %.3g rad2/s\n",
+      "%+.4f rad per m driven, q_w %.3g rad2/s\n"
+      "serial correlation of the odometry's errors between %.1f s windows (the simulator's): "
+      "forward %.2f exp(-dt / %.1f s), turn %.2f exp(-dt / %.1f s)\n",
       robots.c_str(), sightings, windows, odometry_window_s, odometry_delay_s, sighting_delay_s,
       range_bias_m, range_sigma_per_m, 100.0 * range_outlier_fraction, range_p90_abs_m,
       bearing_bias_rad, bearing_sigma_rad, 100.0 * bearing_outlier_fraction,
       correlation.range_fraction, correlation.range_time_s, correlation.bearing_fraction,
       correlation.bearing_time_s, q.v_scale,
-      q.forward_per_rad, q.q_v_m2ps, q.w_scale, q.turn_per_m, q.q_w_rad2ps);
+      q.forward_per_rad, q.q_v_m2ps, q.w_scale, q.turn_per_m, q.q_w_rad2ps, odometry_window_s,
+      odometry_correlation.forward_fraction, odometry_correlation.forward_time_s,
+      odometry_correlation.turn_fraction, odometry_correlation.turn_time_s);
   return buf;
 }
 

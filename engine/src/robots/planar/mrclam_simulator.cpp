@@ -1,11 +1,30 @@
 // MRCLAM simulator (the model: mrclam_simulator.h).
 #include "mcb/robots/planar/mrclam_simulator.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "mcb/core/angle.h"
 
 namespace mcb {
+namespace {
+
+// A landmark's correlated error state, in units of its sigma (unit variance).
+struct LandmarkError {
+  int id = 0;
+  bool seen = false;
+  double time_s = 0.0, range = 0.0, bearing = 0.0;
+};
+
+LandmarkError& ErrorOf(std::vector<LandmarkError>* errors, int id) {
+  for (LandmarkError& e : *errors)
+    if (e.id == id) return e;
+  errors->push_back(LandmarkError{id});
+  return errors->back();
+}
+
+}  // namespace
 
 MrclamSimulator::MrclamSimulator(const PlanarRun& recorded, const BeaconMap& map,
                                  const MrclamNoiseFit& noise)
@@ -35,8 +54,14 @@ MrclamSimulator::MrclamSimulator(const PlanarRun& recorded, const BeaconMap& map
 
 PlanarRun MrclamSimulator::Generate(Rng& rng) const {
   PlanarRun run = template_;
+  std::vector<LandmarkError> errors;  // per landmark sighted so far
   auto& st = run.steps;
   const VelocityOdometryNoise& q = noise_.odometry;
+  const OdometryCorrelation& oc = noise_.odometry_correlation;
+  const double ff = std::clamp(oc.forward_fraction, 0.0, 1.0);
+  const double tf = std::clamp(oc.turn_fraction, 0.0, 1.0);
+  const double window_s = std::max(noise_.odometry_window_s, 1e-3);
+  double slow_fwd = 0.0, slow_turn = 0.0;  // unit-variance Gauss-Markov states
   for (std::size_t k = 0; k < st.size(); ++k) {
     PlanarStep& s = st[k];
     if (k + 1 == st.size()) {
@@ -54,9 +79,21 @@ PlanarRun MrclamSimulator::Generate(Rng& rng) const {
       s.odom_w_radps = s.w_cmd_radps = 0.0;
       continue;
     }
-    const double n1 = rng.Normal(), n2 = rng.Normal();
-    const double d_meas = d + q.DisplacementSigma(0.0, dt) * n1;
-    const double t_meas = turn + q.TurnSigma(0.0, dt) * n2;
+    const double n1 = rng.Normal(), n2 = rng.Normal(), n3 = rng.Normal(), n4 = rng.Normal();
+    if (k == 0) {
+      slow_fwd = n3;
+      slow_turn = n4;
+    } else {
+      const double af = std::exp(-dt / oc.forward_time_s), at = std::exp(-dt / oc.turn_time_s);
+      slow_fwd = af * slow_fwd + std::sqrt(1.0 - af * af) * n3;
+      slow_turn = at * slow_turn + std::sqrt(1.0 - at * at) * n4;
+    }
+    // White part plus the slow part, a rate whose integral over a window_s window has the
+    // fraction of the window's variance the fit found to repeat between windows.
+    const double d_meas = d + std::sqrt(1.0 - ff) * q.DisplacementSigma(0.0, dt) * n1 +
+                          std::sqrt(ff * q.q_v_m2ps / window_s) * dt * slow_fwd;
+    const double t_meas = turn + std::sqrt(1.0 - tf) * q.TurnSigma(0.0, dt) * n2 +
+                          std::sqrt(tf * q.q_w_rad2ps / window_s) * dt * slow_turn;
     // The filters' model inverted: the turn rate first, then the speed that gives d_meas.
     const double t_odo = t_meas - q.turn_per_m * d_meas;
     const double lost = q.forward_per_rad * std::abs(t_odo);
@@ -81,12 +118,37 @@ PlanarRun MrclamSimulator::Generate(Rng& rng) const {
       const double r = std::hypot(dx, dy);
       const double b = AngleDiff(std::atan2(dy, dx), s.reference.heading_rad);
       const double sr = noise_.range_sigma_per_m * std::max(r, 1.0);
-      const double r_scale = rng.Uniform() < noise_.range_outlier_fraction ? 5.0 : 1.0;
-      const double b_scale = rng.Uniform() < noise_.bearing_outlier_fraction ? 5.0 : 1.0;
-      const double r_meas =
-          std::max(0.05, r + noise_.range_bias_m + r_scale * sr * rng.Normal());
-      const double b_meas = WrapAngle(
-          b + noise_.bearing_bias_rad + b_scale * noise_.bearing_sigma_rad * rng.Normal());
+      const double sb = noise_.bearing_sigma_rad;
+      // Draws in a fixed order per sighting (whatever the landmark's history), so a trial's
+      // world is the same whichever sightings carry correlation.
+      const double u_r = rng.Uniform(), u_b = rng.Uniform();
+      const double n_r = rng.Normal(), n_b = rng.Normal();
+      const double m_r = rng.Normal(), m_b = rng.Normal();
+      LandmarkError& c = ErrorOf(&errors, z.id);
+      const SightingCorrelation& sc = noise_.correlation;
+      const double rf = std::clamp(sc.range_fraction, 0.0, 1.0);
+      const double bf = std::clamp(sc.bearing_fraction, 0.0, 1.0);
+      if (!c.seen) {
+        c.range = m_r;
+        c.bearing = m_b;
+      } else {
+        const double dt = std::max(s.time_s - c.time_s, 0.0);
+        const double qr = std::exp(-dt / sc.range_time_s), qb = std::exp(-dt / sc.bearing_time_s);
+        c.range = qr * c.range + std::sqrt(1.0 - qr * qr) * m_r;
+        c.bearing = qb * c.bearing + std::sqrt(1.0 - qb * qb) * m_b;
+      }
+      c.seen = true;
+      c.time_s = s.time_s;
+      // An outlier (the heavy tail) is an independent draw 5 sigma wide; else the core error,
+      // the landmark's AR(1) part plus a white part.
+      const double e_r = u_r < noise_.range_outlier_fraction
+                             ? 5.0 * sr * n_r
+                             : sr * (std::sqrt(rf) * c.range + std::sqrt(1.0 - rf) * n_r);
+      const double e_b = u_b < noise_.bearing_outlier_fraction
+                             ? 5.0 * sb * n_b
+                             : sb * (std::sqrt(bf) * c.bearing + std::sqrt(1.0 - bf) * n_b);
+      const double r_meas = std::max(0.05, r + noise_.range_bias_m + e_r);
+      const double b_meas = WrapAngle(b + noise_.bearing_bias_rad + e_b);
       z.x_m = r_meas * std::cos(b_meas);
       z.y_m = r_meas * std::sin(b_meas);
       z.heading_rad = 0.0;

@@ -23,6 +23,7 @@ struct MrclamSpec {
   MrclamRunOptions run;
   double start_s = 0.0, duration_s = 1e12;
   double sensor_noise_scale = 1.0, odometry_noise_scale = 1.0;
+  bool sighting_correlation = true, odometry_correlation = true;
 };
 
 // A loaded run with its map (per dataset, subject and run options; cached per job).
@@ -132,6 +133,8 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
     ReadSubjects(s, "sim_fit_subjects", &spec.sim_fit_subjects);
     s.Double("sensor_noise_scale", &spec.sensor_noise_scale, 0.0, 100.0);
     s.Double("odometry_noise_scale", &spec.odometry_noise_scale, 0.0, 100.0);
+    s.Bool("sighting_correlation", &spec.sighting_correlation);
+    s.Bool("odometry_correlation", &spec.odometry_correlation);
   }
   s.Double("truth_max_gap_s", &spec.run.truth_max_gap_s, 0.0, 60.0);
   spec.run.odometry_delay_s = -1.0;  // fitted
@@ -278,6 +281,8 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
   const double q = spec.odometry_noise_scale * spec.odometry_noise_scale;
   noise.odometry.q_v_m2ps *= q;
   noise.odometry.q_w_rad2ps *= q;
+  if (!spec.sighting_correlation) noise.correlation = SightingCorrelation{};
+  if (!spec.odometry_correlation) noise.odometry_correlation = OdometryCorrelation{};
   auto sim = std::make_shared<const MrclamSimulator>(*run, *map, noise);
   return std::shared_ptr<const PlanarSource>(std::make_shared<const MrclamSource>(run, map, *fit, sim));
 }

@@ -15,6 +15,10 @@
 //   keep_robot_sightings  pass sightings of other robots on (default false: left out)
 //   start_s, duration_s   the part of the run used (default: all of it), from its first step
 //   sensor_noise_scale, odometry_noise_scale   simulated: factors on the simulator's sigmas
+//   sighting_correlation  simulated: draw each landmark's sighting errors with the fitted serial
+//                      correlation (default true; false: independent, mrclam_simulator.h)
+//   odometry_correlation  simulated: draw the odometry's error with its fitted slowly varying
+//                      part (default true; false: white noise per unit time only)
 // "events" are not supported on MRCLAM sources.
 #include <memory>
 #include <nlohmann/json.hpp>

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "mcb/core/data_cache.h"
@@ -229,14 +231,46 @@ TEST_F(MrclamSource, SimulatorDrivesTheViconPathWithTheFittedNoise) {
   for (const auto& s : a->steps) ASSERT_TRUE(s.reference_valid);
   EXPECT_EQ(a->steps[1000].odom_v_mps, a2->steps[1000].odom_v_mps);  // pure in (seed, trial)
   EXPECT_NE(a->steps[1000].odom_v_mps, b->steps[1000].odom_v_mps);
-  // Fitting the simulated run gives back the simulator's noise (its own robot's fit).
+  // Fitting simulated runs gives back the simulator's noise (its own robot's fit). Pooled over
+  // six trials: the errors are serially correlated as on the recording (a landmark's range
+  // error about 0.8 correlated over 10 s), so one run holds few independent samples of the
+  // bias (measured: one trial's refit bias varies by 0.011 m sd over 12 trials of seeds 4 and
+  // 9; pooled over six about 0.0045 m, so the 0.015 m below is about 3 sd).
   auto self = Build(Mrclam("recorded", 3, {{"fit_subjects", {3}}}));
   ASSERT_TRUE(self.ok());
   const MrclamNoiseFit& truth = *(*self)->fitted_noise();
-  const MrclamNoiseFit refit = FitMrclamNoise({a.get()}, {3}, (*src)->beacons());
+  std::vector<std::shared_ptr<const PlanarRun>> pool = {a, b};
+  for (std::uint64_t t = 2; t < 6; ++t) pool.push_back((*src)->Generate(4, t));
+  std::vector<const PlanarRun*> pooled;
+  for (const auto& p : pool) pooled.push_back(p.get());
+  const MrclamNoiseFit refit =
+      FitMrclamNoise(pooled, std::vector<int>(pooled.size(), 3), (*src)->beacons());
+  // The serial correlations the simulator draws (fraction exp(-dt / time)) are measured back.
+  std::printf("  refit correlation: range %.2f / %.1f s (drawn %.2f / %.1f s), bearing %.2f / "
+              "%.1f s (%.2f / %.1f s), odometry turn %.2f / %.1f s (%.2f / %.1f s)\n",
+              refit.correlation.range_fraction, refit.correlation.range_time_s,
+              truth.correlation.range_fraction, truth.correlation.range_time_s,
+              refit.correlation.bearing_fraction, refit.correlation.bearing_time_s,
+              truth.correlation.bearing_fraction, truth.correlation.bearing_time_s,
+              refit.odometry_correlation.turn_fraction, refit.odometry_correlation.turn_time_s,
+              truth.odometry_correlation.turn_fraction, truth.odometry_correlation.turn_time_s);
+  EXPECT_NEAR(refit.correlation.range_fraction, truth.correlation.range_fraction, 0.1);
+  EXPECT_NEAR(refit.correlation.bearing_fraction, truth.correlation.bearing_fraction, 0.1);
+  EXPECT_NEAR(refit.odometry_correlation.forward_fraction,
+              truth.odometry_correlation.forward_fraction, 0.1);
+  EXPECT_NEAR(refit.odometry_correlation.turn_fraction, truth.odometry_correlation.turn_fraction,
+              0.06);
+  // Independent draws (sighting_correlation false) are measured as uncorrelated.
+  auto white = Build(Mrclam("simulated", 3, {{"sighting_correlation", false},
+                                             {"odometry_correlation", false}}));
+  ASSERT_TRUE(white.ok()) << Describe(white.error());
+  const auto w = (*white)->Generate(4, 0);
+  const MrclamNoiseFit white_fit = FitMrclamNoise({w.get()}, {3}, (*white)->beacons());
+  EXPECT_LT(white_fit.correlation.range_fraction, 0.15);
+  EXPECT_LT(white_fit.odometry_correlation.turn_fraction, 0.05);
   EXPECT_NEAR(refit.range_sigma_per_m, truth.range_sigma_per_m, 0.15 * truth.range_sigma_per_m);
   EXPECT_NEAR(refit.bearing_sigma_rad, truth.bearing_sigma_rad, 0.15 * truth.bearing_sigma_rad);
-  EXPECT_NEAR(refit.range_bias_m, truth.range_bias_m, 0.01);
+  EXPECT_NEAR(refit.range_bias_m, truth.range_bias_m, 0.015);
   // Per-step projections vs whole-window chords: curvature biases the refit scale by ~2%.
   EXPECT_NEAR(refit.odometry.v_scale, truth.odometry.v_scale, 0.03);
   EXPECT_NEAR(refit.odometry.q_v_m2ps, truth.odometry.q_v_m2ps, 0.25 * truth.odometry.q_v_m2ps);

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <utility>
 #include <nlohmann/json.hpp>
 
 #include "mcb/core/data_cache.h"
@@ -53,6 +54,57 @@ TEST(MrclamTargets, EveryRobotOfDataset6StaysWithinItsMeasuredAccuracyAndNoneIsL
           << b.subject;  // issue 17's targets (robot 4's PF: the measured figure, a miss)
       // Measured: PF 0.910 0.875 0.875 0.967 0.910; EKF 0.864 0.907 0.899 0.980 0.935.
       EXPECT_GE(o.Get(Metric::kNeesIn95), 0.85) << b.subject;
+    }
+  }
+}
+
+// Recorded and simulated side by side (issue 17): mrclam-sim drives each robot's Vicon path with
+// the noise fitted to its own recording, the sightings' serial correlation (an AR(1) per
+// landmark) and the odometry's slowly varying error included (mrclam_simulator.h), and the PF
+// (noise fitted on the other robots, as on the recording) must find the two worlds about
+// equally hard. Stated tolerance: the simulated RMSE (mean of 3 trials) within 0.6-1.25 of the
+// recorded one and nees_in95 within 0.1. Measured (seed 1): simulated/recorded RMSE 0.89, 0.72,
+// 0.84, 0.68, 0.66 on robots 1-5, nees_in95 +0.02, +0.03, +0.03, -0.08, -0.07: the simulated
+// world is still somewhat easier (README, "MRCLAM runs"). With independent sighting errors and
+// white odometry noise (the simulator before) the ratio is about 0.5, outside the tolerance:
+// checked here on robot 3.
+TEST(MrclamTargets, SimulatedRunsAreAboutAsHardAsTheRecordedOnes) {
+  auto root = DataRoot::Find("");
+  ASSERT_TRUE(root.ok()) << Describe(root.error());
+  DataCache cache;
+  const BuildContext ctx{*root, cache};
+  const nlohmann::json pf = {{"type", "particle"}, {"particles", 1000}, {"recovery", "none"}};
+  auto run = [&](int subject, const char* type, nlohmann::json extra, int trials) {
+    nlohmann::json source = {{"type", type}, {"format", "mrclam"},
+                             {"dataset", "utias-mrclam/dataset6"}, {"subject", subject}};
+    source.update(extra);
+    auto runner = BuildPlanarPoint({{"robot", "planar"}, {"source", source}}, pf, ctx);
+    EXPECT_TRUE(runner.ok()) << (runner.ok() ? "" : Describe(runner.error()));
+    double rmse = 0.0, in95 = 0.0;
+    if (!runner.ok()) return std::pair{rmse, in95};
+    for (int t = 0; t < trials; ++t) {
+      const TrialOutcome o = (*runner)->Run(TrialContext{1, static_cast<std::uint64_t>(t)}, nullptr);
+      EXPECT_FALSE(o.error) << o.error_message;
+      EXPECT_FALSE(o.lost) << subject << " " << type;
+      rmse += o.Get(Metric::kPositionRmse) / trials;
+      in95 += o.Get(Metric::kNeesIn95) / trials;
+    }
+    return std::pair{rmse, in95};
+  };
+  for (int subject = 1; subject <= 5; ++subject) {
+    const auto [rec_rmse, rec_in95] = run(subject, "recorded", nlohmann::json::object(), 1);
+    const auto [sim_rmse, sim_in95] = run(subject, "simulated", nlohmann::json::object(), 3);
+    std::printf("  robot %d: recorded %.4f m, nees_in95 %.3f; simulated %.4f m (x%.2f), %.3f\n",
+                subject, rec_rmse, rec_in95, sim_rmse, sim_rmse / rec_rmse, sim_in95);
+    EXPECT_GE(sim_rmse, 0.6 * rec_rmse) << subject;
+    EXPECT_LE(sim_rmse, 1.25 * rec_rmse) << subject;
+    EXPECT_NEAR(sim_in95, rec_in95, 0.1) << subject;
+    if (subject == 3) {
+      const auto [white_rmse, white_in95] =
+          run(3, "simulated", {{"sighting_correlation", false}, {"odometry_correlation", false}}, 3);
+      std::printf("  robot 3 simulated with independent errors: %.4f m (x%.2f), %.3f\n",
+                  white_rmse, white_rmse / rec_rmse, white_in95);
+      EXPECT_LT(white_rmse, 0.6 * rec_rmse);
     }
   }
 }

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "mcb/core/data_cache.h"
@@ -142,15 +143,22 @@ TEST(PlanarCrlb, TheKidnappedRunsBoundEndsAtTheKidnap) {
 }
 
 nlohmann::json Mrclam(const char* type) {
-  return {{"robot", "planar"},
-          {"source", {{"type", type}, {"format", "mrclam"}, {"dataset", "utias-mrclam/dataset6"},
-                      {"subject", 3}, {"duration_s", 120}}}};
+  nlohmann::json source = {{"type", type}, {"format", "mrclam"}, {"dataset", "utias-mrclam/dataset6"},
+                           {"subject", 3}, {"duration_s", 120}};
+  // The bound is for independent errors: the simulator's serially correlated sightings and
+  // slowly varying odometry error are switched off (mrclam_source_builder.h).
+  if (std::string(type) == "simulated") {
+    source["sighting_correlation"] = false;
+    source["odometry_correlation"] = false;
+  }
+  return {{"robot", "planar"}, {"source", source}};
 }
 
 TEST(PlanarCrlb, MrclamSimulatorCarriesTheBoundAndTheRecordingDoesNot) {
   BoundSink sim, recorded;
-  // The simulator draws independent sighting errors, so the EKF weighs them as independent
-  // (fitted_correlation false: the recorded robots' serial correlation is not in this world).
+  // The simulator draws independent errors here (Mrclam above), so the EKF weighs them as
+  // independent (fitted_correlation false: the recorded robots' serial correlation is not in
+  // this world).
   const TrialOutcome s =
       RunOne(Mrclam("simulated"), {{"type", "ekf"}, {"fitted_correlation", false}}, 0, &sim);
   const TrialOutcome r = RunOne(Mrclam("recorded"), {{"type", "ekf"}}, 0, &recorded);

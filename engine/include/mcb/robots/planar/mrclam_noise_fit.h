@@ -29,6 +29,17 @@
 
 namespace mcb {
 
+// The slowly varying part of the velocity odometry's error: the correlation of the model's
+// residuals (forward, turn) between windows dt apart on one run, fraction exp(-dt / time_s)
+// (how much of a window's residual variance repeats; the drift and scale that change along a
+// run). Measured for the simulator; the filters' noise per unit time does not use it.
+struct OdometryCorrelation {
+  double forward_fraction = 0.0;  // in [0, 1]
+  double forward_time_s = 1.0;    // > 0
+  double turn_fraction = 0.0;
+  double turn_time_s = 1.0;
+};
+
 struct MrclamNoiseFit {
   std::vector<int> subjects;        // the robots fitted on
   std::size_t sightings = 0;        // landmark sightings with truth used
@@ -45,6 +56,7 @@ struct MrclamNoiseFit {
   // the same run.
   SightingCorrelation correlation;
   VelocityOdometryNoise odometry;
+  OdometryCorrelation odometry_correlation;  // between odometry windows of one run
   double odometry_window_s = 1.0;
   double odometry_delay_s = 0.0;  // FitMrclamOdometryDelay on the same robots
   double sighting_delay_s = 0.0;  // FitMrclamSightingDelay on the same robots

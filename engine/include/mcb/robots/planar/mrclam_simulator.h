@@ -9,11 +9,21 @@
 //    heading) and turn t, each with its noise (d_m = d + sqrt(q_v dt) n1, t_m = t + sqrt(q_w dt)
 //    n2), measured as the (v, w) from which the filters' model (planar_motion_model.h,
 //    VelocityOdometryNoise) predicts d_m and t_m: its fitted scales, drift and loss in turns
-//    are the truth.
+//    are the truth. Of each noise variance the fit's odometry_correlation fraction f is drawn
+//    as a slowly varying rate instead of white (mrclam_noise_fit.h: the drift and scale that
+//    change along a run): d_m = d + sqrt((1 - f) q_v dt) n1 + sqrt(f q_v / W) dt g(t), g a
+//    unit-variance Gauss-Markov process with the fit's time constant, W the fit's window
+//    (1 s), so consecutive windows' errors correlate about f exp(-dt / time_s) as measured;
+//    the turn likewise.
 //  - Sightings: the recorded ones (same steps, same landmarks; the camera's real visibility),
-//    re-measured from the truth: range r + bias + sigma_r(r) n, with probability
-//    range_outlier_fraction sigma_r(r) x 5 instead (the heavy tail); bearing likewise with its
-//    sigma and outlier fraction.
+//    re-measured from the truth: range r + bias + sigma_r(r) e, with probability
+//    range_outlier_fraction an independent sigma_r(r) x 5 n instead (the heavy tail); bearing
+//    likewise with its sigma and outlier fraction. The core error e is serially correlated per
+//    landmark as the fit measured it (sighting_correlation.h): e = sqrt(f) c + sqrt(1 - f) n,
+//    c a unit-variance AR(1) per landmark and quantity, c' = q c + sqrt(1 - q^2) n', q =
+//    exp(-dt / time_s), dt the time since the landmark's previous sighting (its first: c = n'),
+//    so two sightings dt apart correlate f exp(-dt / time_s). The draws per sighting are the
+//    same six numbers in the same order whatever the correlation (fraction 0: independent).
 // Every random number comes from the Rng& passed in (the trial's world stream).
 #include <vector>
 
