@@ -50,7 +50,13 @@ class MrclamSource final : public PlanarSource {
   const MrclamNoiseFit* fitted_noise() const override { return fit_.get(); }
   std::vector<StepBound> Bound(const PlanarRun& run) const override {
     if (sim_ == nullptr) return {};
-    return MrclamSimulatorBound(run, *map_, sim_->noise());
+    // The bound counts independent errors: a world drawing serially correlated ones (the
+    // default) has no bound here, as a recording has none.
+    const MrclamNoiseFit& n = sim_->noise();
+    if (n.correlation.Active() || n.odometry_correlation.forward_fraction > 0.0 ||
+        n.odometry_correlation.turn_fraction > 0.0)
+      return {};
+    return MrclamSimulatorBound(run, *map_, n);
   }
 
  private:

@@ -5,6 +5,8 @@
 // robot with both filters (met, asserted as the target itself), EKF <= 0.18 m (met), PF <= 0.15 m
 // (met on robots 1, 2, 3 and 5; NOT on robot 4, 0.152 m: a minute without a landmark in sight
 // while its heading drifts right by about 0.1 rad per metre driven, the fit says 0.03; README).
+// Over 4 trials (README) robot 4's PF is 0.142-0.155 m and the worst trials' nees_in95 are
+// 0.844 (robot 1) and 0.825 (robot 3): this test holds trial 0, the README table's figures.
 #include <gtest/gtest.h>
 
 #include <cstdio>

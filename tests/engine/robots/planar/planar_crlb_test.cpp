@@ -169,6 +169,15 @@ TEST(PlanarCrlb, MrclamSimulatorCarriesTheBoundAndTheRecordingDoesNot) {
   std::printf("  mrclam-sim EKF: efficiency %.3f\n", s.Get(Metric::kEfficiency));
   EXPECT_GT(s.Get(Metric::kEfficiency), 0.9);
   EXPECT_TRUE(std::isnan(r.Get(Metric::kEfficiency)));
+  // The default simulated world draws serially correlated errors, which the bound does not
+  // count: no bound there, as on a recording.
+  nlohmann::json correlated = Mrclam("simulated");
+  correlated["source"].erase("sighting_correlation");
+  correlated["source"].erase("odometry_correlation");
+  BoundSink none;
+  const TrialOutcome c = RunOne(correlated, {{"type", "ekf"}}, 0, &none);
+  for (double b : none.bound) ASSERT_TRUE(std::isnan(b));
+  EXPECT_TRUE(std::isnan(c.Get(Metric::kEfficiency)));
 }
 
 }  // namespace
