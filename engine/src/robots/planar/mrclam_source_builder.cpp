@@ -23,6 +23,7 @@ struct MrclamSpec {
   MrclamRunOptions run;
   double start_s = 0.0, duration_s = 1e12;
   double sensor_noise_scale = 1.0, odometry_noise_scale = 1.0;
+  bool sighting_correlation = true, odometry_correlation = true;
 };
 
 // A loaded run with its map (per dataset, subject and run options; cached per job).
@@ -49,7 +50,13 @@ class MrclamSource final : public PlanarSource {
   const MrclamNoiseFit* fitted_noise() const override { return fit_.get(); }
   std::vector<StepBound> Bound(const PlanarRun& run) const override {
     if (sim_ == nullptr) return {};
-    return MrclamSimulatorBound(run, *map_, sim_->noise());
+    // The bound counts independent errors: a world drawing serially correlated ones (the
+    // default) has no bound here, as a recording has none.
+    const MrclamNoiseFit& n = sim_->noise();
+    if (n.correlation.Active() || n.odometry_correlation.forward_fraction > 0.0 ||
+        n.odometry_correlation.turn_fraction > 0.0)
+      return {};
+    return MrclamSimulatorBound(run, *map_, n);
   }
 
  private:
@@ -132,6 +139,8 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
     ReadSubjects(s, "sim_fit_subjects", &spec.sim_fit_subjects);
     s.Double("sensor_noise_scale", &spec.sensor_noise_scale, 0.0, 100.0);
     s.Double("odometry_noise_scale", &spec.odometry_noise_scale, 0.0, 100.0);
+    s.Bool("sighting_correlation", &spec.sighting_correlation);
+    s.Bool("odometry_correlation", &spec.odometry_correlation);
   }
   s.Double("truth_max_gap_s", &spec.run.truth_max_gap_s, 0.0, 60.0);
   spec.run.odometry_delay_s = -1.0;  // fitted
@@ -278,6 +287,8 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
   const double q = spec.odometry_noise_scale * spec.odometry_noise_scale;
   noise.odometry.q_v_m2ps *= q;
   noise.odometry.q_w_rad2ps *= q;
+  if (!spec.sighting_correlation) noise.correlation = SightingCorrelation{};
+  if (!spec.odometry_correlation) noise.odometry_correlation = OdometryCorrelation{};
   auto sim = std::make_shared<const MrclamSimulator>(*run, *map, noise);
   return std::shared_ptr<const PlanarSource>(std::make_shared<const MrclamSource>(run, map, *fit, sim));
 }
