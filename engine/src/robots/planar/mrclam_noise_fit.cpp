@@ -121,9 +121,9 @@ void FitSlowOdometryError(const std::vector<Window>& w, const std::vector<double
                           const std::vector<double>& e_turn, OdometryCorrelation* slow) {
   std::vector<SightingKey> keys(w.size());
   for (std::size_t i = 0; i < w.size(); ++i) keys[i] = {w[i].run, 0, w[i].first->time_s};
-  FitCorrelation(keys, e_fwd, RobustSigma(e_fwd, Median(e_fwd)), &slow->forward_fraction,
+  FitCorrelation(keys, e_fwd, RobustSigma(e_fwd, MedianOrZero(e_fwd)), &slow->forward_fraction,
                  &slow->forward_time_s);
-  FitCorrelation(keys, e_turn, RobustSigma(e_turn, Median(e_turn)), &slow->turn_fraction,
+  FitCorrelation(keys, e_turn, RobustSigma(e_turn, MedianOrZero(e_turn)), &slow->turn_fraction,
                  &slow->turn_time_s);
 }
 
