@@ -57,6 +57,17 @@ function(mcb_cold_build_under dir)
     endif()
     if(MCB_UNITY)
       set_target_properties(${t} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+      # A file that replaces the global operator new or malloc (the allocation-counting tests)
+      # is compiled alone: in a unity file GCC inlines the other files' allocations into its
+      # malloc/free pair and reports them as mismatched (-Wmismatched-new-delete).
+      get_target_property(dir ${t} SOURCE_DIR)
+      foreach(src IN LISTS sources)
+        cmake_path(ABSOLUTE_PATH src BASE_DIRECTORY ${dir} OUTPUT_VARIABLE path)
+        file(STRINGS ${path} replaces_new REGEX "^(void\\* operator new|extern \"C\" void\\* malloc)\\(")
+        if(replaces_new)
+          set_source_files_properties(${path} TARGET_DIRECTORY ${t} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+        endif()
+      endforeach()
       if(NOT MCB_PCH)
         # The precompiled header puts Eigen first; without it a unity file could see
         # cpp-httplib's <resolv.h> (it defines _res, a parameter name in Eigen) before Eigen.
