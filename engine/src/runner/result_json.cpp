@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <limits>
 #include <sstream>
+#include <string_view>
 
 namespace mcb {
 namespace {
@@ -19,6 +20,15 @@ using nlohmann::json;
 using ordered = nlohmann::ordered_json;
 
 ordered Number(double v) { return std::isfinite(v) ? ordered(v) : ordered(nullptr); }
+
+// One CSV field (RFC 4180): quoted, with its quotes doubled, when it holds a comma, a quote or
+// a line break (a sweep point's whole filter object is JSON with all three possible).
+std::string CsvField(std::string_view v) {
+  if (v.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(v);
+  std::string q = "\"";
+  for (char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
 
 ordered SummaryJson(const Summary& s) {
   ordered j;
@@ -427,10 +437,14 @@ std::string ResultToJson(const JobResult& r) {
 std::string TrialsToCsv(const JobResult& r) {
   std::ostringstream out;
   out << "point,trial";
+  // One column per parameter any point sets (a list sweep's points may set different ones), in
+  // the order first met; a point that does not set it leaves the cell empty.
   std::vector<std::string> param_names;
-  if (!r.points.empty())
-    for (const auto& [path, value] : r.points.front().params) param_names.push_back(path);
-  for (const auto& n : param_names) out << ',' << n;
+  for (const PointResult& p : r.points)
+    for (const auto& [path, value] : p.params)
+      if (std::find(param_names.begin(), param_names.end(), path) == param_names.end())
+        param_names.push_back(path);
+  for (const auto& n : param_names) out << ',' << CsvField(n);
   for (Metric m : r.metrics) out << ',' << MetricName(m);
   // The per-trial `lost` metric is the lost flag: one column when the metric is reported.
   const bool lost_metric = std::find(r.metrics.begin(), r.metrics.end(), Metric::kLost) != r.metrics.end();
@@ -441,10 +455,15 @@ std::string TrialsToCsv(const JobResult& r) {
     for (std::size_t k = 0; k < p.outcomes.size(); ++k) {
       const auto& o = p.outcomes[k];
       out << i << ',' << p.trial_indices[k];
-      for (const auto& [path, value] : p.params) {
-        std::string v = value;
-        if (!v.empty() && v.front() == '"') v = v.substr(1, v.size() - 2);
-        out << ',' << v;
+      for (const auto& name : param_names) {
+        const auto it = std::find_if(p.params.begin(), p.params.end(),
+                                     [&](const auto& kv) { return kv.first == name; });
+        std::string v = it == p.params.end() ? "" : it->second;  // JSON: a string loses its quotes
+        if (!v.empty() && v.front() == '"') {
+          const json j = json::parse(v, nullptr, /*allow_exceptions=*/false);
+          if (j.is_string()) v = j.get<std::string>();
+        }
+        out << ',' << CsvField(v);
       }
       for (Metric m : r.metrics) {
         const double v = o.Get(m);

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "mcb/runner/comparison.h"
 #include "mcb/runner/monte_carlo.h"
@@ -148,6 +150,52 @@ TEST_F(JobSpecTest, ListPointGivingAWholeFilterSwitchesTheFilterTypeAndIsPairedW
   EXPECT_EQ(doc["points"][1]["params"]["filter"]["type"], "ekf");
   EXPECT_EQ(doc["points"][1]["params"]["filter"]["gate_nis"], 9);
   EXPECT_TRUE(doc["points"][1]["paired"].contains("position_rmse"));
+}
+
+// A CSV line split by RFC 4180 (quoted fields, doubled quotes), as a spreadsheet reads it.
+std::vector<std::string> CsvFields(const std::string& line) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+      fields.back() += '"';
+      ++i;
+    } else if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      fields.emplace_back();
+    } else {
+      fields.back() += c;
+    }
+  }
+  return fields;
+}
+
+TEST_F(JobSpecTest, TrialsCsvHasAColumnPerSweptParameterAndQuotesAWholeFilter) {
+  auto plan = TryPlan(WithPoint(R"({"filter": {"type": "ekf", "gate_nis": 9}})"));
+  ASSERT_TRUE(plan.ok()) << Describe(plan.error());
+  std::istringstream csv(TrialsToCsv(RunJob(*plan, RunOptions{})));
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line));
+  const std::vector<std::string> header = CsvFields(line);
+  ASSERT_GE(header.size(), 4u);
+  EXPECT_EQ(header[2], "filter.particles");
+  EXPECT_EQ(header[3], "filter");
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    const std::vector<std::string> f = CsvFields(line);
+    ASSERT_EQ(f.size(), header.size()) << line;
+    if (f[0] == "0") {
+      EXPECT_EQ(f[2], "150");
+      EXPECT_EQ(f[3], "");
+    } else {
+      EXPECT_EQ(f[2], "");
+      EXPECT_EQ(nlohmann::json::parse(f[3]), nlohmann::json::parse(R"({"type": "ekf", "gate_nis": 9})"));
+    }
+    ++rows;
+  }
+  EXPECT_EQ(rows, 4);  // two points, two trials each
 }
 
 TEST_F(JobSpecTest, ABadFilterInsideAListPointIsNamedAtThatPointsFilter) {
