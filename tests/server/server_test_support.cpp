@@ -281,10 +281,11 @@ std::string Submit(httplib::Client& client, const std::string& spec) {
   return nlohmann::json::parse(res->body)["id"];
 }
 
-std::string SubmitAndFinish(httplib::Client& client, const std::string& spec) {
+std::string SubmitAndFinish(httplib::Client& client, const std::string& spec,
+                            const std::string& status) {
   const std::string id = Submit(client, spec);
   const nlohmann::json job = WaitForJob(client, id, IsFinishedJson, std::chrono::seconds(120));
-  EXPECT_EQ(job["status"], "succeeded") << job.dump();
+  EXPECT_EQ(job["status"], status) << job.dump();
   return id;
 }
 

@@ -89,8 +89,10 @@ bool IsFinishedJson(const nlohmann::json& job);
 
 // POST /v1/jobs expecting 202; returns the job id ("" and a test failure otherwise).
 std::string Submit(httplib::Client& client, const std::string& spec);
-// Submit, then wait (up to 120 s) for the job to finish, expecting "succeeded"; returns its id.
-std::string SubmitAndFinish(httplib::Client& client, const std::string& spec);
+// Submit, then wait (up to 120 s) for the job to finish with `status` (a test failure
+// otherwise); returns its id.
+std::string SubmitAndFinish(httplib::Client& client, const std::string& spec,
+                            const std::string& status = "succeeded");
 // Trials enough to keep a job running far longer than any test waits (it is cancelled, killed
 // or timed out).
 inline constexpr std::int64_t kLongTrials = 100'000;

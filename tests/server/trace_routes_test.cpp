@@ -153,7 +153,7 @@ TEST(TraceRoutes, APluginThatCrashesInATraceFailsTheRequestNotTheService) {
   InProcessServer server(o);
   auto client = server.Client();
   const std::string id = testing::SubmitAndFinish(client, R"({"version": 1, "scenario": "lab-sim", "trials": 1, "seed": 2,
-      "filter": {"type": "segv-at-step", "step": 3}})");
+      "filter": {"type": "segv-at-step", "step": 3}})", "failed");
   auto res = client.Get("/v1/jobs/" + id + "/trace?point=0&trial=0");
   ASSERT_TRUE(res);
   EXPECT_EQ(res->status, 500);
