@@ -9,7 +9,9 @@
 # Only the targets these need are built, unity-built with precompiled headers (-DMCB_UNITY=ON
 # -DMCB_PCH=ON, cmake/cold_build.cmake) and line tables only (-gline-tables-only: file:line in
 # every sanitizer report); test binaries and fuzzers run JOBS at a time (default: the number of
-# cores). Each stage prints its time; README "Hardening" has the measured times.
+# cores). Ninja, not make: it starts a target's files before the libraries it links are built,
+# which keeps both cores busy through a unity build's few large files (make: 1.4 cores).
+# Each stage prints its time; README "Hardening" has the measured times.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${JOBS:-$(nproc)}
@@ -18,7 +20,7 @@ command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -
 configure() {  # DIR SANITIZERS EXTRA...
   local dir=$1 san=$2
   shift 2
-  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1" -DCMAKE_C_FLAGS="-O1" \
+  cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1" -DCMAKE_C_FLAGS="-O1" \
     -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DMCB_BUILD_BENCH=OFF -DMCB_PCH=ON -DMCB_UNITY=ON \
     -DMCB_SANITIZE="$san" "${launcher[@]}" "$@" >/dev/null
 }

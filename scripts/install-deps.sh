@@ -6,7 +6,8 @@ packages=(build-essential cmake pkg-config libeigen3-dev libtbb-dev nlohmann-jso
           libcpp-httplib-dev libgtest-dev libgmock-dev libbenchmark-dev libsqlite3-dev
           python3-numpy
           slurm-wlm munge  # the tests' one-node Slurm cluster (tests/slurm/)
-          clang libclang-rt-14-dev llvm)  # clang + compiler-rt: fuzzing and sanitizers (scripts/ci-hardening.sh)
+          clang libclang-rt-14-dev llvm  # clang + compiler-rt: fuzzing and sanitizers (scripts/ci-hardening.sh)
+          ninja-build)  # the hardening builds' generator (scripts/ci-hardening.sh)
 packages+=(zlib1g-dev)  # the lab map as PNG for the dashboard (server/serve/png_writer.cpp)
 # The dashboard's browser tests: Debian's chromium (headless) and a font for its screenshots;
 # Node.js for the npm packages: Debian's nodejs + npm, unless a node is already on PATH (e.g.
