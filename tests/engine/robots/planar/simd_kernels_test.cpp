@@ -311,14 +311,29 @@ simd::SightingTerms TestSighting() {
   return z;
 }
 
+// n particles at random poses with random log-weights, and their headings' cos and sin: what a
+// sighting pass reads.
+struct SightingParticles {
+  std::vector<double> x, y, lw, c, s;
+};
+SightingParticles RandomSightingParticles(std::size_t n, std::uint64_t seed) {
+  Rng rng = MakeStream(seed, 0, Purpose::kFilter);
+  SightingParticles p;
+  p.x = Uniform(rng, n, -4, 4);
+  p.y = Uniform(rng, n, -4, 4);
+  const std::vector<double> h = Uniform(rng, n, -std::numbers::pi, std::numbers::pi);
+  p.lw = Uniform(rng, n, -3, 0);
+  p.c.resize(n);
+  p.s.resize(n);
+  simd::SinCosBaseline(h.data(), p.s.data(), p.c.data(), n);
+  return p;
+}
+
 TEST(SimdKernels, SightingLogLikVariantsAgreeBitForBit) {
   MCB_REQUIRE_AVX2();
   const std::size_t n = 1003;
-  Rng rng = MakeStream(11, 0, Purpose::kFilter);
-  const std::vector<double> x = Uniform(rng, n, -4, 4), y = Uniform(rng, n, -4, 4),
-                            h = Uniform(rng, n, -std::numbers::pi, std::numbers::pi), lw = Uniform(rng, n, -3, 0);
-  std::vector<double> c(n), s(n);
-  simd::SinCosBaseline(h.data(), s.data(), c.data(), n);
+  const SightingParticles p = RandomSightingParticles(n, 11);
+  const auto& [x, y, lw, c, s] = p;
   const simd::SightingTerms z = TestSighting();
   for (const bool first : {false, true}) {
     for (const bool last : {false, true}) {
@@ -346,11 +361,8 @@ TEST(SimdKernels, SightingLogLikVariantsAgreeBitForBit) {
 // the sum to the log-weights (what WeighSightings did in separate passes).
 TEST(SimdKernels, SightingPassesFuseTheZeroingAndTheLogWeightUpdate) {
   const std::size_t n = 1003;
-  Rng rng = MakeStream(12, 0, Purpose::kFilter);
-  const std::vector<double> x = Uniform(rng, n, -4, 4), y = Uniform(rng, n, -4, 4),
-                            h = Uniform(rng, n, -std::numbers::pi, std::numbers::pi), lw = Uniform(rng, n, -3, 0);
-  std::vector<double> c(n), s(n);
-  simd::SinCosBaseline(h.data(), s.data(), c.data(), n);
+  const SightingParticles p = RandomSightingParticles(n, 12);
+  const auto& [x, y, lw, c, s] = p;
   simd::SightingTerms z2 = TestSighting();
   z2.beacon_x_m = -1.0;
   z2.range_m = 3.1;
