@@ -7,12 +7,11 @@
 #include <unistd.h>
 
 #include <cstdlib>
-#include <fstream>
 #include <random>
-#include <sstream>
 #include <thread>
 
 #include "mcb/core/data_root.h"
+#include "mcb/core/file_read.h"
 #include "mcb/plugin/plugin_library.h"
 #include "mcb/runner/job_spec.h"
 #include "mcb/runner/monte_carlo.h"
@@ -290,10 +289,8 @@ std::string SubmitAndFinish(httplib::Client& client, const std::string& spec,
 }
 
 std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  auto bytes = ReadFileBytes(path, path);
+  return bytes.ok() ? *bytes : std::string();
 }
 
 double MetricValue(const std::string& metrics_text, const std::string& name) {

@@ -11,19 +11,13 @@
 
 #include "mcb/core/angle.h"
 #include "mcb/robots/planar/mrclam_run.h"
+#include "mcb/stats/robust.h"
 
 namespace mcb {
 namespace {
 
 // Median of v (empty -> 0: a run with no sighting has no offset).
-double MedianOrZero(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const std::size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
-  const double hi = v[mid];
-  if (v.size() % 2 == 1) return hi;
-  return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid)));
-}
+double MedianOrZero(std::vector<double> v) { return v.empty() ? 0.0 : Median(std::move(v)); }
 
 double RobustSigma(const std::vector<double>& v, double center) {
   std::vector<double> dev(v.size());
