@@ -1,9 +1,13 @@
 # What makes a cold build (a new machine, CI, scripts/ci-hardening.sh's two clang builds) cheap.
 # Most of it goes into the same third-party headers in every file (nlohmann/json, Eigen,
 # cpp-httplib, GoogleTest) and into instantiating the same templates from them:
-#  - MCB_PCH: each target parses those headers once, in its own precompiled header, instead of
-#    once per source file (gcc 12, Release, the 31 files of mcb_planar: 138 CPU s without, 85 s
-#    with);
+#  - MCB_PCH: those headers are parsed once into a precompiled header instead of once per
+#    source file (gcc 12, Release, the 31 files of mcb_planar: 138 CPU s without, 85 s with),
+#    and the targets that compile with the same flags and see the same headers share one
+#    (REUSE_FROM): building one costs 9-13 CPU s and is 140-200 MB, and 37 targets had one each
+#    (about 450 of a cold Release build's 1,000 CPU s); now there is one per kind of target
+#    (engine libraries, programs, tests, service tests...), owned by a small target
+#    mcb_pch_<n> of its own, so that no target waits for another's whole build;
 #  - MCB_UNITY: each target's sources are compiled eight at a time as one translation unit
 #    (CMake's unity build), so the templates they share are instantiated and optimised once per
 #    eight files (gcc 12, Release, the 12 files of mcb_runner: 74 CPU s one by one, 46 s in two
@@ -18,8 +22,49 @@ if(CMAKE_CXX_COMPILER_LAUNCHER MATCHES "ccache")
 else()
   set(mcb_cold_default ON)
 endif()
-option(MCB_PCH "Precompile the heavy third-party headers once per target" ${mcb_cold_default})
+option(MCB_PCH "Precompile the heavy third-party headers once per kind of target" ${mcb_cold_default})
 option(MCB_UNITY "Compile each target's sources in unity batches of eight" ${mcb_cold_default})
+
+# Gives target T the precompiled header of HEADERS shared by every target of its kind: the same
+# headers, compile options (warnings, -Werror, the engine's floating-point flags) and position
+# independence; a precompiled header is valid only under the flags it was built with. The
+# owner, mcb_pch_<n>, compiles one empty file with the first such target's options, include
+# paths and definitions (its libraries' too, e.g. cpp-httplib's CPPHTTPLIB_*_SUPPORT) but for
+# the project's own: MCB_SOURCE_DIR and the like are in no precompiled header (GCC requires
+# only that the macros the header uses agree, clang that none defined in both differ). A header
+# that cannot be used is -Winvalid-pch, an error under MCB_WERROR (CI), so a mismatch fails the
+# build instead of slowing it silently.
+function(mcb_share_precompiled_header t headers)
+  get_target_property(options ${t} COMPILE_OPTIONS)
+  get_target_property(pic ${t} POSITION_INDEPENDENT_CODE)
+  string(SHA1 kind "${headers}|${options}|${pic}")
+  get_property(owner GLOBAL PROPERTY mcb_pch_owner_${kind})
+  if(NOT owner)
+    get_property(count GLOBAL PROPERTY mcb_pch_count)  # (not "n": if(NOT n) tests the constant N)
+    if(NOT count)
+      set(count 0)
+    endif()
+    math(EXPR count "${count} + 1")
+    set_property(GLOBAL PROPERTY mcb_pch_count ${count})
+    set(owner mcb_pch_${count})
+    set(source ${PROJECT_BINARY_DIR}/pch/${owner}.cpp)
+    file(CONFIGURE OUTPUT ${source} CONTENT "// The precompiled header shared with ${t} and the targets like it (cmake/cold_build.cmake).\n")
+    add_library(${owner} STATIC ${source})
+    # What T compiles with, its libraries' usage requirements included, but for the project's
+    # own MCB_* definitions; include paths as system ones (the header holds only third-party
+    # headers, which T sees as system headers too: no warnings from them under -Werror).
+    target_include_directories(${owner} SYSTEM PRIVATE $<TARGET_PROPERTY:${t},INCLUDE_DIRECTORIES>)
+    target_compile_definitions(${owner} PRIVATE
+                               $<FILTER:$<TARGET_PROPERTY:${t},COMPILE_DEFINITIONS>,EXCLUDE,^MCB_>)
+    target_compile_options(${owner} PRIVATE $<TARGET_PROPERTY:${t},COMPILE_OPTIONS>)
+    if(pic)
+      set_target_properties(${owner} PROPERTIES POSITION_INDEPENDENT_CODE ${pic})
+    endif()
+    target_precompile_headers(${owner} PRIVATE ${headers})
+    set_property(GLOBAL PROPERTY mcb_pch_owner_${kind} ${owner})
+  endif()
+  target_precompile_headers(${t} REUSE_FROM ${owner})
+endfunction()
 
 # Every C++ library and executable of the project under `dir` (and its subdirectories) with at
 # least two source files (one file gains nothing) gets a precompiled header of the standard and
@@ -53,7 +98,7 @@ function(mcb_cold_build_under dir)
       list(APPEND headers <gtest/gtest.h>)
     endif()
     if(MCB_PCH)
-      target_precompile_headers(${t} PRIVATE ${headers})
+      mcb_share_precompiled_header(${t} "${headers}")
     endif()
     if(MCB_UNITY)
       set_target_properties(${t} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
