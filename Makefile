@@ -7,6 +7,10 @@ PORT       ?= 8080
 HOST       ?= 127.0.0.1
 JOBS       ?= $(shell nproc)
 CMAKE_FLAGS ?=
+# Ninja when it is installed (scripts/install-deps.sh installs it): it keeps both cores busy
+# through a cold build's few large unity files better than make. A build directory keeps the
+# generator it was configured with.
+GENERATOR  ?= $(if $(shell command -v ninja 2>/dev/null),Ninja,Unix Makefiles)
 
 .PHONY: all deps build run test bench demo clean
 
@@ -16,7 +20,7 @@ deps:
 	@scripts/install-deps.sh
 
 $(BUILD_DIR)/CMakeCache.txt:
-	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(CMAKE_FLAGS)
+	cmake -S . -B $(BUILD_DIR) -G "$(GENERATOR)" -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(CMAKE_FLAGS)
 
 build: deps $(BUILD_DIR)/CMakeCache.txt
 	cmake --build $(BUILD_DIR) -j $(JOBS)
