@@ -25,6 +25,6 @@ if [ "$(id -u)" -ne 0 ]; then
   exit 1
 fi
 export DEBIAN_FRONTEND=noninteractive
-apt-get update
+[ -n "${MCB_APT_UPDATED:-}" ] || apt-get update  # .ci/run has just run it
 apt-get install -y --no-install-recommends "${missing[@]}"
 exec "$(dirname "$0")/install-web-deps.sh"  # then the dashboard's npm packages
