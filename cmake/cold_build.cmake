@@ -50,13 +50,16 @@ function(mcb_share_precompiled_header t headers)
     set(source ${PROJECT_BINARY_DIR}/pch/${owner}.cpp)
     file(CONFIGURE OUTPUT ${source} CONTENT "// The precompiled header shared with ${t} and the targets like it (cmake/cold_build.cmake).\n")
     add_library(${owner} STATIC ${source})
-    # What T compiles with, its libraries' usage requirements included, but for the project's
-    # own MCB_* definitions; include paths as system ones (the header holds only third-party
-    # headers, which T sees as system headers too: no warnings from them under -Werror).
+    # Exactly what T compiles with, its libraries' usage requirements included, but for the
+    # project's own MCB_* definitions; set, not added to, so that nothing of this directory's
+    # own options comes in (the hardening builds' -fsanitize=fuzzer-no-link is on the engine and
+    # the server, not on the tests); include paths as system ones (the header holds only
+    # third-party headers, which T sees as system headers too: no warnings from them).
+    set_target_properties(${owner} PROPERTIES
+      COMPILE_OPTIONS "$<TARGET_PROPERTY:${t},COMPILE_OPTIONS>"
+      COMPILE_DEFINITIONS "$<FILTER:$<TARGET_PROPERTY:${t},COMPILE_DEFINITIONS>,EXCLUDE,^MCB_>"
+      INCLUDE_DIRECTORIES "")
     target_include_directories(${owner} SYSTEM PRIVATE $<TARGET_PROPERTY:${t},INCLUDE_DIRECTORIES>)
-    target_compile_definitions(${owner} PRIVATE
-                               $<FILTER:$<TARGET_PROPERTY:${t},COMPILE_DEFINITIONS>,EXCLUDE,^MCB_>)
-    target_compile_options(${owner} PRIVATE $<TARGET_PROPERTY:${t},COMPILE_OPTIONS>)
     if(pic)
       set_target_properties(${owner} PROPERTIES POSITION_INDEPENDENT_CODE ${pic})
     endif()
