@@ -8,6 +8,8 @@ target_sources(mcb_planar PRIVATE
   src/robots/planar/sighting_correlation.cpp
   src/robots/planar/kld_sampling.cpp
   src/robots/planar/recovery.cpp
+  src/robots/planar/particle_lineage.cpp
+  src/robots/planar/tempering.cpp
   src/robots/planar/particle_filter.cpp
   src/robots/planar/planar_ekf.cpp
   src/robots/planar/planar_pf_estimator.cpp

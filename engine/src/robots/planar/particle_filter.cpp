@@ -13,6 +13,7 @@
 #include "mcb/core/angle.h"
 #include "mcb/robots/planar/fast_math.h"
 #include "mcb/robots/planar/occupancy_grid.h"
+#include "mcb/robots/planar/tempering.h"
 
 namespace mcb {
 
@@ -158,6 +159,12 @@ PlanarParticleFilter::PlanarParticleFilter(const ParticleFilterParams& params,
   gathered_.Resize(params_.particles);
   ResetWeights();
   if (params_.adaptive.enabled) bins_.Reserve(params_.particles);
+  if (params_.variance_lag > 0) lineage_.Configure(params_.variance_lag, params_.particles);
+  if (params_.tempering) {  // sized now, so that a step allocates nothing (header)
+    temper_base_.resize(params_.particles);
+    temper_lw_.resize(params_.particles);
+    temper_w_.resize(params_.particles);
+  }
 }
 
 void PlanarParticleFilter::ResetWeights() {
@@ -178,6 +185,7 @@ void PlanarParticleFilter::InitAroundPose(const Pose2& pose, Rng& rng) {
   ResetWeights();
   trig_valid_ = false;
   spread_anchor_ = pose;
+  if (params_.variance_lag > 0) lineage_.Reset(particles_.size());
 }
 
 void PlanarParticleFilter::InitGlobal(Rng& rng) {
@@ -189,7 +197,8 @@ void PlanarParticleFilter::InitGlobal(Rng& rng) {
   }
   ResetWeights();
   trig_valid_ = false;
-  spread_anchor_ = Estimate().mean;
+  if (params_.variance_lag > 0) lineage_.Reset(particles_.size());
+  spread_anchor_ = Moments().mean;
 }
 
 bool PlanarParticleFilter::Predict(const PlanarStep& prev, const PlanarStep& cur, Rng& rng) {
@@ -233,9 +242,9 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
   const Eigen::Index n = particles_.size();
   const RecoveryParams& rec = params_.recovery;
   double inject_p = 0.0;
+  const VarianceFactors* factors = nullptr;
   if (count > 0) {
     EnsureTrig();
-    const VarianceFactors* factors = nullptr;
     if (params_.sensor.correlation.Active()) {
       factors_.assign(static_cast<std::size_t>(count), VarianceFactors{});
       for (int k = 0; k < count; ++k)
@@ -283,16 +292,29 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
       particles_.x_m.data(), particles_.y_m.data(), heading_cos_.data(), heading_sin_.data(),
       static_cast<std::size_t>(n), &log_normalizer, mean_sums_);
   mean_sums_valid_ = !std::isnan(log_normalizer);
+  if (params_.tempering && params_.regularization > 0.0 && report.sightings.weighed > 0 &&
+      report.ess < params_.resample_threshold * static_cast<double>(n)) {
+    report.stages = Temper(sightings, count, factors, rng);
+    report.resampled = report.stages > 1;
+    weight_.resize(particles_.size());
+    report.ess = simd::Dispatch(
+        simd::NormalizeFilterWeightsBaseline, simd::NormalizeFilterWeightsAvx2,
+        simd::NormalizeFilterWeightsAvx512, particles_.log_weight.data(), weight_.data(),
+        particles_.x_m.data(), particles_.y_m.data(), heading_cos_.data(), heading_sin_.data(),
+        static_cast<std::size_t>(particles_.size()), &log_normalizer, mean_sums_);
+    mean_sums_valid_ = !std::isnan(log_normalizer);
+  }
   ess_ = report.ess;
-  const bool inject = inject_p * static_cast<double>(n) >= 1.0;
-  if (report.ess < params_.resample_threshold * static_cast<double>(n) || inject) {
+  const Eigen::Index m = particles_.size();  // n, or what KLD-sampling in Temper left
+  const bool inject = inject_p * static_cast<double>(m) >= 1.0;
+  if (report.ess < params_.resample_threshold * static_cast<double>(m) || inject) {
     const bool regularize = params_.regularization > 0.0;
     Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();
-    if (regularize) spread = Estimate().covariance;  // of the weighted set, before resampling
+    if (regularize) spread = Moments().spread;  // of the weighted set, before resampling
     if (params_.adaptive.enabled) {
       ResampleKld(rng);
     } else {
-      Resample(n, rng);
+      Resample(m, rng);
     }
     if (regularize) Regularize(spread, rng);
     report.resampled = true;
@@ -303,6 +325,41 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
   }
   UpdateSpreadAnchor();
   return report;
+}
+
+int PlanarParticleFilter::Temper(const BeaconSighting* sightings, int count,
+                                 const VarianceFactors* factors, Rng& rng) {
+  // The log-weights are (renormalised) base + L, L this step's log-likelihood in the scratch.
+  temper_base_ = particles_.log_weight - sensor_scratch_.step_loglik;
+  double remaining = 1.0;
+  int stage = 1;
+  for (;; ++stage) {
+    const double target = params_.resample_threshold * static_cast<double>(particles_.size());
+    const double phi = stage == kMaxTemperingStages
+                           ? remaining
+                           : TemperingExponent(temper_base_, sensor_scratch_.step_loglik,
+                                               remaining, target, &temper_lw_, &temper_w_);
+    particles_.log_weight = temper_base_ + phi * sensor_scratch_.step_loglik;
+    if (phi >= remaining) break;
+    remaining -= phi;
+    // Resample the stage's weighted set, regularise it (as after any resampling) and weigh the
+    // moved particles on the same sightings.
+    NormalizeWeights(particles_.log_weight, &weight_);
+    mean_sums_valid_ = false;
+    const Eigen::Matrix3d spread = Moments().spread;
+    if (params_.adaptive.enabled) {
+      ResampleKld(rng);  // the stages' resamplings are the step's: KLD-sampling sizes them
+    } else {
+      Resample(particles_.size(), rng);
+    }
+    Regularize(spread, rng);
+    EnsureTrig();
+    WeighSightings(params_.sensor, map_, camera_in_base_, sightings, count, heading_cos_,
+                   heading_sin_, particles_, sensor_scratch_, factors);
+    temper_base_.setZero(particles_.size());
+  }
+  mean_sums_valid_ = false;
+  return stage;
 }
 
 void PlanarParticleFilter::Regularize(const Eigen::Matrix3d& covariance, Rng& rng) {
@@ -329,7 +386,7 @@ void PlanarParticleFilter::Regularize(const Eigen::Matrix3d& covariance, Rng& rn
 
 void PlanarParticleFilter::UpdateSpreadAnchor() {
   // Only spread recovery reads the anchor: other configurations skip the moments.
-  if (params_.recovery.type == RecoveryType::kSpread) spread_anchor_ = Estimate().mean;
+  if (params_.recovery.type == RecoveryType::kSpread) spread_anchor_ = Moments().mean;
 }
 
 void PlanarParticleFilter::Resample(Eigen::Index n_out, Rng& rng) {
@@ -356,6 +413,7 @@ void PlanarParticleFilter::Resample(Eigen::Index n_out, Rng& rng) {
   std::swap(particles_, gathered_);
   trig_valid_ = trig;
   ResetWeights();
+  if (params_.variance_lag > 0) lineage_.Resampled(ancestors_);
 }
 
 void PlanarParticleFilter::ResampleKld(Rng& rng) {
@@ -387,6 +445,7 @@ void PlanarParticleFilter::ResampleKld(Rng& rng) {
   std::swap(particles_, gathered_);
   trig_valid_ = false;
   ResetWeights();
+  if (params_.variance_lag > 0) lineage_.Resampled(ancestors_);
 }
 
 void PlanarParticleFilter::Spread(const Pose2& around, Rng& rng) {
@@ -402,6 +461,7 @@ void PlanarParticleFilter::Spread(const Pose2& around, Rng& rng) {
   }
   ResetWeights();
   trig_valid_ = false;
+  if (params_.variance_lag > 0) lineage_.Reset(particles_.size());
 }
 
 void PlanarParticleFilter::Inject(double probability, const BeaconSighting* sightings, int count,
@@ -427,12 +487,21 @@ void PlanarParticleFilter::Inject(double probability, const BeaconSighting* sigh
     particles_.x_m[i] = p.x_m;
     particles_.y_m[i] = p.y_m;
     particles_.heading_rad[i] = p.heading_rad;
+    if (params_.variance_lag > 0) lineage_.Replaced(i);
   }
   trig_valid_ = false;
   mean_sums_valid_ = false;
 }
 
 PoseBelief PlanarParticleFilter::Estimate() {
+  PoseBelief b = Moments();
+  b.mean_error = params_.variance_lag > 0 ? lineage_.MeanCovariance(weight_, particles_, b.mean)
+                                          : Eigen::Matrix3d::Zero();
+  b.covariance = b.spread + b.mean_error;
+  return b;
+}
+
+PoseBelief PlanarParticleFilter::Moments() {
   EnsureTrig();
   double m[9];
   simd::Dispatch(simd::PoseMomentsBaseline, simd::PoseMomentsAvx2, simd::PoseMomentsAvx512,
@@ -442,13 +511,15 @@ PoseBelief PlanarParticleFilter::Estimate() {
                  mean_sums_valid_ ? mean_sums_ : nullptr, m);
   PoseBelief b;
   b.mean = {m[0], m[1], m[2]};
-  Eigen::Matrix3d& c = b.covariance;
+  Eigen::Matrix3d& c = b.spread;
   c(0, 0) = m[3];
   c(1, 1) = m[4];
   c(2, 2) = m[5];
   c(0, 1) = c(1, 0) = m[6];
   c(0, 2) = c(2, 0) = m[7];
   c(1, 2) = c(2, 1) = m[8];
+  b.mean_error.setZero();
+  b.covariance = c;
   return b;
 }
 

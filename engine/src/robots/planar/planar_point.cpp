@@ -161,6 +161,14 @@ BoundTable<ParticleFilterParams> ParticleTable() {
   t.Double("regularization", [](P& p) -> double& { return p.regularization; }, 0, 10, "",
            "after resampling, jitter by this times the optimal kernel bandwidth (Musso et al. 2001); "
            "0: off");
+  t.Bool("tempering", [](P& p) -> bool& { return p.tempering; },
+         "progressive correction (Oudjane and Musso 2000): a step whose sightings would take the "
+         "ESS below resample_threshold * N applies their likelihood in stages that keep it there, "
+         "resampling and regularising between them (needs regularization > 0); false: in one go");
+  t.Int<int>("variance_lag", [](P& p) -> int& { return p.variance_lag; }, 0, 1000, "resamplings",
+             "reported covariance: the set's spread plus the Monte Carlo covariance of its mean, "
+             "from the particles' common ancestors this many resamplings back (Olsson and Douc "
+             "2019); 0: the spread alone");
   t.Enum<RecoveryType>("recovery", [](P& p) -> RecoveryType& { return p.recovery.type; },
                        {{"none", RecoveryType::kNone},
                         {"spread", RecoveryType::kSpread},

@@ -53,7 +53,7 @@ namespace {
 
 struct Counts {
   long allocations = 0;
-  int resampled = 0, kept = 0, recovered = 0;
+  int resampled = 0, kept = 0, recovered = 0, tempered = 0;
 };
 
 // A robot driving a circle between four beacons, seeing three of them every step.
@@ -97,6 +97,7 @@ Counts StepAndCount(RecoveryType recovery) {
     if (k >= 20) {
       (u.resampled ? c.resampled : c.kept) += 1;
       c.recovered += u.recovered ? 1 : 0;
+      c.tempered += u.stages > 1 ? 1 : 0;
     }
     prev = cur;
   }
@@ -111,6 +112,7 @@ TEST(ParticleFilterAllocation, AStepAllocatesNothingOnceSized) {
     EXPECT_EQ(c.allocations, 0);
     EXPECT_GT(c.resampled, 0);  // both paths of the update ran in the counted steps
     EXPECT_GT(c.kept, 0);
+    EXPECT_GT(c.tempered, 0);  // and the progressive correction (the off sightings)
   }
   // And the counter counts.
   const long before = g_allocations.load();

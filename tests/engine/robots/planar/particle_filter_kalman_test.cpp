@@ -4,6 +4,7 @@
 // variance must approach it as N grows.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -15,6 +16,7 @@ namespace {
 
 struct Moments {
   std::vector<double> mean, var;
+  std::vector<double> mean_error;  // the filter's Monte Carlo variance of its mean (x)
 };
 
 constexpr int kSteps = 60;
@@ -49,7 +51,9 @@ Moments Kalman(const std::vector<double>& z) {
   return m;
 }
 
-Moments Particles(const std::vector<double>& z, int n) {
+// The filter's stream is (22, stream); variance_lag as in ParticleFilterParams.
+Moments Particles(const std::vector<double>& z, int n, std::uint64_t stream,
+                  int variance_lag = ParticleFilterParams{}.variance_lag) {
   ParticleFilterParams p;
   p.particles = n;
   p.motion = MotionModelParams{};  // the plain bootstrap filter, none of the defaults' extras
@@ -64,11 +68,12 @@ Moments Particles(const std::vector<double>& z, int n) {
   p.sensor.max_range_m = 1000.0;
   p.recovery.type = RecoveryType::kNone;
   p.init.sigma = {kP0, 0.0, 0.0};
+  p.variance_lag = variance_lag;
   BeaconMap map;
   map.beacons.push_back({0, {100.0, 0.0, 0.0}, Eigen::Matrix3d::Zero()});
   PlanarParticleFilter pf(p, map, Pose2{}, MakeFreeSpace(nullptr, map, 1.0));
-  Rng init = MakeStream(22, static_cast<std::uint64_t>(n), Purpose::kInit);
-  Rng rng = MakeStream(22, static_cast<std::uint64_t>(n), Purpose::kFilter);
+  Rng init = MakeStream(22, stream, Purpose::kInit);
+  Rng rng = MakeStream(22, stream, Purpose::kFilter);
   pf.InitAroundPose(Pose2{}, init);
   Moments m;
   PlanarStep prev;
@@ -81,7 +86,8 @@ Moments Particles(const std::vector<double>& z, int n) {
     pf.Update(&s, 1, rng);
     const PoseBelief b = pf.Estimate();
     m.mean.push_back(b.mean.x_m);
-    m.var.push_back(b.covariance(0, 0));
+    m.var.push_back(b.spread(0, 0));
+    m.mean_error.push_back(b.mean_error(0, 0));  // the posterior spread (covariance adds the mean's Monte Carlo error)
     prev = cur;
   }
   return m;
@@ -97,7 +103,7 @@ TEST(ParticleFilterVsKalman, MeanAndVarianceConvergeToTheKalmanFilterAsNGrows) {
   const Moments kf = Kalman(z);
   double prev_err = INFINITY;
   for (int n : {300, 3000, 100000}) {
-    const Moments pf = Particles(z, n);
+    const Moments pf = Particles(z, n, static_cast<std::uint64_t>(n));
     double mean_sq = 0, var_sq = 0;
     int count = 0;
     for (int k = 5; k < kSteps; ++k) {
@@ -117,6 +123,40 @@ TEST(ParticleFilterVsKalman, MeanAndVarianceConvergeToTheKalmanFilterAsNGrows) {
       EXPECT_LT(var_err, 0.04);
     }
   }
+}
+
+// The Monte Carlo error of the mean, where the answer is known: the exact posterior mean is the
+// Kalman filter's, so over many runs of the filter (own streams) on the same ranges the mean
+// square of (PF mean - Kalman mean) at a step is the variance the filter should report as its
+// mean's error (PoseBelief::mean_error, particle_lineage.h). N = 100 (the error is then 1-3% of
+// the posterior variance), 400 runs, steps 5..59: the median over steps of reported / scattered
+// is near 1 (0.84 with the default lag; 400 runs: each step's scatter to about 7%). The exception is the few steps where one surprising
+// range gives all the weight to a few particles (steps 23, 47, 56: scatter 2-10x the reported):
+// no estimate from the set sees what its particles do not reach (the planar filter's
+// progressive correction, tempering.h, is for those; it needs regularisation, off here).
+TEST(ParticleFilterVsKalman, ReportedMeanErrorMatchesTheMonteCarloScatterOfTheMean) {
+  const std::vector<double> z = Ranges();
+  const Moments kf = Kalman(z);
+  constexpr int kRuns = 400, kN = 100, kFirst = 5;
+  std::vector<double> scatter(kSteps, 0.0), reported(kSteps, 0.0);
+  for (int r = 0; r < kRuns; ++r) {
+    const Moments pf = Particles(z, kN, 1000 + static_cast<std::uint64_t>(r));
+    for (int k = kFirst; k < kSteps; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      scatter[i] += (pf.mean[i] - kf.mean[i]) * (pf.mean[i] - kf.mean[i]);
+      reported[i] += pf.mean_error[i];
+    }
+  }
+  std::vector<double> ratio;
+  for (int k = kFirst; k < kSteps; ++k)
+    ratio.push_back(reported[static_cast<std::size_t>(k)] / scatter[static_cast<std::size_t>(k)]);
+  std::sort(ratio.begin(), ratio.end());
+  const double median = ratio[ratio.size() / 2];
+  std::printf("  reported / scattered mean error, median over steps %.3f\n", median);
+  EXPECT_GT(median, 0.75);
+  EXPECT_LT(median, 1.33);
+  // Without the ancestry (variance_lag 0) nothing is reported.
+  EXPECT_EQ(Particles(z, kN, 1000, 0).mean_error[30], 0.0);
 }
 
 }  // namespace

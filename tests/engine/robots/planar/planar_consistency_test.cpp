@@ -115,8 +115,16 @@ void Record(const Pose2& truth, const Pose2& mean, const Eigen::Matrix3d& P, dou
 
 enum class FilterKind { kEkf, kParticle };
 
+// The particle filter's options the tests vary (the rest: ParticleFilterParams' defaults).
+struct PfOptions {
+  double regularization = 0.0;
+  int particles = 1000;
+  bool tempering = ParticleFilterParams{}.tempering;
+  int variance_lag = ParticleFilterParams{}.variance_lag;
+};
+
 PointConsistency RunPlanar(FilterKind kind, const Scales& s, int trials, std::uint64_t seed,
-                           double regularization = 0.0) {
+                           const PfOptions& pf_options = {}) {
   const BeaconMap map = Beacons();
   const Pose2 start{1.5, 0.0, 1.57};
   const std::array<double, 3> init_sigma{0.1, 0.1, 0.05};
@@ -143,12 +151,14 @@ PointConsistency RunPlanar(FilterKind kind, const Scales& s, int trials, std::ui
       }
     } else {
       ParticleFilterParams p;
-      p.particles = 1000;
+      p.particles = pf_options.particles;
+      p.tempering = pf_options.tempering;
+      p.variance_lag = pf_options.variance_lag;
       p.motion = Motion(s);
       p.sensor = Sensor(s);
       p.init.sigma = init_sigma;
       p.fitted_noise = false;
-      p.regularization = regularization;
+      p.regularization = pf_options.regularization;
       PlanarParticleFilter pf(p, map, Pose2{}, MakeFreeSpace(nullptr, map, 1.0));
       Rng init = MakeStream(seed, static_cast<std::uint64_t>(t), Purpose::kInit);
       Rng rng = MakeStream(seed, static_cast<std::uint64_t>(t), Purpose::kFilter);
@@ -236,19 +246,47 @@ TEST(PlanarParticleFilterConsistency, WithoutRegularisationTheMatchedFilterIsOpt
 }
 
 TEST(PlanarParticleFilterConsistency, RegularisedMatchedFilterIsJudgedConsistent) {
-  const PointConsistency p = RunPlanar(FilterKind::kParticle, {}, 40, 5, 0.5);
+  const PointConsistency p = RunPlanar(FilterKind::kParticle, {}, 40, 5, {.regularization = 0.5});
   EXPECT_EQ(p.nees.verdict, Verdict::kConsistent) << "ANEES " << p.nees.mean_per_dof;
   EXPECT_GE(p.steps.fraction, 0.75);
 }
 
 TEST(PlanarParticleFilterConsistency, MeasurementNoiseTimesFourIsJudgedPessimistic) {
-  const PointConsistency p = RunPlanar(FilterKind::kParticle, {4.0, 1.0}, 40, 5, 0.5);
+  const PointConsistency p = RunPlanar(FilterKind::kParticle, {4.0, 1.0}, 40, 5, {.regularization = 0.5});
   EXPECT_EQ(p.nees.verdict, Verdict::kPessimistic) << "ANEES " << p.nees.mean_per_dof;
 }
 
 TEST(PlanarParticleFilterConsistency, ProcessNoiseOverFourIsJudgedOptimistic) {
-  const PointConsistency p = RunPlanar(FilterKind::kParticle, {1.0, 0.25}, 40, 5, 0.5);
+  const PointConsistency p = RunPlanar(FilterKind::kParticle, {1.0, 0.25}, 40, 5, {.regularization = 0.5});
   EXPECT_EQ(p.nees.verdict, Verdict::kOptimistic) << "ANEES " << p.nees.mean_per_dof;
+}
+
+// A few particles (N = 300, the gate spec's count; 100 trials, interval [0.85, 1.17]): four
+// sightings a step are narrow against the predicted set, so without the progressive correction
+// the weight goes to a handful of particles, the reported spread is theirs and the estimate's
+// Monte Carlo error is not in it (ANEES 1.18, 0.43 of steps inside). Each part alone helps
+// (tempering 0.83, the mean's error 0.62 of steps); both make the filter consistent
+// (ANEES 1.04, 0.89 of steps). N = 100 is still optimistic (ANEES 1.74).
+TEST(PlanarParticleFilterConsistency, ProgressiveCorrectionAndMeanErrorKeepFewParticlesConsistent) {
+  const PfOptions both{.regularization = 0.5, .particles = 300};
+  PfOptions tempering_only = both, mean_error_only = both, neither = both;
+  tempering_only.variance_lag = 0;
+  mean_error_only.tempering = false;
+  neither.variance_lag = 0;
+  neither.tempering = false;
+  const PointConsistency p = RunPlanar(FilterKind::kParticle, {}, 100, 5, both);
+  EXPECT_EQ(p.nees.verdict, Verdict::kConsistent) << "ANEES " << p.nees.mean_per_dof;
+  EXPECT_GE(p.steps.fraction, 0.85);
+  const PointConsistency t = RunPlanar(FilterKind::kParticle, {}, 100, 5, tempering_only);
+  const PointConsistency m = RunPlanar(FilterKind::kParticle, {}, 100, 5, mean_error_only);
+  const PointConsistency o = RunPlanar(FilterKind::kParticle, {}, 100, 5, neither);
+  EXPECT_LT(t.steps.fraction, p.steps.fraction);
+  EXPECT_LT(m.steps.fraction, t.steps.fraction);
+  std::printf("  steps inside: both %.3f, tempering %.3f, mean error %.3f, neither %.3f; ANEES %.3f / %.3f\n",
+              p.steps.fraction, t.steps.fraction, m.steps.fraction, o.steps.fraction,
+              p.nees.mean_per_dof, o.nees.mean_per_dof);
+  EXPECT_LT(o.steps.fraction, 0.6);
+  EXPECT_GT(o.nees.mean_per_dof, p.nees.mean_per_dof + 0.1);
 }
 
 }  // namespace

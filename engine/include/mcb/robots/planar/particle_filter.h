@@ -15,6 +15,7 @@
 #include "mcb/robots/planar/kld_sampling.h"
 #include "mcb/robots/planar/lab_calibrated_noise.h"
 #include "mcb/robots/planar/planar_motion_model.h"
+#include "mcb/robots/planar/particle_lineage.h"
 #include "mcb/robots/planar/planar_particles.h"
 #include "mcb/robots/planar/recovery.h"
 #include "mcb/robots/planar/resample.h"
@@ -46,6 +47,15 @@ struct ParticleFilterParams {
   // Regularize); 0 = off. Half the bandwidth: on the linear-Gaussian check
   // (planar_consistency_test.cpp) the full one over-spreads and none under-spreads.
   double regularization = 0.5;
+  // The reported covariance: the set's weighted spread plus the Monte Carlo covariance of its
+  // mean, from the particles' families of common ancestors this many resamplings back
+  // (particle_lineage.h); 0: the spread alone.
+  int variance_lag = 8;
+  // Progressive correction (tempering.h): when a step's sightings would take the effective
+  // sample size below resample_threshold * N, apply their likelihood in stages that each keep
+  // it there, resampling and regularising between them (so only with regularization > 0: without
+  // the jitter a stage would re-weigh copies of the same particles). false: in one go.
+  bool tempering = true;
   // On a source that fitted its noise (MRCLAM): use the fit for the sensor and velocity-odometry
   // fields (ApplyMrclamNoiseFit, mrclam_noise_fit.h); false: the fields as given.
   bool fitted_noise = true;
@@ -65,8 +75,11 @@ struct FreeSpace {
 FreeSpace MakeFreeSpace(const OccupancyGrid* grid, const BeaconMap& map, double margin_m);
 
 struct PoseBelief {
-  Pose2 mean;                       // weighted mean; heading: circular mean
-  Eigen::Matrix3d covariance;       // weighted, heading deviations wrapped about the mean
+  Pose2 mean;                   // weighted mean; heading: circular mean
+  // The estimate's error covariance: spread + mean_error (mean_error zero with variance_lag 0).
+  Eigen::Matrix3d covariance;
+  Eigen::Matrix3d spread;       // the set's, weighted, heading deviations wrapped about the mean
+  Eigen::Matrix3d mean_error;   // Monte Carlo covariance of the mean (particle_lineage.h)
 };
 
 struct UpdateReport {
@@ -74,6 +87,7 @@ struct UpdateReport {
   double ess = 0.0;        // before resampling
   bool resampled = false;
   bool recovered = false;  // spread or injection acted
+  int stages = 1;          // likelihood stages of the progressive correction (1: none)
 };
 
 class PlanarParticleFilter {
@@ -93,8 +107,9 @@ class PlanarParticleFilter {
   // time_s: the step's time, for the sightings' serial correlation (sensor.correlation; unused
   // when it is off).
   UpdateReport Update(const BeaconSighting* sightings, int count, Rng& rng, double time_s = 0.0);
-  // The weighted mean and covariance of the current set: a pure function of the particles and
-  // their weights (it only fills the cos/sin cache of the headings).
+  // The weighted mean of the current set and its error covariance (PoseBelief): a pure
+  // function of the particles, their weights and their ancestry (it only fills the cos/sin
+  // cache of the headings).
   PoseBelief Estimate();
 
   const PlanarParticles& particles() const { return particles_; }
@@ -103,12 +118,16 @@ class PlanarParticleFilter {
 
  private:
   void EnsureTrig();
+  PoseBelief Moments();  // mean and spread of the set (mean_error and covariance left unset)
   void Resample(Eigen::Index n_out, Rng& rng);
   void ResampleKld(Rng& rng);
   void Spread(const Pose2& around, Rng& rng);
   void Inject(double probability, const BeaconSighting* sightings, int count, Rng& rng);
   void ResetWeights();
   void Regularize(const Eigen::Matrix3d& covariance, Rng& rng);
+  // Progressive correction of this step's weighing (tempering.h); returns the stages taken.
+  int Temper(const BeaconSighting* sightings, int count, const VarianceFactors* factors, Rng& rng);
+  static constexpr int kMaxTemperingStages = 16;  // the last takes what is left
   void UpdateSpreadAnchor();
 
   ParticleFilterParams params_;
@@ -138,6 +157,8 @@ class PlanarParticleFilter {
   std::vector<const BeaconSighting*> usable_;  // Inject: the step's usable sightings
   Eigen::ArrayXd cumulative_;
   KldBins bins_;
+  Eigen::ArrayXd temper_base_, temper_lw_, temper_w_;  // Temper's columns
+  ParticleLineage lineage_;  // configured when variance_lag > 0
 };
 
 }  // namespace mcb
