@@ -49,7 +49,9 @@ struct ParticleFilterParams {
   double regularization = 0.5;
   // The reported covariance: the set's weighted spread plus the Monte Carlo covariance of its
   // mean, from the particles' families of common ancestors this many resamplings back
-  // (particle_lineage.h); 0: the spread alone.
+  // (particle_lineage.h); 0: the spread alone. 8: a lag in the flat middle of the choices (lab-sim
+  // N = 300, seed 21, without tempering: ANEES 1.253, 1.240, 1.238, 1.251, 1.263 at lags 1, 4, 8,
+  // 32, 256; the 1-D Kalman case matches the scatter of the mean at lags 1-8).
   int variance_lag = 8;
   // Progressive correction (tempering.h): when a step's sightings would take the effective
   // sample size below resample_threshold * N, apply their likelihood in stages that each keep
@@ -118,7 +120,7 @@ class PlanarParticleFilter {
 
  private:
   void EnsureTrig();
-  PoseBelief Moments();  // mean and spread of the set (mean_error and covariance left unset)
+  PoseBelief Moments();  // mean and spread of the set (mean_error zero, covariance = spread)
   void Resample(Eigen::Index n_out, Rng& rng);
   void ResampleKld(Rng& rng);
   void Spread(const Pose2& around, Rng& rng);
