@@ -19,14 +19,14 @@ PlanarParticles Set(const std::vector<double>& x) {
   return p;
 }
 
-Eigen::ArrayXd Uniform(Eigen::Index n) { return Eigen::ArrayXd::Constant(n, 1.0 / static_cast<double>(n)); }
+Eigen::ArrayXd EqualWeights(Eigen::Index n) { return Eigen::ArrayXd::Constant(n, 1.0 / static_cast<double>(n)); }
 
 // x deviations d, uniform weights 1/4: V_xx = sum over families (sum of d / 4)^2.
 TEST(ParticleLineage, FreshParticlesAreEachTheirOwnFamily) {
   ParticleLineage lin;
   lin.Configure(2, 4);
   const PlanarParticles p = Set({-3.0, -1.0, 1.0, 3.0});
-  const Eigen::Matrix3d v = lin.MeanCovariance(Uniform(4), p, Pose2{});
+  const Eigen::Matrix3d v = lin.MeanCovariance(EqualWeights(4), p, Pose2{});
   EXPECT_DOUBLE_EQ(v(0, 0), (9.0 + 1.0 + 1.0 + 9.0) / 16.0);  // the importance-sampling variance
   EXPECT_DOUBLE_EQ(v(1, 1), 0.0);
 }
@@ -38,22 +38,22 @@ TEST(ParticleLineage, CopiesOfOneAncestorMoveTogetherUntilTheLagPasses) {
   // ancestors two resamplings back, which before a second resampling are the first draws: 0, 3.
   lin.Resampled({0, 0, 3, 3});
   const PlanarParticles p = Set({-3.0, -1.0, 1.0, 3.0});
-  const Eigen::Matrix3d v1 = lin.MeanCovariance(Uniform(4), p, Pose2{});
+  const Eigen::Matrix3d v1 = lin.MeanCovariance(EqualWeights(4), p, Pose2{});
   EXPECT_DOUBLE_EQ(v1(0, 0), 2.0 * (4.0 / 4.0) * (4.0 / 4.0));  // families {0, 1}, {2, 3}: s = -1, +1
   // Resampling 2: every particle copies new particle 0 or 2, whose lag-1 ancestors were old 0
   // and old 3: two families again, now {0, 1, 2} (from 0) and {3} (from 2).
   lin.Resampled({0, 0, 1, 2});
-  const Eigen::Matrix3d v2 = lin.MeanCovariance(Uniform(4), p, Pose2{});
+  const Eigen::Matrix3d v2 = lin.MeanCovariance(EqualWeights(4), p, Pose2{});
   const double s_a = (-3.0 - 1.0 + 1.0) / 4.0, s_b = 3.0 / 4.0;
   EXPECT_DOUBLE_EQ(v2(0, 0), s_a * s_a + s_b * s_b);
   // A third resampling only from new particles 0 and 1, both copies of the first resampling's
   // particle 0: one family two resamplings back, whose sum about the mean is zero (nothing
   // left to estimate the error from at this lag).
   lin.Resampled({0, 1, 1, 0});
-  EXPECT_DOUBLE_EQ(lin.MeanCovariance(Uniform(4), p, Pose2{})(0, 0), 0.0);
+  EXPECT_DOUBLE_EQ(lin.MeanCovariance(EqualWeights(4), p, Pose2{})(0, 0), 0.0);
   // An injected particle is a family of its own.
   lin.Replaced(3);
-  const Eigen::Matrix3d v3 = lin.MeanCovariance(Uniform(4), p, Pose2{});
+  const Eigen::Matrix3d v3 = lin.MeanCovariance(EqualWeights(4), p, Pose2{});
   EXPECT_DOUBLE_EQ(v3(0, 0), ((-3.0 - 1.0 + 1.0) / 4.0) * ((-3.0 - 1.0 + 1.0) / 4.0) + 9.0 / 16.0);
 }
 
@@ -63,7 +63,7 @@ TEST(ParticleLineage, HeadingDeviationsAreWrappedAboutTheMean) {
   PlanarParticles p = Set({0.0, 0.0});
   p.heading_rad[0] = 3.1;
   p.heading_rad[1] = -3.1;
-  const Eigen::Matrix3d v = lin.MeanCovariance(Uniform(2), p, Pose2{0.0, 0.0, -3.14159265358979});
+  const Eigen::Matrix3d v = lin.MeanCovariance(EqualWeights(2), p, Pose2{0.0, 0.0, -3.14159265358979});
   const double d0 = 3.1 - 3.14159265358979 + 0.0, d1 = -3.1 + 3.14159265358979;
   EXPECT_NEAR(v(2, 2), (d0 * d0 + d1 * d1) / 4.0, 1e-12);
 }
