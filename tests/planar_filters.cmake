@@ -6,6 +6,7 @@ mcb_add_test(mcb_planar_filter_tests
   engine/robots/planar/ziggurat_test.cpp
   engine/robots/planar/resample_test.cpp
   engine/robots/planar/sighting_correlation_test.cpp
+  engine/robots/planar/correlation_state_test.cpp
   engine/robots/planar/particle_filter_kalman_test.cpp
   engine/robots/planar/particle_filter_estimate_test.cpp
   engine/robots/planar/particle_filter_allocation_test.cpp

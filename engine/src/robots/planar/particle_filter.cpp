@@ -236,7 +236,7 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
   if (count > 0) {
     EnsureTrig();
     const VarianceFactors* factors = nullptr;
-    if (params_.sensor.correlation.Active()) {
+    if (params_.sensor.correlation.AsDiscount()) {
       factors_.assign(static_cast<std::size_t>(count), VarianceFactors{});
       for (int k = 0; k < count; ++k)
         if (UsableBeacon(params_.sensor, map_, sightings[k]) != nullptr)
@@ -244,9 +244,7 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
               sighting_memory_.Next(params_.sensor.correlation, sightings[k].id, time_s);
       factors = factors_.data();
     }
-    report.sightings = WeighSightings(params_.sensor, map_, camera_in_base_, sightings, count,
-                                      heading_cos_, heading_sin_, particles_, sensor_scratch_,
-                                      factors);
+    report.sightings = Weigh(sightings, count, time_s, factors);
     const int weighed = report.sightings.weighed;
     if (weighed > 0) {
       const double inv = 1.0 / static_cast<double>(weighed);
@@ -256,9 +254,7 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
         // estimate and weigh the scattered set on this step's sightings.
         Spread(spread_anchor_, rng);
         EnsureTrig();
-        report.sightings = WeighSightings(params_.sensor, map_, camera_in_base_, sightings, count,
-                                          heading_cos_, heading_sin_, particles_,
-                                          sensor_scratch_, factors);
+        report.sightings = Weigh(sightings, count, time_s, factors);
         report.recovered = true;
       } else if (rec.type == RecoveryType::kAugmented) {
         const double w_avg = (sensor_scratch_.step_loglik * inv).exp().mean();
@@ -303,6 +299,15 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
   }
   UpdateSpreadAnchor();
   return report;
+}
+
+SightingCounts PlanarParticleFilter::Weigh(const BeaconSighting* sightings, int count,
+                                           double time_s, const VarianceFactors* factors) {
+  if (params_.sensor.correlation.AsState())  // the correlated errors as state
+    return error_state_.Weigh(params_.sensor, map_, camera_in_base_, sightings, count, time_s,
+                              heading_cos_, heading_sin_, particles_, sensor_scratch_);
+  return WeighSightings(params_.sensor, map_, camera_in_base_, sightings, count, heading_cos_,
+                        heading_sin_, particles_, sensor_scratch_, factors);
 }
 
 void PlanarParticleFilter::Regularize(const Eigen::Matrix3d& covariance, Rng& rng) {
@@ -354,6 +359,7 @@ void PlanarParticleFilter::Resample(Eigen::Index n_out, Rng& rng) {
     heading_sin_.swap(motion_scratch_.s);
   }
   std::swap(particles_, gathered_);
+  if (params_.sensor.correlation.AsState()) error_state_.Gather(ancestors_);
   trig_valid_ = trig;
   ResetWeights();
 }
@@ -385,6 +391,7 @@ void PlanarParticleFilter::ResampleKld(Rng& rng) {
     gathered_.heading_rad[i] = particles_.heading_rad[a];
   }
   std::swap(particles_, gathered_);
+  if (params_.sensor.correlation.AsState()) error_state_.Gather(ancestors_);
   trig_valid_ = false;
   ResetWeights();
 }

@@ -5,6 +5,7 @@
 #include "mcb/robots/planar/planar_ekf.h"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 
 #include "mcb/core/angle.h"
@@ -43,6 +44,15 @@ void PlanarEkf::Init(const Pose2& pose) {
   x_ = Eigen::Vector3d(pose.x_m, pose.y_m, pose.heading_rad);
   const auto& s = params_.init_sigma;
   P_ = Eigen::Vector3d(s[0] * s[0], s[1] * s[1], s[2] * s[2]).asDiagonal();
+  error_ids_.clear();
+  const int d = DriftStates();
+  extras_ = Eigen::VectorXd::Zero(d);
+  P_px_ = Eigen::MatrixXd::Zero(3, d);
+  P_xx_ = Eigen::MatrixXd::Identity(d, d);  // the drift's stationary unit variance
+}
+
+int PlanarEkf::DriftStates() const {
+  return params_.heading_drift_state && params_.drift_sigma_radps > 0.0 ? 1 : 0;
 }
 
 bool PlanarEkf::Predict(const PlanarStep& prev, const PlanarStep& cur) {
@@ -64,10 +74,12 @@ bool PlanarEkf::Predict(const PlanarStep& prev, const PlanarStep& cur) {
         s, 0.5 * d * c,    //
         0.0, 1.0;
     const Eigen::Vector2d M(sd_d * sd_d, sd_turn * sd_turn);
+    if (DriftStates() > 0) return PredictWithDrift(d, turn, M, dt_s);
     x_[0] += d * c;
     x_[1] += d * s;
     x_[2] = WrapAngle(x_[2] + turn);
     P_ = G * P_ * G.transpose() + V * M.asDiagonal() * V.transpose();
+    PropagateErrors(G, dt_s);
     return true;
   }
   const MotionModelParams& m = params_.motion;
@@ -106,7 +118,119 @@ bool PlanarEkf::Predict(const PlanarStep& prev, const PlanarStep& cur) {
   x_[1] += t * s;
   x_[2] = WrapAngle(h1 + inc.rot2_rad);
   P_ = G * P_ * G.transpose() + V * M.asDiagonal() * V.transpose();
+  PropagateErrors(G, dt_s);
   return use_odometry;
+}
+
+bool PlanarEkf::PredictWithDrift(double d, double turn, const Eigen::Vector2d& M, double dt_s) {
+  // The heading rate carries a slowly varying bias b = drift_sigma d, d a unit-variance AR(1)
+  // with time constant drift_time_s (extras_[0]): turn = odometry turn + b dt. Re-linearised at
+  // the turn with the bias; its Jacobian is V's turn column times drift_sigma dt.
+  const double b = params_.drift_sigma_radps * extras_[0];
+  const double turn_b = turn + b * dt_s;
+  const double hm = x_[2] + 0.5 * turn_b, c = std::cos(hm), s = std::sin(hm);
+  Eigen::Matrix3d G = Eigen::Matrix3d::Identity();
+  G(0, 2) = -d * s;
+  G(1, 2) = d * c;
+  Eigen::Matrix<double, 3, 2> V;
+  V << c, -0.5 * d * s,  //
+      s, 0.5 * d * c,    //
+      0.0, 1.0;
+  const Eigen::Index m = extras_.size();
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(3, m);  // d pose / d extras
+  J.col(0) = V.col(1) * (params_.drift_sigma_radps * dt_s);
+  x_[0] += d * c;
+  x_[1] += d * s;
+  x_[2] = WrapAngle(x_[2] + turn_b);
+  const Eigen::Matrix3d GPJ = G * P_px_ * J.transpose();
+  P_ = G * P_ * G.transpose() + GPJ + GPJ.transpose() + J * P_xx_ * J.transpose() +
+       V * M.asDiagonal() * V.transpose();
+  P_px_ = G * P_px_ + J * P_xx_;  // decayed with the extras below
+  PropagateErrors(Eigen::Matrix3d::Identity(), dt_s);
+  return true;
+}
+
+void PlanarEkf::PropagateErrors(const Eigen::Matrix3d& G, double dt_s) {
+  if (extras_.size() == 0) return;
+  const SightingCorrelation& c = params_.sensor.correlation;
+  const double q_r = std::exp(-dt_s / std::max(c.range_time_s, 1e-9));
+  const double q_b = std::exp(-dt_s / std::max(c.bearing_time_s, 1e-9));
+  const Eigen::Index m = extras_.size();
+  const int d = DriftStates();
+  Eigen::VectorXd q(m);
+  if (d > 0) q[0] = std::exp(-dt_s / std::max(params_.drift_time_s, 1e-9));
+  for (Eigen::Index j = d; j < m; j += 2) {
+    q[j] = q_r;
+    q[j + 1] = q_b;
+  }
+  extras_ = extras_.cwiseProduct(q);
+  P_px_ = (G * P_px_) * q.asDiagonal();
+  P_xx_ = q.asDiagonal() * P_xx_ * q.asDiagonal();
+  P_xx_.diagonal() += (1.0 - q.array().square()).matrix();
+}
+
+int PlanarEkf::ErrorIndex(int id) {
+  for (std::size_t j = 0; j < error_ids_.size(); ++j)
+    if (error_ids_[j] == id) return DriftStates() + static_cast<int>(2 * j);
+  const Eigen::Index m = extras_.size();
+  error_ids_.push_back(id);
+  extras_.conservativeResize(m + 2);
+  extras_.tail<2>().setZero();
+  P_px_.conservativeResize(3, m + 2);
+  P_px_.rightCols<2>().setZero();
+  P_xx_.conservativeResize(m + 2, m + 2);
+  P_xx_.rightCols<2>().setZero();
+  P_xx_.bottomRows<2>().setZero();
+  P_xx_.bottomRightCorner<2, 2>().setIdentity();  // the stationary unit variance
+  return static_cast<int>(m);
+}
+
+bool PlanarEkf::UpdateWithErrors(const Eigen::Matrix3d& H_pose, const Eigen::Vector3d& nu_pose,
+                                 const Eigen::Vector3d& R_full, int dim, int id, double* nis) {
+  // The sighting is pose + h c + white (landmark_error_state.h): h = sigma sqrt(f), white
+  // variance sigma^2 (1 - f), for range and bearing; the orientation row (dim 3) is white.
+  // Without correlation as state (drift only) the sighting is pose + white.
+  const SightingCorrelation& c = params_.sensor.correlation;
+  const bool with_errors = c.AsState();
+  const int j = with_errors ? ErrorIndex(id) : -1;
+  const Eigen::Index m = extras_.size(), n = 3 + m;
+  const double f_r = with_errors ? std::clamp(c.range_fraction, 0.0, 1.0) : 0.0;
+  const double f_b = with_errors ? std::clamp(c.bearing_fraction, 0.0, 1.0) : 0.0;
+  Eigen::VectorXd x(n);
+  x << x_, extras_;
+  Eigen::MatrixXd P(n, n);
+  P.topLeftCorner<3, 3>() = P_;
+  P.topRightCorner(3, m) = P_px_;
+  P.bottomLeftCorner(m, 3) = P_px_.transpose();
+  P.bottomRightCorner(m, m) = P_xx_;
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(dim, n);
+  H.leftCols<3>() = H_pose.topRows(dim);
+  Eigen::VectorXd nu = nu_pose.head(dim);
+  Eigen::VectorXd r = R_full.head(dim);
+  if (with_errors) {
+    H(0, 3 + j) = std::sqrt(R_full[0] * f_r);
+    H(1, 3 + j + 1) = std::sqrt(R_full[1] * f_b);
+    nu[0] -= H(0, 3 + j) * extras_[j];
+    nu[1] = WrapAngle(nu[1] - H(1, 3 + j + 1) * extras_[j + 1]);
+    r[0] *= std::max(1.0 - f_r, 1e-6);
+    r[1] *= std::max(1.0 - f_b, 1e-6);
+  }
+  const Eigen::MatrixXd R = r.asDiagonal();
+  const Eigen::MatrixXd S = H * P * H.transpose() + R;
+  const Eigen::MatrixXd S_inv = S.inverse();
+  *nis = nu.dot(S_inv * nu);
+  if (!(*nis <= params_.gate_nis)) return false;
+  const Eigen::MatrixXd K = P * H.transpose() * S_inv;
+  x += K * nu;
+  const Eigen::MatrixXd I_KH = Eigen::MatrixXd::Identity(n, n) - K * H;
+  P = I_KH * P * I_KH.transpose() + K * R * K.transpose();
+  x_ = x.head<3>();
+  x_[2] = WrapAngle(x_[2]);
+  extras_ = x.tail(m);
+  P_ = P.topLeftCorner<3, 3>();
+  P_px_ = P.topRightCorner(3, m);
+  P_xx_ = P.bottomRightCorner(m, m);
+  return true;
 }
 
 EkfUpdateReport PlanarEkf::Update(const BeaconSighting* sightings, int count, double time_s) {
@@ -143,18 +267,25 @@ EkfUpdateReport PlanarEkf::Update(const BeaconSighting* sightings, int count, do
     H(1, 2) = (dy * dpcx_dth - dx * dpcy_dth) / q - 1.0;
     H(2, 2) = -1.0;
     Eigen::Vector3d R(sp.RangeVariance(r_obs), sp.BearingVariance(r_obs), sp.HeadingVariance(r_obs));
-    if (sp.correlation.Active()) {  // serially correlated errors (sighting_correlation.h)
+    if (sp.correlation.AsDiscount()) {  // serially correlated errors (sighting_correlation.h)
       const VarianceFactors f = sighting_memory_.Next(sp.correlation, z.id, time_s);
       R[0] *= f.range;
       R[1] *= f.bearing;
     }
     double nis = 0.0;
-    const bool accepted = dim == 3 ? Correct<3>(H, nu, R, params_.gate_nis, &x_, &P_, &nis)
-                                   : Correct<2>(H, nu, R, params_.gate_nis, &x_, &P_, &nis);
+    const bool accepted =
+        sp.correlation.AsState() || extras_.size() > 0
+            ? UpdateWithErrors(H, nu, R, dim, z.id, &nis)
+        : dim == 3               ? Correct<3>(H, nu, R, params_.gate_nis, &x_, &P_, &nis)
+                                 : Correct<2>(H, nu, R, params_.gate_nis, &x_, &P_, &nis);
     if (!accepted) {
       ++rep.rejected;
-      if (params_.reacquire_after > 0 && ++gated_run_ >= params_.reacquire_after)
+      if (params_.reacquire_after > 0 && ++gated_run_ >= params_.reacquire_after) {
+        // Inflate the pose's uncertainty: D P D with D = diag(sqrt(k) I_3, I), so the joint
+        // covariance with the error states stays positive definite.
         P_ *= params_.reacquire_inflation;
+        if (P_px_.size() > 0) P_px_ *= std::sqrt(params_.reacquire_inflation);
+      }
       continue;
     }
     gated_run_ = 0;

@@ -1,6 +1,9 @@
 // The planar EKF behind the planar estimator interface.
 #include "mcb/robots/planar/planar_ekf_estimator.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include <memory>
 #include <string>
 
@@ -58,6 +61,17 @@ PlanarEstimatorFactory MakePlanarEkfFactory(const PlanarEkfParams& params) {
       ApplyMrclamNoiseFit(*info.fitted_noise, p.fitted_sensor_scale, p.fitted_motion_scale,
                           p.fitted_correlation,
                           &p.sensor, &p.motion);
+    p.sensor.correlation.model = p.correlation_model;
+    if (p.heading_drift_state && p.fitted_noise && info.fitted_noise != nullptr) {
+      // The slow part of the turn error (the simulator's model, mrclam_simulator.h) as a rate:
+      // variance fraction q_w / window, scaled like the filter's odometry noise.
+      const MrclamNoiseFit& fit = *info.fitted_noise;
+      const OdometryCorrelation& oc = fit.odometry_correlation;
+      p.drift_sigma_radps = std::sqrt(std::clamp(oc.turn_fraction, 0.0, 1.0) *
+                                      fit.odometry.q_w_rad2ps * p.fitted_motion_scale /
+                                      std::max(fit.odometry_window_s, 1e-9));
+      p.drift_time_s = oc.turn_time_s;
+    }
     return {std::make_unique<PlanarEkfEstimator>(p, info), ""};
   };
 }

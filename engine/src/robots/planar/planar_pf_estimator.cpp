@@ -68,6 +68,7 @@ PlanarEstimatorFactory MakeParticleFilterFactory(const ParticleFilterParams& par
       ApplyMrclamNoiseFit(*info.fitted_noise, p.fitted_sensor_scale, p.fitted_motion_scale,
                           p.fitted_correlation,
                           &p.sensor, &p.motion);
+    p.sensor.correlation.model = p.correlation_model;
     return {std::make_unique<ParticleFilterEstimator>(p, info, streams), ""};
   };
 }

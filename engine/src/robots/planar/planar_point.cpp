@@ -150,6 +150,11 @@ BoundTable<ParticleFilterParams> ParticleTable() {
   t.Bool("fitted_correlation", [](P& p) -> bool& { return p.fitted_correlation; },
          "fitted_noise: weigh repeated sightings of a landmark by the fitted serial correlation "
          "of its errors (variance times 1 + 2 f q / (1 - q)); false: as independent");
+  t.Enum<CorrelationModel>(
+      "correlation_model", [](P& p) -> CorrelationModel& { return p.correlation_model; },
+      {{"discount", CorrelationModel::kDiscount}, {"state", CorrelationModel::kState}},
+      "fitted_correlation: discount (variance times that factor) or state (each landmark's "
+      "correlated range and bearing error as an AR(1) in the filter state)");
   t.Enum<ResamplingScheme>("resampling", [](P& p) -> ResamplingScheme& { return p.resampling; },
                            {{"multinomial", ResamplingScheme::kMultinomial},
                             {"stratified", ResamplingScheme::kStratified},
@@ -222,6 +227,14 @@ BoundTable<PlanarEkfParams> EkfTable() {
   t.Bool("fitted_correlation", [](P& p) -> bool& { return p.fitted_correlation; },
          "fitted_noise: weigh repeated sightings of a landmark by the fitted serial correlation "
          "of its errors (variance times 1 + 2 f q / (1 - q)); false: as independent");
+  t.Enum<CorrelationModel>(
+      "correlation_model", [](P& p) -> CorrelationModel& { return p.correlation_model; },
+      {{"discount", CorrelationModel::kDiscount}, {"state", CorrelationModel::kState}},
+      "fitted_correlation: discount (variance times that factor) or state (each landmark's "
+      "correlated range and bearing error as an AR(1) in the filter state)");
+  t.Bool("heading_drift_state", [](P& p) -> bool& { return p.heading_drift_state; },
+         "fitted_noise, velocity odometry: estimate a slowly varying heading-rate bias as state "
+         "(an AR(1) with the fit's slow turn error); false: white turn noise only");
   t.Fixed("init.type", "pose", "around the first reference pose (the only init)");
   t.DoubleArray<3>("init.sigma", [](P& p) -> std::array<double, 3>& { return p.init_sigma; }, 0,
                    100, "m, m, rad", "initial belief sigma (x, y, heading)");

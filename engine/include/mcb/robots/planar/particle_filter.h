@@ -13,6 +13,7 @@
 #include "mcb/core/random.h"
 #include "mcb/robots/planar/beacon_sensor_model.h"
 #include "mcb/robots/planar/kld_sampling.h"
+#include "mcb/robots/planar/landmark_error_state.h"
 #include "mcb/robots/planar/lab_calibrated_noise.h"
 #include "mcb/robots/planar/planar_motion_model.h"
 #include "mcb/robots/planar/planar_particles.h"
@@ -52,6 +53,8 @@ struct ParticleFilterParams {
   double fitted_sensor_scale = 3.0;  // factor on the fitted sensor sigmas (held-out choice)
   double fitted_motion_scale = 4.0;  // factor on the fitted odometry noise variances
   bool fitted_correlation = true;  // the fit's serial correlation of sighting errors
+  // How that correlation is accounted for (sighting_correlation.h).
+  CorrelationModel correlation_model = CorrelationModel::kDiscount;
 };
 
 // Where uniform poses come from (global init, uniform injection): the free cells of the grid
@@ -103,6 +106,10 @@ class PlanarParticleFilter {
 
  private:
   void EnsureTrig();
+  // The step's sightings on the log-weights: WeighSightings, or error_state_ (correlation as
+  // state).
+  SightingCounts Weigh(const BeaconSighting* sightings, int count, double time_s,
+                       const VarianceFactors* factors);
   void Resample(Eigen::Index n_out, Rng& rng);
   void ResampleKld(Rng& rng);
   void Spread(const Pose2& around, Rng& rng);
@@ -128,7 +135,8 @@ class PlanarParticleFilter {
   // set after the last Init/Update.
   Pose2 spread_anchor_;
   LikelihoodAverages averages_;
-  SightingMemory sighting_memory_;  // for sensor.correlation
+  SightingMemory sighting_memory_;  // for sensor.correlation as a discount
+  LandmarkErrorState error_state_;  // for sensor.correlation as state
   // Scratch.
   std::vector<VarianceFactors> factors_;  // this step's, one per sighting
   MotionScratch motion_scratch_;

@@ -8,6 +8,7 @@
 // particle filter's sensor model; a sighting whose NIS exceeds the gate is rejected.
 #include <Eigen/Core>
 #include <array>
+#include <vector>
 
 #include "mcb/robots/planar/beacon_sensor_model.h"
 #include "mcb/robots/planar/lab_calibrated_noise.h"
@@ -35,6 +36,14 @@ struct PlanarEkfParams {
   double fitted_sensor_scale = 3.0;
   double fitted_motion_scale = 4.0;
   bool fitted_correlation = true;  // the fit's serial correlation of sighting errors
+  // How that correlation is accounted for (sighting_correlation.h).
+  CorrelationModel correlation_model = CorrelationModel::kDiscount;
+  // Velocity odometry: estimate a slowly varying heading-rate bias as state (an AR(1) of
+  // stationary sigma drift_sigma_radps and time constant drift_time_s; both set from the fit's
+  // slow turn error, MrclamNoiseFit::odometry_correlation, on a fitted source; 0: off).
+  bool heading_drift_state = false;
+  double drift_sigma_radps = 0.0;
+  double drift_time_s = 1.0;
 };
 
 struct EkfUpdateReport {
@@ -54,6 +63,14 @@ class PlanarEkf {
 
   Pose2 mean() const { return {x_[0], x_[1], x_[2]}; }
   const Eigen::Matrix3d& covariance() const { return P_; }
+  // heading_drift_state: the heading-rate bias estimate and its variance (0, 0 when off).
+  double heading_drift_radps() const {
+    return DriftStates() > 0 ? params_.drift_sigma_radps * extras_[0] : 0.0;
+  }
+  double heading_drift_variance() const {
+    const double s = params_.drift_sigma_radps;
+    return DriftStates() > 0 ? s * s * P_xx_(0, 0) : 0.0;
+  }
 
  private:
   PlanarEkfParams params_;
@@ -61,7 +78,21 @@ class PlanarEkf {
   Pose2 camera_in_base_;
   Eigen::Vector3d x_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d P_ = Eigen::Matrix3d::Identity();
-  SightingMemory sighting_memory_;  // for sensor.correlation
+  SightingMemory sighting_memory_;  // for sensor.correlation as a discount
+  // Extra states appended to the pose: the state is (x_, extras_) with covariance [P_ P_px_;
+  // P_px_' P_xx_]. extras_ holds the heading-rate drift first (heading_drift_state: one unit-
+  // variance AR(1)), then, for sensor.correlation as state, the unit-variance AR(1) range and
+  // bearing error of each landmark sighted so far (landmark_error_state.h has the model).
+  int DriftStates() const;  // 0 or 1
+  // Velocity odometry with the drift state: displacement d, odometry turn, their variances M.
+  bool PredictWithDrift(double d, double turn, const Eigen::Vector2d& M, double dt_s);
+  void PropagateErrors(const Eigen::Matrix3d& G, double dt_s);
+  int ErrorIndex(int id);  // index of the landmark's range error in extras_ (added if new)
+  bool UpdateWithErrors(const Eigen::Matrix3d& H, const Eigen::Vector3d& nu,
+                        const Eigen::Vector3d& R, int dim, int id, double* nis);
+  std::vector<int> error_ids_;  // landmark of each (range, bearing) pair
+  Eigen::VectorXd extras_;
+  Eigen::MatrixXd P_px_, P_xx_;
   int gated_run_ = 0;               // consecutive gated-out sightings
 };
 

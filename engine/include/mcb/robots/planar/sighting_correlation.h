@@ -15,17 +15,30 @@
 // dt the time since the previous usable sighting of the same landmark (none: factor 1). A long
 // stream is then worth what its effective sample size is; the first sighting of a pass counts
 // in full. fraction 0 (the default) is off: factors are exactly 1.
+// CorrelationModel::kState instead carries each landmark's correlated part as filter state
+// (landmark_error_state.h for the particle filter, the augmented state of planar_ekf.h): exact
+// for the AR(1) model, so a short pass is not over-discounted and the differences between
+// repeated sightings (which carry the heading) count in full.
 #include <utility>
 #include <vector>
 
 namespace mcb {
+
+// How the filters account for the correlation (filter field correlation_model).
+enum class CorrelationModel {
+  kDiscount,  // inflate each repeated sighting's variances (CorrelationInflation)
+  kState,     // the correlated part as state: an AR(1) per landmark, range and bearing
+};
 
 struct SightingCorrelation {
   double range_fraction = 0.0;  // in [0, 1]; 0: range errors independent
   double range_time_s = 1.0;    // > 0
   double bearing_fraction = 0.0;
   double bearing_time_s = 1.0;
+  CorrelationModel model = CorrelationModel::kDiscount;
   bool Active() const { return range_fraction > 0.0 || bearing_fraction > 0.0; }
+  bool AsState() const { return Active() && model == CorrelationModel::kState; }
+  bool AsDiscount() const { return Active() && model == CorrelationModel::kDiscount; }
 };
 
 // Factors on a sighting's range and bearing variances.

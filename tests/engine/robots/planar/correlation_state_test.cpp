@@ -1,0 +1,184 @@
+// Correlated errors carried as filter state: the particle filter's Rao-Blackwellised landmark
+// errors (landmark_error_state.h) claim the variance their estimate of a landmark's AR(1) error
+// really has and follow their particles through resampling; the EKF's heading-drift state
+// (planar_ekf.h, heading_drift_state) finds a constant heading-rate bias from the sightings.
+#include "mcb/robots/planar/landmark_error_state.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "mcb/core/random.h"
+#include "mcb/robots/planar/planar_ekf.h"
+
+namespace mcb {
+namespace {
+
+BeaconSensorParams ConstantSigmaSensor(double range_sigma_m, double bearing_sigma_rad) {
+  BeaconSensorParams s;
+  s.range_sigma_m = range_sigma_m;
+  s.bearing_sigma_rad = bearing_sigma_rad;
+  s.sigma_grows_with_range = false;
+  s.bearing_grows_with_range = false;
+  s.use_orientation = false;
+  s.loglik_floor = -1e9;  // no outlier floor: the linear-Gaussian model exactly
+  return s;
+}
+
+BeaconMap OneBeacon() {
+  BeaconMap map;
+  Beacon b;
+  b.id = 3;
+  b.pose = {2.0, 0.0, 0.0};
+  map.beacons.push_back(b);
+  return map;
+}
+
+// Range errors sigma (sqrt(f) a + sqrt(1 - f) w), a a unit AR(1) (time constant tau), w white,
+// on passes of 40 sightings 0.25 s apart (shorter than tau: where the variance discount
+// over-discounts), seen from the true pose. Over 2000 passes the particles' mean of the error
+// state must be off from a by what the shared variance claims (sampling error of the mean
+// square of 2000 draws: 3.2%), and that variance must follow the scalar Kalman recursion.
+TEST(LandmarkErrorState, ItsEstimateOfTheCorrelatedErrorIsAsGoodAsItsVarianceClaims) {
+  constexpr double kFraction = 0.8, kTau = 5.0, kDt = 0.25, kSigma = 0.1;
+  constexpr int kN = 40, kPasses = 2000;
+  BeaconSensorParams sensor = ConstantSigmaSensor(kSigma, 0.05);
+  sensor.correlation = {kFraction, kTau, 0.0, 1.0, CorrelationModel::kState};
+  const BeaconMap map = OneBeacon();
+  const double phi = std::exp(-kDt / kTau);
+  Rng rng = MakeStream(23, 0, Purpose::kWorld);
+  PlanarParticles particles(2);
+  particles.x_m.setZero();
+  particles.y_m.setZero();
+  particles.heading_rad.setZero();
+  const Eigen::ArrayXd hc = Eigen::ArrayXd::Ones(2), hs = Eigen::ArrayXd::Zero(2);
+  SensorScratch scratch;
+  double sum_sq = 0.0, claimed = 0.0;
+  for (int pass = 0; pass < kPasses; ++pass) {
+    LandmarkErrorState state;
+    double a = rng.Normal();
+    double p = 1.0;  // the scalar Kalman recursion, by hand
+    const double h = kSigma * std::sqrt(kFraction), r = kSigma * kSigma * (1.0 - kFraction);
+    for (int k = 0; k < kN; ++k) {
+      if (k > 0) {
+        a = phi * a + std::sqrt(1.0 - phi * phi) * rng.Normal();
+        p = phi * phi * p + 1.0 - phi * phi;
+      }
+      const double e = kSigma * (std::sqrt(kFraction) * a + std::sqrt(1.0 - kFraction) * rng.Normal());
+      const BeaconSighting z{3, 2.0 + e, 0.0, 0.0};
+      const SightingCounts counts =
+          state.Weigh(sensor, map, Pose2{}, &z, 1, k * kDt, hc, hs, particles, scratch);
+      ASSERT_EQ(counts.used, 1);
+      p -= p * h * h * p / (h * h * p + r);
+      ASSERT_NEAR(state.RangeVariance(3), p, 1e-12) << k;
+    }
+    const double err = state.RangeMean(3, 0) - a;
+    sum_sq += err * err;
+    claimed = state.RangeVariance(3);
+  }
+  const double actual = sum_sq / kPasses;
+  std::printf("  error state: mean square error %.4f, claimed variance %.4f\n", actual, claimed);
+  EXPECT_GT(actual / claimed, 0.9);
+  EXPECT_LT(actual / claimed, 1.1);
+  EXPECT_LT(claimed, 0.5);  // the pass did teach it the landmark's error
+}
+
+TEST(LandmarkErrorState, MeansFollowTheirParticlesThroughResamplingAndDecayBetweenSightings) {
+  BeaconSensorParams sensor = ConstantSigmaSensor(0.1, 0.05);
+  sensor.correlation = {0.8, 5.0, 0.0, 1.0, CorrelationModel::kState};
+  const BeaconMap map = OneBeacon();
+  PlanarParticles particles(3);
+  particles.x_m << 0.0, 0.1, -0.1;  // predicted ranges 2.0, 1.9, 2.1
+  particles.y_m.setZero();
+  particles.heading_rad.setZero();
+  const Eigen::ArrayXd hc = Eigen::ArrayXd::Ones(3), hs = Eigen::ArrayXd::Zero(3);
+  SensorScratch scratch;
+  LandmarkErrorState state;
+  const BeaconSighting z{3, 2.05, 0.0, 0.0};
+  state.Weigh(sensor, map, Pose2{}, &z, 1, 0.0, hc, hs, particles, scratch);
+  const double m0 = state.RangeMean(3, 0), m1 = state.RangeMean(3, 1), m2 = state.RangeMean(3, 2);
+  EXPECT_GT(m1, m0);  // the particle that predicts the shortest range sees the largest error
+  EXPECT_LT(m2, 0.0);
+  state.Gather({2, 2, 1});
+  EXPECT_EQ(state.RangeMean(3, 0), m2);
+  EXPECT_EQ(state.RangeMean(3, 1), m2);
+  EXPECT_EQ(state.RangeMean(3, 2), m1);
+  // 5 s later (one time constant) the next sighting first decays the state (mean times q,
+  // variance q^2 p + 1 - q^2), then updates it: the particles now all predict the observed
+  // range, so each innovation is just -h q m.
+  const double p0 = state.RangeVariance(3), q = std::exp(-1.0);
+  particles.x_m.setZero();
+  const BeaconSighting z2{3, 2.0, 0.0, 0.0};
+  state.Weigh(sensor, map, Pose2{}, &z2, 1, 5.0, hc, hs, particles, scratch);
+  const double pp = q * q * p0 + 1.0 - q * q, h = 0.1 * std::sqrt(0.8), r = 0.01 * 0.2;
+  EXPECT_NEAR(state.RangeVariance(3), pp - pp * h * h * pp / (h * h * pp + r), 1e-12);
+  // Innovation -h q m: the mean moves from q m towards 0 by the gain.
+  const double gain = pp * h / (h * h * pp + r);
+  EXPECT_NEAR(state.RangeMean(3, 0), q * m2 - gain * h * q * m2, 1e-12);
+}
+
+// A robot drives a circle (0.2 m/s, 0.1 rad/s) for 120 s among four beacons while its heading
+// turns 0.01 rad/s more than the odometry says; the EKF's drift state must find that rate
+// within three of its claimed sigmas and claim to know it to better than 0.003 rad/s.
+TEST(PlanarEkfDriftState, FindsAConstantHeadingRateBiasFromTheSightings) {
+  constexpr double kBias = 0.01, kDt = 0.1, kV = 0.2, kW = 0.1;
+  PlanarEkfParams params;
+  params.motion.rate = VelocityOdometryNoise{};
+  params.motion.rate.q_v_m2ps = 1e-4;
+  params.motion.rate.q_w_rad2ps = 1e-4;
+  params.sensor = ConstantSigmaSensor(0.05, 0.02);
+  params.gate_nis = 1e9;
+  params.heading_drift_state = true;
+  params.drift_sigma_radps = 0.02;
+  params.drift_time_s = 1e4;  // practically a random walk
+  BeaconMap map;
+  const double bx[] = {3, -3, 0, 0}, by[] = {0, 0, 3, -3};
+  for (int i = 0; i < 4; ++i) {
+    Beacon b;
+    b.id = i;
+    b.pose = {bx[i], by[i], 0.0};
+    map.beacons.push_back(b);
+  }
+  PlanarEkf ekf(params, map, Pose2{});
+  Pose2 truth{0.0, -2.0, 0.0};
+  ekf.Init(truth);
+  Rng rng = MakeStream(29, 0, Purpose::kWorld);
+  PlanarStep prev;
+  prev.odom_v_mps = kV;
+  prev.odom_w_radps = kW;
+  for (int k = 1; k <= 1200; ++k) {
+    const double turn = (kW + kBias) * kDt, d = kV * kDt;
+    truth.x_m += d * std::cos(truth.heading_rad + 0.5 * turn);
+    truth.y_m += d * std::sin(truth.heading_rad + 0.5 * turn);
+    truth.heading_rad += turn;
+    PlanarStep cur = prev;
+    cur.time_s = k * kDt;
+    ekf.Predict(prev, cur);
+    std::vector<BeaconSighting> z;
+    if (k % 5 == 0) {
+      for (const Beacon& b : map.beacons) {
+        const double dx = b.pose.x_m - truth.x_m, dy = b.pose.y_m - truth.y_m;
+        const double r = std::hypot(dx, dy) + 0.05 * rng.Normal();
+        const double bearing = std::atan2(dy, dx) - truth.heading_rad + 0.02 * rng.Normal();
+        z.push_back({b.id, r * std::cos(bearing), r * std::sin(bearing), 0.0});
+      }
+    }
+    ekf.Update(z.data(), static_cast<int>(z.size()), cur.time_s);
+    prev = cur;
+  }
+  const double sd = std::sqrt(ekf.heading_drift_variance());
+  std::printf("  drift estimate %.5f rad/s (truth %.3f), sigma %.5f\n", ekf.heading_drift_radps(),
+              kBias, sd);
+  EXPECT_NEAR(ekf.heading_drift_radps(), kBias, 3.0 * sd);
+  EXPECT_LT(sd, 0.003);
+  // Without the state the bias is not modelled: the drift reads 0.
+  params.heading_drift_state = false;
+  PlanarEkf plain(params, map, Pose2{});
+  plain.Init(truth);
+  EXPECT_EQ(plain.heading_drift_radps(), 0.0);
+}
+
+}  // namespace
+}  // namespace mcb
