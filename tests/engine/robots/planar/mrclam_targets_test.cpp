@@ -60,6 +60,42 @@ TEST(MrclamTargets, EveryRobotOfDataset6StaysWithinItsMeasuredAccuracyAndNoneIsL
   }
 }
 
+// The correlated errors as state instead of the discount, and the heading drift as state
+// (planar_ekf.h; both off by default, README "MRCLAM runs"): measured with the EKF (deterministic)
+// on the robots where the held-out check decided against them. The error states help robot 1
+// (0.154 -> 0.138 m: a short pass is no longer over-discounted) but cost robot 4 (0.155 ->
+// 0.164 m), and the drift state costs robot 4 more (0.198 m: the drift it learns before the blind
+// minute is not the drift in it). A change that turns either around fails here, so the README's
+// reasons for the defaults are re-measured.
+TEST(MrclamTargets, ErrorAndDriftStatesHelpRobot1ButCostRobot4SoTheyStayOff) {
+  auto root = DataRoot::Find("");
+  ASSERT_TRUE(root.ok()) << Describe(root.error());
+  DataCache cache;
+  const BuildContext ctx{*root, cache};
+  auto rmse = [&](int subject, const nlohmann::json& filter) {
+    const nlohmann::json scenario = {
+        {"robot", "planar"},
+        {"source", {{"type", "recorded"}, {"format", "mrclam"}, {"dataset", "utias-mrclam/dataset6"},
+                    {"subject", subject}}}};
+    auto runner = BuildPlanarPoint(scenario, filter, ctx);
+    EXPECT_TRUE(runner.ok()) << (runner.ok() ? "" : Describe(runner.error()));
+    if (!runner.ok()) return 0.0;
+    const TrialOutcome o = (*runner)->Run(TrialContext{1, 0}, nullptr);
+    EXPECT_FALSE(o.error) << o.error_message;
+    EXPECT_FALSE(o.lost) << subject;
+    std::printf("  robot %d %s: rmse %.4f m, nees_in95 %.3f\n", subject, filter.dump().c_str(),
+                o.Get(Metric::kPositionRmse), o.Get(Metric::kNeesIn95));
+    return o.Get(Metric::kPositionRmse);
+  };
+  const nlohmann::json ekf = {{"type", "ekf"}};
+  const nlohmann::json state = {{"type", "ekf"}, {"correlation_model", "state"}};
+  const nlohmann::json drift = {{"type", "ekf"}, {"heading_drift_state", true}};
+  EXPECT_LT(rmse(1, state), rmse(1, ekf) - 0.01);
+  const double robot4 = rmse(4, ekf);
+  EXPECT_GT(rmse(4, state), robot4 + 0.005);
+  EXPECT_GT(rmse(4, drift), robot4 + 0.02);
+}
+
 // Recorded and simulated side by side (issue 17): mrclam-sim drives each robot's Vicon path with
 // the noise fitted to its own recording, the sightings' serial correlation (an AR(1) per
 // landmark) and the odometry's slowly varying error included (mrclam_simulator.h), and the PF
