@@ -86,6 +86,20 @@ MCB_TARGET_AVX512 bool AddSightingLogLikAvx512(const SightingTerms& z, const dou
 
 void SensorScratch::Resize(Eigen::Index n) { step_loglik.resize(n); }
 
+int ClosestUsableSighting(const BeaconSensorParams& params, const BeaconMap& map,
+                          const BeaconSighting* sightings, int count) {
+  int best = -1;
+  double best_r = INFINITY;
+  for (int k = 0; k < count; ++k) {
+    const double r = SightingRange(sightings[k]);
+    if (UsableBeacon(params, map, sightings[k]) != nullptr && r < best_r) {
+      best_r = r;
+      best = k;
+    }
+  }
+  return best;
+}
+
 SightingCounts WeighSightings(const BeaconSensorParams& prm, const BeaconMap& map,
                               const Pose2& cam, const BeaconSighting* sightings, int count,
                               const Eigen::ArrayXd& hc, const Eigen::ArrayXd& hs,
@@ -102,15 +116,7 @@ SightingCounts WeighSightings(const BeaconSensorParams& prm, const BeaconMap& ma
   // Which sightings take part.
   int first = 0, last = count;  // [first, last)
   if (prm.weighting == SightingWeighting::kClosest && count > 1) {
-    int best = -1;
-    double best_r = INFINITY;
-    for (int k = 0; k < count; ++k) {
-      const double r = SightingRange(sightings[k]);
-      if (UsableBeacon(prm, map, sightings[k]) != nullptr && r < best_r) {
-        best_r = r;
-        best = k;
-      }
-    }
+    const int best = ClosestUsableSighting(prm, map, sightings, count);
     counts.rejected = best < 0 ? count : count - 1;
     if (best < 0) {
       s.step_loglik.setZero();

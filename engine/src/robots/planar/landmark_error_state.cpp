@@ -66,15 +66,7 @@ SightingCounts LandmarkErrorState::Weigh(const BeaconSensorParams& prm, const Be
   s.step_loglik.setZero();
   int first = 0, last = count;
   if (prm.weighting == SightingWeighting::kClosest && count > 1) {
-    int best = -1;
-    double best_r = INFINITY;
-    for (int k = 0; k < count; ++k) {
-      const double r = SightingRange(sightings[k]);
-      if (UsableBeacon(prm, map, sightings[k]) != nullptr && r < best_r) {
-        best_r = r;
-        best = k;
-      }
-    }
+    const int best = ClosestUsableSighting(prm, map, sightings, count);
     counts.rejected = best < 0 ? count : count - 1;
     if (best < 0) return counts;
     first = best;

@@ -34,6 +34,21 @@ bool Correct(const Eigen::Matrix3d& H_full, const Eigen::Vector3d& nu_full,
   return true;
 }
 
+// Velocity odometry's arc (planar_motion_model.h, VelocityOdometryNoise): u = (d, turn) with
+// x += d cos(hm), y += d sin(hm), h += turn, hm = h + turn / 2; G = dg/dx, V = dg/du.
+struct ArcJacobians {
+  ArcJacobians(double d, double hm) : c(std::cos(hm)), s(std::sin(hm)) {
+    G(0, 2) = -d * s;
+    G(1, 2) = d * c;
+    V << c, -0.5 * d * s,  //
+        s, 0.5 * d * c,    //
+        0.0, 1.0;
+  }
+  double c, s;
+  Eigen::Matrix3d G = Eigen::Matrix3d::Identity();
+  Eigen::Matrix<double, 3, 2> V;
+};
+
 }  // namespace
 
 PlanarEkf::PlanarEkf(const PlanarEkfParams& params, const BeaconMap& map,
@@ -58,27 +73,20 @@ int PlanarEkf::DriftStates() const {
 bool PlanarEkf::Predict(const PlanarStep& prev, const PlanarStep& cur) {
   const double dt_s = std::max(0.0, cur.time_s - prev.time_s);
   if (std::isfinite(prev.odom_v_mps)) {
-    // Velocity odometry (planar_motion_model.h, VelocityOdometryNoise): u = (d, turn) with
-    // x += d cos(h + turn / 2), y += d sin(h + turn / 2), h += turn; G = dg/dx, V = dg/du.
+    // Velocity odometry: the arc of ArcJacobians, its noise per unit time.
     const VelocityOdometryNoise& q = params_.motion.rate;
     const double d = q.Displacement(prev.odom_v_mps, prev.odom_w_radps, dt_s);
     const double turn = q.Turn(prev.odom_v_mps, prev.odom_w_radps, dt_s);
     const double sd_d = q.DisplacementSigma(prev.odom_v_mps, dt_s);
     const double sd_turn = q.TurnSigma(prev.odom_w_radps, dt_s);
-    const double hm = x_[2] + 0.5 * turn, c = std::cos(hm), s = std::sin(hm);
-    Eigen::Matrix3d G = Eigen::Matrix3d::Identity();
-    G(0, 2) = -d * s;
-    G(1, 2) = d * c;
-    Eigen::Matrix<double, 3, 2> V;
-    V << c, -0.5 * d * s,  //
-        s, 0.5 * d * c,    //
-        0.0, 1.0;
     const Eigen::Vector2d M(sd_d * sd_d, sd_turn * sd_turn);
     if (DriftStates() > 0) return PredictWithDrift(d, turn, M, dt_s);
-    x_[0] += d * c;
-    x_[1] += d * s;
+    const ArcJacobians a(d, x_[2] + 0.5 * turn);
+    const Eigen::Matrix3d& G = a.G;
+    x_[0] += d * a.c;
+    x_[1] += d * a.s;
     x_[2] = WrapAngle(x_[2] + turn);
-    P_ = G * P_ * G.transpose() + V * M.asDiagonal() * V.transpose();
+    P_ = G * P_ * G.transpose() + a.V * M.asDiagonal() * a.V.transpose();
     PropagateErrors(G, dt_s);
     return true;
   }
@@ -128,14 +136,10 @@ bool PlanarEkf::PredictWithDrift(double d, double turn, const Eigen::Vector2d& M
   // the turn with the bias; its Jacobian is V's turn column times drift_sigma dt.
   const double b = params_.drift_sigma_radps * extras_[0];
   const double turn_b = turn + b * dt_s;
-  const double hm = x_[2] + 0.5 * turn_b, c = std::cos(hm), s = std::sin(hm);
-  Eigen::Matrix3d G = Eigen::Matrix3d::Identity();
-  G(0, 2) = -d * s;
-  G(1, 2) = d * c;
-  Eigen::Matrix<double, 3, 2> V;
-  V << c, -0.5 * d * s,  //
-      s, 0.5 * d * c,    //
-      0.0, 1.0;
+  const ArcJacobians a(d, x_[2] + 0.5 * turn_b);
+  const Eigen::Matrix3d& G = a.G;
+  const Eigen::Matrix<double, 3, 2>& V = a.V;
+  const double c = a.c, s = a.s;
   const Eigen::Index m = extras_.size();
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(3, m);  // d pose / d extras
   J.col(0) = V.col(1) * (params_.drift_sigma_radps * dt_s);

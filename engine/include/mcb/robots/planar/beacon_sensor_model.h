@@ -128,4 +128,9 @@ inline const Beacon* UsableBeacon(const BeaconSensorParams& params, const Beacon
   return r > 1e-6 && r <= params.max_range_m ? map.Find(s.id) : nullptr;
 }
 
+// weighting kClosest: the index of the closest usable sighting of sightings[0..count), -1 when
+// none is usable.
+int ClosestUsableSighting(const BeaconSensorParams& params, const BeaconMap& map,
+                          const BeaconSighting* sightings, int count);
+
 }  // namespace mcb
