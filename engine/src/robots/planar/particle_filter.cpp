@@ -245,7 +245,7 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
   const VarianceFactors* factors = nullptr;
   if (count > 0) {
     EnsureTrig();
-    if (params_.sensor.correlation.Active()) {
+    if (params_.sensor.correlation.AsDiscount()) {
       factors_.assign(static_cast<std::size_t>(count), VarianceFactors{});
       for (int k = 0; k < count; ++k)
         if (UsableBeacon(params_.sensor, map_, sightings[k]) != nullptr)
@@ -253,9 +253,7 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
               sighting_memory_.Next(params_.sensor.correlation, sightings[k].id, time_s);
       factors = factors_.data();
     }
-    report.sightings = WeighSightings(params_.sensor, map_, camera_in_base_, sightings, count,
-                                      heading_cos_, heading_sin_, particles_, sensor_scratch_,
-                                      factors);
+    report.sightings = Weigh(sightings, count, time_s, factors);
     const int weighed = report.sightings.weighed;
     if (weighed > 0) {
       const double inv = 1.0 / static_cast<double>(weighed);
@@ -265,9 +263,7 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
         // estimate and weigh the scattered set on this step's sightings.
         Spread(spread_anchor_, rng);
         EnsureTrig();
-        report.sightings = WeighSightings(params_.sensor, map_, camera_in_base_, sightings, count,
-                                          heading_cos_, heading_sin_, particles_,
-                                          sensor_scratch_, factors);
+        report.sightings = Weigh(sightings, count, time_s, factors);
         report.recovered = true;
       } else if (rec.type == RecoveryType::kAugmented) {
         const double w_avg = (sensor_scratch_.step_loglik * inv).exp().mean();
@@ -292,7 +288,9 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
       particles_.x_m.data(), particles_.y_m.data(), heading_cos_.data(), heading_sin_.data(),
       static_cast<std::size_t>(n), &log_normalizer, mean_sums_);
   mean_sums_valid_ = !std::isnan(log_normalizer);
+  // (Not with the sighting errors as state: a stage would update the error means again.)
   if (params_.tempering && params_.regularization > 0.0 && report.sightings.weighed > 0 &&
+      !params_.sensor.correlation.AsState() &&
       report.ess < params_.resample_threshold * static_cast<double>(n)) {
     report.stages = Temper(sightings, count, factors, rng);
     report.resampled = report.stages > 1;
@@ -362,6 +360,15 @@ int PlanarParticleFilter::Temper(const BeaconSighting* sightings, int count,
   return stage;
 }
 
+SightingCounts PlanarParticleFilter::Weigh(const BeaconSighting* sightings, int count,
+                                           double time_s, const VarianceFactors* factors) {
+  if (params_.sensor.correlation.AsState())  // the correlated errors as state
+    return error_state_.Weigh(params_.sensor, map_, camera_in_base_, sightings, count, time_s,
+                              heading_cos_, heading_sin_, particles_, sensor_scratch_);
+  return WeighSightings(params_.sensor, map_, camera_in_base_, sightings, count, heading_cos_,
+                        heading_sin_, particles_, sensor_scratch_, factors);
+}
+
 void PlanarParticleFilter::Regularize(const Eigen::Matrix3d& covariance, Rng& rng) {
   // Post-resampling regularisation (Musso, Oudjane and Le Gland, "Improving regularised
   // particle filters", in Doucet et al., Sequential Monte Carlo Methods in Practice, 2001,
@@ -411,6 +418,7 @@ void PlanarParticleFilter::Resample(Eigen::Index n_out, Rng& rng) {
     heading_sin_.swap(motion_scratch_.s);
   }
   std::swap(particles_, gathered_);
+  if (params_.sensor.correlation.AsState()) error_state_.Gather(ancestors_);
   trig_valid_ = trig;
   ResetWeights();
   if (params_.variance_lag > 0) lineage_.Resampled(ancestors_);
@@ -443,6 +451,7 @@ void PlanarParticleFilter::ResampleKld(Rng& rng) {
     gathered_.heading_rad[i] = particles_.heading_rad[a];
   }
   std::swap(particles_, gathered_);
+  if (params_.sensor.correlation.AsState()) error_state_.Gather(ancestors_);
   trig_valid_ = false;
   ResetWeights();
   if (params_.variance_lag > 0) lineage_.Resampled(ancestors_);

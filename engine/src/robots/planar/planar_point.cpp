@@ -150,6 +150,11 @@ BoundTable<ParticleFilterParams> ParticleTable() {
   t.Bool("fitted_correlation", [](P& p) -> bool& { return p.fitted_correlation; },
          "fitted_noise: weigh repeated sightings of a landmark by the fitted serial correlation "
          "of its errors (variance times 1 + 2 f q / (1 - q)); false: as independent");
+  t.Enum<CorrelationModel>(
+      "correlation_model", [](P& p) -> CorrelationModel& { return p.correlation_model; },
+      {{"discount", CorrelationModel::kDiscount}, {"state", CorrelationModel::kState}},
+      "fitted_correlation: discount (variance times that factor) or state (each landmark's "
+      "correlated range and bearing error as an AR(1) in the filter state)");
   t.Enum<ResamplingScheme>("resampling", [](P& p) -> ResamplingScheme& { return p.resampling; },
                            {{"multinomial", ResamplingScheme::kMultinomial},
                             {"stratified", ResamplingScheme::kStratified},
@@ -164,7 +169,8 @@ BoundTable<ParticleFilterParams> ParticleTable() {
   t.Bool("tempering", [](P& p) -> bool& { return p.tempering; },
          "progressive correction (Oudjane and Musso 2000): a step whose sightings would take the "
          "ESS below resample_threshold * N applies their likelihood in stages that keep it there, "
-         "resampling and regularising between them (needs regularization > 0); false: in one go");
+         "resampling and regularising between them (needs regularization > 0; not with "
+         "correlation_model state); false: in one go");
   t.Int<int>("variance_lag", [](P& p) -> int& { return p.variance_lag; }, 0, 1000, "resamplings",
              "reported covariance: the set's spread plus the Monte Carlo covariance of its mean, "
              "from the particles' common ancestors this many resamplings back (Olsson and Douc "
@@ -230,6 +236,14 @@ BoundTable<PlanarEkfParams> EkfTable() {
   t.Bool("fitted_correlation", [](P& p) -> bool& { return p.fitted_correlation; },
          "fitted_noise: weigh repeated sightings of a landmark by the fitted serial correlation "
          "of its errors (variance times 1 + 2 f q / (1 - q)); false: as independent");
+  t.Enum<CorrelationModel>(
+      "correlation_model", [](P& p) -> CorrelationModel& { return p.correlation_model; },
+      {{"discount", CorrelationModel::kDiscount}, {"state", CorrelationModel::kState}},
+      "fitted_correlation: discount (variance times that factor) or state (each landmark's "
+      "correlated range and bearing error as an AR(1) in the filter state)");
+  t.Bool("heading_drift_state", [](P& p) -> bool& { return p.heading_drift_state; },
+         "fitted_noise, velocity odometry: estimate a slowly varying heading-rate bias as state "
+         "(an AR(1) with the fit's slow turn error); false: white turn noise only");
   t.Fixed("init.type", "pose", "around the first reference pose (the only init)");
   t.DoubleArray<3>("init.sigma", [](P& p) -> std::array<double, 3>& { return p.init_sigma; }, 0,
                    100, "m, m, rad", "initial belief sigma (x, y, heading)");
