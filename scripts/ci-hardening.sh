@@ -47,16 +47,21 @@ cpu() {  # sets CPU; `times` runs in this shell (in $(...) it would count a subs
 run_tests() {  # DIR
   local dir=$1
   mkdir -p "$dir/logs"
+  rm -f "$dir"/logs/*.log "$dir"/logs/*.status
   local failed=0 pids=() names=() bin shards filter i
   while read -r bin shards filter; do
     for ((i = 0; i < shards; i++)); do
-      GTEST_TOTAL_SHARDS=$shards GTEST_SHARD_INDEX=$i "$dir/tests/$bin" --gtest_filter="$filter" \
-        >"$dir/logs/$bin.$i.log" 2>&1 & pids+=("$!") names+=("$bin.$i")
+      # Each process leaves its exit status in a file: bash's `wait PID` forgets a child reaped
+      # while `jobs` runs (it said "not a child of this shell" of a shard that had passed).
+      ( GTEST_TOTAL_SHARDS=$shards GTEST_SHARD_INDEX=$i "$dir/tests/$bin" --gtest_filter="$filter" \
+          >"$dir/logs/$bin.$i.log" 2>&1
+        echo $? >"$dir/logs/$bin.$i.status" ) & pids+=("$!") names+=("$bin.$i")
       while [ "$(jobs -rp | grep -cvx "${tsan_pid:-none}")" -ge "$jobs" ]; do sleep 0.2; done
     done
   done
   for i in "${!pids[@]}"; do
-    if wait "${pids[$i]}"; then
+    wait "${pids[$i]}" 2>/dev/null || true
+    if [ "$(cat "$dir/logs/${names[$i]}.status" 2>/dev/null)" = 0 ]; then
       echo "-- ${names[$i]}: $(grep -E '^\[  PASSED  \]' "$dir/logs/${names[$i]}.log")"
     else
       failed=1
@@ -104,7 +109,9 @@ asan_build
 cpu; t1=$(date +%s) c1=$CPU
 stage "TSan build, in the background at nice 19"
 mkdir -p build/tsan
-( renice -n 19 -p "$BASHPID" >/dev/null; tsan_build >build/tsan/build.log 2>&1 ) & tsan_pid=$!
+rm -f build/tsan/build.status
+( renice -n 19 -p "$BASHPID" >/dev/null; tsan_build >build/tsan/build.log 2>&1; echo $? >build/tsan/build.status ) &
+tsan_pid=$!
 trap 'kill "$tsan_pid" 2>/dev/null || true; rm -f "$cpu_file"' EXIT
 stage "ASan+UBSan tests"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
@@ -125,7 +132,9 @@ stage "fuzzing"
 FUZZ_JOBS=$jobs scripts/fuzz.sh build/asan
 cpu; t3=$(date +%s) c3=$CPU
 stage "waiting for the TSan build"
-if ! wait "$tsan_pid"; then
+wait "$tsan_pid" 2>/dev/null || true  # (its status is in the file, as run_tests does it)
+while kill -0 "$tsan_pid" 2>/dev/null; do sleep 1; done
+if [ "$(cat build/tsan/build.status 2>/dev/null)" != 0 ]; then
   tail -n 80 build/tsan/build.log
   echo "ci-hardening: the TSan build failed (build/tsan/build.log)" >&2
   exit 1
