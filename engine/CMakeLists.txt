@@ -45,6 +45,7 @@ add_library(mcb_stats STATIC
   src/stats/metric_table.cpp
   src/stats/consistency.cpp
   src/stats/map_metrics.cpp
+  src/stats/distance_transform.cpp
   src/stats/trajectory_error.cpp
   src/stats/robust.cpp
 )

@@ -1,7 +1,9 @@
-# Planar mapping: simulated laser, log-odds occupancy mapping, the grid-mapping filter type.
+# Planar mapping: simulated laser, the likelihood-field laser model, log-odds occupancy mapping,
+# the grid-mapping filter type.
 target_sources(mcb_planar PRIVATE
   src/robots/planar/laser_simulator.cpp
   src/robots/planar/laser_source.cpp
+  src/robots/planar/likelihood_field.cpp
   src/robots/planar/log_odds_map.cpp
   src/robots/planar/grid_mapping_trial.cpp
   src/robots/planar/grid_mapping_point.cpp

@@ -1,6 +1,7 @@
-// The bundled lab-mapping scenario through the service and the CLI: a grid-mapping job submitted
-// over HTTP succeeds with the map metrics, and its result is the one `mcbench run` writes for the
-// same spec (timing and engine metadata aside).
+// The bundled lab-mapping and lab-laser scenarios through the service and the CLI: a
+// grid-mapping job and a laser particle-filter job submitted over HTTP succeed with their
+// metrics, and each result is the one `mcbench run` writes for the same spec (timing and engine
+// metadata aside).
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -47,6 +48,42 @@ TEST(MappingService, AGridMappingJobSucceedsOverHttpWithTheResultOfTheCli) {
   const auto cli = mcb::testing::RunMcbench("run " + spec_path.string() + " -o " + out_path.string(), dir.path());
   ASSERT_EQ(cli.exit_code, 0) << cli.err;
   EXPECT_EQ(testing::WithoutTiming(result->body), testing::WithoutTiming(mcb::testing::Slurp(out_path)));
+}
+
+TEST(MappingService, ALabLaserJobSucceedsOverHttpWithTheResultOfTheCli) {
+  const std::string spec = R"({"version": 1, "name": "laser-service", "trials": 1, "seed": 5,
+    "scenario": "lab-laser", "filter": {"type": "particle", "particles": 100, "sensors": "laser",
+    "recovery": "none"}})";
+  InProcessServer server;
+  auto client = server.Client();
+  const std::string id = testing::Submit(client, spec);
+  ASSERT_FALSE(id.empty());
+  const json job = WaitForJob(client, id, IsFinishedJson, std::chrono::seconds(300));
+  ASSERT_EQ(job["status"], "succeeded") << job.dump();
+  auto result = client.Get(("/v1/jobs/" + id + "/result").c_str());
+  ASSERT_TRUE(result);
+  ASSERT_EQ(result->status, 200);
+  const json r = json::parse(result->body);
+  const json& rmse = r["points"][0]["metrics"]["position_rmse"];
+  ASSERT_TRUE(rmse.is_object()) << result->body.substr(0, 400);
+  EXPECT_LT(rmse["mean"].get<double>(), 0.3);  // localised (the odometry drifts metres)
+
+  testing::TempDir dir;
+  const auto spec_path = dir.path() / "spec.json", out_path = dir.path() / "result.json";
+  std::ofstream(spec_path) << spec;
+  const auto cli = mcb::testing::RunMcbench("run " + spec_path.string() + " -o " + out_path.string(), dir.path());
+  ASSERT_EQ(cli.exit_code, 0) << cli.err;
+  EXPECT_EQ(testing::WithoutTiming(result->body), testing::WithoutTiming(mcb::testing::Slurp(out_path)));
+}
+
+TEST(MappingService, ALaserFilterOnASourceWithoutALaserIs422NamingItsSensors) {
+  InProcessServer server;
+  auto client = server.Client();
+  auto res = testing::PostJob(client, R"({"version": 1, "name": "x", "trials": 1, "seed": 5,
+    "scenario": "lab-sim", "filter": {"type": "particle", "sensors": "laser"}})");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 422) << res->body;
+  EXPECT_EQ(json::parse(res->body)["error"]["field"], "/filter/sensors") << res->body;
 }
 
 TEST(MappingService, ABadLaserFieldIs422NamingIt) {

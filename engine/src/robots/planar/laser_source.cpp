@@ -13,8 +13,11 @@ namespace {
 class LaserPlanarSource final : public PlanarSource {
  public:
   LaserPlanarSource(std::shared_ptr<const PlanarSource> inner, std::shared_ptr<const LaserSimulator> laser,
-                    double speed)
-      : inner_(std::move(inner)), laser_(std::move(laser)), speed_(speed) {}
+                    std::shared_ptr<const DistanceField> distance_field, double speed)
+      : inner_(std::move(inner)),
+        laser_(std::move(laser)),
+        distance_field_(std::move(distance_field)),
+        speed_(speed) {}
 
   std::shared_ptr<const PlanarRun> Generate(std::uint64_t seed, std::uint64_t trial) const override {
     std::shared_ptr<const PlanarRun> run = inner_->Generate(seed, trial);
@@ -37,10 +40,12 @@ class LaserPlanarSource final : public PlanarSource {
   // The bound's noise model is per step and does not depend on time.
   std::vector<StepBound> Bound(const PlanarRun& run) const override { return inner_->Bound(run); }
   const LaserSimulator* laser() const override { return laser_.get(); }
+  std::shared_ptr<const DistanceField> distance_field() const override { return distance_field_; }
 
  private:
   std::shared_ptr<const PlanarSource> inner_;
   std::shared_ptr<const LaserSimulator> laser_;
+  std::shared_ptr<const DistanceField> distance_field_;
   double speed_;
 };
 
@@ -67,8 +72,10 @@ std::optional<InputError> ReadLaserParams(const nlohmann::json& laser, const std
 
 std::shared_ptr<const PlanarSource> MakeLaserPlanarSource(std::shared_ptr<const PlanarSource> inner,
                                                           std::shared_ptr<const LaserSimulator> laser,
+                                                          std::shared_ptr<const DistanceField> distance_field,
                                                           double speed) {
-  return std::make_shared<LaserPlanarSource>(std::move(inner), std::move(laser), speed);
+  return std::make_shared<LaserPlanarSource>(std::move(inner), std::move(laser),
+                                             std::move(distance_field), speed);
 }
 
 }  // namespace mcb

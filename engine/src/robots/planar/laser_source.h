@@ -22,9 +22,11 @@ namespace mcb {
 std::optional<InputError> ReadLaserParams(const nlohmann::json& laser, const std::string& pointer,
                                           LaserParams* out);
 
-// laser may be null (speed only); speed > 0.
+// laser may be null (speed only; then distance_field too: the laser's map's, likelihood_field.h);
+// speed > 0.
 std::shared_ptr<const PlanarSource> MakeLaserPlanarSource(std::shared_ptr<const PlanarSource> inner,
                                                           std::shared_ptr<const LaserSimulator> laser,
+                                                          std::shared_ptr<const DistanceField> distance_field,
                                                           double speed);
 
 }  // namespace mcb

@@ -151,9 +151,16 @@ FreeSpace MakeFreeSpace(const OccupancyGrid* grid, const BeaconMap& map, double 
 
 PlanarParticleFilter::PlanarParticleFilter(const ParticleFilterParams& params,
                                            const BeaconMap& map, const Pose2& camera_in_base,
-                                           const FreeSpace& free_space)
-    : params_(params), map_(map), camera_in_base_(camera_in_base), free_space_(free_space) {
+                                           const FreeSpace& free_space,
+                                           const LikelihoodField* laser_field)
+    : params_(params),
+      map_(map),
+      laser_field_(laser_field),
+      camera_in_base_(camera_in_base),
+      free_space_(free_space) {
   MCB_ASSERT(params_.particles >= 1, "a particle filter needs at least one particle");
+  MCB_ASSERT(params_.sensors == PlanarSensors::kBeacons || laser_field_ != nullptr,
+             "a particle filter weighing laser scans needs the likelihood field");
   particles_.Resize(params_.particles);
   gathered_.Resize(params_.particles);
   ResetWeights();
@@ -228,15 +235,18 @@ void PlanarParticleFilter::EnsureTrig() {
 }
 
 UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int count, Rng& rng,
-                                          double time_s) {
+                                          double time_s, const LaserScanView* scan) {
   UpdateReport report;
   const Eigen::Index n = particles_.size();
   const RecoveryParams& rec = params_.recovery;
+  if (params_.sensors == PlanarSensors::kLaser) count = 0;
+  const bool laser = params_.sensors != PlanarSensors::kBeacons && scan != nullptr;
   double inject_p = 0.0;
-  if (count > 0) {
+  int measured = 0;  // sightings and beams weighed
+  if (count > 0 || laser) {
     EnsureTrig();
     const VarianceFactors* factors = nullptr;
-    if (params_.sensor.correlation.Active()) {
+    if (count > 0 && params_.sensor.correlation.Active()) {
       factors_.assign(static_cast<std::size_t>(count), VarianceFactors{});
       for (int k = 0; k < count; ++k)
         if (UsableBeacon(params_.sensor, map_, sightings[k]) != nullptr)
@@ -244,21 +254,32 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
               sighting_memory_.Next(params_.sensor.correlation, sightings[k].id, time_s);
       factors = factors_.data();
     }
-    report.sightings = WeighSightings(params_.sensor, map_, camera_in_base_, sightings, count,
-                                      heading_cos_, heading_sin_, particles_, sensor_scratch_,
-                                      factors);
-    const int weighed = report.sightings.weighed;
-    if (weighed > 0) {
-      const double inv = 1.0 / static_cast<double>(weighed);
-      if (rec.type == RecoveryType::kSpread &&
-          sensor_scratch_.step_loglik.maxCoeff() * inv < rec.collapse_loglik) {
-        // Every particle is far from what the camera sees: scatter them around the last
-        // estimate and weigh the scattered set on this step's sightings.
-        Spread(spread_anchor_, rng);
-        EnsureTrig();
+    auto weigh = [&]() {
+      int m = 0;
+      if (count > 0) {
         report.sightings = WeighSightings(params_.sensor, map_, camera_in_base_, sightings, count,
                                           heading_cos_, heading_sin_, particles_,
                                           sensor_scratch_, factors);
+        m = report.sightings.weighed;
+      }
+      if (laser) {
+        report.beams = laser_field_->WeighScan(*scan, heading_cos_, heading_sin_, particles_,
+                                               sensor_scratch_.step_loglik, m == 0,
+                                               laser_scratch_);
+        m += report.beams;
+      }
+      return m;
+    };
+    measured = weigh();
+    if (measured > 0) {
+      const double inv = 1.0 / static_cast<double>(measured);
+      if (rec.type == RecoveryType::kSpread &&
+          sensor_scratch_.step_loglik.maxCoeff() * inv < rec.collapse_loglik) {
+        // Every particle is far from what the sensors see: scatter them around the last
+        // estimate and weigh the scattered set on this step's measurements.
+        Spread(spread_anchor_, rng);
+        EnsureTrig();
+        measured = weigh();
         report.recovered = true;
       } else if (rec.type == RecoveryType::kAugmented) {
         const double w_avg = (sensor_scratch_.step_loglik * inv).exp().mean();
@@ -266,7 +287,7 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
       }
     }
   }
-  if (report.sightings.weighed == 0 && !report.recovered) {
+  if (measured == 0 && !report.recovered) {
     // Nothing weighed: the weights (normalised at the last update) are unchanged.
     report.ess = ess_;
     UpdateSpreadAnchor();

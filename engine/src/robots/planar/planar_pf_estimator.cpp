@@ -14,10 +14,12 @@ namespace {
 class ParticleFilterEstimator final : public PlanarEstimator {
  public:
   ParticleFilterEstimator(const ParticleFilterParams& params, const PlanarScenarioInfo& info,
-                          const EstimatorStreams& streams)
+                          const EstimatorStreams& streams, const LikelihoodField* laser_field)
       : pf_(params, *info.beacons, info.camera_in_base,
-            MakeFreeSpace(info.grid, *info.beacons, params.init.margin_m)),
+            MakeFreeSpace(info.grid, *info.beacons, params.init.margin_m), laser_field),
         rng_(streams.filter) {
+    scan_.angles_rad = info.laser_angles_rad;
+    scan_.max_range_m = info.laser_max_range_m;
     if (params.init.type == InitType::kGlobal) {
       pf_.InitGlobal(*streams.init);
     } else {
@@ -29,7 +31,9 @@ class ParticleFilterEstimator final : public PlanarEstimator {
     std::string error;
     if (!input_.Read(in, &error)) return StepStatus::Error(error);
     if (has_prev_) pf_.Predict(prev_, input_.step(), *rng_);
-    const UpdateReport u = pf_.Update(input_.sightings(), input_.count(), *rng_, input_.step().time_s);
+    scan_.ranges = in.laser_ranges;
+    const UpdateReport u = pf_.Update(input_.sightings(), input_.count(), *rng_, input_.step().time_s,
+                                      in.laser_ranges != nullptr ? &scan_ : nullptr);
     const PoseBelief b = pf_.Estimate();
     out->mean = {b.mean.x_m, b.mean.y_m, b.mean.heading_rad};
     out->covariance = b.covariance;
@@ -48,17 +52,23 @@ class ParticleFilterEstimator final : public PlanarEstimator {
   PlanarParticleFilter pf_;
   Rng* rng_;
   RawPlanarInput input_;
+  LaserScanView scan_;
   PlanarStep prev_;
   bool has_prev_ = false;
 };
 
 }  // namespace
 
-PlanarEstimatorFactory MakeParticleFilterFactory(const ParticleFilterParams& params) {
-  return [params](const PlanarScenarioInfo& info,
-                  const EstimatorStreams& streams) -> MadeEstimator<PlanarEstimator> {
+PlanarEstimatorFactory MakeParticleFilterFactory(const ParticleFilterParams& params,
+                                                 std::shared_ptr<const LikelihoodField> laser_field) {
+  return [params, laser_field](const PlanarScenarioInfo& info,
+                               const EstimatorStreams& streams) -> MadeEstimator<PlanarEstimator> {
     if (info.beacons == nullptr || streams.filter == nullptr || streams.init == nullptr)
       return {nullptr, "the particle filter needs the beacon map and both random streams"};
+    if (params.sensors != PlanarSensors::kBeacons &&
+        (laser_field == nullptr || info.laser_angles_rad.empty()))
+      return {nullptr, "the particle filter weighs laser scans: it needs the likelihood field and "
+                       "a source with a laser"};
     ParticleFilterParams p = params;
     p.sensor.range_bearing_only = info.sightings == SightingKind::kRangeBearing;
     if (p.sensor.use_orientation && p.sensor.range_bearing_only)
@@ -68,7 +78,7 @@ PlanarEstimatorFactory MakeParticleFilterFactory(const ParticleFilterParams& par
       ApplyMrclamNoiseFit(*info.fitted_noise, p.fitted_sensor_scale, p.fitted_motion_scale,
                           p.fitted_correlation,
                           &p.sensor, &p.motion);
-    return {std::make_unique<ParticleFilterEstimator>(p, info, streams), ""};
+    return {std::make_unique<ParticleFilterEstimator>(p, info, streams, laser_field.get()), ""};
   };
 }
 

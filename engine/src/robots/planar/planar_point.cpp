@@ -9,6 +9,8 @@
 #include <memory>
 #include <string>
 
+#include "mcb/robots/planar/laser_simulator.h"
+#include "mcb/robots/planar/likelihood_field.h"
 #include "mcb/robots/planar/planar_trial.h"
 #include "runner/bound_params.h"
 #include "core/field_reader.h"
@@ -130,6 +132,21 @@ BoundTable<ParticleFilterParams> ParticleTable() {
   BoundTable<P> t;
   t.Int<int>("particles", [](P& p) -> int& { return p.particles; }, 1, kMaxParticles, "",
              "particle count (the maximum when adaptive)");
+  t.Enum<PlanarSensors>("sensors", [](P& p) -> PlanarSensors& { return p.sensors; },
+                        {{"beacons", PlanarSensors::kBeacons},
+                         {"laser", PlanarSensors::kLaser},
+                         {"both", PlanarSensors::kBoth}},
+                        "what the update weighs: the beacon sightings, the simulated laser's scans "
+                        "(likelihood field; a source with \"laser\", e.g. lab-laser), or both");
+  t.Double("laser.z_hit", [](P& p) -> double& { return p.laser.z_hit; }, 0, 1000, "",
+           "likelihood field: weight of the Gaussian hit term (Thrun Table 6.3; nav2's 0.5)");
+  t.Double("laser.z_rand", [](P& p) -> double& { return p.laser.z_rand; }, 0, 1000, "",
+           "likelihood field: weight of the uniform random term, z_rand / max range (nav2's 0.5)");
+  t.Double("laser.sigma_hit_m", [](P& p) -> double& { return p.laser.sigma_hit_m; }, 1e-4, 100, "m",
+           "likelihood field: sigma of the hit term's Gaussian in the end point's distance to the "
+           "nearest occupied cell (nav2's 0.2)");
+  t.Int<int>("laser.max_beams", [](P& p) -> int& { return p.laser.max_beams; }, 1, 100000, "",
+             "likelihood field: beams weighed per scan, evenly subsampled as nav2 does (nav2's 60)");
   t.Enum<InitType>("init.type", [](P& p) -> InitType& { return p.init.type; },
                    {{"pose", InitType::kPose}, {"global", InitType::kGlobal}},
                    "pose: around the first reference pose; global: uniform over the lab map's "
@@ -242,7 +259,25 @@ Expected<ParticleFilterParams> ReadParticleFilter(const nlohmann::json& filter) 
     r.Fail("min_particles", "min_particles = " + std::to_string(k.min_particles) +
                                 " must be <= particles = " + std::to_string(p.particles));
   if (auto err = r.Finish()) return *err;
+  if (!(p.laser.z_hit + p.laser.z_rand > 0.0))
+    return InputError{"/filter/laser/z_rand", "laser.z_hit + laser.z_rand = 0; the likelihood "
+                                              "field's mixture needs a weight > 0"};
   return p;
+}
+
+// The likelihood field of a laser particle filter (null for beacons only), from the source's
+// laser and distance field; an error at /filter/sensors when the source has no laser.
+Expected<std::shared_ptr<const LikelihoodField>> LaserFieldFor(const PlanarSource& source,
+                                                               const ParticleFilterParams& p) {
+  if (p.sensors == PlanarSensors::kBeacons) return std::shared_ptr<const LikelihoodField>();
+  if (source.laser() == nullptr || source.distance_field() == nullptr)
+    return InputError{"/filter/sensors",
+                      std::string("sensors \"") + (p.sensors == PlanarSensors::kLaser ? "laser" : "both") +
+                          "\" weighs laser scans; the scenario's source has no \"laser\" (a "
+                          "simulated source with \"map\" and \"laser\": {...}, e.g. the bundled "
+                          "lab-laser)"};
+  return std::make_shared<const LikelihoodField>(source.distance_field(), p.laser,
+                                                 source.laser()->params().max_range_m);
 }
 
 Expected<PlanarEkfParams> ReadEkf(const nlohmann::json& filter) {
@@ -276,7 +311,9 @@ Expected<TrialRunnerPtr> BuildPlanarPoint(const nlohmann::json& scenario,
     if (!params) return params.error();
     auto source = BuildPlanarSource(scenario, ctx);
     if (!source) return source.error();
-    return MakePlanarParticleTrialRunner(*source, *params);
+    auto field = LaserFieldFor(**source, *params);
+    if (!field) return field.error();
+    return MakePlanarParticleTrialRunner(*source, *params, *field);
   }
   if (type == "ekf") {
     auto params = ReadEkf(filter);

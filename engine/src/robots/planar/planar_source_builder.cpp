@@ -21,6 +21,7 @@
 #include "mcb/robots/planar/grid_alignment_cache.h"
 #include "mcb/robots/planar/grid_alignment.h"
 #include "mcb/robots/planar/laser_simulator.h"
+#include "mcb/robots/planar/likelihood_field.h"
 #include "mcb/robots/planar/planar_noise_fit.h"
 #include "robots/planar/mrclam_source_builder.h"
 #include "robots/planar/laser_source.h"
@@ -224,6 +225,7 @@ Expected<std::shared_ptr<const PlanarSource>> BuildPlanarSource(const nlohmann::
                                        }, &beacons_file);
   if (!beacons) return beacons.error();
   std::shared_ptr<const OccupancyGrid> grid;
+  std::string grid_key;  // the placed grid's cache key
   if (!map_rel.empty()) {
     std::string grid_file;
     auto g = LoadCached<OccupancyGrid>(ctx, map_rel, "/scenario/source/map", "occupancy-grid",
@@ -245,6 +247,7 @@ Expected<std::shared_ptr<const PlanarSource>> BuildPlanarSource(const nlohmann::
         });
     if (!placed) return placed.error();
     grid = *placed;
+    grid_key = key;
   }
   const std::size_t steps = (*run)->steps.size();
   for (const auto& e : events) {
@@ -292,8 +295,18 @@ Expected<std::shared_ptr<const PlanarSource>> BuildPlanarSource(const nlohmann::
   auto simulated = MakeSimulatedPlanarSource(std::move(sim), *beacons, grid);
   if (laser_json == nullptr && speed == 1.0) return simulated;
   std::shared_ptr<const LaserSimulator> laser;
-  if (laser_json != nullptr) laser = std::make_shared<const LaserSimulator>(grid, laser_params);
-  return MakeLaserPlanarSource(std::move(simulated), std::move(laser), speed);
+  std::shared_ptr<const DistanceField> distance_field;
+  if (laser_json != nullptr) {
+    laser = std::make_shared<const LaserSimulator>(grid, laser_params);
+    auto field = ctx.cache.GetOrBuild<DistanceField>(
+        "distance-field|" + grid_key, [&]() -> Expected<std::shared_ptr<const DistanceField>> {
+          return std::make_shared<const DistanceField>(*grid);
+        });
+    if (!field) return field.error();
+    distance_field = *field;
+  }
+  return MakeLaserPlanarSource(std::move(simulated), std::move(laser), std::move(distance_field),
+                               speed);
 }
 
 }  // namespace mcb

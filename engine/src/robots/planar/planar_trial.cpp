@@ -12,6 +12,7 @@
 #include "mcb/core/random.h"
 #include "mcb/estimator/robot_lost_rule.h"
 #include "mcb/robots/planar/beacon_sensor_model.h"
+#include "mcb/robots/planar/laser_simulator.h"
 #include "mcb/robots/planar/planar_ekf_estimator.h"
 #include "mcb/robots/planar/planar_pf_estimator.h"
 
@@ -69,11 +70,14 @@ Pose2 FirstPose(const PlanarRun& run) {
 class PlanarTrialRunner final : public TrialRunner {
  public:
   PlanarTrialRunner(std::shared_ptr<const PlanarSource> source, PlanarEstimatorFactory factory,
-                    std::uint64_t cost_per_step)
+                    std::uint64_t cost_per_step, bool laser_scans)
       : source_(std::move(source)),
         factory_(std::move(factory)),
         cost_per_step_(cost_per_step),
-        free_space_(MakeFreeSpace(source_->grid(), source_->beacons(), InitParams{}.margin_m)) {}
+        free_space_(MakeFreeSpace(source_->grid(), source_->beacons(), InitParams{}.margin_m)),
+        laser_(laser_scans ? source_->laser() : nullptr) {
+    MCB_ASSERT(!laser_scans || laser_ != nullptr, "laser scans need a source with a laser");
+  }
 
   TrialOutcome Run(const TrialContext& ctx, StepSink* trace) const override {
     const std::shared_ptr<const PlanarRun> run = source_->Generate(ctx.seed, ctx.trial);
@@ -91,6 +95,13 @@ class PlanarTrialRunner final : public TrialRunner {
     info.odometry = run->odometry_kind;
     info.sightings = run->sighting_kind;
     info.fitted_noise = source_->fitted_noise();
+    std::vector<double> ranges;
+    if (laser_ != nullptr) {
+      info.laser_angles_rad = laser_->beam_angles_rad();
+      info.laser_max_range_m = laser_->params().max_range_m;
+      ranges.resize(info.laser_angles_rad.size());
+    }
+    double last_scan = -1.0;  // the scan index of the last scan given
     const bool range_bearing = run->sighting_kind == SightingKind::kRangeBearing;
     const bool velocity = run->odometry_kind == OdometryKind::kVelocity;
     constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -135,6 +146,14 @@ class PlanarTrialRunner final : public TrialRunner {
       in.sighting_count = step.sighting_count;
       in.raw_step = &step;
       in.raw_sightings = raw;
+      if (laser_ != nullptr) {
+        const double scan = std::max(0.0, std::floor(step.time_s * laser_->params().rate_hz));
+        if (k == 0 || scan != last_scan) {
+          laser_->Scan(step.reference, ctx.seed, ctx.trial, static_cast<std::uint32_t>(scan), ranges);
+          in.laser_ranges = ranges.data();
+          last_scan = scan;
+        }
+      }
       Belief b;
       const StepStatus status = estimator.Step(in, &b);
       if (!status.ok) return ErrorOutcome("step " + std::to_string(k) + ": " + status.message);
@@ -165,20 +184,26 @@ class PlanarTrialRunner final : public TrialRunner {
   PlanarEstimatorFactory factory_;
   std::uint64_t cost_per_step_;
   FreeSpace free_space_;
+  const LaserSimulator* laser_;  // owned by source_; null: no scans
 };
 
 }  // namespace
 
 std::shared_ptr<const TrialRunner> MakePlanarTrialRunner(std::shared_ptr<const PlanarSource> source,
                                                          PlanarEstimatorFactory factory,
-                                                         std::uint64_t cost_per_step) {
-  return std::make_shared<PlanarTrialRunner>(std::move(source), std::move(factory), cost_per_step);
+                                                         std::uint64_t cost_per_step,
+                                                         bool laser_scans) {
+  return std::make_shared<PlanarTrialRunner>(std::move(source), std::move(factory), cost_per_step,
+                                             laser_scans);
 }
 
 std::shared_ptr<const TrialRunner> MakePlanarParticleTrialRunner(
-    std::shared_ptr<const PlanarSource> source, const ParticleFilterParams& params) {
-  return MakePlanarTrialRunner(std::move(source), MakeParticleFilterFactory(params),
-                               static_cast<std::uint64_t>(params.particles));
+    std::shared_ptr<const PlanarSource> source, const ParticleFilterParams& params,
+    std::shared_ptr<const LikelihoodField> laser_field) {
+  const bool laser = params.sensors != PlanarSensors::kBeacons;
+  MCB_ASSERT(!laser || laser_field != nullptr, "a laser particle filter needs its likelihood field");
+  return MakePlanarTrialRunner(std::move(source), MakeParticleFilterFactory(params, std::move(laser_field)),
+                               static_cast<std::uint64_t>(params.particles), laser);
 }
 
 std::shared_ptr<const TrialRunner> MakePlanarEkfTrialRunner(

@@ -101,4 +101,24 @@ bool AddSightingLogLikAvx512(const SightingTerms& z, const double* x, const doub
                              const double* cos_h, const double* sin_h, double* step_loglik,
                              double* log_weight, bool first, std::size_t n);
 
+// LikelihoodField::WeighScan (likelihood_field.h), one beam: with the particles in the grid frame
+// in cell units (gx, gy; cos and sin of their headings there, gc, gs) and the beam's end point in
+// the base frame in cell units (lx, ly), the end point's cell (col, row) = floor(gx + gc lx - gs
+// ly, gy + gs lx + gc ly), clamped to [-1, width] x [-1, height] (NaN: -1), is read from the
+// padded table (width + 2 columns; the border holds the outside value): out[i] += that value
+// (first: out[i] = it, its old contents unread).
+struct BeamTerms {
+  double lx = 0.0, ly = 0.0;
+  int width = 0, height = 0;  // of the unpadded table
+};
+void AddBeamLogLikBaseline(const BeamTerms& b, const double* gx, const double* gy, const double* gc,
+                           const double* gs, const double* padded_table, double* out, bool first,
+                           std::size_t n);
+void AddBeamLogLikAvx2(const BeamTerms& b, const double* gx, const double* gy, const double* gc,
+                       const double* gs, const double* padded_table, double* out, bool first,
+                       std::size_t n);
+void AddBeamLogLikAvx512(const BeamTerms& b, const double* gx, const double* gy, const double* gc,
+                         const double* gs, const double* padded_table, double* out, bool first,
+                         std::size_t n);
+
 }  // namespace mcb::simd

@@ -14,6 +14,7 @@
 #include "mcb/robots/planar/beacon_sensor_model.h"
 #include "mcb/robots/planar/kld_sampling.h"
 #include "mcb/robots/planar/lab_calibrated_noise.h"
+#include "mcb/robots/planar/likelihood_field.h"
 #include "mcb/robots/planar/planar_motion_model.h"
 #include "mcb/robots/planar/planar_particles.h"
 #include "mcb/robots/planar/recovery.h"
@@ -32,8 +33,14 @@ struct InitParams {
   double margin_m = 1.0;  // global init without a map: beacon bounds grown by this
 };
 
+// What the update weighs: the beacon sightings, the laser scans (likelihood field,
+// likelihood_field.h), or both (their log-likelihoods add).
+enum class PlanarSensors { kBeacons, kLaser, kBoth };
+
 struct ParticleFilterParams {
   int particles = 1000;  // fixed count, or the maximum with KLD-sampling
+  PlanarSensors sensors = PlanarSensors::kBeacons;
+  LikelihoodFieldParams laser;  // the likelihood-field model (sensors kLaser, kBoth)
   // Noise defaults: the lab calibration (lab_calibrated_noise.h).
   MotionModelParams motion = LabCalibratedMotion();
   BeaconSensorParams sensor = LabCalibratedSensor();
@@ -71,6 +78,7 @@ struct PoseBelief {
 
 struct UpdateReport {
   SightingCounts sightings;
+  int beams = 0;           // laser beams weighed
   double ess = 0.0;        // before resampling
   bool resampled = false;
   bool recovered = false;  // spread or injection acted
@@ -78,9 +86,12 @@ struct UpdateReport {
 
 class PlanarParticleFilter {
  public:
-  // `map` and the grid inside `free_space` must outlive the filter.
+  // `map`, the grid inside `free_space` and `laser_field` must outlive the filter. laser_field:
+  // the likelihood field the laser scans are weighed in (needed when params.sensors uses the
+  // laser; ignored otherwise).
   PlanarParticleFilter(const ParticleFilterParams& params, const BeaconMap& map,
-                       const Pose2& camera_in_base, const FreeSpace& free_space);
+                       const Pose2& camera_in_base, const FreeSpace& free_space,
+                       const LikelihoodField* laser_field = nullptr);
 
   void InitAroundPose(const Pose2& pose, Rng& rng);
   void InitGlobal(Rng& rng);
@@ -91,8 +102,11 @@ class PlanarParticleFilter {
   // Ends by fixing the spread-recovery anchor (the mean of the updated set, when spread
   // recovery is configured), so what recovery does never depends on calls to Estimate().
   // time_s: the step's time, for the sightings' serial correlation (sensor.correlation; unused
-  // when it is off).
-  UpdateReport Update(const BeaconSighting* sightings, int count, Rng& rng, double time_s = 0.0);
+  // when it is off). scan: this step's laser scan, or null; weighed when params.sensors uses the
+  // laser (the sightings are ignored with kLaser). The recovery rules see the step's
+  // log-likelihood per measurement (sightings and beams weighed).
+  UpdateReport Update(const BeaconSighting* sightings, int count, Rng& rng, double time_s = 0.0,
+                      const LaserScanView* scan = nullptr);
   // The weighted mean and covariance of the current set: a pure function of the particles and
   // their weights (it only fills the cos/sin cache of the headings).
   PoseBelief Estimate();
@@ -113,6 +127,7 @@ class PlanarParticleFilter {
 
   ParticleFilterParams params_;
   const BeaconMap& map_;
+  const LikelihoodField* laser_field_;
   Pose2 camera_in_base_;
   FreeSpace free_space_;
   PlanarParticles particles_;
@@ -133,6 +148,7 @@ class PlanarParticleFilter {
   std::vector<VarianceFactors> factors_;  // this step's, one per sighting
   MotionScratch motion_scratch_;
   SensorScratch sensor_scratch_;
+  LaserScratch laser_scratch_;
   PlanarParticles gathered_;
   std::vector<int> ancestors_;
   std::vector<const BeaconSighting*> usable_;  // Inject: the step's usable sightings

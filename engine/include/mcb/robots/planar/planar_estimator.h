@@ -14,6 +14,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "mcb/estimator/belief.h"
@@ -53,6 +54,9 @@ struct PlanarStepInput {
   // work on PlanarStep / BeaconSighting directly); null for sources without it.
   const PlanarStep* raw_step = nullptr;
   const BeaconSighting* raw_sightings = nullptr;
+  // A simulated laser scan taken at this step (PlanarScenarioInfo::laser_angles_rad.size()
+  // ranges, m), or null: only when the trial runner was asked for scans (planar_trial.h).
+  const double* laser_ranges = nullptr;
 };
 
 // What an estimator may use at creation. Pointers stay valid for the estimator's life.
@@ -69,6 +73,9 @@ struct PlanarScenarioInfo {
   // The noise the source fitted from its recording (MRCLAM), or null; built-in filters use it
   // when their fitted_noise field is true.
   const MrclamNoiseFit* fitted_noise = nullptr;
+  // The simulated laser's beams (base frame) and its max range, when the trial gives scans.
+  std::span<const double> laser_angles_rad;
+  double laser_max_range_m = 0.0;
 };
 
 class PlanarEstimator {

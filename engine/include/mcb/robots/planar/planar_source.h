@@ -14,6 +14,7 @@ namespace mcb {
 class OccupancyGrid;  // robots/planar/occupancy_grid.h
 struct MrclamNoiseFit;  // robots/planar/mrclam_noise_fit.h
 class LaserSimulator;  // robots/planar/laser_simulator.h
+class DistanceField;   // robots/planar/likelihood_field.h
 
 class PlanarSource {
  public:
@@ -35,6 +36,9 @@ class PlanarSource {
   // The simulated laser when the source has one (`"laser": {...}`), else null. Scans are drawn
   // on demand from the truth of a generated run (laser_simulator.h), not stored in the run.
   virtual const LaserSimulator* laser() const { return nullptr; }
+  // With a laser: the distance field of its map (computed once per map and job), for the
+  // particle filter's likelihood-field model; else null.
+  virtual std::shared_ptr<const DistanceField> distance_field() const { return nullptr; }
 };
 
 }  // namespace mcb

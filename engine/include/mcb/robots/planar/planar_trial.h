@@ -31,13 +31,21 @@ namespace mcb {
 
 // cost_per_step: the runner's cost unit per step (the particle count of a particle filter, 1
 // for a Gaussian filter); CostPerTrial() is it times the run's step count.
+// laser_scans (precondition: the source has a laser): the estimator gets the simulated laser's
+// scans (PlanarStepInput::laser_ranges): one at step 0 and at every step k whose scan index
+// floor(t_k rate_hz) differs from step k - 1's, taken from the step's truth with that index as
+// the scan number (laser_simulator.h: a pure function of (seed, trial, scan, beam)).
 std::shared_ptr<const TrialRunner> MakePlanarTrialRunner(std::shared_ptr<const PlanarSource> source,
                                                          PlanarEstimatorFactory factory,
-                                                         std::uint64_t cost_per_step);
+                                                         std::uint64_t cost_per_step,
+                                                         bool laser_scans = false);
 
 // The built-in filters (robots/planar/planar_pf_estimator.h, planar_ekf_estimator.h) in that runner.
+// laser_field: the particle filter's likelihood field (needed when params.sensors uses the
+// laser; then the trials give it the laser's scans).
 std::shared_ptr<const TrialRunner> MakePlanarParticleTrialRunner(
-    std::shared_ptr<const PlanarSource> source, const ParticleFilterParams& params);
+    std::shared_ptr<const PlanarSource> source, const ParticleFilterParams& params,
+    std::shared_ptr<const LikelihoodField> laser_field = nullptr);
 
 std::shared_ptr<const TrialRunner> MakePlanarEkfTrialRunner(
     std::shared_ptr<const PlanarSource> source, const PlanarEkfParams& params);
