@@ -69,6 +69,7 @@ add_library(mcb_runner STATIC
   src/runner/sensitivity_design.cpp
   src/runner/filter_listing.cpp
   src/runner/scenario_catalog.cpp
+  src/runner/trial_map.cpp
   src/runner/job_spec.cpp
   src/runner/monte_carlo.cpp
   src/runner/result_json.cpp

@@ -8,6 +8,9 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "mcb/core/data_root.h"
+#include "mcb/robots/planar/occupancy_grid.h"
+#include "mcb/stats/map_metrics.h"
 #include "server_test_support.h"
 #include "support/cli_runner.h"
 
@@ -95,6 +98,71 @@ TEST(MappingService, ABadLaserFieldIs422NamingIt) {
   ASSERT_TRUE(res);
   EXPECT_EQ(res->status, 422) << res->body;
   EXPECT_EQ(json::parse(res->body)["error"]["field"], "/scenario/source/laser/beams") << res->body;
+}
+
+// `mcbench trace --map`: the trial's built map as a map_server PGM + YAML pair. Read back with
+// the map_server reader the lab map itself is read with, its cells' classes give exactly the
+// trial's map metrics against the lab map (coverage, accuracy, kappa: they depend on the classes
+// only), and the YAML places it on the lab map's grid.
+TEST(MappingTrace, TheTrialsMapIsWrittenAsAPgmAndYamlPairThatReadsBackToItsMetrics) {
+  const std::string spec = R"({"version": 1, "name": "trace-map", "trials": 1, "seed": 5,
+    "scenario": {"robot": "planar", "source": {"type": "simulated", "path": "enmt482/planar/data.csv",
+                 "beacons": "enmt482/planar/beacon_map.csv", "map": "enmt482/lab-map/map.yaml",
+                 "laser": {"beams": 45}}},
+    "sweep": {"method": "list", "points": [{"filter.type": "grid-mapping"},
+                                           {"filter": {"type": "particle", "particles": 50}}]},
+    "filter": {"type": "grid-mapping", "pose_source": "odometry"}})";
+  testing::TempDir dir;
+  const auto spec_path = dir.path() / "spec.json";
+  std::ofstream(spec_path) << spec;
+  const auto run = mcb::testing::RunMcbench("run " + spec_path.string() + " -o " + (dir.path() / "r.json").string() + " --quiet",
+                                            dir.path());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const json metrics = json::parse(mcb::testing::Slurp(dir.path() / "r.json"))["points"][0]["metrics"];
+  const auto trace = mcb::testing::RunMcbench("trace " + spec_path.string() + " --trial 0 -o " +
+                                                  (dir.path() / "t.csv").string() + " --map " +
+                                                  (dir.path() / "built.pgm").string(),
+                                              dir.path());
+  ASSERT_EQ(trace.exit_code, 0) << trace.err;
+  const std::string yaml = mcb::testing::Slurp(dir.path() / "built.yaml");
+  EXPECT_NE(yaml.find("image: built.pgm\n"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("mode: trinary\n"), std::string::npos) << yaml;
+  auto built = ReadOccupancyGrid(dir.path() / "built.yaml", "built.yaml");
+  ASSERT_TRUE(built.ok()) << Describe(built.error());
+  auto root = DataRoot::Find("");
+  ASSERT_TRUE(root.ok());
+  auto lab = ReadOccupancyGrid(root->dir() / "enmt482/lab-map/map.yaml", "map.yaml");
+  ASSERT_TRUE(lab.ok()) << Describe(lab.error());
+  ASSERT_EQ(built->width(), lab->width());
+  ASSERT_EQ(built->height(), lab->height());
+  EXPECT_EQ(built->resolution_m(), lab->resolution_m());
+  EXPECT_NEAR(built->origin_x_m(), lab->origin_x_m(), 1e-9);
+  EXPECT_NEAR(built->origin_y_m(), lab->origin_y_m(), 1e-9);
+  std::vector<MapCell> truth;
+  std::vector<double> p;
+  std::size_t occupied = 0, free = 0;
+  for (std::size_t i = 0; i < lab->cells().size(); ++i) {
+    const auto t = lab->cells()[i], b = built->cells()[i];
+    truth.push_back(t == OccupancyGrid::Cell::kFree ? MapCell::kFree
+                    : t == OccupancyGrid::Cell::kOccupied ? MapCell::kOccupied : MapCell::kUnknown);
+    p.push_back(b == OccupancyGrid::Cell::kFree ? 0.0 : b == OccupancyGrid::Cell::kOccupied ? 1.0 : 0.5);
+    occupied += b == OccupancyGrid::Cell::kOccupied;
+    free += b == OccupancyGrid::Cell::kFree;
+  }
+  EXPECT_GT(occupied, 500u);
+  EXPECT_GT(free, 5000u);
+  const MapScores s = CompareMaps(truth, p, lab->width(), lab->height(), lab->resolution_m(), MapThresholds{});
+  EXPECT_DOUBLE_EQ(s.coverage, metrics["map_coverage"]["mean"].get<double>());
+  EXPECT_DOUBLE_EQ(s.accuracy, metrics["map_accuracy"]["mean"].get<double>());
+  EXPECT_DOUBLE_EQ(s.kappa, metrics["map_kappa"]["mean"].get<double>());
+
+  // A point whose filter builds no map: exit 2, naming why.
+  const auto no_map = mcb::testing::RunMcbench("trace " + spec_path.string() + " --trial 0 --point 1 -o " +
+                                                   (dir.path() / "t1.csv").string() + " --map " +
+                                                   (dir.path() / "none.pgm").string(),
+                                               dir.path());
+  EXPECT_EQ(no_map.exit_code, 2);
+  EXPECT_NE(no_map.err.find("builds no map"), std::string::npos) << no_map.err;
 }
 
 }  // namespace

@@ -11,7 +11,11 @@ namespace {
 
 class CsvTraceSink : public StepSink {
  public:
-  CsvTraceSink(std::ostringstream* out, int components) : out_(out), components_(components) {}
+  CsvTraceSink(std::ostringstream* out, int components, TrialMap* map)
+      : out_(out), components_(components), map_(map) {}
+  void OnMap(const TrialMap& m) override {
+    if (map_ != nullptr) *map_ = m;
+  }
   void OnStep(const StepRecord& r) override {
     *out_ << r.step << ',' << Fmt(r.time_s) << ',' << (r.has_truth ? 1 : 0);
     for (const auto* a : {&r.truth, &r.estimate, &r.sigma})
@@ -34,11 +38,13 @@ class CsvTraceSink : public StepSink {
   }
   std::ostringstream* out_;
   int components_;
+  TrialMap* map_;
 };
 
 }  // namespace
 
-Expected<std::string> TraceTrial(const JobPlan& plan, std::size_t point, std::uint64_t trial) {
+Expected<std::string> TraceTrial(const JobPlan& plan, std::size_t point, std::uint64_t trial,
+                                 TrialMap* map) {
   if (point >= plan.points.size())
     return InputError{"--point", "point " + std::to_string(point) + " does not exist; the job has " +
                                      std::to_string(plan.points.size()) + " point(s), 0.." +
@@ -60,7 +66,8 @@ Expected<std::string> TraceTrial(const JobPlan& plan, std::size_t point, std::ui
   out << ",bound_position_sigma_m,bound_heading_sigma_rad";
   for (const auto& c : comps) out << ",odom_" << c;
   out << '\n';
-  CsvTraceSink sink(&out, static_cast<int>(comps.size()));
+  if (map != nullptr) *map = TrialMap{};
+  CsvTraceSink sink(&out, static_cast<int>(comps.size()), map);
   const TrialOutcome o = p.runner->Run(TrialContext{plan.seed, trial}, &sink);
   if (o.error) return InputError{"trial " + std::to_string(trial), o.error_message, "trial_error"};
   return out.str();

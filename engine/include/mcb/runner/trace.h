@@ -14,10 +14,14 @@
 
 #include "mcb/core/input_error.h"
 #include "mcb/runner/job_spec.h"
+#include "mcb/runner/trial_map.h"
 
 namespace mcb {
 
 // Fails when `point` or `trial` is outside the plan (the error names which and the range).
-Expected<std::string> TraceTrial(const JobPlan& plan, std::size_t point, std::uint64_t trial);
+// map: when not null, receives the map the trial built (StepSink::OnMap; left empty when the
+// point's filter builds none).
+Expected<std::string> TraceTrial(const JobPlan& plan, std::size_t point, std::uint64_t trial,
+                                 TrialMap* map = nullptr);
 
 }  // namespace mcb

@@ -8,6 +8,7 @@
 #include <limits>
 #include <string>
 
+#include "mcb/runner/trial_map.h"
 #include "mcb/stats/step_record.h"
 #include "mcb/stats/trial_metrics.h"
 
@@ -17,6 +18,8 @@ class StepSink {
  public:
   virtual ~StepSink() = default;
   virtual void OnStep(const StepRecord& r) = 0;
+  // A trial that builds a map (grid-mapping) reports it once, after its last step.
+  virtual void OnMap(const TrialMap& /*map*/) {}
 };
 
 // Options every robot's trials share, fixed per job.

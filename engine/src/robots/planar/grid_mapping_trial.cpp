@@ -35,6 +35,23 @@ std::vector<MapCell> TruthCells(const OccupancyGrid& g) {
 
 class GridMappingTrialRunner final : public TrialRunner {
  public:
+  // The built map as the trace reports it (runner/trial_map.h).
+  TrialMap TraceMap(const LogOddsMap& map) const {
+    const OccupancyGrid& g = laser_.world();
+    TrialMap t;
+    t.width = map.width();
+    t.height = map.height();
+    t.resolution_m = map.resolution_m();
+    t.origin_x_m = g.origin_x_m();
+    t.origin_y_m = g.origin_y_m();
+    t.placement = {g.grid_in_map().x_m, g.grid_in_map().y_m, g.grid_in_map().heading_rad};
+    t.occupied_thresh = params_.thresholds.occupied;
+    t.free_thresh = params_.thresholds.free;
+    const auto p = map.Probabilities();
+    t.probability.assign(p.begin(), p.end());
+    return t;
+  }
+
   GridMappingTrialRunner(std::shared_ptr<const PlanarSource> source, GridMappingParams params,
                          std::shared_ptr<const TrialRunner> estimator)
       : source_(std::move(source)),
@@ -129,6 +146,7 @@ class GridMappingTrialRunner final : public TrialRunner {
     }
     const MapScores s = CompareMaps(truth_cells_, map.Probabilities(), map.width(), map.height(),
                                     map.resolution_m(), params_.thresholds);
+    if (trace != nullptr) trace->OnMap(TraceMap(map));
     auto set = [&out](Metric m, double v) { out.metrics[static_cast<std::size_t>(m)] = v; };
     set(Metric::kMapCoverage, s.coverage);
     set(Metric::kMapAccuracy, s.accuracy);
