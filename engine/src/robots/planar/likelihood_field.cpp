@@ -22,13 +22,14 @@ MCB_KERNEL_INLINE void BeamColumns(const simd::BeamTerms& b, const double* __res
                                    const double* __restrict gs, const double* __restrict table,
                                    double* __restrict out, std::size_t n) {
   const double w = b.width, h = b.height;
-  const std::size_t stride = static_cast<std::size_t>(b.width) + 2;
+  const int stride = b.width + 2;  // the padded table has fewer than 2^31 cells (checked when built)
   for (std::size_t i = 0; i < n; ++i) {
     double cx = std::floor(gx[i] + gc[i] * b.lx - gs[i] * b.ly);
     double cy = std::floor(gy[i] + gs[i] * b.lx + gc[i] * b.ly);
     cx = cx >= -1.0 ? (cx <= w ? cx : w) : -1.0;  // NaN: -1
     cy = cy >= -1.0 ? (cy <= h ? cy : h) : -1.0;
-    const std::size_t k = static_cast<std::size_t>(cy + 1.0) * stride + static_cast<std::size_t>(cx + 1.0);
+    // 32-bit indices: the conversion and the gather vectorise.
+    const int k = static_cast<int>(cy + 1.0) * stride + static_cast<int>(cx + 1.0);
     out[i] = (kFirst ? 0.0 : out[i]) + table[k];
   }
 }
@@ -105,6 +106,7 @@ LikelihoodField::LikelihoodField(std::shared_ptr<const DistanceField> field,
   const int w = field_->width(), h = field_->height();
   const auto stride = static_cast<std::size_t>(w) + 2;
   padded_.assign(stride * (static_cast<std::size_t>(h) + 2), outside_);
+  MCB_ASSERT(padded_.size() < (std::size_t{1} << 31), "the likelihood field's table must have < 2^31 cells");
   const std::span<const double> d = field_->distances_m();
   for (int r = 0; r < h; ++r)
     for (int c = 0; c < w; ++c)
