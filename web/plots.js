@@ -76,6 +76,7 @@ const kKindTitles = {
   error: 'Position error over time',
   nees: 'NEES over time',
   path: 'Path over the lab map',
+  map: 'The built map (occupancy probability)',
   paired: 'Current against baseline',
 };
 

@@ -35,10 +35,13 @@ struct Trace {
   std::string csv;
   std::string robot;
   std::string beacons;  // the scenario's beacon map path, "" when none
+  TrialMap map;         // the map the trial built (grid-mapping; with_map only), else empty
 };
 
+// with_map: also the trial's built map (a built-in grid-mapping point: then the trial is run
+// here, the cache holding only the CSV).
 std::optional<Trace> ComputeTrace(const TraceContext& ctx, TraceCache& cache, const Request& req,
-                                  Response& res, const std::string& id) {
+                                  Response& res, const std::string& id, bool with_map = false) {
   auto point = ParseIndex(req, "point", res);
   if (!point) return std::nullopt;
   auto trial = ParseIndex(req, "trial", res);
@@ -75,16 +78,17 @@ std::optional<Trace> ComputeTrace(const TraceContext& ctx, TraceCache& cache, co
       t.beacons = scenario["source"].value("beacons", "");
   }
   const std::string key = id + "|" + std::to_string(*point) + "|" + std::to_string(*trial);
-  if (auto hit = cache.Get(key)) {
+  const json filter = json::parse(plan->points[*point].filter_json, nullptr, false);
+  const std::string type = filter.is_object() ? filter.value("type", "") : "";
+  const FilterInfo* info = ctx.filters.Find(t.robot, type);
+  const bool map_here = with_map && type == "grid-mapping" && info != nullptr && info->plugin == nullptr;
+  if (auto hit = cache.Get(key); hit && !map_here) {
     t.csv = std::move(*hit);
     return t;
   }
   // Built-in estimators: here. Plugins (or a type this service does not know): a child.
-  const json filter = json::parse(plan->points[*point].filter_json, nullptr, false);
-  const std::string type = filter.is_object() ? filter.value("type", "") : "";
-  const FilterInfo* info = ctx.filters.Find(t.robot, type);
   if (info != nullptr && info->plugin == nullptr) {
-    auto csv = TraceTrial(*plan, static_cast<std::size_t>(*point), *trial);
+    auto csv = TraceTrial(*plan, static_cast<std::size_t>(*point), *trial, map_here ? &t.map : nullptr);
     if (!csv.ok()) {
       SetError(res, 422, "trace_failed", "trace of job " + id + ": " + Describe(csv.error()));
       return std::nullopt;
@@ -154,9 +158,10 @@ void AddTraceRoutes(Router& router, const TraceContext& ctx, std::shared_ptr<Tra
              });
   router.Add("GET", "/v1/jobs/{id}/trace/plots", true,
              [ctx, cache](const Request& req, Response& res, const Captures& c) {
-               auto t = ComputeTrace(ctx, *cache, req, res, c[0]);
+               auto t = ComputeTrace(ctx, *cache, req, res, c[0], /*with_map=*/true);
                if (!t) return;
                report::TraceContext tc;
+               if (!t->map.empty()) tc.built_map = std::move(t->map);
                tc.robot = t->robot;
                tc.title = "job " + c[0] + ", point " + req.get_param_value("point") + ", trial " +
                           req.get_param_value("trial");

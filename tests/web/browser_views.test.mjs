@@ -14,7 +14,7 @@ import {watch, assertPlots, screenshot, assertNoSideScroll, assertKeyboardAndLab
 const kSweep = 'demo';
 const kTrials = 6;
 let server, browser;
-const jobs = {};  // first (through the page), second (to compare with), planar (a path to draw)
+const jobs = {};  // first (through the page), second (to compare with), planar (a path to draw), mapping (a built map)
 const small = (spec) => ({...spec, trials: kTrials});
 
 before(async () => {
@@ -22,9 +22,12 @@ before(async () => {
   // Through the API, so that they run while the page submits the first: the second job of the
   // comparison (the demo with two sensors) and a planar trial (the recorded lab loop, an EKF).
   const post = (body) => server.api('/v1/jobs', {method: 'POST', body}).then((j) => j.id);
-  [jobs.second, jobs.planar] = await Promise.all([
+  [jobs.second, jobs.planar, jobs.mapping] = await Promise.all([
     post({...small(example(kSweep)), name: 'demo-two-sensors', filter: {...example(kSweep).filter, sensors: ['sonar1', 'ir3']}}),
-    post({version: 1, name: 'lab-ekf-trace', scenario: 'lab-recorded', trials: 1, seed: 1, filter: {type: 'ekf'}})]);
+    post({version: 1, name: 'lab-ekf-trace', scenario: 'lab-recorded', trials: 1, seed: 1, filter: {type: 'ekf'}}),
+    post({version: 1, name: 'lab-mapping-trace', trials: 1, seed: 1, filter: {type: 'grid-mapping', pose_source: 'odometry'},
+          scenario: {robot: 'planar', source: {type: 'simulated', path: 'enmt482/planar/data.csv',
+                     beacons: 'enmt482/planar/beacon_map.csv', map: 'enmt482/lab-map/map.yaml', laser: {beams: 45}}}})]);
 });
 after(async () => {
   await browser?.close();
@@ -125,6 +128,53 @@ describe('the first job filtered from its address, a planar trial and a comparis
     for (const [box, on] of [['metrics-nees_mean', true], ['metrics-lost', true], ['metrics-position_rmse', false],
                              ['kinds-band', true], ['kinds-forest', false]])
       assert.equal(await page.isChecked(`#show-${box}`), on, box);
+    w.assertClean();
+    await page.close();
+  });
+
+  test('a grid-mapping trial shows its built map as a heat map, each cell shaded by its probability', async () => {
+    assert.equal((await server.waitFinished(jobs.mapping)).status, 'succeeded');
+    const page = await browser.newPage({viewport: {width: 1280, height: 800}});
+    const w = watch(page);
+    await w.goto(`${server.url}/jobs/${jobs.mapping}/points/0/trials/0`);
+    const {plots} = await server.api(`/v1/jobs/${jobs.mapping}/trace/plots?point=0&trial=0`);
+    const map = plots.find((p) => p.kind === 'map');
+    assert.ok(map, 'a grid-mapping trace has the map');
+    const cells = map.spec.layer[0].data.values;
+    assert.equal(map.marks, cells.length);
+    // Odometry alone: walls seen (p > 0.65), free space cleared (p < 0.196), and cells between.
+    assert.ok(cells.filter((c) => c.p > 0.65).length > 20, 'occupied blocks');
+    assert.ok(cells.filter((c) => c.p < 0.196).length > 200, 'free blocks');
+    await assertPlots(page, '#trial-plots', plots);  // one rect drawn per block
+    // Every drawn cell: its datum, its place (k x k cells of the map's resolution) and its shade.
+    const drawn = await page.$eval('#trial-plots figure[data-plot="map"]', (f) => {
+      const out = [];
+      (function walk(node) {
+        if (!node) return;
+        if (node.marktype === 'rect' && node.name === 'primary_marks')
+          for (const it of node.items) out.push({p: it.datum.p, x: it.datum.x, width: it.width, height: it.height, fill: it.fill});
+        for (const item of node.items || []) walk(item);
+      })(f.mcbView.scenegraph().root);
+      return out;
+    });
+    assert.equal(drawn.length, cells.length);
+    assert.deepEqual(drawn.map((d) => d.p), cells.map((c) => c.p), 'one rect per block, in the data order');
+    const grey = (fill) => {
+      const m = /^#([0-9a-f]{2})([0-9a-f]{2})([0-9a-f]{2})$/i.exec(fill) || /^rgb\((\d+), ?(\d+), ?(\d+)\)$/.exec(fill);
+      assert.ok(m, `a colour: ${fill}`);
+      const [r, g, b] = m.slice(1, 4).map((v) => (v.length === 2 && /[a-f]/i.test(v)) || fill.startsWith('#') ? parseInt(v, 16) : Number(v));
+      return 0.299 * r + 0.587 * g + 0.114 * b;
+    };
+    // The greys scheme over [0, 1]: the more likely occupied, the darker; equal blocks, equal size.
+    const byP = [...drawn].sort((a, b) => a.p - b.p);
+    for (let i = 1; i < byP.length; ++i)
+      assert.ok(grey(byP[i].fill) <= grey(byP[i - 1].fill) + 1e-9, `p ${byP[i].p} is not darker than p ${byP[i - 1].p}`);
+    assert.ok(grey(byP[0].fill) - grey(byP[byP.length - 1].fill) > 150, 'free is light, occupied dark');
+    const k = map.spec.usermeta.mcbench.block_cells;
+    assert.ok(k >= 1);
+    const full = drawn.filter((d) => Math.abs(d.width - drawn[0].width) < 1e-6);
+    assert.ok(full.length > 0.9 * drawn.length, 'blocks have one size (but at the map\'s edge)');
+    await screenshot(page, 'trial-map-1280');
     w.assertClean();
     await page.close();
   });

@@ -209,14 +209,61 @@ Plot PathPlot(const Columns& c, const TraceContext& ctx) {
   return MakePlot("path", "path", title, estimate.size(), spec, "");
 }
 
+Plot BuiltMapPlot(const TrialMap& m, const TraceContext& ctx) {
+  const int k = std::max(1, (std::max(m.width, m.height) + 159) / 160);
+  Json cells = Json::array();
+  for (int r0 = 0; r0 < m.height; r0 += k) {
+    for (int c0 = 0; c0 < m.width; c0 += k) {
+      double top = 0.0;  // the block's most likely occupied observed cell: thin walls survive pooling
+      bool observed = false;
+      for (int r = r0; r < std::min(r0 + k, m.height); ++r)
+        for (int c = c0; c < std::min(c0 + k, m.width); ++c) {
+          const double p = m.probability[static_cast<std::size_t>(r) * static_cast<std::size_t>(m.width) +
+                                         static_cast<std::size_t>(c)];
+          if (p == 0.5) continue;  // unobserved
+          top = observed ? std::max(top, p) : p;
+          observed = true;
+        }
+      if (!observed) continue;
+      const double x = m.origin_x_m + c0 * m.resolution_m, y = m.origin_y_m + r0 * m.resolution_m;
+      cells.push_back({{"x", x}, {"x2", x + k * m.resolution_m}, {"y", y}, {"y2", y + k * m.resolution_m},
+                       {"p", top}});
+    }
+  }
+  const std::string title = "Built map (occupancy probability)";
+  Json spec = SpecSkeleton("map", "map", title, ctx.title, cells.size());
+  spec["usermeta"]["mcbench"]["block_cells"] = k;
+  spec["width"] = 520;
+  spec["height"] = static_cast<int>(std::lround(520.0 * m.height / std::max(1, m.width)));
+  const double x_max = m.origin_x_m + m.width * m.resolution_m, y_max = m.origin_y_m + m.height * m.resolution_m;
+  const Json x = {{"field", "x"}, {"type", "quantitative"}, {"title", "x (m, the map's frame)"},
+                  {"scale", {{"domain", {m.origin_x_m, x_max}}, {"nice", false}}}};
+  const Json y = {{"field", "y"}, {"type", "quantitative"}, {"title", "y (m, the map's frame)"},
+                  {"scale", {{"domain", {m.origin_y_m, y_max}}, {"nice", false}}}};
+  spec["layer"] = Json::array(
+      {{{"name", "primary"},
+        {"data", {{"values", cells}}},
+        {"mark", {{"type", "rect"}}},
+        {"encoding", {{"x", x}, {"x2", {{"field", "x2"}}}, {"y", y}, {"y2", {{"field", "y2"}}},
+                      {"color", {{"field", "p"}, {"type", "quantitative"}, {"title", "p(occupied)"},
+                                 {"scale", {{"domain", {0, 1}}, {"scheme", "greys"}}}}},
+                      {"tooltip", Json::array({{{"field", "p"}, {"title", "p(occupied)"}, {"format", ".3f"}}})}}}}});
+  return MakePlot("map", "map", title, cells.size(), spec, "");
+}
+
 }  // namespace
 
 Expected<std::vector<Plot>> TracePlots(std::string_view trace_csv, const TraceContext& context) {
   auto columns = Read(trace_csv);
   if (!columns.ok()) return columns.error();
-  std::vector<Plot> plots = {ErrorPlot(*columns, context), NeesPlot(*columns, context)};
+  std::vector<Plot> plots;
+  // A trial without a covariance (grid-mapping's pose sources truth and odometry) has no band
+  // and no NEES: those plots would be empty, so they are left out.
+  for (Plot p : {ErrorPlot(*columns, context), NeesPlot(*columns, context)})
+    if (p.marks > 0) plots.push_back(std::move(p));
   if (context.robot == "planar" && columns->Has("est_y_m") && columns->Has("truth_y_m"))
     plots.push_back(PathPlot(*columns, context));
+  if (context.built_map && !context.built_map->empty()) plots.push_back(BuiltMapPlot(*context.built_map, context));
   return plots;
 }
 

@@ -9,13 +9,13 @@ namespace mcb {
 namespace {
 
 // 0 free, 1 occupied, 2 unknown (map_server's trinary classes).
-int ClassOf(double p, const TrialMap& m) {
+int TrinaryClassOf(double p, const TrialMap& m) {
   if (p > m.occupied_thresh) return 1;
   if (p < m.free_thresh) return 0;
   return 2;
 }
 
-std::string Num(double v) {
+std::string YamlNumber(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.10g", v);
   return buf;
@@ -32,13 +32,13 @@ std::string EncodeMapPgm(const TrialMap& m) {
     for (int c = 0; c < m.width; ++c) {
       const double p = m.probability[static_cast<std::size_t>(r) * static_cast<std::size_t>(m.width) +
                                      static_cast<std::size_t>(c)];
-      const int want = ClassOf(p, m);
+      const int want = TrinaryClassOf(p, m);
       int v = static_cast<int>(std::lround(255.0 * (1.0 - std::clamp(p, 0.0, 1.0))));
       // The nearest value whose read-back probability is in p's class (one exists unless a
       // threshold pair leaves a class no pixel value can reach).
       for (int d = 0; d <= 255; ++d) {
-        if (v - d >= 0 && ClassOf((255.0 - (v - d)) / 255.0, m) == want) { v -= d; break; }
-        if (v + d <= 255 && ClassOf((255.0 - (v + d)) / 255.0, m) == want) { v += d; break; }
+        if (v - d >= 0 && TrinaryClassOf((255.0 - (v - d)) / 255.0, m) == want) { v -= d; break; }
+        if (v + d <= 255 && TrinaryClassOf((255.0 - (v + d)) / 255.0, m) == want) { v += d; break; }
       }
       const int row = m.height - 1 - r;  // image row 0 is the top
       out[header + static_cast<std::size_t>(row) * static_cast<std::size_t>(m.width) +
@@ -52,14 +52,14 @@ std::string EncodeMapYaml(const TrialMap& m, const std::string& image) {
   std::string y;
   y += "# mcbench grid-mapping trial map (map_server format). The origin is in the frame of the\n";
   y += "# map it was built on; that frame in the estimator's map frame (x, y, yaw): [" +
-       Num(m.placement[0]) + ", " + Num(m.placement[1]) + ", " + Num(m.placement[2]) + "]\n";
+       YamlNumber(m.placement[0]) + ", " + YamlNumber(m.placement[1]) + ", " + YamlNumber(m.placement[2]) + "]\n";
   y += "image: " + image + "\n";
   y += "mode: trinary\n";
-  y += "resolution: " + Num(m.resolution_m) + "\n";
-  y += "origin: [" + Num(m.origin_x_m) + ", " + Num(m.origin_y_m) + ", 0.0]\n";
+  y += "resolution: " + YamlNumber(m.resolution_m) + "\n";
+  y += "origin: [" + YamlNumber(m.origin_x_m) + ", " + YamlNumber(m.origin_y_m) + ", 0.0]\n";
   y += "negate: 0\n";
-  y += "occupied_thresh: " + Num(m.occupied_thresh) + "\n";
-  y += "free_thresh: " + Num(m.free_thresh) + "\n";
+  y += "occupied_thresh: " + YamlNumber(m.occupied_thresh) + "\n";
+  y += "free_thresh: " + YamlNumber(m.free_thresh) + "\n";
   return y;
 }
 

@@ -45,7 +45,7 @@ std::vector<double> Col(const std::string& csv, const std::string& name) {
 }
 
 TEST(TracePlots, RailTraceGivesErrorWithItsTwoSigmaBandAndNeesWithTheChiSquareBand) {
-  auto plots = report::TracePlots(RailTrace(), {"rail", "trial 2", std::nullopt, {}});
+  auto plots = report::TracePlots(RailTrace(), {"rail", "trial 2", std::nullopt, {}, std::nullopt});
   ASSERT_TRUE(plots.ok());
   ASSERT_EQ(plots->size(), 2U);  // no path for the rail
   for (const auto& p : *plots) testing::ExpectWellFormed(p);
@@ -94,7 +94,8 @@ TEST(TracePlots, PlanarTraceAddsThePathOverTheMapWithTheBeacons) {
       "filter": {"type": "particle", "particles": 200}})";
   const std::string csv = Trace(spec, 0, 0);
   report::TraceContext ctx{"planar", "trial 0",
-                           report::MapImage{"/v1/maps/lab-map.png", -25, -12.2, 15, 15}, {{1, 0.5, 1.5}, {2, 3, -1}}};
+                           report::MapImage{"/v1/maps/lab-map.png", -25, -12.2, 15, 15}, {{1, 0.5, 1.5}, {2, 3, -1}},
+                           std::nullopt};
   auto plots = report::TracePlots(csv, ctx);
   ASSERT_TRUE(plots.ok());
   ASSERT_EQ(plots->size(), 3U);
@@ -126,7 +127,7 @@ TEST(TracePlots, PlanarTraceAddsThePathOverTheMapWithTheBeacons) {
 TEST(TracePlots, ARecordedRunHasNoBoundLine) {
   const std::string csv = Trace(R"({"version": 1, "scenario": "lab-recorded", "trials": 1, "seed": 1,
       "filter": {"type": "ekf"}})", 0, 0);
-  auto plots = report::TracePlots(csv, {"planar", "trial 0", std::nullopt, {}});
+  auto plots = report::TracePlots(csv, {"planar", "trial 0", std::nullopt, {}, std::nullopt});
   ASSERT_TRUE(plots.ok());
   const json e = json::parse((*plots)[0].spec_json);
   EXPECT_EQ(e["layer"].size(), 2U);  // band and error only
@@ -156,7 +157,7 @@ TEST(TracePlots, PlanarTraceCarriesTheOdometryInTheMapFrameFromTheFirstReference
   EXPECT_GT(largest_from_estimate, 0.01);  // nor the filter's estimate
 
   // The path draws it as its own series, every step with odometry one vertex.
-  report::TraceContext ctx{"planar", "trial 0", std::nullopt, {{1, 0.5, 1.5}}};
+  report::TraceContext ctx{"planar", "trial 0", std::nullopt, {{1, 0.5, 1.5}}, std::nullopt};
   auto plots = report::TracePlots(csv, ctx);
   ASSERT_TRUE(plots.ok());
   const json path = json::parse((*plots)[2].spec_json);
@@ -192,6 +193,47 @@ TEST(TracePlots, RailTraceCarriesTheCommandsDeadReckonedFromTheFirstPosition) {
     moved = std::max(moved, std::abs(ox[k] - ox[0]));
   }
   EXPECT_GT(moved, 0.1);  // the robot drives
+}
+
+// A grid-mapping trial's built map: pooled k x k blocks (k = ceil(max(w, h) / 160)) showing
+// their largest probability, unobserved blocks left out; a trial without a covariance has no
+// error or NEES plot (they would be empty).
+TEST(TracePlots, AGridMappingTraceShowsItsBuiltMapAsPooledBlocks) {
+  const std::string spec = R"({"version": 1, "trials": 1, "seed": 2,
+      "scenario": {"robot": "planar", "source": {"type": "simulated", "path": "enmt482/planar/data.csv",
+                   "beacons": "enmt482/planar/beacon_map.csv", "map": "enmt482/lab-map/map.yaml",
+                   "laser": {"beams": 30}}},
+      "filter": {"type": "grid-mapping", "pose_source": "truth"}})";
+  const std::string csv = Trace(spec, 0, 0);
+  TrialMap m;
+  m.width = 330;  // k = 3: blocks of columns 0-2, 3-5, ... and a last one of 0 (330 = 3 * 110)
+  m.height = 7;   // rows 0-2, 3-5 and 6
+  m.resolution_m = 0.1;
+  m.origin_x_m = -1.0;
+  m.origin_y_m = 2.0;
+  m.probability.assign(static_cast<std::size_t>(m.width * m.height), 0.5);
+  m.probability[0] = 0.2;                            // block (0, 0): p 0.2 and 0.9 -> 0.9
+  m.probability[2 * 330 + 2] = 0.9;
+  m.probability[6 * 330 + 329] = 0.1;                // block (109, 2): the last row, 0.1
+  report::TraceContext ctx{"planar", "trial 0", std::nullopt, {}, m};
+  auto plots = report::TracePlots(csv, ctx);
+  ASSERT_TRUE(plots.ok()) << Describe(plots.error());
+  std::vector<std::string> kinds;
+  for (const auto& p : *plots) kinds.push_back(p.kind);
+  EXPECT_EQ(kinds, (std::vector<std::string>{"path", "map"}));  // truth as the pose: no sigma, no NEES
+  const report::Plot& map = plots->back();
+  EXPECT_EQ(map.marks, 2U);
+  const json spec_json = json::parse(map.spec_json);
+  EXPECT_EQ(spec_json["usermeta"]["mcbench"]["block_cells"], 3);
+  const json& cells = spec_json["layer"][0]["data"]["values"];
+  ASSERT_EQ(cells.size(), 2U);
+  EXPECT_DOUBLE_EQ(cells[0]["p"].get<double>(), 0.9);
+  EXPECT_NEAR(cells[0]["x"].get<double>(), -1.0, 1e-12);
+  EXPECT_NEAR(cells[0]["x2"].get<double>(), -0.7, 1e-12);
+  EXPECT_NEAR(cells[0]["y"].get<double>(), 2.0, 1e-12);
+  EXPECT_DOUBLE_EQ(cells[1]["p"].get<double>(), 0.1);
+  EXPECT_NEAR(cells[1]["x"].get<double>(), -1.0 + 327 * 0.1, 1e-9);
+  EXPECT_NEAR(cells[1]["y"].get<double>(), 2.0 + 6 * 0.1, 1e-9);
 }
 
 }  // namespace

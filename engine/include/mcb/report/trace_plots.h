@@ -9,7 +9,14 @@
 //  - `path` (planar): the reference, the estimate and the odometry alone (the trace's odom_*
 //    columns, dashed; clipped to the extent of the others) over the lab map image, with the
 //    beacons; marks: one line item per step with an estimate. The other series are the layers
-//    `reference`, `odometry`, `beacons`, their item counts in usermeta.mcbench.series.
+//    `reference`, `odometry`, `beacons`, their item counts in usermeta.mcbench.series;
+//  (`error` and `nees` are left out when they would have no marks: a trial without a covariance.)
+//  - `map` (a grid-mapping trial, when the context has its built map): the built map as a heat
+//    map of occupancy probability (0 white, 1 black, scheme "greys") in the grid's own frame
+//    (the lab map.yaml's), cells pooled into square blocks of k x k (k = ceil(max(width,
+//    height) / 160)) showing the largest probability of their observed cells (p not 0.5; so that
+//    walls one cell thick survive the pooling); only blocks with an observed cell are drawn;
+//    marks: one rect per drawn block.
 #include <optional>
 #include <string>
 #include <string_view>
@@ -17,6 +24,7 @@
 
 #include "mcb/core/input_error.h"
 #include "mcb/report/plot.h"
+#include "mcb/runner/trial_map.h"
 
 namespace mcb::report {
 
@@ -35,6 +43,7 @@ struct TraceContext {
   std::string title;  // e.g. "job 3f2a, point 1, trial 4"
   std::optional<MapImage> map;
   std::vector<BeaconMark> beacons;
+  std::optional<TrialMap> built_map;  // the map a grid-mapping trial built (runner/trial_map.h)
 };
 
 Expected<std::vector<Plot>> TracePlots(std::string_view trace_csv, const TraceContext& context);

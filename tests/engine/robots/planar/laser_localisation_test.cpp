@@ -17,7 +17,7 @@
 namespace mcb {
 namespace {
 
-std::string Spec(const nlohmann::json& scenario, const nlohmann::json& filter, int trials,
+std::string LaserSpec(const nlohmann::json& scenario, const nlohmann::json& filter, int trials,
                  const nlohmann::json& sweep = nullptr) {
   nlohmann::json j = {{"version", 1}, {"name", "laser"}, {"scenario", scenario},
                       {"filter", filter}, {"trials", trials}, {"seed", 16}};
@@ -60,7 +60,7 @@ TEST_F(LaserLocalisation, LaserAloneAndWithBeaconsBeatTheOdometryByFarPairedOver
                   {{"filter", LaserFilter("laser")}},
                   {{"filter", LaserFilter("both")}}}}};
   const int n = 4;
-  const JobResult r = Run(Spec("lab-laser", LaserFilter(), n, sweep));
+  const JobResult r = Run(LaserSpec("lab-laser", LaserFilter(), n, sweep));
   ASSERT_EQ(r.points.size(), 3u);
   for (std::size_t p : {1u, 2u}) {
     double sum = 0, sq = 0;
@@ -89,7 +89,7 @@ TEST_F(LaserLocalisation, ResultsAreIdenticalOnOneAndTwoThreadsAndAcrossShards) 
   nlohmann::json filter = LaserFilter("both");
   filter["particles"] = 60;
   filter["laser"] = {{"max_beams", 30}};
-  const std::string spec = Spec(scenario, filter, 3);
+  const std::string spec = LaserSpec(scenario, filter, 3);
   auto plan = TryPlan(spec);
   ASSERT_TRUE(plan.ok()) << Describe(plan.error());
   auto run = [&](int threads, std::uint64_t shard, std::uint64_t of) {
@@ -118,25 +118,25 @@ TEST_F(LaserLocalisation, BadLaserFieldsAreErrorsAtTheirPointer) {
     f.merge_patch(patch);
     return f;
   };
-  const InputError sensors = Error(Spec("lab-laser", with({{"sensors", "lidar"}}), 1));
+  const InputError sensors = Error(LaserSpec("lab-laser", with({{"sensors", "lidar"}}), 1));
   EXPECT_EQ(sensors.where, "/filter/sensors") << Describe(sensors);
   EXPECT_NE(sensors.message.find("beacons"), std::string::npos) << sensors.message;
-  const InputError sigma = Error(Spec("lab-laser", with({{"laser", {{"sigma_hit_m", 0.0}}}}), 1));
+  const InputError sigma = Error(LaserSpec("lab-laser", with({{"laser", {{"sigma_hit_m", 0.0}}}}), 1));
   EXPECT_EQ(sigma.where, "/filter/laser/sigma_hit_m") << Describe(sigma);
-  const InputError beams = Error(Spec("lab-laser", with({{"laser", {{"max_beams", 0}}}}), 1));
+  const InputError beams = Error(LaserSpec("lab-laser", with({{"laser", {{"max_beams", 0}}}}), 1));
   EXPECT_EQ(beams.where, "/filter/laser/max_beams") << Describe(beams);
-  const InputError typo = Error(Spec("lab-laser", with({{"laser", {{"z_hits", 0.5}}}}), 1));
+  const InputError typo = Error(LaserSpec("lab-laser", with({{"laser", {{"z_hits", 0.5}}}}), 1));
   EXPECT_EQ(typo.where, "/filter/laser/z_hits") << Describe(typo);
-  const InputError mixture = Error(Spec("lab-laser", with({{"laser", {{"z_hit", 0.0}, {"z_rand", 0.0}}}}), 1));
+  const InputError mixture = Error(LaserSpec("lab-laser", with({{"laser", {{"z_hit", 0.0}, {"z_rand", 0.0}}}}), 1));
   EXPECT_EQ(mixture.where, "/filter/laser/z_rand") << Describe(mixture);
   // A source without a laser: the error names the filter's sensors and says what is missing.
-  const InputError no_laser = Error(Spec("lab-sim", LaserFilter(), 1));
+  const InputError no_laser = Error(LaserSpec("lab-sim", LaserFilter(), 1));
   EXPECT_EQ(no_laser.where, "/filter/sensors") << Describe(no_laser);
   EXPECT_NE(no_laser.message.find("\"laser\""), std::string::npos) << no_laser.message;
   // A sweep of a bad value is named at its sweep path.
   const nlohmann::json sweep = {{"method", "grid"},
                                 {"parameters", {{"filter.laser.z_hit", {{"values", {0.5, -1.0}}}}}}};
-  const InputError swept = Error(Spec("lab-laser", LaserFilter(), 1, sweep));
+  const InputError swept = Error(LaserSpec("lab-laser", LaserFilter(), 1, sweep));
   EXPECT_NE(swept.where.find("z_hit"), std::string::npos) << Describe(swept);
 }
 
