@@ -11,6 +11,7 @@
 
 #include "mcb/runner/monte_carlo.h"
 #include "mcb/runner/result_json.h"
+#include "support/determinism.h"
 #include "support/plan_fixture.h"
 #include "support/result_compare.h"
 
@@ -92,24 +93,7 @@ TEST_F(LaserLocalisation, ResultsAreIdenticalOnOneAndTwoThreadsAndAcrossShards) 
   const std::string spec = LaserSpec(scenario, filter, 3);
   auto plan = TryPlan(spec);
   ASSERT_TRUE(plan.ok()) << Describe(plan.error());
-  auto run = [&](int threads, std::uint64_t shard, std::uint64_t of) {
-    RunOptions o;
-    o.threads = threads;
-    o.shard_index = shard;
-    o.shard_count = of;
-    return ResultToJson(RunJob(*plan, o));
-  };
-  const std::string one = testing::WithoutTiming(run(1, 0, 1));
-  EXPECT_TRUE(one == testing::WithoutTiming(run(2, 0, 1)));
-  std::vector<JobResult> parts;
-  for (std::uint64_t k = 0; k < 2; ++k) {
-    auto part = ResultFromJson(run(2, k, 2), "part");
-    ASSERT_TRUE(part.ok()) << Describe(part.error());
-    parts.push_back(*part);
-  }
-  auto merged = MergeShards(parts);
-  ASSERT_TRUE(merged.ok()) << Describe(merged.error());
-  EXPECT_TRUE(testing::WithoutTiming(ResultToJson(*merged)) == one);
+  testing::ExpectIdenticalOnThreadsAndShards(*plan);
 }
 
 TEST_F(LaserLocalisation, BadLaserFieldsAreErrorsAtTheirPointer) {
