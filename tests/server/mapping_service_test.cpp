@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -19,8 +20,6 @@ namespace {
 
 using nlohmann::json;
 using testing::InProcessServer;
-using testing::IsFinishedJson;
-using testing::WaitForJob;
 
 const char* kSpec = R"({"version": 1, "name": "mapping-service", "trials": 2, "seed": 5,
   "scenario": {"robot": "planar", "source": {"type": "simulated", "path": "enmt482/planar/data.csv",
@@ -28,48 +27,16 @@ const char* kSpec = R"({"version": 1, "name": "mapping-service", "trials": 2, "s
                "laser": {"beams": 45}}},
   "filter": {"type": "grid-mapping", "pose_source": "odometry"}})";
 
-TEST(MappingService, AGridMappingJobSucceedsOverHttpWithTheResultOfTheCli) {
+// Runs SPEC as a job over HTTP (it must succeed), hands its result to CHECK, and expects the
+// result `mcbench run` writes for the same spec to be the same document (timing aside).
+void ExpectTheServiceResultIsTheClis(const std::string& spec, const std::function<void(const json&)>& check) {
   InProcessServer server;
   auto client = server.Client();
-  const std::string id = testing::Submit(client, kSpec);
-  ASSERT_FALSE(id.empty());
-  const json job = WaitForJob(client, id, IsFinishedJson, std::chrono::seconds(300));
-  ASSERT_EQ(job["status"], "succeeded") << job.dump();
+  const std::string id = testing::SubmitAndFinish(client, spec);
   auto result = client.Get(("/v1/jobs/" + id + "/result").c_str());
   ASSERT_TRUE(result);
   ASSERT_EQ(result->status, 200);
-  const json r = json::parse(result->body);
-  const json& kappa = r["points"][0]["metrics"]["map_kappa"];
-  ASSERT_TRUE(kappa.is_object()) << result->body.substr(0, 400);
-  EXPECT_EQ(kappa["n"], 2);
-  EXPECT_GT(kappa["mean"].get<double>(), -1.0);
-  EXPECT_LT(kappa["mean"].get<double>(), 1.0);
-
-  testing::TempDir dir;
-  const auto spec_path = dir.path() / "spec.json", out_path = dir.path() / "result.json";
-  std::ofstream(spec_path) << kSpec;
-  const auto cli = mcb::testing::RunMcbench("run " + spec_path.string() + " -o " + out_path.string(), dir.path());
-  ASSERT_EQ(cli.exit_code, 0) << cli.err;
-  EXPECT_EQ(testing::WithoutTiming(result->body), testing::WithoutTiming(mcb::testing::Slurp(out_path)));
-}
-
-TEST(MappingService, ALabLaserJobSucceedsOverHttpWithTheResultOfTheCli) {
-  const std::string spec = R"({"version": 1, "name": "laser-service", "trials": 1, "seed": 5,
-    "scenario": "lab-laser", "filter": {"type": "particle", "particles": 100, "sensors": "laser",
-    "recovery": "none"}})";
-  InProcessServer server;
-  auto client = server.Client();
-  const std::string id = testing::Submit(client, spec);
-  ASSERT_FALSE(id.empty());
-  const json job = WaitForJob(client, id, IsFinishedJson, std::chrono::seconds(300));
-  ASSERT_EQ(job["status"], "succeeded") << job.dump();
-  auto result = client.Get(("/v1/jobs/" + id + "/result").c_str());
-  ASSERT_TRUE(result);
-  ASSERT_EQ(result->status, 200);
-  const json r = json::parse(result->body);
-  const json& rmse = r["points"][0]["metrics"]["position_rmse"];
-  ASSERT_TRUE(rmse.is_object()) << result->body.substr(0, 400);
-  EXPECT_LT(rmse["mean"].get<double>(), 0.3);  // localised (the odometry drifts metres)
+  check(json::parse(result->body));
 
   testing::TempDir dir;
   const auto spec_path = dir.path() / "spec.json", out_path = dir.path() / "result.json";
@@ -77,6 +44,27 @@ TEST(MappingService, ALabLaserJobSucceedsOverHttpWithTheResultOfTheCli) {
   const auto cli = mcb::testing::RunMcbench("run " + spec_path.string() + " -o " + out_path.string(), dir.path());
   ASSERT_EQ(cli.exit_code, 0) << cli.err;
   EXPECT_EQ(testing::WithoutTiming(result->body), testing::WithoutTiming(mcb::testing::Slurp(out_path)));
+}
+
+TEST(MappingService, AGridMappingJobSucceedsOverHttpWithTheResultOfTheCli) {
+  ExpectTheServiceResultIsTheClis(kSpec, [](const json& r) {
+    const json& kappa = r["points"][0]["metrics"]["map_kappa"];
+    ASSERT_TRUE(kappa.is_object()) << r.dump().substr(0, 400);
+    EXPECT_EQ(kappa["n"], 2);
+    EXPECT_GT(kappa["mean"].get<double>(), -1.0);
+    EXPECT_LT(kappa["mean"].get<double>(), 1.0);
+  });
+}
+
+TEST(MappingService, ALabLaserJobSucceedsOverHttpWithTheResultOfTheCli) {
+  const std::string spec = R"({"version": 1, "name": "laser-service", "trials": 1, "seed": 5,
+    "scenario": "lab-laser", "filter": {"type": "particle", "particles": 100, "sensors": "laser",
+    "recovery": "none"}})";
+  ExpectTheServiceResultIsTheClis(spec, [](const json& r) {
+    const json& rmse = r["points"][0]["metrics"]["position_rmse"];
+    ASSERT_TRUE(rmse.is_object()) << r.dump().substr(0, 400);
+    EXPECT_LT(rmse["mean"].get<double>(), 0.3);  // localised (the odometry drifts metres)
+  });
 }
 
 TEST(MappingService, ALaserFilterOnASourceWithoutALaserIs422NamingItsSensors) {
