@@ -6,6 +6,7 @@
 #include <string>
 
 #include "mcb/runner/job_spec.h"
+#include "mcb/runner/monte_carlo.h"
 #include "support/build_context.h"
 
 namespace mcb::testing {
@@ -24,6 +25,21 @@ class PlanFixture : public ::testing::Test {
   }
   Expected<JobPlan> TryPlan(const std::string& spec, const JobLimits& limits = {}) const {
     return PlanJob(spec, *data_, *catalog_, limits, TestDataCache());
+  }
+  // SPEC planned (a failure is a test failure, and an empty result) and run on THREADS threads.
+  JobResult PlanAndRun(const std::string& spec, int threads = 2) const {
+    auto plan = TryPlan(spec);
+    EXPECT_TRUE(plan.ok()) << Describe(plan.error());
+    if (!plan.ok()) return {};
+    RunOptions o;
+    o.threads = threads;
+    return RunJob(*plan, o);
+  }
+  // The error SPEC is refused with (that it plans is a test failure).
+  InputError PlanError(const std::string& spec) const {
+    auto plan = TryPlan(spec);
+    EXPECT_FALSE(plan.ok());
+    return plan.ok() ? InputError{} : plan.error();
   }
   std::unique_ptr<DataRoot> data_;
   std::unique_ptr<ScenarioCatalog> catalog_;

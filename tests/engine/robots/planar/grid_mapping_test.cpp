@@ -36,19 +36,8 @@ std::string Spec(const nlohmann::json& scenario, const nlohmann::json& filter, i
 
 class GridMapping : public testing::PlanFixture {
  protected:
-  JobResult Run(const std::string& spec, int threads = 2) {
-    auto plan = TryPlan(spec);
-    EXPECT_TRUE(plan.ok()) << Describe(plan.error());
-    if (!plan.ok()) return {};
-    RunOptions o;
-    o.threads = threads;
-    return RunJob(*plan, o);
-  }
-  InputError Error(const std::string& spec) {
-    auto plan = TryPlan(spec);
-    EXPECT_FALSE(plan.ok());
-    return plan.ok() ? InputError{} : plan.error();
-  }
+  JobResult Run(const std::string& spec, int threads = 2) { return PlanAndRun(spec, threads); }
+  InputError Error(const std::string& spec) { return PlanError(spec); }
 };
 
 TEST_F(GridMapping, TruePosesAndNoiselessBeamsGiveKappaAbove095OverTheCoveredCells) {
