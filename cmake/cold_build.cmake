@@ -34,11 +34,17 @@ option(MCB_UNITY "Compile each target's sources in unity batches of eight" ${mcb
 # only that the macros the header uses agree, clang that none defined in both differ). A header
 # that cannot be used is -Winvalid-pch, an error under MCB_WERROR (CI), so a mismatch fails the
 # build instead of slowing it silently.
+# With REUSE_ONLY, T takes an existing kind's header or none (a single-file target: building a
+# header of its own would cost what it saves).
 function(mcb_share_precompiled_header t headers)
+  cmake_parse_arguments(ARG "REUSE_ONLY" "" "" ${ARGN})
   get_target_property(options ${t} COMPILE_OPTIONS)
   get_target_property(pic ${t} POSITION_INDEPENDENT_CODE)
   string(SHA1 kind "${headers}|${options}|${pic}")
   get_property(owner GLOBAL PROPERTY mcb_pch_owner_${kind})
+  if(NOT owner AND ARG_REUSE_ONLY)
+    return()
+  endif()
   if(NOT owner)
     get_property(count GLOBAL PROPERTY mcb_pch_count)  # (not "n": if(NOT n) tests the constant N)
     if(NOT count)
@@ -70,10 +76,11 @@ function(mcb_share_precompiled_header t headers)
 endfunction()
 
 # Every C++ library and executable of the project under `dir` (and its subdirectories) with at
-# least two source files (one file gains nothing) gets a precompiled header of the standard and
-# third-party headers it can see: Eigen and nlohmann/json everywhere, cpp-httplib where the
-# target links it (through mcb_server), GoogleTest in the tests; and is unity-built. Plugins
-# (MODULE libraries, built as a user builds them) and targets with C sources are left alone.
+# least two source files gets a precompiled header of the standard and third-party headers it
+# can see: Eigen and nlohmann/json everywhere, cpp-httplib where the target links it (through
+# mcb_server), GoogleTest in the tests; and is unity-built. One with a single file is listed for
+# mcb_cold_build. Plugins (MODULE libraries, built as a user builds them) and targets with C
+# sources are left alone.
 function(mcb_cold_build_under dir)
   get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
   foreach(sub IN LISTS subdirs)
@@ -87,7 +94,7 @@ function(mcb_cold_build_under dir)
     list(FILTER sources INCLUDE REGEX "\\.cpp$")
     list(FILTER c_sources INCLUDE REGEX "\\.c$")
     list(LENGTH sources n)
-    if(NOT type MATCHES "^(STATIC_LIBRARY|EXECUTABLE)$" OR NOT t MATCHES "^(mcb_|mcbench$)" OR n LESS 2
+    if(NOT type MATCHES "^(STATIC_LIBRARY|EXECUTABLE)$" OR NOT t MATCHES "^(mcb_|mcbench$)" OR n LESS 1
        OR c_sources)
       continue()
     endif()
@@ -99,6 +106,13 @@ function(mcb_cold_build_under dir)
     endif()
     if(libs MATCHES "GTest::")
       list(APPEND headers <gtest/gtest.h>)
+    endif()
+    if(n EQUAL 1)
+      # One file: nothing to unity-build; it shares a header its kind already has, once every
+      # target with several files has made theirs (mcb_cold_build).
+      set_property(TARGET ${t} PROPERTY MCB_PCH_HEADERS "${headers}")
+      set_property(GLOBAL APPEND PROPERTY mcb_single_file_targets ${t})
+      continue()
     endif()
     if(MCB_PCH)
       mcb_share_precompiled_header(${t} "${headers}")
@@ -125,4 +139,15 @@ function(mcb_cold_build_under dir)
   endforeach()
 endfunction()
 
-mcb_cold_build_under(${PROJECT_SOURCE_DIR})
+function(mcb_cold_build)
+  mcb_cold_build_under(${PROJECT_SOURCE_DIR})
+  if(MCB_PCH)
+    get_property(singles GLOBAL PROPERTY mcb_single_file_targets)
+    foreach(t IN LISTS singles)
+      get_target_property(headers ${t} MCB_PCH_HEADERS)
+      mcb_share_precompiled_header(${t} "${headers}" REUSE_ONLY)
+    endforeach()
+  endif()
+endfunction()
+
+mcb_cold_build()
