@@ -34,6 +34,7 @@ mcb_add_test(mcb_plugin_tests
   engine/plugin/estimator_definition_test.cpp
   engine/plugin/plugin_library_test.cpp
   engine/plugin/plugin_factories_test.cpp
+  engine/plugin/plugin_laser_test.cpp
 )
 target_compile_definitions(mcb_plugin_tests PRIVATE MCB_TEST_PLUGIN_DIR="${MCB_TEST_PLUGIN_DIR}")
 add_dependencies(mcb_plugin_tests mcb_test_plugins)

@@ -1,4 +1,4 @@
-/* mcbench estimator plugin ABI, version 1 (plain C99; any compiler, any language with a C FFI).
+/* mcbench estimator plugin ABI, version 2 (plain C99; any compiler, any language with a C FFI).
  *
  * A plugin is a shared library that exports one function, `mcbench_plugin_init` (declare it with
  * MCB_PLUGIN_ENTRY). The host (`mcbench run|trace|serve --plugin-dir DIR`) loads the library,
@@ -25,6 +25,7 @@
  * Versioning: MCB_PLUGIN_ABI_VERSION changes whenever a struct below changes layout. The host
  * refuses a plugin built for another version, naming both; a plugin should refuse a host whose
  * host->abi_version differs from its own (the C++ helper, estimator_plugin.hpp, does).
+ * Version 2 added the simulated laser (mcb_planar_scenario::laser_*, mcb_planar_step::laser_ranges).
  */
 #ifndef MCBENCH_ESTIMATOR_PLUGIN_H_
 #define MCBENCH_ESTIMATOR_PLUGIN_H_
@@ -36,7 +37,7 @@
 extern "C" {
 #endif
 
-#define MCB_PLUGIN_ABI_VERSION 1u
+#define MCB_PLUGIN_ABI_VERSION 2u
 
 #if defined(_WIN32)
 #define MCB_PLUGIN_EXPORT __declspec(dllexport)
@@ -153,6 +154,11 @@ typedef struct mcb_planar_step {
   double odom_v_mps, odom_w_radps;              /* kind VELOCITY (NaN otherwise) */
   const mcb_planar_sighting* sightings;         /* this step's sightings */
   uint32_t sighting_count;
+  /* A laser scan taken at this step: mcb_planar_scenario::laser_beam_count ranges (m), beam k
+   * along laser_angles_rad[k]; a reading of laser_max_range_m is no return. NULL when this step
+   * has no scan (scans come at step 0 and at every step whose floor(time_s * laser_rate_hz)
+   * differs from the previous step's) or the scenario has no laser. */
+  const double* laser_ranges;
 } mcb_planar_step;
 
 typedef struct mcb_beacon {
@@ -175,6 +181,13 @@ typedef struct mcb_planar_scenario {
    * "pose" init) and its standard deviations (x m, y m, heading rad). */
   double init_pose[3];
   double init_sigma[3];
+  /* The simulated 2-D laser (a simulated source with "laser", e.g. lab-laser, lab-mapping), at
+   * the base origin: laser_beam_count beams at these angles (base frame, anticlockwise from x),
+   * their max range and the scan rate. laser_beam_count is 0 (and the pointer NULL) without one. */
+  const double* laser_angles_rad;
+  uint32_t laser_beam_count;
+  double laser_max_range_m;
+  double laser_rate_hz;
 } mcb_planar_scenario;
 
 /* ---- Belief (what every step returns) -------------------------------------------------------- */

@@ -6,6 +6,10 @@
  *     nis = the first of two fill_normal(rng) draws.
  *   rail-echo (rail): x = init_x + sum of model_speed * dt; mean [x, h_sonar1(x), 0],
  *     covariance[0] = init_sigma^2; nis = sigma_sonar1(x); ess = the wall stop.
+ *   scan-echo (planar): the odometry pose with covariance 0.01 I; on a step with a laser scan,
+ *     the sum of its ranges (nis), its readings below the max range (measurements_used) and the
+ *     sum of the beam angles times the max range plus the rate (ess); -1 used and no nis on a
+ *     step without a scan.
  */
 #include <stdlib.h>
 #include <string.h>
@@ -137,6 +141,55 @@ static mcb_status rail_step(void* state, const void* step, mcb_belief* b, mcb_er
 
 static void free_state(void* state) { free(state); }
 
+typedef struct scan_state {
+  const double* angles;
+  uint32_t beams;
+  double max_range, rate;
+} scan_state;
+
+static mcb_status scan_create(const mcb_create_args* args, void** state, mcb_error* err) {
+  scan_state* s;
+  if (args->planar == NULL) {
+    strcpy(err->message, "scan-echo needs a planar scenario");
+    return MCB_ERROR;
+  }
+  s = (scan_state*)calloc(1, sizeof(scan_state));
+  s->angles = args->planar->laser_angles_rad;
+  s->beams = args->planar->laser_beam_count;
+  s->max_range = args->planar->laser_max_range_m;
+  s->rate = args->planar->laser_rate_hz;
+  *state = s;
+  return MCB_OK;
+}
+
+static mcb_status scan_step(void* state, const void* step, mcb_belief* b, mcb_error* err) {
+  const scan_state* s = (const scan_state*)state;
+  const mcb_planar_step* in = (const mcb_planar_step*)step;
+  double sum = 0.0, geometry = s->rate;
+  int32_t returns = 0;
+  uint32_t k;
+  int i;
+  (void)err;
+  b->mean[0] = in->odom_x_m;
+  b->mean[1] = in->odom_y_m;
+  b->mean[2] = in->odom_heading_rad;
+  for (i = 0; i < 9; ++i) b->covariance[i] = (i % 4 == 0) ? 0.01 : 0.0;
+  for (k = 0; k < s->beams; ++k) geometry += s->angles[k] * s->max_range;
+  b->ess = geometry;
+  if (in->laser_ranges == NULL) {
+    b->measurements_used = -1;
+    return MCB_OK;
+  }
+  for (k = 0; k < s->beams; ++k) {
+    sum += in->laser_ranges[k];
+    returns += in->laser_ranges[k] < s->max_range;
+  }
+  b->nis = sum;
+  b->nis_dof = 1; /* reported only with a dimension */
+  b->measurements_used = returns;
+  return MCB_OK;
+}
+
 MCB_PLUGIN_ENTRY(host, registrar, abi, err) {
   mcb_estimator_def def;
   *abi = MCB_PLUGIN_ABI_VERSION;
@@ -170,6 +223,15 @@ MCB_PLUGIN_ENTRY(host, registrar, abi, err) {
   def.doc = "dead reckoning on the model speed";
   def.create = rail_create;
   def.step = rail_step;
+  def.destroy = free_state;
+  if (host->register_estimator(registrar, &def, err) != MCB_OK) return MCB_ERROR;
+
+  memset(&def, 0, sizeof def);
+  def.type_name = "scan-echo";
+  def.robot = MCB_ROBOT_PLANAR;
+  def.doc = "returns the odometry pose and sums the laser scans";
+  def.create = scan_create;
+  def.step = scan_step;
   def.destroy = free_state;
   return host->register_estimator(registrar, &def, err);
 }

@@ -1,5 +1,6 @@
 // The planar adapter (plugin/plugin_factories.h): PlanarScenarioInfo -> mcb_planar_scenario,
-// PlanarStepInput -> mcb_planar_step, mcb_belief -> Belief.
+// PlanarStepInput -> mcb_planar_step (the laser's beams and scans passed through as they are),
+// mcb_belief -> Belief.
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -87,6 +88,12 @@ class PluginPlanarEstimator : public PlanarEstimator {
     s.init_pose[1] = info.init_pose.y_m;
     s.init_pose[2] = info.init_pose.heading_rad;
     for (int i = 0; i < 3; ++i) s.init_sigma[i] = info.init_sigma[static_cast<std::size_t>(i)];
+    if (!info.laser_angles_rad.empty()) {
+      s.laser_angles_rad = info.laser_angles_rad.data();
+      s.laser_beam_count = static_cast<std::uint32_t>(info.laser_angles_rad.size());
+      s.laser_max_range_m = info.laser_max_range_m;
+      s.laser_rate_hz = info.laser_rate_hz;
+    }
 
     mcb_create_args args = plugin_call::CreateArgs(&rng_, &init_rng_, params, trial);
     args.planar = &s;
@@ -124,6 +131,7 @@ class PluginPlanarEstimator : public PlanarEstimator {
     }
     s.sightings = in.sighting_count > 0 ? sightings_.data() : nullptr;
     s.sighting_count = in.sighting_count;
+    s.laser_ranges = in.laser_ranges;
     return plugin_call::Step(*def_, state_, &s, in.index, out);
   }
 

@@ -27,7 +27,7 @@ std::string LoadError(const std::string& name) {
 TEST(PluginLibrary, LoadsAGoodPluginAndListsItsEstimatorsAndParamTable) {
   auto loaded = LoadPluginLibrary(PluginPath("good"));
   ASSERT_TRUE(loaded.ok()) << Describe(loaded.error());
-  ASSERT_EQ(loaded->estimators.size(), 3u);
+  ASSERT_EQ(loaded->estimators.size(), 4u);
   const PluginEstimator& odom = *loaded->estimators[0];
   EXPECT_EQ(odom.type, "odom-echo");
   EXPECT_EQ(odom.robot, "planar");
@@ -42,13 +42,14 @@ TEST(PluginLibrary, LoadsAGoodPluginAndListsItsEstimatorsAndParamTable) {
   EXPECT_EQ(loaded->estimators[1]->type, "rng-echo");
   EXPECT_EQ(loaded->estimators[2]->type, "rail-echo");
   EXPECT_EQ(loaded->estimators[2]->robot, "rail");
+  EXPECT_EQ(loaded->estimators[3]->type, "scan-echo");
 }
 
 TEST(PluginLibrary, FilterInfosNameTheLibraryAsOrigin) {
   auto loaded = LoadPluginLibrary(PluginPath("good"));
   ASSERT_TRUE(loaded.ok());
   const auto infos = FilterInfos({loaded.value()});
-  ASSERT_EQ(infos.size(), 3u);
+  ASSERT_EQ(infos.size(), 4u);
   EXPECT_EQ(infos[0].type, "odom-echo");
   EXPECT_EQ(infos[0].origin, PluginPath("good").string());
   EXPECT_EQ(infos[0].params.size(), 4u);
@@ -75,7 +76,8 @@ TEST(PluginLibrary, ReportsAMissingEntryPoint) {
 
 TEST(PluginLibrary, ReportsAnAbiMismatchNamingBothVersions) {
   EXPECT_NE(LoadError("abi_mismatch")
-                .find("built for plugin ABI version 99 but this host has version 1"),
+                .find("built for plugin ABI version 99 but this host has version " +
+                      std::to_string(MCB_PLUGIN_ABI_VERSION)),
             std::string::npos);
 }
 

@@ -13,7 +13,7 @@ int main(void) {
   err.message[0] = '\0';
   belief.mean[0] = 0.0;
   def.name = "x";
-  if (MCB_PLUGIN_ABI_VERSION != 1u) {
+  if (MCB_PLUGIN_ABI_VERSION != 2u) {
     puts("unexpected ABI version");
     ++failures;
   }

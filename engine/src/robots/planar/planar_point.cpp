@@ -355,7 +355,9 @@ Expected<TrialRunnerPtr> BuildPlanarPoint(const nlohmann::json& scenario,
   if (auto err = r.Finish()) return *err;
   auto source = BuildPlanarSource(scenario, ctx);
   if (!source) return source.error();
-  return MakePlanarTrialRunner(*source, (*make)(std::move(values)), 1);
+  // A plugin gets the laser's scans whenever the source simulates a laser (plugin ABI v2).
+  const bool scans = (*source)->laser() != nullptr;
+  return MakePlanarTrialRunner(*source, (*make)(std::move(values)), 1, scans);
 }
 
 }  // namespace mcb

@@ -99,6 +99,7 @@ class PlanarTrialRunner final : public TrialRunner {
     if (laser_ != nullptr) {
       info.laser_angles_rad = laser_->beam_angles_rad();
       info.laser_max_range_m = laser_->params().max_range_m;
+      info.laser_rate_hz = laser_->params().rate_hz;
       ranges.resize(info.laser_angles_rad.size());
     }
     double last_scan = -1.0;  // the scan index of the last scan given

@@ -73,9 +73,11 @@ struct PlanarScenarioInfo {
   // The noise the source fitted from its recording (MRCLAM), or null; built-in filters use it
   // when their fitted_noise field is true.
   const MrclamNoiseFit* fitted_noise = nullptr;
-  // The simulated laser's beams (base frame) and its max range, when the trial gives scans.
+  // The simulated laser's beams (base frame), its max range and scan rate, when the trial gives
+  // scans.
   std::span<const double> laser_angles_rad;
   double laser_max_range_m = 0.0;
+  double laser_rate_hz = 0.0;
 };
 
 class PlanarEstimator {
