@@ -28,6 +28,7 @@ TEST_F(Cli, RunWritesTheResultTheCsvAndASummaryTable) {
                           (dir_ / "t.csv").string() + " --threads 2");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("position_rmse"), std::string::npos);
+  EXPECT_EQ(r.out.find("map_kappa"), std::string::npos) << "no mapping columns without a map";
   const auto doc = nlohmann::json::parse(Slurp(dir_ / "r.json"));
   EXPECT_EQ(doc["points"][0]["trials"], 1);
   EXPECT_LT(doc["points"][0]["metrics"]["position_rmse"]["mean"].get<double>(), 0.006);

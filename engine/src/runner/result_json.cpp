@@ -485,8 +485,15 @@ std::string TrialsToCsv(const JobResult& r) {
 std::string SummaryTable(const JobResult& r) {
   std::ostringstream out;
   char buf[256];
-  const Metric shown[] = {Metric::kPositionRmse, Metric::kPositionP95, Metric::kHeadingRmse,
-                          Metric::kNeesIn95, Metric::kLost};
+  // The localisation metrics, then the mapping ones when a point has them (grid-mapping).
+  std::vector<Metric> shown = {Metric::kPositionRmse, Metric::kPositionP95, Metric::kHeadingRmse,
+                               Metric::kNeesIn95, Metric::kLost};
+  for (Metric m : {Metric::kMapKappa, Metric::kMapIou, Metric::kMapCoverage, Metric::kAteRmse}) {
+    const bool any = std::any_of(r.points.begin(), r.points.end(), [m](const PointResult& p) {
+      return Summarize(Values(p, m)).n > 0;
+    });
+    if (any) shown.push_back(m);
+  }
   // Every point's params in full (the last column), so the points of a sweep can be told apart;
   // each metric's header carries its unit from the metric table.
   std::vector<std::string> params;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -127,6 +128,15 @@ TEST_F(GridMapping, TheBundledScenarioRunsWithItsRecommendedFilter) {
   ASSERT_FALSE(o.error) << o.error_message;
   EXPECT_GT(o.Get(Metric::kMapKappa), 0.0);
   EXPECT_GT(o.Get(Metric::kRpeRmse), 0.0);
+  // The CLI's summary table shows the map's figures beside the localisation ones.
+  const std::string table = SummaryTable(r);
+  char kappa[32];
+  std::snprintf(kappa, sizeof kappa, "%.4g", o.Get(Metric::kMapKappa));
+  const std::size_t row = table.find('\n');
+  ASSERT_NE(row, std::string::npos) << table;
+  for (const char* header : {"map_kappa", "map_iou", "map_coverage", "ate_rmse (m)"})
+    EXPECT_NE(table.substr(0, row).find(header), std::string::npos) << header << " in\n" << table;
+  EXPECT_NE(table.find(kappa, row), std::string::npos) << kappa << " in\n" << table;
 }
 
 TEST_F(GridMapping, BadLaserFieldsAreRejectedAtTheirPointer) {
