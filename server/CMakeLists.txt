@@ -11,6 +11,7 @@ add_library(mcb_server STATIC
   serve/planner.cpp
   serve/worker_protocol.cpp
   serve/worker_process.cpp
+  serve/plugin_probe.cpp
   serve/job_queue.cpp
   serve/json_codec.cpp
   serve/router.cpp

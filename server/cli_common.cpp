@@ -9,6 +9,7 @@
 
 #include "mcb/core/file_read.h"
 #include "mcb/plugin/plugin_library.h"
+#include "serve/plugin_probe.h"
 
 namespace mcb::cli {
 
@@ -103,6 +104,19 @@ std::optional<FilterRegistry> LoadFilters(const std::vector<std::string>& dirs,
   for (auto& p : SplitPluginPath(env != nullptr ? env : "")) paths.push_back(std::move(p));
   FilterRegistry registry = FilterRegistry::BuiltIn();
   if (paths.empty()) return registry;
+  // Each library is loaded in a child process first: one that crashes or hangs while loading is
+  // an error naming it, not the end of this process (serve/plugin_probe.h).
+  auto libraries = ListPluginLibraries(paths);
+  if (!libraries) {
+    *error = "cannot load plugins: " + Describe(libraries.error());
+    return std::nullopt;
+  }
+  for (const auto& library : *libraries) {
+    if (std::string why = serve::ProbePluginLibrary(library); !why.empty()) {
+      *error = "cannot load plugins: " + library.string() + ": " + why;
+      return std::nullopt;
+    }
+  }
   auto plugins = LoadPluginDirs(paths);
   if (!plugins.ok()) {
     *error = "cannot load plugins: " + Describe(plugins.error());

@@ -20,7 +20,8 @@ function(mcb_add_test_plugin name source)
 endfunction()
 
 set(MCB_TEST_PLUGINS good no_entry abi_mismatch init_error bad_params duplicate_type
-                     segv_at_step nan_cov endless huge_alloc throws slow_step)
+                     segv_at_step nan_cov endless huge_alloc throws slow_step crash_at_load
+                     hang_at_load)
 foreach(plugin IN LISTS MCB_TEST_PLUGINS)
   if(plugin STREQUAL "throws")
     mcb_add_test_plugin(${plugin} plugins/${plugin}.cpp)

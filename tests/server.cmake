@@ -40,6 +40,7 @@ endif()
 
 mcb_add_test(mcb_plugin_service_tests
   server/plugin_service_test.cpp
+  server/plugin_probe_test.cpp
   LIBS mcb_server_test_support
   LABELS e2e
 )

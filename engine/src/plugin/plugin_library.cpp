@@ -85,9 +85,9 @@ Expected<LoadedPlugin> LoadPluginLibrary(const std::filesystem::path& path) {
   return plugin;
 }
 
-Expected<std::vector<LoadedPlugin>> LoadPluginDirs(
+Expected<std::vector<std::filesystem::path>> ListPluginLibraries(
     const std::vector<std::filesystem::path>& dirs) {
-  std::vector<LoadedPlugin> plugins;
+  std::vector<std::filesystem::path> all;
   for (const auto& dir : dirs) {
     std::error_code ec;
     if (!std::filesystem::is_directory(dir, ec))
@@ -101,11 +101,20 @@ Expected<std::vector<LoadedPlugin>> LoadPluginDirs(
     }
     if (ec) return BadPlugin(dir.string(), "cannot list the plugin directory: " + ec.message());
     std::sort(libraries.begin(), libraries.end());
-    for (const auto& library : libraries) {
-      auto loaded = LoadPluginLibrary(library);
-      if (!loaded) return loaded.error();
-      plugins.push_back(std::move(loaded.value()));
-    }
+    all.insert(all.end(), libraries.begin(), libraries.end());
+  }
+  return all;
+}
+
+Expected<std::vector<LoadedPlugin>> LoadPluginDirs(
+    const std::vector<std::filesystem::path>& dirs) {
+  auto libraries = ListPluginLibraries(dirs);
+  if (!libraries) return libraries.error();
+  std::vector<LoadedPlugin> plugins;
+  for (const auto& library : *libraries) {
+    auto loaded = LoadPluginLibrary(library);
+    if (!loaded) return loaded.error();
+    plugins.push_back(std::move(loaded.value()));
   }
   return plugins;
 }

@@ -31,9 +31,14 @@ struct LoadedPlugin {
 
 Expected<LoadedPlugin> LoadPluginLibrary(const std::filesystem::path& path);
 
-// Every regular file named *.so in each directory, in directory order and then sorted by file
-// name. A directory that does not exist (or is not a directory) is an error naming it; so is
-// any library that fails to load (the first one).
+// The plugin libraries of the directories: every regular file named *.so in each, in directory
+// order and then sorted by file name. A directory that does not exist (or is not a directory,
+// or cannot be listed) is an error naming it.
+Expected<std::vector<std::filesystem::path>> ListPluginLibraries(
+    const std::vector<std::filesystem::path>& dirs);
+
+// Loads ListPluginLibraries(dirs) in that order; the first library that fails to load is the
+// error.
 Expected<std::vector<LoadedPlugin>> LoadPluginDirs(const std::vector<std::filesystem::path>& dirs);
 
 // The directories of a MCBENCH_PLUGIN_PATH value: ':'-separated, empty entries skipped. The
