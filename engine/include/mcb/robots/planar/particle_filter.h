@@ -70,7 +70,10 @@ struct ParticleFilterParams {
   // fields (ApplyMrclamNoiseFit, mrclam_noise_fit.h); false: the fields as given.
   bool fitted_noise = true;
   double fitted_sensor_scale = 3.0;  // factor on the fitted sensor sigmas (held-out choice)
-  double fitted_motion_scale = 4.0;  // factor on the fitted odometry noise variances
+  // Factor on the fitted odometry noise variances: 3, re-chosen on robots 1-2 of MRCLAM dataset 6
+  // by the held-out rule (README "MRCLAM runs") once tempering and variance_lag widened the
+  // reported covariance by the Monte Carlo error of the mean (the EKF keeps 4).
+  double fitted_motion_scale = 3.0;
   bool fitted_correlation = true;  // the fit's serial correlation of sighting errors
   // How that correlation is accounted for (sighting_correlation.h).
   CorrelationModel correlation_model = CorrelationModel::kDiscount;
