@@ -91,7 +91,7 @@ struct Window {
 // Sums over a window's steps: the measured displacement and turn (v dt, w dt), the measured
 // |turn| signed by the direction of travel, and the model's displacement.
 struct WindowSums {
-  double fwd = 0.0, turn = 0.0, signed_abs_turn = 0.0, model_fwd = 0.0;
+  double fwd = 0.0, turn = 0.0, signed_abs_turn = 0.0, abs_turn = 0.0, model_fwd = 0.0;
 };
 WindowSums Sum(const Window& w, const VelocityOdometryNoise& q) {
   WindowSums out;
@@ -100,6 +100,7 @@ WindowSums Sum(const Window& w, const VelocityOdometryNoise& q) {
     out.fwd += v * dt;
     out.turn += wr * dt;
     out.signed_abs_turn += (v > 0.0 ? 1.0 : v < 0.0 ? -1.0 : 0.0) * std::abs(wr * dt);
+    out.abs_turn += std::abs(wr * dt);
     out.model_fwd += q.Displacement(v, wr, dt);
   }
   return out;
@@ -125,8 +126,28 @@ void FitSlowOdometryError(const std::vector<Window>& w, const std::vector<double
 // the windows: forward = v_scale sum(v dt) + forward_per_rad w_scale sum(|w| dt) (w_scale from a
 // first turn fit through the origin), then turn = w_scale sum(w dt) + turn_per_m sum(model
 // displacement); noise per unit time from the residuals.
+// The turn noise per second and per radian turned (MrclamNoiseFit::odometry_turn_split): the
+// inlying squared residuals e^2 ~ a window_s + b |turn| by least squares, each coefficient >= 0
+// (one at 0: the other alone).
+void FitTurnNoiseSplit(const std::vector<double>& e_turn, const std::vector<double>& abs_turn,
+                       double window_s, VelocityOdometryNoise* q) {
+  const std::vector<std::size_t> keep = Inliers(e_turn);
+  Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d b = Eigen::Vector2d::Zero();
+  for (std::size_t i : keep) {
+    const Eigen::Vector2d x(window_s, abs_turn[i]);
+    A += x * x.transpose();
+    b += x * (e_turn[i] * e_turn[i]);
+  }
+  Eigen::Vector2d c = A.ldlt().solve(b);
+  if (!(c[1] > 0.0)) c = Eigen::Vector2d(A(0, 0) > 0.0 ? b[0] / A(0, 0) : 0.0, 0.0);
+  if (!(c[0] > 0.0)) c = Eigen::Vector2d(0.0, A(1, 1) > 0.0 ? b[1] / A(1, 1) : 0.0);
+  q->q_w_rad2ps = std::max(0.0, c[0]);
+  q->q_w_per_rad = std::max(0.0, c[1]);
+}
+
 void FitOdometry(const std::vector<Window>& w, double window_s, VelocityOdometryNoise* q,
-                 OdometryCorrelation* slow) {
+                 VelocityOdometryNoise* split, OdometryCorrelation* slow) {
   const std::size_t n = w.size();
   std::vector<double> fwd(n), turn(n), fwd_odo(n), turn_odo(n), lost(n), made_good(n);
   std::vector<WindowSums> sums(n);
@@ -150,14 +171,17 @@ void FitOdometry(const std::vector<Window>& w, double window_s, VelocityOdometry
   const Eigen::Vector2d t = RobustFit2(turn, turn_odo, made_good);
   q->w_scale = t[0];
   q->turn_per_m = t[1];
-  std::vector<double> e_fwd(n), e_turn(n);
+  std::vector<double> e_fwd(n), e_turn(n), abs_turn(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double d = Sum(w[i], *q).model_fwd;
     e_fwd[i] = fwd[i] - d;
     e_turn[i] = turn[i] - (q->w_scale * turn_odo[i] + q->turn_per_m * d);
+    abs_turn[i] = std::abs(q->w_scale) * sums[i].abs_turn;
   }
   q->q_v_m2ps = VariancePerSecond(e_fwd, window_s);
   q->q_w_rad2ps = VariancePerSecond(e_turn, window_s);
+  *split = *q;
+  FitTurnNoiseSplit(e_turn, abs_turn, window_s, split);
   FitSlowOdometryError(w, e_fwd, e_turn, slow);
 }
 
@@ -242,7 +266,7 @@ void FitCorrelation(const std::vector<SightingKey>& keys, const std::vector<doub
 }  // namespace
 
 void ApplyMrclamNoiseFit(const MrclamNoiseFit& fit, double sensor_scale, double motion_scale,
-                         bool use_correlation, BeaconSensorParams* sensor,
+                         bool use_correlation, bool turn_split, BeaconSensorParams* sensor,
                          MotionModelParams* motion) {
   sensor->correlation = use_correlation ? fit.correlation : SightingCorrelation{};
   sensor->range_sigma_m = fit.range_sigma_per_m * sensor_scale;
@@ -258,9 +282,10 @@ void ApplyMrclamNoiseFit(const MrclamNoiseFit& fit, double sensor_scale, double 
   const double density_ratio = eps / (1.0 - eps) * std::sqrt(2.0 * 3.141592653589793) *
                                sensor->range_sigma_m * 3.0 / std::max(sensor->max_range_m, 1.0);
   sensor->loglik_floor = std::clamp(std::log(density_ratio), -12.5, -2.0);
-  motion->rate = fit.odometry;
+  motion->rate = turn_split ? fit.odometry_turn_split : fit.odometry;
   motion->rate.q_v_m2ps *= motion_scale;
   motion->rate.q_w_rad2ps *= motion_scale;
+  motion->rate.q_w_per_rad *= motion_scale;
 }
 
 double FitMrclamOdometryDelay(const std::vector<const MrclamRecording*>& recordings) {
@@ -432,7 +457,9 @@ MrclamNoiseFit FitMrclamNoise(const std::vector<const PlanarRun*>& runs,
                    &fit.correlation.bearing_time_s);
   }
   fit.windows = windows.size();
-  if (windows.size() >= 20) FitOdometry(windows, window_s, &fit.odometry, &fit.odometry_correlation);
+  if (windows.size() >= 20)
+    FitOdometry(windows, window_s, &fit.odometry, &fit.odometry_turn_split,
+                &fit.odometry_correlation);
   return fit;
 }
 
@@ -466,7 +493,7 @@ std::string MrclamNoiseFit::Describe() const {
       "serial correlation of a landmark's errors: range %.2f exp(-dt / %.1f s), bearing %.2f "
       "exp(-dt / %.1f s)\n"
       "odometry: forward = %.4f v dt %+.4f m per rad turned, q_v %.3g m2/s; turn = %.4f w dt "
-      "%+.4f rad per m driven, q_w %.3g rad2/s\n"
+      "%+.4f rad per m driven, q_w %.3g rad2/s (split: %.3g rad2/s + %.3g rad2 per rad turned)\n"
       "serial correlation of the odometry's errors between %.1f s windows (the simulator's): "
       "forward %.2f exp(-dt / %.1f s), turn %.2f exp(-dt / %.1f s)\n",
       robots.c_str(), sightings, windows, odometry_window_s, odometry_delay_s, sighting_delay_s,
@@ -474,7 +501,8 @@ std::string MrclamNoiseFit::Describe() const {
       bearing_bias_rad, bearing_sigma_rad, 100.0 * bearing_outlier_fraction,
       correlation.range_fraction, correlation.range_time_s, correlation.bearing_fraction,
       correlation.bearing_time_s, q.v_scale,
-      q.forward_per_rad, q.q_v_m2ps, q.w_scale, q.turn_per_m, q.q_w_rad2ps, odometry_window_s,
+      q.forward_per_rad, q.q_v_m2ps, q.w_scale, q.turn_per_m, q.q_w_rad2ps,
+      odometry_turn_split.q_w_rad2ps, odometry_turn_split.q_w_per_rad, odometry_window_s,
       odometry_correlation.forward_fraction, odometry_correlation.forward_time_s,
       odometry_correlation.turn_fraction, odometry_correlation.turn_time_s);
   return buf;

@@ -19,7 +19,7 @@ struct MrclamSpec {
   bool simulated = false;
   std::string dataset;
   int subject = 0;
-  std::vector<int> fit_subjects, sim_fit_subjects;
+  std::vector<int> fit_subjects, sim_fit_subjects, correlation_subjects, sensor_fit_subjects;
   MrclamRunOptions run;
   double start_s = 0.0, duration_s = 1e12;
   double sensor_noise_scale = 1.0, odometry_noise_scale = 1.0;
@@ -135,6 +135,8 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
   s.String("dataset", &spec.dataset, /*required=*/true);
   s.Int("subject", &spec.subject, 1, 5, /*required=*/true);
   ReadSubjects(s, "fit_subjects", &spec.fit_subjects);
+  ReadSubjects(s, "correlation_subjects", &spec.correlation_subjects);
+  ReadSubjects(s, "sensor_fit_subjects", &spec.sensor_fit_subjects);
   if (spec.simulated) {
     ReadSubjects(s, "sim_fit_subjects", &spec.sim_fit_subjects);
     s.Double("sensor_noise_scale", &spec.sensor_noise_scale, 0.0, 100.0);
@@ -172,6 +174,8 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
   if (auto err = check({spec.subject}, "subject")) return *err;
   if (auto err = check(spec.fit_subjects, "fit_subjects")) return *err;
   if (auto err = check(spec.sim_fit_subjects, "sim_fit_subjects")) return *err;
+  if (auto err = check(spec.correlation_subjects, "correlation_subjects")) return *err;
+  if (auto err = check(spec.sensor_fit_subjects, "sensor_fit_subjects")) return *err;
   if (spec.fit_subjects.empty()) {
     for (int n : available)
       if (n != spec.subject) spec.fit_subjects.push_back(n);
@@ -266,6 +270,31 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
   };
   auto fit = fit_on(spec.fit_subjects);
   if (!fit) return fit.error();
+  if (!spec.correlation_subjects.empty() && spec.correlation_subjects != spec.fit_subjects) {
+    // The sightings' serial correlation from other robots' fit (e.g. the subject's own: its
+    // sightings against its own Vicon truth, no filter output), the rest from fit_subjects.
+    auto corr = fit_on(spec.correlation_subjects);
+    if (!corr) return corr.error();
+    auto mixed = std::make_shared<MrclamNoiseFit>(**fit);
+    mixed->correlation = (*corr)->correlation;
+    fit = std::shared_ptr<const MrclamNoiseFit>(std::move(mixed));
+  }
+  if (!spec.sensor_fit_subjects.empty() && spec.sensor_fit_subjects != spec.fit_subjects) {
+    auto sens = fit_on(spec.sensor_fit_subjects);
+    if (!sens) return sens.error();
+    auto mixed = std::make_shared<MrclamNoiseFit>(**fit);
+    const MrclamNoiseFit& o = **sens;
+    mixed->range_bias_m = o.range_bias_m;
+    mixed->range_sigma_per_m = o.range_sigma_per_m;
+    mixed->range_outlier_fraction = o.range_outlier_fraction;
+    mixed->range_p90_abs_m = o.range_p90_abs_m;
+    mixed->bearing_bias_rad = o.bearing_bias_rad;
+    mixed->bearing_sigma_rad = o.bearing_sigma_rad;
+    mixed->bearing_outlier_fraction = o.bearing_outlier_fraction;
+    mixed->correlation = o.correlation;
+    mixed->sighting_delay_s = o.sighting_delay_s;
+    fit = std::shared_ptr<const MrclamNoiseFit>(std::move(mixed));
+  }
   auto own = load(spec.subject, (*fit)->odometry_delay_s, (*fit)->sighting_delay_s);
   if (!own) return own.error();
   auto run = std::make_shared<const PlanarRun>(Cut((*own)->run, spec.start_s, spec.duration_s));

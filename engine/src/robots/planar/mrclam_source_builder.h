@@ -6,6 +6,12 @@
 //   subject            the robot, 1..5, with its three RobotN_*.dat files (required)
 //   fit_subjects       robots the filters' noise is fitted on (default: the dataset's other
 //                      robots, so the run is held out; the subject itself when it is alone)
+//   correlation_subjects  robots the sightings' serial correlation is fitted on instead (e.g.
+//                      [subject]: its own sightings against its own Vicon truth; default:
+//                      fit_subjects). Measured, not better held out (README, "MRCLAM runs")
+//   sensor_fit_subjects   robots the whole sighting model is fitted on instead (range and
+//                      bearing bias, sigma and tail, the correlation, the camera latency; the
+//                      odometry and its latency stay fit_subjects'; default: fit_subjects)
 //   sim_fit_subjects   simulated: robots the simulator's noise is fitted on (default [subject])
 //   truth_max_gap_s    longest Vicon gap interpolated across (default 0.5 s; mrclam_run.h)
 //   odometry_delay_s   the odometry's latency (default: fitted on fit_subjects,

@@ -59,8 +59,7 @@ PlanarEstimatorFactory MakePlanarEkfFactory(const PlanarEkfParams& params) {
                        "bearing only"};
     if (p.fitted_noise && info.fitted_noise != nullptr)
       ApplyMrclamNoiseFit(*info.fitted_noise, p.fitted_sensor_scale, p.fitted_motion_scale,
-                          p.fitted_correlation,
-                          &p.sensor, &p.motion);
+                          p.fitted_correlation, p.fitted_turn_noise, &p.sensor, &p.motion);
     p.sensor.correlation.model = p.correlation_model;
     if (p.heading_drift_state && p.fitted_noise && info.fitted_noise != nullptr) {
       // The slow part of the turn error (the simulator's model, mrclam_simulator.h) as a rate:

@@ -76,8 +76,7 @@ PlanarEstimatorFactory MakeParticleFilterFactory(const ParticleFilterParams& par
                        "bearing only"};
     if (p.fitted_noise && info.fitted_noise != nullptr)
       ApplyMrclamNoiseFit(*info.fitted_noise, p.fitted_sensor_scale, p.fitted_motion_scale,
-                          p.fitted_correlation,
-                          &p.sensor, &p.motion);
+                          p.fitted_correlation, p.fitted_turn_noise, &p.sensor, &p.motion);
     p.sensor.correlation.model = p.correlation_model;
     return {std::make_unique<ParticleFilterEstimator>(p, info, streams, laser_field.get()), ""};
   };

@@ -167,6 +167,9 @@ BoundTable<ParticleFilterParams> ParticleTable() {
   t.Bool("fitted_correlation", [](P& p) -> bool& { return p.fitted_correlation; },
          "fitted_noise: weigh repeated sightings of a landmark by the fitted serial correlation "
          "of its errors (variance times 1 + 2 f q / (1 - q)); false: as independent");
+  t.Bool("fitted_turn_noise", [](P& p) -> bool& { return p.fitted_turn_noise; },
+         "fitted_noise: the turn noise per second plus per radian turned, fitted jointly; false: "
+         "per second only");
   t.Enum<CorrelationModel>(
       "correlation_model", [](P& p) -> CorrelationModel& { return p.correlation_model; },
       {{"discount", CorrelationModel::kDiscount}, {"state", CorrelationModel::kState}},
@@ -253,6 +256,9 @@ BoundTable<PlanarEkfParams> EkfTable() {
   t.Bool("fitted_correlation", [](P& p) -> bool& { return p.fitted_correlation; },
          "fitted_noise: weigh repeated sightings of a landmark by the fitted serial correlation "
          "of its errors (variance times 1 + 2 f q / (1 - q)); false: as independent");
+  t.Bool("fitted_turn_noise", [](P& p) -> bool& { return p.fitted_turn_noise; },
+         "fitted_noise: the turn noise per second plus per radian turned, fitted jointly; false: "
+         "per second only");
   t.Enum<CorrelationModel>(
       "correlation_model", [](P& p) -> CorrelationModel& { return p.correlation_model; },
       {{"discount", CorrelationModel::kDiscount}, {"state", CorrelationModel::kState}},

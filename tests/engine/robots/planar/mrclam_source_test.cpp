@@ -69,6 +69,10 @@ TEST_F(MrclamSource, EveryBadFieldIsNamed) {
             "/scenario/source/fit_subjects/1");
   EXPECT_EQ(ErrorWhere(Mrclam("recorded", 3, {{"fit_subjects", json::array()}})),
             "/scenario/source/fit_subjects");
+  EXPECT_EQ(ErrorWhere(Mrclam("recorded", 3, {{"correlation_subjects", {7}}})),
+            "/scenario/source/correlation_subjects/0");
+  EXPECT_EQ(ErrorWhere(Mrclam("recorded", 3, {{"sensor_fit_subjects", {0.5}}})),
+            "/scenario/source/sensor_fit_subjects/0");
   EXPECT_EQ(ErrorWhere(Mrclam("recorded", 3, {{"truth_max_gap_s", -1}})),
             "/scenario/source/truth_max_gap_s");
   EXPECT_EQ(ErrorWhere(Mrclam("recorded", 3, {{"sensor_noise_scale", 2}})),
@@ -148,6 +152,39 @@ TEST_F(MrclamSource, RecordedRunCarriesVelocitiesRangeBearingAndTheFitOfTheOther
   ASSERT_TRUE(self.ok());
   EXPECT_EQ((*self)->fitted_noise()->subjects, std::vector<int>{3});
   EXPECT_NE((*self)->fitted_noise()->range_sigma_per_m, fit->range_sigma_per_m);
+}
+
+// correlation_subjects / sensor_fit_subjects take the sightings' serial correlation / the whole
+// sighting model (biases, sigmas, tail, correlation, camera latency) from other robots than
+// fit_subjects, e.g. the robot's own sightings against its own Vicon truth; the rest stays the
+// held-out fit's. Robot 4's own sightings differ from the others' (range bias +0.063 m against
+// +0.004 m, range correlation 0.97 against 0.85: README, "MRCLAM runs").
+TEST_F(MrclamSource, TheSightingModelCanComeFromOtherRobotsThanTheOdometry) {
+  auto held_out = Build(Mrclam("recorded", 4));
+  auto own = Build(Mrclam("recorded", 4, {{"fit_subjects", {4}}}));
+  auto corr = Build(Mrclam("recorded", 4, {{"correlation_subjects", {4}}}));
+  auto sens = Build(Mrclam("recorded", 4, {{"sensor_fit_subjects", {4}}}));
+  ASSERT_TRUE(held_out.ok() && own.ok() && corr.ok() && sens.ok());
+  const MrclamNoiseFit& h = *(*held_out)->fitted_noise();
+  const MrclamNoiseFit& o = *(*own)->fitted_noise();
+  const MrclamNoiseFit& c = *(*corr)->fitted_noise();
+  const MrclamNoiseFit& s = *(*sens)->fitted_noise();
+  EXPECT_GT(o.correlation.range_fraction, h.correlation.range_fraction + 0.05);
+  EXPECT_GT(o.range_bias_m, h.range_bias_m + 0.03);
+  EXPECT_EQ(c.correlation.range_fraction, o.correlation.range_fraction);
+  EXPECT_EQ(c.correlation.bearing_time_s, o.correlation.bearing_time_s);
+  EXPECT_EQ(c.range_bias_m, h.range_bias_m);
+  EXPECT_EQ(s.correlation.bearing_fraction, o.correlation.bearing_fraction);
+  EXPECT_EQ(s.range_bias_m, o.range_bias_m);
+  EXPECT_EQ(s.bearing_sigma_rad, o.bearing_sigma_rad);
+  EXPECT_EQ(s.range_outlier_fraction, o.range_outlier_fraction);
+  EXPECT_EQ(s.sighting_delay_s, o.sighting_delay_s);
+  for (const MrclamNoiseFit* f : {&c, &s}) {  // the odometry stays the held-out fit's
+    EXPECT_EQ(f->subjects, h.subjects);
+    EXPECT_EQ(f->odometry.w_scale, h.odometry.w_scale);
+    EXPECT_EQ(f->odometry.q_w_rad2ps, h.odometry.q_w_rad2ps);
+    EXPECT_EQ(f->odometry_delay_s, h.odometry_delay_s);
+  }
 }
 
 TEST_F(MrclamSource, CalibrateMrclamIsTheFitTheFiltersGet) {
@@ -276,6 +313,31 @@ TEST_F(MrclamSource, SimulatorDrivesTheViconPathWithTheFittedNoise) {
   EXPECT_NEAR(refit.odometry.q_v_m2ps, truth.odometry.q_v_m2ps, 0.25 * truth.odometry.q_v_m2ps);
   EXPECT_NEAR(refit.odometry.forward_per_rad, truth.odometry.forward_per_rad, 0.02);
   EXPECT_NEAR(refit.odometry.w_scale, truth.odometry.w_scale, 0.03);
+  // The turn noise split into per second and per radian turned (odometry_turn_split): the
+  // recording's turn residuals grow with the angle turned (measured on robot 3's own run:
+  // about 1.5e-4 rad^2/s + 2e-3 rad^2 per rad, where the pooled q_w is 3e-4 rad^2/s), while the
+  // simulator draws turn noise per second only, and its refit finds (almost) no per-radian part.
+  std::printf("  turn noise split: recording %.3g rad2/s + %.3g rad2/rad (pooled %.3g); "
+              "simulated %.3g + %.3g (pooled %.3g)\n",
+              truth.odometry_turn_split.q_w_rad2ps, truth.odometry_turn_split.q_w_per_rad,
+              truth.odometry.q_w_rad2ps, refit.odometry_turn_split.q_w_rad2ps,
+              refit.odometry_turn_split.q_w_per_rad, refit.odometry.q_w_rad2ps);
+  EXPECT_GT(truth.odometry_turn_split.q_w_per_rad, 1e-3);
+  EXPECT_LT(truth.odometry_turn_split.q_w_rad2ps, 0.7 * truth.odometry.q_w_rad2ps);
+  EXPECT_EQ(truth.odometry.q_w_per_rad, 0.0);
+  EXPECT_LT(refit.odometry_turn_split.q_w_per_rad, 0.25 * truth.odometry_turn_split.q_w_per_rad);
+  EXPECT_GT(refit.odometry_turn_split.q_w_rad2ps, 0.7 * refit.odometry.q_w_rad2ps);
+  // The filters' fitted_turn_noise: both parts times the motion scale, the sigma of a step
+  // sqrt(q_w dt + q_w_per_rad |w_scale w dt|).
+  BeaconSensorParams sensor;
+  MotionModelParams motion;
+  ApplyMrclamNoiseFit(truth, 3.0, 2.0, true, /*turn_split=*/true, &sensor, &motion);
+  const VelocityOdometryNoise& split = truth.odometry_turn_split;
+  EXPECT_DOUBLE_EQ(motion.rate.TurnSigma(0.3, 0.5),
+                   std::sqrt(2.0 * (split.q_w_rad2ps * 0.5 +
+                                    split.q_w_per_rad * std::abs(split.w_scale * 0.3 * 0.5))));
+  ApplyMrclamNoiseFit(truth, 3.0, 2.0, true, /*turn_split=*/false, &sensor, &motion);
+  EXPECT_DOUBLE_EQ(motion.rate.TurnSigma(0.3, 0.5), std::sqrt(2.0 * truth.odometry.q_w_rad2ps * 0.5));
   // The simulator puts the turn noise into the measured turn rate, a regressor of the refit
   // (errors in variables), which biases the small drift term towards zero by about a third.
   EXPECT_NEAR(refit.odometry.turn_per_m, truth.odometry.turn_per_m, 0.025);

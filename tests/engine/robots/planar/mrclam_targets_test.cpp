@@ -3,10 +3,11 @@
 // the bounds are the measured figures plus a margin for the last digits (README, "MRCLAM runs"),
 // so a change that makes a robot worse fails here. Issue 17's targets: NEES in95 >= 0.85 on every
 // robot with both filters (met, asserted as the target itself), EKF <= 0.18 m (met), PF <= 0.15 m
-// (met on robots 1, 2, 3 and 5; NOT on robot 4, 0.152 m: a minute without a landmark in sight
+// (met on robots 1, 2, 3 and 5; NOT on robot 4, 0.155 m: a minute without a landmark in sight
 // while its heading drifts right by about 0.1 rad per metre driven, the fit says 0.03; README).
-// Over 4 trials (README) robot 4's PF is 0.142-0.155 m and the worst trials' nees_in95 are
-// 0.844 (robot 1) and 0.825 (robot 3): this test holds trial 0, the README table's figures.
+// Over 4 trials (README; the PF's motion scale 3 since tempering) robot 4's PF is 0.149-0.158 m
+// and the worst trials' nees_in95 are 0.899 0.907 0.884 0.969 0.910 (robots 1-5): this test
+// holds trial 0, the README table's figures.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -32,9 +33,9 @@ TEST(MrclamTargets, EveryRobotOfDataset6StaysWithinItsMeasuredAccuracyAndNoneIsL
   ASSERT_TRUE(root.ok()) << Describe(root.error());
   DataCache cache;
   const BuildContext ctx{*root, cache};
-  // Measured (README): PF 0.147 0.121 0.083 0.152 0.089; EKF 0.154 0.120 0.080 0.155 0.088.
-  const Bound bounds[] = {{1, 0.155, 0.162}, {2, 0.13, 0.13}, {3, 0.092, 0.09},
-                          {4, 0.162, 0.165}, {5, 0.098, 0.097}};
+  // Measured (README): PF 0.146 0.121 0.077 0.155 0.087; EKF 0.154 0.120 0.080 0.155 0.087.
+  const Bound bounds[] = {{1, 0.153, 0.162}, {2, 0.128, 0.13}, {3, 0.085, 0.09},
+                          {4, 0.162, 0.165}, {5, 0.095, 0.097}};
   for (const Bound& b : bounds) {
     const nlohmann::json scenario = {
         {"robot", "planar"},
@@ -54,7 +55,7 @@ TEST(MrclamTargets, EveryRobotOfDataset6StaysWithinItsMeasuredAccuracyAndNoneIsL
       EXPECT_FALSE(o.lost) << b.subject;
       EXPECT_LE(o.Get(Metric::kPositionRmse), pf ? (b.subject == 4 ? 0.162 : 0.15) : 0.18)
           << b.subject;  // issue 17's targets (robot 4's PF: the measured figure, a miss)
-      // Measured: PF 0.910 0.875 0.875 0.967 0.910; EKF 0.864 0.907 0.899 0.980 0.935.
+      // Measured: PF 0.909 0.907 0.896 0.969 0.910; EKF 0.864 0.907 0.899 0.980 0.930.
       EXPECT_GE(o.Get(Metric::kNeesIn95), 0.85) << b.subject;
     }
   }

@@ -56,6 +56,12 @@ struct MrclamNoiseFit {
   // the same run.
   SightingCorrelation correlation;
   VelocityOdometryNoise odometry;
+  // The turn noise split into a part per second and a part per radian turned: the inlying
+  // squared turn residuals e^2 ~ q_w window_s + q_w_per_rad |w_scale sum(w dt)| by least squares
+  // (both >= 0). On dataset 6 the residual of a 1 s window is about 0.017 rad driving straight
+  // and 0.03-0.05 rad turning at 0.1-0.4 rad/s, on every robot. `odometry` keeps the pooled
+  // q_w (q_w_per_rad 0); the filters use this split with fitted_turn_noise.
+  VelocityOdometryNoise odometry_turn_split;
   OdometryCorrelation odometry_correlation;  // between odometry windows of one run
   double odometry_window_s = 1.0;
   double odometry_delay_s = 0.0;  // FitMrclamOdometryDelay on the same robots
@@ -86,8 +92,10 @@ double FitMrclamSightingDelay(const std::vector<const MrclamRecording*>& recordi
 // variances (the filters' fitted_sensor_scale / fitted_motion_scale fields: how much wider than
 // the fitted Gaussian core a filter's model should be, chosen on held-out robots).
 // use_correlation: the fit's sighting correlation (the filters' fitted_correlation), else none.
+// turn_split: the odometry with its turn noise per second and per radian turned
+// (odometry_turn_split; the filters' fitted_turn_noise), else per second only.
 void ApplyMrclamNoiseFit(const MrclamNoiseFit& fit, double sensor_scale, double motion_scale,
-                         bool use_correlation, BeaconSensorParams* sensor,
+                         bool use_correlation, bool turn_split, BeaconSensorParams* sensor,
                          MotionModelParams* motion);
 
 // runs: MRCLAM runs (velocity odometry, range-bearing sightings) of `subjects`, with their truth.

@@ -75,6 +75,9 @@ struct ParticleFilterParams {
   // reported covariance by the Monte Carlo error of the mean (the EKF keeps 4).
   double fitted_motion_scale = 3.0;
   bool fitted_correlation = true;  // the fit's serial correlation of sighting errors
+  // The fit's turn noise per second and per radian turned (MrclamNoiseFit::odometry_turn_split);
+  // false: per second only.
+  bool fitted_turn_noise = false;
   // How that correlation is accounted for (sighting_correlation.h).
   CorrelationModel correlation_model = CorrelationModel::kDiscount;
 };

@@ -36,6 +36,9 @@ struct PlanarEkfParams {
   double fitted_sensor_scale = 3.0;
   double fitted_motion_scale = 4.0;
   bool fitted_correlation = true;  // the fit's serial correlation of sighting errors
+  // The fit's turn noise per second and per radian turned (MrclamNoiseFit::odometry_turn_split);
+  // false: per second only.
+  bool fitted_turn_noise = false;
   // How that correlation is accounted for (sighting_correlation.h).
   CorrelationModel correlation_model = CorrelationModel::kDiscount;
   // Velocity odometry: estimate a slowly varying heading-rate bias as state (an AR(1) of

@@ -77,6 +77,9 @@ struct VelocityOdometryNoise {
   double turn_per_m = 0.0;       // rad/m
   double q_v_m2ps = 1e-4;        // m^2/s
   double q_w_rad2ps = 1e-3;      // rad^2/s
+  // Turn variance per radian turned (rad^2/rad), on top of q_w per second: the turn error grows
+  // with the angle turned (wheel slip; Thrun's alpha1 for the velocity model). 0: per time only.
+  double q_w_per_rad = 0.0;
   // The mean displacement and turn over dt_s for measured (v, w).
   double Displacement(double v, double w, double dt_s) const {
     const double d = v_scale * v * dt_s, loss = forward_per_rad * std::abs(w_scale * w * dt_s);
@@ -89,7 +92,9 @@ struct VelocityOdometryNoise {
   }
   // Standard deviations of the displacement and the turn over dt_s.
   double DisplacementSigma(double /*v*/, double dt_s) const { return std::sqrt(q_v_m2ps * dt_s); }
-  double TurnSigma(double /*w*/, double dt_s) const { return std::sqrt(q_w_rad2ps * dt_s); }
+  double TurnSigma(double w, double dt_s) const {
+    return std::sqrt(q_w_rad2ps * dt_s + q_w_per_rad * std::abs(w_scale * w * dt_s));
+  }
 };
 
 struct MotionModelParams {
