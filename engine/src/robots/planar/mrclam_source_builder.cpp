@@ -2,6 +2,7 @@
 #include "robots/planar/mrclam_source_builder.h"
 
 #include <algorithm>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -80,6 +81,25 @@ void ReadSubjects(FieldReader& s, const char* key, std::vector<int>* out) {
   }
   std::sort(out->begin(), out->end());
   out->erase(std::unique(out->begin(), out->end()), out->end());
+}
+
+// The sightings' serial correlation of a fit (source field correlation_subjects).
+void TakeSightingCorrelation(const MrclamNoiseFit& from, MrclamNoiseFit* to) {
+  to->correlation = from.correlation;
+}
+
+// The whole sighting model of a fit: biases, sigmas, tail, correlation, camera latency (source
+// field sensor_fit_subjects); the odometry and its latency stay.
+void TakeSightingModel(const MrclamNoiseFit& from, MrclamNoiseFit* to) {
+  MrclamNoiseFit out = from;
+  out.subjects = to->subjects;
+  out.windows = to->windows;
+  out.odometry = to->odometry;
+  out.odometry_turn_split = to->odometry_turn_split;
+  out.odometry_correlation = to->odometry_correlation;
+  out.odometry_window_s = to->odometry_window_s;
+  out.odometry_delay_s = to->odometry_delay_s;
+  *to = std::move(out);
 }
 
 std::string Join(const std::vector<int>& v) {
@@ -270,31 +290,20 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
   };
   auto fit = fit_on(spec.fit_subjects);
   if (!fit) return fit.error();
-  if (!spec.correlation_subjects.empty() && spec.correlation_subjects != spec.fit_subjects) {
-    // The sightings' serial correlation from other robots' fit (e.g. the subject's own: its
-    // sightings against its own Vicon truth, no filter output), the rest from fit_subjects.
-    auto corr = fit_on(spec.correlation_subjects);
-    if (!corr) return corr.error();
+  // Parts of the fit from other robots (e.g. the subject's own sightings against its own Vicon
+  // truth, no filter output): `take` copies them from that fit into the held-out one.
+  auto mix = [&](const std::vector<int>& subjects,
+                 void (*take)(const MrclamNoiseFit&, MrclamNoiseFit*)) -> std::optional<InputError> {
+    if (subjects.empty() || subjects == spec.fit_subjects) return std::nullopt;
+    auto other = fit_on(subjects);
+    if (!other) return other.error();
     auto mixed = std::make_shared<MrclamNoiseFit>(**fit);
-    mixed->correlation = (*corr)->correlation;
+    take(**other, mixed.get());
     fit = std::shared_ptr<const MrclamNoiseFit>(std::move(mixed));
-  }
-  if (!spec.sensor_fit_subjects.empty() && spec.sensor_fit_subjects != spec.fit_subjects) {
-    auto sens = fit_on(spec.sensor_fit_subjects);
-    if (!sens) return sens.error();
-    auto mixed = std::make_shared<MrclamNoiseFit>(**fit);
-    const MrclamNoiseFit& o = **sens;
-    mixed->range_bias_m = o.range_bias_m;
-    mixed->range_sigma_per_m = o.range_sigma_per_m;
-    mixed->range_outlier_fraction = o.range_outlier_fraction;
-    mixed->range_p90_abs_m = o.range_p90_abs_m;
-    mixed->bearing_bias_rad = o.bearing_bias_rad;
-    mixed->bearing_sigma_rad = o.bearing_sigma_rad;
-    mixed->bearing_outlier_fraction = o.bearing_outlier_fraction;
-    mixed->correlation = o.correlation;
-    mixed->sighting_delay_s = o.sighting_delay_s;
-    fit = std::shared_ptr<const MrclamNoiseFit>(std::move(mixed));
-  }
+    return std::nullopt;
+  };
+  if (auto err = mix(spec.correlation_subjects, &TakeSightingCorrelation)) return *err;
+  if (auto err = mix(spec.sensor_fit_subjects, &TakeSightingModel)) return *err;
   auto own = load(spec.subject, (*fit)->odometry_delay_s, (*fit)->sighting_delay_s);
   if (!own) return own.error();
   auto run = std::make_shared<const PlanarRun>(Cut((*own)->run, spec.start_s, spec.duration_s));
