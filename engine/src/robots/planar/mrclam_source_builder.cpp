@@ -2,6 +2,7 @@
 #include "robots/planar/mrclam_source_builder.h"
 
 #include <algorithm>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,7 +20,7 @@ struct MrclamSpec {
   bool simulated = false;
   std::string dataset;
   int subject = 0;
-  std::vector<int> fit_subjects, sim_fit_subjects;
+  std::vector<int> fit_subjects, sim_fit_subjects, correlation_subjects, sensor_fit_subjects;
   MrclamRunOptions run;
   double start_s = 0.0, duration_s = 1e12;
   double sensor_noise_scale = 1.0, odometry_noise_scale = 1.0;
@@ -82,6 +83,25 @@ void ReadSubjects(FieldReader& s, const char* key, std::vector<int>* out) {
   out->erase(std::unique(out->begin(), out->end()), out->end());
 }
 
+// The sightings' serial correlation of a fit (source field correlation_subjects).
+void TakeSightingCorrelation(const MrclamNoiseFit& from, MrclamNoiseFit* to) {
+  to->correlation = from.correlation;
+}
+
+// The whole sighting model of a fit: biases, sigmas, tail, correlation, camera latency (source
+// field sensor_fit_subjects); the odometry and its latency stay.
+void TakeSightingModel(const MrclamNoiseFit& from, MrclamNoiseFit* to) {
+  MrclamNoiseFit out = from;
+  out.subjects = to->subjects;
+  out.windows = to->windows;
+  out.odometry = to->odometry;
+  out.odometry_turn_split = to->odometry_turn_split;
+  out.odometry_correlation = to->odometry_correlation;
+  out.odometry_window_s = to->odometry_window_s;
+  out.odometry_delay_s = to->odometry_delay_s;
+  *to = std::move(out);
+}
+
 std::string Join(const std::vector<int>& v) {
   std::string s;
   for (int x : v) s += (s.empty() ? "" : ",") + std::to_string(x);
@@ -135,6 +155,8 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
   s.String("dataset", &spec.dataset, /*required=*/true);
   s.Int("subject", &spec.subject, 1, 5, /*required=*/true);
   ReadSubjects(s, "fit_subjects", &spec.fit_subjects);
+  ReadSubjects(s, "correlation_subjects", &spec.correlation_subjects);
+  ReadSubjects(s, "sensor_fit_subjects", &spec.sensor_fit_subjects);
   if (spec.simulated) {
     ReadSubjects(s, "sim_fit_subjects", &spec.sim_fit_subjects);
     s.Double("sensor_noise_scale", &spec.sensor_noise_scale, 0.0, 100.0);
@@ -172,6 +194,8 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
   if (auto err = check({spec.subject}, "subject")) return *err;
   if (auto err = check(spec.fit_subjects, "fit_subjects")) return *err;
   if (auto err = check(spec.sim_fit_subjects, "sim_fit_subjects")) return *err;
+  if (auto err = check(spec.correlation_subjects, "correlation_subjects")) return *err;
+  if (auto err = check(spec.sensor_fit_subjects, "sensor_fit_subjects")) return *err;
   if (spec.fit_subjects.empty()) {
     for (int n : available)
       if (n != spec.subject) spec.fit_subjects.push_back(n);
@@ -266,6 +290,20 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
   };
   auto fit = fit_on(spec.fit_subjects);
   if (!fit) return fit.error();
+  // Parts of the fit from other robots (e.g. the subject's own sightings against its own Vicon
+  // truth, no filter output): `take` copies them from that fit into the held-out one.
+  auto mix = [&](const std::vector<int>& subjects,
+                 void (*take)(const MrclamNoiseFit&, MrclamNoiseFit*)) -> std::optional<InputError> {
+    if (subjects.empty() || subjects == spec.fit_subjects) return std::nullopt;
+    auto other = fit_on(subjects);
+    if (!other) return other.error();
+    auto mixed = std::make_shared<MrclamNoiseFit>(**fit);
+    take(**other, mixed.get());
+    fit = std::shared_ptr<const MrclamNoiseFit>(std::move(mixed));
+    return std::nullopt;
+  };
+  if (auto err = mix(spec.correlation_subjects, &TakeSightingCorrelation)) return *err;
+  if (auto err = mix(spec.sensor_fit_subjects, &TakeSightingModel)) return *err;
   auto own = load(spec.subject, (*fit)->odometry_delay_s, (*fit)->sighting_delay_s);
   if (!own) return own.error();
   auto run = std::make_shared<const PlanarRun>(Cut((*own)->run, spec.start_s, spec.duration_s));
