@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "mcb/core/angle.h"
+#include "mcb/robots/planar/odometry_increment.h"
 
 namespace mcb {
 
@@ -43,20 +44,43 @@ std::vector<Pose2> SmoothTruthPath(const PlanarRun& run, int h) {
     for (std::size_t k = 0; k < n; ++k) out[k] = run.steps[k].reference;
     return out;
   }
-  std::vector<Pose2> c(n);  // local correction: the reference seen from the odometry
-  for (std::size_t k = 0; k < n; ++k) c[k] = Between(run.steps[k].odom, run.steps[k].reference);
+  // The odometry path under the turn-in-place rule (a step under kTurnInPlaceM keeps only its
+  // forward part and its turn), and the motion clock: the number of full steps so far.
+  std::vector<Pose2> q(n);
+  std::vector<std::size_t> clock(n, 0);
   for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t lo = k >= static_cast<std::size_t>(h) ? k - static_cast<std::size_t>(h) : 0;
-    const std::size_t hi = std::min(n - 1, k + static_cast<std::size_t>(h));
-    double sx = 0.0, sy = 0.0, ss = 0.0, sc = 0.0;
-    for (std::size_t j = lo; j <= hi; ++j) {
-      sx += c[j].x_m;
-      sy += c[j].y_m;
-      ss += std::sin(c[j].heading_rad);
-      sc += std::cos(c[j].heading_rad);
+    if (k == 0) {
+      q[0] = run.steps[0].odom;
+      continue;
     }
-    const double m = static_cast<double>(hi - lo + 1);
-    out[k] = Compose(run.steps[k].odom, Pose2{sx / m, sy / m, std::atan2(ss, sc)});
+    const Pose2 d = Between(run.steps[k - 1].odom, run.steps[k].odom);
+    q[k] = Compose(q[k - 1], RecomposeRelativeMotion(DecomposeRelativeMotion(d)));
+    clock[k] = clock[k - 1] + (std::hypot(d.x_m, d.y_m) >= kTurnInPlaceM ? 1 : 0);
+  }
+  // Map-frame correction of each step (the reference = c_j (+) q_j), averaged over the steps
+  // whose clock is within h of step k's (positions averaged, headings by circular mean).
+  std::vector<Pose2> c(n);
+  for (std::size_t k = 0; k < n; ++k) c[k] = Compose(run.steps[k].reference, Inverse(q[k]));
+  const auto span = static_cast<std::size_t>(h);
+  std::size_t lo = 0, hi = 0;  // window [lo, hi)
+  double sx = 0.0, sy = 0.0, ss = 0.0, sc = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    while (hi < n && clock[hi] <= clock[k] + span) {
+      sx += c[hi].x_m;
+      sy += c[hi].y_m;
+      ss += std::sin(c[hi].heading_rad);
+      sc += std::cos(c[hi].heading_rad);
+      ++hi;
+    }
+    while (clock[lo] + span < clock[k]) {
+      sx -= c[lo].x_m;
+      sy -= c[lo].y_m;
+      ss -= std::sin(c[lo].heading_rad);
+      sc -= std::cos(c[lo].heading_rad);
+      ++lo;
+    }
+    const double m = static_cast<double>(hi - lo);
+    out[k] = Compose(Pose2{sx / m, sy / m, std::atan2(ss, sc)}, q[k]);
   }
   return out;
 }

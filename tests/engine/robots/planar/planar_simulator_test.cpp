@@ -151,8 +151,10 @@ TEST(PlanarSimulator, FittedNoiseIsRecoveredFromSimulatedRuns) {
   // Fit the model back from simulated runs (truth known exactly) and compare moments. The path's
   // motions make alpha1 and alpha2 (and alpha3, alpha4) nearly collinear, so the test compares
   // what the model predicts for this path: the summed heading and translation variance of all
-  // its steps. Tolerances (averages over 4 runs of 3511 steps): biases 0.005 (one run's heading
-  // random walk moves the ratio estimate by ~0.005), summed variances 30%, sensor sigmas 12%
+  // its steps. Tolerances (averages over 16 runs of 3511 steps): biases 0.005 (one run's heading
+  // random walk moves the ratio estimate by ~0.005), summed variances 30% (the heading variance
+  // is 97% that of the 381 turn steps whose odometry moves sideways, rot1 and rot2 near
+  // +-pi/2: one run's alpha1 scatters by about 50%, so 16 runs put 30% at 2.5 standard errors), sensor sigmas 12%
   // (~1000 sightings per run), detection rate 0.05 (binomial over ~1000 candidates per bin).
   PlanarNoiseModel truth = LoadBundled().fit.model;
   truth.alpha1 = 4e-4;
@@ -163,7 +165,7 @@ TEST(PlanarSimulator, FittedNoiseIsRecoveredFromSimulatedRuns) {
   truth.rotation_bias = -0.01;
   truth.outlier_rate = 0.0;
   const PlanarSimulator sim = MakeSimulator(truth);
-  constexpr int kRuns = 4;
+  constexpr int kRuns = 16;
   PlanarNoiseModel mean;
   mean.alpha1 = mean.alpha2 = mean.alpha3 = mean.alpha4 = 0.0;
   double heading_var = 0.0, trans_var = 0.0, heading_var_true = 0.0, trans_var_true = 0.0;
@@ -194,6 +196,8 @@ TEST(PlanarSimulator, FittedNoiseIsRecoveredFromSimulatedRuns) {
   }
   EXPECT_NEAR(mean.translation_bias, truth.translation_bias, 0.005);
   EXPECT_NEAR(mean.rotation_bias, truth.rotation_bias, 0.005);
+  std::printf("summed variances refit / true: heading %.3f, translation %.3f\n",
+              heading_var / heading_var_true, trans_var / trans_var_true);
   EXPECT_NEAR(heading_var, heading_var_true, 0.3 * heading_var_true);
   // KNOWN WEAKNESS: the along-track fit comes out ~35% low (alpha4 is poorly separated from
   // alpha3 on this path); 40% here until the fit is improved.
@@ -203,6 +207,55 @@ TEST(PlanarSimulator, FittedNoiseIsRecoveredFromSimulatedRuns) {
   EXPECT_NEAR(bearing_1, truth.bearing_sigma.At(1.0), 0.12 * truth.bearing_sigma.At(1.0));
   EXPECT_NEAR(bearing_25, truth.bearing_sigma.At(2.5), 0.12 * truth.bearing_sigma.At(2.5));
   EXPECT_NEAR(detect, truth.DetectionRate(1.5), 0.05);
+}
+
+// The truth obeys the odometry model's physics (planar_simulator.h, SmoothTruthPath): where the
+// recorded wheel odometry stands still the truth does not move (the recorded run's SLAM pose
+// only jumps there, by 1-3 cm, and does not creep); a step under kTurnInPlaceM has no sideways
+// part, which the simulated odometry drops (odometry_increment.h); and the truth stays on the
+// reference within the reference's own jitter. The previous construction (a time-window mean
+// of body-frame corrections) crept 1.7 mm per short step and strayed 83 mm RMS from the
+// reference, because its body-frame offsets swing about the odometry's position in turns.
+TEST(PlanarSimulator, TruthRestsWhereTheOdometryDoesAndFollowsTheReference) {
+  const Bundled& b = LoadBundled();
+  const std::vector<Pose2> truth = SmoothTruthPath(b.run, 10);
+  ASSERT_EQ(truth.size(), b.run.steps.size());
+  std::size_t still = 0, short_steps = 0;
+  double max_still_move = 0.0, max_sideways = 0.0;
+  for (std::size_t k = 1; k < truth.size(); ++k) {
+    const Pose2 odom = Between(b.run.steps[k - 1].odom, b.run.steps[k].odom);
+    const Pose2 move = Between(truth[k - 1], truth[k]);
+    const double odom_trans = std::hypot(odom.x_m, odom.y_m);
+    if (odom_trans < 1e-9 && std::fabs(odom.heading_rad) < 1e-9) {
+      ++still;
+      max_still_move = std::max(max_still_move, std::hypot(move.x_m, move.y_m) +
+                                                    std::fabs(move.heading_rad));
+    }
+    if (odom_trans < kTurnInPlaceM) {
+      ++short_steps;
+      max_sideways = std::max(max_sideways, std::fabs(move.y_m));
+      EXPECT_NEAR(move.x_m, odom.x_m, 1e-9) << "step " << k;
+      EXPECT_NEAR(move.heading_rad, odom.heading_rad, 1e-9) << "step " << k;
+    }
+  }
+  EXPECT_GE(still, 50u);  // 56 steps of the bundled run
+  EXPECT_GE(short_steps, 100u);
+  EXPECT_LT(max_still_move, 1e-9);
+  EXPECT_LT(max_sideways, 1e-9);
+  double sum_sq = 0.0;
+  std::size_t valid = 0;
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    if (!b.run.steps[k].reference_valid) continue;
+    const Pose2& r = b.run.steps[k].reference;
+    sum_sq += std::pow(truth[k].x_m - r.x_m, 2) + std::pow(truth[k].y_m - r.y_m, 2);
+    ++valid;
+  }
+  const double rms = std::sqrt(sum_sq / static_cast<double>(valid));
+  std::printf("truth vs reference: RMS %.4f m over %zu steps; reference jitter (fit) %.4f m\n",
+              rms, valid, b.fit.reference_position_sigma_m);
+  // The reference scatters about the smooth path by its jitter (per axis, about 2 cm): the
+  // truth may be no further from it than the jitter in both axes together.
+  EXPECT_LT(rms, std::sqrt(2.0) * b.fit.reference_position_sigma_m);
 }
 
 TEST(PlanarSimulator, SimulatedOdometryDriftsLikeTheRecordedOne) {
