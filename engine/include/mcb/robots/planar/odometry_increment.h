@@ -10,8 +10,8 @@
 //  - DecomposeRelativeMotion (the noise fit and the simulator): a step shorter than
 //    kTurnInPlaceM = 5 mm is a turn in place with rot1 = 0, trans = its forward part x (its
 //    sideways part is dropped) and rot2 = the heading change: the direction of a near-zero step
-//    is noise. The simulator keeps this rule so that its runs (and the fitted noise the gates
-//    were recorded with) stay the same.
+//    is noise. The simulated truth obeys the same rule (SmoothTruthPath, planar_simulator.h: a
+//    short step of the truth has no sideways part), so the simulated odometry drops nothing.
 // Units m, rad; angles wrapped into [-pi, pi).
 #include "mcb/robots/planar/planar_types.h"
 
