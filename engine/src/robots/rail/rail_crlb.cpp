@@ -60,6 +60,12 @@ std::vector<StepBound> RailSimulatorBound(const std::vector<double>& time_s,
     }
     for (std::size_t b = 0; b < len; ++b) {
       const std::size_t k = k0 + b;
+      // At rest (a given speed 0 over the last interval) the world holds still and its readings repeat
+      // the previous step's errors (rail_trial.h, hold_at_rest): no noise, no information.
+      if (k > 0 && k - 1 < speed_mps.size() && speed_mps[k - 1] == 0.0) {
+        out[k].position_sigma_m = std::sqrt(std::max(0.0, p00));
+        continue;
+      }
       if (k > 0) {
         // x <- x + c dt e + w, e <- a e + v: P <- F P F' + Q, F = [1 c dt; 0 a].
         const double dt = time_s[k] - time_s[k - 1];

@@ -80,7 +80,9 @@ class RailEkfEstimator final : public RailEstimator {
     if (k >= plan_->speed.size())
       return StepStatus::Error("the rail EKF was given step " + std::to_string(k) +
                                " of a profile with " + std::to_string(plan_->speed.size()));
-    if (k > 0) {
+    // At rest (rail_trial.h, hold_at_rest) the belief is held: no motion, no new information.
+    const bool hold = cfg.hold_at_rest && k > 0 && plan_->speed[k - 1] == 0.0;
+    if (k > 0 && !hold) {
       RailPredict(&b_, plan_->speed[k - 1], in.dt_s, noise_);
       const double du = in.v_cmd_mps - prev_v_cmd_mps_;
       if (du != 0.0) {  // the response to a command step is uncertain
@@ -98,6 +100,7 @@ class RailEkfEstimator final : public RailEstimator {
       const RailSensorModel& m = *models_[i];
       const double z = in.readings[static_cast<std::size_t>(cfg.sensors[i])];
       const double offset = plan_->offset[i][k];
+      if (hold) continue;
       if (cfg.fusion == RailFusion::kBlue) {
         switch (blue.Add(b_, m, z, offset, cfg.gate_chi2)) {
           case UpdateResult::kAccepted:  // provisionally; see Apply below
@@ -150,7 +153,8 @@ class RailEkfEstimator final : public RailEstimator {
     // lockout_steps steps in a row means the belief is too confident (with a 20% outlier rate
     // that happens by chance about once per run, and costs one mild widening).
     bool locked_out = false;
-    for (std::size_t i = 0; i < n_sensors; ++i) locked_out |= gated_run_[i] >= cfg.lockout_steps;
+    for (std::size_t i = 0; i < n_sensors && !hold; ++i)
+      locked_out |= gated_run_[i] >= cfg.lockout_steps;
     if (locked_out) {
       b_.P_m2 *= cfg.lockout_inflation;
       b_.P01 *= cfg.lockout_inflation;

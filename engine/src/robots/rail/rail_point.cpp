@@ -133,6 +133,9 @@ BoundTable<RailSpec> RailEkfTable() {
            10, "m", "usable range: sigma(x) / |h'(x)| at most this");
   t.Bool("compensate_delay", [](P& p) -> bool& { return p.filter.compensate_delay; },
          "evaluate delayed sensors at x(t - delay)");
+  t.Bool("hold_at_rest", [](P& p) -> bool& { return p.filter.hold_at_rest; },
+         "at a standstill (modelled speed 0) hold the belief: no drift, and readings of the "
+         "unchanged position repeat the arrival's error (no new information)");
   t.Int<int>("lockout_steps", [](P& p) -> int& { return p.filter.lockout_steps; }, 1, 1000000, "",
              "steps with every in-range reading gated out before P is inflated");
   t.Double("lockout_inflation", [](P& p) -> double& { return p.filter.lockout_inflation; }, 1, 1e6,

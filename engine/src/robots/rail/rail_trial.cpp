@@ -53,7 +53,10 @@ void RailTrialRunner::SimulateTruth(const TrialContext& context, std::vector<dou
   double last_dt = kNaN, w_sigma = 0.0, a = 0.0, e_sigma = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     (*truth)[k] = x;
-    (*velocity)[k] = model_speed_[k] + DriftScale(m, model_speed_[k]) * e;
+    // At rest (modelled speed 0 over [t_k, t_k+1]) the robot holds still: no drift, no white
+    // noise, the speed error kept (rail_trial.h, hold_at_rest). The normals are drawn anyway.
+    const bool rest = model_speed_[k] == 0.0;
+    (*velocity)[k] = rest ? 0.0 : model_speed_[k] + DriftScale(m, model_speed_[k]) * e;
     if (k + 1 == n) break;
     const double dt = run.time_s[k + 1] - run.time_s[k];
     if (!(dt == last_dt)) {
@@ -67,8 +70,10 @@ void RailTrialRunner::SimulateTruth(const TrialContext& context, std::vector<dou
                                        m.q_white_m2_per_m * std::abs(model_speed_[k])) * dt)
                           : w_sigma) *
                      rng.Normal();
+    const double e_next = a * e + e_sigma * rng.Normal();
+    if (rest) continue;
     x = std::clamp(x + dt * (*velocity)[k] + w, rail_lo_m_, rail_hi_m_);
-    e = a * e + e_sigma * rng.Normal();
+    e = e_next;
   }
 }
 
@@ -84,12 +89,24 @@ void RailTrialRunner::SimulateReadings(const TrialContext& context, int sensor,
   constexpr std::size_t kBlock = 256;
   std::array<double, kBlock> u, nz, o, xd, sigma;
   std::size_t j = 0;  // first index with time > t - delay (the times increase)
+  double last_u = 0.0, last_nz = 0.0, last_o = 0.0;
   for (std::size_t k0 = 0; k0 < n; k0 += kBlock) {
     const std::size_t len = std::min(kBlock, n - k0);
     for (std::size_t i = 0; i < len; ++i) {  // the stream's order: u, n, o per step
       u[i] = g.Uniform();
       nz[i] = g.Normal();
       o[i] = g.Uniform();
+      // At rest (modelled speed 0 since the last step) a reading repeats the last one's error
+      // (rail_trial.h, hold_at_rest: sensor errors are correlated over position, not time).
+      const std::size_t k = k0 + i;
+      if (k > 0 && model_speed_[k - 1] == 0.0) {
+        u[i] = last_u;
+        nz[i] = last_nz;
+        o[i] = last_o;
+      }
+      last_u = u[i];
+      last_nz = nz[i];
+      last_o = o[i];
     }
     for (std::size_t i = 0; i < len; ++i) {
       const std::size_t k = k0 + i;

@@ -117,5 +117,63 @@ TEST(RailSimulation, SameTrialIsDeterministicAndSharesItsWorldAcrossFilters) {
   EXPECT_NE(a1.truth, a_other_trial.truth);  // another trial, another world
 }
 
+// A standstill (rail_trial.h, hold_at_rest): the simulated robot does not move while the
+// modelled speed is 0, its readings repeat the arrival's errors, and the bound takes no
+// information from them; the EKF holds its belief there. Treating the repeats as independent
+// (hold_at_rest false) makes the filter optimistic at rest: its sigma shrinks under an error
+// that stays.
+struct RestRecorder : StepSink {
+  std::vector<StepRecord> steps;
+  void OnStep(const StepRecord& r) override { steps.push_back(r); }
+};
+
+TEST(RailSimulation, AtRestTheWorldAndTheEkfHoldStill) {
+  nlohmann::json off = kRailEkf;
+  off["hold_at_rest"] = false;
+  auto held = Build(kSimulated, kRailEkf), independent = Build(kSimulated, off);
+  ASSERT_TRUE(held.ok() && independent.ok());
+  constexpr int kTrials = 20;
+  std::size_t rest = 0, inside_held = 0, inside_independent = 0;
+  double nees_held = 0.0, nees_independent = 0.0;
+  for (int t = 0; t < kTrials; ++t) {
+    RestRecorder h, i;
+    (*held)->Run({7, static_cast<std::uint64_t>(t)}, &h);
+    (*independent)->Run({7, static_cast<std::uint64_t>(t)}, &i);
+    ASSERT_EQ(h.steps.size(), i.steps.size());
+    for (std::size_t k = 1; k < h.steps.size(); ++k) {
+      const StepRecord &a = h.steps[k - 1], &b = h.steps[k];
+      if (a.odometry[1] != 0.0) continue;  // the world's modelled speed over [k-1, k]
+      ++rest;
+      ASSERT_EQ(b.truth[0], a.truth[0]) << "trial " << t << " step " << k;
+      ASSERT_EQ(b.bound_position_sigma_m, a.bound_position_sigma_m) << "step " << k;
+      ASSERT_EQ(b.estimate[0], a.estimate[0]) << "step " << k;
+      ASSERT_EQ(b.sigma[0], a.sigma[0]) << "step " << k;
+      ASSERT_EQ(b.measurements_used, 0) << "step " << k;
+      const auto in95 = [](double nees) { return nees >= 0.000982 && nees <= 5.0239; };
+      inside_held += in95(b.nees);
+      inside_independent += in95(i.steps[k].nees);
+      nees_held += b.nees;
+      nees_independent += i.steps[k].nees;
+    }
+  }
+  const double held_in95 = static_cast<double>(inside_held) / static_cast<double>(rest);
+  const double independent_in95 = static_cast<double>(inside_independent) / static_cast<double>(rest);
+  nees_held /= static_cast<double>(rest);
+  nees_independent /= static_cast<double>(rest);
+  std::printf("rest steps %zu over %d trials: in95 held %.3f, independent %.3f; mean NEES held "
+              "%.2f, independent %.2f\n", rest, kTrials, held_in95, independent_in95, nees_held,
+              nees_independent);
+  EXPECT_GE(rest, static_cast<std::size_t>(kTrials) * 200);
+  // Held, a rest keeps the NEES it arrived with: consistent (measured 0.97, in95 0.937). The
+  // rests are few (about 6 per trial, so about 120 here): their mean NEES has a standard error
+  // of about sqrt(2 / 120) = 0.13, hence [0.7, 1.3]. Independent, the filter is optimistic at
+  // rest (measured 1.87, in95 0.882).
+  EXPECT_GT(nees_held, 0.7);
+  EXPECT_LT(nees_held, 1.3);
+  EXPECT_GT(nees_independent, 1.4);
+  EXPECT_GE(held_in95, 0.9);
+  EXPECT_LT(independent_in95, held_in95);
+}
+
 }  // namespace
 }  // namespace mcb

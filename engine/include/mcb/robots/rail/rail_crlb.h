@@ -25,7 +25,9 @@ namespace mcb {
 
 // One entry per step of `time_s` (position sigma only; heading NaN). `truth_m` has the same
 // size (the simulated truth); `speed_mps` the world's modelled speeds s_k (ModelledSpeeds),
-// needed with speed-proportional drift (missing entries count as 0).
+// needed with speed-proportional drift (missing entries count as 0 there). Where a given
+// s_{k-1} is 0 the world is at rest (rail_trial.h, hold_at_rest): step k adds neither noise nor
+// information.
 std::vector<StepBound> RailSimulatorBound(const std::vector<double>& time_s,
                                           const std::vector<double>& truth_m, const RailModels& models,
                                           double initial_sigma_m,

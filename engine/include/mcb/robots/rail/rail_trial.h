@@ -48,6 +48,12 @@ struct RailFilterConfig {
   bool compensate_delay = true;
   int lockout_steps = 5;           // steps with every in-range reading gated out before...
   double lockout_inflation = 2.0;  // ...P is multiplied by this each further step
+  // A standstill (the motion model's speed 0 over the last interval) holds the belief: the robot
+  // does not move (no drift, no process noise), and each reading of the unchanged position
+  // repeats the error of the one taken on arrival (the sensors' error is correlated over
+  // position, not time), so it is no new information and is left out. The rail simulator draws
+  // its world the same way (rail_trial.cpp).
+  bool hold_at_rest = true;
   // Initial belief: kTruth starts at the first true position plus init_sigma_m noise (drawn from
   // MakeStream(seed, trial, kInit)), the way a tracking benchmark hands the filter its start;
   // kPrior (and runs without truth) at init_x_m with init_sigma_m.
