@@ -18,7 +18,8 @@
 // its NIS r^2 / (P- + R) is reported for accepted readings. After kLockoutSteps rejected
 // readings in a row each further one doubles P, so a belief that lost the truth reopens its
 // gate. Velocity errors are not modelled (the belief's covariance has Var[x] only; the host
-// scores the position).
+// scores the position). At a standstill (the model's speed 0 over the last interval) the belief
+// is held: no motion, and readings of the unchanged position are no new information.
 #include <cmath>
 #include <deque>
 #include <limits>
@@ -81,6 +82,19 @@ class RailAlphaBeta {
   }
 
   void Step(const mcb_rail_step& step, mcb_belief* belief) {
+    // At a standstill (the model's speed 0 over the last interval) the robot does not move and
+    // each reading repeats the error of the one taken on arrival (the sensors' error is
+    // correlated over position): hold the belief, as the built-in EKF does (hold_at_rest).
+    const bool at_rest = started_ && last_model_speed_mps_ == 0.0;
+    started_ = true;
+    last_model_speed_mps_ = step.model_speed_mps;
+    if (at_rest) {
+      history_.push_back({step.time_s, moved_m_});
+      belief->measurements_used = 0;
+      belief->measurements_rejected = 0;
+      Report(step, belief);
+      return;
+    }
     const double u_mps = use_model_speed_ ? step.model_speed_mps + speed_mps_ : speed_mps_;
     const double x_before_m = x_m_;
     const double x_free_m = x_m_ + u_mps * step.dt_s;
@@ -128,6 +142,11 @@ class RailAlphaBeta {
       }
     }
 
+    Report(step, belief);
+  }
+
+ private:
+  void Report(const mcb_rail_step& step, mcb_belief* belief) const {
     belief->mean[0] = x_m_;
     belief->mean[1] = use_model_speed_ ? step.model_speed_mps + speed_mps_ : speed_mps_;
     belief->mean[2] = 0.0;
@@ -136,7 +155,6 @@ class RailAlphaBeta {
     belief->particles = 0;
   }
 
- private:
   // Solves h(x) = z for x by Newton's method from x0 over the usable range widened by margin
   // (and within the rail's stops); a reading past an end of that span is placed by the linear
   // extrapolation of h from the end (so that the gate, not the solver, judges it). On success
@@ -187,6 +205,8 @@ class RailAlphaBeta {
   double moved_m_ = 0.0;  // the prediction's total displacement so far...
   std::deque<std::pair<double, double>> history_;  // ...and (time, it) over the last delay_s
   int gated_run_ = 0;       // readings gated out in a row
+  bool started_ = false;
+  double last_model_speed_mps_ = 0.0;  // the previous step's, to see a standstill
   double speed_mps_ = 0.0;  // the correction b, or the speed v (see the top of this file)
 };
 

@@ -64,18 +64,29 @@ TEST_F(PluginCli, UkfRunsBesideTheEkfAndTheParticleFilterInOneListSweepWithPaire
     "filter": {"type": "particle", "particles": 300},
     "sweep": {"method": "list", "points": [{"filter": {"type": "ekf"}},
                                            {"filter": {"type": "particle", "particles": 300}},
-                                           {"filter": {"type": "planar-ukf"}}]}})");
-  ASSERT_EQ(doc["points"].size(), 3U) << doc.dump();
+                                           {"filter": {"type": "planar-ukf"}},
+                                           {"filter": {"type": "ekf", "range_sigma_m": 0.07,
+                                            "range_sigma_per_m": 0.0, "bearing_sigma_rad": 0.05,
+                                            "bearing_sigma_per_m": 0.0, "orientation_sigma_rad": 0.3,
+                                            "orientation_sigma_per_m": 0.0,
+                                            "sigma_grows_with_range": true,
+                                            "bearing_grows_with_range": true, "alpha1": 0.0005,
+                                            "alpha2": 0.0005, "alpha3": 0.0005, "alpha4": 0.0001,
+                                            "rot_floor_rad": 0.002, "trans_floor_m": 0.002,
+                                            "odometry_translation_bias": 0.0,
+                                            "odometry_rotation_bias": 0.0}}]}})");
+  ASSERT_EQ(doc["points"].size(), 4U) << doc.dump();
   for (const auto& p : doc["points"]) {
     EXPECT_EQ(p["failures"]["errors"], 0) << p.dump();
     EXPECT_LT(p["metrics"]["position_rmse"]["mean"].get<double>(), 0.5) << p["params"].dump();
   }
   const json& ukf = doc["points"][2];
   EXPECT_EQ(ukf["params"]["filter"]["type"], "planar-ukf");
-  // The same motion and sensor models as the EKF: a UKF should be about as accurate (within its
-  // 4-trial noise; examples/planar_ukf/README.md has the figures).
+  // With the same motion and sensor models as the EKF (the UKF's defaults are the course's
+  // hand-set noise, the EKF's named variant lab-ekf-course-noise: point 3) a UKF should be about
+  // as accurate (within its 4-trial noise; examples/planar_ukf/README.md has the figures).
   EXPECT_LT(ukf["metrics"]["position_rmse"]["mean"].get<double>(),
-            1.5 * doc["points"][0]["metrics"]["position_rmse"]["mean"].get<double>());
+            1.5 * doc["points"][3]["metrics"]["position_rmse"]["mean"].get<double>());
   ASSERT_TRUE(ukf.contains("paired")) << ukf.dump();
   EXPECT_TRUE(ukf["paired"].contains("position_rmse")) << ukf["paired"].dump();
 }

@@ -98,8 +98,11 @@ TEST(Gate, DifferentSeedsUseTheUnpairedWelchTest) {
   bool warned = false;
   for (const auto& w : report.warnings) warned = warned || w.find("Welch") != std::string::npos;
   EXPECT_TRUE(warned);
-  // A clearly worse filter is still caught without pairing.
-  const GateReport worse = MustCompare(a, RunResult(RailSpec(8, R"(, "sensors": ["sonar2"])")));
+  // A clearly worse filter is still caught without pairing. Its error is heavy-tailed (sonar2
+  // alone loses a few of its worlds for a while: per-trial RMSE 5 mm to 0.33 m), so 40 trials
+  // of it: with 20 the Welch interval reached just below 0 on seed 8 (+0.037 [-0.0001, +0.074]).
+  const GateReport worse =
+      MustCompare(a, RunResult(RailSpec(8, R"(, "sensors": ["sonar2"])", "", 40)));
   EXPECT_EQ(Row(worse, "position_rmse")->verdict, Verdict::kRegressed);
 }
 

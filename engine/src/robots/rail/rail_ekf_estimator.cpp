@@ -155,7 +155,10 @@ class RailEkfEstimator final : public RailEstimator {
     bool locked_out = false;
     for (std::size_t i = 0; i < n_sensors && !hold; ++i)
       locked_out |= gated_run_[i] >= cfg.lockout_steps;
-    if (locked_out) {
+    // Not beyond the rail's length squared: a belief that wide is anywhere on the rail already,
+    // and doubling on would overflow (a filter that lost the robot for thousands of steps).
+    const double rail_m = noise_.x_max_m - noise_.x_min_m;
+    if (locked_out && b_.P_m2 < rail_m * rail_m) {
       b_.P_m2 *= cfg.lockout_inflation;
       b_.P01 *= cfg.lockout_inflation;
       b_.P11 *= cfg.lockout_inflation;

@@ -49,7 +49,7 @@ TEST_F(LaserLocalisation, LaserAloneAndWithBeaconsBeatTheOdometryByFarPairedOver
       {"points", {{{"filter", {{"type", "grid-mapping"}, {"pose_source", "odometry"}}}},
                   {{"filter", LaserFilter("laser")}},
                   {{"filter", LaserFilter("both")}}}}};
-  const int n = 4;
+  const int n = 6;
   const JobResult r = Run(LaserSpec("lab-laser", LaserFilter(), n, sweep));
   ASSERT_EQ(r.points.size(), 3u);
   for (std::size_t p : {1u, 2u}) {
@@ -62,6 +62,8 @@ TEST_F(LaserLocalisation, LaserAloneAndWithBeaconsBeatTheOdometryByFarPairedOver
       EXPECT_LT(ratio, 0.2) << "point " << p << ", trial " << k;
       EXPECT_LT(pf.Get(Metric::kPositionRmse), 0.15) << "point " << p << ", trial " << k;
       EXPECT_EQ(pf.Get(Metric::kLost), 0.0) << "point " << p << ", trial " << k;
+      std::printf("point %zu trial %d: RMSE %.4f m, odometry %.4f m, ratio %.4f\n", p, k,
+                  pf.Get(Metric::kPositionRmse), odom.Get(Metric::kPositionRmse), ratio);
       sum += std::log(ratio);
       sq += std::log(ratio) * std::log(ratio);
     }

@@ -70,10 +70,15 @@ TEST(PlanarCrlbEfficiency, ParticleFilterApproachesTheEkfOrBetterAsNGrows) {
     for (double e : *v) EXPECT_GT(e, 0.6);
     EXPECT_GT(Summarize(*v).mean, 0.9);
   }
-  // More particles: lower efficiency on every world, and the paired 95% CI of the change is below 0.
+  // More particles: lower efficiency on every world, a sign test (8 of 8 lower: two-sided
+  // p = 2^-7 = 0.008). Not the paired t-interval: a 10-particle filter can all but lose one
+  // world (seed 18 trial 6: 6.4 against 1.2), and that one difference widens the interval past
+  // 0 while the mean change is -1.15.
   const Summary gain = PairedDifference(many, few);
   std::printf("  N=1000 - N=10: %.3f [%.3f, %.3f]\n", gain.mean, gain.ci95_lo, gain.ci95_hi);
-  EXPECT_LT(gain.ci95_hi, 0.0);
+  for (int t = 0; t < kTrials; ++t)
+    EXPECT_LT(many[static_cast<std::size_t>(t)], few[static_cast<std::size_t>(t)]) << "world " << t;
+  EXPECT_LT(gain.mean, 0.0);
   // And with 1000 particles within kEkfMargin of the EKF's efficiency or better.
   const Summary vs_ekf = PairedDifference(many, ekf);
   std::printf("  N=1000 - EKF: %.3f [%.3f, %.3f]\n", vs_ekf.mean, vs_ekf.ci95_lo, vs_ekf.ci95_hi);
