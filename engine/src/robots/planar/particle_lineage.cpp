@@ -2,6 +2,8 @@
 // 2013; Olsson and Douc 2019).
 #include "mcb/robots/planar/particle_lineage.h"
 
+#include <algorithm>
+
 #include "mcb/core/angle.h"
 #include "mcb/core/input_error.h"
 
@@ -51,6 +53,7 @@ Eigen::Matrix3d ParticleLineage::MeanCovariance(const Eigen::ArrayXd& weight,
   MCB_ASSERT(particles.size() == n_ && weight.size() == n_,
              "the lineage and the particle set disagree on the set's size");
   const int* family = labels_.data() + static_cast<std::size_t>((lag_ - 1) * max_);
+  if (std::is_sorted(family, family + n_)) return RunsCovariance(family, weight, particles, mean);
   for (Eigen::Index i = 0; i < n_; ++i) {
     double* s = sums_.data() + 3 * static_cast<std::size_t>(family[i]);
     const double w = weight[i];
@@ -66,6 +69,43 @@ Eigen::Matrix3d ParticleLineage::MeanCovariance(const Eigen::ArrayXd& weight,
     v.noalias() += f * f.transpose();
     s[0] = s[1] = s[2] = 0.0;
   }
+  return v;
+}
+
+Eigen::Matrix3d ParticleLineage::RunsCovariance(const int* family, const Eigen::ArrayXd& weight,
+                                                const PlanarParticles& particles,
+                                                const Pose2& mean) const {
+  // Sorted labels: each family is one run of particles. Its sums are added in particle order and
+  // its s s' is added to v when the run ends, in the order of the runs: the general loop's
+  // operations in the general loop's order (v(r, c) += s_r s_c for r <= c, mirrored), so the same
+  // bits, in one pass without the per-label scatter. A zero s adds zeros (the general loop skips
+  // it: the same v).
+  double v00 = 0.0, v11 = 0.0, v22 = 0.0, v01 = 0.0, v02 = 0.0, v12 = 0.0;
+  auto add_family = [&](double s0, double s1, double s2) {
+    v00 += s0 * s0;
+    v01 += s0 * s1;
+    v02 += s0 * s2;
+    v11 += s1 * s1;
+    v12 += s1 * s2;
+    v22 += s2 * s2;
+  };
+  const double* x = particles.x_m.data();
+  const double* y = particles.y_m.data();
+  const double* h = particles.heading_rad.data();
+  const double* w = weight.data();
+  Eigen::Index i = 0;
+  while (i < n_) {
+    const int label = family[i];
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+    for (; i < n_ && family[i] == label; ++i) {
+      s0 += w[i] * (x[i] - mean.x_m);
+      s1 += w[i] * (y[i] - mean.y_m);
+      s2 += w[i] * AngleDiff(h[i], mean.heading_rad);
+    }
+    add_family(s0, s1, s2);
+  }
+  Eigen::Matrix3d v;
+  v << v00, v01, v02, v01, v11, v12, v02, v12, v22;
   return v;
 }
 

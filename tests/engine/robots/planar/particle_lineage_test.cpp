@@ -2,7 +2,11 @@
 // weighted mean (particle_lineage.h), checked by hand on small sets.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <vector>
+
+#include "mcb/core/random.h"
 
 #include "mcb/robots/planar/particle_lineage.h"
 
@@ -66,6 +70,46 @@ TEST(ParticleLineage, HeadingDeviationsAreWrappedAboutTheMean) {
   const Eigen::Matrix3d v = lin.MeanCovariance(EqualWeights(2), p, Pose2{0.0, 0.0, -3.14159265358979});
   const double d0 = 3.1 - 3.14159265358979 + 0.0, d1 = -3.1 + 3.14159265358979;
   EXPECT_NEAR(v(2, 2), (d0 * d0 + d1 * d1) / 4.0, 1e-12);
+}
+
+// Sorted family labels take the one-pass path (families as runs); the same partition under
+// labels in descending order takes the general scatter loop. Both see the families in the same
+// order of first appearance, so the covariances must agree bit for bit.
+TEST(ParticleLineage, FamiliesAsRunsGiveTheGeneralLoopsBits) {
+  constexpr int kN = 1000;
+  Rng rng = MakeStream(7, 0, Purpose::kFilter);
+  PlanarParticles p(kN);
+  Eigen::ArrayXd w(kN);
+  for (int i = 0; i < kN; ++i) {
+    p.x_m[i] = rng.Normal(2.0, 0.3);
+    p.y_m[i] = rng.Normal(-1.0, 0.2);
+    p.heading_rad[i] = rng.Uniform(-3.14159, 3.14159);  // wraps about the mean below
+    w[i] = rng.Uniform();
+  }
+  w /= w.sum();
+  for (int lag : {1, 2, 4}) {
+    ParticleLineage sorted, reversed;
+    sorted.Configure(lag, kN);
+    reversed.Configure(lag, kN);
+    for (int r = 0; r < 3; ++r) {
+      std::vector<int> a(kN), mirrored(kN);
+      for (int k = 0; k < kN; ++k) a[static_cast<std::size_t>(k)] = static_cast<int>(rng.Below(kN / 8));
+      std::sort(a.begin(), a.end());
+      for (int k = 0; k < kN; ++k)
+        mirrored[static_cast<std::size_t>(k)] = r == 0 ? kN - 1 - a[static_cast<std::size_t>(k)]
+                                                       : a[static_cast<std::size_t>(k)];
+      sorted.Resampled(a);
+      reversed.Resampled(mirrored);
+      const Pose2 mean{2.0, -1.0, 3.1};
+      const Eigen::Matrix3d vs = sorted.MeanCovariance(w, p, mean);
+      const Eigen::Matrix3d vr = reversed.MeanCovariance(w, p, mean);
+      EXPECT_GT(vs(0, 0), 0.0);
+      EXPECT_GT(vs(2, 2), 0.0);
+      for (int e = 0; e < 9; ++e)
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(vs(e)), std::bit_cast<std::uint64_t>(vr(e)))
+            << "lag " << lag << ", resampling " << r << ", element " << e;
+    }
+  }
 }
 
 }  // namespace

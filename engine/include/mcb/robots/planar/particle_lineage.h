@@ -41,6 +41,10 @@ class ParticleLineage {
                                  const Pose2& mean);
 
  private:
+  // MeanCovariance when every family is one run of consecutive particles (sorted labels: the
+  // sorted resampling schemes without injections), in one pass; the same bits.
+  Eigen::Matrix3d RunsCovariance(const int* family, const Eigen::ArrayXd& weight,
+                                 const PlanarParticles& particles, const Pose2& mean) const;
   int lag_ = 0;
   Eigen::Index max_ = 0;
   Eigen::Index n_ = 0;
