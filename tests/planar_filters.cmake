@@ -10,6 +10,7 @@ mcb_add_test(mcb_planar_filter_tests
   engine/robots/planar/particle_filter_kalman_test.cpp
   engine/robots/planar/particle_filter_estimate_test.cpp
   engine/robots/planar/particle_filter_allocation_test.cpp
+  engine/robots/planar/particle_filter_blocks_test.cpp
   engine/robots/planar/particle_lineage_test.cpp
   engine/robots/planar/tempering_test.cpp
   engine/robots/planar/planar_consistency_test.cpp

@@ -5,9 +5,11 @@
 #include "mcb/robots/planar/beacon_sensor_model.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 
+#include "robots/planar/particle_blocks.h"
 #include "robots/planar/simd_kernels.h"
 
 namespace mcb {
@@ -170,11 +172,25 @@ SightingCounts WeighSightings(const BeaconSensorParams& prm, const BeaconMap& ma
     terms.sin_d = std::sin(d);
     terms.beacon_x_m = b->pose.x_m;
     terms.beacon_y_m = b->pose.y_m;
-    const bool any_above_floor = simd::Dispatch(
-        simd::AddSightingLogLikBaseline, simd::AddSightingLogLikAvx2,
-        simd::AddSightingLogLikAvx512, terms, p.x_m.data(), p.y_m.data(), hc.data(), hs.data(),
-        s.step_loglik.data(), k == last_usable ? p.log_weight.data() : nullptr,
-        counts.weighed == 0, static_cast<std::size_t>(n));
+    double* log_weight = k == last_usable ? p.log_weight.data() : nullptr;
+    auto weigh = [&](Eigen::Index begin, Eigen::Index end) {
+      return simd::Dispatch(simd::AddSightingLogLikBaseline, simd::AddSightingLogLikAvx2,
+                            simd::AddSightingLogLikAvx512, terms, p.x_m.data() + begin,
+                            p.y_m.data() + begin, hc.data() + begin, hs.data() + begin,
+                            s.step_loglik.data() + begin,
+                            log_weight != nullptr ? log_weight + begin : nullptr,
+                            counts.weighed == 0, static_cast<std::size_t>(end - begin));
+    };
+    bool any_above_floor = false;
+    if (UsesParticleBlocks(n)) {  // elementwise: the same bits in blocks, in parallel
+      std::atomic<bool> any{false};
+      ForEachParticleBlock(n, [&](Eigen::Index, Eigen::Index begin, Eigen::Index end) {
+        if (weigh(begin, end)) any.store(true, std::memory_order_relaxed);
+      });
+      any_above_floor = any.load();
+    } else {
+      any_above_floor = weigh(0, n);
+    }
     ++counts.weighed;
     if (any_above_floor) {
       ++counts.used;

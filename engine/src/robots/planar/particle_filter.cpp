@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "robots/planar/fast_math_inline.h"
+#include "robots/planar/particle_blocks.h"
 #include "robots/planar/simd_kernels.h"
 #include "mcb/core/angle.h"
 #include "mcb/robots/planar/fast_math.h"
@@ -216,14 +217,27 @@ bool PlanarParticleFilter::Predict(const PlanarStep& prev, const PlanarStep& cur
   bool use_odometry = m.type == MotionModelType::kOdometry || velocity_odometry;
   if (m.type == MotionModelType::kCombined && !velocity_odometry)
     use_odometry = OdometryAgreesWithCommands(inc, prev.v_cmd_mps, prev.w_cmd_radps, dt_s, m);
-  if (velocity_odometry) {
-    SampleVelocityOdometryMotion(prev.odom_v_mps, prev.odom_w_radps, dt_s, m.rate, particles_,
-                                 motion_scratch_, rng);
-  } else if (use_odometry) {
-    SampleOdometryMotion(inc, m.odometry, particles_, motion_scratch_, rng);
+  auto move = [&](Rng& r, ParticleRange block) {
+    if (velocity_odometry) {
+      SampleVelocityOdometryMotion(prev.odom_v_mps, prev.odom_w_radps, dt_s, m.rate, particles_,
+                                   motion_scratch_, r, block);
+    } else if (use_odometry) {
+      SampleOdometryMotion(inc, m.odometry, particles_, motion_scratch_, r, block);
+    } else {
+      SampleVelocityMotion(prev.v_cmd_mps, prev.w_cmd_radps, dt_s, m.velocity, particles_,
+                           motion_scratch_, r, block);
+    }
+  };
+  const Eigen::Index n = particles_.size();
+  motion_scratch_.Resize(n);
+  if (UsesParticleBlocks(n)) {  // in parallel, each block with its own stream
+    const std::uint64_t key = rng.NextU64();
+    ForEachParticleBlock(n, [&](Eigen::Index b, Eigen::Index begin, Eigen::Index end) {
+      Rng block_rng = BlockStream(key, b);
+      move(block_rng, {begin, end});
+    });
   } else {
-    SampleVelocityMotion(prev.v_cmd_mps, prev.w_cmd_radps, dt_s, m.velocity, particles_,
-                         motion_scratch_, rng);
+    move(rng, {0, n});
   }
   // The move left cos and sin of the new headings in the scratch (planar_motion_model.h).
   heading_cos_.swap(motion_scratch_.c);
@@ -405,11 +419,22 @@ void PlanarParticleFilter::Regularize(const Eigen::Matrix3d& covariance, Rng& rn
   if (llt.info() != Eigen::Success || n < 2) return;
   const Eigen::Matrix3d L = llt.matrixL();
   const double h = params_.regularization * std::pow(4.0 / (static_cast<double>(n) * 5.0), 1.0 / 7.0);
-  for (Eigen::Index k = 0; k < n; ++k) {
-    const Eigen::Vector3d d = h * (L * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()));
-    particles_.x_m[k] += d[0];
-    particles_.y_m[k] += d[1];
-    particles_.heading_rad[k] = WrapAngle(particles_.heading_rad[k] + d[2]);
+  auto jitter = [&](Rng& r, Eigen::Index begin, Eigen::Index end) {
+    for (Eigen::Index k = begin; k < end; ++k) {
+      const Eigen::Vector3d d = h * (L * Eigen::Vector3d(r.Normal(), r.Normal(), r.Normal()));
+      particles_.x_m[k] += d[0];
+      particles_.y_m[k] += d[1];
+      particles_.heading_rad[k] = WrapAngle(particles_.heading_rad[k] + d[2]);
+    }
+  };
+  if (UsesParticleBlocks(n)) {  // in parallel, each block with its own stream
+    const std::uint64_t key = rng.NextU64();
+    ForEachParticleBlock(n, [&](Eigen::Index b, Eigen::Index begin, Eigen::Index end) {
+      Rng block_rng = BlockStream(key, b);
+      jitter(block_rng, begin, end);
+    });
+  } else {
+    jitter(rng, 0, n);
   }
   trig_valid_ = false;
   mean_sums_valid_ = false;

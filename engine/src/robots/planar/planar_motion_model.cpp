@@ -79,10 +79,13 @@ MCB_KERNEL_INLINE void MoveBody(const simd::MoveTerms& m, const double* n1, cons
 }
 
 void MoveParticles(const simd::MoveTerms& m, const Eigen::ArrayXd& n1, const Eigen::ArrayXd& n2,
-                   const Eigen::ArrayXd& n3, PlanarParticles& p, MotionScratch& s) {
+                   const Eigen::ArrayXd& n3, PlanarParticles& p, MotionScratch& s,
+                   ParticleRange r) {
+  const Eigen::Index b = r.begin;
   simd::Dispatch(simd::MoveParticlesBaseline, simd::MoveParticlesAvx2, simd::MoveParticlesAvx512,
-                 m, n1.data(), n2.data(), n3.data(), p.x_m.data(), p.y_m.data(), p.heading_rad.data(), s.c.data(),
-                 s.s.data(), static_cast<std::size_t>(p.size()));
+                 m, n1.data() + b, n2.data() + b, n3.data() + b, p.x_m.data() + b,
+                 p.y_m.data() + b, p.heading_rad.data() + b, s.c.data() + b, s.s.data() + b,
+                 static_cast<std::size_t>(r.end - b));
 }
 }  // namespace
 
@@ -138,28 +141,38 @@ bool OdometryAgreesWithCommands(const OdometryIncrement& inc, double v_cmd_mps,
 
 void SampleOdometryMotion(const OdometryIncrement& inc, const OdometryNoise& noise,
                           PlanarParticles& p, MotionScratch& s, Rng& rng) {
-  const Eigen::Index n = p.size();
-  s.Resize(n);
+  s.Resize(p.size());
+  SampleOdometryMotion(inc, noise, p, s, rng, {0, p.size()});
+}
+
+void SampleOdometryMotion(const OdometryIncrement& inc, const OdometryNoise& noise,
+                          PlanarParticles& p, MotionScratch& s, Rng& rng, ParticleRange r) {
+  const auto n = static_cast<std::size_t>(r.end - r.begin);
   // Table 5.6 lines 5-7: noise from the increment itself.
   const OdometrySigmas sd = OdometryNoiseSigmas(inc, noise);
-  FillStandardNormal(rng, s.n1.data(), static_cast<std::size_t>(n));
-  FillStandardNormal(rng, s.n2.data(), static_cast<std::size_t>(n));
-  FillStandardNormal(rng, s.n3.data(), static_cast<std::size_t>(n));
+  FillStandardNormal(rng, s.n1.data() + r.begin, n);
+  FillStandardNormal(rng, s.n2.data() + r.begin, n);
+  FillStandardNormal(rng, s.n3.data() + r.begin, n);
   MoveParticles({inc.rot1_rad, sd.rot1_rad, inc.trans_m, sd.trans_m, inc.rot2_rad, sd.rot2_rad},
-                s.n1, s.n2, s.n3, p, s);
+                s.n1, s.n2, s.n3, p, s, r);
 }
 
 void SampleVelocityMotion(double v, double w, double dt_s, const VelocityNoise& noise,
                           PlanarParticles& p, MotionScratch& s, Rng& rng) {
-  const Eigen::Index n = p.size();
-  s.Resize(n);
+  s.Resize(p.size());
+  SampleVelocityMotion(v, w, dt_s, noise, p, s, rng, {0, p.size()});
+}
+
+void SampleVelocityMotion(double v, double w, double dt_s, const VelocityNoise& noise,
+                          PlanarParticles& p, MotionScratch& s, Rng& rng, ParticleRange r) {
+  const auto n = static_cast<std::size_t>(r.end - r.begin);
   const double sd_v = std::sqrt(noise.alpha1 * v * v + noise.alpha2 * w * w) + noise.v_floor_mps;
   const double sd_w = std::sqrt(noise.alpha3 * v * v + noise.alpha4 * w * w) + noise.w_floor_radps;
   const double sd_g = std::sqrt(noise.alpha5 * v * v + noise.alpha6 * w * w);
-  FillStandardNormal(rng, s.n1.data(), static_cast<std::size_t>(n));
-  FillStandardNormal(rng, s.n2.data(), static_cast<std::size_t>(n));
-  FillStandardNormal(rng, s.n3.data(), static_cast<std::size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) {
+  FillStandardNormal(rng, s.n1.data() + r.begin, n);
+  FillStandardNormal(rng, s.n2.data() + r.begin, n);
+  FillStandardNormal(rng, s.n3.data() + r.begin, n);
+  for (Eigen::Index i = r.begin; i < r.end; ++i) {
     const double v_i = v + sd_v * s.n1[i];
     const double half_turn = 0.5 * (w + sd_w * s.n2[i]) * dt_s;
     s.heading1[i] = half_turn;
@@ -167,21 +180,27 @@ void SampleVelocityMotion(double v, double w, double dt_s, const VelocityNoise& 
     s.n3[i] = half_turn + sd_g * s.n3[i] * dt_s;          // rest of the turn + final rotation
   }
   // Unit coefficients: heading1 = h + half_turn, trans = chord, rot2 as computed (exact).
-  MoveParticles({0.0, 1.0, 0.0, 1.0, 0.0, 1.0}, s.heading1, s.n1, s.n3, p, s);
+  MoveParticles({0.0, 1.0, 0.0, 1.0, 0.0, 1.0}, s.heading1, s.n1, s.n3, p, s, r);
 }
 
 void SampleVelocityOdometryMotion(double v, double w, double dt_s,
                                   const VelocityOdometryNoise& noise, PlanarParticles& p,
                                   MotionScratch& s, Rng& rng) {
-  const Eigen::Index n = p.size();
-  s.Resize(n);
+  s.Resize(p.size());
+  SampleVelocityOdometryMotion(v, w, dt_s, noise, p, s, rng, {0, p.size()});
+}
+
+void SampleVelocityOdometryMotion(double v, double w, double dt_s,
+                                  const VelocityOdometryNoise& noise, PlanarParticles& p,
+                                  MotionScratch& s, Rng& rng, ParticleRange r) {
+  const auto n = static_cast<std::size_t>(r.end - r.begin);
   const double d = noise.Displacement(v, w, dt_s), turn = noise.Turn(v, w, dt_s);
   const double sd_d = noise.DisplacementSigma(v, dt_s), sd_turn = noise.TurnSigma(w, dt_s);
-  FillStandardNormal(rng, s.n1.data(), static_cast<std::size_t>(n));  // turn
-  FillStandardNormal(rng, s.n2.data(), static_cast<std::size_t>(n));  // displacement
+  FillStandardNormal(rng, s.n1.data() + r.begin, n);  // turn
+  FillStandardNormal(rng, s.n2.data() + r.begin, n);  // displacement
   // Half the (noisy) turn before the move and half after: the same normal for both halves.
   MoveParticles({0.5 * turn, 0.5 * sd_turn, d, sd_d, 0.5 * turn, 0.5 * sd_turn}, s.n1, s.n2, s.n1,
-                p, s);
+                p, s, r);
 }
 
 }  // namespace mcb

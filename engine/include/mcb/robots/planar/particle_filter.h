@@ -27,6 +27,16 @@ namespace mcb {
 
 class OccupancyGrid;
 
+// One trial at large N uses every core of the job: from kParallelParticles particles on, the
+// particle loops of a step (the move with its noise, the sightings' likelihoods, the
+// post-resampling regularisation) run over fixed blocks of kParticleBlock particles in parallel,
+// each block drawing its noise from a stream of its own (particle_blocks.h). The blocks depend on
+// N only, so results are the same on any number of threads; below the threshold the filter draws
+// everything from its one stream, in order. 2^16: where a block's work (about 0.15 ms per pass
+// of 2^14 particles) outweighs the tasks' overhead several times over.
+inline constexpr Eigen::Index kParallelParticles = Eigen::Index{1} << 16;
+inline constexpr Eigen::Index kParticleBlock = Eigen::Index{1} << 14;
+
 enum class InitType { kPose, kGlobal };
 
 struct InitParams {

@@ -130,6 +130,22 @@ void SampleVelocityOdometryMotion(double v_mps, double w_radps, double dt_s,
                                   const VelocityOdometryNoise& noise, PlanarParticles& particles,
                                   MotionScratch& scratch, Rng& rng);
 
+// The same moves on the particles [begin, end) only, with their noise drawn from `rng` for
+// that block (the filter's large-N path, particle_filter.h: each block with its own stream).
+// The scratch must already have the set's size; the block's c and s are filled as above.
+struct ParticleRange {
+  Eigen::Index begin = 0, end = 0;
+};
+void SampleOdometryMotion(const OdometryIncrement& inc, const OdometryNoise& noise,
+                          PlanarParticles& particles, MotionScratch& scratch, Rng& rng,
+                          ParticleRange range);
+void SampleVelocityMotion(double v_mps, double w_radps, double dt_s, const VelocityNoise& noise,
+                          PlanarParticles& particles, MotionScratch& scratch, Rng& rng,
+                          ParticleRange range);
+void SampleVelocityOdometryMotion(double v_mps, double w_radps, double dt_s,
+                                  const VelocityOdometryNoise& noise, PlanarParticles& particles,
+                                  MotionScratch& scratch, Rng& rng, ParticleRange range);
+
 // Wraps every heading into [-pi, pi) (vectorised form of WrapAngle).
 void WrapHeadings(Eigen::ArrayXd& heading_rad);
 

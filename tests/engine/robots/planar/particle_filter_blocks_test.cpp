@@ -1,0 +1,145 @@
+// The particle filter's large-N path (particle_filter.h, kParallelParticles): one filter above
+// the threshold, stepped on one thread and on two (TBB arenas of each size), must give the same
+// particles, weights and estimates bit for bit; and the blocks must really draw their own
+// noise (the path differs from the one-stream path, and each block's noise is its own).
+#include <gtest/gtest.h>
+#include <tbb/task_arena.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "mcb/robots/planar/particle_filter.h"
+
+namespace mcb {
+namespace {
+
+struct DrivenFilter {
+  PlanarParticles particles;
+  Eigen::ArrayXd weights;
+  std::vector<double> estimates;  // mean and covariance of every step
+  int resampled = 0, tempered = 0;
+};
+
+// A robot driving a circle between four beacons, seeing three of them every step, one of them
+// off every few steps (so that some steps temper).
+DrivenFilter Drive(int particles, int threads, int steps) {
+  ParticleFilterParams p;
+  p.particles = particles;
+  p.motion.type = MotionModelType::kOdometry;
+  BeaconMap map;
+  map.beacons.push_back({0, {3.0, 0.0, 0.0}, Eigen::Matrix3d::Zero()});
+  map.beacons.push_back({1, {0.0, 3.0, 1.0}, Eigen::Matrix3d::Zero()});
+  map.beacons.push_back({2, {-3.0, 0.0, 2.0}, Eigen::Matrix3d::Zero()});
+  map.beacons.push_back({3, {0.0, -3.0, -1.0}, Eigen::Matrix3d::Zero()});
+  DrivenFilter run;
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    PlanarParticleFilter pf(p, map, Pose2{}, MakeFreeSpace(nullptr, map, 1.0));
+    Rng init = MakeStream(11, 0, Purpose::kInit);
+    Rng rng = MakeStream(11, 0, Purpose::kFilter);
+    pf.InitAroundPose(Pose2{1.0, 0.0, 1.5707963}, init);
+    PlanarStep prev;
+    prev.odom = {1.0, 0.0, 1.5707963};
+    for (int k = 1; k <= steps; ++k) {
+      const double a = 0.05 * k;
+      PlanarStep cur;
+      cur.time_s = 0.1 * k;
+      cur.odom = {std::cos(a), std::sin(a), a + 1.5707963};
+      pf.Predict(prev, cur, rng);
+      BeaconSighting s[3];
+      for (int b = 0; b < 3; ++b) {
+        const Pose2& beacon = map.beacons[static_cast<std::size_t>((k + b) % 4)].pose;
+        const double dx = beacon.x_m - cur.odom.x_m, dy = beacon.y_m - cur.odom.y_m;
+        const double h = cur.odom.heading_rad + (k % 5 == 0 ? 0.3 : 0.0);
+        s[b] = {map.beacons[static_cast<std::size_t>((k + b) % 4)].id,
+                std::cos(h) * dx + std::sin(h) * dy, -std::sin(h) * dx + std::cos(h) * dy,
+                beacon.heading_rad - h};
+      }
+      const UpdateReport u = pf.Update(s, 3, rng, cur.time_s);
+      run.resampled += u.resampled ? 1 : 0;
+      run.tempered += u.stages > 1 ? 1 : 0;
+      const PoseBelief b = pf.Estimate();
+      run.estimates.insert(run.estimates.end(), {b.mean.x_m, b.mean.y_m, b.mean.heading_rad});
+      for (int e = 0; e < 9; ++e) run.estimates.push_back(b.covariance(e));
+      prev = cur;
+    }
+    run.particles = pf.particles();
+    run.weights = pf.weights();
+  });
+  return run;
+}
+
+bool SameBits(const double* a, const double* b, Eigen::Index n) {
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (std::bit_cast<std::uint64_t>(a[i]) != std::bit_cast<std::uint64_t>(b[i])) return false;
+  return true;
+}
+
+void ExpectSameBits(const DrivenFilter& a, const DrivenFilter& b) {
+  const Eigen::Index n = a.particles.size();
+  ASSERT_EQ(n, b.particles.size());
+  EXPECT_TRUE(SameBits(a.particles.x_m.data(), b.particles.x_m.data(), n));
+  EXPECT_TRUE(SameBits(a.particles.y_m.data(), b.particles.y_m.data(), n));
+  EXPECT_TRUE(SameBits(a.particles.heading_rad.data(), b.particles.heading_rad.data(), n));
+  EXPECT_TRUE(SameBits(a.particles.log_weight.data(), b.particles.log_weight.data(), n));
+  EXPECT_TRUE(SameBits(a.weights.data(), b.weights.data(), n));
+  ASSERT_EQ(a.estimates.size(), b.estimates.size());
+  EXPECT_TRUE(SameBits(a.estimates.data(), b.estimates.data(),
+                       static_cast<Eigen::Index>(a.estimates.size())));
+}
+
+// Above the threshold, with a short last block: 1 and 2 threads give the same bits, over steps
+// that resample, regularise and temper.
+TEST(ParticleFilterBlocks, OneAndTwoThreadsGiveTheSameBits) {
+  const int n = static_cast<int>(kParallelParticles + kParticleBlock / 2 + 3);
+  const DrivenFilter one = Drive(n, 1, 12);
+  const DrivenFilter two = Drive(n, 2, 12);
+  EXPECT_GT(one.resampled, 0);
+  EXPECT_GT(one.tempered, 0);
+  ExpectSameBits(one, two);
+  // The filter tracks the robot (the blocks' noise is noise: the estimate is where the robot is).
+  const double a = 0.05 * 12;
+  EXPECT_NEAR(one.estimates[one.estimates.size() - 12], std::cos(a), 0.05);
+  EXPECT_NEAR(one.estimates[one.estimates.size() - 11], std::sin(a), 0.05);
+}
+
+// One move of a set started at one pose (no spread), so that the particles differ only by the
+// move's noise: above the threshold block 1 does not repeat block 0's noise, and block 0's noise
+// is not the one-stream path's (which a set one particle below the threshold draws).
+PlanarParticles MoveOnce(int particles) {
+  ParticleFilterParams p;
+  p.particles = particles;
+  p.motion.type = MotionModelType::kOdometry;
+  p.init.sigma = {0.0, 0.0, 0.0};
+  BeaconMap map;
+  map.beacons.push_back({0, {3.0, 0.0, 0.0}, Eigen::Matrix3d::Zero()});
+  PlanarParticleFilter pf(p, map, Pose2{}, MakeFreeSpace(nullptr, map, 1.0));
+  Rng init = MakeStream(11, 0, Purpose::kInit);
+  Rng rng = MakeStream(11, 0, Purpose::kFilter);
+  pf.InitAroundPose(Pose2{}, init);
+  PlanarStep prev, cur;
+  cur.time_s = 0.1;
+  cur.odom = {0.2, 0.01, 0.05};
+  pf.Predict(prev, cur, rng);
+  return pf.particles();
+}
+
+TEST(ParticleFilterBlocks, EachBlockDrawsItsOwnNoise) {
+  const PlanarParticles blocked = MoveOnce(static_cast<int>(kParallelParticles));
+  const PlanarParticles single = MoveOnce(static_cast<int>(kParallelParticles - 1));
+  const Eigen::Index b = kParticleBlock;
+  int same_as_single = 0, same_as_next_block = 0;
+  for (Eigen::Index i = 0; i < b; ++i) {
+    same_as_single += blocked.x_m[i] == single.x_m[i] ? 1 : 0;
+    same_as_next_block += blocked.x_m[i] == blocked.x_m[b + i] ? 1 : 0;
+  }
+  // Sanity: the one-stream set moved with noise too (particles differ from each other).
+  EXPECT_NE(single.x_m[0], single.x_m[1]);
+  EXPECT_LT(same_as_single, 10);
+  EXPECT_LT(same_as_next_block, 10);
+}
+
+}  // namespace
+}  // namespace mcb
