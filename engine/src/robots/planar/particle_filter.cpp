@@ -319,9 +319,7 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
   EnsureTrig();
   weight_.resize(n);
   double log_normalizer = 0.0;
-  report.ess = simd::Dispatch(
-      simd::NormalizeFilterWeightsBaseline, simd::NormalizeFilterWeightsAvx2,
-      simd::NormalizeFilterWeightsAvx512, particles_.log_weight.data(), weight_.data(),
+  report.ess = NormalizeFilterWeights(particles_.log_weight.data(), weight_.data(),
       particles_.x_m.data(), particles_.y_m.data(), heading_cos_.data(), heading_sin_.data(),
       static_cast<std::size_t>(n), &log_normalizer, mean_sums_);
   mean_sums_valid_ = !std::isnan(log_normalizer);
@@ -333,9 +331,7 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
     report.stages = Temper(sightings, count, factors, rng);
     report.resampled = report.stages > 1;
     weight_.resize(particles_.size());
-    report.ess = simd::Dispatch(
-        simd::NormalizeFilterWeightsBaseline, simd::NormalizeFilterWeightsAvx2,
-        simd::NormalizeFilterWeightsAvx512, particles_.log_weight.data(), weight_.data(),
+    report.ess = NormalizeFilterWeights(particles_.log_weight.data(), weight_.data(),
         particles_.x_m.data(), particles_.y_m.data(), heading_cos_.data(), heading_sin_.data(),
         static_cast<std::size_t>(particles_.size()), &log_normalizer, mean_sums_);
     mean_sums_valid_ = !std::isnan(log_normalizer);
@@ -562,11 +558,45 @@ PoseBelief PlanarParticleFilter::Estimate() {
 PoseBelief PlanarParticleFilter::Moments() {
   EnsureTrig();
   double m[9];
-  simd::Dispatch(simd::PoseMomentsBaseline, simd::PoseMomentsAvx2, simd::PoseMomentsAvx512,
-                 weight_.data(), particles_.x_m.data(), particles_.y_m.data(),
-                 particles_.heading_rad.data(), heading_cos_.data(), heading_sin_.data(),
-                 static_cast<std::size_t>(particles_.size()),
-                 mean_sums_valid_ ? mean_sums_ : nullptr, m);
+  const Eigen::Index n = particles_.size();
+  auto moments = [&](Eigen::Index begin, Eigen::Index end, const double* sums, double out[9]) {
+    simd::Dispatch(simd::PoseMomentsBaseline, simd::PoseMomentsAvx2, simd::PoseMomentsAvx512,
+                   weight_.data() + begin, particles_.x_m.data() + begin,
+                   particles_.y_m.data() + begin, particles_.heading_rad.data() + begin,
+                   heading_cos_.data() + begin, heading_sin_.data() + begin,
+                   static_cast<std::size_t>(end - begin), sums, out);
+  };
+  constexpr Eigen::Index kMaxBlocks = 256;  // on the stack; more blocks: one pass
+  if (UsesParticleBlocks(n) && ParticleBlockCount(n) <= kMaxBlocks) {
+    // In blocks, in parallel: the mean's sums (unless the normalisation left them), then each
+    // block's covariance sums about that mean, added in block order.
+    const Eigen::Index blocks = ParticleBlockCount(n);
+    double part[kMaxBlocks][9];
+    double sums[4];
+    if (mean_sums_valid_) {
+      for (int k = 0; k < 4; ++k) sums[k] = mean_sums_[k];
+    } else {
+      ForEachParticleBlock(n, [&](Eigen::Index b, Eigen::Index begin, Eigen::Index end) {
+        MeanSums(weight_.data() + begin, particles_.x_m.data() + begin,
+                 particles_.y_m.data() + begin, heading_cos_.data() + begin,
+                 heading_sin_.data() + begin, static_cast<std::size_t>(end - begin), part[b]);
+      });
+      for (int k = 0; k < 4; ++k) {
+        sums[k] = 0.0;
+        for (Eigen::Index b = 0; b < blocks; ++b) sums[k] += part[b][k];
+      }
+    }
+    ForEachParticleBlock(n, [&](Eigen::Index b, Eigen::Index begin, Eigen::Index end) {
+      moments(begin, end, sums, part[b]);
+    });
+    for (int k = 0; k < 3; ++k) m[k] = part[0][k];  // every block's mean is the one from sums
+    for (int k = 3; k < 9; ++k) {
+      m[k] = 0.0;
+      for (Eigen::Index b = 0; b < blocks; ++b) m[k] += part[b][k];
+    }
+  } else {
+    moments(0, n, mean_sums_valid_ ? mean_sums_ : nullptr, m);
+  }
   PoseBelief b;
   b.mean = {m[0], m[1], m[2]};
   Eigen::Matrix3d& c = b.spread;

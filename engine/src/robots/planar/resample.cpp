@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "robots/planar/fast_math_inline.h"
+#include "robots/planar/particle_blocks.h"
 #include "robots/planar/simd_kernels.h"
 #include "mcb/core/input_error.h"
 
@@ -153,13 +154,97 @@ MCB_TARGET_AVX512 double NormalizeFilterWeightsAvx512(double* lw, double* w, con
 }
 }  // namespace simd
 
+namespace {
+
+// Up to this many blocks (2^22 particles, four times a job's limit) on the stack; more: one pass.
+constexpr Eigen::Index kMaxNormalizedBlocks = 256;
+
+// Large N (particle_blocks.h): every block normalised on its own by the kernel (in parallel),
+// then the blocks' normalisers combined in block order (log-sum-exp), and every block's weights
+// (and renormalised log-weights) corrected by its factor (in parallel). The ESS and the mean
+// sums combine from the blocks' (sum of w^2 = sum over blocks of c_b^2 / ESS_b). A block without
+// a finite log-weight gets weight 0 (uniform only when no block has one).
+// f.lw: the filter's log-weights (renormalised in place), or nullptr: `lw_in` only read.
+double NormalizeInBlocks(const double* lw_in, double* w, std::size_t n, double* log_normalizer,
+                         const FilterColumns& f) {
+  const auto count = static_cast<Eigen::Index>(n);
+  const Eigen::Index blocks = ParticleBlockCount(count);
+  double block_norm[kMaxNormalizedBlocks], block_ess[kMaxNormalizedBlocks],
+      block_sums[kMaxNormalizedBlocks][4], factor[kMaxNormalizedBlocks];
+  ForEachParticleBlock(count, [&](Eigen::Index b, Eigen::Index begin, Eigen::Index end) {
+    const auto m = static_cast<std::size_t>(end - begin);
+    if (f.lw != nullptr) {
+      block_ess[b] = simd::Dispatch(
+          simd::NormalizeFilterWeightsBaseline, simd::NormalizeFilterWeightsAvx2,
+          simd::NormalizeFilterWeightsAvx512, f.lw + begin, w + begin, f.x + begin, f.y + begin,
+          f.cos_h + begin, f.sin_h + begin, m, &block_norm[b], block_sums[b]);
+    } else {
+      block_ess[b] = simd::Dispatch(simd::NormalizeWeightsBaseline, simd::NormalizeWeightsAvx2,
+                                    simd::NormalizeWeightsAvx512, lw_in + begin, w + begin, m,
+                                    &block_norm[b]);
+    }
+  });
+  double max_norm = -INFINITY;
+  for (Eigen::Index b = 0; b < blocks; ++b)
+    if (block_norm[b] > max_norm) max_norm = block_norm[b];  // NaN: a block with no finite lw
+  if (!std::isfinite(max_norm)) {  // no finite log-weight anywhere: uniform, as the kernel does
+    for (std::size_t i = 0; i < n; ++i) w[i] = 1.0 / static_cast<double>(n);
+    *log_normalizer = NAN;
+    if (f.lw != nullptr)
+      for (int k = 0; k < 4; ++k) f.mean_sums[k] = NAN;  // (the kernel floored every lw)
+    return static_cast<double>(n);
+  }
+  double total = 0.0;
+  for (Eigen::Index b = 0; b < blocks; ++b)
+    if (!std::isnan(block_norm[b])) total += std::exp(block_norm[b] - max_norm);
+  const double log_norm = max_norm + std::log(total);
+  *log_normalizer = log_norm;
+  double square = 0.0, sums[4] = {0.0, 0.0, 0.0, 0.0};
+  for (Eigen::Index b = 0; b < blocks; ++b) {
+    factor[b] = std::isnan(block_norm[b]) ? 0.0 : std::exp(block_norm[b] - log_norm);
+    if (factor[b] == 0.0) continue;
+    square += factor[b] * factor[b] / block_ess[b];
+    if (f.lw != nullptr)
+      for (int k = 0; k < 4; ++k) sums[k] += factor[b] * block_sums[b][k];
+  }
+  if (f.lw != nullptr)
+    for (int k = 0; k < 4; ++k) f.mean_sums[k] = sums[k];
+  ForEachParticleBlock(count, [&](Eigen::Index b, Eigen::Index begin, Eigen::Index end) {
+    const double c = factor[b];
+    for (Eigen::Index i = begin; i < end; ++i) w[i] *= c;
+    if (f.lw != nullptr) {
+      // lw - log_norm = (lw - block_norm) - (log_norm - block_norm), floored again.
+      const double shift = std::isnan(block_norm[b]) ? 0.0 : log_norm - block_norm[b];
+      for (Eigen::Index i = begin; i < end; ++i)
+        f.lw[i] = RenormalizedLogWeight(f.lw[i], shift);
+    }
+  });
+  return 1.0 / square;
+}
+
+}  // namespace
+
+double NormalizeFilterWeights(double* lw, double* w, const double* x, const double* y,
+                              const double* cos_h, const double* sin_h, std::size_t n,
+                              double* log_normalizer, double mean_sums[4]) {
+  const auto count = static_cast<Eigen::Index>(n);
+  if (UsesParticleBlocks(count) && ParticleBlockCount(count) <= kMaxNormalizedBlocks)
+    return NormalizeInBlocks(lw, w, n, log_normalizer,
+                             FilterColumns{lw, x, y, cos_h, sin_h, mean_sums});
+  return simd::Dispatch(simd::NormalizeFilterWeightsBaseline, simd::NormalizeFilterWeightsAvx2,
+                        simd::NormalizeFilterWeightsAvx512, lw, w, x, y, cos_h, sin_h, n,
+                        log_normalizer, mean_sums);
+}
+
 double NormalizeWeights(const Eigen::ArrayXd& log_weight, Eigen::ArrayXd* weight,
                         double* log_normalizer) {
   const Eigen::Index n = log_weight.size();
   weight->resize(n);
   double log_norm = NAN;
-  const double ess = n == 0
-                         ? 0.0
+  const double ess = n == 0 ? 0.0
+                     : UsesParticleBlocks(n) && ParticleBlockCount(n) <= kMaxNormalizedBlocks
+                         ? NormalizeInBlocks(log_weight.data(), weight->data(),
+                                             static_cast<std::size_t>(n), &log_norm, {})
                          : simd::Dispatch(simd::NormalizeWeightsBaseline,
                                           simd::NormalizeWeightsAvx2, simd::NormalizeWeightsAvx512,
                                           log_weight.data(),

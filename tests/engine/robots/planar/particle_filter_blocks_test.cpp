@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "mcb/robots/planar/particle_filter.h"
+#include "mcb/robots/planar/resample.h"
+#include "robots/planar/simd_kernels.h"
 
 namespace mcb {
 namespace {
@@ -139,6 +141,48 @@ TEST(ParticleFilterBlocks, EachBlockDrawsItsOwnNoise) {
   EXPECT_NE(single.x_m[0], single.x_m[1]);
   EXPECT_LT(same_as_single, 10);
   EXPECT_LT(same_as_next_block, 10);
+}
+
+// The normalisation in blocks (resample.h) against the one-pass kernel on the same column: the
+// same weights, ESS, normaliser, renormalised log-weights and mean sums within rounding, with
+// -inf log-weights and a whole block of them (weight 0 there, not uniform).
+TEST(ParticleFilterBlocks, BlockedNormalisationIsTheOnePassOneWithinRounding) {
+  const Eigen::Index n = kParallelParticles + 1234;
+  Rng rng = MakeStream(3, 0, Purpose::kFilter);
+  Eigen::ArrayXd lw(n), x(n), y(n), c(n), sn(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    lw[i] = i % 97 == 0 ? -INFINITY : -30.0 * rng.Uniform() - (i >= 2 * kParticleBlock ? 5.0 : 0.0);
+    x[i] = rng.Normal();
+    y[i] = rng.Normal();
+    c[i] = std::cos(0.1 * static_cast<double>(i));
+    sn[i] = std::sin(0.1 * static_cast<double>(i));
+  }
+  for (Eigen::Index i = kParticleBlock; i < 2 * kParticleBlock; ++i) lw[i] = -INFINITY;
+  // Plain normalisation.
+  Eigen::ArrayXd w_blocked, w_one(n);
+  double ln_blocked = 0.0, ln_one = 0.0;
+  const double ess_blocked = NormalizeWeights(lw, &w_blocked, &ln_blocked);
+  const double ess_one = simd::NormalizeWeightsBaseline(lw.data(), w_one.data(),
+                                                        static_cast<std::size_t>(n), &ln_one);
+  EXPECT_NEAR(ess_blocked, ess_one, 1e-9 * ess_one);
+  EXPECT_NEAR(ln_blocked, ln_one, 1e-12 * std::abs(ln_one));
+  EXPECT_EQ(w_blocked[kParticleBlock + 5], 0.0);  // the block without a finite log-weight
+  EXPECT_NEAR(w_blocked.sum(), 1.0, 1e-12);
+  EXPECT_LT(((w_blocked - w_one).abs() / w_one.max(1e-300)).maxCoeff(), 1e-12);
+  // The filter's form: the log-weights renormalised in place and the mean sums.
+  Eigen::ArrayXd lw_blocked = lw, lw_one = lw, wf_blocked(n), wf_one(n);
+  double sums_blocked[4], sums_one[4];
+  const double fess_blocked =
+      NormalizeFilterWeights(lw_blocked.data(), wf_blocked.data(), x.data(), y.data(), c.data(),
+                             sn.data(), static_cast<std::size_t>(n), &ln_blocked, sums_blocked);
+  const double fess_one = simd::NormalizeFilterWeightsBaseline(
+      lw_one.data(), wf_one.data(), x.data(), y.data(), c.data(), sn.data(),
+      static_cast<std::size_t>(n), &ln_one, sums_one);
+  EXPECT_NEAR(fess_blocked, fess_one, 1e-9 * fess_one);
+  EXPECT_NEAR(fess_blocked, ess_one, 1e-9 * ess_one);
+  EXPECT_LT((lw_blocked - lw_one).abs().maxCoeff(), 1e-9);
+  EXPECT_LT(((wf_blocked - wf_one).abs() / wf_one.max(1e-300)).maxCoeff(), 1e-12);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(sums_blocked[k], sums_one[k], 1e-12) << k;
 }
 
 }  // namespace

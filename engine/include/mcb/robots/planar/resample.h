@@ -21,6 +21,16 @@ enum class ResamplingScheme { kMultinomial, kStratified, kSystematic, kResidual 
 double NormalizeWeights(const Eigen::ArrayXd& log_weight, Eigen::ArrayXd* weight,
                         double* log_normalizer = nullptr);
 
+// The particle filter's normalisation of its log-weights lw (n of them) into w, with the ESS
+// returned, lw renormalised in place (as RenormalizeLogWeights) and mean_sums the weighted sums
+// of x, y, cos_h and sin_h, in three passes (simd_kernels.h, NormalizeFilterWeights).
+// From kParallelParticles on (particle_filter.h), this and NormalizeWeights work in fixed blocks
+// in parallel and combine the blocks' sums in block order: the same on any thread count, within
+// rounding of the one-pass result.
+double NormalizeFilterWeights(double* lw, double* w, const double* x, const double* y,
+                              const double* cos_h, const double* sin_h, std::size_t n,
+                              double* log_normalizer, double mean_sums[4]);
+
 // log_weight_i -= log_normalizer (from NormalizeWeights on the same log-weights), floored at
 // log(1e-300): the log of the normalised weights without a log per particle, kept bounded. A
 // NaN normaliser or log-weight gives the floor.
