@@ -445,20 +445,31 @@ void PlanarParticleFilter::Resample(Eigen::Index n_out, Rng& rng) {
   ResampleIndices(params_.resampling, weight_, n_out, rng, &ancestors_, &cumulative_);
   gathered_.Resize(n_out);
   const bool trig = trig_valid_ && n_out == particles_.size();
-  for (Eigen::Index k = 0; k < n_out; ++k) {
-    const int a = ancestors_[static_cast<std::size_t>(k)];
-    gathered_.x_m[k] = particles_.x_m[a];
-    gathered_.y_m[k] = particles_.y_m[a];
-    gathered_.heading_rad[k] = particles_.heading_rad[a];
+  if (trig) motion_scratch_.Resize(n_out);
+  // Reuse cos/sin of the surviving headings (the gather of both columns is cheaper).
+  auto gather = [&](Eigen::Index begin, Eigen::Index end) {
+    for (Eigen::Index k = begin; k < end; ++k) {
+      const int a = ancestors_[static_cast<std::size_t>(k)];
+      gathered_.x_m[k] = particles_.x_m[a];
+      gathered_.y_m[k] = particles_.y_m[a];
+      gathered_.heading_rad[k] = particles_.heading_rad[a];
+    }
+    if (trig) {
+      for (Eigen::Index k = begin; k < end; ++k) {
+        const int a = ancestors_[static_cast<std::size_t>(k)];
+        motion_scratch_.c[k] = heading_cos_[a];
+        motion_scratch_.s[k] = heading_sin_[a];
+      }
+    }
+  };
+  if (UsesParticleBlocks(n_out)) {  // elementwise: the same in blocks, in parallel
+    ForEachParticleBlock(n_out, [&](Eigen::Index, Eigen::Index begin, Eigen::Index end) {
+      gather(begin, end);
+    });
+  } else {
+    gather(0, n_out);
   }
   if (trig) {
-    motion_scratch_.Resize(n_out);
-    // Reuse cos/sin of the surviving headings (the gather of both columns is cheaper).
-    for (Eigen::Index k = 0; k < n_out; ++k) {
-      const int a = ancestors_[static_cast<std::size_t>(k)];
-      motion_scratch_.c[k] = heading_cos_[a];
-      motion_scratch_.s[k] = heading_sin_[a];
-    }
     heading_cos_.swap(motion_scratch_.c);
     heading_sin_.swap(motion_scratch_.s);
   }

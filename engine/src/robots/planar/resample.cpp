@@ -313,6 +313,25 @@ void ResampleIndices(ResamplingScheme scheme, const Eigen::ArrayXd& weight, Eige
       return;
     case ResamplingScheme::kSystematic:
       CumulativeWeights(weight, cumulative);
+      if (UsesParticleBlocks(n_out)) {
+        // In blocks: each block's first ancestor by binary search, then the merge from there.
+        // The merge's answer for u is the first i < n - 1 with cumulative[i] > u (else n - 1),
+        // which is what the search finds: the same indices as one merge.
+        const double inv_n = 1.0 / static_cast<double>(n_out);
+        const double shared = rng.Uniform();
+        const double* c = cumulative->data();
+        const Eigen::Index n = cumulative->size();
+        ForEachParticleBlock(n_out, [&](Eigen::Index, Eigen::Index begin, Eigen::Index end) {
+          const double u0 = (static_cast<double>(begin) + shared) * inv_n;
+          Eigen::Index i = std::upper_bound(c, c + (n - 1), u0) - c;
+          for (Eigen::Index k = begin; k < end; ++k) {
+            const double u = (static_cast<double>(k) + shared) * inv_n;
+            while (i < n - 1 && c[i] <= u) ++i;
+            out[k] = static_cast<int>(i);
+          }
+        });
+        return;
+      }
       MergeSorted(*cumulative, n_out, true, rng, out);
       return;
     case ResamplingScheme::kResidual: {

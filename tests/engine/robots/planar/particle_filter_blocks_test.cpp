@@ -5,12 +5,14 @@
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
 #include <vector>
 
 #include "mcb/robots/planar/particle_filter.h"
+#include "mcb/robots/planar/particle_lineage.h"
 #include "mcb/robots/planar/resample.h"
 #include "robots/planar/simd_kernels.h"
 
@@ -183,6 +185,69 @@ TEST(ParticleFilterBlocks, BlockedNormalisationIsTheOnePassOneWithinRounding) {
   EXPECT_LT((lw_blocked - lw_one).abs().maxCoeff(), 1e-9);
   EXPECT_LT(((wf_blocked - wf_one).abs() / wf_one.max(1e-300)).maxCoeff(), 1e-12);
   for (int k = 0; k < 4; ++k) EXPECT_NEAR(sums_blocked[k], sums_one[k], 1e-12) << k;
+}
+
+// The lineage's Monte Carlo covariance in blocks (families as runs, joined across the blocks'
+// ends) against the general scatter loop (the same partition under descending labels): equal
+// within rounding, with runs that cross block ends and one family filling a whole block.
+TEST(ParticleFilterBlocks, BlockedFamilyCovarianceIsTheGeneralOneWithinRounding) {
+  const Eigen::Index n = kParallelParticles + 100;
+  Rng rng = MakeStream(5, 0, Purpose::kFilter);
+  PlanarParticles p(n);
+  Eigen::ArrayXd w(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    p.x_m[i] = rng.Normal();
+    p.y_m[i] = rng.Normal();
+    p.heading_rad[i] = rng.Uniform(-3.0, 3.0);
+    w[i] = rng.Uniform();
+  }
+  w /= w.sum();
+  std::vector<int> a(static_cast<std::size_t>(n)), mirrored(a.size());
+  for (auto& e : a) e = static_cast<int>(rng.Below(static_cast<std::uint64_t>(n / 40)));
+  std::sort(a.begin(), a.end());
+  // One family from before block 1 to after it.
+  const int label = a[static_cast<std::size_t>(kParticleBlock - 10)];
+  for (Eigen::Index k = kParticleBlock - 10; k < 2 * kParticleBlock + 10; ++k)
+    a[static_cast<std::size_t>(k)] = label;
+  std::sort(a.begin(), a.end());
+  for (std::size_t k = 0; k < a.size(); ++k) mirrored[k] = static_cast<int>(n) - 1 - a[k];
+  ParticleLineage sorted, reversed;
+  sorted.Configure(1, n);
+  reversed.Configure(1, n);
+  sorted.Resampled(a);
+  reversed.Resampled(mirrored);
+  const Pose2 mean{0.1, -0.1, 2.9};
+  const Eigen::Matrix3d vs = sorted.MeanCovariance(w, p, mean);
+  const Eigen::Matrix3d vr = reversed.MeanCovariance(w, p, mean);
+  EXPECT_GT(vs(0, 0), 0.0);
+  EXPECT_LT((vs - vr).cwiseAbs().maxCoeff(), 1e-12 * vr.cwiseAbs().maxCoeff());
+}
+
+// Systematic resampling in blocks gives the one merge's indices: for every k the first i with
+// cumulative[i] > (k + u) / n (the last index at most), with heavy and zero weights.
+TEST(ParticleFilterBlocks, BlockedSystematicResamplingIsTheMergesIndices) {
+  const Eigen::Index n = kParallelParticles + 77;
+  Rng rng = MakeStream(9, 0, Purpose::kFilter);
+  Eigen::ArrayXd w(n);
+  for (Eigen::Index i = 0; i < n; ++i) w[i] = i % 3 == 0 ? 0.0 : rng.Uniform();
+  w[kParticleBlock] = 0.2 * w.sum();  // one particle takes many copies, across a block's end
+  w /= w.sum();
+  Rng draws = MakeStream(9, 1, Purpose::kFilter);
+  Rng copy = draws;
+  std::vector<int> ancestors;
+  Eigen::ArrayXd cumulative;
+  ResampleIndices(ResamplingScheme::kSystematic, w, n, draws, &ancestors, &cumulative);
+  const double shared = copy.Uniform();
+  const double* c = cumulative.data();
+  int mismatches = 0;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double u = (static_cast<double>(k) + shared) / static_cast<double>(n);
+    const auto expected = static_cast<int>(std::upper_bound(c, c + (n - 1), u) - c);
+    mismatches += ancestors[static_cast<std::size_t>(k)] != expected ? 1 : 0;
+  }
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_GT(std::count(ancestors.begin(), ancestors.end(), static_cast<int>(kParticleBlock)),
+            kParticleBlock / 2);
 }
 
 }  // namespace
