@@ -303,7 +303,19 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
         measured = weigh();
         report.recovered = true;
       } else if (rec.type == RecoveryType::kAugmented) {
-        const double w_avg = (sensor_scratch_.step_loglik * inv).exp().mean();
+        double w_avg = 0.0;
+        constexpr Eigen::Index kMaxBlocks = 256;  // on the stack; more blocks: one pass
+        if (UsesParticleBlocks(n) && ParticleBlockCount(n) <= kMaxBlocks) {
+          // In blocks, in parallel, the blocks' sums added in block order.
+          double part[kMaxBlocks];
+          ForEachParticleBlock(n, [&](Eigen::Index b, Eigen::Index begin, Eigen::Index end) {
+            part[b] = (sensor_scratch_.step_loglik.segment(begin, end - begin) * inv).exp().sum();
+          });
+          for (Eigen::Index b = 0; b < ParticleBlockCount(n); ++b) w_avg += part[b];
+          w_avg /= static_cast<double>(n);
+        } else {
+          w_avg = (sensor_scratch_.step_loglik * inv).exp().mean();
+        }
         inject_p = averages_.Update(w_avg, rec.alpha_slow, rec.alpha_fast, rec.max_injection);
       }
     }

@@ -3,6 +3,7 @@
 #include "mcb/robots/planar/particle_lineage.h"
 
 #include <algorithm>
+#include <atomic>
 
 #include "robots/planar/particle_blocks.h"
 #include "mcb/core/angle.h"
@@ -63,7 +64,18 @@ Eigen::Matrix3d ParticleLineage::MeanCovariance(const Eigen::ArrayXd& weight,
   MCB_ASSERT(particles.size() == n_ && weight.size() == n_,
              "the lineage and the particle set disagree on the set's size");
   const int* family = labels_.data() + static_cast<std::size_t>((lag_ - 1) * max_);
-  if (std::is_sorted(family, family + n_)) return RunsCovariance(family, weight, particles, mean);
+  bool sorted = true;
+  if (UsesParticleBlocks(n_)) {  // in blocks, each with the last label of the block before
+    std::atomic<bool> unsorted{false};
+    ForEachParticleBlock(n_, [&](Eigen::Index, Eigen::Index begin, Eigen::Index end) {
+      if (!std::is_sorted(family + (begin > 0 ? begin - 1 : 0), family + end))
+        unsorted.store(true, std::memory_order_relaxed);
+    });
+    sorted = !unsorted.load();
+  } else {
+    sorted = std::is_sorted(family, family + n_);
+  }
+  if (sorted) return RunsCovariance(family, weight, particles, mean);
   for (Eigen::Index i = 0; i < n_; ++i) {
     double* s = sums_.data() + 3 * static_cast<std::size_t>(family[i]);
     const double w = weight[i];
