@@ -28,7 +28,7 @@ struct DrivenFilter {
 
 // A robot driving a circle between four beacons, seeing three of them every step, one of them
 // off every few steps (so that some steps temper).
-DrivenFilter Drive(int particles, int threads, int steps) {
+DrivenFilter DriveBlockedCircle(int particles, int threads, int steps) {
   ParticleFilterParams p;
   p.particles = particles;
   p.motion.type = MotionModelType::kOdometry;
@@ -75,22 +75,22 @@ DrivenFilter Drive(int particles, int threads, int steps) {
   return run;
 }
 
-bool SameBits(const double* a, const double* b, Eigen::Index n) {
+bool BlockTestSameBits(const double* a, const double* b, Eigen::Index n) {
   for (Eigen::Index i = 0; i < n; ++i)
     if (std::bit_cast<std::uint64_t>(a[i]) != std::bit_cast<std::uint64_t>(b[i])) return false;
   return true;
 }
 
-void ExpectSameBits(const DrivenFilter& a, const DrivenFilter& b) {
+void ExpectSameFilterBits(const DrivenFilter& a, const DrivenFilter& b) {
   const Eigen::Index n = a.particles.size();
   ASSERT_EQ(n, b.particles.size());
-  EXPECT_TRUE(SameBits(a.particles.x_m.data(), b.particles.x_m.data(), n));
-  EXPECT_TRUE(SameBits(a.particles.y_m.data(), b.particles.y_m.data(), n));
-  EXPECT_TRUE(SameBits(a.particles.heading_rad.data(), b.particles.heading_rad.data(), n));
-  EXPECT_TRUE(SameBits(a.particles.log_weight.data(), b.particles.log_weight.data(), n));
-  EXPECT_TRUE(SameBits(a.weights.data(), b.weights.data(), n));
+  EXPECT_TRUE(BlockTestSameBits(a.particles.x_m.data(), b.particles.x_m.data(), n));
+  EXPECT_TRUE(BlockTestSameBits(a.particles.y_m.data(), b.particles.y_m.data(), n));
+  EXPECT_TRUE(BlockTestSameBits(a.particles.heading_rad.data(), b.particles.heading_rad.data(), n));
+  EXPECT_TRUE(BlockTestSameBits(a.particles.log_weight.data(), b.particles.log_weight.data(), n));
+  EXPECT_TRUE(BlockTestSameBits(a.weights.data(), b.weights.data(), n));
   ASSERT_EQ(a.estimates.size(), b.estimates.size());
-  EXPECT_TRUE(SameBits(a.estimates.data(), b.estimates.data(),
+  EXPECT_TRUE(BlockTestSameBits(a.estimates.data(), b.estimates.data(),
                        static_cast<Eigen::Index>(a.estimates.size())));
 }
 
@@ -98,11 +98,11 @@ void ExpectSameBits(const DrivenFilter& a, const DrivenFilter& b) {
 // that resample, regularise and temper.
 TEST(ParticleFilterBlocks, OneAndTwoThreadsGiveTheSameBits) {
   const int n = static_cast<int>(kParallelParticles + kParticleBlock / 2 + 3);
-  const DrivenFilter one = Drive(n, 1, 12);
-  const DrivenFilter two = Drive(n, 2, 12);
+  const DrivenFilter one = DriveBlockedCircle(n, 1, 12);
+  const DrivenFilter two = DriveBlockedCircle(n, 2, 12);
   EXPECT_GT(one.resampled, 0);
   EXPECT_GT(one.tempered, 0);
-  ExpectSameBits(one, two);
+  ExpectSameFilterBits(one, two);
   // The filter tracks the robot (the blocks' noise is noise: the estimate is where the robot is).
   const double a = 0.05 * 12;
   EXPECT_NEAR(one.estimates[one.estimates.size() - 12], std::cos(a), 0.05);
@@ -112,7 +112,7 @@ TEST(ParticleFilterBlocks, OneAndTwoThreadsGiveTheSameBits) {
 // One move of a set started at one pose (no spread), so that the particles differ only by the
 // move's noise: above the threshold block 1 does not repeat block 0's noise, and block 0's noise
 // is not the one-stream path's (which a set one particle below the threshold draws).
-PlanarParticles MoveOnce(int particles) {
+PlanarParticles MoveBlockedSetOnce(int particles) {
   ParticleFilterParams p;
   p.particles = particles;
   p.motion.type = MotionModelType::kOdometry;
@@ -131,8 +131,8 @@ PlanarParticles MoveOnce(int particles) {
 }
 
 TEST(ParticleFilterBlocks, EachBlockDrawsItsOwnNoise) {
-  const PlanarParticles blocked = MoveOnce(static_cast<int>(kParallelParticles));
-  const PlanarParticles single = MoveOnce(static_cast<int>(kParallelParticles - 1));
+  const PlanarParticles blocked = MoveBlockedSetOnce(static_cast<int>(kParallelParticles));
+  const PlanarParticles single = MoveBlockedSetOnce(static_cast<int>(kParallelParticles - 1));
   const Eigen::Index b = kParticleBlock;
   int same_as_single = 0, same_as_next_block = 0;
   for (Eigen::Index i = 0; i < b; ++i) {
