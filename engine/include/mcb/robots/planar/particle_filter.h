@@ -3,8 +3,10 @@
 // Probabilistic Robotics, Table 8.2; augmented MCL Table 8.3; KLD-sampling, Fox 2003).
 // Particles are a struct of arrays (planar_particles.h); each step is Predict (motion model) then
 // Update (sightings -> weights, recovery, resampling when the effective sample size falls below
-// resample_threshold * N). Every random number comes from the Rng& passed in. Once sized, a step
-// allocates nothing (except when KLD-sampling changes the particle count).
+// resample_threshold * N). Every random number comes from the Rng& passed in (from
+// kParallelParticles on, through streams keyed by words drawn from it). Once sized, a step
+// allocates nothing (except when KLD-sampling changes the particle count, and TBB's task objects
+// on the large-N path).
 // Frames: map; units m, rad, s.
 #include <Eigen/Core>
 #include <array>
@@ -32,7 +34,8 @@ class OccupancyGrid;
 // post-resampling regularisation) run over fixed blocks of kParticleBlock particles in parallel,
 // each block drawing its noise from a stream of its own (particle_blocks.h). The blocks depend on
 // N only, so results are the same on any number of threads; below the threshold the filter draws
-// everything from its one stream, in order. 2^16: where a block's work (about 0.15 ms per pass
+// everything from its one stream, in order. (Serial at any N: the other resampling schemes'
+// draws, KLD-sampling, injections, spread recovery and the tempering's bisection.) 2^16: where a block's work (about 0.15 ms per pass
 // of 2^14 particles) outweighs the tasks' overhead several times over.
 inline constexpr Eigen::Index kParallelParticles = Eigen::Index{1} << 16;
 inline constexpr Eigen::Index kParticleBlock = Eigen::Index{1} << 14;
