@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "robots/planar/fast_math_inline.h"
+#include "robots/planar/particle_blocks.h"
 #include "robots/planar/simd_kernels.h"
 #include "mcb/core/angle.h"
 #include "mcb/robots/planar/fast_math.h"
@@ -216,14 +217,27 @@ bool PlanarParticleFilter::Predict(const PlanarStep& prev, const PlanarStep& cur
   bool use_odometry = m.type == MotionModelType::kOdometry || velocity_odometry;
   if (m.type == MotionModelType::kCombined && !velocity_odometry)
     use_odometry = OdometryAgreesWithCommands(inc, prev.v_cmd_mps, prev.w_cmd_radps, dt_s, m);
-  if (velocity_odometry) {
-    SampleVelocityOdometryMotion(prev.odom_v_mps, prev.odom_w_radps, dt_s, m.rate, particles_,
-                                 motion_scratch_, rng);
-  } else if (use_odometry) {
-    SampleOdometryMotion(inc, m.odometry, particles_, motion_scratch_, rng);
+  auto move = [&](Rng& r, ParticleRange block) {
+    if (velocity_odometry) {
+      SampleVelocityOdometryMotion(prev.odom_v_mps, prev.odom_w_radps, dt_s, m.rate, particles_,
+                                   motion_scratch_, r, block);
+    } else if (use_odometry) {
+      SampleOdometryMotion(inc, m.odometry, particles_, motion_scratch_, r, block);
+    } else {
+      SampleVelocityMotion(prev.v_cmd_mps, prev.w_cmd_radps, dt_s, m.velocity, particles_,
+                           motion_scratch_, r, block);
+    }
+  };
+  const Eigen::Index n = particles_.size();
+  motion_scratch_.Resize(n);
+  if (UsesParticleBlocks(n)) {  // in parallel, each block with its own stream
+    const std::uint64_t key = rng.NextU64();
+    ForEachParticleBlock(n, [&](Eigen::Index b, Eigen::Index begin, Eigen::Index end) {
+      Rng block_rng = BlockStream(key, b);
+      move(block_rng, {begin, end});
+    });
   } else {
-    SampleVelocityMotion(prev.v_cmd_mps, prev.w_cmd_radps, dt_s, m.velocity, particles_,
-                         motion_scratch_, rng);
+    move(rng, {0, n});
   }
   // The move left cos and sin of the new headings in the scratch (planar_motion_model.h).
   heading_cos_.swap(motion_scratch_.c);
@@ -289,7 +303,19 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
         measured = weigh();
         report.recovered = true;
       } else if (rec.type == RecoveryType::kAugmented) {
-        const double w_avg = (sensor_scratch_.step_loglik * inv).exp().mean();
+        double w_avg = 0.0;
+        constexpr Eigen::Index kMaxBlocks = 256;  // on the stack; more blocks: one pass
+        if (UsesParticleBlocks(n) && ParticleBlockCount(n) <= kMaxBlocks) {
+          // In blocks, in parallel, the blocks' sums added in block order.
+          double part[kMaxBlocks];
+          ForEachParticleBlock(n, [&](Eigen::Index b, Eigen::Index begin, Eigen::Index end) {
+            part[b] = (sensor_scratch_.step_loglik.segment(begin, end - begin) * inv).exp().sum();
+          });
+          for (Eigen::Index b = 0; b < ParticleBlockCount(n); ++b) w_avg += part[b];
+          w_avg /= static_cast<double>(n);
+        } else {
+          w_avg = (sensor_scratch_.step_loglik * inv).exp().mean();
+        }
         inject_p = averages_.Update(w_avg, rec.alpha_slow, rec.alpha_fast, rec.max_injection);
       }
     }
@@ -305,9 +331,7 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
   EnsureTrig();
   weight_.resize(n);
   double log_normalizer = 0.0;
-  report.ess = simd::Dispatch(
-      simd::NormalizeFilterWeightsBaseline, simd::NormalizeFilterWeightsAvx2,
-      simd::NormalizeFilterWeightsAvx512, particles_.log_weight.data(), weight_.data(),
+  report.ess = NormalizeFilterWeights(particles_.log_weight.data(), weight_.data(),
       particles_.x_m.data(), particles_.y_m.data(), heading_cos_.data(), heading_sin_.data(),
       static_cast<std::size_t>(n), &log_normalizer, mean_sums_);
   mean_sums_valid_ = !std::isnan(log_normalizer);
@@ -319,9 +343,7 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
     report.stages = Temper(sightings, count, factors, rng);
     report.resampled = report.stages > 1;
     weight_.resize(particles_.size());
-    report.ess = simd::Dispatch(
-        simd::NormalizeFilterWeightsBaseline, simd::NormalizeFilterWeightsAvx2,
-        simd::NormalizeFilterWeightsAvx512, particles_.log_weight.data(), weight_.data(),
+    report.ess = NormalizeFilterWeights(particles_.log_weight.data(), weight_.data(),
         particles_.x_m.data(), particles_.y_m.data(), heading_cos_.data(), heading_sin_.data(),
         static_cast<std::size_t>(particles_.size()), &log_normalizer, mean_sums_);
     mean_sums_valid_ = !std::isnan(log_normalizer);
@@ -405,11 +427,22 @@ void PlanarParticleFilter::Regularize(const Eigen::Matrix3d& covariance, Rng& rn
   if (llt.info() != Eigen::Success || n < 2) return;
   const Eigen::Matrix3d L = llt.matrixL();
   const double h = params_.regularization * std::pow(4.0 / (static_cast<double>(n) * 5.0), 1.0 / 7.0);
-  for (Eigen::Index k = 0; k < n; ++k) {
-    const Eigen::Vector3d d = h * (L * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()));
-    particles_.x_m[k] += d[0];
-    particles_.y_m[k] += d[1];
-    particles_.heading_rad[k] = WrapAngle(particles_.heading_rad[k] + d[2]);
+  auto jitter = [&](Rng& r, Eigen::Index begin, Eigen::Index end) {
+    for (Eigen::Index k = begin; k < end; ++k) {
+      const Eigen::Vector3d d = h * (L * Eigen::Vector3d(r.Normal(), r.Normal(), r.Normal()));
+      particles_.x_m[k] += d[0];
+      particles_.y_m[k] += d[1];
+      particles_.heading_rad[k] = WrapAngle(particles_.heading_rad[k] + d[2]);
+    }
+  };
+  if (UsesParticleBlocks(n)) {  // in parallel, each block with its own stream
+    const std::uint64_t key = rng.NextU64();
+    ForEachParticleBlock(n, [&](Eigen::Index b, Eigen::Index begin, Eigen::Index end) {
+      Rng block_rng = BlockStream(key, b);
+      jitter(block_rng, begin, end);
+    });
+  } else {
+    jitter(rng, 0, n);
   }
   trig_valid_ = false;
   mean_sums_valid_ = false;
@@ -424,20 +457,31 @@ void PlanarParticleFilter::Resample(Eigen::Index n_out, Rng& rng) {
   ResampleIndices(params_.resampling, weight_, n_out, rng, &ancestors_, &cumulative_);
   gathered_.Resize(n_out);
   const bool trig = trig_valid_ && n_out == particles_.size();
-  for (Eigen::Index k = 0; k < n_out; ++k) {
-    const int a = ancestors_[static_cast<std::size_t>(k)];
-    gathered_.x_m[k] = particles_.x_m[a];
-    gathered_.y_m[k] = particles_.y_m[a];
-    gathered_.heading_rad[k] = particles_.heading_rad[a];
+  if (trig) motion_scratch_.Resize(n_out);
+  // Reuse cos/sin of the surviving headings (the gather of both columns is cheaper).
+  auto gather = [&](Eigen::Index begin, Eigen::Index end) {
+    for (Eigen::Index k = begin; k < end; ++k) {
+      const int a = ancestors_[static_cast<std::size_t>(k)];
+      gathered_.x_m[k] = particles_.x_m[a];
+      gathered_.y_m[k] = particles_.y_m[a];
+      gathered_.heading_rad[k] = particles_.heading_rad[a];
+    }
+    if (trig) {
+      for (Eigen::Index k = begin; k < end; ++k) {
+        const int a = ancestors_[static_cast<std::size_t>(k)];
+        motion_scratch_.c[k] = heading_cos_[a];
+        motion_scratch_.s[k] = heading_sin_[a];
+      }
+    }
+  };
+  if (UsesParticleBlocks(n_out)) {  // elementwise: the same in blocks, in parallel
+    ForEachParticleBlock(n_out, [&](Eigen::Index, Eigen::Index begin, Eigen::Index end) {
+      gather(begin, end);
+    });
+  } else {
+    gather(0, n_out);
   }
   if (trig) {
-    motion_scratch_.Resize(n_out);
-    // Reuse cos/sin of the surviving headings (the gather of both columns is cheaper).
-    for (Eigen::Index k = 0; k < n_out; ++k) {
-      const int a = ancestors_[static_cast<std::size_t>(k)];
-      motion_scratch_.c[k] = heading_cos_[a];
-      motion_scratch_.s[k] = heading_sin_[a];
-    }
     heading_cos_.swap(motion_scratch_.c);
     heading_sin_.swap(motion_scratch_.s);
   }
@@ -537,11 +581,45 @@ PoseBelief PlanarParticleFilter::Estimate() {
 PoseBelief PlanarParticleFilter::Moments() {
   EnsureTrig();
   double m[9];
-  simd::Dispatch(simd::PoseMomentsBaseline, simd::PoseMomentsAvx2, simd::PoseMomentsAvx512,
-                 weight_.data(), particles_.x_m.data(), particles_.y_m.data(),
-                 particles_.heading_rad.data(), heading_cos_.data(), heading_sin_.data(),
-                 static_cast<std::size_t>(particles_.size()),
-                 mean_sums_valid_ ? mean_sums_ : nullptr, m);
+  const Eigen::Index n = particles_.size();
+  auto moments = [&](Eigen::Index begin, Eigen::Index end, const double* sums, double out[9]) {
+    simd::Dispatch(simd::PoseMomentsBaseline, simd::PoseMomentsAvx2, simd::PoseMomentsAvx512,
+                   weight_.data() + begin, particles_.x_m.data() + begin,
+                   particles_.y_m.data() + begin, particles_.heading_rad.data() + begin,
+                   heading_cos_.data() + begin, heading_sin_.data() + begin,
+                   static_cast<std::size_t>(end - begin), sums, out);
+  };
+  constexpr Eigen::Index kMaxBlocks = 256;  // on the stack; more blocks: one pass
+  if (UsesParticleBlocks(n) && ParticleBlockCount(n) <= kMaxBlocks) {
+    // In blocks, in parallel: the mean's sums (unless the normalisation left them), then each
+    // block's covariance sums about that mean, added in block order.
+    const Eigen::Index blocks = ParticleBlockCount(n);
+    double part[kMaxBlocks][9];
+    double sums[4];
+    if (mean_sums_valid_) {
+      for (int k = 0; k < 4; ++k) sums[k] = mean_sums_[k];
+    } else {
+      ForEachParticleBlock(n, [&](Eigen::Index b, Eigen::Index begin, Eigen::Index end) {
+        MeanSums(weight_.data() + begin, particles_.x_m.data() + begin,
+                 particles_.y_m.data() + begin, heading_cos_.data() + begin,
+                 heading_sin_.data() + begin, static_cast<std::size_t>(end - begin), part[b]);
+      });
+      for (int k = 0; k < 4; ++k) {
+        sums[k] = 0.0;
+        for (Eigen::Index b = 0; b < blocks; ++b) sums[k] += part[b][k];
+      }
+    }
+    ForEachParticleBlock(n, [&](Eigen::Index b, Eigen::Index begin, Eigen::Index end) {
+      moments(begin, end, sums, part[b]);
+    });
+    for (int k = 0; k < 3; ++k) m[k] = part[0][k];  // every block's mean is the one from sums
+    for (int k = 3; k < 9; ++k) {
+      m[k] = 0.0;
+      for (Eigen::Index b = 0; b < blocks; ++b) m[k] += part[b][k];
+    }
+  } else {
+    moments(0, n, mean_sums_valid_ ? mean_sums_ : nullptr, m);
+  }
   PoseBelief b;
   b.mean = {m[0], m[1], m[2]};
   Eigen::Matrix3d& c = b.spread;
