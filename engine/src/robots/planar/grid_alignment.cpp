@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -25,13 +26,11 @@ double FreeFraction(const OccupancyGrid& grid, const std::vector<Point>& pts, co
   std::size_t occupied = 0;
   const double c = std::cos(map_in_grid.heading_rad), s = std::sin(map_in_grid.heading_rad);
   std::size_t free = 0;
-  const double res = grid.resolution_m();
   for (const Point& p : pts) {
     const double gx = map_in_grid.x_m + c * p.x - s * p.y;
     const double gy = map_in_grid.y_m + s * p.x + c * p.y;
-    const int col = static_cast<int>(std::floor((gx - grid.origin_x_m()) / res));
-    const int row = static_cast<int>(std::floor((gy - grid.origin_y_m()) / res));
-    const OccupancyGrid::Cell cell = grid.CellAt(col, row);
+    const std::optional<std::size_t> i = grid.geometry().IndexAtGridPoint(gx, gy);
+    const OccupancyGrid::Cell cell = i ? grid.cells()[*i] : OccupancyGrid::Cell::kUnknown;
     free += cell == OccupancyGrid::Cell::kFree;
     occupied += cell == OccupancyGrid::Cell::kOccupied;
   }

@@ -35,13 +35,12 @@ LaserSimulator::LaserSimulator(std::shared_ptr<const OccupancyGrid> world, Laser
 
 double LaserSimulator::TrueRange(const Pose2& sensor, double angle_rad) const {
   const OccupancyGrid& g = *world_;
-  const Pose2 p = Between(g.grid_in_map(), sensor);  // sensor in the grid's frame
+  const Pose2 p = g.geometry().PoseInCells(sensor);  // sensor in the grid's frame, in cells
   const double res = g.resolution_m();
-  const double x = (p.x_m - g.origin_x_m()) / res, y = (p.y_m - g.origin_y_m()) / res;
   const double a = p.heading_rad + angle_rad;
   const double max_t = params_.max_range_m / res;
   double hit_t = max_t;
-  TraverseGrid(x, y, std::cos(a), std::sin(a), max_t, g.width(), g.height(),
+  TraverseGrid(p.x_m, p.y_m, std::cos(a), std::sin(a), max_t, g.width(), g.height(),
                [&](int col, int row, double t_enter, double) {
                  if (g.CellAt(col, row) != OccupancyGrid::Cell::kOccupied) return true;
                  hit_t = t_enter;

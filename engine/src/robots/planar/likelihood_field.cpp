@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <utility>
 
 #include "mcb/stats/distance_transform.h"
@@ -66,13 +67,7 @@ MCB_TARGET_AVX512 void AddBeamLogLikAvx512(const BeamTerms& b, const double* gx,
 }
 }  // namespace simd
 
-DistanceField::DistanceField(const OccupancyGrid& grid)
-    : width_(grid.width()),
-      height_(grid.height()),
-      resolution_m_(grid.resolution_m()),
-      origin_x_m_(grid.origin_x_m()),
-      origin_y_m_(grid.origin_y_m()),
-      grid_in_map_(grid.grid_in_map()) {
+DistanceField::DistanceField(const OccupancyGrid& grid) : geometry_(grid.geometry()) {
   const std::vector<OccupancyGrid::Cell>& cells = grid.cells();
   std::vector<char> occupied(cells.size());
   bool any = false;
@@ -80,19 +75,15 @@ DistanceField::DistanceField(const OccupancyGrid& grid)
     occupied[i] = cells[i] == OccupancyGrid::Cell::kOccupied;
     any = any || occupied[i];
   }
-  const std::vector<double> sq = SquaredDistanceTransform(occupied, width_, height_);
+  const std::vector<double> sq = SquaredDistanceTransform(occupied, geometry_.width, geometry_.height);
   distance_m_.resize(sq.size());
   for (std::size_t i = 0; i < sq.size(); ++i)
-    distance_m_[i] = any ? std::sqrt(sq[i]) * resolution_m_ : kNoOccupiedCell_m;
+    distance_m_[i] = any ? std::sqrt(sq[i]) * geometry_.resolution_m : kNoOccupiedCell_m;
 }
 
 double DistanceField::At(double x_m, double y_m) const {
-  const Pose2 g = Between(grid_in_map_, Pose2{x_m, y_m, 0.0});
-  const double cx = std::floor((g.x_m - origin_x_m_) / resolution_m_);
-  const double cy = std::floor((g.y_m - origin_y_m_) / resolution_m_);
-  if (!(cx >= 0.0 && cx < width_ && cy >= 0.0 && cy < height_)) return -1.0;
-  return distance_m_[static_cast<std::size_t>(cy) * static_cast<std::size_t>(width_) +
-                     static_cast<std::size_t>(cx)];
+  const std::optional<std::size_t> i = geometry_.IndexAt(x_m, y_m);
+  return i ? distance_m_[*i] : -1.0;
 }
 
 LikelihoodField::LikelihoodField(std::shared_ptr<const DistanceField> field,
@@ -103,7 +94,7 @@ LikelihoodField::LikelihoodField(std::shared_ptr<const DistanceField> field,
                  params_.z_hit + params_.z_rand > 0.0 && params_.max_beams >= 1,
              "likelihood field parameters must be valid");
   outside_ = LogLikelihoodOfDistance(-1.0);
-  const int w = field_->width(), h = field_->height();
+  const int w = field_->geometry().width, h = field_->geometry().height;
   const auto stride = static_cast<std::size_t>(w) + 2;
   padded_.assign(stride * (static_cast<std::size_t>(h) + 2), outside_);
   MCB_ASSERT(padded_.size() < (std::size_t{1} << 31), "the likelihood field's table must have < 2^31 cells");
@@ -150,9 +141,11 @@ int LikelihoodField::WeighScan(const LaserScanView& scan, const Eigen::ArrayXd& 
   const int step = m >= beams || m == 1 ? 1 : (beams - 1) / (m - 1);
   const int count = std::min(m, beams);
   // The particles in the grid frame, in cells from its origin.
-  const Pose2& g = field_->grid_in_map();
+  const GridGeometry& geo = field_->geometry();
+  const Pose2& g = geo.grid_in_map;
   const double cg = std::cos(g.heading_rad), sg = std::sin(g.heading_rad);
-  const double inv_res = 1.0 / field_->resolution_m();
+  const double inv_res = 1.0 / geo.resolution_m;
+  const double ox = geo.origin_x_m, oy = geo.origin_y_m;
   s.gx.resize(n);
   s.gy.resize(n);
   s.gc.resize(n);
@@ -160,14 +153,14 @@ int LikelihoodField::WeighScan(const LaserScanView& scan, const Eigen::ArrayXd& 
   s.scan_loglik.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     const double dx = p.x_m[i] - g.x_m, dy = p.y_m[i] - g.y_m;
-    s.gx[i] = (cg * dx + sg * dy - field_->origin_x_m()) * inv_res;
-    s.gy[i] = (-sg * dx + cg * dy - field_->origin_y_m()) * inv_res;
+    s.gx[i] = (cg * dx + sg * dy - ox) * inv_res;
+    s.gy[i] = (-sg * dx + cg * dy - oy) * inv_res;
     s.gc[i] = hc[i] * cg + hs[i] * sg;  // cos(h - grid heading)
     s.gs[i] = hs[i] * cg - hc[i] * sg;
   }
   simd::BeamTerms terms;
-  terms.width = field_->width();
-  terms.height = field_->height();
+  terms.width = geo.width;
+  terms.height = geo.height;
   int weighed = 0;
   for (int used = 0, k = 0; used < count && k < beams; ++used, k += step) {
     const double r = scan.ranges[k];

@@ -15,33 +15,28 @@ float Logit(double p) { return static_cast<float>(std::log(p / (1.0 - p))); }
 }  // namespace
 
 LogOddsMap::LogOddsMap(const OccupancyGrid& frame, LogOddsMapParams params)
-    : width_(frame.width()),
-      height_(frame.height()),
-      resolution_m_(frame.resolution_m()),
-      origin_x_m_(frame.origin_x_m()),
-      origin_y_m_(frame.origin_y_m()),
-      grid_in_map_(frame.grid_in_map()),
+    : geometry_(frame.geometry()),
       l_hit_(Logit(params.hit_probability)),
       l_miss_(Logit(params.miss_probability)),
       l_min_(Logit(params.clamp_min)),
       l_max_(Logit(params.clamp_max)),
-      log_odds_(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_), 0.0F) {}
+      log_odds_(geometry_.cell_count(), 0.0F) {}
 
 void LogOddsMap::Integrate(const Pose2& sensor, std::span<const double> ranges,
                            std::span<const double> angles_rad, double max_range_m) {
   MCB_ASSERT(ranges.size() == angles_rad.size(), "one range per beam angle");
   constexpr double kBehindSurface_m = 1e-6;
-  const Pose2 p = Between(grid_in_map_, sensor);
-  const double x = (p.x_m - origin_x_m_) / resolution_m_, y = (p.y_m - origin_y_m_) / resolution_m_;
+  const Pose2 p = geometry_.PoseInCells(sensor);
+  const double res = geometry_.resolution_m;
   float* cells = log_odds_.data();
-  const auto w = static_cast<std::size_t>(width_);
+  const auto w = static_cast<std::size_t>(geometry_.width);
   for (std::size_t i = 0; i < ranges.size(); ++i) {
     const double z = ranges[i];
     if (!(z >= 0.0)) continue;  // NaN: no reading
     const bool hit = z < max_range_m;
     const double a = p.heading_rad + angles_rad[i];
-    const double max_t = (hit ? z + kBehindSurface_m : max_range_m) / resolution_m_;
-    TraverseGrid(x, y, std::cos(a), std::sin(a), max_t, width_, height_,
+    const double max_t = (hit ? z + kBehindSurface_m : max_range_m) / res;
+    TraverseGrid(p.x_m, p.y_m, std::cos(a), std::sin(a), max_t, geometry_.width, geometry_.height,
                  [&](int col, int row, double, double t_exit) {
                    float& l = cells[static_cast<std::size_t>(row) * w + static_cast<std::size_t>(col)];
                    const bool end = hit && t_exit >= max_t;

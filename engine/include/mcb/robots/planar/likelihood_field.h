@@ -41,26 +41,19 @@ struct LikelihoodFieldParams {
 };
 
 // Distance (m) from the centre of every cell of a grid to the nearest occupied cell's centre
-// (1e10 m when the grid has none), and the grid's geometry.
+// (1e10 m when the grid has none), on the grid's geometry.
 class DistanceField {
  public:
   explicit DistanceField(const OccupancyGrid& grid);
 
-  int width() const { return width_; }
-  int height() const { return height_; }
-  double resolution_m() const { return resolution_m_; }
-  double origin_x_m() const { return origin_x_m_; }
-  double origin_y_m() const { return origin_y_m_; }
-  const Pose2& grid_in_map() const { return grid_in_map_; }
+  const GridGeometry& geometry() const { return geometry_; }
   // Row-major, row 0 at the bottom (OccupancyGrid's layout).
   std::span<const double> distances_m() const { return distance_m_; }
   // The distance at the cell holding map point (x_m, y_m); negative outside the grid.
   double At(double x_m, double y_m) const;
 
  private:
-  int width_, height_;
-  double resolution_m_, origin_x_m_, origin_y_m_;
-  Pose2 grid_in_map_;
+  GridGeometry geometry_;
   std::vector<double> distance_m_;
 };
 

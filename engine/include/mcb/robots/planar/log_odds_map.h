@@ -17,6 +17,7 @@
 #include <span>
 #include <vector>
 
+#include "mcb/robots/planar/grid_geometry.h"
 #include "mcb/robots/planar/occupancy_grid.h"
 #include "mcb/robots/planar/planar_types.h"
 
@@ -39,18 +40,17 @@ class LogOddsMap {
   void Integrate(const Pose2& sensor, std::span<const double> ranges,
                  std::span<const double> angles_rad, double max_range_m);
 
-  int width() const { return width_; }
-  int height() const { return height_; }
-  double resolution_m() const { return resolution_m_; }
+  const GridGeometry& geometry() const { return geometry_; }
+  int width() const { return geometry_.width; }
+  int height() const { return geometry_.height; }
+  double resolution_m() const { return geometry_.resolution_m; }
   // Row-major, row 0 at the bottom (as OccupancyGrid).
   std::span<const float> log_odds() const { return log_odds_; }
   // p = 1 - 1 / (1 + exp(l)) of every cell.
   std::vector<double> Probabilities() const;
 
  private:
-  int width_, height_;
-  double resolution_m_, origin_x_m_, origin_y_m_;
-  Pose2 grid_in_map_;
+  GridGeometry geometry_;
   float l_hit_, l_miss_, l_min_, l_max_;
   std::vector<float> log_odds_;
 };

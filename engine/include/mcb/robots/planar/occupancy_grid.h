@@ -22,6 +22,7 @@
 
 #include "mcb/core/input_error.h"
 #include "mcb/core/random.h"
+#include "mcb/robots/planar/grid_geometry.h"
 #include "mcb/robots/planar/planar_types.h"
 
 namespace mcb {
@@ -34,12 +35,14 @@ class OccupancyGrid {
   OccupancyGrid(int width, int height, double resolution_m, double origin_x_m, double origin_y_m,
                 std::vector<Cell> cells);
 
-  int width() const { return width_; }
-  int height() const { return height_; }
-  double resolution_m() const { return resolution_m_; }
-  double origin_x_m() const { return origin_x_m_; }
-  double origin_y_m() const { return origin_y_m_; }
-  const Pose2& grid_in_map() const { return grid_in_map_; }
+  // Size, resolution, origin and placement (grid_geometry.h: the map-point-to-cell lookup).
+  const GridGeometry& geometry() const { return geometry_; }
+  int width() const { return geometry_.width; }
+  int height() const { return geometry_.height; }
+  double resolution_m() const { return geometry_.resolution_m; }
+  double origin_x_m() const { return geometry_.origin_x_m; }
+  double origin_y_m() const { return geometry_.origin_y_m; }
+  const Pose2& grid_in_map() const { return geometry_.grid_in_map; }
   // A copy of this grid placed in the map frame at `grid_in_map`.
   OccupancyGrid Placed(const Pose2& grid_in_map) const;
   // All cells, row-major with row 0 at the bottom.
@@ -62,12 +65,9 @@ class OccupancyGrid {
   std::pair<double, double> SampleFree(Rng& rng) const;
 
  private:
-  int width_, height_;
-  double resolution_m_, origin_x_m_, origin_y_m_;
+  GridGeometry geometry_;
   std::vector<Cell> cells_;
   std::vector<std::uint32_t> free_cells_;
-  Pose2 grid_in_map_;
-  bool placed_ = false;  // grid_in_map_ is not the identity
 };
 
 // Reads map.yaml and the image it names (relative to the YAML's directory).
