@@ -5,6 +5,7 @@ target_sources(mcb_planar PRIVATE
   src/robots/planar/laser_source.cpp
   src/robots/planar/likelihood_field.cpp
   src/robots/planar/log_odds_map.cpp
+  src/robots/planar/mapping_trial_support.cpp
   src/robots/planar/grid_mapping_trial.cpp
   src/robots/planar/grid_mapping_point.cpp
 )

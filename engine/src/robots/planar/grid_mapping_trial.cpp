@@ -12,53 +12,20 @@
 #include "mcb/robots/planar/occupancy_grid.h"
 #include "mcb/stats/step_record.h"
 #include "mcb/stats/trajectory_error.h"
+#include "robots/planar/mapping_trial_support.h"
 
 namespace mcb {
 namespace {
 
-Pose2 Interpolate(const Pose2& a, const Pose2& b, double f) {
-  return {a.x_m + f * (b.x_m - a.x_m), a.y_m + f * (b.y_m - a.y_m),
-          WrapAngle(a.heading_rad + f * AngleDiff(b.heading_rad, a.heading_rad))};
-}
-
-std::vector<MapCell> TruthCells(const OccupancyGrid& g) {
-  std::vector<MapCell> cells(static_cast<std::size_t>(g.width()) * static_cast<std::size_t>(g.height()));
-  for (int r = 0; r < g.height(); ++r)
-    for (int c = 0; c < g.width(); ++c) {
-      const OccupancyGrid::Cell k = g.CellAt(c, r);
-      cells[static_cast<std::size_t>(r) * static_cast<std::size_t>(g.width()) + static_cast<std::size_t>(c)] =
-          k == OccupancyGrid::Cell::kFree ? MapCell::kFree
-          : k == OccupancyGrid::Cell::kOccupied ? MapCell::kOccupied : MapCell::kUnknown;
-    }
-  return cells;
-}
-
 class GridMappingTrialRunner final : public TrialRunner {
  public:
-  // The built map as the trace reports it (runner/trial_map.h).
-  TrialMap TraceMap(const LogOddsMap& map) const {
-    const OccupancyGrid& g = laser_.world();
-    TrialMap t;
-    t.width = map.width();
-    t.height = map.height();
-    t.resolution_m = map.resolution_m();
-    t.origin_x_m = g.origin_x_m();
-    t.origin_y_m = g.origin_y_m();
-    t.placement = {g.grid_in_map().x_m, g.grid_in_map().y_m, g.grid_in_map().heading_rad};
-    t.occupied_thresh = params_.thresholds.occupied;
-    t.free_thresh = params_.thresholds.free;
-    const auto p = map.Probabilities();
-    t.probability.assign(p.begin(), p.end());
-    return t;
-  }
-
   GridMappingTrialRunner(std::shared_ptr<const PlanarSource> source, GridMappingParams params,
                          std::shared_ptr<const TrialRunner> estimator)
       : source_(std::move(source)),
         estimator_(std::move(estimator)),
         params_(params),
         laser_(*source_->laser()),
-        truth_cells_(TruthCells(laser_.world())) {}
+        truth_cells_(TruthMapCells(laser_.world())) {}
 
   TrialOutcome Run(const TrialContext& ctx, StepSink* trace) const override {
     const std::shared_ptr<const PlanarRun> run = source_->Generate(ctx.seed, ctx.trial);
@@ -118,44 +85,27 @@ class GridMappingTrialRunner final : public TrialRunner {
     const double scan_dt_s = 1.0 / laser_.params().rate_hz;
     const double max_range_m = laser_.params().max_range_m;
     std::uint32_t scan = 0;
-    auto take_scan = [&](const Pose2& truth, const Pose2& pose) {
-      laser_.Scan(truth, ctx.seed, ctx.trial, scan, ranges);
-      map.Integrate(pose, ranges, laser_.beam_angles_rad(), max_range_m);
-      ++scan;
-    };
     std::vector<TimedPose2> truth_path, pose_path;
     truth_path.reserve(steps.size());
     pose_path.reserve(steps.size());
     for (std::size_t k = 0; k < steps.size(); ++k) {
+      TakeScansUpToStep(steps, poses, k, scan_dt_s, &scan, [&](std::uint32_t j, const Pose2& truth, const Pose2& pose) {
+        laser_.Scan(truth, ctx.seed, ctx.trial, j, ranges);
+        map.Integrate(pose, ranges, laser_.beam_angles_rad(), max_range_m);
+      });
       const PlanarStep& step = steps[k];
-      if (k == 0) {
-        take_scan(step.reference, poses[0]);
-      } else {
-        const PlanarStep& prev = steps[k - 1];
-        const double span_s = step.time_s - prev.time_s;
-        while (scan * scan_dt_s <= step.time_s) {
-          const double f = span_s > 0.0 ? std::clamp((scan * scan_dt_s - prev.time_s) / span_s, 0.0, 1.0) : 1.0;
-          take_scan(Interpolate(prev.reference, step.reference, f), Interpolate(poses[k - 1], poses[k], f));
-        }
-      }
       if (source_->has_truth() && step.reference_valid) {
         const Pose2& t = step.reference;
         truth_path.push_back({step.time_s, t.x_m, t.y_m, t.heading_rad});
         pose_path.push_back({step.time_s, poses[k].x_m, poses[k].y_m, poses[k].heading_rad});
       }
     }
-    const MapScores s = CompareMaps(truth_cells_, map.Probabilities(), map.width(), map.height(),
+    const std::vector<double> probability = map.Probabilities();
+    const MapScores s = CompareMaps(truth_cells_, probability, map.width(), map.height(),
                                     map.resolution_m(), params_.thresholds);
-    if (trace != nullptr) trace->OnMap(TraceMap(map));
+    if (trace != nullptr) trace->OnMap(MakeTrialMap(map.geometry(), probability, params_.thresholds));
+    SetMapMetrics(s, &out);
     auto set = [&out](Metric m, double v) { out.metrics[static_cast<std::size_t>(m)] = v; };
-    set(Metric::kMapCoverage, s.coverage);
-    set(Metric::kMapAccuracy, s.accuracy);
-    set(Metric::kMapPrecision, s.precision);
-    set(Metric::kMapRecall, s.recall);
-    set(Metric::kMapIou, s.iou);
-    set(Metric::kMapKappa, s.kappa);
-    set(Metric::kMapScore, s.score);
-    set(Metric::kMapNnError, s.nn_error_m);
     set(Metric::kAteRmse, AbsoluteTrajectoryRmse(truth_path, pose_path));
     set(Metric::kRpeRmse, RelativePoseRmse(truth_path, pose_path, params_.rpe_delta_s));
     return out;

@@ -119,9 +119,8 @@ double LikelihoodField::LogLikelihoodAt(double x_m, double y_m) const {
   return LogLikelihoodOfDistance(field_->At(x_m, y_m));
 }
 
-std::vector<int> LikelihoodField::BeamsUsed(int n) const {
+std::vector<int> SubsampledBeams(int n, int m) {
   std::vector<int> used;
-  const int m = params_.max_beams;
   if (m >= n || m == 1) {
     const int count = std::min(m, n);
     for (int k = 0; k < count; ++k) used.push_back(k);
@@ -131,6 +130,8 @@ std::vector<int> LikelihoodField::BeamsUsed(int n) const {
   for (int k = 0; k < n && static_cast<int>(used.size()) < m; k += step) used.push_back(k);
   return used;
 }
+
+std::vector<int> LikelihoodField::BeamsUsed(int n) const { return SubsampledBeams(n, params_.max_beams); }
 
 int LikelihoodField::WeighScan(const LaserScanView& scan, const Eigen::ArrayXd& hc,
                                const Eigen::ArrayXd& hs, PlanarParticles& p,

@@ -57,6 +57,10 @@ class DistanceField {
   std::vector<double> distance_m_;
 };
 
+// nav2's beam subsampling (see the top of this file): the beams of an n-beam scan that a model
+// with max_beams >= 1 uses, ascending. The laser model and the SLAM scan matcher use it.
+std::vector<int> SubsampledBeams(int n, int max_beams);
+
 // One scan as the filter sees it: ranges[k] along angles_rad[k] in the base frame.
 struct LaserScanView {
   const double* ranges = nullptr;

@@ -3,13 +3,8 @@
 // ch. 9, Table 9.1): each cell keeps the log odds l = log(p / (1 - p)) of being occupied,
 // starting at 0 (p = 0.5, unknown), and every scan adds the inverse sensor model's log odds.
 //
-// Inverse sensor model, per beam, along the cells the beam crosses (exact traversal,
-// robots/planar/grid_ray.h): cells the beam passes through before its reading get
-// logit(miss_probability); the cell holding the reading's end point (the point at range
-// z + 1e-6 m, so that a reading exactly on a cell boundary belongs to the cell behind it, the
-// surface's) gets logit(hit_probability); a reading >= max range marks its whole length free and
-// no cell occupied. Values are clamped to [logit(clamp_min), logit(clamp_max)] (OctoMap's
-// clamping, Hornung et al. 2013, which also gives the default probabilities).
+// The inverse sensor model: robots/planar/inverse_sensor_model.h (shared with the SLAM
+// particles' tiled maps).
 //
 // The map has the geometry and placement of a reference grid (the truth map), so the two
 // compare cell by cell. Integrate() allocates nothing.
@@ -18,17 +13,11 @@
 #include <vector>
 
 #include "mcb/robots/planar/grid_geometry.h"
+#include "mcb/robots/planar/inverse_sensor_model.h"
 #include "mcb/robots/planar/occupancy_grid.h"
 #include "mcb/robots/planar/planar_types.h"
 
 namespace mcb {
-
-struct LogOddsMapParams {
-  double hit_probability = 0.7;   // OctoMap defaults (Hornung et al. 2013, section 5)
-  double miss_probability = 0.4;
-  double clamp_min = 0.1192;
-  double clamp_max = 0.971;
-};
 
 class LogOddsMap {
  public:
@@ -51,7 +40,7 @@ class LogOddsMap {
 
  private:
   GridGeometry geometry_;
-  float l_hit_, l_miss_, l_min_, l_max_;
+  InverseSensorModel model_;
   std::vector<float> log_odds_;
 };
 

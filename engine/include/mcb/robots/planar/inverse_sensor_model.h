@@ -1,0 +1,78 @@
+#pragma once
+// The inverse sensor model of log-odds occupancy mapping (Thrun, Burgard and Fox, Probabilistic
+// Robotics, ch. 9, Table 9.2), written once for every map layout: LogOddsMap (one flat array)
+// and TiledLogOddsMap (copy-on-write tiles, the SLAM particles' maps) both integrate a scan with
+// IntegrateScan below, so the two give the same cells for the same scan.
+//
+// Per beam, along the cells the beam crosses (exact traversal, grid_ray.h): cells before the
+// reading get logit(miss_probability); the cell holding the reading's end point (the point at
+// range z + 1e-6 m, so that a reading exactly on a cell boundary belongs to the cell behind it,
+// the surface's) gets logit(hit_probability); a reading >= max range marks its whole length free
+// and no cell occupied; a NaN reading nothing. Values are clamped to [logit(clamp_min),
+// logit(clamp_max)] (OctoMap's clamping, Hornung et al. 2013, which also gives the defaults).
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <span>
+
+#include "mcb/core/input_error.h"
+#include "mcb/robots/planar/grid_geometry.h"
+#include "mcb/robots/planar/grid_ray.h"
+#include "mcb/robots/planar/planar_types.h"
+
+namespace mcb {
+
+struct LogOddsMapParams {
+  double hit_probability = 0.7;   // OctoMap defaults (Hornung et al. 2013, section 5)
+  double miss_probability = 0.4;
+  double clamp_min = 0.1192;
+  double clamp_max = 0.971;
+};
+
+// The model's log odds, as the maps store them (float).
+struct InverseSensorModel {
+  float l_hit, l_miss, l_min, l_max;
+  explicit InverseSensorModel(const LogOddsMapParams& p)
+      : l_hit(Logit(p.hit_probability)),
+        l_miss(Logit(p.miss_probability)),
+        l_min(Logit(p.clamp_min)),
+        l_max(Logit(p.clamp_max)) {}
+  static float Logit(double p) { return static_cast<float>(std::log(p / (1.0 - p))); }
+};
+
+// Does nothing with a beam's end point (IntegrateScan's default).
+struct IgnoreEndPoints {
+  void operator()(int, int, double, double) const {}
+};
+
+// Adds one scan taken from `sensor` (map frame): ranges[i] along heading + angles_rad[i].
+// cell(col, row) -> float&: the log odds of a cell inside the geometry. end_point(col, row,
+// x, y): the cell holding a reading's end point and the point itself (at range z, in cells of
+// the grid frame), after that cell was updated. Precondition: ranges.size() == angles_rad.size().
+template <class CellRef, class EndPoint = IgnoreEndPoints>
+void IntegrateScan(const GridGeometry& geometry, const InverseSensorModel& model, const Pose2& sensor,
+                   std::span<const double> ranges, std::span<const double> angles_rad,
+                   double max_range_m, CellRef&& cell, EndPoint&& end_point = {}) {
+  MCB_ASSERT(ranges.size() == angles_rad.size(), "one range per beam angle");
+  constexpr double kBehindSurface_m = 1e-6;
+  const Pose2 p = geometry.PoseInCells(sensor);
+  const double res = geometry.resolution_m;
+  for (std::size_t i = 0; i < ranges.size(); ++i) {
+    const double z = ranges[i];
+    if (!(z >= 0.0)) continue;  // NaN: no reading
+    const bool hit = z < max_range_m;
+    const double a = p.heading_rad + angles_rad[i];
+    const double max_t = (hit ? z + kBehindSurface_m : max_range_m) / res;
+    const double dx = std::cos(a), dy = std::sin(a);
+    TraverseGrid(p.x_m, p.y_m, dx, dy, max_t, geometry.width, geometry.height,
+                 [&](int col, int row, double, double t_exit) {
+                   float& l = cell(col, row);
+                   const bool end = hit && t_exit >= max_t;
+                   l = std::clamp(l + (end ? model.l_hit : model.l_miss), model.l_min, model.l_max);
+                   if (end) end_point(col, row, p.x_m + dx * (z / res), p.y_m + dy * (z / res));
+                   return true;
+                 });
+  }
+}
+
+}  // namespace mcb

@@ -1,0 +1,45 @@
+// What the mapping trials share (mapping_trial_support.h).
+#include "robots/planar/mapping_trial_support.h"
+
+namespace mcb {
+
+std::vector<MapCell> TruthMapCells(const OccupancyGrid& g) {
+  std::vector<MapCell> cells(static_cast<std::size_t>(g.width()) * static_cast<std::size_t>(g.height()));
+  for (int r = 0; r < g.height(); ++r)
+    for (int c = 0; c < g.width(); ++c) {
+      const OccupancyGrid::Cell k = g.CellAt(c, r);
+      cells[static_cast<std::size_t>(r) * static_cast<std::size_t>(g.width()) + static_cast<std::size_t>(c)] =
+          k == OccupancyGrid::Cell::kFree ? MapCell::kFree
+          : k == OccupancyGrid::Cell::kOccupied ? MapCell::kOccupied : MapCell::kUnknown;
+    }
+  return cells;
+}
+
+TrialMap MakeTrialMap(const GridGeometry& g, const std::vector<double>& probability,
+                      const MapThresholds& thresholds) {
+  TrialMap t;
+  t.width = g.width;
+  t.height = g.height;
+  t.resolution_m = g.resolution_m;
+  t.origin_x_m = g.origin_x_m;
+  t.origin_y_m = g.origin_y_m;
+  t.placement = {g.grid_in_map.x_m, g.grid_in_map.y_m, g.grid_in_map.heading_rad};
+  t.occupied_thresh = thresholds.occupied;
+  t.free_thresh = thresholds.free;
+  t.probability = probability;
+  return t;
+}
+
+void SetMapMetrics(const MapScores& s, TrialOutcome* out) {
+  auto set = [out](Metric m, double v) { out->metrics[static_cast<std::size_t>(m)] = v; };
+  set(Metric::kMapCoverage, s.coverage);
+  set(Metric::kMapAccuracy, s.accuracy);
+  set(Metric::kMapPrecision, s.precision);
+  set(Metric::kMapRecall, s.recall);
+  set(Metric::kMapIou, s.iou);
+  set(Metric::kMapKappa, s.kappa);
+  set(Metric::kMapScore, s.score);
+  set(Metric::kMapNnError, s.nn_error_m);
+}
+
+}  // namespace mcb
