@@ -7,6 +7,7 @@ mcb_add_test(mcb_planar_mapping_tests
   engine/stats/map_metrics_test.cpp
   engine/stats/trajectory_error_test.cpp
   engine/robots/planar/grid_mapping_test.cpp
+  engine/robots/planar/rbpf_slam_test.cpp
 )
 # The lab-mapping scenario through the service and the CLI (the mcbench binary runs the jobs).
 mcb_add_test(mcb_mapping_service_tests

@@ -35,11 +35,11 @@ struct Trace {
   std::string csv;
   std::string robot;
   std::string beacons;  // the scenario's beacon map path, "" when none
-  TrialMap map;         // the map the trial built (grid-mapping; with_map only), else empty
+  TrialMap map;         // the map the trial built (grid-mapping, rbpf-slam; with_map only), else empty
 };
 
-// with_map: also the trial's built map (a built-in grid-mapping point: then the trial is run
-// here, the cache holding only the CSV).
+// with_map: also the trial's built map (a built-in grid-mapping or rbpf-slam point: then the
+// trial is run here, the cache holding only the CSV).
 std::optional<Trace> ComputeTrace(const TraceContext& ctx, TraceCache& cache, const Request& req,
                                   Response& res, const std::string& id, bool with_map = false) {
   auto point = ParseIndex(req, "point", res);
@@ -81,7 +81,8 @@ std::optional<Trace> ComputeTrace(const TraceContext& ctx, TraceCache& cache, co
   const json filter = json::parse(plan->points[*point].filter_json, nullptr, false);
   const std::string type = filter.is_object() ? filter.value("type", "") : "";
   const FilterInfo* info = ctx.filters.Find(t.robot, type);
-  const bool map_here = with_map && type == "grid-mapping" && info != nullptr && info->plugin == nullptr;
+  const bool map_here = with_map && (type == "grid-mapping" || type == "rbpf-slam") && info != nullptr &&
+                        info->plugin == nullptr;
   if (auto hit = cache.Get(key); hit && !map_here) {
     t.csv = std::move(*hit);
     return t;

@@ -1,5 +1,5 @@
 // The bundled lab-mapping and lab-laser scenarios through the service and the CLI: a
-// grid-mapping job and a laser particle-filter job submitted over HTTP succeed with their
+// grid-mapping job, an rbpf-slam job and a laser particle-filter job submitted over HTTP succeed with their
 // metrics, and each result is the one `mcbench run` writes for the same spec (timing and engine
 // metadata aside).
 #include <gtest/gtest.h>
@@ -64,6 +64,21 @@ TEST(MappingService, ALabLaserJobSucceedsOverHttpWithTheResultOfTheCli) {
     const json& rmse = r["points"][0]["metrics"]["position_rmse"];
     ASSERT_TRUE(rmse.is_object()) << r.dump().substr(0, 400);
     EXPECT_LT(rmse["mean"].get<double>(), 0.3);  // localised (the odometry drifts metres)
+  });
+}
+
+TEST(MappingService, AnRbpfSlamJobSucceedsOverHttpWithTheResultOfTheCli) {
+  const std::string spec = R"({"version": 1, "name": "slam-service", "trials": 1, "seed": 5,
+    "scenario": {"robot": "planar", "source": {"type": "simulated", "path": "enmt482/planar/data.csv",
+                 "beacons": "enmt482/planar/beacon_map.csv", "map": "enmt482/lab-map/map.yaml",
+                 "laser": {"beams": 45}}},
+    "filter": {"type": "rbpf-slam", "particles": 5}})";
+  ExpectTheServiceResultIsTheClis(spec, [](const json& r) {
+    const json& m = r["points"][0]["metrics"];
+    ASSERT_TRUE(m["map_kappa"].is_object()) << r.dump().substr(0, 400);
+    ASSERT_TRUE(m["relation_error_m"].is_object()) << r.dump().substr(0, 400);
+    EXPECT_GT(m["map_kappa"]["mean"].get<double>(), 0.3);
+    EXPECT_GT(m["relation_error_m"]["mean"].get<double>(), 0.0);
   });
 }
 

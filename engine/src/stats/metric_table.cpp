@@ -93,6 +93,9 @@ constexpr std::array kTable = {
                "2012)"},
     MetricInfo{Metric::kRpeRmse, "rpe_rmse", kTrial, "m", kLower, 0.05, true, kPlanarRobot,
                "relative pose error of the pose source over 1 s, translation RMSE (Sturm et al. 2012)"},
+    MetricInfo{Metric::kRelationError, "relation_error_m", kTrial, "m", kLower, 0.05, true, kPlanarRobot,
+               "rbpf-slam: mean translational relation error of the best particle's path between every "
+               "two processed scans whose true poses lie within the laser's range (Kuemmerle et al. 2009)"},
     MetricInfo{Metric::kCount, "diverged", kFailure, "fraction of trials", kLower, 0.0, false, kBothRobots,
                "trials with a non-finite estimate or covariance"},
     MetricInfo{Metric::kCount, "errors", kFailure, "fraction of trials", kLower, 0.0, false, kBothRobots,

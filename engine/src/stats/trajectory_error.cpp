@@ -69,4 +69,21 @@ double RelativePoseRmse(std::span<const TimedPose2> truth, std::span<const Timed
   return pairs > 0 ? std::sqrt(sq / static_cast<double>(pairs)) : kNaN;
 }
 
+double RelationError(std::span<const TimedPose2> truth, std::span<const TimedPose2> estimate,
+                     double max_distance_m) {
+  MCB_ASSERT(truth.size() == estimate.size(), "paths must be matched sample by sample");
+  const std::size_t n = truth.size();
+  double sum = 0;
+  std::size_t pairs = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if (!(std::hypot(truth[j].x_m - truth[i].x_m, truth[j].y_m - truth[i].y_m) <= max_distance_m)) continue;
+      const Se2 q = Between(Of(truth[i]), Of(truth[j])), p = Between(Of(estimate[i]), Of(estimate[j]));
+      const Se2 e = Between(q, p);
+      sum += std::hypot(e.x, e.y);
+      ++pairs;
+    }
+  return pairs > 0 ? sum / static_cast<double>(pairs) : kNaN;
+}
+
 }  // namespace mcb

@@ -8,7 +8,13 @@
 //   RPE: for each i, j the first sample at least delta_s after i, the relative pose error
 //        E_i = (Q_i^-1 Q_j)^-1 (P_i^-1 P_j) (Q truth, P estimate; Sturm eq. 1); the RMSE of its
 //        translation over all such pairs (eq. 2). The drift of the estimate over delta_s.
-// Both are NaN when there are too few samples (ATE: 2; RPE: one pair).
+//   Relation error (Kuemmerle et al., "On measuring the accuracy of SLAM algorithms", Autonomous
+//        Robots 2009, eq. 2): over the relations (i, j), i < j, between every two samples whose
+//        TRUE positions lie within max_distance_m of each other (the poses whose scans overlap:
+//        successive ones and revisits, where a map duplicates itself), the mean of
+//        |trans(delta_ij (-) delta*_ij)|, delta the estimate's relative pose and delta* the
+//        truth's: the translational part of Kuemmerle's epsilon as a mean absolute error (m).
+// All are NaN when there are too few samples (ATE: 2; RPE, relation error: one pair).
 #include <span>
 
 namespace mcb {
@@ -20,5 +26,7 @@ struct TimedPose2 {
 double AbsoluteTrajectoryRmse(std::span<const TimedPose2> truth, std::span<const TimedPose2> estimate);
 double RelativePoseRmse(std::span<const TimedPose2> truth, std::span<const TimedPose2> estimate,
                         double delta_s);
+double RelationError(std::span<const TimedPose2> truth, std::span<const TimedPose2> estimate,
+                     double max_distance_m);
 
 }  // namespace mcb

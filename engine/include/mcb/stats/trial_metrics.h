@@ -48,6 +48,7 @@ enum class Metric : int {
   kMapNnError,
   kAteRmse,
   kRpeRmse,
+  kRelationError,  // rbpf-slam only
   kCount
 };
 inline constexpr int kMetricCount = static_cast<int>(Metric::kCount);

@@ -15,6 +15,7 @@
 #include "runner/bound_params.h"
 #include "core/field_reader.h"
 #include "robots/planar/grid_mapping_point.h"
+#include "robots/planar/rbpf_slam_point.h"
 #include "robots/planar/planar_source_builder.h"
 #include "robots/planar/planar_point.h"
 #include "runner/point_builder.h"
@@ -318,6 +319,7 @@ std::vector<FilterInfo> PlanarFilterInfos() {
       FilterInfo{"planar", "ekf", "EKF localisation with known beacon identities",
                  EkfTable().Describe(PlanarEkfParams{}), "built-in", nullptr, {}},
       GridMappingFilterInfo(),
+      RbpfSlamFilterInfo(),
   };
 }
 
@@ -345,6 +347,7 @@ Expected<TrialRunnerPtr> BuildPlanarPoint(const nlohmann::json& scenario,
     return MakePlanarEkfTrialRunner(*source, *params);
   }
   if (type == "grid-mapping") return BuildGridMappingPoint(scenario, filter, ctx);
+  if (type == "rbpf-slam") return BuildRbpfSlamPoint(scenario, filter, ctx);
   const auto* make = std::any_cast<PlanarEstimatorMaker>(&(*info)->make_estimator);
   if (make == nullptr)
     return InputError{"/filter/type", "filter type \"" + type + "\" has no planar estimator"};

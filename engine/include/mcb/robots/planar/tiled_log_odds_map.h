@@ -1,0 +1,82 @@
+#pragma once
+// A log-odds occupancy map (log_odds_map.h's cells and inverse sensor model) stored as square
+// tiles shared copy-on-write: the map of one Rao-Blackwellised SLAM particle (rbpf_slam.h).
+// Copying a map copies only its table of tile pointers; a tile is copied when it is first
+// written while another map still holds it (after a resample, the copies of one ancestor share
+// every tile until they observe it), and a tile never written is not stored (all cells 0,
+// unknown). So N particles cost the cells they have observed differently, not N whole maps.
+//
+// Beside its log odds a cell keeps the mean of the beam end points that fell in it (gmapping's
+// PointAccumulator): the scan matcher (scan_matcher.h) measures a new end point's distance to
+// that mean, not to the cell's centre, which would pull every match half a cell into the walls.
+//
+// Not thread-safe for writes to one map; maps sharing tiles may live on different threads (the
+// tiles are immutable while shared, reference counts are atomic).
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "mcb/robots/planar/grid_geometry.h"
+#include "mcb/robots/planar/inverse_sensor_model.h"
+#include "mcb/robots/planar/planar_types.h"
+
+namespace mcb {
+
+class TiledLogOddsMap {
+ public:
+  static constexpr int kTileSide = 32;  // cells; 16 KiB per tile
+  struct Cell {
+    float log_odds = 0.0F;
+    float hit_x = 0.0F, hit_y = 0.0F;  // mean end point, grid frame, cells (valid with hits > 0)
+    std::uint32_t hits = 0;
+  };
+  using Tile = std::array<Cell, kTileSide * kTileSide>;
+
+  // Every cell 0 on `geometry` (the truth map's, so the two compare cell by cell).
+  TiledLogOddsMap(const GridGeometry& geometry, const LogOddsMapParams& params);
+
+  const GridGeometry& geometry() const { return geometry_; }
+  // The log odds of cell (col, row); 0 outside the grid or in an unwritten tile.
+  float LogOdds(int col, int row) const {
+    const Cell* c = CellAt(col, row);
+    return c == nullptr ? 0.0F : c->log_odds;
+  }
+  // Cell (col, row); null outside the grid or in an unwritten tile.
+  const Cell* CellAt(int col, int row) const {
+    if (col < 0 || row < 0 || col >= geometry_.width || row >= geometry_.height) return nullptr;
+    const Tile* t = tiles_[TileIndex(col, row)].get();
+    return t == nullptr ? nullptr : &(*t)[InTile(col, row)];
+  }
+  // As IntegrateScan (inverse_sensor_model.h); copies each shared tile it writes once.
+  void Integrate(const Pose2& sensor, std::span<const double> ranges,
+                 std::span<const double> angles_rad, double max_range_m);
+  // All cells, row-major with row 0 at the bottom, as p = 1 - 1 / (1 + exp(l)) (LogOddsMap's).
+  std::vector<double> Probabilities() const;
+
+  // Tiles stored by this map, and those of them it holds alone (the memory it would free).
+  std::size_t stored_tiles() const;
+  std::size_t unique_tiles() const;
+  // Whether two maps hold the same tile object at every tile (a copy not written since).
+  bool SharesAllTilesWith(const TiledLogOddsMap& other) const;
+
+ private:
+  std::size_t TileIndex(int col, int row) const {
+    return static_cast<std::size_t>(row / kTileSide) * static_cast<std::size_t>(tiles_x_) +
+           static_cast<std::size_t>(col / kTileSide);
+  }
+  static std::size_t InTile(int col, int row) {
+    return static_cast<std::size_t>(row % kTileSide) * kTileSide + static_cast<std::size_t>(col % kTileSide);
+  }
+  // The tile for writing: created (zeros) when absent, copied when shared.
+  Tile& Writable(std::size_t tile);
+
+  GridGeometry geometry_;
+  InverseSensorModel model_;
+  int tiles_x_, tiles_y_;
+  std::vector<std::shared_ptr<Tile>> tiles_;
+};
+
+}  // namespace mcb
