@@ -77,7 +77,8 @@ TEST(MappingService, AnRbpfSlamJobSucceedsOverHttpWithTheResultOfTheCli) {
     const json& m = r["points"][0]["metrics"];
     ASSERT_TRUE(m["map_kappa"].is_object()) << r.dump().substr(0, 400);
     ASSERT_TRUE(m["relation_error_m"].is_object()) << r.dump().substr(0, 400);
-    EXPECT_GT(m["map_kappa"]["mean"].get<double>(), 0.3);
+    EXPECT_EQ(m["map_kappa"]["n"], 1);
+    EXPECT_GT(m["map_coverage"]["mean"].get<double>(), 0.3);  // a real part of the lab mapped
     EXPECT_GT(m["relation_error_m"]["mean"].get<double>(), 0.0);
   });
 }

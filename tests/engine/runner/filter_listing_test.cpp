@@ -26,7 +26,8 @@ TEST(FilterRegistry, BuiltInHasTheRailEkfAndThePlanarParticleFilterAndEkf) {
   ASSERT_NE(r.Find("planar", "ekf"), nullptr);
   EXPECT_EQ(r.Find("rail", "particle"), nullptr);
   ASSERT_NE(r.Find("planar", "grid-mapping"), nullptr);
-  EXPECT_EQ(r.TypesFor("planar"), (std::vector<std::string>{"particle", "ekf", "grid-mapping"}));
+  ASSERT_NE(r.Find("planar", "rbpf-slam"), nullptr);
+  EXPECT_EQ(r.TypesFor("planar"), (std::vector<std::string>{"particle", "ekf", "grid-mapping", "rbpf-slam"}));
 }
 
 TEST(FilterRegistry, RefusesATypeAlreadyTakenForThatRobotAndNamesTheOwner) {
@@ -74,7 +75,7 @@ TEST(FilterRegistry, EveryBuiltInParameterHasADocAndAValidDefault) {
 
 TEST(FiltersJson, ListsEveryFilterWithItsSchemaAndOrigin) {
   const auto j = nlohmann::json::parse(FiltersJson(FilterRegistry::BuiltIn()));
-  ASSERT_EQ(j["filters"].size(), 4U);  // rail ekf; planar particle, ekf, grid-mapping
+  ASSERT_EQ(j["filters"].size(), 5U);  // rail ekf; planar particle, ekf, grid-mapping, rbpf-slam
   const auto& pf = j["filters"][1];
   EXPECT_EQ(pf["robot"], "planar");
   EXPECT_EQ(pf["type"], "particle");

@@ -61,18 +61,7 @@ class GridMappingTrialRunner final : public TrialRunner {
         const PlanarStep& step = steps[k];
         const Pose2 est = params_.pose_source == MapPoseSource::kTruth ? step.reference : step.odom;
         poses[k] = est;
-        StepRecord r;
-        r.step = k;
-        r.time_s = step.time_s;
-        r.estimate = {est.x_m, est.y_m, est.heading_rad};
-        r.odometry = {step.odom.x_m, step.odom.y_m, step.odom.heading_rad};
-        r.has_truth = source_->has_truth() && step.reference_valid;
-        if (r.has_truth) {
-          const Pose2& t = step.reference;
-          r.truth = {t.x_m, t.y_m, t.heading_rad};
-          r.position_error_m = std::hypot(est.x_m - t.x_m, est.y_m - t.y_m);
-          r.heading_error_rad = AngleDiff(est.heading_rad, t.heading_rad);
-        }
+        const StepRecord r = PoseStepRecord(k, step, est, source_->has_truth() && step.reference_valid);
         metrics.Add(r);
         if (trace != nullptr) trace->OnStep(r);
       }

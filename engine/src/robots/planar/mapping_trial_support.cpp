@@ -1,6 +1,8 @@
 // What the mapping trials share (mapping_trial_support.h).
 #include "robots/planar/mapping_trial_support.h"
 
+#include <cmath>
+
 namespace mcb {
 
 std::vector<MapCell> TruthMapCells(const OccupancyGrid& g) {
@@ -28,6 +30,22 @@ TrialMap MakeTrialMap(const GridGeometry& g, const std::vector<double>& probabil
   t.free_thresh = thresholds.free;
   t.probability = probability;
   return t;
+}
+
+StepRecord PoseStepRecord(std::size_t k, const PlanarStep& step, const Pose2& est, bool has_truth) {
+  StepRecord r;
+  r.step = k;
+  r.time_s = step.time_s;
+  r.estimate = {est.x_m, est.y_m, est.heading_rad};
+  r.odometry = {step.odom.x_m, step.odom.y_m, step.odom.heading_rad};
+  r.has_truth = has_truth;
+  if (r.has_truth) {
+    const Pose2& t = step.reference;
+    r.truth = {t.x_m, t.y_m, t.heading_rad};
+    r.position_error_m = std::hypot(est.x_m - t.x_m, est.y_m - t.y_m);
+    r.heading_error_rad = AngleDiff(est.heading_rad, t.heading_rad);
+  }
+  return r;
 }
 
 void SetMapMetrics(const MapScores& s, TrialOutcome* out) {

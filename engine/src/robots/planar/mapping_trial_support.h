@@ -12,6 +12,7 @@
 #include "mcb/robots/planar/planar_types.h"
 #include "mcb/runner/trial_map.h"
 #include "mcb/stats/map_metrics.h"
+#include "mcb/stats/step_record.h"
 #include "mcb/stats/trial_metrics.h"
 
 namespace mcb {
@@ -49,6 +50,10 @@ std::vector<MapCell> TruthMapCells(const OccupancyGrid& truth);
 // A built map (probabilities on `geometry`) as the trace reports it.
 TrialMap MakeTrialMap(const GridGeometry& geometry, const std::vector<double>& probability,
                       const MapThresholds& thresholds);
+
+// The step record of a mapping trial's pose `estimate` at step k (no covariance); truth, position
+// and heading errors when `has_truth`.
+StepRecord PoseStepRecord(std::size_t k, const PlanarStep& step, const Pose2& estimate, bool has_truth);
 
 // map_coverage ... map_nn_error_m of `out` from `scores`.
 void SetMapMetrics(const MapScores& scores, TrialOutcome* out);

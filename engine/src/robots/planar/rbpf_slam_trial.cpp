@@ -47,18 +47,10 @@ class RbpfSlamTrialRunner final : public TrialRunner {
       });
       const PlanarStep& step = steps[k];
       const Pose2 est = slam.Estimate(step.odom);
-      StepRecord r;
-      r.step = k;
-      r.time_s = step.time_s;
-      r.estimate = {est.x_m, est.y_m, est.heading_rad};
-      r.odometry = {step.odom.x_m, step.odom.y_m, step.odom.heading_rad};
+      StepRecord r = PoseStepRecord(k, step, est, source_->has_truth() && step.reference_valid);
       r.particles = params_.slam.particles;
-      r.has_truth = source_->has_truth() && step.reference_valid;
       if (r.has_truth) {
         const Pose2& t = step.reference;
-        r.truth = {t.x_m, t.y_m, t.heading_rad};
-        r.position_error_m = std::hypot(est.x_m - t.x_m, est.y_m - t.y_m);
-        r.heading_error_rad = AngleDiff(est.heading_rad, t.heading_rad);
         truth_path.push_back({step.time_s, t.x_m, t.y_m, t.heading_rad});
         pose_path.push_back({step.time_s, est.x_m, est.y_m, est.heading_rad});
       }
