@@ -7,6 +7,13 @@
 namespace mcb {
 namespace {
 
+// ln Gamma(a) without the global `signgam` that std::lgamma writes (a data race when two threads
+// plan at once, found by ThreadSanitizer in the service's planner): glibc's lgamma_r, same value.
+double LogGamma(double a) {
+  int sign = 0;
+  return lgamma_r(a, &sign);
+}
+
 double GammaPSeries(double a, double x) {
   double sum = 1.0 / a, term = sum, ap = a;
   for (int n = 0; n < 1000; ++n) {
@@ -15,7 +22,7 @@ double GammaPSeries(double a, double x) {
     sum += term;
     if (std::fabs(term) < std::fabs(sum) * 1e-16) break;
   }
-  return sum * std::exp(-x + a * std::log(x) - std::lgamma(a));
+  return sum * std::exp(-x + a * std::log(x) - LogGamma(a));
 }
 
 double GammaQContinuedFraction(double a, double x) {
@@ -33,7 +40,7 @@ double GammaQContinuedFraction(double a, double x) {
     h *= del;
     if (std::fabs(del - 1.0) < 1e-16) break;
   }
-  return std::exp(-x + a * std::log(x) - std::lgamma(a)) * h;
+  return std::exp(-x + a * std::log(x) - LogGamma(a)) * h;
 }
 
 }  // namespace
