@@ -10,6 +10,7 @@
 #include <cstdlib>
 
 #include "mcb/robots/planar/particle_filter.h"
+#include "support/circle_drive.h"
 
 #if defined(__has_feature)
 #if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
@@ -63,11 +64,7 @@ Counts StepAndCount(RecoveryType recovery) {
   p.motion.type = MotionModelType::kOdometry;
   p.recovery.type = recovery;
   p.recovery.alpha_fast = 0.5;  // augmented: react within the test's steps
-  BeaconMap map;
-  map.beacons.push_back({0, {3.0, 0.0, 0.0}, Eigen::Matrix3d::Zero()});
-  map.beacons.push_back({1, {0.0, 3.0, 1.0}, Eigen::Matrix3d::Zero()});
-  map.beacons.push_back({2, {-3.0, 0.0, 2.0}, Eigen::Matrix3d::Zero()});
-  map.beacons.push_back({3, {0.0, -3.0, -1.0}, Eigen::Matrix3d::Zero()});
+  const BeaconMap map = testing::CircleBeacons();
   PlanarParticleFilter pf(p, map, Pose2{}, MakeFreeSpace(nullptr, map, 1.0));
   Rng init = MakeStream(7, 0, Purpose::kInit);
   Rng rng = MakeStream(7, 0, Purpose::kFilter);
@@ -77,21 +74,10 @@ Counts StepAndCount(RecoveryType recovery) {
   prev.odom = {1.0, 0.0, 1.5707963};
   for (int k = 1; k <= 60; ++k) {
     if (k == 20) c.allocations = -g_allocations.load();  // after the warm-up steps
-    const double a = 0.05 * k;
-    PlanarStep cur;
-    cur.time_s = 0.1 * k;
-    cur.odom = {std::cos(a), std::sin(a), a + 1.5707963};
+    const PlanarStep cur = testing::CircleStep(k);
     pf.Predict(prev, cur, rng);
     BeaconSighting s[3];
-    for (int b = 0; b < 3; ++b) {
-      const Pose2& beacon = map.beacons[static_cast<std::size_t>((k + b) % 4)].pose;
-      // The beacon in the robot frame (camera at the base), a little off every few steps.
-      const double dx = beacon.x_m - cur.odom.x_m, dy = beacon.y_m - cur.odom.y_m;
-      const double h = cur.odom.heading_rad + (k % 7 == 0 ? 0.3 : 0.0);
-      s[b] = {map.beacons[static_cast<std::size_t>((k + b) % 4)].id,
-              std::cos(h) * dx + std::sin(h) * dy, -std::sin(h) * dx + std::cos(h) * dy,
-              beacon.heading_rad - h};
-    }
+    testing::CircleSightings(map, cur, k, 7, s);
     const UpdateReport u = pf.Update(s, 3, rng, cur.time_s);
     pf.Estimate();
     if (k >= 20) {

@@ -15,6 +15,7 @@
 #include "mcb/robots/planar/particle_lineage.h"
 #include "mcb/robots/planar/resample.h"
 #include "robots/planar/simd_kernels.h"
+#include "support/circle_drive.h"
 
 namespace mcb {
 namespace {
@@ -32,11 +33,7 @@ DrivenFilter DriveBlockedCircle(int particles, int threads, int steps) {
   ParticleFilterParams p;
   p.particles = particles;
   p.motion.type = MotionModelType::kOdometry;
-  BeaconMap map;
-  map.beacons.push_back({0, {3.0, 0.0, 0.0}, Eigen::Matrix3d::Zero()});
-  map.beacons.push_back({1, {0.0, 3.0, 1.0}, Eigen::Matrix3d::Zero()});
-  map.beacons.push_back({2, {-3.0, 0.0, 2.0}, Eigen::Matrix3d::Zero()});
-  map.beacons.push_back({3, {0.0, -3.0, -1.0}, Eigen::Matrix3d::Zero()});
+  const BeaconMap map = testing::CircleBeacons();
   DrivenFilter run;
   tbb::task_arena arena(threads);
   arena.execute([&] {
@@ -47,20 +44,10 @@ DrivenFilter DriveBlockedCircle(int particles, int threads, int steps) {
     PlanarStep prev;
     prev.odom = {1.0, 0.0, 1.5707963};
     for (int k = 1; k <= steps; ++k) {
-      const double a = 0.05 * k;
-      PlanarStep cur;
-      cur.time_s = 0.1 * k;
-      cur.odom = {std::cos(a), std::sin(a), a + 1.5707963};
+      const PlanarStep cur = testing::CircleStep(k);
       pf.Predict(prev, cur, rng);
       BeaconSighting s[3];
-      for (int b = 0; b < 3; ++b) {
-        const Pose2& beacon = map.beacons[static_cast<std::size_t>((k + b) % 4)].pose;
-        const double dx = beacon.x_m - cur.odom.x_m, dy = beacon.y_m - cur.odom.y_m;
-        const double h = cur.odom.heading_rad + (k % 5 == 0 ? 0.3 : 0.0);
-        s[b] = {map.beacons[static_cast<std::size_t>((k + b) % 4)].id,
-                std::cos(h) * dx + std::sin(h) * dy, -std::sin(h) * dx + std::cos(h) * dy,
-                beacon.heading_rad - h};
-      }
+      testing::CircleSightings(map, cur, k, 5, s);
       const UpdateReport u = pf.Update(s, 3, rng, cur.time_s);
       run.resampled += u.resampled ? 1 : 0;
       run.tempered += u.stages > 1 ? 1 : 0;
