@@ -427,13 +427,31 @@ void PlanarParticleFilter::Regularize(const Eigen::Matrix3d& covariance, Rng& rn
   if (llt.info() != Eigen::Success || n < 2) return;
   const Eigen::Matrix3d L = llt.matrixL();
   const double h = params_.regularization * std::pow(4.0 / (static_cast<double>(n) * 5.0), 1.0 / 7.0);
+  // e's three components as three columns of the ziggurat's normals (FillStandardNormal, the
+  // move's generator: vectorised, no libm), in the move's scratch (free between moves).
+  const double l00 = L(0, 0), l10 = L(1, 0), l11 = L(1, 1), l20 = L(2, 0), l21 = L(2, 1),
+               l22 = L(2, 2);
+  MotionScratch& e = motion_scratch_;
+  e.n1.resize(n);
+  e.n2.resize(n);
+  e.n3.resize(n);
   auto jitter = [&](Rng& r, Eigen::Index begin, Eigen::Index end) {
+    const auto m = static_cast<std::size_t>(end - begin);
+    FillStandardNormal(r, e.n1.data() + begin, m);
+    FillStandardNormal(r, e.n2.data() + begin, m);
+    FillStandardNormal(r, e.n3.data() + begin, m);
+    double* __restrict x = particles_.x_m.data();
+    double* __restrict y = particles_.y_m.data();
+    const double* __restrict e1 = e.n1.data();
+    const double* __restrict e2 = e.n2.data();
+    const double* __restrict e3 = e.n3.data();
     for (Eigen::Index k = begin; k < end; ++k) {
-      const Eigen::Vector3d d = h * (L * Eigen::Vector3d(r.Normal(), r.Normal(), r.Normal()));
-      particles_.x_m[k] += d[0];
-      particles_.y_m[k] += d[1];
-      particles_.heading_rad[k] = WrapAngle(particles_.heading_rad[k] + d[2]);
+      x[k] += h * (l00 * e1[k]);
+      y[k] += h * (l10 * e1[k] + l11 * e2[k]);
     }
+    double* h_rad = particles_.heading_rad.data();
+    for (Eigen::Index k = begin; k < end; ++k)
+      h_rad[k] = WrapAngle(h_rad[k] + h * (l20 * e1[k] + l21 * e2[k] + l22 * e3[k]));
   };
   if (UsesParticleBlocks(n)) {  // in parallel, each block with its own stream
     const std::uint64_t key = rng.NextU64();
