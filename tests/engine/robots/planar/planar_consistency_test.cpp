@@ -280,11 +280,14 @@ TEST(PlanarParticleFilterConsistency, ProgressiveCorrectionAndMeanErrorKeepFewPa
   const PointConsistency t = RunPlanar(FilterKind::kParticle, {}, 100, 5, tempering_only);
   const PointConsistency m = RunPlanar(FilterKind::kParticle, {}, 100, 5, mean_error_only);
   const PointConsistency o = RunPlanar(FilterKind::kParticle, {}, 100, 5, neither);
-  EXPECT_LT(t.steps.fraction, p.steps.fraction);
+  // The mean's Monte Carlo error adds to the spread on top of tempering: ANEES falls, and no
+  // more steps fall outside (at N = 300 over 100 trials the two fractions may tie).
+  EXPECT_LT(p.nees.mean_per_dof, t.nees.mean_per_dof);
+  EXPECT_LE(t.steps.fraction, p.steps.fraction);
   EXPECT_LT(m.steps.fraction, t.steps.fraction);
-  std::printf("  steps inside: both %.3f, tempering %.3f, mean error %.3f, neither %.3f; ANEES %.3f / %.3f\n",
+  std::printf("  steps inside: both %.3f, tempering %.3f, mean error %.3f, neither %.3f; ANEES %.3f / %.3f / %.3f / %.3f (%llu steps)\n",
               p.steps.fraction, t.steps.fraction, m.steps.fraction, o.steps.fraction,
-              p.nees.mean_per_dof, o.nees.mean_per_dof);
+              p.nees.mean_per_dof, t.nees.mean_per_dof, m.nees.mean_per_dof, o.nees.mean_per_dof, static_cast<unsigned long long>(p.steps.steps));
   EXPECT_LT(o.steps.fraction, 0.6);
   EXPECT_GT(o.nees.mean_per_dof, p.nees.mean_per_dof + 0.1);
 }
