@@ -7,6 +7,7 @@ target_sources(mcb_planar PRIVATE
   src/robots/planar/beacon_sensor_model.cpp
   src/robots/planar/sighting_correlation.cpp
   src/robots/planar/landmark_error_state.cpp
+  src/robots/planar/camera_range_state.cpp
   src/robots/planar/kld_sampling.cpp
   src/robots/planar/recovery.cpp
   src/robots/planar/particle_lineage.cpp

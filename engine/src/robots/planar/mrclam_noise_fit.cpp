@@ -387,6 +387,79 @@ double FitMrclamSightingDelay(const std::vector<const MrclamRecording*>& recordi
   return best;
 }
 
+namespace {
+
+double SampleSpread(const std::vector<double>& v) {
+  if (v.size() < 2) return 0.0;
+  double m = 0.0, ss = 0.0;
+  for (double x : v) m += x / static_cast<double>(v.size());
+  for (double x : v) ss += (x - m) * (x - m);
+  return std::sqrt(ss / static_cast<double>(v.size() - 1));
+}
+
+// MrclamNoiseFit::range_offset_spread_m and range_scale_spread (see there). true_r: max(true
+// range, 1 m) of each sighting, as in the fit (the 1 m floor only matters below 1 m).
+void FitRangeCalibrationSpread(const std::vector<SightingKey>& keys, const std::vector<double>& er,
+                               const std::vector<double>& true_r, double bias, double sigma_per_m,
+                               std::size_t runs, MrclamNoiseFit* fit) {
+  std::vector<bool> in(er.size());
+  double centre = 0.0;
+  std::size_t n_in = 0;
+  for (std::size_t i = 0; i < er.size(); ++i) {
+    in[i] = std::abs(er[i] - bias) <= 3.0 * sigma_per_m * true_r[i];
+    if (in[i]) {
+      centre += true_r[i];
+      ++n_in;
+    }
+  }
+  if (n_in == 0) return;
+  centre /= static_cast<double>(n_in);
+  fit->range_centre_m = centre;
+  std::vector<double> offsets, scales;
+  for (std::size_t run = 0; run < runs; ++run) {
+    // Least squares of e - bias on (1, r - centre) over this run's inliers.
+    double n = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0;
+    for (std::size_t i = 0; i < er.size(); ++i) {
+      if (!in[i] || keys[i].run != run) continue;
+      const double x = true_r[i] - centre, y = er[i] - bias;
+      n += 1.0;
+      sx += x;
+      sy += y;
+      sxx += x * x;
+      sxy += x * y;
+    }
+    const double det = n * sxx - sx * sx;
+    if (n < 20.0 || det <= 0.0) continue;
+    scales.push_back((n * sxy - sx * sy) / det);
+    offsets.push_back((sy - scales.back() * sx) / n);
+  }
+  fit->range_offset_spread_m = SampleSpread(offsets);
+  fit->range_scale_spread = SampleSpread(scales);
+}
+
+// MrclamNoiseFit::v_scale_spread, w_scale_spread, turn_per_m_spread (see there).
+void FitOdometrySpread(const std::vector<Window>& windows, double window_s, std::size_t runs,
+                       MrclamNoiseFit* fit) {
+  std::vector<double> v_scale, w_scale, turn_per_m;
+  for (std::size_t run = 0; run < runs; ++run) {
+    std::vector<Window> own;
+    for (const Window& w : windows)
+      if (w.run == run) own.push_back(w);
+    if (own.size() < 20) continue;
+    VelocityOdometryNoise q, split;
+    OdometryCorrelation slow;
+    FitOdometry(own, window_s, &q, &split, &slow);
+    v_scale.push_back(q.v_scale);
+    w_scale.push_back(q.w_scale);
+    turn_per_m.push_back(q.turn_per_m);
+  }
+  fit->v_scale_spread = SampleSpread(v_scale);
+  fit->w_scale_spread = SampleSpread(w_scale);
+  fit->turn_per_m_spread = SampleSpread(turn_per_m);
+}
+
+}  // namespace
+
 MrclamNoiseFit FitMrclamNoise(const std::vector<const PlanarRun*>& runs,
                               const std::vector<int>& subjects, const BeaconMap& map,
                               double window_s) {
@@ -444,6 +517,8 @@ MrclamNoiseFit FitMrclamNoise(const std::vector<const PlanarRun*>& runs,
     }
     fit.range_outlier_fraction = static_cast<double>(out_r) / static_cast<double>(er.size());
     fit.range_p90_abs_m = Quantile(abs_er, 0.9);
+    FitRangeCalibrationSpread(keys, er, rr, fit.range_bias_m, fit.range_sigma_per_m, runs.size(),
+                              &fit);
     fit.bearing_bias_rad = MedianOrZero(eb);
     fit.bearing_sigma_rad = RobustSigma(eb, fit.bearing_bias_rad);
     std::size_t out_b = 0;
@@ -457,9 +532,11 @@ MrclamNoiseFit FitMrclamNoise(const std::vector<const PlanarRun*>& runs,
                    &fit.correlation.bearing_time_s);
   }
   fit.windows = windows.size();
-  if (windows.size() >= 20)
+  if (windows.size() >= 20) {
     FitOdometry(windows, window_s, &fit.odometry, &fit.odometry_turn_split,
                 &fit.odometry_correlation);
+    FitOdometrySpread(windows, window_s, runs.size(), &fit);
+  }
   return fit;
 }
 
@@ -488,23 +565,27 @@ std::string MrclamNoiseFit::Describe() const {
       "fitted on robot(s) %s: %zu landmark sightings with truth, %zu odometry windows of %.1f s\n"
       "latency: odometry leads the Vicon by %.2f s, camera lags by %.2f s\n"
       "range: bias %+.4f m, sigma %.4f m per m of range (at least 1 m), outliers beyond 3 sigma "
-      "%.2f%%, 90th percentile |error| %.3f m\n"
+      "%.2f%%, 90th percentile |error| %.3f m; robot to robot: offset %.4f m, scale %.4f "
+      "(about %.2f m)\n"
       "bearing: bias %+.4f rad, sigma %.4f rad, outliers beyond 3 sigma %.2f%%\n"
       "serial correlation of a landmark's errors: range %.2f exp(-dt / %.1f s), bearing %.2f "
       "exp(-dt / %.1f s)\n"
       "odometry: forward = %.4f v dt %+.4f m per rad turned, q_v %.3g m2/s; turn = %.4f w dt "
       "%+.4f rad per m driven, q_w %.3g rad2/s (split: %.3g rad2/s + %.3g rad2 per rad turned)\n"
       "serial correlation of the odometry's errors between %.1f s windows (the simulator's): "
-      "forward %.2f exp(-dt / %.1f s), turn %.2f exp(-dt / %.1f s)\n",
+      "forward %.2f exp(-dt / %.1f s), turn %.2f exp(-dt / %.1f s)\n"
+      "odometry robot to robot: v_scale %.4f, w_scale %.4f, turn_per_m %.4f rad/m\n",
       robots.c_str(), sightings, windows, odometry_window_s, odometry_delay_s, sighting_delay_s,
       range_bias_m, range_sigma_per_m, 100.0 * range_outlier_fraction, range_p90_abs_m,
+      range_offset_spread_m, range_scale_spread, range_centre_m,
       bearing_bias_rad, bearing_sigma_rad, 100.0 * bearing_outlier_fraction,
       correlation.range_fraction, correlation.range_time_s, correlation.bearing_fraction,
       correlation.bearing_time_s, q.v_scale,
       q.forward_per_rad, q.q_v_m2ps, q.w_scale, q.turn_per_m, q.q_w_rad2ps,
       odometry_turn_split.q_w_rad2ps, odometry_turn_split.q_w_per_rad, odometry_window_s,
       odometry_correlation.forward_fraction, odometry_correlation.forward_time_s,
-      odometry_correlation.turn_fraction, odometry_correlation.turn_time_s);
+      odometry_correlation.turn_fraction, odometry_correlation.turn_time_s, v_scale_spread,
+      w_scale_spread, turn_per_m_spread);
   return buf;
 }
 

@@ -88,8 +88,9 @@ void TakeSightingCorrelation(const MrclamNoiseFit& from, MrclamNoiseFit* to) {
   to->correlation = from.correlation;
 }
 
-// The whole sighting model of a fit: biases, sigmas, tail, correlation, camera latency (source
-// field sensor_fit_subjects); the odometry and its latency stay.
+// The whole sighting model of a fit: biases, sigmas, tail, correlation, the robot-to-robot spread
+// of the range calibration, camera latency (source field sensor_fit_subjects); the odometry, its
+// spread and its latency stay.
 void TakeSightingModel(const MrclamNoiseFit& from, MrclamNoiseFit* to) {
   MrclamNoiseFit out = from;
   out.subjects = to->subjects;
@@ -97,6 +98,9 @@ void TakeSightingModel(const MrclamNoiseFit& from, MrclamNoiseFit* to) {
   out.odometry = to->odometry;
   out.odometry_turn_split = to->odometry_turn_split;
   out.odometry_correlation = to->odometry_correlation;
+  out.v_scale_spread = to->v_scale_spread;
+  out.w_scale_spread = to->w_scale_spread;
+  out.turn_per_m_spread = to->turn_per_m_spread;
   out.odometry_window_s = to->odometry_window_s;
   out.odometry_delay_s = to->odometry_delay_s;
   *to = std::move(out);

@@ -165,6 +165,7 @@ PlanarParticleFilter::PlanarParticleFilter(const ParticleFilterParams& params,
              "a particle filter weighing laser scans needs the likelihood field");
   particles_.Resize(params_.particles);
   gathered_.Resize(params_.particles);
+  camera_state_.Reset(params_.camera);
   ResetWeights();
   if (params_.adaptive.enabled) bins_.Reserve(params_.particles);
   if (params_.variance_lag > 0) lineage_.Configure(params_.variance_lag, params_.particles);
@@ -276,6 +277,17 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
           factors_[static_cast<std::size_t>(k)] =
               sighting_memory_.Next(params_.sensor.correlation, sightings[k].id, time_s);
       factors = factors_.data();
+    }
+    if (count > 0 && params_.camera_range_state && params_.camera.Enabled()) {
+      if (factors == nullptr) {
+        factors_.assign(static_cast<std::size_t>(count), VarianceFactors{});
+        factors = factors_.data();
+      }
+      corrected_.assign(sightings, sightings + count);
+      camera_state_.CorrectAndUpdate(params_.sensor, map_, camera_in_base_, time_s, particles_,
+                                     weight_, heading_cos_, heading_sin_, corrected_.data(),
+                                     count, factors_.data());
+      sightings = corrected_.data();
     }
     auto weigh = [&]() {
       int m = 0;

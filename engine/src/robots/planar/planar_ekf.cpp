@@ -60,7 +60,7 @@ void PlanarEkf::Init(const Pose2& pose) {
   const auto& s = params_.init_sigma;
   P_ = Eigen::Vector3d(s[0] * s[0], s[1] * s[1], s[2] * s[2]).asDiagonal();
   error_ids_.clear();
-  const int d = DriftStates();
+  const int d = LeadStates();
   extras_ = Eigen::VectorXd::Zero(d);
   P_px_ = Eigen::MatrixXd::Zero(3, d);
   P_xx_ = Eigen::MatrixXd::Identity(d, d);  // the drift's stationary unit variance
@@ -68,6 +68,20 @@ void PlanarEkf::Init(const Pose2& pose) {
 
 int PlanarEkf::DriftStates() const {
   return params_.heading_drift_state && params_.drift_sigma_radps > 0.0 ? 1 : 0;
+}
+
+int PlanarEkf::CameraStates() const {
+  return params_.camera_range_state &&
+                 (params_.camera_offset_sigma_m > 0.0 || params_.camera_scale_sigma > 0.0)
+             ? 2
+             : 0;
+}
+
+int PlanarEkf::OdometryStates() const {
+  return params_.odometry_state && (params_.v_scale_sigma > 0.0 || params_.w_scale_sigma > 0.0 ||
+                                    params_.turn_per_m_sigma > 0.0)
+             ? 3
+             : 0;
 }
 
 bool PlanarEkf::Predict(const PlanarStep& prev, const PlanarStep& cur) {
@@ -80,7 +94,8 @@ bool PlanarEkf::Predict(const PlanarStep& prev, const PlanarStep& cur) {
     const double sd_d = q.DisplacementSigma(prev.odom_v_mps, dt_s);
     const double sd_turn = q.TurnSigma(prev.odom_w_radps, dt_s);
     const Eigen::Vector2d M(sd_d * sd_d, sd_turn * sd_turn);
-    if (DriftStates() > 0) return PredictWithDrift(d, turn, M, dt_s);
+    if (DriftStates() > 0 || OdometryStates() > 0)
+      return PredictWithDrift(prev.odom_v_mps, prev.odom_w_radps, d, turn, M, dt_s);
     const ArcJacobians a(d, x_[2] + 0.5 * turn);
     const Eigen::Matrix3d& G = a.G;
     x_[0] += d * a.c;
@@ -130,19 +145,37 @@ bool PlanarEkf::Predict(const PlanarStep& prev, const PlanarStep& cur) {
   return use_odometry;
 }
 
-bool PlanarEkf::PredictWithDrift(double d, double turn, const Eigen::Vector2d& M, double dt_s) {
+bool PlanarEkf::PredictWithDrift(double v, double w, double d_model, double turn,
+                                 const Eigen::Vector2d& M, double dt_s) {
   // The heading rate carries a slowly varying bias b = drift_sigma d, d a unit-variance AR(1)
   // with time constant drift_time_s (extras_[0]): turn = odometry turn + b dt. Re-linearised at
-  // the turn with the bias; its Jacobian is V's turn column times drift_sigma dt.
-  const double b = params_.drift_sigma_radps * extras_[0];
-  const double turn_b = turn + b * dt_s;
+  // the turn with the bias; its Jacobian is V's turn column times drift_sigma dt. The odometry
+  // states (o = their first index) add sigma_v c_v v dt to the displacement and sigma_w c_w w dt
+  // + sigma_t c_t d to the turn.
+  const int drift = DriftStates(), o = DriftStates() + CameraStates();
+  const double b = drift > 0 ? params_.drift_sigma_radps * extras_[0] : 0.0;
+  double d = d_model, turn_b = turn + b * dt_s;
+  const double vdt = v * dt_s, wdt = w * dt_s;
+  if (OdometryStates() > 0) {
+    d += params_.v_scale_sigma * extras_[o] * vdt;
+    turn_b += params_.w_scale_sigma * extras_[o + 1] * wdt +
+              (params_.turn_per_m_sigma * extras_[o + 2] + params_.motion.rate.turn_per_m) *
+                  (d - d_model);
+    turn_b += params_.turn_per_m_sigma * extras_[o + 2] * d_model;
+  }
   const ArcJacobians a(d, x_[2] + 0.5 * turn_b);
   const Eigen::Matrix3d& G = a.G;
   const Eigen::Matrix<double, 3, 2>& V = a.V;
   const double c = a.c, s = a.s;
   const Eigen::Index m = extras_.size();
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(3, m);  // d pose / d extras
-  J.col(0) = V.col(1) * (params_.drift_sigma_radps * dt_s);
+  if (drift > 0) J.col(0) = V.col(1) * (params_.drift_sigma_radps * dt_s);
+  if (OdometryStates() > 0) {
+    const double tpm = params_.motion.rate.turn_per_m + params_.turn_per_m_sigma * extras_[o + 2];
+    J.col(o) = (V.col(0) + tpm * V.col(1)) * (params_.v_scale_sigma * vdt);
+    J.col(o + 1) = V.col(1) * (params_.w_scale_sigma * wdt);
+    J.col(o + 2) = V.col(1) * (params_.turn_per_m_sigma * d);
+  }
   x_[0] += d * c;
   x_[1] += d * s;
   x_[2] = WrapAngle(x_[2] + turn_b);
@@ -160,9 +193,14 @@ void PlanarEkf::PropagateErrors(const Eigen::Matrix3d& G, double dt_s) {
   const double q_r = std::exp(-dt_s / std::max(c.range_time_s, 1e-9));
   const double q_b = std::exp(-dt_s / std::max(c.bearing_time_s, 1e-9));
   const Eigen::Index m = extras_.size();
-  const int d = DriftStates();
+  const int drift = DriftStates(), d = LeadStates();
   Eigen::VectorXd q(m);
-  if (d > 0) q[0] = std::exp(-dt_s / std::max(params_.drift_time_s, 1e-9));
+  if (drift > 0) q[0] = std::exp(-dt_s / std::max(params_.drift_time_s, 1e-9));
+  const double q_cam = params_.camera_time_s > 0.0 ? std::exp(-dt_s / params_.camera_time_s) : 1.0;
+  for (int j = drift; j < drift + CameraStates(); ++j) q[j] = q_cam;
+  const double q_odo =
+      params_.odometry_state_time_s > 0.0 ? std::exp(-dt_s / params_.odometry_state_time_s) : 1.0;
+  for (int j = drift + CameraStates(); j < d; ++j) q[j] = q_odo;
   for (Eigen::Index j = d; j < m; j += 2) {
     q[j] = q_r;
     q[j + 1] = q_b;
@@ -175,7 +213,7 @@ void PlanarEkf::PropagateErrors(const Eigen::Matrix3d& G, double dt_s) {
 
 int PlanarEkf::ErrorIndex(int id) {
   for (std::size_t j = 0; j < error_ids_.size(); ++j)
-    if (error_ids_[j] == id) return DriftStates() + static_cast<int>(2 * j);
+    if (error_ids_[j] == id) return LeadStates() + static_cast<int>(2 * j);
   const Eigen::Index m = extras_.size();
   error_ids_.push_back(id);
   extras_.conservativeResize(m + 2);
@@ -190,7 +228,8 @@ int PlanarEkf::ErrorIndex(int id) {
 }
 
 bool PlanarEkf::UpdateWithErrors(const Eigen::Matrix3d& H_pose, const Eigen::Vector3d& nu_pose,
-                                 const Eigen::Vector3d& R_full, int dim, int id, double* nis) {
+                                 const Eigen::Vector3d& R_full, int dim, int id, double range_m,
+                                 double* nis) {
   // The sighting is pose + h c + white (landmark_error_state.h): h = sigma sqrt(f), white
   // variance sigma^2 (1 - f), for range and bearing; the orientation row (dim 3) is white.
   // Without correlation as state (drift only) the sighting is pose + white.
@@ -218,6 +257,12 @@ bool PlanarEkf::UpdateWithErrors(const Eigen::Matrix3d& H_pose, const Eigen::Vec
     nu[1] = WrapAngle(nu[1] - H(1, 3 + j + 1) * extras_[j + 1]);
     r[0] *= std::max(1.0 - f_r, 1e-6);
     r[1] *= std::max(1.0 - f_b, 1e-6);
+  }
+  if (CameraStates() > 0) {  // range + offset + scale (r - centre)
+    const int o = DriftStates();
+    H(0, 3 + o) = params_.camera_offset_sigma_m;
+    H(0, 3 + o + 1) = params_.camera_scale_sigma * (range_m - params_.camera_range_centre_m);
+    nu[0] -= H(0, 3 + o) * extras_[o] + H(0, 3 + o + 1) * extras_[o + 1];
   }
   const Eigen::MatrixXd R = r.asDiagonal();
   const Eigen::MatrixXd S = H * P * H.transpose() + R;
@@ -279,7 +324,7 @@ EkfUpdateReport PlanarEkf::Update(const BeaconSighting* sightings, int count, do
     double nis = 0.0;
     const bool accepted =
         sp.correlation.AsState() || extras_.size() > 0
-            ? UpdateWithErrors(H, nu, R, dim, z.id, &nis)
+            ? UpdateWithErrors(H, nu, R, dim, z.id, r, &nis)
         : dim == 3               ? Correct<3>(H, nu, R, params_.gate_nis, &x_, &P_, &nis)
                                  : Correct<2>(H, nu, R, params_.gate_nis, &x_, &P_, &nis);
     if (!accepted) {

@@ -71,6 +71,19 @@ PlanarEstimatorFactory MakePlanarEkfFactory(const PlanarEkfParams& params) {
                                       std::max(fit.odometry_window_s, 1e-9));
       p.drift_time_s = oc.turn_time_s;
     }
+    if (p.camera_range_state && p.fitted_noise && info.fitted_noise != nullptr) {
+      // The robot-to-robot spread of the fit robots' range calibration.
+      const MrclamNoiseFit& fit = *info.fitted_noise;
+      p.camera_offset_sigma_m = fit.range_offset_spread_m * p.camera_prior_scale;
+      p.camera_scale_sigma = fit.range_scale_spread * p.camera_prior_scale;
+      p.camera_range_centre_m = fit.range_centre_m;
+    }
+    if (p.odometry_state && p.fitted_noise && info.fitted_noise != nullptr) {
+      const MrclamNoiseFit& fit = *info.fitted_noise;
+      p.v_scale_sigma = fit.v_scale_spread * p.odometry_prior_scale;
+      p.w_scale_sigma = fit.w_scale_spread * p.odometry_prior_scale;
+      p.turn_per_m_sigma = fit.turn_per_m_spread * p.odometry_prior_scale;
+    }
     return {std::make_unique<PlanarEkfEstimator>(p, info), ""};
   };
 }

@@ -78,6 +78,13 @@ PlanarEstimatorFactory MakeParticleFilterFactory(const ParticleFilterParams& par
       ApplyMrclamNoiseFit(*info.fitted_noise, p.fitted_sensor_scale, p.fitted_motion_scale,
                           p.fitted_correlation, p.fitted_turn_noise, &p.sensor, &p.motion);
     p.sensor.correlation.model = p.correlation_model;
+    if (p.camera_range_state && p.fitted_noise && info.fitted_noise != nullptr) {
+      // The robot-to-robot spread of the fit robots' range calibration.
+      const MrclamNoiseFit& fit = *info.fitted_noise;
+      p.camera = {fit.range_offset_spread_m * p.camera_prior_scale,
+                  fit.range_scale_spread * p.camera_prior_scale, fit.range_centre_m,
+                  p.camera_time_s};
+    }
     return {std::make_unique<ParticleFilterEstimator>(p, info, streams, laser_field.get()), ""};
   };
 }

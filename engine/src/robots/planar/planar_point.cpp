@@ -176,6 +176,14 @@ BoundTable<ParticleFilterParams> ParticleTable() {
       {{"discount", CorrelationModel::kDiscount}, {"state", CorrelationModel::kState}},
       "fitted_correlation: discount (variance times that factor) or state (each landmark's "
       "correlated range and bearing error as an AR(1) in the filter state)");
+  t.Bool("camera_range_state", [](P& p) -> bool& { return p.camera_range_state; },
+         "fitted_noise, range-bearing sightings: estimate the camera's range offset and scale as "
+         "a state shared by the particles (prior: the fit robots' robot-to-robot spread); false: "
+         "the fit's pooled bias only");
+  t.Double("camera_time_s", [](P& p) -> double& { return p.camera_time_s; }, 0, 1e6, "s",
+           "camera_range_state: time constant of the offset and scale (0: constant)");
+  t.Double("camera_prior_scale", [](P& p) -> double& { return p.camera_prior_scale; }, 0, 100, "",
+           "camera_range_state: factor on the fitted robot-to-robot spread (the prior's sigma)");
   t.Enum<ResamplingScheme>("resampling", [](P& p) -> ResamplingScheme& { return p.resampling; },
                            {{"multinomial", ResamplingScheme::kMultinomial},
                             {"stratified", ResamplingScheme::kStratified},
@@ -268,6 +276,20 @@ BoundTable<PlanarEkfParams> EkfTable() {
   t.Bool("heading_drift_state", [](P& p) -> bool& { return p.heading_drift_state; },
          "fitted_noise, velocity odometry: estimate a slowly varying heading-rate bias as state "
          "(an AR(1) with the fit's slow turn error); false: white turn noise only");
+  t.Bool("camera_range_state", [](P& p) -> bool& { return p.camera_range_state; },
+         "fitted_noise, range-bearing sightings: estimate the camera's range offset and scale as "
+         "state (prior: the fit robots' robot-to-robot spread); false: the fit's pooled bias only");
+  t.Double("camera_time_s", [](P& p) -> double& { return p.camera_time_s; }, 0, 1e6, "s",
+           "camera_range_state: time constant of the offset and scale (0: constant)");
+  t.Double("camera_prior_scale", [](P& p) -> double& { return p.camera_prior_scale; }, 0, 100, "",
+           "camera_range_state: factor on the fitted robot-to-robot spread (the prior's sigma)");
+  t.Bool("odometry_state", [](P& p) -> bool& { return p.odometry_state; },
+         "fitted_noise, velocity odometry: estimate v_scale, w_scale and turn_per_m as state "
+         "(self-calibration; prior: the fit robots' robot-to-robot spread)");
+  t.Double("odometry_state_time_s", [](P& p) -> double& { return p.odometry_state_time_s; }, 0,
+           1e6, "s", "odometry_state: time constant of the three states (0: constant)");
+  t.Double("odometry_prior_scale", [](P& p) -> double& { return p.odometry_prior_scale; }, 0, 100,
+           "", "odometry_state: factor on the fitted robot-to-robot spread");
   t.Fixed("init.type", "pose", "around the first reference pose (the only init)");
   t.DoubleArray<3>("init.sigma", [](P& p) -> std::array<double, 3>& { return p.init_sigma; }, 0,
                    100, "m, m, rad", "initial belief sigma (x, y, heading)");

@@ -1,7 +1,10 @@
 // Correlated errors carried as filter state: the particle filter's Rao-Blackwellised landmark
 // errors (landmark_error_state.h) claim the variance their estimate of a landmark's AR(1) error
 // really has and follow their particles through resampling; the EKF's heading-drift state
-// (planar_ekf.h, heading_drift_state) finds a constant heading-rate bias from the sightings.
+// (planar_ekf.h, heading_drift_state) finds a constant heading-rate bias from the sightings, its
+// camera and odometry calibration states (camera_range_state, odometry_state) a constant range
+// offset and turn scale error, and the particle filter's shared camera state
+// (camera_range_state.h) the range offset.
 #include "mcb/robots/planar/landmark_error_state.h"
 
 #include <gtest/gtest.h>
@@ -11,6 +14,7 @@
 #include <vector>
 
 #include "mcb/core/random.h"
+#include "mcb/robots/planar/camera_range_state.h"
 #include "mcb/robots/planar/planar_ekf.h"
 
 namespace mcb {
@@ -178,6 +182,137 @@ TEST(PlanarEkfDriftState, FindsAConstantHeadingRateBiasFromTheSightings) {
   PlanarEkf plain(params, map, Pose2{});
   plain.Init(truth);
   EXPECT_EQ(plain.heading_drift_radps(), 0.0);
+}
+
+// The drift test's drive, its turn rate alternating between 0.1 and 0.2 rad/s every 10 s (so that
+// a turn scale error and a drift per metre differ), with a camera whose ranges read offset_m too
+// long and odometry whose turn reads 1 / (1 + turn_error) of the truth's; the EKF after 120 s.
+PlanarEkf DriveCircleWithMiscalibration(const PlanarEkfParams& params, double offset_m,
+                                        double turn_error) {
+  constexpr double kDt = 0.1, kV = 0.2, kW = 0.1;
+  BeaconMap map;
+  const double bx[] = {3, -3, 0, 0}, by[] = {0, 0, 3, -3};
+  for (int i = 0; i < 4; ++i) {
+    Beacon b;
+    b.id = i;
+    b.pose = {bx[i], by[i], 0.0};
+    map.beacons.push_back(b);
+  }
+  PlanarEkf ekf(params, map, Pose2{});
+  Pose2 truth{0.0, -2.0, 0.0};
+  ekf.Init(truth);
+  Rng rng = MakeStream(31, 0, Purpose::kWorld);
+  PlanarStep prev;
+  prev.odom_v_mps = kV;
+  for (int k = 1; k <= 1200; ++k) {
+    prev.odom_w_radps = kW * (1 + (k / 100) % 2);
+    const double turn = prev.odom_w_radps * (1.0 + turn_error) * kDt, d = kV * kDt;
+    truth.x_m += d * std::cos(truth.heading_rad + 0.5 * turn);
+    truth.y_m += d * std::sin(truth.heading_rad + 0.5 * turn);
+    truth.heading_rad += turn;
+    PlanarStep cur = prev;
+    cur.time_s = k * kDt;
+    ekf.Predict(prev, cur);
+    std::vector<BeaconSighting> z;
+    if (k % 5 == 0) {
+      for (const Beacon& b : map.beacons) {
+        const double dx = b.pose.x_m - truth.x_m, dy = b.pose.y_m - truth.y_m;
+        const double r = std::hypot(dx, dy) + offset_m + 0.05 * rng.Normal();
+        const double bearing = std::atan2(dy, dx) - truth.heading_rad + 0.02 * rng.Normal();
+        z.push_back({b.id, r * std::cos(bearing), r * std::sin(bearing), 0.0});
+      }
+    }
+    ekf.Update(z.data(), static_cast<int>(z.size()), cur.time_s);
+    prev = cur;
+  }
+  return ekf;
+}
+
+PlanarEkfParams CircleEkfParams() {
+  PlanarEkfParams params;
+  params.motion.rate = VelocityOdometryNoise{};
+  params.motion.rate.q_v_m2ps = 1e-4;
+  params.motion.rate.q_w_rad2ps = 1e-4;
+  params.sensor = ConstantSigmaSensor(0.05, 0.02);
+  params.gate_nis = 1e9;
+  return params;
+}
+
+// Ranges 0.08 m too long: the EKF's camera state (prior sigma 0.1 m, constant) must find the
+// offset within three of its claimed sigmas and claim to know it to better than 0.02 m; without
+// the state it reads 0.
+TEST(PlanarEkfCalibrationStates, FindsAConstantCameraRangeOffset) {
+  constexpr double kOffset = 0.08;
+  PlanarEkfParams params = CircleEkfParams();
+  params.camera_range_state = true;
+  params.camera_offset_sigma_m = 0.1;
+  params.camera_scale_sigma = 0.01;
+  params.camera_range_centre_m = 3.0;
+  const PlanarEkf ekf = DriveCircleWithMiscalibration(params, kOffset, 0.0);
+  const double sd = std::sqrt(ekf.camera_offset_variance());
+  std::printf("  camera offset %.4f m (truth %.2f), sigma %.4f\n", ekf.camera_offset_m(), kOffset,
+              sd);
+  EXPECT_NEAR(ekf.camera_offset_m(), kOffset, 3.0 * sd);
+  EXPECT_LT(sd, 0.02);
+  params.camera_range_state = false;
+  const PlanarEkf plain = DriveCircleWithMiscalibration(params, kOffset, 0.0);
+  EXPECT_EQ(plain.camera_offset_m(), 0.0);
+  EXPECT_EQ(ekf.w_scale_error(), 0.0);  // the odometry state is off
+}
+
+// The truth turns 10% more than the odometry says: the EKF's odometry state (prior sigmas 0.1)
+// must find w_scale's error within three of its claimed sigmas and to better than 0.03.
+TEST(PlanarEkfCalibrationStates, FindsAConstantTurnScaleError) {
+  constexpr double kTurnError = 0.1;
+  PlanarEkfParams params = CircleEkfParams();
+  params.odometry_state = true;
+  params.v_scale_sigma = params.w_scale_sigma = 0.1;
+  params.turn_per_m_sigma = 0.05;
+  const PlanarEkf ekf = DriveCircleWithMiscalibration(params, 0.0, kTurnError);
+  const double sd = std::sqrt(ekf.w_scale_error_variance());
+  std::printf("  w_scale error %.4f (truth %.2f), sigma %.4f\n", ekf.w_scale_error(), kTurnError,
+              sd);
+  EXPECT_NEAR(ekf.w_scale_error(), kTurnError, 3.0 * sd);
+  EXPECT_LT(sd, 0.03);
+  EXPECT_EQ(ekf.camera_offset_m(), 0.0);  // the camera state is off
+}
+
+// The particle filter's shared camera state: 400 sightings of one beacon 3-4.8 m away, 0.08 m too
+// long, from a particle set around the truth (sigma 0.05 m). The offset must be found within
+// three of its claimed sigmas, each sighting handed on with the range corrected by the state's
+// estimate then, and its range variance widened by the state's uncertainty.
+TEST(CameraRangeState, FindsAConstantRangeOffsetAndCorrectsTheSightings) {
+  constexpr double kOffset = 0.08;
+  const BeaconSensorParams sensor = ConstantSigmaSensor(0.05, 0.02);
+  const BeaconMap map = OneBeacon();  // at (2, 0)
+  CameraRangeState state;
+  state.Reset({0.1, 0.01, 3.0, 0.0});
+  Rng rng = MakeStream(37, 0, Purpose::kWorld);
+  PlanarParticles p;
+  p.Resize(200);
+  Eigen::ArrayXd w = Eigen::ArrayXd::Constant(200, 1.0 / 200.0);
+  Eigen::ArrayXd hc(200), hs(200);
+  for (int k = 0; k < 400; ++k) {
+    const double x = -1.0 - 2.0 * (k % 10) / 10.0;  // 3-4.8 m from the beacon
+    for (Eigen::Index i = 0; i < p.size(); ++i) {
+      p.x_m[i] = x + 0.05 * rng.Normal();
+      p.y_m[i] = 0.05 * rng.Normal();
+      p.heading_rad[i] = 0.0;
+      hc[i] = 1.0;
+      hs[i] = 0.0;
+    }
+    const double r_true = 2.0 - x, r_obs = r_true + kOffset + 0.05 * rng.Normal();
+    BeaconSighting z{3, r_obs, 0.0, 0.0};
+    VarianceFactors f;
+    const double before = state.Correction(r_obs);
+    state.CorrectAndUpdate(sensor, map, Pose2{}, 0.1 * k, p, w, hc, hs, &z, 1, &f);
+    EXPECT_NEAR(z.x_m, r_obs - before, 1e-12);
+    EXPECT_GT(f.range, 1.0);
+  }
+  const double offset = 0.1 * state.mean()[0], sd = 0.1 * std::sqrt(state.covariance()(0, 0));
+  std::printf("  shared camera offset %.4f m (truth %.2f), sigma %.4f\n", offset, kOffset, sd);
+  EXPECT_NEAR(offset, kOffset, 3.0 * sd);
+  EXPECT_LT(sd, 0.01);
 }
 
 }  // namespace

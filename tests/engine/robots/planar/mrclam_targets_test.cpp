@@ -2,12 +2,13 @@
 // noise fitted on the other four robots, the filters' noise factors chosen on robots 1 and 2):
 // the bounds are the measured figures plus a margin for the last digits (README, "MRCLAM runs"),
 // so a change that makes a robot worse fails here. Issue 17's targets: NEES in95 >= 0.85 on every
-// robot with both filters (met, asserted as the target itself), EKF <= 0.18 m (met), PF <= 0.15 m
-// (met on robots 1, 2, 3 and 5; NOT on robot 4, 0.155 m: a minute without a landmark in sight
-// while its heading drifts right by about 0.1 rad per metre driven, the fit says 0.03; README).
-// Over 4 trials (README; the PF's motion scale 3 since tempering) robot 4's PF is 0.149-0.158 m
-// and the worst trials' nees_in95 are 0.899 0.907 0.884 0.969 0.910 (robots 1-5): this test
-// holds trial 0, the README table's figures.
+// robot with both filters (met on trial 0, asserted as the target itself), EKF <= 0.18 m (met),
+// PF <= 0.15 m (met on robots 1, 2, 3 and 5; NOT on robot 4: a minute without a landmark in
+// sight while its heading drifts right by about 0.1 rad per metre driven, the fit says 0.03;
+// README). Over 4 trials (README; re-measured 2026-12-18 with the ziggurat regularisation draws)
+// robot 4's PF is 0.145-0.156 m (mean 0.150) and the worst trials' nees_in95 are 0.910 0.898
+// 0.849 0.977 0.924 (robots 1-5; robot 3's trial 3 is 0.001 under the target): this test holds
+// trial 0, the README table's figures.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -33,9 +34,9 @@ TEST(MrclamTargets, EveryRobotOfDataset6StaysWithinItsMeasuredAccuracyAndNoneIsL
   ASSERT_TRUE(root.ok()) << Describe(root.error());
   DataCache cache;
   const BuildContext ctx{*root, cache};
-  // Measured (README): PF 0.146 0.121 0.077 0.155 0.087; EKF 0.154 0.120 0.080 0.155 0.087.
-  const Bound bounds[] = {{1, 0.153, 0.162}, {2, 0.128, 0.13}, {3, 0.085, 0.09},
-                          {4, 0.162, 0.165}, {5, 0.095, 0.097}};
+  // Measured (README): PF 0.138 0.122 0.082 0.145 0.087; EKF 0.154 0.120 0.080 0.155 0.087.
+  const Bound bounds[] = {{1, 0.145, 0.162}, {2, 0.128, 0.13}, {3, 0.088, 0.09},
+                          {4, 0.155, 0.165}, {5, 0.095, 0.097}};
   for (const Bound& b : bounds) {
     const nlohmann::json scenario = {
         {"robot", "planar"},
@@ -53,22 +54,26 @@ TEST(MrclamTargets, EveryRobotOfDataset6StaysWithinItsMeasuredAccuracyAndNoneIsL
                   o.Get(Metric::kPositionRmse), o.Get(Metric::kNeesIn95));
       EXPECT_LE(o.Get(Metric::kPositionRmse), pf ? b.pf_rmse_m : b.ekf_rmse_m) << b.subject;
       EXPECT_FALSE(o.lost) << b.subject;
-      EXPECT_LE(o.Get(Metric::kPositionRmse), pf ? (b.subject == 4 ? 0.162 : 0.15) : 0.18)
-          << b.subject;  // issue 17's targets (robot 4's PF: the measured figure, a miss)
-      // Measured: PF 0.909 0.907 0.896 0.969 0.910; EKF 0.864 0.907 0.899 0.980 0.930.
+      // Issue 17's targets. Robot 4's PF: its measured bound, not the target: trial 0 happens to
+      // be under 0.15 m (0.145), but over 4 trials it is 0.145-0.156 m (mean 0.150), a miss.
+      EXPECT_LE(o.Get(Metric::kPositionRmse), pf ? (b.subject == 4 ? 0.155 : 0.15) : 0.18)
+          << b.subject;
+      // Measured: PF 0.918 0.915 0.919 0.988 0.924; EKF 0.864 0.907 0.899 0.980 0.930.
       EXPECT_GE(o.Get(Metric::kNeesIn95), 0.85) << b.subject;
     }
   }
 }
 
-// The correlated errors as state instead of the discount, and the heading drift as state
-// (planar_ekf.h; both off by default, README "MRCLAM runs"): measured with the EKF (deterministic)
-// on the robots where the held-out check decided against them. The error states help robot 1
-// (0.154 -> 0.138 m: a short pass is no longer over-discounted) but cost robot 4 (0.155 ->
-// 0.164 m), and the drift state costs robot 4 more (0.198 m: the drift it learns before the blind
-// minute is not the drift in it). A change that turns either around fails here, so the README's
-// reasons for the defaults are re-measured.
-TEST(MrclamTargets, ErrorAndDriftStatesHelpRobot1ButCostRobot4SoTheyStayOff) {
+// The correlated errors as state instead of the discount, the heading drift as state, and the
+// camera's range calibration or the odometry's scales as state (planar_ekf.h; all off by
+// default, README "MRCLAM runs"): measured with the EKF (deterministic) on the robots where the
+// held-out check decided against them. The error states help robot 1 (0.154 -> 0.138 m: a short
+// pass is no longer over-discounted) but cost robot 4 (0.155 -> 0.164 m), the drift state costs
+// robot 4 more (0.198 m: the drift it learns before the blind minute is not the drift in it), the
+// odometry states cost it too (0.160 m, the same reason) and the camera state does not help it
+// (0.1555 m: the offset it learns stays near the pooled one). A change that turns any of these
+// around fails here, so the README's reasons for the defaults are re-measured.
+TEST(MrclamTargets, StateVariantsDoNotHelpRobot4SoTheyStayOff) {
   auto root = DataRoot::Find("");
   ASSERT_TRUE(root.ok()) << Describe(root.error());
   DataCache cache;
@@ -95,6 +100,8 @@ TEST(MrclamTargets, ErrorAndDriftStatesHelpRobot1ButCostRobot4SoTheyStayOff) {
   const double robot4 = rmse(4, ekf);
   EXPECT_GT(rmse(4, state), robot4 + 0.005);
   EXPECT_GT(rmse(4, drift), robot4 + 0.02);
+  EXPECT_GT(rmse(4, {{"type", "ekf"}, {"odometry_state", true}}), robot4 + 0.003);
+  EXPECT_GT(rmse(4, {{"type", "ekf"}, {"camera_range_state", true}}), robot4 - 0.001);
 }
 
 // Recorded and simulated side by side (issue 17): mrclam-sim drives each robot's Vicon path with

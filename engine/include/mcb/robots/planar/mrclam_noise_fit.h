@@ -48,6 +48,15 @@ struct MrclamNoiseFit {
   double range_sigma_per_m = 0.03;  // sigma_r(r) = this * max(r, 1 m)
   double range_outlier_fraction = 0.0;
   double range_p90_abs_m = 0.0;     // 90th percentile of |e_r| (the tail, for reports)
+  // How a camera's range calibration differs from robot to robot: on each fit robot's run the
+  // inlying range errors (within 3 sigma_r of the pooled bias) by least squares as
+  // e_r - range_bias_m = offset + scale (r - range_centre_m), r the true range, range_centre_m
+  // the pooled mean range of the sightings; these are the sample standard deviations of the
+  // runs' offset and scale (0 with fewer than two runs). The prior of the filters'
+  // camera_range_state (planar_ekf.h).
+  double range_centre_m = 0.0;
+  double range_offset_spread_m = 0.0;
+  double range_scale_spread = 0.0;
   double bearing_bias_rad = 0.0;
   double bearing_sigma_rad = 0.01;
   double bearing_outlier_fraction = 0.0;
@@ -63,6 +72,12 @@ struct MrclamNoiseFit {
   // q_w (q_w_per_rad 0); the filters use this split with fitted_turn_noise.
   VelocityOdometryNoise odometry_turn_split;
   OdometryCorrelation odometry_correlation;  // between odometry windows of one run
+  // How the odometry model differs from robot to robot: the sample standard deviations of
+  // v_scale, w_scale and turn_per_m fitted on each fit robot's run alone (0 with fewer than two
+  // runs). The prior of the filters' odometry_state (planar_ekf.h).
+  double v_scale_spread = 0.0;
+  double w_scale_spread = 0.0;
+  double turn_per_m_spread = 0.0;
   double odometry_window_s = 1.0;
   double odometry_delay_s = 0.0;  // FitMrclamOdometryDelay on the same robots
   double sighting_delay_s = 0.0;  // FitMrclamSightingDelay on the same robots

@@ -14,6 +14,7 @@
 
 #include "mcb/core/random.h"
 #include "mcb/robots/planar/beacon_sensor_model.h"
+#include "mcb/robots/planar/camera_range_state.h"
 #include "mcb/robots/planar/kld_sampling.h"
 #include "mcb/robots/planar/landmark_error_state.h"
 #include "mcb/robots/planar/lab_calibrated_noise.h"
@@ -93,6 +94,13 @@ struct ParticleFilterParams {
   bool fitted_turn_noise = false;
   // How that correlation is accounted for (sighting_correlation.h).
   CorrelationModel correlation_model = CorrelationModel::kDiscount;
+  // Range-bearing sightings: the camera's range offset and scale as a state shared by the
+  // particles (camera_range_state.h); on a fitted source its prior is the fit's robot-to-robot
+  // spread times camera_prior_scale. false: the fit's pooled range bias only.
+  bool camera_range_state = false;
+  double camera_time_s = 0.0;  // its time constant (0: constant)
+  double camera_prior_scale = 1.0;
+  CameraRangeModel camera;  // set from the fit (ignored unless camera_range_state)
 };
 
 // Where uniform poses come from (global init, uniform injection): the free cells of the grid
@@ -192,6 +200,8 @@ class PlanarParticleFilter {
   LikelihoodAverages averages_;
   SightingMemory sighting_memory_;  // for sensor.correlation as a discount
   LandmarkErrorState error_state_;  // for sensor.correlation as state
+  CameraRangeState camera_state_;   // for camera_range_state
+  std::vector<BeaconSighting> corrected_;  // this step's sightings, ranges corrected by it
   // Scratch.
   std::vector<VarianceFactors> factors_;  // this step's, one per sighting
   MotionScratch motion_scratch_;

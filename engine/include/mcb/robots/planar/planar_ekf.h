@@ -47,6 +47,26 @@ struct PlanarEkfParams {
   bool heading_drift_state = false;
   double drift_sigma_radps = 0.0;
   double drift_time_s = 1.0;
+  // Range-bearing sightings: estimate the camera's range calibration as state, range = r +
+  // range_bias_m + offset + scale (r - camera_range_centre_m), offset and scale unit-variance
+  // AR(1)s times camera_offset_sigma_m / camera_scale_sigma with time constant camera_time_s (0:
+  // constant, a random effect). On a fitted source the sigmas and centre come from the fit's
+  // robot-to-robot spread (MrclamNoiseFit::range_offset_spread_m, range_scale_spread).
+  bool camera_range_state = false;
+  double camera_offset_sigma_m = 0.0;
+  double camera_scale_sigma = 0.0;
+  double camera_range_centre_m = 0.0;
+  double camera_time_s = 0.0;
+  double camera_prior_scale = 1.0;  // factor on the fitted spread
+  // Velocity odometry: estimate the odometry model's v_scale, w_scale and turn_per_m as state
+  // (self-calibration): forward + sigma_v c_v v dt, turn + sigma_w c_w w dt + sigma_t c_t forward,
+  // c unit-variance AR(1)s with time constant odometry_state_time_s (0: constant). On a fitted
+  // source the sigmas come from the fit's robot-to-robot spread (MrclamNoiseFit::v_scale_spread,
+  // w_scale_spread, turn_per_m_spread) times odometry_prior_scale.
+  bool odometry_state = false;
+  double v_scale_sigma = 0.0, w_scale_sigma = 0.0, turn_per_m_sigma = 0.0;
+  double odometry_state_time_s = 0.0;
+  double odometry_prior_scale = 1.0;
 };
 
 struct EkfUpdateReport {
@@ -74,6 +94,22 @@ class PlanarEkf {
     const double s = params_.drift_sigma_radps;
     return DriftStates() > 0 ? s * s * P_xx_(0, 0) : 0.0;
   }
+  // camera_range_state: the range offset's estimate (m) and variance (0, 0 when off).
+  double camera_offset_m() const {
+    return LeadEstimate(DriftStates(), params_.camera_offset_sigma_m, CameraStates());
+  }
+  double camera_offset_variance() const {
+    return LeadVariance(DriftStates(), params_.camera_offset_sigma_m, CameraStates());
+  }
+  // odometry_state: the estimate of w_scale's error and its variance (0, 0 when off).
+  double w_scale_error() const {
+    return LeadEstimate(LeadStates() - OdometryStates() + 1, params_.w_scale_sigma,
+                        OdometryStates());
+  }
+  double w_scale_error_variance() const {
+    return LeadVariance(LeadStates() - OdometryStates() + 1, params_.w_scale_sigma,
+                        OdometryStates());
+  }
 
  private:
   PlanarEkfParams params_;
@@ -84,15 +120,29 @@ class PlanarEkf {
   SightingMemory sighting_memory_;  // for sensor.correlation as a discount
   // Extra states appended to the pose: the state is (x_, extras_) with covariance [P_ P_px_;
   // P_px_' P_xx_]. extras_ holds the heading-rate drift first (heading_drift_state: one unit-
-  // variance AR(1)), then, for sensor.correlation as state, the unit-variance AR(1) range and
-  // bearing error of each landmark sighted so far (landmark_error_state.h has the model).
+  // variance AR(1)), then the camera's range offset and scale (camera_range_state), the odometry's
+  // v_scale, w_scale, turn_per_m (odometry_state), then, for sensor.correlation as state, the
+  // unit-variance AR(1) range and bearing error of each landmark sighted so far
+  // (landmark_error_state.h has the model).
   int DriftStates() const;  // 0 or 1
-  // Velocity odometry with the drift state: displacement d, odometry turn, their variances M.
-  bool PredictWithDrift(double d, double turn, const Eigen::Vector2d& M, double dt_s);
+  int CameraStates() const;  // 0 or 2 (offset, scale), after the drift
+  int OdometryStates() const;  // 0 or 3 (v_scale, w_scale, turn_per_m), after the camera's
+  int LeadStates() const { return DriftStates() + CameraStates() + OdometryStates(); }
+  // A leading state in its units (sigma times the unit-variance state), when its group is on.
+  double LeadEstimate(int index, double sigma, int group_on) const {
+    return group_on > 0 ? sigma * extras_[index] : 0.0;
+  }
+  double LeadVariance(int index, double sigma, int group_on) const {
+    return group_on > 0 ? sigma * sigma * P_xx_(index, index) : 0.0;
+  }
+  // Velocity odometry with the drift or odometry states: measured v, w, the model's
+  // displacement d and turn, their variances M.
+  bool PredictWithDrift(double v, double w, double d, double turn, const Eigen::Vector2d& M,
+                        double dt_s);
   void PropagateErrors(const Eigen::Matrix3d& G, double dt_s);
   int ErrorIndex(int id);  // index of the landmark's range error in extras_ (added if new)
   bool UpdateWithErrors(const Eigen::Matrix3d& H, const Eigen::Vector3d& nu,
-                        const Eigen::Vector3d& R, int dim, int id, double* nis);
+                        const Eigen::Vector3d& R, int dim, int id, double range_m, double* nis);
   std::vector<int> error_ids_;  // landmark of each (range, bearing) pair
   Eigen::VectorXd extras_;
   Eigen::MatrixXd P_px_, P_xx_;
