@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 
+#include "mcb/core/nan.h"
 
 namespace mcb {
 
@@ -32,8 +33,12 @@ std::vector<StepBound> RailSimulatorBound(const std::vector<double>& time_s,
   // columns (vectorised), then the recursion over the block's steps.
   constexpr std::size_t kBlock = 256;
   const std::size_t n_sensors = std::min<std::size_t>(models.sensors.size(), kRailSensorCount);
-  std::array<std::array<double, kBlock>, kRailSensorCount> slope, sigma;
-  std::array<double, kBlock> xd;
+  // Per sensor and step: the slope h'(x(t - delay)) and 1 / w, w the reading's information
+  // (1 - outlier_rate) / sigma^2; NaN where the reading carries none (a non-finite slope, w <= 0).
+  std::array<std::array<double, kBlock>, kRailSensorCount> slope, inv_info;
+  std::array<double, kBlock> xd, sigma;
+  std::array<double, kRailSensorCount> delay{};
+  for (std::size_t i = 0; i < n_sensors; ++i) delay[i] = models.sensors[i].delay_s;
   for (std::size_t k0 = 0; k0 < n; k0 += kBlock) {
     const std::size_t len = std::min(kBlock, n - k0);
     for (std::size_t i = 0; i < n_sensors; ++i) {
@@ -56,7 +61,12 @@ std::vector<StepBound> RailSimulatorBound(const std::vector<double>& time_s,
         }
       }
       s.JacobianXColumn(xd.data(), slope[i].data(), len);
-      s.SigmaColumn(xd.data(), sigma[i].data(), len);
+      s.SigmaColumn(xd.data(), sigma.data(), len);
+      const double keep = 1.0 - s.outlier_rate;
+      for (std::size_t b = 0; b < len; ++b) {  // vectorised: the same IEEE operations per entry
+        const double w = keep / (sigma[b] * sigma[b]);
+        inv_info[i][b] = std::isfinite(slope[i][b]) && w > 0.0 ? 1.0 / w : kNaN;
+      }
     }
     for (std::size_t b = 0; b < len; ++b) {
       const std::size_t k = k0 + b;
@@ -83,16 +93,15 @@ std::vector<StepBound> RailSimulatorBound(const std::vector<double>& time_s,
         p00 = n00;
         p01 = n01;
       }
+      const double c = DriftScale(m, k < speed_mps.size() ? speed_mps[k] : 0.0);
       for (std::size_t i = 0; i < n_sensors; ++i) {
-        const RailSensorModel& s = models.sensors[i];
-        const double sl = slope[i][b], sg = sigma[i][b];
-        const double w = (1.0 - s.outlier_rate) / (sg * sg);
-        if (!std::isfinite(sl) || !(w > 0.0)) continue;
+        const double sl = slope[i][b], rw = inv_info[i][b];
+        if (std::isnan(rw)) continue;
         // H = slope [1, -delay c]; P <- P - P H' H P / (H P H' + 1/w).
-        const double dc = s.delay_s * DriftScale(m, k < speed_mps.size() ? speed_mps[k] : 0.0);
+        const double dc = delay[i] * c;
         const double b0 = sl * (p00 - dc * p01), b1 = sl * (p01 - dc * p11);
         const double hb = sl * (b0 - dc * b1);
-        const double inv = 1.0 / (hb + 1.0 / w);
+        const double inv = 1.0 / (hb + rw);
         p00 -= b0 * b0 * inv;
         p01 -= b0 * b1 * inv;
         p11 -= b1 * b1 * inv;
