@@ -17,7 +17,7 @@ function(mcb_engine_component name)
   mcb_warnings(${name})
 endfunction()
 
-# Robot-independent core: random streams, errors, data root and cache, angles, CSV, JSON spec
+# Robot-independent core: random streams and the ziggurat normals, errors, data root and cache, angles, CSV, JSON spec
 # field reading, the SIMD dispatch.
 add_library(mcb_core STATIC
   src/core/random.cpp
@@ -27,6 +27,7 @@ add_library(mcb_core STATIC
   src/core/sha256.cpp
   src/core/sha256_blocks.cpp
   src/core/philox_blocks.cpp
+  src/core/ziggurat.cpp
   src/core/file_read.cpp
   src/core/csv_table.cpp
   src/core/field_reader.cpp

@@ -1,7 +1,6 @@
 # Planar filters: particle filter, motion and sensor models, resampling, EKF, point builder.
 target_sources(mcb_planar PRIVATE
   src/robots/planar/fast_math.cpp
-  src/robots/planar/ziggurat.cpp
   src/robots/planar/resample.cpp
   src/robots/planar/planar_motion_model.cpp
   src/robots/planar/beacon_sensor_model.cpp

@@ -4,7 +4,7 @@
 // baseline x86-64 (SSE2, what the build targets), in a function marked MCB_TARGET_AVX2, where GCC
 // vectorises the same loop 4-wide, and in one marked MCB_TARGET_AVX512, 8-wide (one exception:
 // the ziggurat's rectangle test is written with intrinsics doing the same operations, see
-// ziggurat.cpp, because GCC 12 does not vectorise its table lookups). The kernel's public entry
+// core/ziggurat.cpp, because GCC 12 does not vectorise its table lookups). The kernel's public entry
 // point calls one of the three through Dispatch(): the widest the CPU has, unless MCBENCH_SIMD
 // is set in the environment to "baseline" or "avx2" (at most that variant; read once per
 // process; for checking and for measuring the narrower paths).

@@ -16,8 +16,8 @@
 #include <cmath>
 #include <cstdint>
 
-#include "robots/planar/simd_kernels.h"
-#include "mcb/robots/planar/fast_math.h"
+#include "core/ziggurat_kernels.h"
+#include "mcb/core/ziggurat.h"
 
 namespace mcb {
 namespace {

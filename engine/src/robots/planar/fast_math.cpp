@@ -1,6 +1,6 @@
 // Column sin/cos for the particle filter: the scalar core (fast_math_inline.h: Cephes sin.c
 // polynomials, Moshier 1989, three-part Cody-Waite reduction) over a column, in the baseline and
-// AVX2 and AVX-512 variants of simd_dispatch.h. Normals: ziggurat.cpp.
+// AVX2 and AVX-512 variants of simd_dispatch.h. Normals: core/ziggurat.cpp.
 #include "mcb/robots/planar/fast_math.h"
 
 #include "robots/planar/fast_math_inline.h"

@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "core/simd_dispatch.h"
+#include "core/ziggurat_kernels.h"  // the ziggurat's kernel, in core beside its generator
 
 namespace mcb::simd {
 
@@ -15,17 +16,6 @@ namespace mcb::simd {
 void SinCosBaseline(const double* a, double* s, double* c, std::size_t n);
 void SinCosAvx2(const double* a, double* s, double* c, std::size_t n);
 void SinCosAvx512(const double* a, double* s, double* c, std::size_t n);
-
-// FillStandardNormal (ziggurat.cpp), fast path: out[k] = u x[i] of the candidate in the k-th
-// 32-bit half of words[] (low half first; (n + 1) / 2 words), its ziggurat value when it lies in
-// its block's rectangle. The indices of those that do not go to rejected[] (room for n), in
-// increasing order; returns how many.
-std::size_t ZigguratCandidatesBaseline(const std::uint64_t* words, std::size_t n, double* out,
-                                       std::uint32_t* rejected);
-std::size_t ZigguratCandidatesAvx2(const std::uint64_t* words, std::size_t n, double* out,
-                                   std::uint32_t* rejected);
-std::size_t ZigguratCandidatesAvx512(const std::uint64_t* words, std::size_t n, double* out,
-                                     std::uint32_t* rejected);
 
 // SampleOdometryMotion / SampleVelocityMotion (planar_motion_model.h), the move itself: per
 // particle heading1 = h + rot1 + sd_rot1 n1, trans = trans + sd_trans n2, rot2 = rot2 +

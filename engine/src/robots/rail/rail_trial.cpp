@@ -9,14 +9,11 @@
 #include <string>
 
 #include "mcb/core/random.h"
+#include "mcb/core/ziggurat.h"
 #include "mcb/robots/rail/rail_crlb.h"
 #include "mcb/robots/rail/rail_ekf_estimator.h"
 
 namespace mcb {
-
-namespace {
-
-}  // namespace
 
 RailTrialRunner::RailTrialRunner(RailTrialSetup setup) : setup_(std::move(setup)) {
   const RailLog& run = *setup_.run;
@@ -44,10 +41,11 @@ void RailTrialRunner::SimulateTruth(const TrialContext& context, std::vector<dou
   const std::size_t n = run.size();
   truth->resize(n);
   velocity->resize(n);
-  Rng rng = MakeStream(context.seed, context.trial, Purpose::kWorld, 0);
+  // The stream's standard normals, the ziggurat's in blocks of 256 (mcb/core/ziggurat.h).
+  ZigguratNormals normal(MakeStream(context.seed, context.trial, Purpose::kWorld, 0));
   double x = run.has_truth() ? run.range_m[0] : 0.1;
   // The drift model of rail_models.h: speed s + c e, c = DriftScale(m, s).
-  double e = DriftSigma(m) * rng.Normal();
+  double e = DriftSigma(m) * normal.Next();
   // The recorded profile's time step is nearly always the same: the factors of a step are
   // recomputed only when it changes (the same numbers).
   double last_dt = kNaN, w_sigma = 0.0, a = 0.0, e_sigma = 0.0;
@@ -69,8 +67,8 @@ void RailTrialRunner::SimulateTruth(const TrialContext& context, std::vector<dou
                           ? std::sqrt((m.q_white_m2_per_s +
                                        m.q_white_m2_per_m * std::abs(model_speed_[k])) * dt)
                           : w_sigma) *
-                     rng.Normal();
-    const double e_next = a * e + e_sigma * rng.Normal();
+                     normal.Next();
+    const double e_next = a * e + e_sigma * normal.Next();
     if (rest) continue;
     x = std::clamp(x + dt * (*velocity)[k] + w, rail_lo_m_, rail_hi_m_);
     e = e_next;
@@ -88,14 +86,19 @@ void RailTrialRunner::SimulateReadings(const TrialContext& context, int sensor,
   z->resize(n);
   constexpr std::size_t kBlock = 256;
   std::array<double, kBlock> u, nz, o, xd, sigma;
+  std::array<std::uint64_t, kBlock> words;
   std::size_t j = 0;  // first index with time > t - delay (the times increase)
   double last_u = 0.0, last_nz = 0.0, last_o = 0.0;
   for (std::size_t k0 = 0; k0 < n; k0 += kBlock) {
     const std::size_t len = std::min(kBlock, n - k0);
-    for (std::size_t i = 0; i < len; ++i) {  // the stream's order: u, n, o per step
-      u[i] = g.Uniform();
-      nz[i] = g.Normal();
-      o[i] = g.Uniform();
+    // The stream's order per block: the block's normals (the ziggurat's, FillStandardNormal),
+    // then one word per step, whose low and high halves are the outlier test's uniform u and the
+    // outlier's quantile o (32-bit uniforms on [0, 1)).
+    FillStandardNormal(g, nz.data(), len);
+    g.FillU64(words.data(), len);
+    for (std::size_t i = 0; i < len; ++i) {
+      u[i] = static_cast<double>(static_cast<std::uint32_t>(words[i])) * 0x1p-32;
+      o[i] = static_cast<double>(static_cast<std::uint32_t>(words[i] >> 32)) * 0x1p-32;
       // At rest (modelled speed 0 since the last step) a reading repeats the last one's error
       // (rail_trial.h, hold_at_rest: sensor errors are correlated over position, not time).
       const std::size_t k = k0 + i;

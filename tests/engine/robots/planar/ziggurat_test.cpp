@@ -1,4 +1,5 @@
-// The particle filter's normal generator (FillStandardNormal, ziggurat.cpp) against the normal
+// The particle filter's and the rail world's normal generator (FillStandardNormal and its
+// one-at-a-time form ZigguratNormals, core/ziggurat.cpp) against the normal
 // distribution: Kolmogorov-Smirnov and chi-square goodness of fit, the far tail, no correlation
 // between neighbouring draws (the two halves of a word, across the bulk and the fix-ups), and
 // every length around the bulk chunk. Fixed seeds; each bound states its false-failure rate.
@@ -9,7 +10,7 @@
 #include <vector>
 
 #include "mcb/core/random.h"
-#include "mcb/robots/planar/fast_math.h"
+#include "mcb/core/ziggurat.h"
 
 namespace mcb {
 namespace {
@@ -93,6 +94,22 @@ TEST(Ziggurat, EveryLengthIsDeterministicAndFinite) {
     for (std::size_t i = 0; i < n; ++i) ASSERT_TRUE(std::isfinite(za[i])) << n << " " << i;
     EXPECT_EQ(a.NextU64(), b.NextU64()) << n;
   }
+}
+
+// One at a time (the rail world's form): exactly the values of FillStandardNormal in blocks of
+// 256 from the same stream, across block ends, so a draw does not depend on how many follow.
+TEST(Ziggurat, OneAtATimeAreTheBulkDrawsInBlocksOf256) {
+  Rng bulk = MakeStream(26, 0, Purpose::kWorld);
+  std::vector<double> blocks(3 * 256);
+  for (std::size_t b = 0; b < 3; ++b) FillStandardNormal(bulk, blocks.data() + 256 * b, 256);
+  ZigguratNormals normal(MakeStream(26, 0, Purpose::kWorld));
+  for (std::size_t i = 0; i < 700; ++i) ASSERT_EQ(normal.Next(), blocks[i]) << i;
+  // A single bulk fill of 768 is a different split of the same stream (its rejections are
+  // finished after each 512-candidate chunk), so the block size is part of the definition.
+  Rng whole = MakeStream(26, 0, Purpose::kWorld);
+  std::vector<double> one(3 * 256);
+  FillStandardNormal(whole, one.data(), one.size());
+  EXPECT_NE(one, blocks);
 }
 
 }  // namespace

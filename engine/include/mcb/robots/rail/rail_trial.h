@@ -24,7 +24,11 @@
 // drives sensor i: z = h(x(t - delay)) + sigma(x) n, replaced with probability outlier_rate by a
 // draw from the distribution of outlier readings seen in calibration (its 5% quantiles). Each
 // sensor has its own stream, so trial k sees the same world whatever sensors the estimator uses
-// (common random numbers). The world's posterior Cramer-Rao bound (rail_crlb.h) is computed once
+// (common random numbers). The world's normals are the ziggurat's (mcb/core/ziggurat.h), drawn
+// 256 at a time from the stream: substream 0 gives e_0, then w_j and e's innovation per step in
+// turn; a sensor's stream gives per block of 256 steps the block's n, then one word per step
+// whose low and high 32-bit halves are the outlier test's uniform and the outlier's quantile.
+// The world's posterior Cramer-Rao bound (rail_crlb.h) is computed once
 // per simulated trial from its truth and the prior, and goes into every step record.
 #include <memory>
 #include <vector>
