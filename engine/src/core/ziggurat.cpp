@@ -140,6 +140,22 @@ std::size_t ZigguratCandidatesBaseline(const std::uint64_t* words, std::size_t n
 }
 
 #if MCB_HAVE_AVX2_VARIANTS
+// A group's rejected lanes, compressed: for the mask m of the lanes outside their rectangle (bit
+// b: lane b), lane[m] lists those lanes in increasing order (the rest padding) and count[m] how
+// many. The vector loops add the group's first index and store all four (or eight) entries at
+// rejected + count: only the first count[m] are kept, the rest are overwritten or unused (there
+// is room: count <= k and k + group <= n).
+struct RejectedLanes {
+  alignas(16) std::uint32_t lane[16][4] = {};
+  std::uint32_t count[16] = {};
+  constexpr RejectedLanes() {
+    for (unsigned m = 0; m < 16; ++m)
+      for (unsigned b = 0; b < 4; ++b)
+        if ((m >> b) & 1U) lane[m][count[m]++] = b;
+  }
+};
+constexpr RejectedLanes kRejectedLanes;
+
 // The same operations 4 candidates at a time, written with intrinsics because GCC 12 does not
 // vectorise the table lookups: int32 -> double conversion, exact scaling, one multiply, one
 // compare. The lookups are scalar loads (twice as fast as vgatherdpd on the dev machine's CPU).
@@ -160,12 +176,15 @@ MCB_TARGET_AVX2 std::size_t ZigguratCandidatesAvx2(const std::uint64_t* words, s
     const __m256d xi = _mm256_set_pd(t.x[i3], t.x[i2], t.x[i1], t.x[i0]);
     const __m256d ri = _mm256_set_pd(t.ratio[i3], t.ratio[i2], t.ratio[i1], t.ratio[i0]);
     _mm256_storeu_pd(out + k, _mm256_mul_pd(u, xi));
-    const int inside =
-        _mm256_movemask_pd(_mm256_cmp_pd(_mm256_and_pd(u, abs_mask), ri, _CMP_LT_OQ));
-    for (int b = 0; b < 4; ++b) {  // branch-free, as in CandidatesScalar (~11% of groups reject)
-      rejected[count] = static_cast<std::uint32_t>(k) + static_cast<std::uint32_t>(b);
-      count += static_cast<std::size_t>(((inside >> b) & 1) ^ 1);
-    }
+    const auto outside = static_cast<unsigned>(
+        _mm256_movemask_pd(_mm256_cmp_pd(_mm256_and_pd(u, abs_mask), ri, _CMP_LT_OQ)) ^ 0xF);
+    // Branch-free (~11% of groups reject): the rejected lanes' indices in order, as the scalar
+    // loop appends them.
+    const __m128i lanes =
+        _mm_load_si128(reinterpret_cast<const __m128i*>(kRejectedLanes.lane[outside]));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(rejected + count),
+                     _mm_add_epi32(lanes, _mm_set1_epi32(static_cast<int>(k))));
+    count += kRejectedLanes.count[outside];
   }
   return count + CandidatesScalar(words, k, n, t, out, rejected + count);
 }
@@ -182,6 +201,7 @@ MCB_TARGET_AVX512 std::size_t ZigguratCandidatesAvx512(const std::uint64_t* word
                                                        double* out, std::uint32_t* rejected) {
   const ZigguratTables& t = Tables();
   const __m512d scale = _mm512_set1_pd(0x1p-23), one = _mm512_set1_pd(1.0);
+  const __m256i lane_index = _mm256_set_epi32(7, 6, 5, 4, 3, 2, 1, 0);
   std::size_t count = 0;
   std::size_t k = 0;
   for (; k + 8 <= n; k += 8) {
@@ -196,11 +216,14 @@ MCB_TARGET_AVX512 std::size_t ZigguratCandidatesAvx512(const std::uint64_t* word
     const __m512d ri = _mm512_set_pd(t.ratio[i[7]], t.ratio[i[6]], t.ratio[i[5]], t.ratio[i[4]],
                                      t.ratio[i[3]], t.ratio[i[2]], t.ratio[i[1]], t.ratio[i[0]]);
     _mm512_storeu_pd(out + k, _mm512_mul_pd(u, xi));
-    const unsigned inside = _mm512_cmp_pd_mask(_mm512_abs_pd(u), ri, _CMP_LT_OQ);
-    for (unsigned b = 0; b < 8; ++b) {  // branch-free, as in CandidatesScalar
-      rejected[count] = static_cast<std::uint32_t>(k) + b;
-      count += ((inside >> b) & 1U) ^ 1U;
-    }
+    const auto outside =
+        static_cast<unsigned>(_mm512_cmp_pd_mask(_mm512_abs_pd(u), ri, _CMP_LT_OQ)) ^ 0xFFU;
+    // Branch-free: the rejected lanes' indices compressed in order (vpcompressd into a register,
+    // then a plain store: the compressing store to memory is slow on some CPUs).
+    const __m256i index = _mm256_add_epi32(lane_index, _mm256_set1_epi32(static_cast<int>(k)));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(rejected + count),
+                        _mm256_maskz_compress_epi32(static_cast<__mmask8>(outside), index));
+    count += kRejectedLanes.count[outside & 0xF] + kRejectedLanes.count[outside >> 4];
   }
   return count + CandidatesScalar(words, k, n, t, out, rejected + count);
 }
