@@ -112,6 +112,55 @@ MCB_KERNEL_INLINE double NormalizeColumn(const double* lw_in, double* __restrict
   return 1.0 / fast::Total(square);
 }
 
+// TemperedEss (resample.h): the ESS NormalizeColumn<false> returns for lw = base + phi loglik,
+// by the same operations in the same lanes (so the same bits), with lw recomputed in each pass
+// instead of stored and the scaled weights only squared and summed; e = exp(lw - max) is
+// scratch. n(base) when no lw is finite (the uniform weights' ESS, as NormalizeColumn).
+MCB_KERNEL_INLINE double TemperedEssColumn(const double* base, const double* loglik, double phi,
+                                           double* __restrict e, std::size_t n) {
+  using fast::V4d;
+  V4d lane_max = {-INFINITY, -INFINITY, -INFINITY, -INFINITY};
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const V4d v = fast::Load4(base + i) + phi * fast::Load4(loglik + i);
+    lane_max = v > lane_max ? v : lane_max;
+  }
+  if (i < n) {
+    double t[4] = {-INFINITY, -INFINITY, -INFINITY, -INFINITY};
+    for (std::size_t k = i; k < n; ++k) t[k - i] = base[k] + phi * loglik[k];
+    const V4d v = fast::Load4(t);
+    lane_max = v > lane_max ? v : lane_max;
+  }
+  const double max_lw =
+      std::max(std::max(lane_max[0], lane_max[1]), std::max(lane_max[2], lane_max[3]));
+  if (!std::isfinite(max_lw)) return static_cast<double>(n);
+  V4d sum{};
+  for (i = 0; i + 4 <= n; i += 4) {
+    const V4d lw = fast::Load4(base + i) + phi * fast::Load4(loglik + i);
+    const V4d v = fast::ExpNonPositive4(lw - max_lw);
+    fast::Store4(e + i, v);
+    sum += v;
+  }
+  if (i < n) {
+    for (std::size_t k = i; k < n; ++k)
+      e[k] = fast::ExpNonPositive((base[k] + phi * loglik[k]) - max_lw);
+    sum += fast::LoadTail4(e + i, n - i, 0.0);
+  }
+  const double inv_total = 1.0 / fast::Total(sum);
+  V4d square{};
+  for (i = 0; i + 4 <= n; i += 4) {
+    const V4d v = fast::Load4(e + i) * inv_total;
+    square += v * v;
+  }
+  if (i < n) {
+    double t[4] = {0.0, 0.0, 0.0, 0.0};
+    for (std::size_t k = i; k < n; ++k) t[k - i] = e[k] * inv_total;
+    const V4d v = fast::Load4(t);
+    square += v * v;
+  }
+  return 1.0 / fast::Total(square);
+}
+
 MCB_KERNEL_INLINE double FilterBody(double* lw, double* w, const double* x, const double* y,
                                     const double* cos_h, const double* sin_h, std::size_t n,
                                     double* log_normalizer, double mean_sums[4]) {
@@ -151,6 +200,18 @@ MCB_TARGET_AVX512 double NormalizeFilterWeightsAvx512(double* lw, double* w, con
                                                       double* log_normalizer,
                                                       double mean_sums[4]) {
   return FilterBody(lw, w, x, y, cos_h, sin_h, n, log_normalizer, mean_sums);
+}
+double TemperedEssBaseline(const double* base, const double* loglik, double phi, double* e,
+                           std::size_t n) {
+  return TemperedEssColumn(base, loglik, phi, e, n);
+}
+MCB_TARGET_AVX2 double TemperedEssAvx2(const double* base, const double* loglik, double phi,
+                                       double* e, std::size_t n) {
+  return TemperedEssColumn(base, loglik, phi, e, n);
+}
+MCB_TARGET_AVX512 double TemperedEssAvx512(const double* base, const double* loglik, double phi,
+                                           double* e, std::size_t n) {
+  return TemperedEssColumn(base, loglik, phi, e, n);
 }
 }  // namespace simd
 
@@ -251,6 +312,19 @@ double NormalizeWeights(const Eigen::ArrayXd& log_weight, Eigen::ArrayXd* weight
                                           weight->data(), static_cast<std::size_t>(n), &log_norm);
   if (log_normalizer != nullptr) *log_normalizer = log_norm;
   return ess;
+}
+
+double TemperedEss(const Eigen::ArrayXd& base, const Eigen::ArrayXd& loglik, double phi,
+                   Eigen::ArrayXd* scratch_lw, Eigen::ArrayXd* scratch_w) {
+  const Eigen::Index n = base.size();
+  if (n == 0 || UsesParticleBlocks(n)) {  // the blocked normalisation's ESS (its own sums)
+    *scratch_lw = base + phi * loglik;
+    return NormalizeWeights(*scratch_lw, scratch_w);
+  }
+  scratch_w->resize(n);
+  return simd::Dispatch(simd::TemperedEssBaseline, simd::TemperedEssAvx2, simd::TemperedEssAvx512,
+                        base.data(), loglik.data(), phi, scratch_w->data(),
+                        static_cast<std::size_t>(n));
 }
 
 void RenormalizeLogWeights(double log_normalizer, Eigen::ArrayXd* log_weight) {

@@ -40,6 +40,15 @@ double NormalizeWeightsBaseline(const double* lw, double* w, std::size_t n, doub
 double NormalizeWeightsAvx2(const double* lw, double* w, std::size_t n, double* log_normalizer);
 double NormalizeWeightsAvx512(const double* lw, double* w, std::size_t n, double* log_normalizer);
 
+// TemperedEss (resample.h): NormalizeWeights' ESS for lw = base + phi loglik, e = exp(lw - max)
+// left in e (scratch).
+double TemperedEssBaseline(const double* base, const double* loglik, double phi, double* e,
+                           std::size_t n);
+double TemperedEssAvx2(const double* base, const double* loglik, double phi, double* e,
+                       std::size_t n);
+double TemperedEssAvx512(const double* base, const double* loglik, double phi, double* e,
+                         std::size_t n);
+
 // PlanarParticleFilter::Update, after the sightings: NormalizeWeights of lw into w and, in the
 // same passes, lw renormalised in place (RenormalizeLogWeights with that normaliser: the floor
 // everywhere when it is NaN) and mean_sums = {sum w x, sum w y, sum w cos_h, sum w sin_h} under

@@ -9,9 +9,8 @@ namespace mcb {
 
 double TemperingExponent(const Eigen::ArrayXd& base, const Eigen::ArrayXd& loglik, double max_phi,
                          double target_ess, Eigen::ArrayXd* scratch_lw, Eigen::ArrayXd* scratch_w) {
-  auto ess = [&](double phi) {
-    *scratch_lw = base + phi * loglik;
-    return NormalizeWeights(*scratch_lw, scratch_w);
+  auto ess = [&](double phi) {  // NormalizeWeights(base + phi loglik)'s ESS, bit for bit
+    return TemperedEss(base, loglik, phi, scratch_lw, scratch_w);
   };
   if (ess(max_phi) >= target_ess) return max_phi;
   // ESS(0) is the base's; ESS falls as phi grows (more of the likelihood's contrast).

@@ -212,6 +212,39 @@ TEST(SimdKernels, NormalizeWeightsVariantsAgreeBitForBit) {
   }
 }
 
+// The bisection's ESS (TemperedEss, every variant and the public entry) against what it replaced:
+// NormalizeWeights of the stored base + phi loglik (an Eigen expression), bit for bit, including
+// -inf and NaN entries, tails of 1-3, phi 0 and a case with no finite log-weight.
+TEST(SimdKernels, TemperedEssIsTheNormalisationsEssBitForBit) {
+  for (std::size_t n : {1u, 2u, 5u, 9u, 1001u}) {
+    const std::vector<double> b = TestLogWeights(n);
+    Rng rng = MakeStream(19, n, Purpose::kFilter);
+    std::vector<double> l = Uniform(rng, n, -60, 0);
+    if (n > 7) l[7] = -INFINITY;
+    const Eigen::ArrayXd base = Eigen::Map<const Eigen::ArrayXd>(b.data(), static_cast<Eigen::Index>(n));
+    const Eigen::ArrayXd loglik = Eigen::Map<const Eigen::ArrayXd>(l.data(), static_cast<Eigen::Index>(n));
+    for (double phi : {0.0, 0.3, 1.0}) {
+      SCOPED_TRACE(testing::Message() << "n " << n << " phi " << phi);
+      const Eigen::ArrayXd lw = base + phi * loglik;
+      Eigen::ArrayXd w_ref;
+      const double ess_ref = NormalizeWeights(lw, &w_ref);
+      std::vector<double> e(n);
+      for (const auto& v : Variants(simd::TemperedEssBaseline, simd::TemperedEssAvx2,
+                                    simd::TemperedEssAvx512)) {
+        SCOPED_TRACE(v.name);
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(v.fn(b.data(), l.data(), phi, e.data(), n)),
+                  std::bit_cast<std::uint64_t>(ess_ref));
+      }
+      Eigen::ArrayXd s_lw, s_w;
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(TemperedEss(base, loglik, phi, &s_lw, &s_w)),
+                std::bit_cast<std::uint64_t>(ess_ref));
+    }
+  }
+  const Eigen::ArrayXd none = Eigen::ArrayXd::Constant(6, -INFINITY), zero = Eigen::ArrayXd::Zero(6);
+  Eigen::ArrayXd s_lw, s_w;
+  EXPECT_EQ(TemperedEss(none, zero, 0.5, &s_lw, &s_w), 6.0);  // uniform weights, as NormalizeWeights
+}
+
 struct PoseColumns {
   std::vector<double> w, x, y, h, c, s;
 };

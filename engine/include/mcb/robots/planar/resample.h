@@ -31,6 +31,13 @@ double NormalizeFilterWeights(double* lw, double* w, const double* x, const doub
                               const double* cos_h, const double* sin_h, std::size_t n,
                               double* log_normalizer, double mean_sums[4]);
 
+// NormalizeWeights(base + phi * loglik, .)'s return value, bit for bit, in fewer stores (the
+// log-weights are not kept, the normalised weights only squared): the progressive correction's
+// bisection (tempering.h) asks it nine times per stage. scratch_lw, scratch_w: reused columns
+// (their contents are unspecified afterwards).
+double TemperedEss(const Eigen::ArrayXd& base, const Eigen::ArrayXd& loglik, double phi,
+                   Eigen::ArrayXd* scratch_lw, Eigen::ArrayXd* scratch_w);
+
 // log_weight_i -= log_normalizer (from NormalizeWeights on the same log-weights), floored at
 // log(1e-300): the log of the normalised weights without a log per particle, kept bounded. A
 // NaN normaliser or log-weight gives the floor.
