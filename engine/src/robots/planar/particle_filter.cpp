@@ -230,11 +230,22 @@ bool PlanarParticleFilter::Predict(const PlanarStep& prev, const PlanarStep& cur
   };
   const Eigen::Index n = particles_.size();
   motion_scratch_.Resize(n);
+  // Large N: each block, while its moved columns are in cache, also sums what the estimate's
+  // mean needs (Moments' blocked MeanSums, the same per-block sums combined in the same order, so
+  // the same bits), sparing Moments a pass over the set when no update changes the weights.
+  constexpr Eigen::Index kMaxMeanBlocks = 256;  // Moments' limit for its blocked form
+  const bool mean_in_blocks = UsesParticleBlocks(n) && ParticleBlockCount(n) <= kMaxMeanBlocks &&
+                              weight_.size() == n;
+  double part[kMaxMeanBlocks][4];
   if (UsesParticleBlocks(n)) {  // in parallel, each block with its own stream
     const std::uint64_t key = rng.NextU64();
     ForEachParticleBlock(n, [&](Eigen::Index b, Eigen::Index begin, Eigen::Index end) {
       Rng block_rng = BlockStream(key, b);
       move(block_rng, {begin, end});
+      if (mean_in_blocks)
+        MeanSums(weight_.data() + begin, particles_.x_m.data() + begin,
+                 particles_.y_m.data() + begin, motion_scratch_.c.data() + begin,
+                 motion_scratch_.s.data() + begin, static_cast<std::size_t>(end - begin), part[b]);
     });
   } else {
     move(rng, {0, n});
@@ -243,7 +254,13 @@ bool PlanarParticleFilter::Predict(const PlanarStep& prev, const PlanarStep& cur
   heading_cos_.swap(motion_scratch_.c);
   heading_sin_.swap(motion_scratch_.s);
   trig_valid_ = true;
-  mean_sums_valid_ = false;
+  mean_sums_valid_ = mean_in_blocks;
+  if (mean_in_blocks) {
+    for (int k = 0; k < 4; ++k) {
+      mean_sums_[k] = 0.0;
+      for (Eigen::Index b = 0; b < ParticleBlockCount(n); ++b) mean_sums_[k] += part[b][k];
+    }
+  }
   return use_odometry;
 }
 
