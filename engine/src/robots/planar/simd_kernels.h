@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "core/simd_dispatch.h"
+#include "core/ziggurat_kernels.h"  // the ziggurat's kernel, in core beside its generator
 
 namespace mcb::simd {
 
@@ -15,17 +16,6 @@ namespace mcb::simd {
 void SinCosBaseline(const double* a, double* s, double* c, std::size_t n);
 void SinCosAvx2(const double* a, double* s, double* c, std::size_t n);
 void SinCosAvx512(const double* a, double* s, double* c, std::size_t n);
-
-// FillStandardNormal (ziggurat.cpp), fast path: out[k] = u x[i] of the candidate in the k-th
-// 32-bit half of words[] (low half first; (n + 1) / 2 words), its ziggurat value when it lies in
-// its block's rectangle. The indices of those that do not go to rejected[] (room for n), in
-// increasing order; returns how many.
-std::size_t ZigguratCandidatesBaseline(const std::uint64_t* words, std::size_t n, double* out,
-                                       std::uint32_t* rejected);
-std::size_t ZigguratCandidatesAvx2(const std::uint64_t* words, std::size_t n, double* out,
-                                   std::uint32_t* rejected);
-std::size_t ZigguratCandidatesAvx512(const std::uint64_t* words, std::size_t n, double* out,
-                                     std::uint32_t* rejected);
 
 // SampleOdometryMotion / SampleVelocityMotion (planar_motion_model.h), the move itself: per
 // particle heading1 = h + rot1 + sd_rot1 n1, trans = trans + sd_trans n2, rot2 = rot2 +
@@ -49,6 +39,15 @@ void MoveParticlesAvx512(const MoveTerms& m, const double* n1, const double* n2,
 double NormalizeWeightsBaseline(const double* lw, double* w, std::size_t n, double* log_normalizer);
 double NormalizeWeightsAvx2(const double* lw, double* w, std::size_t n, double* log_normalizer);
 double NormalizeWeightsAvx512(const double* lw, double* w, std::size_t n, double* log_normalizer);
+
+// TemperedEss (resample.h): NormalizeWeights' ESS for lw = base + phi loglik, e = exp(lw - max)
+// left in e (scratch).
+double TemperedEssBaseline(const double* base, const double* loglik, double phi, double* e,
+                           std::size_t n);
+double TemperedEssAvx2(const double* base, const double* loglik, double phi, double* e,
+                       std::size_t n);
+double TemperedEssAvx512(const double* base, const double* loglik, double phi, double* e,
+                         std::size_t n);
 
 // PlanarParticleFilter::Update, after the sightings: NormalizeWeights of lw into w and, in the
 // same passes, lw renormalised in place (RenormalizeLogWeights with that normaliser: the floor
