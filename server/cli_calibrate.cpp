@@ -1,5 +1,6 @@
 // `mcbench calibrate [--data ROOT] [-o models.json] [--calibration PATH] [--motion PATH]
-//                    [--outlier-rule irls|modified_z] [--fit lm|gradient_descent]`
+//                    [--outlier-rule irls|modified_z] [--fit lm|gradient_descent]
+//                    [--drift-model per_metre|absolute|proportional]`
 // Fits the rail sensor models (calibration run) and motion model (training run), detects the
 // sensor delays, prints the report and optionally writes the models file that a rail
 // scenario's `"models"` field reads. Exit 0 ok, 2 bad arguments or data.
@@ -22,6 +23,7 @@ constexpr const char* kCalibrateUsage =
     "usage: mcbench calibrate [--data ROOT] [-o models.json] [--calibration PATH]\n"
     "                         [--motion PATH] [--outlier-rule irls|modified_z]\n"
     "                         [--fit lm|gradient_descent]\n"
+    "                         [--drift-model per_metre|absolute|proportional]\n"
     "  PATHs are relative to the data root (defaults enmt482/rail/calibration.csv and\n"
     "  enmt482/rail/training1.csv)\n"
     "       mcbench calibrate --robot planar [--data ROOT] [--run PATH] [--beacons PATH]\n"
@@ -50,7 +52,7 @@ int CalibrateCommand(int argc, char** argv, int first) {
   auto args = Args::Parse(argc, argv, first,
                           {{"data", 0, true}, {"output", 'o', true}, {"calibration", 0, true},
                            {"motion", 0, true}, {"outlier-rule", 0, true}, {"fit", 0, true},
-                           {"robot", 0, true}, {"run", 0, true}, {"beacons", 0, true},
+                           {"drift-model", 0, true}, {"robot", 0, true}, {"run", 0, true}, {"beacons", 0, true},
                            {"dataset", 0, true}, {"subject", 0, true}, {"fit-subjects", 0, true},
                            {"help", 'h', false}},
                           &error);
@@ -94,6 +96,17 @@ int CalibrateCommand(int argc, char** argv, int first) {
   } else {
     return Fail({"--fit", "unknown value \"" + fit + "\"; expected lm or gradient_descent"});
   }
+  const std::string drift = args->Get("drift-model", RailDriftName(options.motion.drift));
+  bool drift_known = false;
+  for (RailDrift d : {RailDrift::kAbsolute, RailDrift::kPerMetre, RailDrift::kProportional}) {
+    if (drift == RailDriftName(d)) {
+      options.motion.drift = d;
+      drift_known = true;
+    }
+  }
+  if (!drift_known)
+    return Fail({"--drift-model",
+                 "unknown value \"" + drift + "\"; expected per_metre, absolute or proportional"});
   auto root = DataRoot::Find(args->Get("data"));
   if (!root) return Fail(root.error());
   auto calibration =

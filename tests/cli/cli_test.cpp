@@ -165,6 +165,14 @@ TEST_F(Cli, RailCalibrationReportsDelaysAndLagAndWritesTheModelsFile) {
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("models"), std::string::npos) << run.err;
   EXPECT_EQ(Run("calibrate --calibration ../outside.csv").exit_code, 2);
+  // The file records the drift model it was fitted with (the default per_metre, or the one asked).
+  EXPECT_EQ(m["motion"]["drift"], "per_metre");
+  EXPECT_NE(r.out.find("drift (filter state and simulation) per_metre"), std::string::npos) << r.out;
+  ASSERT_EQ(Run("calibrate --drift-model absolute -o " + models.string()).exit_code, 0);
+  EXPECT_EQ(nlohmann::json::parse(Slurp(models))["motion"]["drift"], "absolute");
+  const CliResult bad = Run("calibrate --drift-model sideways");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--drift-model"), std::string::npos) << bad.err;
 }
 
 TEST_F(Cli, PlanarCalibrationReportsCleaningCameraOffsetAndNoise) {

@@ -42,6 +42,7 @@ std::string RailModelsToJson(const RailModels& models) {
                  {"q_white_m2_per_s", mm.q_white_m2_per_s},
                  {"gm_sigma_rel", mm.gm_sigma_rel},
                  {"q_white_m2_per_m", mm.q_white_m2_per_m},
+                 {"drift", RailDriftName(mm.drift)},
                  {"wall_stop_m", mm.wall_stop_m},
                  {"far_stop_m", mm.far_stop_m},
                  {"step_sigma_per_mps", mm.step_sigma_per_mps}};
@@ -107,6 +108,13 @@ Expected<RailModels> RailModelsFromJson(std::string_view text, const std::string
     // Optional: files written before the speed-proportional drift have the absolute one.
     mr.Double("gm_sigma_rel", &mm.gm_sigma_rel, 0, 10);
     mr.Double("q_white_m2_per_m", &mm.q_white_m2_per_m, 0, 10);
+    // Optional: files written before it have the drift their fields imply.
+    mm.drift = mm.gm_sigma_rel > 0.0     ? RailDrift::kProportional
+               : mm.q_white_m2_per_m > 0 ? RailDrift::kPerMetre
+                                         : RailDrift::kAbsolute;
+    mr.Enum("drift", &mm.drift, {{"absolute", RailDrift::kAbsolute},
+                                 {"per_metre", RailDrift::kPerMetre},
+                                 {"proportional", RailDrift::kProportional}});
     mr.Double("wall_stop_m", &mm.wall_stop_m, -10, 10, true);
     mr.Double("far_stop_m", &mm.far_stop_m, -10, 100, true);
     mr.Double("step_sigma_per_mps", &mm.step_sigma_per_mps, 0, 100, true);

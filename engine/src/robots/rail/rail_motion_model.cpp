@@ -5,6 +5,15 @@
 
 namespace mcb {
 
+const char* RailDriftName(RailDrift drift) {
+  switch (drift) {
+    case RailDrift::kAbsolute: return "absolute";
+    case RailDrift::kPerMetre: return "per_metre";
+    case RailDrift::kProportional: return "proportional";
+  }
+  return "absolute";
+}
+
 std::vector<double> ModelledSpeeds(const RailMotionModel& model, const std::vector<double>& time_s,
                                    const std::vector<double>& command_mps) {
   const std::size_t n = time_s.size();

@@ -12,7 +12,8 @@
 //                                                (default "enmt482/rail/training1.csv")
 //   motion_rows      [first, last): rows of motion_training used for the fit     (all)
 //   models           a models file written by `mcbench calibrate -o` (instead of fitting;
-//                    then outlier_rule/fit below do not apply)
+//                    then outlier_rule/fit below do not apply; the filter's drift_model must be
+//                    the one the file was fitted with, else the point is refused)
 //
 // Filter (at /filter): the rail EKF's fields are the table RailEkfTable() below (the one place
 // their ranges and docs are written; defaults are RailSpec's own); `mcbench filters` lists it.
@@ -126,7 +127,8 @@ BoundTable<RailSpec> RailEkfTable() {
                      {"proportional", RailDrift::kProportional}},
                     "position_velocity's fitted drift: absolute (Gauss-Markov speed error in m/s, "
                     "white noise per second); per_metre (plus white noise per metre driven); "
-                    "proportional (relative speed error, white per second and per metre)");
+                    "proportional (relative speed error, white per second and per metre); a models file "
+                    "must have been fitted with the same one (calibrate --drift-model)");
   t.Double("sigma_scale", [](P& p) -> double& { return p.sigma_scale; }, 1e-3, 1e3, "",
            "multiplies every sensor's fitted sigma(x)");
   t.Double("max_equiv_sigma_m", [](P& p) -> double& { return p.calib.max_equiv_sigma_m; }, 1e-3,
@@ -266,9 +268,20 @@ Expected<TrialRunnerPtr> BuildRailPoint(const nlohmann::json& scenario,
   setup.simulated = spec.simulated;
   setup.filter = spec.filter;
   setup.filter.gate_chi2 = ChiSquareQuantile(spec.gate_probability, 1);
+  // A models file's motion was fitted with one drift model; the built-in EKF asks for one
+  // (drift_model). Fitted here, the two agree (the fit is keyed by it); a file fitted with
+  // another is refused rather than silently used or refitted on another run.
+  const RailDrift file_drift = (*models)->motion.drift;
+  if (!spec.models.path.empty() && !plugin_factory && file_drift != spec.calib.motion.drift)
+    return InputError{"/filter/drift_model",
+                      std::string("\"") + RailDriftName(spec.calib.motion.drift) +
+                          "\", but the models file " + spec.models.path + " (" +
+                          spec.models.where + ") was fitted with \"" + RailDriftName(file_drift) +
+                          "\" drift; refit it with `mcbench calibrate --drift-model " +
+                          RailDriftName(spec.calib.motion.drift) + " -o FILE` or set " +
+                          "\"drift_model\": \"" + RailDriftName(file_drift) + "\""};
   if (spec.motion_kind == (*models)->motion.kind &&
-      spec.calib.motion.horizon_s == (*models)->motion.horizon_s &&
-      (spec.models.path.empty() || spec.calib.motion.drift == RailDrift::kAbsolute)) {
+      spec.calib.motion.horizon_s == (*models)->motion.horizon_s) {
     setup.filter.motion = (*models)->motion;
   } else {  // another speed model (or horizon): its own q from the training run
     auto motion_log = LoadLog(spec.motion, ctx);

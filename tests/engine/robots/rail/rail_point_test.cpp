@@ -2,6 +2,10 @@
 // deterministic and the simulated world is shared between filter settings (common random
 // numbers).
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 
 #include <nlohmann/json.hpp>
 
@@ -99,6 +103,72 @@ struct TruthRecorder : StepSink {
     estimate.push_back(r.estimate[0]);
   }
 };
+
+
+// A models file records the drift model its motion was fitted with (written by calibrate; inferred
+// from the fields in files written before). The built-in EKF reuses the file's motion when it asks
+// for the same drift model (then the trial equals the one fitted from the runs), and refuses a
+// file fitted with another at /filter/drift_model, naming the file and both models.
+TEST(RailModelsFile, IsReusedWithItsOwnDriftModelAndRefusedWithAnother) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("mcb_rail_models_" + std::to_string(::getpid()));
+  fs::create_directories(dir / "enmt482/rail");
+  const fs::path shared = testing::TestDataRoot().dir() / "enmt482/rail";
+  for (const char* f : {"training1.csv", "calibration.csv"})
+    fs::copy_file(shared / f, dir / "enmt482/rail" / f, fs::copy_options::overwrite_existing);
+  auto c = ReadRailLog(shared / "calibration.csv", "calibration.csv");
+  auto t = ReadRailLog(shared / "training1.csv", "training1.csv");
+  ASSERT_TRUE(c.ok() && t.ok());
+  RailCalibrationOptions absolute;
+  absolute.motion.drift = RailDrift::kAbsolute;
+  auto per_metre_models = CalibrateRail(*c, *t, {});  // the default drift model
+  auto absolute_models = CalibrateRail(*c, *t, absolute);
+  ASSERT_TRUE(per_metre_models.ok() && absolute_models.ok());
+  EXPECT_EQ(per_metre_models->motion.drift, RailDrift::kPerMetre);
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name, std::ios::binary) << text;
+  };
+  write("per_metre.json", RailModelsToJson(*per_metre_models));
+  write("absolute.json", RailModelsToJson(*absolute_models));
+  auto old = nlohmann::json::parse(RailModelsToJson(*absolute_models));
+  old["motion"].erase("drift");  // a file written before the field: absolute by its fields
+  write("old.json", old.dump());
+
+  DataRoot root(dir);
+  DataCache cache;
+  const BuildContext ctx{root, cache};
+  auto with = [&](const char* models, nlohmann::json filter) {
+    nlohmann::json s = kRecorded;
+    s["source"]["models"] = models;
+    return BuildRailPoint(s, filter, ctx);
+  };
+  auto fitted = BuildRailPoint(kRecorded, kRailEkf, ctx);
+  auto reused = with("per_metre.json", kRailEkf);
+  ASSERT_TRUE(fitted.ok()) << Describe(fitted.error());
+  ASSERT_TRUE(reused.ok()) << Describe(reused.error());
+  TruthRecorder a, b;
+  (*fitted)->Run({1, 0}, &a);
+  (*reused)->Run({1, 0}, &b);
+  ASSERT_FALSE(a.estimate.empty());
+  EXPECT_EQ(a.estimate, b.estimate);
+
+  for (const char* file : {"absolute.json", "old.json"}) {
+    auto refused = with(file, kRailEkf);
+    ASSERT_FALSE(refused.ok()) << file;
+    EXPECT_EQ(refused.error().where, "/filter/drift_model");
+    const std::string& msg = refused.error().message;
+    EXPECT_NE(msg.find(file), std::string::npos) << msg;
+    EXPECT_NE(msg.find("fitted with \"absolute\""), std::string::npos) << msg;
+    EXPECT_NE(msg.find("--drift-model per_metre"), std::string::npos) << msg;
+    nlohmann::json f = kRailEkf;
+    f["drift_model"] = "absolute";
+    EXPECT_TRUE(with(file, f).ok()) << file;
+  }
+  auto wrong_way = nlohmann::json(kRailEkf);
+  wrong_way["drift_model"] = "absolute";
+  EXPECT_EQ(with("per_metre.json", wrong_way).error().where, "/filter/drift_model");
+  fs::remove_all(dir);
+}
 
 TEST(RailSimulation, SameTrialIsDeterministicAndSharesItsWorldAcrossFilters) {
   auto a = Build(kSimulated, kRailEkf);

@@ -29,6 +29,16 @@ namespace mcb {
 
 enum class RailMotionKind { kFitted, kReport, kCommand };
 
+// The drift model a RailMotionModel was fitted with (robots/rail/calib/rail_motion_fit.h):
+//   kAbsolute:     speed error Gauss-Markov in m/s plus white noise per second;
+//   kPerMetre:     the same plus white noise per metre driven (Chong and Kleeman 1997; the
+//                  default);
+//   kProportional: relative speed error (speed-proportional) plus white noise per second and
+//                  per metre driven.
+enum class RailDrift { kAbsolute, kPerMetre, kProportional };
+// Its name as in specs and models files: "absolute", "per_metre", "proportional".
+const char* RailDriftName(RailDrift drift);
+
 struct RailMotionModel {
   RailMotionKind kind = RailMotionKind::kFitted;
   double gain = 1.0;
@@ -43,6 +53,9 @@ struct RailMotionModel {
   double gm_tau_s = 5.0, gm_sigma_mps = 0.0, q_white_m2_per_s = 0.0;
   double gm_sigma_rel = 0.0;       // > 0: speed-proportional drift (gm_sigma_mps unused)
   double q_white_m2_per_m = 0.0;   // white position variance per metre driven
+  // The drift model the fields above were fitted with (a models file written before this field
+  // existed: inferred from them, see RailModelsFromJson).
+  RailDrift drift = RailDrift::kAbsolute;
   // The wall stop: the closest the robot came to the wall in the training run (its bumper
   // touches the stop there; commands cannot push it closer).
   double wall_stop_m = 0.0;

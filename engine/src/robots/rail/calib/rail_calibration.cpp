@@ -202,11 +202,12 @@ std::string RailCalibrationReport(const RailModels& models) {
   std::snprintf(buf, sizeof buf,
                 "Motion model (%s, from %s): speed = %.4f * u(t - %.2f s); speed error rms %.4f "
                 "m/s\n  position-state process noise q = %.3g m^2/s (drift at %.2f s); drift "
-                "(filter state and simulation): %s speed error Gauss-Markov tau %.3g s, "
+                "(filter state and simulation) %s: %s speed error Gauss-Markov tau %.3g s, "
                 "sigma %.3g%s, white %.3g m^2/s + %.3g m^2/m driven; wall stop %.4f m; command-step "
                 "speed error %.3g x |du|\n",
                 kind, models.motion_file.c_str(), mm.gain, mm.lag_s, mm.residual_rms_mps,
-                mm.q_m2_per_s, mm.horizon_s, mm.gm_sigma_rel > 0 ? "relative" : "absolute",
+                mm.q_m2_per_s, mm.horizon_s, RailDriftName(mm.drift),
+                mm.gm_sigma_rel > 0 ? "relative" : "absolute",
                 mm.gm_tau_s, DriftSigma(mm), mm.gm_sigma_rel > 0 ? "" : " m/s", mm.q_white_m2_per_s,
                 mm.q_white_m2_per_m, mm.wall_stop_m, mm.step_sigma_per_mps);
   out += buf;

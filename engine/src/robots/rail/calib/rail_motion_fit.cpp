@@ -100,6 +100,7 @@ Expected<RailMotionModel> FitRailMotion(const RailLog& log, const RailMotionFitO
   const int h = std::max(1, static_cast<int>(std::round(options.horizon_s / mean_dt)));
   model.q_m2_per_s = std::max(1e-12, DriftVariance(r, h) / (h * mean_dt));
 
+  model.drift = options.drift;
   if (options.drift == RailDrift::kAbsolute) {
   // Gauss-Markov fit to the drift curve: V(T) = q_w T + s2 * 2 tau^2 (T/tau - 1 + e^{-T/tau}),
   // relative least squares, (q_w, s2) >= 0 linear given tau, tau on a log grid 0.05..60 s.

@@ -10,15 +10,11 @@
 
 namespace mcb {
 
-// The drift model fitted for the two-state filter and the simulator (rail_models.h):
-//   kAbsolute:     speed error Gauss-Markov in m/s plus white noise per second (the default);
-//   kPerMetre:     the same plus white noise per metre driven (Chong and Kleeman 1997);
-//   kProportional: relative speed error (speed-proportional) plus white noise per second and
-//                  per metre driven.
-enum class RailDrift { kAbsolute, kPerMetre, kProportional };
-
+// The drift model fitted for the two-state filter and the simulator: RailDrift (rail_models.h).
+// The default is kPerMetre, chosen on the held-out splits of README "Rail" (lower RMSE than
+// kAbsolute on all five, and the better worst-split consistency).
 struct RailMotionFitOptions {
-  RailDrift drift = RailDrift::kAbsolute;
+  RailDrift drift = RailDrift::kPerMetre;
   RailMotionKind kind = RailMotionKind::kFitted;
   // The filter integrates the model between corrections over about this long; q is the
   // residual drift variance at this horizon divided by it (white-noise q under-states a
