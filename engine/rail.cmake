@@ -8,6 +8,7 @@ add_library(mcb_rail STATIC
   src/robots/rail/calib/least_squares.cpp
   src/robots/rail/calib/robust_fit.cpp
   src/robots/rail/calib/smallest_adequate.cpp
+  src/robots/rail/calib/error_correlation.cpp
   src/robots/rail/calib/delay.cpp
   src/robots/rail/calib/rail_motion_fit.cpp
   src/robots/rail/calib/rail_calibration.cpp

@@ -5,6 +5,7 @@ mcb_add_test(mcb_rail_tests
   engine/robots/rail/calib/robust_fit_test.cpp
   engine/robots/rail/calib/delay_test.cpp
   engine/robots/rail/calib/smallest_adequate_test.cpp
+  engine/robots/rail/calib/error_correlation_test.cpp
   engine/robots/rail/calib/rail_motion_fit_test.cpp
   engine/robots/rail/rail_ekf_test.cpp
   engine/robots/rail/rail_ekf_consistency_test.cpp

@@ -12,13 +12,13 @@ double RangeMargin(const RailBelief& b, const RailSensorModel& m) {
 }
 
 UpdateResult RailUpdate(RailBelief* b, const RailSensorModel& model, double z, double offset_m,
-                        double gate_chi2, double* nis) {
+                        double gate_chi2, double* nis, double var_scale) {
   const double xe = b->x_m - offset_m;
   if (!std::isfinite(z) || !model.InRange(xe, RangeMargin(*b, model))) return UpdateResult::kOutOfRange;
   if (!model.Plausible(z)) return UpdateResult::kImplausible;
   const double H = model.JacobianX(xe);
   const double sigma = model.Sigma(xe);
-  const double S = H * b->P_m2 * H + sigma * sigma;
+  const double S = H * b->P_m2 * H + sigma * sigma * var_scale;
   const double v = z - model.Predict(xe);
   const double d2 = v * v / S;
   if (!(d2 <= gate_chi2)) return UpdateResult::kRejected;

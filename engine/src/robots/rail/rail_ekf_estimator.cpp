@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "mcb/robots/rail/calib/delay.h"
+#include "mcb/robots/rail/calib/error_correlation.h"
 #include "mcb/robots/rail/rail_ekf.h"
 
 namespace mcb {
@@ -117,8 +119,13 @@ class RailEkfEstimator final : public RailEstimator {
         continue;
       }
       double nis = 0.0;
-      switch (RailUpdate(&b_, m, z, offset, cfg.gate_chi2, &nis)) {
+      const double scale = cfg.sensor_correlation && std::isfinite(last_used_x_[i])
+                               ? CorrelatedReadingVarianceScale(m.corr_fraction, m.corr_length_m,
+                                                                b_.x_m - last_used_x_[i])
+                               : 1.0;
+      switch (RailUpdate(&b_, m, z, offset, cfg.gate_chi2, &nis, scale)) {
         case UpdateResult::kAccepted:
+          last_used_x_[i] = b_.x_m;
           ++used;
           gated_run_[i] = 0;
           nis_sum += nis;
@@ -184,7 +191,13 @@ class RailEkfEstimator final : public RailEstimator {
   RailBelief b_;
   RailProcessNoise noise_;
   double prev_v_cmd_mps_ = 0.0;
-  std::array<int, kRailSensorCount> gated_run_{};  // consecutive gated-out readings per sensor
+  std::array<int, kRailSensorCount> gated_run_{};
+  // The estimate at each sensor's last used reading (sensor_correlation); NaN before the first.
+  std::array<double, kRailSensorCount> last_used_x_ = [] {
+    std::array<double, kRailSensorCount> a{};
+    a.fill(std::numeric_limits<double>::quiet_NaN());
+    return a;
+  }();  // consecutive gated-out readings per sensor
 };
 
 }  // namespace

@@ -24,6 +24,8 @@ std::string RailModelsToJson(const RailModels& models) {
     s["outlier_quantiles"] = m.outlier_quantiles;
     s["delay_s"] = m.delay_s;
     s["fit_rms"] = m.fit_rms;
+    s["corr_fraction"] = m.corr_fraction;
+    s["corr_length_m"] = m.corr_length_m;
     s["inliers"] = m.inliers;
     s["samples"] = m.samples;
     j["sensors"][std::string(RailSensorName(m.sensor))] = s;
@@ -83,6 +85,8 @@ Expected<RailModels> RailModelsFromJson(std::string_view text, const std::string
         s.DoubleList("outlier_quantiles", &m.outlier_quantiles, 0, -1e6, 1e6, true);
         s.Double("delay_s", &m.delay_s, 0, 10, true);
         s.Double("fit_rms", &m.fit_rms, 0, 1e6);
+        s.Double("corr_fraction", &m.corr_fraction, 0, 1);  // optional: older files have none
+        s.Double("corr_length_m", &m.corr_length_m, 0, 100);
         s.Int("inliers", &m.inliers, 0, 1 << 30);
         s.Int("samples", &m.samples, 0, 1 << 30);
         if (usable.size() == 2) {

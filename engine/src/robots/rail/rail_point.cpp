@@ -138,6 +138,9 @@ BoundTable<RailSpec> RailEkfTable() {
   t.Bool("hold_at_rest", [](P& p) -> bool& { return p.filter.hold_at_rest; },
          "at a standstill (modelled speed 0) hold the belief: no drift, and readings of the "
          "unchanged position repeat the arrival's error (no new information)");
+  t.Bool("sensor_correlation", [](P& p) -> bool& { return p.filter.sensor_correlation; },
+         "scale a reading's variance for the error it shares with the sensor's last used reading "
+         "(fitted correlation over position, error_correlation.h; sequential fusion)");
   t.Int<int>("lockout_steps", [](P& p) -> int& { return p.filter.lockout_steps; }, 1, 1000000, "",
              "steps with every in-range reading gated out before P is inflated");
   t.Double("lockout_inflation", [](P& p) -> double& { return p.filter.lockout_inflation; }, 1, 1e6,

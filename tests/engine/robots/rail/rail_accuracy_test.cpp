@@ -71,6 +71,25 @@ TEST(RailAccuracy, CalibrationRunMeetsTargetsWithSensorsFittedOnTraining1) {
   ExpectTargets(RunPoint(s, kRailEkf).outcome);
 }
 
+// The worst held-out split (training1 with the motion fitted on the calibration run): with the
+// sensors' error correlation over position fitted on the calibration run, the filter is no
+// longer optimistic there (nees_in95 0.894 -> 0.932 measured), at an RMSE cost (3.38 -> 5.13 mm
+// measured, beyond the 4 mm target: scaling the variance discards the readings' information
+// instead of estimating the shared error; README "Rail").
+TEST(RailAccuracy, SensorCorrelationMakesTheWorstHeldOutSplitConsistent) {
+  nlohmann::json s = Recorded("enmt482/rail/training1.csv");
+  s["source"]["motion_training"] = "enmt482/rail/calibration.csv";
+  nlohmann::json f = kRailEkf;
+  const TrialOutcome independent = RunPoint(s, f).outcome;
+  f["sensor_correlation"] = true;
+  const TrialOutcome correlated = RunPoint(s, f).outcome;
+  EXPECT_LT(independent.Get(Metric::kNeesIn95), 0.92);
+  EXPECT_GE(correlated.Get(Metric::kNeesIn95), 0.92);
+  EXPECT_LE(correlated.Get(Metric::kNeesIn95), 0.97);
+  EXPECT_LT(correlated.Get(Metric::kNeesMean), independent.Get(Metric::kNeesMean));
+  EXPECT_LE(correlated.Get(Metric::kPositionRmse), 0.006);
+}
+
 TEST(RailAccuracy, DeadReckoningOnCommandsIsFarWorse) {
   nlohmann::json f = {{"type", "ekf"}, {"sensors", nlohmann::json::array()},
                       {"motion_model", "command"}, {"init_x_m", 0.1}, {"init_sigma_m", 0.01}};

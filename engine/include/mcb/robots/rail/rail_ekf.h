@@ -77,8 +77,9 @@ double RangeMargin(const RailBelief& b, const RailSensorModel& model);
 // One scalar EKF update with reading z of `model`; offset_m = x(t) - x(t - delay). On
 // acceptance *nis = v^2 / S. Readings that are not finite or whose evaluation point is outside
 // the usable range are kOutOfRange (ignored, not counted as rejections).
+// var_scale multiplies the reading's variance sigma^2 (sensor_correlation, rail_trial.h).
 UpdateResult RailUpdate(RailBelief* b, const RailSensorModel& model, double z, double offset_m,
-                        double gate_chi2, double* nis);
+                        double gate_chi2, double* nis, double var_scale = 1.0);
 
 // The report's BLUE fusion (ENMT482 report, Eq. 2 and Appendix 1.4): each reading is inverted
 // by one linearisation at the prior, x_i = x' + (z - h(x'))/h'(x'), var_i = sigma^2 / h'^2,

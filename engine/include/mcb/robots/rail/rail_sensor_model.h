@@ -45,6 +45,9 @@ struct RailSensorModel {
   double best_fit_delay_s = 0.0;         // least-misfit delay (robots/rail/calib/delay.h; report only)
   double fit_rms = 0.0;                  // inlier residual RMS, reading units (report)
   int inliers = 0, samples = 0;          // fit statistics (report)
+  // Correlation of the standardised error of two readings |dx| apart: corr_fraction
+  // exp(-|dx| / corr_length_m) (robots/rail/calib/error_correlation.h; 0: none fitted).
+  double corr_fraction = 0.0, corr_length_m = 0.0;
 
   double Predict(double x_m) const { return EvalRailCurve(curve, params, x_m); }
   // J_z_x = dh/dx at x.

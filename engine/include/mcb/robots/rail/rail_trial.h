@@ -54,6 +54,11 @@ struct RailFilterConfig {
   // position, not time), so it is no new information and is left out. The rail simulator draws
   // its world the same way (rail_trial.cpp).
   bool hold_at_rest = true;
+  // Moving, the same correlation over position, partly: a sequential update scales a reading's
+  // variance by CorrelatedReadingVarianceScale (robots/rail/calib/error_correlation.h) of the
+  // sensor's fitted correlation and the distance from its last used reading. Off by default:
+  // the rail simulator does not draw correlated errors yet.
+  bool sensor_correlation = false;
   // Initial belief: kTruth starts at the first true position plus init_sigma_m noise (drawn from
   // MakeStream(seed, trial, kInit)), the way a tracking benchmark hands the filter its start;
   // kPrior (and runs without truth) at init_x_m with init_sigma_m.

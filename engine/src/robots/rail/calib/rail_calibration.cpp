@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "mcb/robots/rail/calib/delay.h"
+#include "mcb/robots/rail/calib/error_correlation.h"
 #include "mcb/robots/rail/calib/outlier_rules.h"
 
 namespace mcb {
@@ -153,6 +154,12 @@ Expected<RailModels> CalibrateRail(const RailLog& calibration, const RailLog& mo
         best = m;
         best_misfit = misfit;
       }
+    }
+    if (best.usable_lo_m < best.usable_hi_m) {
+      const ErrorCorrelation c =
+          FitErrorCorrelation(best, Delayed(calibration, best.delay_s), calibration.of(sensor));
+      best.corr_fraction = c.fraction;
+      best.corr_length_m = c.length_m;
     }
     models.sensors[i] = best;
   }
