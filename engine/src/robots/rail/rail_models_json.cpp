@@ -24,6 +24,8 @@ std::string RailModelsToJson(const RailModels& models) {
     s["outlier_quantiles"] = m.outlier_quantiles;
     s["delay_s"] = m.delay_s;
     s["fit_rms"] = m.fit_rms;
+    s["corr_fraction"] = m.corr_fraction;
+    s["corr_length_m"] = m.corr_length_m;
     s["inliers"] = m.inliers;
     s["samples"] = m.samples;
     j["sensors"][std::string(RailSensorName(m.sensor))] = s;
@@ -42,6 +44,7 @@ std::string RailModelsToJson(const RailModels& models) {
                  {"q_white_m2_per_s", mm.q_white_m2_per_s},
                  {"gm_sigma_rel", mm.gm_sigma_rel},
                  {"q_white_m2_per_m", mm.q_white_m2_per_m},
+                 {"drift", RailDriftName(mm.drift)},
                  {"wall_stop_m", mm.wall_stop_m},
                  {"far_stop_m", mm.far_stop_m},
                  {"step_sigma_per_mps", mm.step_sigma_per_mps}};
@@ -82,6 +85,8 @@ Expected<RailModels> RailModelsFromJson(std::string_view text, const std::string
         s.DoubleList("outlier_quantiles", &m.outlier_quantiles, 0, -1e6, 1e6, true);
         s.Double("delay_s", &m.delay_s, 0, 10, true);
         s.Double("fit_rms", &m.fit_rms, 0, 1e6);
+        s.Double("corr_fraction", &m.corr_fraction, 0, 1);  // optional: older files have none
+        s.Double("corr_length_m", &m.corr_length_m, 0, 100);
         s.Int("inliers", &m.inliers, 0, 1 << 30);
         s.Int("samples", &m.samples, 0, 1 << 30);
         if (usable.size() == 2) {
@@ -107,6 +112,13 @@ Expected<RailModels> RailModelsFromJson(std::string_view text, const std::string
     // Optional: files written before the speed-proportional drift have the absolute one.
     mr.Double("gm_sigma_rel", &mm.gm_sigma_rel, 0, 10);
     mr.Double("q_white_m2_per_m", &mm.q_white_m2_per_m, 0, 10);
+    // Optional: files written before it have the drift their fields imply.
+    mm.drift = mm.gm_sigma_rel > 0.0     ? RailDrift::kProportional
+               : mm.q_white_m2_per_m > 0 ? RailDrift::kPerMetre
+                                         : RailDrift::kAbsolute;
+    mr.Enum("drift", &mm.drift, {{"absolute", RailDrift::kAbsolute},
+                                 {"per_metre", RailDrift::kPerMetre},
+                                 {"proportional", RailDrift::kProportional}});
     mr.Double("wall_stop_m", &mm.wall_stop_m, -10, 10, true);
     mr.Double("far_stop_m", &mm.far_stop_m, -10, 100, true);
     mr.Double("step_sigma_per_mps", &mm.step_sigma_per_mps, 0, 100, true);

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "mcb/robots/rail/calib/delay.h"
+#include "mcb/robots/rail/calib/error_correlation.h"
 #include "mcb/robots/rail/calib/outlier_rules.h"
 
 namespace mcb {
@@ -154,6 +155,12 @@ Expected<RailModels> CalibrateRail(const RailLog& calibration, const RailLog& mo
         best_misfit = misfit;
       }
     }
+    if (best.usable_lo_m < best.usable_hi_m) {
+      const ErrorCorrelation c =
+          FitErrorCorrelation(best, Delayed(calibration, best.delay_s), calibration.of(sensor));
+      best.corr_fraction = c.fraction;
+      best.corr_length_m = c.length_m;
+    }
     models.sensors[i] = best;
   }
   auto motion_model = FitRailMotion(motion, options.motion);
@@ -202,11 +209,12 @@ std::string RailCalibrationReport(const RailModels& models) {
   std::snprintf(buf, sizeof buf,
                 "Motion model (%s, from %s): speed = %.4f * u(t - %.2f s); speed error rms %.4f "
                 "m/s\n  position-state process noise q = %.3g m^2/s (drift at %.2f s); drift "
-                "(filter state and simulation): %s speed error Gauss-Markov tau %.3g s, "
+                "(filter state and simulation) %s: %s speed error Gauss-Markov tau %.3g s, "
                 "sigma %.3g%s, white %.3g m^2/s + %.3g m^2/m driven; wall stop %.4f m; command-step "
                 "speed error %.3g x |du|\n",
                 kind, models.motion_file.c_str(), mm.gain, mm.lag_s, mm.residual_rms_mps,
-                mm.q_m2_per_s, mm.horizon_s, mm.gm_sigma_rel > 0 ? "relative" : "absolute",
+                mm.q_m2_per_s, mm.horizon_s, RailDriftName(mm.drift),
+                mm.gm_sigma_rel > 0 ? "relative" : "absolute",
                 mm.gm_tau_s, DriftSigma(mm), mm.gm_sigma_rel > 0 ? "" : " m/s", mm.q_white_m2_per_s,
                 mm.q_white_m2_per_m, mm.wall_stop_m, mm.step_sigma_per_mps);
   out += buf;
