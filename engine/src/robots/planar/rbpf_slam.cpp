@@ -65,16 +65,16 @@ bool RbpfSlam::AddScan(std::uint32_t scan, const Pose2& odometry, std::span<cons
     for (std::size_t i = 0; i < particles_.size(); ++i) {
       Particle& p = particles_[i];
       const Pose2 from = p.pose;
-      const Pose2 drawn = SampleMotion(from, u);
       ScanScore score;
       auto prior = [&](const Pose2& x) { return MotionLogDensity(from, u, x); };
-      const Pose2 match = matcher_.HillClimb(p.map, drawn, ranges, prior, &score);
+      const Pose2 match = matcher_.HillClimb(p.map, Compose(from, u), ranges, prior, &score);
       const bool trusted = score.used > 0 && score.matched >= params_.match.min_matched_fraction * score.used;
       if (trusted) {
         const ScanProposal q = matcher_.Propose(p.map, match, ranges, prior);
         p.pose = ScanMatcher::Sample(q, rng_);
         log_weight_[static_cast<Eigen::Index>(i)] += q.log_eta;
       } else {
+        const Pose2 drawn = SampleMotion(from, u);
         p.pose = drawn;
         log_weight_[static_cast<Eigen::Index>(i)] += matcher_.Score(p.map, drawn, ranges).log_likelihood;
       }

@@ -15,7 +15,7 @@ namespace mcb {
 ScanMatcher::ScanMatcher(const ScanMatchParams& params, std::span<const double> angles,
                          double max_range_m)
     : params_(params), max_range_m_(max_range_m) {
-  MCB_ASSERT(params_.sigma_m > 0.0 && params_.kernel_cells >= 0 && params_.match_beams >= 1 &&
+  MCB_ASSERT(params_.sigma_m > 0.0 && params_.kernel_cells >= 1 && params_.truncation_sigmas > 0.0 && params_.match_beams >= 1 &&
                  params_.likelihood_gain > 0.0 && max_range_m_ > 0.0,
              "scan matcher parameters must be valid");
   beams_ = SubsampledBeams(static_cast<int>(angles.size()), params_.match_beams);
@@ -24,6 +24,26 @@ ScanMatcher::ScanMatcher(const ScanMatchParams& params, std::span<const double> 
     sin_a_.push_back(std::sin(angles[static_cast<std::size_t>(k)]));
   }
 }
+
+namespace {
+
+// Squared distance (cells^2) from point (ex, ey) to the surface of occupied cell (col, row): the
+// sides it shares with free cells (log odds < 0); infinity when it has none.
+double SquaredDistanceToSurface(const TiledLogOddsMap& map, int col, int row, double ex, double ey) {
+  double d2 = std::numeric_limits<double>::infinity();
+  auto side = [&](double x0, double y0, bool vertical) {  // the unit side from (x0, y0)
+    const double qx = vertical ? x0 : std::clamp(ex, x0, x0 + 1.0);
+    const double qy = vertical ? std::clamp(ey, y0, y0 + 1.0) : y0;
+    d2 = std::min(d2, (ex - qx) * (ex - qx) + (ey - qy) * (ey - qy));
+  };
+  if (map.LogOdds(col - 1, row) < 0.0F) side(col, row, true);
+  if (map.LogOdds(col + 1, row) < 0.0F) side(col + 1, row, true);
+  if (map.LogOdds(col, row - 1) < 0.0F) side(col, row, false);
+  if (map.LogOdds(col, row + 1) < 0.0F) side(col, row + 1, false);
+  return d2;
+}
+
+}  // namespace
 
 ScanScore ScanMatcher::Score(const TiledLogOddsMap& map, const Pose2& pose,
                              std::span<const double> ranges) const {
@@ -34,9 +54,9 @@ ScanScore ScanMatcher::Score(const TiledLogOddsMap& map, const Pose2& pose,
   const int kc = params_.kernel_cells;
   // In cells^2: -d^2 res^2 / (2 sigma^2).
   const double scale = -0.5 * g.resolution_m * g.resolution_m / (params_.sigma_m * params_.sigma_m);
-  // No cell in the kernel: the value beyond its farthest reach (a mean end point lies inside
-  // its cell, so within the kernel d < sqrt(2) (kc + 1) cells).
-  const double miss = scale * 2.0 * (kc + 1.0) * (kc + 1.0);
+  // The truncation: every point within kc cells of the end point lies in its window.
+  const double reach = std::min(static_cast<double>(kc), params_.truncation_sigmas * params_.sigma_m * inv_res);
+  const double reach2 = reach * reach;
   ScanScore s;
   double sum = 0.0;
   for (std::size_t b = 0; b < beams_.size(); ++b) {
@@ -49,18 +69,11 @@ ScanScore ScanMatcher::Score(const TiledLogOddsMap& map, const Pose2& pose,
     const int col = static_cast<int>(std::floor(ex)), row = static_cast<int>(std::floor(ey));
     double best = std::numeric_limits<double>::infinity();
     for (int dr = -kc; dr <= kc; ++dr)
-      for (int dc = -kc; dc <= kc; ++dc) {
-        const TiledLogOddsMap::Cell* c = map.CellAt(col + dc, row + dr);
-        if (c == nullptr || !(c->log_odds > 0.0F) || c->hits == 0) continue;
-        const double ux = ex - c->hit_x, uy = ey - c->hit_y;
-        best = std::min(best, ux * ux + uy * uy);
-      }
-    if (best < std::numeric_limits<double>::infinity()) {
-      ++s.matched;
-      sum += scale * best;
-    } else {
-      sum += miss;
-    }
+      for (int dc = -kc; dc <= kc; ++dc)
+        if (map.LogOdds(col + dc, row + dr) > 0.0F)
+          best = std::min(best, SquaredDistanceToSurface(map, col + dc, row + dr, ex, ey));
+    s.matched += best < std::numeric_limits<double>::infinity();
+    sum += scale * std::min(best, reach2);
   }
   s.log_likelihood = sum / params_.likelihood_gain;
   return s;

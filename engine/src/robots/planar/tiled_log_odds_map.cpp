@@ -17,7 +17,7 @@ TiledLogOddsMap::TiledLogOddsMap(const GridGeometry& geometry, const LogOddsMapP
 TiledLogOddsMap::Tile& TiledLogOddsMap::Writable(std::size_t tile) {
   std::shared_ptr<Tile>& t = tiles_[tile];
   if (t == nullptr) {
-    t = std::make_shared<Tile>();  // Cell's defaults: unknown, no hits
+    t = std::make_shared<Tile>();  // value-initialised: every cell 0, unknown
   } else if (t.use_count() > 1) {
     t = std::make_shared<Tile>(*t);  // copy on first write while shared
   }
@@ -29,24 +29,14 @@ void TiledLogOddsMap::Integrate(const Pose2& sensor, std::span<const double> ran
   // A beam walks through a few tiles in order: the last one's pointer is kept.
   std::size_t last = tiles_.size();
   Tile* tile = nullptr;
-  auto cell = [&](int col, int row) -> Cell& {
+  IntegrateScan(geometry_, model_, sensor, ranges, angles_rad, max_range_m, [&](int col, int row) -> float& {
     const std::size_t k = TileIndex(col, row);
     if (k != last) {
       tile = &Writable(k);
       last = k;
     }
     return (*tile)[InTile(col, row)];
-  };
-  IntegrateScan(
-      geometry_, model_, sensor, ranges, angles_rad, max_range_m,
-      [&](int col, int row) -> float& { return cell(col, row).log_odds; },
-      [&](int col, int row, double x, double y) {
-        Cell& c = cell(col, row);  // the cell just updated: its tile is already writable
-        ++c.hits;
-        const float f = 1.0F / static_cast<float>(c.hits);
-        c.hit_x += f * (static_cast<float>(x) - c.hit_x);
-        c.hit_y += f * (static_cast<float>(y) - c.hit_y);
-      });
+  });
 }
 
 std::vector<double> TiledLogOddsMap::Probabilities() const {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <memory>
 #include <string>
@@ -34,9 +35,9 @@ nlohmann::json SlamScenario(nlohmann::json laser, nlohmann::json extra = nlohman
 }
 
 std::string SlamSpec(const nlohmann::json& scenario, const nlohmann::json& filter, int trials,
-                     const nlohmann::json& sweep = nullptr) {
+                     const nlohmann::json& sweep = nullptr, int seed = 16) {
   nlohmann::json j = {{"version", 1}, {"name", "slam"}, {"scenario", scenario},
-                      {"filter", filter}, {"trials", trials}, {"seed", 16}};
+                      {"filter", filter}, {"trials", trials}, {"seed", seed}};
   if (!sweep.is_null()) j["sweep"] = sweep;
   return j.dump();
 }
@@ -105,25 +106,82 @@ TEST(ScanMatcher, HillClimbReturnsToTheTruePoseOnAMapOfEarlierScans) {
   EXPECT_GT(best.matched, best.used / 2);
 }
 
-// Noiseless odometry and beams, and a filter told so (motion noise 0: the 1 mm floor): the scan
-// matches must not pull the trajectory away from the odometry's (measured 2026-12-18: ate_rmse
-// 0.014 m, relation_error_m 0.011 m; the odometry's own position error is 0.019 m here, from
-// the simulated truth's creep, not noise).
-TEST_F(RbpfSlamJob, NoiselessOdometryAndBeamsKeepTheTrajectoryWithinCentimetres) {
-  const nlohmann::json noiseless = {{"beams", 90}, {"sigma_hit_m", 0.0}, {"z_short", 0.0},
-                                    {"z_max", 0.0}, {"z_rand", 0.0}};
+// The known case of a model that matches its world: noise-free odometry and 2 mm beams (no
+// short, max-range or random readings), and a filter told so (matcher sigma 5 mm, motion noise a
+// tenth of gmapping's), on the same worlds as grid-mapping from the truth and from the odometry
+// (list points). Its map's kappa must come within 0.05 of the truth's and its trajectory must be
+// more accurate than the odometry's (measured 2026-12-18: kappa 0.846 against 0.838 from the
+// truth and 0.855 from the odometry; ate_rmse 0.002 m against the odometry's 0.007 m, whose
+// error is the simulated truth's map-frame correction, not noise). Exactly noise-free beams are
+// a degenerate case, held here too: each one ends on the boundary of the first occupied cell,
+// so the truth's map is perfect (kappa 1) but any displacement, 0.5 mm of beam noise or of pose,
+// moves half the end points into the free cell in front (kappa 0.86 from the truth at 0.5 mm,
+// and flat from there to 15 mm); kappa at 5 cm cells cannot ask a SLAM estimator for that.
+TEST_F(RbpfSlamJob, PreciseOdometryAndBeamsGiveTheTruthsKappaAndBeatTheOdometrysTrajectory) {
+  const nlohmann::json precise = {{"beams", 90}, {"sigma_hit_m", 0.002}, {"z_short", 0.0},
+                                  {"z_max", 0.0}, {"z_rand", 0.0}};
   const nlohmann::json scenario =
-      SlamScenario(noiseless, {{"odometry_noise_scale", 0.0}, {"odometry_bias", false}});
-  const JobResult r = Run(SlamSpec(scenario, {{"type", "rbpf-slam"}, {"particles", 10}, {"srr", 0}, {"srt", 0},
-                                              {"str", 0}, {"stt", 0}}, 1));
-  ASSERT_EQ(r.points.size(), 1u);
-  const TrialOutcome& slam = r.points[0].outcomes.at(0);
-  ASSERT_FALSE(slam.error) << slam.error_message;
-  EXPECT_LT(slam.Get(Metric::kAteRmse), 0.03);
-  EXPECT_LT(slam.Get(Metric::kRelationError), 0.02);
-  EXPECT_GT(slam.Get(Metric::kMapCoverage), 0.5);
-  EXPECT_GT(slam.Get(Metric::kMapKappa), 0.3);
-  EXPECT_GT(slam.Get(Metric::kResamples), 0.0);
+      SlamScenario(precise, {{"odometry_noise_scale", 0.0}, {"odometry_bias", false}});
+  const nlohmann::json slam = {{"type", "rbpf-slam"}, {"particles", 10}, {"match_sigma_m", 0.005},
+                               {"srr", 0.01}, {"srt", 0.02}, {"str", 0.01}, {"stt", 0.02}};
+  const nlohmann::json sweep = {
+      {"method", "list"},
+      {"points", {nlohmann::json::object(),
+                  {{"filter", {{"type", "grid-mapping"}, {"pose_source", "truth"}}}},
+                  {{"filter", {{"type", "grid-mapping"}, {"pose_source", "odometry"}}}},
+                  {{"filter", {{"type", "grid-mapping"}, {"pose_source", "truth"}}},
+                   {"scenario.source.laser.sigma_hit_m", 0.0}}}}};
+  const JobResult r = Run(SlamSpec(scenario, slam, 1, sweep));
+  ASSERT_EQ(r.points.size(), 4u);
+  for (const auto& p : r.points) ASSERT_FALSE(p.outcomes.at(0).error) << p.outcomes.at(0).error_message;
+  const TrialOutcome& s = r.points[0].outcomes.at(0);
+  const TrialOutcome& truth = r.points[1].outcomes.at(0);
+  const TrialOutcome& odometry = r.points[2].outcomes.at(0);
+  const TrialOutcome& noise_free = r.points[3].outcomes.at(0);
+  EXPECT_GT(s.Get(Metric::kMapKappa), truth.Get(Metric::kMapKappa) - 0.05)
+      << "slam " << s.Get(Metric::kMapKappa) << ", truth " << truth.Get(Metric::kMapKappa);
+  EXPECT_LT(s.Get(Metric::kAteRmse), 0.5 * odometry.Get(Metric::kAteRmse))
+      << "slam " << s.Get(Metric::kAteRmse) << ", odometry " << odometry.Get(Metric::kAteRmse);
+  EXPECT_LT(s.Get(Metric::kRelationError), 0.01);
+  EXPECT_GT(s.Get(Metric::kMapCoverage), 0.5);
+  EXPECT_GT(noise_free.Get(Metric::kMapKappa), 0.99);  // the degenerate case
+  EXPECT_LT(truth.Get(Metric::kMapKappa), 0.9);
+}
+
+// Noisy odometry and the default noisy laser (lab-mapping's, at 90 beams), rbpf-slam at its
+// defaults against grid-mapping from the odometry on the same worlds (common random numbers), on
+// seed 1: the held-out seed of the update-interval choice (0.5 m / 0.25 rad against gmapping's
+// 1.0 m / 0.5 rad, and gmapping's motion noise against half and double it, were chosen on seed
+// 16, 4 trials; README Mapping has both seeds' figures). No trial may diverge (ate_rmse < 0.5
+// m), the SLAM map's kappa must beat the odometry's on every trial, and the mean paired
+// difference must exceed the one-sided 95% t bound (2.353 standard errors at n = 4). Measured
+// 2026-12-18: kappa 0.54 0.11 0.27 0.46 against 0.10 0.05 0.01 -0.01, +0.31 [+0.003, +0.61]
+// (two-sided 95%); ate_rmse 0.29 0.37 0.22 0.16 m against 0.40 0.38 0.60 0.75 m, -0.27 [-0.69,
+// +0.15]: lower on every trial, but that interval contains 0, so only its mean is held.
+TEST_F(RbpfSlamJob, NoisyOdometryMapsBetterThanTheOdometryPairedOverTrialsAndNoTrialDiverges) {
+  const nlohmann::json sweep = {
+      {"method", "list"},
+      {"points", {nlohmann::json::object(), {{"filter", {{"type", "grid-mapping"}, {"pose_source", "odometry"}}}}}}};
+  const int n = 4;
+  const JobResult r = Run(SlamSpec(SlamScenario({{"beams", 90}}), {{"type", "rbpf-slam"}}, n, sweep, 1));
+  ASSERT_EQ(r.points.size(), 2u);
+  double sum = 0, sq = 0, ate_sum = 0;
+  for (int k = 0; k < n; ++k) {
+    const TrialOutcome& s = r.points[0].outcomes.at(k);
+    const TrialOutcome& o = r.points[1].outcomes.at(k);
+    ASSERT_FALSE(s.error) << s.error_message;
+    const double d = s.Get(Metric::kMapKappa) - o.Get(Metric::kMapKappa);
+    std::printf("trial %d: kappa %.3f against %.3f, ate_rmse %.3f against %.3f m\n", k, s.Get(Metric::kMapKappa),
+                o.Get(Metric::kMapKappa), s.Get(Metric::kAteRmse), o.Get(Metric::kAteRmse));
+    EXPECT_LT(s.Get(Metric::kAteRmse), 0.5) << "trial " << k << " diverged";
+    EXPECT_GT(d, 0.0) << "trial " << k;
+    sum += d;
+    sq += d * d;
+    ate_sum += s.Get(Metric::kAteRmse) - o.Get(Metric::kAteRmse);
+  }
+  const double mean = sum / n, se = std::sqrt((sq - n * mean * mean) / (n - 1) / n);
+  EXPECT_GT(mean, 2.353 * se) << "kappa gain " << mean << ", standard error " << se;
+  EXPECT_LT(ate_sum, 0.0);
 }
 
 TEST_F(RbpfSlamJob, ResultsAreIdenticalOnOneAndTwoThreadsAndAcrossShards) {

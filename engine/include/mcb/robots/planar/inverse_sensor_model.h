@@ -40,19 +40,13 @@ struct InverseSensorModel {
   static float Logit(double p) { return static_cast<float>(std::log(p / (1.0 - p))); }
 };
 
-// Does nothing with a beam's end point (IntegrateScan's default).
-struct IgnoreEndPoints {
-  void operator()(int, int, double, double) const {}
-};
-
 // Adds one scan taken from `sensor` (map frame): ranges[i] along heading + angles_rad[i].
-// cell(col, row) -> float&: the log odds of a cell inside the geometry. end_point(col, row,
-// x, y): the cell holding a reading's end point and the point itself (at range z, in cells of
-// the grid frame), after that cell was updated. Precondition: ranges.size() == angles_rad.size().
-template <class CellRef, class EndPoint = IgnoreEndPoints>
+// cell(col, row) -> float&: the log odds of a cell inside the geometry. Precondition:
+// ranges.size() == angles_rad.size().
+template <class CellRef>
 void IntegrateScan(const GridGeometry& geometry, const InverseSensorModel& model, const Pose2& sensor,
                    std::span<const double> ranges, std::span<const double> angles_rad,
-                   double max_range_m, CellRef&& cell, EndPoint&& end_point = {}) {
+                   double max_range_m, CellRef&& cell) {
   MCB_ASSERT(ranges.size() == angles_rad.size(), "one range per beam angle");
   constexpr double kBehindSurface_m = 1e-6;
   const Pose2 p = geometry.PoseInCells(sensor);
@@ -69,7 +63,6 @@ void IntegrateScan(const GridGeometry& geometry, const InverseSensorModel& model
                    float& l = cell(col, row);
                    const bool end = hit && t_exit >= max_t;
                    l = std::clamp(l + (end ? model.l_hit : model.l_miss), model.l_min, model.l_max);
-                   if (end) end_point(col, row, p.x_m + dx * (z / res), p.y_m + dy * (z / res));
                    return true;
                  });
   }

@@ -8,14 +8,19 @@
 // A scan is processed when the odometry has moved linear_update_m or turned angular_update_rad
 // since the last processed one (gmapping's linearUpdate / angularUpdate; the first scan always).
 // Per particle i, with u = the odometry increment since then:
-//   1. x' ~ p(x | x_i, u): gmapping's motion model (MotionModel::drawFromMotion: the increment's
-//      x, y and heading each get a zero-mean Gaussian with sigma srr|dx| + str|dh| + 0.3 srr|dy|,
-//      srr|dy| + str|dh| + 0.3 srr|dx|, stt|dh| + srt sqrt(dx^2 + dy^2); floored at 1e-3);
-//   2. x* = the scan matcher's hill climb from x' on the particle's map, of the scan's
-//      log-likelihood plus the motion prior's log density (scan_matcher.h);
-//   3. if the match is trusted (min_matched_fraction of the beams found an occupied cell): the
-//      pose is drawn from the Gaussian proposal around x* and log w_i += log eta (Grisetti eq.
-//      12); else x_i = x' and log w_i += the scan's log-likelihood at x' (the plain proposal).
+//   1. x* = the scan matcher's hill climb on the particle's map, of the scan's log-likelihood
+//      plus the motion prior's log density (scan_matcher.h), started at the odometry's
+//      prediction x_i (+) u (Grisetti 2007, section IV; gmapping starts it at a motion draw,
+//      which is up to srt 0.5 m = 0.1 rad off at the defaults, farther than the matcher's one-cell
+//      reach sees: measured, the draws' climbs drifted 0.3 m on noise-free data);
+//   2. if the match is trusted (min_matched_fraction of the beams have some of the map's surface
+//      in their window): the pose is drawn from the Gaussian proposal around x* and log w_i += log eta
+//      (Grisetti eq. 12); else x_i ~ p(x | x_i, u), gmapping's motion model
+//      (MotionModel::drawFromMotion: the increment's x, y and heading each get a zero-mean
+//      Gaussian with sigma srr|dx| + str|dh| + 0.3 srr|dy|, srr|dy| + str|dh| + 0.3 srr|dx|,
+//      stt|dh| + srt sqrt(dx^2 + dy^2); floored at 1e-3), and log w_i += the scan's
+//      log-likelihood there (the plain proposal). The motion prior of step 1 is that model's
+//      density. Diversity comes from the proposal's draws.
 // Then, if the effective sample size 1 / sum w^2 < resample_threshold * N, the particles are
 // resampled (systematic, Douc et al. 2005) and the weights reset; then every particle adds the
 // scan to its map at its pose (inverse_sensor_model.h). The first scan only builds the maps.

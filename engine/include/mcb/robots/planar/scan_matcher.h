@@ -4,13 +4,25 @@
 // particle filters", IEEE T-RO 2007, section IV; as gmapping's ScanMatcher).
 //
 // Score: each used beam's end point (nav2's subsampling to match_beams, likelihood_field.h;
-// max-range readings skipped) is compared with the map cells within kernel_cells of the cell
-// holding it: d = the distance from the end point to the mean end point (tiled_log_odds_map.h)
-// of the nearest cell whose log odds are > 0 (more likely occupied than not), and the beam adds
-// -d^2 / (2 sigma_m^2); a beam with no such cell adds the value at d = sqrt(2) (kernel_cells +
-// 1) cells, beyond the kernel's reach. The
-// scan's log-likelihood is the sum divided by likelihood_gain (gmapping's ogain: the beams are
-// not independent, and an untempered product makes the weights degenerate).
+// max-range readings skipped) is compared with the surface of the particle's map: the sides
+// between an occupied cell (log odds > 0) and a free one (< 0), which is where a beam of an
+// occupancy-grid world ends (the laser simulator's beams stop where they enter the first
+// occupied cell). d = the distance from the end point to the nearest such side of the occupied
+// cells within kernel_cells of the cell holding it, exact and continuous below one cell (a
+// cell's centre would pull every match half a cell into the walls, and the distance to
+// gmapping's mean end point of a cell varies along a wall by up to half a cell, so a scan
+// snaps to those points: measured on noise-free 90-beam scans from the true pose against a map
+// of true poses, the hill climb's 90th-percentile error was 0.9-1.4 cm and 0.008 rad with the
+// mean end point, 0.3-0.5 cm and 0.003 rad with the surface).
+// Each beam adds -min(d, reach)^2 / (2 sigma_m^2), reach = min(kernel_cells cells,
+// truncation_sigmas sigma_m): a truncated quadratic (a robust M-estimator), continuous in the
+// pose because every point within kernel_cells cells lies in the window; so a beam that meets
+// nothing of the map yet (new ground, a spurious reading) counts as one at `reach`, and moving
+// the scan to bring such beams onto mapped walls gains nothing (a constant miss penalty above
+// the kernel's values made every match pull new beams onto old walls). The scan's
+// log-likelihood is the sum divided by likelihood_gain (gmapping's ogain: the beams are not
+// independent, and an untempered product makes the weights degenerate). Matched beams: those
+// with some of the map's surface in their window.
 //
 // HillClimb: gmapping's optimiser: from a start pose, try the six moves +-linear_step in x and
 // y and +-angular_step in heading (map frame) and take the best one that raises the objective;
@@ -45,12 +57,13 @@ struct ScanMatchParams {
   int refinements = 5;
   double likelihood_gain = 3.0;
   int match_beams = 60;
-  double min_matched_fraction = 0.5;  // below: the match is not trusted (gmapping's minimumScore)
+  double min_matched_fraction = 0.0;  // below: the match is not trusted (gmapping's minimumScore)
+  double truncation_sigmas = 2.0;     // a beam's distance counts up to this many sigma_m
 };
 
 struct ScanScore {
   double log_likelihood = 0.0;  // tempered by likelihood_gain
-  int matched = 0;              // beams that found an occupied cell in the kernel
+  int matched = 0;              // beams with some of the map's surface in their window
   int used = 0;                 // beams with a reading below max range
 };
 

@@ -6,15 +6,13 @@
 // every tile until they observe it), and a tile never written is not stored (all cells 0,
 // unknown). So N particles cost the cells they have observed differently, not N whole maps.
 //
-// Beside its log odds a cell keeps the mean of the beam end points that fell in it (gmapping's
-// PointAccumulator): the scan matcher (scan_matcher.h) measures a new end point's distance to
-// that mean, not to the cell's centre, which would pull every match half a cell into the walls.
+// A cell is its log odds alone: the scan matcher (scan_matcher.h) scores against the sides
+// between occupied and free cells, so gmapping's per-cell mean end point is not kept.
 //
 // Not thread-safe for writes to one map; maps sharing tiles may live on different threads (the
 // tiles are immutable while shared, reference counts are atomic).
 #include <array>
 #include <cstddef>
-#include <cstdint>
 #include <memory>
 #include <span>
 #include <vector>
@@ -27,13 +25,8 @@ namespace mcb {
 
 class TiledLogOddsMap {
  public:
-  static constexpr int kTileSide = 32;  // cells; 16 KiB per tile
-  struct Cell {
-    float log_odds = 0.0F;
-    float hit_x = 0.0F, hit_y = 0.0F;  // mean end point, grid frame, cells (valid with hits > 0)
-    std::uint32_t hits = 0;
-  };
-  using Tile = std::array<Cell, kTileSide * kTileSide>;
+  static constexpr int kTileSide = 32;  // cells; 4 KiB per tile
+  using Tile = std::array<float, kTileSide * kTileSide>;  // log odds, row-major
 
   // Every cell 0 on `geometry` (the truth map's, so the two compare cell by cell).
   TiledLogOddsMap(const GridGeometry& geometry, const LogOddsMapParams& params);
@@ -41,14 +34,9 @@ class TiledLogOddsMap {
   const GridGeometry& geometry() const { return geometry_; }
   // The log odds of cell (col, row); 0 outside the grid or in an unwritten tile.
   float LogOdds(int col, int row) const {
-    const Cell* c = CellAt(col, row);
-    return c == nullptr ? 0.0F : c->log_odds;
-  }
-  // Cell (col, row); null outside the grid or in an unwritten tile.
-  const Cell* CellAt(int col, int row) const {
-    if (col < 0 || row < 0 || col >= geometry_.width || row >= geometry_.height) return nullptr;
+    if (col < 0 || row < 0 || col >= geometry_.width || row >= geometry_.height) return 0.0F;
     const Tile* t = tiles_[TileIndex(col, row)].get();
-    return t == nullptr ? nullptr : &(*t)[InTile(col, row)];
+    return t == nullptr ? 0.0F : (*t)[InTile(col, row)];
   }
   // As IntegrateScan (inverse_sensor_model.h); copies each shared tile it writes once.
   void Integrate(const Pose2& sensor, std::span<const double> ranges,
