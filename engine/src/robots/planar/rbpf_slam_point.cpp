@@ -30,7 +30,8 @@ BoundTable<RbpfSlamTrialParams> RbpfSlamTable() {
   t.Double("stt", [](P& p) -> double& { return p.slam.stt; }, 0, 10, "",
            "motion noise: rotation per rotation");
   t.Double("match_sigma_m", [](P& p) -> double& { return p.slam.match.sigma_m; }, 1e-4, 10, "m",
-           "scan matcher: sigma of a beam end point's distance to the nearest occupied cell");
+           "scan matcher: sigma of a beam end point's distance to the map's surface (the sides "
+           "between occupied and free cells; truncated at 2 sigma or one cell)");
   t.Int<int>("match_beams", [](P& p) -> int& { return p.slam.match.match_beams; }, 1, 100000, "",
              "scan matcher: beams scored per scan (nav2's subsampling)");
   t.Double("likelihood_gain", [](P& p) -> double& { return p.slam.match.likelihood_gain; }, 1e-3, 1e3, "",
