@@ -15,8 +15,8 @@ namespace mcb {
 ScanMatcher::ScanMatcher(const ScanMatchParams& params, std::span<const double> angles,
                          double max_range_m)
     : params_(params), max_range_m_(max_range_m) {
-  MCB_ASSERT(params_.sigma_m > 0.0 && params_.kernel_cells >= 1 && params_.truncation_sigmas > 0.0 && params_.match_beams >= 1 &&
-                 params_.likelihood_gain > 0.0 && max_range_m_ > 0.0,
+  MCB_ASSERT(params_.sigma_m > 0.0 && params_.kernel_cells >= 1 && params_.truncation_sigmas > 0.0 &&
+                 params_.match_beams >= 1 && params_.likelihood_gain > 0.0 && max_range_m_ > 0.0,
              "scan matcher parameters must be valid");
   beams_ = SubsampledBeams(static_cast<int>(angles.size()), params_.match_beams);
   for (int k : beams_) {
@@ -29,7 +29,8 @@ namespace {
 
 // Squared distance (cells^2) from point (ex, ey) to the surface of occupied cell (col, row): the
 // sides it shares with free cells (log odds < 0); infinity when it has none.
-double SquaredDistanceToSurface(const TiledLogOddsMap& map, int col, int row, double ex, double ey) {
+double SquaredDistanceToSurface(const TiledLogOddsMap& map, int col, int row, double ex,
+                                double ey) {
   double d2 = std::numeric_limits<double>::infinity();
   auto side = [&](double x0, double y0, bool vertical) {  // the unit side from (x0, y0)
     const double qx = vertical ? x0 : std::clamp(ex, x0, x0 + 1.0);
@@ -55,7 +56,8 @@ ScanScore ScanMatcher::Score(const TiledLogOddsMap& map, const Pose2& pose,
   // In cells^2: -d^2 res^2 / (2 sigma^2).
   const double scale = -0.5 * g.resolution_m * g.resolution_m / (params_.sigma_m * params_.sigma_m);
   // The truncation: every point within kc cells of the end point lies in its window.
-  const double reach = std::min(static_cast<double>(kc), params_.truncation_sigmas * params_.sigma_m * inv_res);
+  const double reach =
+      std::min(static_cast<double>(kc), params_.truncation_sigmas * params_.sigma_m * inv_res);
   const double reach2 = reach * reach;
   ScanScore s;
   double sum = 0.0;

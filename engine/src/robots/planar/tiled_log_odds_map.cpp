@@ -29,14 +29,15 @@ void TiledLogOddsMap::Integrate(const Pose2& sensor, std::span<const double> ran
   // A beam walks through a few tiles in order: the last one's pointer is kept.
   std::size_t last = tiles_.size();
   Tile* tile = nullptr;
-  IntegrateScan(geometry_, model_, sensor, ranges, angles_rad, max_range_m, [&](int col, int row) -> float& {
+  auto cell = [&](int col, int row) -> float& {
     const std::size_t k = TileIndex(col, row);
     if (k != last) {
       tile = &Writable(k);
       last = k;
     }
     return (*tile)[InTile(col, row)];
-  });
+  };
+  IntegrateScan(geometry_, model_, sensor, ranges, angles_rad, max_range_m, cell);
 }
 
 std::vector<double> TiledLogOddsMap::Probabilities() const {
