@@ -47,9 +47,11 @@
 namespace mcb {
 
 // Defaults: 30 particles (the memory and time bound; gmapping's 30, TurtleBot3's 100), gmapping's
-// resampleThreshold 0.5 and motion noise (srr 0.1, srt 0.2, str 0.1, stt 0.2), TurtleBot3's
-// gmapping configuration's linearUpdate 1.0 m and angularUpdate 0.2 rad (the lab robot is a
-// TurtleBot; its temporalUpdate is off, gmapping's default).
+// resampleThreshold 0.5 and motion noise (srr 0.1, srt 0.2, str 0.1, stt 0.2), and a scan
+// processed after 0.5 m or 0.25 rad (gmapping's linearUpdate 1.0 m and angularUpdate 0.5 rad
+// mapped worse: chosen on lab-mapping seed 16 and confirmed on seed 1, 4 trials each, against
+// half, 0.3x, 0.2x and twice the motion noise too; README Mapping has the figures). No
+// temporalUpdate (gmapping's default).
 struct RbpfSlamParams {
   int particles = 30;
   double resample_threshold = 0.5;
