@@ -123,72 +123,17 @@ TEST(LandmarkErrorState, MeansFollowTheirParticlesThroughResamplingAndDecayBetwe
   EXPECT_NEAR(state.RangeMean(3, 0), q * m2 - gain * h * q * m2, 1e-12);
 }
 
-// A robot drives a circle (0.2 m/s, 0.1 rad/s) for 120 s among four beacons while its heading
-// turns 0.01 rad/s more than the odometry says; the EKF's drift state must find that rate
-// within three of its claimed sigmas and claim to know it to better than 0.003 rad/s.
-TEST(PlanarEkfDriftState, FindsAConstantHeadingRateBiasFromTheSightings) {
-  constexpr double kBias = 0.01, kDt = 0.1, kV = 0.2, kW = 0.1;
-  PlanarEkfParams params;
-  params.motion.rate = VelocityOdometryNoise{};
-  params.motion.rate.q_v_m2ps = 1e-4;
-  params.motion.rate.q_w_rad2ps = 1e-4;
-  params.sensor = ConstantSigmaSensor(0.05, 0.02);
-  params.gate_nis = 1e9;
-  params.heading_drift_state = true;
-  params.drift_sigma_radps = 0.02;
-  params.drift_time_s = 1e4;  // practically a random walk
-  BeaconMap map;
-  const double bx[] = {3, -3, 0, 0}, by[] = {0, 0, 3, -3};
-  for (int i = 0; i < 4; ++i) {
-    Beacon b;
-    b.id = i;
-    b.pose = {bx[i], by[i], 0.0};
-    map.beacons.push_back(b);
-  }
-  PlanarEkf ekf(params, map, Pose2{});
-  Pose2 truth{0.0, -2.0, 0.0};
-  ekf.Init(truth);
-  Rng rng = MakeStream(29, 0, Purpose::kWorld);
-  PlanarStep prev;
-  prev.odom_v_mps = kV;
-  prev.odom_w_radps = kW;
-  for (int k = 1; k <= 1200; ++k) {
-    const double turn = (kW + kBias) * kDt, d = kV * kDt;
-    truth.x_m += d * std::cos(truth.heading_rad + 0.5 * turn);
-    truth.y_m += d * std::sin(truth.heading_rad + 0.5 * turn);
-    truth.heading_rad += turn;
-    PlanarStep cur = prev;
-    cur.time_s = k * kDt;
-    ekf.Predict(prev, cur);
-    std::vector<BeaconSighting> z;
-    if (k % 5 == 0) {
-      for (const Beacon& b : map.beacons) {
-        const double dx = b.pose.x_m - truth.x_m, dy = b.pose.y_m - truth.y_m;
-        const double r = std::hypot(dx, dy) + 0.05 * rng.Normal();
-        const double bearing = std::atan2(dy, dx) - truth.heading_rad + 0.02 * rng.Normal();
-        z.push_back({b.id, r * std::cos(bearing), r * std::sin(bearing), 0.0});
-      }
-    }
-    ekf.Update(z.data(), static_cast<int>(z.size()), cur.time_s);
-    prev = cur;
-  }
-  const double sd = std::sqrt(ekf.heading_drift_variance());
-  std::printf("  drift estimate %.5f rad/s (truth %.3f), sigma %.5f\n", ekf.heading_drift_radps(),
-              kBias, sd);
-  EXPECT_NEAR(ekf.heading_drift_radps(), kBias, 3.0 * sd);
-  EXPECT_LT(sd, 0.003);
-  // Without the state the bias is not modelled: the drift reads 0.
-  params.heading_drift_state = false;
-  PlanarEkf plain(params, map, Pose2{});
-  plain.Init(truth);
-  EXPECT_EQ(plain.heading_drift_radps(), 0.0);
-}
-
-// The drift test's drive, its turn rate alternating between 0.1 and 0.2 rad/s every 10 s (so that
-// a turn scale error and a drift per metre differ), with a camera whose ranges read offset_m too
-// long and odometry whose turn reads 1 / (1 + turn_error) of the truth's; the EKF after 120 s.
-PlanarEkf DriveCircleWithMiscalibration(const PlanarEkfParams& params, double offset_m,
-                                        double turn_error) {
+// A robot drives a circle (0.2 m/s, odometry turn rate 0.1 rad/s, or alternating between 0.1 and
+// 0.2 rad/s every 10 s when `alternate`, so that a turn scale error and a drift per metre differ)
+// for 120 s among four beacons, sighting all four every 0.5 s (range sigma 0.05 m, bearing 0.02
+// rad). The truth turns (1 + turn_error) times the odometry's rate plus turn_bias_radps, and the
+// camera's ranges read offset_m too long. Returns the EKF after the drive.
+struct CircleWorld {
+  std::uint64_t seed = 0;
+  bool alternate = false;
+  double turn_bias_radps = 0.0, turn_error = 0.0, offset_m = 0.0;
+};
+PlanarEkf DriveCircle(const PlanarEkfParams& params, const CircleWorld& world) {
   constexpr double kDt = 0.1, kV = 0.2, kW = 0.1;
   BeaconMap map;
   const double bx[] = {3, -3, 0, 0}, by[] = {0, 0, 3, -3};
@@ -201,12 +146,14 @@ PlanarEkf DriveCircleWithMiscalibration(const PlanarEkfParams& params, double of
   PlanarEkf ekf(params, map, Pose2{});
   Pose2 truth{0.0, -2.0, 0.0};
   ekf.Init(truth);
-  Rng rng = MakeStream(31, 0, Purpose::kWorld);
+  Rng rng = MakeStream(world.seed, 0, Purpose::kWorld);
   PlanarStep prev;
   prev.odom_v_mps = kV;
+  prev.odom_w_radps = kW;
   for (int k = 1; k <= 1200; ++k) {
-    prev.odom_w_radps = kW * (1 + (k / 100) % 2);
-    const double turn = prev.odom_w_radps * (1.0 + turn_error) * kDt, d = kV * kDt;
+    if (world.alternate) prev.odom_w_radps = kW * (1 + (k / 100) % 2);
+    const double turn = (prev.odom_w_radps * (1.0 + world.turn_error) + world.turn_bias_radps) * kDt;
+    const double d = kV * kDt;
     truth.x_m += d * std::cos(truth.heading_rad + 0.5 * turn);
     truth.y_m += d * std::sin(truth.heading_rad + 0.5 * turn);
     truth.heading_rad += turn;
@@ -217,7 +164,7 @@ PlanarEkf DriveCircleWithMiscalibration(const PlanarEkfParams& params, double of
     if (k % 5 == 0) {
       for (const Beacon& b : map.beacons) {
         const double dx = b.pose.x_m - truth.x_m, dy = b.pose.y_m - truth.y_m;
-        const double r = std::hypot(dx, dy) + offset_m + 0.05 * rng.Normal();
+        const double r = std::hypot(dx, dy) + world.offset_m + 0.05 * rng.Normal();
         const double bearing = std::atan2(dy, dx) - truth.heading_rad + 0.02 * rng.Normal();
         z.push_back({b.id, r * std::cos(bearing), r * std::sin(bearing), 0.0});
       }
@@ -238,6 +185,27 @@ PlanarEkfParams CircleEkfParams() {
   return params;
 }
 
+// The heading turns 0.01 rad/s more than the odometry says; the EKF's drift state must find that
+// rate within three of its claimed sigmas and claim to know it to better than 0.003 rad/s.
+TEST(PlanarEkfDriftState, FindsAConstantHeadingRateBiasFromTheSightings) {
+  constexpr double kBias = 0.01;
+  PlanarEkfParams params = CircleEkfParams();
+  params.heading_drift_state = true;
+  params.drift_sigma_radps = 0.02;
+  params.drift_time_s = 1e4;  // practically a random walk
+  const PlanarEkf ekf = DriveCircle(params, {.seed = 29, .turn_bias_radps = kBias});
+  const double sd = std::sqrt(ekf.heading_drift_variance());
+  std::printf("  drift estimate %.5f rad/s (truth %.3f), sigma %.5f\n", ekf.heading_drift_radps(),
+              kBias, sd);
+  EXPECT_NEAR(ekf.heading_drift_radps(), kBias, 3.0 * sd);
+  EXPECT_LT(sd, 0.003);
+  // Without the state the bias is not modelled: the drift reads 0.
+  params.heading_drift_state = false;
+  PlanarEkf plain(params, BeaconMap{}, Pose2{});
+  plain.Init(Pose2{});
+  EXPECT_EQ(plain.heading_drift_radps(), 0.0);
+}
+
 // Ranges 0.08 m too long: the EKF's camera state (prior sigma 0.1 m, constant) must find the
 // offset within three of its claimed sigmas and claim to know it to better than 0.02 m; without
 // the state it reads 0.
@@ -248,14 +216,14 @@ TEST(PlanarEkfCalibrationStates, FindsAConstantCameraRangeOffset) {
   params.camera_offset_sigma_m = 0.1;
   params.camera_scale_sigma = 0.01;
   params.camera_range_centre_m = 3.0;
-  const PlanarEkf ekf = DriveCircleWithMiscalibration(params, kOffset, 0.0);
+  const PlanarEkf ekf = DriveCircle(params, {.seed = 31, .alternate = true, .offset_m = kOffset});
   const double sd = std::sqrt(ekf.camera_offset_variance());
   std::printf("  camera offset %.4f m (truth %.2f), sigma %.4f\n", ekf.camera_offset_m(), kOffset,
               sd);
   EXPECT_NEAR(ekf.camera_offset_m(), kOffset, 3.0 * sd);
   EXPECT_LT(sd, 0.02);
   params.camera_range_state = false;
-  const PlanarEkf plain = DriveCircleWithMiscalibration(params, kOffset, 0.0);
+  const PlanarEkf plain = DriveCircle(params, {.seed = 31, .alternate = true, .offset_m = kOffset});
   EXPECT_EQ(plain.camera_offset_m(), 0.0);
   EXPECT_EQ(ekf.w_scale_error(), 0.0);  // the odometry state is off
 }
@@ -268,7 +236,7 @@ TEST(PlanarEkfCalibrationStates, FindsAConstantTurnScaleError) {
   params.odometry_state = true;
   params.v_scale_sigma = params.w_scale_sigma = 0.1;
   params.turn_per_m_sigma = 0.05;
-  const PlanarEkf ekf = DriveCircleWithMiscalibration(params, 0.0, kTurnError);
+  const PlanarEkf ekf = DriveCircle(params, {.seed = 31, .alternate = true, .turn_error = kTurnError});
   const double sd = std::sqrt(ekf.w_scale_error_variance());
   std::printf("  w_scale error %.4f (truth %.2f), sigma %.4f\n", ekf.w_scale_error(), kTurnError,
               sd);
