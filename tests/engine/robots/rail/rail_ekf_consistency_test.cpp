@@ -14,7 +14,7 @@ namespace mcb {
 namespace {
 
 constexpr double kDt = 0.1, kSpeed = 0.2;
-constexpr int kSteps = 200, kTrials = 100;
+constexpr int kConsistencySteps = 200, kConsistencyTrials = 100;
 
 struct RailCase {
   RailProcessNoise truth;   // the world's process noise
@@ -46,7 +46,7 @@ PointConsistency RunRail(const RailCase& c, std::uint64_t seed) {
   const double a = std::exp(-kDt / c.truth.tau_s);
   std::vector<TrialOutcome> outcomes;
   StepNeesSums sums;
-  for (int t = 0; t < kTrials; ++t) {
+  for (int t = 0; t < kConsistencyTrials; ++t) {
     Rng world = MakeStream(seed, static_cast<std::uint64_t>(t), Purpose::kWorld);
     RailBelief b;
     b.x_m = 1.0;
@@ -56,7 +56,7 @@ PointConsistency RunRail(const RailCase& c, std::uint64_t seed) {
     double x = b.x_m + world.Normal(0.0, std::sqrt(b.P_m2));
     double e = world.Normal(0.0, c.truth.sigma_e_mps);
     TrialMetricsBuilder builder(LostRule{1e9, 1, 1e9});
-    for (int k = 0; k < kSteps; ++k) {
+    for (int k = 0; k < kConsistencySteps; ++k) {
       if (k > 0) {
         x += (kSpeed + e) * kDt + world.Normal(0.0, std::sqrt(c.truth.q_m2_per_s * kDt));
         e = a * e + world.Normal(0.0, c.truth.sigma_e_mps * std::sqrt(1.0 - a * a));
