@@ -16,6 +16,7 @@ mcb_add_test(mcb_planar_filter_tests
   engine/robots/planar/planar_consistency_test.cpp
   engine/robots/planar/planar_trial_test.cpp
   engine/robots/planar/planar_point_test.cpp
+  engine/robots/planar/planar_odometry_consistency_test.cpp
 )
 mcb_add_test(mcb_planar_filter_recorded_tests
   engine/robots/planar/planar_filter_recorded_test.cpp

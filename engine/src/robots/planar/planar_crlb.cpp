@@ -82,13 +82,16 @@ std::vector<StepBound> PlanarSimulatorBound(const PlanarRun& run, const BeaconMa
     const PlanarStep& step = run.steps[k];
     if (k > 0) {
       const Pose2& from = run.steps[k - 1].reference;
-      const OdometryIncrement u = DecomposeRelativeMotion(Between(from, step.reference));
+      // The simulator's decomposition and noise (planar_simulator.cpp): the filters' rule, the
+      // sigmas at the reported (biased) increment, in the filters' (unbiased) units.
+      const OdometryIncrement u = DecomposeOdometry(from, step.reference);
       const Pose2 d = RecomposeRelativeMotion(u);
       Eigen::Matrix<double, 3, Eigen::Dynamic> J_d_u(3, 3);  // columns rot1, trans, rot2
       J_d_u << -u.trans_m * std::sin(u.rot1_rad), std::cos(u.rot1_rad), 0.0,  //
           u.trans_m * std::cos(u.rot1_rad), std::sin(u.rot1_rad), 0.0,        //
           1.0, 0.0, 1.0;
-      const double r1 = u.rot1_rad * u.rot1_rad, r2 = u.rot2_rad * u.rot2_rad, t2 = u.trans_m * u.trans_m;
+      const double r1 = rb * rb * u.rot1_rad * u.rot1_rad, r2 = rb * rb * u.rot2_rad * u.rot2_rad;
+      const double t2 = tb * tb * u.trans_m * u.trans_m;
       const Eigen::Vector3d var((m.alpha1 * r1 + m.alpha2 * t2) / (rb * rb),
                                 (m.alpha3 * t2 + m.alpha4 * (r1 + r2)) / (tb * tb),
                                 (m.alpha1 * r2 + m.alpha2 * t2) / (rb * rb));

@@ -139,13 +139,19 @@ PlanarRun PlanarSimulator::Generate(Rng& world) const {
     double z[3];
     world.FillNormal(z, 3);
     if (k > 0) {
-      const OdometryIncrement u = DecomposeRelativeMotion(increments_[k]);
-      const double r1 = u.rot1_rad * u.rot1_rad, r2 = u.rot2_rad * u.rot2_rad;
-      const double t2 = u.trans_m * u.trans_m;
-      OdometryIncrement seen;
-      seen.rot1_rad = (1.0 + m.rotation_bias) * u.rot1_rad + std::sqrt(m.alpha1 * r1 + m.alpha2 * t2) * z[0];
-      seen.trans_m = (1.0 + m.translation_bias) * u.trans_m + std::sqrt(m.alpha3 * t2 + m.alpha4 * (r1 + r2)) * z[1];
-      seen.rot2_rad = (1.0 + m.rotation_bias) * u.rot2_rad + std::sqrt(m.alpha1 * r2 + m.alpha2 * t2) * z[2];
+      // The truth's step decomposed as the filters decompose a reading (DecomposeOdometry: the
+      // direction of any step longer than 1e-9 m is kept), scaled by the bias to what the
+      // odometry reports, and the noise evaluated there, at the reported increment, as the fit
+      // regresses it (planar_noise_fit.cpp) and the filters evaluate it (at the reading).
+      const OdometryIncrement u = DecomposeOdometry(Pose2{}, increments_[k]);
+      OdometryIncrement seen{(1.0 + m.rotation_bias) * u.rot1_rad,
+                             (1.0 + m.translation_bias) * u.trans_m,
+                             (1.0 + m.rotation_bias) * u.rot2_rad};
+      const double r1 = seen.rot1_rad * seen.rot1_rad, r2 = seen.rot2_rad * seen.rot2_rad;
+      const double t2 = seen.trans_m * seen.trans_m;
+      seen.rot1_rad += std::sqrt(m.alpha1 * r1 + m.alpha2 * t2) * z[0];
+      seen.trans_m += std::sqrt(m.alpha3 * t2 + m.alpha4 * (r1 + r2)) * z[1];
+      seen.rot2_rad += std::sqrt(m.alpha1 * r2 + m.alpha2 * t2) * z[2];
       odom = Compose(odom, RecomposeRelativeMotion(seen));
     }
     s.odom = odom;

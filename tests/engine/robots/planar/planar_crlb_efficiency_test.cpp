@@ -70,14 +70,18 @@ TEST(PlanarCrlbEfficiency, ParticleFilterApproachesTheEkfOrBetterAsNGrows) {
     for (double e : *v) EXPECT_GT(e, 0.6);
     EXPECT_GT(Summarize(*v).mean, 0.9);
   }
-  // More particles: lower efficiency on every world, a sign test (8 of 8 lower: two-sided
-  // p = 2^-7 = 0.008). Not the paired t-interval: a 10-particle filter can all but lose one
+  // More particles: lower efficiency on at least 7 of the 8 worlds, a sign test (one-sided
+  // p = 9/256 = 0.035). Not the paired t-interval: a 10-particle filter can all but lose one
   // world (seed 18 trial 6: 6.4 against 1.2), and that one difference widens the interval past
-  // 0 while the mean change is -1.15.
+  // 0 while the mean change is -1.15; and one world can be hard for every good filter while 10
+  // particles get lucky (trial 1 since the simulator draws short sideways steps with their
+  // direction: N = 1000 1.62, the EKF 1.51, N = 10 1.28).
   const Summary gain = PairedDifference(many, few);
   std::printf("  N=1000 - N=10: %.3f [%.3f, %.3f]\n", gain.mean, gain.ci95_lo, gain.ci95_hi);
+  int lower = 0;
   for (int t = 0; t < kTrials; ++t)
-    EXPECT_LT(many[static_cast<std::size_t>(t)], few[static_cast<std::size_t>(t)]) << "world " << t;
+    lower += many[static_cast<std::size_t>(t)] < few[static_cast<std::size_t>(t)] ? 1 : 0;
+  EXPECT_GE(lower, kTrials - 1) << "N = 1000 below N = 10 on " << lower << " of " << kTrials << " worlds";
   EXPECT_LT(gain.mean, 0.0);
   // And with 1000 particles within kEkfMargin of the EKF's efficiency or better.
   const Summary vs_ekf = PairedDifference(many, ekf);

@@ -5,13 +5,18 @@
 // by pi and trans < 0, so that rot1 stays small (Thrun's form would otherwise see a half turn).
 //
 // Two decompositions, which differ only for a turn in place:
-//  - DecomposeOdometry (the filters): a step shorter than 1e-9 m is a turn in place with
-//    rot1 = 0, trans = 0, rot2 = the heading change;
-//  - DecomposeRelativeMotion (the noise fit and the simulator): a step shorter than
-//    kTurnInPlaceM = 5 mm is a turn in place with rot1 = 0, trans = its forward part x (its
-//    sideways part is dropped) and rot2 = the heading change: the direction of a near-zero step
-//    is noise. The simulated truth obeys the same rule (SmoothTruthPath, planar_simulator.h: a
-//    short step of the truth has no sideways part), so the simulated odometry drops nothing.
+//  - DecomposeOdometry (the filters, and the simulator drawing a reading from the truth's step):
+//    a step shorter than 1e-9 m is a turn in place with rot1 = 0, trans = 0, rot2 = the heading
+//    change; any longer step keeps its direction;
+//  - DecomposeRelativeMotion (the noise fit's regressors and the simulated truth's odometry
+//    path): a step shorter than kTurnInPlaceM = 5 mm is a turn in place with rot1 = 0, trans =
+//    its forward part x (its sideways part is dropped) and rot2 = the heading change. The
+//    simulator does not use it for the reading: the simulated truth's short steps do move
+//    sideways where the map-frame correction changes (SmoothTruthPath, planar_simulator.h), and
+//    the recorded odometry's short steps in a turn are sideways too (all 35 of the lab run's
+//    under 5 mm that turn more than 0.02 rad: its point is 0.12 m from the turning axis), so a
+//    reading that dropped that part would move less than the truth while the filters, which keep
+//    it, claim no error for it (planar_odometry_consistency_test.cpp).
 // Units m, rad; angles wrapped into [-pi, pi).
 #include "mcb/robots/planar/planar_types.h"
 

@@ -13,8 +13,9 @@
 //
 // Motion (state x = [x_m, y_m, heading_rad], map frame): the pose moves by the true increment,
 // which odometry reports with noise. ENMT482 (planar_simulator.h): the increment's (rot1, trans,
-// rot2) (DecomposeRelativeMotion, the simulator's own rule) seen with the noise variances of
-// planar_noise_fit.h, divided by (1 + bias)^2 (an estimator that knows the bias divides it out);
+// rot2) (DecomposeOdometry, the rule the simulator and the filters share) seen with the noise
+// variances of planar_noise_fit.h at the reported increment ((1 + bias) times the true one),
+// divided by (1 + bias)^2 (an estimator that knows the bias divides it out);
 // MRCLAM (mrclam_simulator.h): the displacement along the mean heading and the turn, with
 // variances q_v dt and q_w dt. Linearised at the truth: F = J_(x (+) d)_x, Q = G Sigma G' with
 // G = J_(x (+) d(u))_u; Q may be singular (a robot at rest: its odometry is exact).

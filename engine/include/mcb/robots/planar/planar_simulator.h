@@ -2,7 +2,8 @@
 // Simulated planar runs (DESIGN.md "A simulated planar run"): the truth is a recorded path (the
 // cleaned SLAM reference), odometry increments are drawn from the truth's increments through the
 // fitted odometry model (bias and rot1-trans-rot2 noise, Thrun et al., Probabilistic Robotics,
-// Table 5.6), and beacon sightings are drawn from the fitted sensor model (field of view, range
+// Table 5.6; the truth's step decomposed as the filters decompose a reading, DecomposeOdometry,
+// and the noise evaluated at the reported increment), and beacon sightings are drawn from the fitted sensor model (field of view, range
 // limits, detection rate vs range, range/bearing/orientation noise growing with range,
 // outliers). Everything random comes from the Rng passed in: MakeStream(seed, trial,
 // Purpose::kWorld) gives trial k the same world at every sweep point.
