@@ -140,8 +140,12 @@ TEST_F(RbpfSlamJob, PreciseOdometryAndBeamsGiveTheTruthsKappaAndBeatTheOdometrys
   const TrialOutcome& noise_free = r.points[3].outcomes.at(0);
   EXPECT_GT(s.Get(Metric::kMapKappa), truth.Get(Metric::kMapKappa) - 0.05)
       << "slam " << s.Get(Metric::kMapKappa) << ", truth " << truth.Get(Metric::kMapKappa);
-  EXPECT_LT(s.Get(Metric::kAteRmse), 0.5 * odometry.Get(Metric::kAteRmse))
-      << "slam " << s.Get(Metric::kAteRmse) << ", odometry " << odometry.Get(Metric::kAteRmse);
+  // Noise-free odometry is the truth (since the simulator draws each reading from the truth's
+  // step as the filters decompose it, it no longer drops the sideways part of short steps: the
+  // 0.007 m above was that), so the trajectory is held to a few millimetres instead (measured
+  // 0.0025 m).
+  EXPECT_LT(odometry.Get(Metric::kAteRmse), 1e-6) << "odometry " << odometry.Get(Metric::kAteRmse);
+  EXPECT_LT(s.Get(Metric::kAteRmse), 0.005) << "slam " << s.Get(Metric::kAteRmse);
   EXPECT_LT(s.Get(Metric::kRelationError), 0.01);
   EXPECT_GT(s.Get(Metric::kMapCoverage), 0.5);
   EXPECT_GT(noise_free.Get(Metric::kMapKappa), 0.99);  // the degenerate case
