@@ -28,6 +28,18 @@ double PercentileSorted(std::span<const double> sorted, double q) {
   return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
 }
 
+double PercentileBySelection(std::span<double> values, double q) {
+  const double h = q * static_cast<double>(values.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, values.size() - 1);
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(lo), values.end());
+  const double at_lo = values[lo];
+  // After nth_element every entry past lo is >= values[lo]: the next order statistic is their minimum.
+  const double at_hi =
+      hi == lo ? at_lo : *std::min_element(values.begin() + static_cast<std::ptrdiff_t>(hi), values.end());
+  return at_lo + (h - static_cast<double>(lo)) * (at_hi - at_lo);
+}
+
 Summary Summarize(std::span<const double> values) {
   Summary s;
   std::vector<double> v;

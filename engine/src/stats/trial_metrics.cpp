@@ -75,6 +75,13 @@ TrialOutcome ErrorOutcome(std::string message) {
 
 TrialMetricsBuilder::TrialMetricsBuilder(LostRule rule) : rule_(rule) {}
 
+void TrialMetricsBuilder::Reserve(std::size_t steps) {
+  position_errors_m_.reserve(steps);
+  truth_steps_.reserve(steps);
+  nees_by_step_.reserve(steps);
+  nis_standardized_.reserve(steps);
+}
+
 void TrialMetricsBuilder::Add(const StepRecord& r) {
   ++steps_;
   particle_steps_ += static_cast<std::uint64_t>(std::max<std::int64_t>(r.particles, 0));
@@ -166,10 +173,10 @@ TrialOutcome TrialMetricsBuilder::Finish() const {
   const double dn = static_cast<double>(n);
   set(Metric::kPositionRmse, std::sqrt(sq_pos_ / dn));
   set(Metric::kPositionMae, abs_pos_ / dn);
-  std::vector<double> sorted = position_errors_m_;
-  std::sort(sorted.begin(), sorted.end());
-  set(Metric::kPositionP95, PercentileSorted(sorted, 0.95));
-  set(Metric::kPositionMax, sorted.back());
+  // The 95th percentile by selection (the same order statistics as a sort, without sorting).
+  std::vector<double> order = position_errors_m_;
+  set(Metric::kPositionP95, PercentileBySelection(order, 0.95));
+  set(Metric::kPositionMax, *std::max_element(position_errors_m_.begin(), position_errors_m_.end()));
   // The bound and the efficiency over the same steps (those with truth and a bound: a kidnapped
   // run's bound stops at the kidnap).
   if (bound_n_ > 0 && bound_sq_ > 0.0) {

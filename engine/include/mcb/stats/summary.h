@@ -38,6 +38,10 @@ struct Summary {
 // Percentile by linear interpolation between order statistics (Hyndman & Fan type 7, as
 // numpy's default). `sorted` must be ascending and non-empty; 0 <= q <= 1.
 double PercentileSorted(std::span<const double> sorted, double q);
+// The same percentile of unsorted, non-empty, NaN-free `values`, found by selection
+// (std::nth_element: O(n) instead of a sort; the same two order statistics, so the same bits).
+// Reorders `values`.
+double PercentileBySelection(std::span<double> values, double q);
 
 // ci95 uses Student's t with n - 1 degrees of freedom around the mean.
 Summary Summarize(std::span<const double> values);

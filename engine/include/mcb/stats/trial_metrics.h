@@ -95,6 +95,8 @@ struct LostRule {
 class TrialMetricsBuilder {
  public:
   explicit TrialMetricsBuilder(LostRule rule);
+  // Optional: room for `steps` steps up front, so that Add does not reallocate (the same result).
+  void Reserve(std::size_t steps);
   void Add(const StepRecord& r);
   TrialOutcome Finish() const;
 

@@ -14,7 +14,8 @@ namespace mcb {
 std::vector<StepBound> RailSimulatorBound(const std::vector<double>& time_s,
                                           const std::vector<double>& truth_m, const RailModels& models,
                                           double initial_sigma_m,
-                                          const std::vector<double>& speed_mps) {
+                                          const std::vector<double>& speed_mps,
+                                          const std::vector<double>* decay) {
   // Pcrlb<2>'s Predict and AddInformation written out for the 2x2 case (p00, p01, p11), with the
   // delayed positions found by a forward scan (the times increase): the bound runs in every
   // simulated rail trial, and the generic form cost a third of an EKF trial. Same arithmetic
@@ -79,7 +80,9 @@ std::vector<StepBound> RailSimulatorBound(const std::vector<double>& time_s,
       if (k > 0) {
         // x <- x + c dt e + w, e <- a e + v: P <- F P F' + Q, F = [1 c dt; 0 a].
         const double dt = time_s[k] - time_s[k - 1];
-        if (dt != last_dt) {
+        if (decay != nullptr && k - 1 < decay->size()) {
+          a = (*decay)[k - 1];
+        } else if (dt != last_dt) {
           a = std::exp(-dt / tau);
           last_dt = dt;
         }

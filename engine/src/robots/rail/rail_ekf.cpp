@@ -13,9 +13,15 @@ double RangeMargin(const RailBelief& b, const RailSensorModel& m) {
 
 UpdateResult RailUpdate(RailBelief* b, const RailSensorModel& model, double z, double offset_m,
                         double gate_chi2, double* nis, double var_scale) {
+  return RailUpdate(b, model, model.PlausibleSpan(), z, offset_m, gate_chi2, nis, var_scale);
+}
+
+UpdateResult RailUpdate(RailBelief* b, const RailSensorModel& model,
+                        const RailReadingSpan& plausible, double z, double offset_m,
+                        double gate_chi2, double* nis, double var_scale) {
   const double xe = b->x_m - offset_m;
   if (!std::isfinite(z) || !model.InRange(xe, RangeMargin(*b, model))) return UpdateResult::kOutOfRange;
-  if (!model.Plausible(z)) return UpdateResult::kImplausible;
+  if (!plausible.Contains(z)) return UpdateResult::kImplausible;
   const double H = model.JacobianX(xe);
   const double sigma = model.Sigma(xe);
   const double S = H * b->P_m2 * H + sigma * sigma * var_scale;

@@ -29,6 +29,10 @@ struct RailEkfPlan {
   std::shared_ptr<const RailModels> models;
   std::vector<double> speed;                 // s_k of the filter's motion model
   std::vector<std::vector<double>> offset;   // per selected sensor: D_k - D(t_k - delay)
+  // Per step k >= 1 (velocity state): dt_k = t_k - t_{k-1} and the drift's decay
+  // exp(-dt_k / tau) over it, once for every trial (the profile's steps differ in their last bits,
+  // so a per-trial cache of the last dt's decay would miss nearly every step).
+  std::vector<double> dt, decay;
 };
 
 std::shared_ptr<const RailEkfPlan> MakePlan(const RailFilterConfig& config,
@@ -48,6 +52,15 @@ std::shared_ptr<const RailEkfPlan> MakePlan(const RailFilterConfig& config,
       for (std::size_t k = 0; k < n; ++k)
         off[k] = disp[k] - InterpolateAt(run.time_s, disp, run.time_s[k] - delay);
     plan->offset.push_back(std::move(off));
+  }
+  if (config.velocity_state) {
+    const double tau = std::max(config.motion.gm_tau_s, 1e-3);  // as noise_.tau_s below
+    plan->dt.assign(n, 0.0);
+    plan->decay.assign(n, 1.0);
+    for (std::size_t k = 1; k < n; ++k) {
+      plan->dt[k] = run.time_s[k] - run.time_s[k - 1];
+      plan->decay[k] = std::exp(-plan->dt[k] / tau);
+    }
   }
   return plan;
 }
@@ -72,8 +85,10 @@ class RailEkfEstimator final : public RailEstimator {
     }
     noise_.x_min_m = cfg.motion.wall_stop_m;
     noise_.x_max_m = cfg.motion.far_stop_m;
-    for (std::size_t i = 0; i < cfg.sensors.size(); ++i)
+    for (std::size_t i = 0; i < cfg.sensors.size(); ++i) {
       models_.push_back(&plan_->models->sensors[static_cast<int>(cfg.sensors[i])]);
+      plausible_.push_back(models_.back()->PlausibleSpan());
+    }
   }
 
   StepStatus Step(const RailStepInput& in, Belief* out) override {
@@ -85,7 +100,11 @@ class RailEkfEstimator final : public RailEstimator {
     // At rest (rail_trial.h, hold_at_rest) the belief is held: no motion, no new information.
     const bool hold = cfg.hold_at_rest && k > 0 && plan_->speed[k - 1] == 0.0;
     if (k > 0 && !hold) {
-      RailPredict(&b_, plan_->speed[k - 1], in.dt_s, noise_);
+      // The plan's decay where the step is the profile's (always, from RailTrialRunner).
+      const double a = !noise_.velocity_state       ? 1.0
+                       : in.dt_s == plan_->dt[k]    ? plan_->decay[k]
+                                                    : std::exp(-in.dt_s / noise_.tau_s);
+      RailPredictDecayed(&b_, plan_->speed[k - 1], in.dt_s, a, noise_);
       const double du = in.v_cmd_mps - prev_v_cmd_mps_;
       if (du != 0.0) {  // the response to a command step is uncertain
         const double v = cfg.motion.step_sigma_per_mps * du;
@@ -123,7 +142,7 @@ class RailEkfEstimator final : public RailEstimator {
                                ? CorrelatedReadingVarianceScale(m.corr_fraction, m.corr_length_m,
                                                                 b_.x_m - last_used_x_[i])
                                : 1.0;
-      switch (RailUpdate(&b_, m, z, offset, cfg.gate_chi2, &nis, scale)) {
+      switch (RailUpdate(&b_, m, plausible_[i], z, offset, cfg.gate_chi2, &nis, scale)) {
         case UpdateResult::kAccepted:
           last_used_x_[i] = b_.x_m;
           ++used;
@@ -188,6 +207,7 @@ class RailEkfEstimator final : public RailEstimator {
  private:
   std::shared_ptr<const RailEkfPlan> plan_;
   std::vector<const RailSensorModel*> models_;  // per selected sensor
+  std::vector<RailReadingSpan> plausible_;       // per selected sensor: its PlausibleSpan()
   RailBelief b_;
   RailProcessNoise noise_;
   double prev_v_cmd_mps_ = 0.0;

@@ -7,23 +7,6 @@
 
 namespace mcb {
 
-double EvalRailCurve(RailCurve curve, const std::vector<double>& p, double x_m) {
-  if (curve == RailCurve::kInverse) return p[0] / (p[1] + x_m) + p[2] + p[3] * x_m;
-  double h = 0.0;  // Horner
-  for (std::size_t i = p.size(); i-- > 0;) h = h * x_m + p[i];
-  return h;
-}
-
-double EvalRailCurveSlope(RailCurve curve, const std::vector<double>& p, double x_m) {
-  if (curve == RailCurve::kInverse) {
-    const double d = p[1] + x_m;
-    return -p[0] / (d * d) + p[3];
-  }
-  double s = 0.0;
-  for (std::size_t i = p.size(); i-- > 1;) s = s * x_m + static_cast<double>(i) * p[i];
-  return s;
-}
-
 void EvalRailCurveColumn(RailCurve curve, const std::vector<double>& p, const double* x_m,
                          double* out, std::size_t n) {
   if (curve == RailCurve::kInverse) {

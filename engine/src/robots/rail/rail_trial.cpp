@@ -25,6 +25,22 @@ RailTrialRunner::RailTrialRunner(RailTrialSetup setup) : setup_(std::move(setup)
     rail_lo_m_ = *std::min_element(run.range_m.begin(), run.range_m.end());
     rail_hi_m_ = *std::max_element(run.range_m.begin(), run.range_m.end());
   }
+  if (setup_.simulated && n > 0) {
+    const RailMotionModel& m = setup_.models->motion;
+    world_decay_.resize(n - 1);
+    world_w_sigma_.resize(n - 1);
+    world_e_sigma_.resize(n - 1);
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+      const double dt = run.time_s[k + 1] - run.time_s[k];
+      const double a = std::exp(-dt / std::max(m.gm_tau_s, 1e-6));
+      world_decay_[k] = a;
+      world_w_sigma_[k] =
+          m.q_white_m2_per_m > 0.0
+              ? std::sqrt((m.q_white_m2_per_s + m.q_white_m2_per_m * std::abs(model_speed_[k])) * dt)
+              : std::sqrt(m.q_white_m2_per_s * dt);
+      world_e_sigma_[k] = DriftSigma(m) * std::sqrt(1.0 - a * a);
+    }
+  }
   if (!setup_.simulated && run.has_truth()) {
     truth_velocity_.assign(n, 0.0);
     for (std::size_t k = 0; k < n; ++k) {
@@ -46,9 +62,6 @@ void RailTrialRunner::SimulateTruth(const TrialContext& context, std::vector<dou
   double x = run.has_truth() ? run.range_m[0] : 0.1;
   // The drift model of rail_models.h: speed s + c e, c = DriftScale(m, s).
   double e = DriftSigma(m) * normal.Next();
-  // The recorded profile's time step is nearly always the same: the factors of a step are
-  // recomputed only when it changes (the same numbers).
-  double last_dt = kNaN, w_sigma = 0.0, a = 0.0, e_sigma = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     (*truth)[k] = x;
     // At rest (modelled speed 0 over [t_k, t_k+1]) the robot holds still: no drift, no white
@@ -57,17 +70,8 @@ void RailTrialRunner::SimulateTruth(const TrialContext& context, std::vector<dou
     (*velocity)[k] = rest ? 0.0 : model_speed_[k] + DriftScale(m, model_speed_[k]) * e;
     if (k + 1 == n) break;
     const double dt = run.time_s[k + 1] - run.time_s[k];
-    if (!(dt == last_dt)) {
-      last_dt = dt;
-      w_sigma = std::sqrt(m.q_white_m2_per_s * dt);
-      a = std::exp(-dt / std::max(m.gm_tau_s, 1e-6));
-      e_sigma = DriftSigma(m) * std::sqrt(1.0 - a * a);
-    }
-    const double w = (m.q_white_m2_per_m > 0.0
-                          ? std::sqrt((m.q_white_m2_per_s +
-                                       m.q_white_m2_per_m * std::abs(model_speed_[k])) * dt)
-                          : w_sigma) *
-                     normal.Next();
+    const double a = world_decay_[k], e_sigma = world_e_sigma_[k];
+    const double w = world_w_sigma_[k] * normal.Next();
     const double e_next = a * e + e_sigma * normal.Next();
     if (rest) continue;
     x = std::clamp(x + dt * (*velocity)[k] + w, rail_lo_m_, rail_hi_m_);
@@ -174,8 +178,11 @@ TrialOutcome RailTrialRunner::Run(const TrialContext& context, StepSink* trace) 
   // The bound of a simulated world (rail_crlb.h), from the prior every estimator is given;
   // computed once per trial, outside the estimator.
   std::vector<StepBound> bound;
-  if (setup_.simulated) bound = RailSimulatorBound(run.time_s, sim_truth, *setup_.models, info.init_sigma_m, model_speed_);
+  if (setup_.simulated)
+    bound = RailSimulatorBound(run.time_s, sim_truth, *setup_.models, info.init_sigma_m,
+                               model_speed_, &world_decay_);
   TrialMetricsBuilder metrics(setup_.lost_rule);
+  metrics.Reserve(n);
   StepRecord r;
   // Odometry alone (the trace's odom_* columns): the modelled speed of the commands integrated
   // from the first reference position (the prior's mean without one).

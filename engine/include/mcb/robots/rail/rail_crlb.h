@@ -27,10 +27,12 @@ namespace mcb {
 // size (the simulated truth); `speed_mps` the world's modelled speeds s_k (ModelledSpeeds),
 // needed with speed-proportional drift (missing entries count as 0 there). Where a given
 // s_{k-1} is 0 the world is at rest (rail_trial.h, hold_at_rest): step k adds neither noise nor
-// information.
+// information. `decay`, if given, holds exp(-(t_{k+1} - t_k) / max(tau, 1e-6)) per interval k
+// (as RailTrialRunner precomputes it for the world; the same numbers, computed once per profile).
 std::vector<StepBound> RailSimulatorBound(const std::vector<double>& time_s,
                                           const std::vector<double>& truth_m, const RailModels& models,
                                           double initial_sigma_m,
-                                          const std::vector<double>& speed_mps = {});
+                                          const std::vector<double>& speed_mps = {},
+                                          const std::vector<double>* decay = nullptr);
 
 }  // namespace mcb

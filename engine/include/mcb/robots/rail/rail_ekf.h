@@ -41,13 +41,15 @@ struct RailProcessNoise {
 // kImplausible: the reading is outside the sensor's output span (RailSensorModel::Plausible).
 enum class UpdateResult { kAccepted, kRejected, kOutOfRange, kImplausible };
 
-inline void RailPredict(RailBelief* b, double speed_mps, double dt_s, const RailProcessNoise& q) {
+// RailPredict with the velocity state's decay a = exp(-dt_s / q.tau_s) given (a profile's
+// steps precompute it once for every trial: RailEkfEstimator); unused with one state.
+inline void RailPredictDecayed(RailBelief* b, double speed_mps, double dt_s, double a,
+                               const RailProcessNoise& q) {
   if (!q.velocity_state) {
     b->x_m = std::clamp(b->x_m + speed_mps * dt_s, q.x_min_m, q.x_max_m);
     b->P_m2 += q.q_m2_per_s * dt_s;
     return;
   }
-  const double a = std::exp(-dt_s / q.tau_s);
   // Projection onto the constraint x >= wall stop (Simon, "Kalman filtering with state
   // constraints: a survey", IET Control Theory Appl. 4(8), 2010, estimate projection).
   // At the stop the speed mismatch is the stop's, not a speed error: e is reset there.
@@ -68,6 +70,10 @@ inline void RailPredict(RailBelief* b, double speed_mps, double dt_s, const Rail
   b->P11 = p11 + q.sigma_e_mps * q.sigma_e_mps * (1 - a * a);
 }
 
+inline void RailPredict(RailBelief* b, double speed_mps, double dt_s, const RailProcessNoise& q) {
+  RailPredictDecayed(b, speed_mps, dt_s, q.velocity_state ? std::exp(-dt_s / q.tau_s) : 1.0, q);
+}
+
 // A sensor is used while the belief may be inside its usable range: x' within the range widened
 // by 0.25 m for the (near-linear) sonar curves, whose usable range ends only where the
 // calibration data ends, and by min(0.25 m, 3 sqrt(P)) for the non-monotonic IR curves, so that
@@ -80,6 +86,11 @@ double RangeMargin(const RailBelief& b, const RailSensorModel& model);
 // var_scale multiplies the reading's variance sigma^2 (sensor_correlation, rail_trial.h).
 UpdateResult RailUpdate(RailBelief* b, const RailSensorModel& model, double z, double offset_m,
                         double gate_chi2, double* nis, double var_scale = 1.0);
+// The same with the model's plausible span given (model.PlausibleSpan(), computed once per
+// sensor instead of per reading): the same result.
+UpdateResult RailUpdate(RailBelief* b, const RailSensorModel& model,
+                        const RailReadingSpan& plausible, double z, double offset_m,
+                        double gate_chi2, double* nis, double var_scale);
 
 // The report's BLUE fusion (ENMT482 report, Eq. 2 and Appendix 1.4): each reading is inverted
 // by one linearisation at the prior, x_i = x' + (z - h(x'))/h'(x'), var_i = sigma^2 / h'^2,

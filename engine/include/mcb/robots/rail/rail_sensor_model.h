@@ -19,8 +19,22 @@ enum class RailCurve { kPolynomial, kInverse };
 
 // h and dh/dx of a curve with parameters p (see above). Preconditions: kInverse has 4 params
 // and k2 + x > 0.
-double EvalRailCurve(RailCurve curve, const std::vector<double>& p, double x_m);
-double EvalRailCurveSlope(RailCurve curve, const std::vector<double>& p, double x_m);
+// Inline: the EKF evaluates them per reading.
+inline double EvalRailCurve(RailCurve curve, const std::vector<double>& p, double x_m) {
+  if (curve == RailCurve::kInverse) return p[0] / (p[1] + x_m) + p[2] + p[3] * x_m;
+  double h = 0.0;  // Horner
+  for (std::size_t i = p.size(); i-- > 0;) h = h * x_m + p[i];
+  return h;
+}
+inline double EvalRailCurveSlope(RailCurve curve, const std::vector<double>& p, double x_m) {
+  if (curve == RailCurve::kInverse) {
+    const double d = p[1] + x_m;
+    return -p[0] / (d * d) + p[3];
+  }
+  double s = 0.0;
+  for (std::size_t i = p.size(); i-- > 1;) s = s * x_m + static_cast<double>(i) * p[i];
+  return s;
+}
 // Column forms for the simulator and the bound: out[k] = EvalRailCurve(curve, p, x[k]) (the
 // slope), the same arithmetic per element, in loops the compiler vectorises.
 void EvalRailCurveColumn(RailCurve curve, const std::vector<double>& p, const double* x_m,
@@ -30,6 +44,12 @@ void EvalRailCurveSlopeColumn(RailCurve curve, const std::vector<double>& p, con
 // d h / d p_i, written to J_h_p (size p.size()).
 void EvalRailCurveParamJacobian(RailCurve curve, const std::vector<double>& p, double x_m,
                                 double* J_h_p);
+
+// The readings a sensor can give: [lo, hi] (RailSensorModel::PlausibleSpan).
+struct RailReadingSpan {
+  double lo = 0.0, hi = 0.0;
+  bool Contains(double z) const { return z >= lo && z <= hi; }
+};
 
 struct RailSensorModel {
   RailSensor sensor = RailSensor::kSonar1;
@@ -70,10 +90,11 @@ struct RailSensorModel {
   }
   // A reading is plausible when it lies within 4 sigma of h over the usable range; others
   // (sonar1's 0.01 m and 8 m no-echo values, a saturated IR) carry no position information.
-  bool Plausible(double z) const {
+  bool Plausible(double z) const { return PlausibleSpan().Contains(z); }
+  RailReadingSpan PlausibleSpan() const {
     const double a = Predict(usable_lo_m), b = Predict(usable_hi_m);
     const double pad = 4.0 * std::max(Sigma(usable_lo_m), Sigma(usable_hi_m));
-    return z >= std::min(a, b) - pad && z <= std::max(a, b) + pad;
+    return {std::min(a, b) - pad, std::max(a, b) + pad};
   }
 };
 

@@ -106,6 +106,10 @@ class RailTrialRunner final : public TrialRunner {
   RailTrialSetup setup_;
   std::vector<double> model_speed_;               // s_k of the fitted model (world, input)
   std::vector<double> truth_velocity_;            // recorded: central differences of range
+  // Simulated: per interval [t_k, t_k+1] the world's factors, the same for every trial: the
+  // drift's decay a = exp(-dt / tau), the white position noise's sigma and the drift noise's
+  // sigma (rail_trial.cpp, SimulateTruth; the bound reads the decay too).
+  std::vector<double> world_decay_, world_w_sigma_, world_e_sigma_;
   double rail_lo_m_ = 0.1, rail_hi_m_ = 3.3;       // the recorded truth's span (the rail's ends)
 };
 
