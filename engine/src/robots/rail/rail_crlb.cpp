@@ -15,7 +15,9 @@ std::vector<StepBound> RailSimulatorBound(const std::vector<double>& time_s,
                                           const std::vector<double>& truth_m, const RailModels& models,
                                           double initial_sigma_m,
                                           const std::vector<double>& speed_mps,
-                                          const std::vector<double>* decay) {
+                                          const std::vector<double>* decay,
+                                          const std::array<const double*, kRailSensorCount>*
+                                              delayed_truth) {
   // Pcrlb<2>'s Predict and AddInformation written out for the 2x2 case (p00, p01, p11), with the
   // delayed positions found by a forward scan (the times increase): the bound runs in every
   // simulated rail trial, and the generic form cost a third of an EKF trial. Same arithmetic
@@ -44,7 +46,9 @@ std::vector<StepBound> RailSimulatorBound(const std::vector<double>& time_s,
     const std::size_t len = std::min(kBlock, n - k0);
     for (std::size_t i = 0; i < n_sensors; ++i) {
       const RailSensorModel& s = models.sensors[i];
-      for (std::size_t b = 0; b < len; ++b) {
+      const double* xs = xd.data();
+      if (delayed_truth != nullptr) xs = (*delayed_truth)[i] + k0;
+      for (std::size_t b = 0; b < len && delayed_truth == nullptr; ++b) {
         const std::size_t k = k0 + b;
         xd[b] = truth_m[k];
         if (s.delay_s > 0) {  // InterpolateAt (calib/delay.h) with a forward scan
@@ -61,8 +65,8 @@ std::vector<StepBound> RailSimulatorBound(const std::vector<double>& time_s,
           }
         }
       }
-      s.JacobianXColumn(xd.data(), slope[i].data(), len);
-      s.SigmaColumn(xd.data(), sigma.data(), len);
+      s.JacobianXColumn(xs, slope[i].data(), len);
+      s.SigmaColumn(xs, sigma.data(), len);
       const double keep = 1.0 - s.outlier_rate;
       for (std::size_t b = 0; b < len; ++b) {  // vectorised: the same IEEE operations per entry
         const double w = keep / (sigma[b] * sigma[b]);

@@ -40,6 +40,29 @@ RailTrialRunner::RailTrialRunner(RailTrialSetup setup) : setup_(std::move(setup)
               : std::sqrt(m.q_white_m2_per_s * dt);
       world_e_sigma_[k] = DriftSigma(m) * std::sqrt(1.0 - a * a);
     }
+    const std::size_t n_sensors = std::min<std::size_t>(setup_.models->sensors.size(), kRailSensorCount);
+    for (std::size_t s = 0; s < n_sensors; ++s) {
+      const double delay = setup_.models->sensors[s].delay_s;
+      if (!(delay > 0)) continue;
+      DelayedIndex& d = delayed_[s];
+      d.lo.resize(n);
+      d.u.resize(n);
+      std::size_t j = 0;  // first index with time > t - delay (the times increase)
+      for (std::size_t k = 0; k < n; ++k) {
+        const double t = run.time_s[k] - delay;
+        while (j < n && run.time_s[j] <= t) ++j;
+        if (t <= run.time_s.front()) {
+          d.lo[k] = 0;
+          d.u[k] = -1.0;
+        } else if (t >= run.time_s.back()) {
+          d.lo[k] = n - 1;
+          d.u[k] = -1.0;
+        } else {
+          d.lo[k] = j - 1;
+          d.u[k] = (t - run.time_s[j - 1]) / (run.time_s[j] - run.time_s[j - 1]);
+        }
+      }
+    }
   }
   if (!setup_.simulated && run.has_truth()) {
     truth_velocity_.assign(n, 0.0);
@@ -79,19 +102,29 @@ void RailTrialRunner::SimulateTruth(const TrialContext& context, std::vector<dou
   }
 }
 
+void RailTrialRunner::DelayedTruth(int sensor, const std::vector<double>& truth,
+                                   std::vector<double>* out) const {
+  const DelayedIndex& d = delayed_[static_cast<std::size_t>(sensor)];
+  const std::size_t n = truth.size();
+  out->resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = d.lo[k];
+    const double u = d.u[k];
+    (*out)[k] = u < 0.0 ? truth[i] : truth[i] + u * (truth[i + 1] - truth[i]);
+  }
+}
+
 void RailTrialRunner::SimulateReadings(const TrialContext& context, int sensor,
-                                       const std::vector<double>& truth,
-                                       std::vector<double>* z) const {
+                                       const double* delayed, std::vector<double>* z) const {
   const RailLog& run = *setup_.run;
   const RailSensorModel& m = setup_.models->sensors[sensor];
-  const std::size_t n = truth.size();
+  const std::size_t n = run.size();
   Rng g = MakeStream(context.seed, context.trial, Purpose::kWorld,
                      1 + static_cast<std::uint32_t>(sensor));
   z->resize(n);
   constexpr std::size_t kBlock = 256;
-  std::array<double, kBlock> u, nz, o, xd, sigma;
+  std::array<double, kBlock> u, nz, o, sigma;
   std::array<std::uint64_t, kBlock> words;
-  std::size_t j = 0;  // first index with time > t - delay (the times increase)
   double last_u = 0.0, last_nz = 0.0, last_o = 0.0;
   for (std::size_t k0 = 0; k0 < n; k0 += kBlock) {
     const std::size_t len = std::min(kBlock, n - k0);
@@ -115,27 +148,10 @@ void RailTrialRunner::SimulateReadings(const TrialContext& context, int sensor,
       last_nz = nz[i];
       last_o = o[i];
     }
-    for (std::size_t i = 0; i < len; ++i) {
-      const std::size_t k = k0 + i;
-      if (!(m.delay_s > 0)) {
-        xd[i] = truth[k];
-        continue;
-      }
-      // InterpolateAt(run.time_s, truth, t) (calib/delay.h) by a forward scan.
-      const double t = run.time_s[k] - m.delay_s;
-      while (j < n && run.time_s[j] <= t) ++j;
-      if (t <= run.time_s.front()) {
-        xd[i] = truth.front();
-      } else if (t >= run.time_s.back()) {
-        xd[i] = truth.back();
-      } else {
-        const double a = (t - run.time_s[j - 1]) / (run.time_s[j] - run.time_s[j - 1]);
-        xd[i] = truth[j - 1] + a * (truth[j] - truth[j - 1]);
-      }
-    }
+    const double* xd = delayed + k0;
     double* out = z->data() + k0;
-    m.PredictColumn(xd.data(), out, len);
-    m.SigmaColumn(xd.data(), sigma.data(), len);
+    m.PredictColumn(xd, out, len);
+    m.SigmaColumn(xd, sigma.data(), len);
     for (std::size_t i = 0; i < len; ++i) out[i] = out[i] + sigma[i] * nz[i];
     for (std::size_t i = 0; i < len; ++i)
       if (u[i] < m.outlier_rate) out[i] = m.OutlierAt(o[i]);
@@ -148,12 +164,23 @@ TrialOutcome RailTrialRunner::Run(const TrialContext& context, StepSink* trace) 
   const std::size_t n = run.size();
   std::vector<double> sim_truth, sim_velocity;
   // Per sensor the estimator reads: its simulated readings, every step.
-  std::array<std::vector<double>, kRailSensorCount> sim_readings;
+  std::array<std::vector<double>, kRailSensorCount> sim_readings, delayed_truth;
+  std::array<const double*, kRailSensorCount> delayed_ptr{};
   if (setup_.simulated) {
     SimulateTruth(context, &sim_truth, &sim_velocity);
+    // Each sensor's delayed truth, for its readings and the bound.
+    const std::size_t n_sensors = std::min<std::size_t>(setup_.models->sensors.size(), kRailSensorCount);
+    for (std::size_t s = 0; s < n_sensors; ++s) {
+      delayed_ptr[s] = sim_truth.data();
+      if (!delayed_[s].lo.empty()) {
+        DelayedTruth(static_cast<int>(s), sim_truth, &delayed_truth[s]);
+        delayed_ptr[s] = delayed_truth[s].data();
+      }
+    }
     for (int s = 0; s < kRailSensorCount; ++s)
       if ((setup_.readings_used & (1u << s)) != 0)
-        SimulateReadings(context, s, sim_truth, &sim_readings[static_cast<std::size_t>(s)]);
+        SimulateReadings(context, s, delayed_ptr[static_cast<std::size_t>(s)],
+                         &sim_readings[static_cast<std::size_t>(s)]);
   }
   const bool truth = has_truth();
 
@@ -180,7 +207,7 @@ TrialOutcome RailTrialRunner::Run(const TrialContext& context, StepSink* trace) 
   std::vector<StepBound> bound;
   if (setup_.simulated)
     bound = RailSimulatorBound(run.time_s, sim_truth, *setup_.models, info.init_sigma_m,
-                               model_speed_, &world_decay_);
+                               model_speed_, &world_decay_, &delayed_ptr);
   TrialMetricsBuilder metrics(setup_.lost_rule);
   metrics.Reserve(n);
   StepRecord r;

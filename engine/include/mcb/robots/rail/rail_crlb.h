@@ -16,6 +16,7 @@
 // in the density, so the mixture carries at most that. The bound is the Kalman filter's
 // covariance of this linearised model evaluated at the truth; expectations over the trajectory
 // are taken at the trial's own one.
+#include <array>
 #include <vector>
 
 #include "mcb/robots/rail/rail_models.h"
@@ -28,11 +29,15 @@ namespace mcb {
 // needed with speed-proportional drift (missing entries count as 0 there). Where a given
 // s_{k-1} is 0 the world is at rest (rail_trial.h, hold_at_rest): step k adds neither noise nor
 // information. `decay`, if given, holds exp(-(t_{k+1} - t_k) / max(tau, 1e-6)) per interval k
-// (as RailTrialRunner precomputes it for the world; the same numbers, computed once per profile).
+// (as RailTrialRunner precomputes it for the world; the same numbers, computed once per profile);
+// `delayed_truth`, if given, per sensor the truth at t_k - delay (n entries each; the runner's,
+// which its readings use too), else interpolated here.
 std::vector<StepBound> RailSimulatorBound(const std::vector<double>& time_s,
                                           const std::vector<double>& truth_m, const RailModels& models,
                                           double initial_sigma_m,
                                           const std::vector<double>& speed_mps = {},
-                                          const std::vector<double>* decay = nullptr);
+                                          const std::vector<double>* decay = nullptr,
+                                          const std::array<const double*, kRailSensorCount>*
+                                              delayed_truth = nullptr);
 
 }  // namespace mcb

@@ -100,8 +100,11 @@ class RailTrialRunner final : public TrialRunner {
                      std::vector<double>* velocity) const;
   // Fills z (size of truth) with simulated sensor `sensor`'s readings of that truth: a block of
   // draws from its stream, then the delayed truth, h, sigma and the outliers as columns.
-  void SimulateReadings(const TrialContext& context, int sensor, const std::vector<double>& truth,
+  // `delayed`: the truth at the sensor's reading times t_k - delay (DelayedTruth).
+  void SimulateReadings(const TrialContext& context, int sensor, const double* delayed,
                         std::vector<double>* z) const;
+  // out[k] = truth at t_k - delay of `sensor` (InterpolateAt, calib/delay.h), from delayed_.
+  void DelayedTruth(int sensor, const std::vector<double>& truth, std::vector<double>* out) const;
 
   RailTrialSetup setup_;
   std::vector<double> model_speed_;               // s_k of the fitted model (world, input)
@@ -110,6 +113,14 @@ class RailTrialRunner final : public TrialRunner {
   // drift's decay a = exp(-dt / tau), the white position noise's sigma and the drift noise's
   // sigma (rail_trial.cpp, SimulateTruth; the bound reads the decay too).
   std::vector<double> world_decay_, world_w_sigma_, world_e_sigma_;
+  // Simulated, per sensor with a delay: where x(t_k - delay) lies in the truth, the same for
+  // every trial: between truth[lo_k] and truth[lo_k + 1] at fraction u_k, or truth[lo_k] itself
+  // where u_k < 0 (a time before the first step or after the last).
+  struct DelayedIndex {
+    std::vector<std::size_t> lo;
+    std::vector<double> u;
+  };
+  std::array<DelayedIndex, kRailSensorCount> delayed_;
   double rail_lo_m_ = 0.1, rail_hi_m_ = 3.3;       // the recorded truth's span (the rail's ends)
 };
 
