@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "mcb/stats/chi_square.h"
@@ -39,6 +41,34 @@ TEST(Summarize, MatchesNumpyOnAKnownSample) {
   const double half = 2.776445 * std::sqrt(2.5) / std::sqrt(5.0);  // t_{0.975}(4)
   EXPECT_NEAR(s.ci95_lo, 3.0 - half, 1e-5);
   EXPECT_NEAR(s.ci95_hi, 3.0 + half, 1e-5);
+}
+
+TEST(PercentileBySelection, GivesTheSortedPercentilesBits) {
+  // Sizes 1..40 (lo == hi at the end, and between), ties (values on a coarse grid), every q of a
+  // 0.05 grid plus 0.95 as the trial metrics ask it: bit for bit PercentileSorted of a sorted copy.
+  std::uint64_t state = 88172645463325252ull;  // xorshift64: a fixed, varied sample
+  auto next = [&] {
+    state ^= state << 13;
+    state ^= state >> 7;
+    state ^= state << 17;
+    return state;
+  };
+  int compared = 0;
+  for (std::size_t n = 1; n <= 40; ++n) {
+    std::vector<double> v(n);
+    for (double& x : v) x = static_cast<double>(next() % 17) * 0.125 + (next() % 3 == 0 ? 1e-9 : 0.0);
+    std::vector<double> sorted = v;
+    std::sort(sorted.begin(), sorted.end());
+    for (int i = 0; i <= 21; ++i) {
+      const double q = i == 21 ? 0.95 : 0.05 * i;
+      std::vector<double> work = v;
+      const double got = PercentileBySelection(work, q);
+      const double want = PercentileSorted(sorted, q);
+      EXPECT_EQ(got, want) << "n " << n << " q " << q;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 40 * 22);
 }
 
 TEST(Summarize, NoValuesGivesNaNEverywhere) {

@@ -7,37 +7,9 @@
 
 namespace mcb {
 
-double RangeMargin(const RailBelief& b, const RailSensorModel& m) {
-  return m.curve == RailCurve::kPolynomial ? 0.25 : std::min(0.25, 3.0 * std::sqrt(b.P_m2));
-}
-
 UpdateResult RailUpdate(RailBelief* b, const RailSensorModel& model, double z, double offset_m,
                         double gate_chi2, double* nis, double var_scale) {
   return RailUpdate(b, model, model.PlausibleSpan(), z, offset_m, gate_chi2, nis, var_scale);
-}
-
-UpdateResult RailUpdate(RailBelief* b, const RailSensorModel& model,
-                        const RailReadingSpan& plausible, double z, double offset_m,
-                        double gate_chi2, double* nis, double var_scale) {
-  const double xe = b->x_m - offset_m;
-  if (!std::isfinite(z) || !model.InRange(xe, RangeMargin(*b, model))) return UpdateResult::kOutOfRange;
-  if (!plausible.Contains(z)) return UpdateResult::kImplausible;
-  const double H = model.JacobianX(xe);
-  const double sigma = model.Sigma(xe);
-  const double S = H * b->P_m2 * H + sigma * sigma * var_scale;
-  const double v = z - model.Predict(xe);
-  const double d2 = v * v / S;
-  if (!(d2 <= gate_chi2)) return UpdateResult::kRejected;
-  const double K0 = b->P_m2 * H / S, K1 = b->P01 * H / S;
-  b->x_m += K0 * v;
-  b->e_mps += K1 * v;
-  // (I - K H) P with H = [H 0].
-  const double p00 = b->P_m2, p01 = b->P01;
-  b->P_m2 = (1.0 - K0 * H) * p00;
-  b->P01 = (1.0 - K0 * H) * p01;
-  b->P11 -= K1 * H * p01;
-  *nis = d2;
-  return UpdateResult::kAccepted;
 }
 
 UpdateResult BlueAccumulator::Add(const RailBelief& b, const RailSensorModel& model, double z,

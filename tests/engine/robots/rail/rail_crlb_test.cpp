@@ -6,10 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "mcb/robots/rail/calib/delay.h"
 #include "mcb/stats/trial_metrics.h"
 #include "robots/rail/rail_point.h"
 #include "runner/point_builder.h"
@@ -57,6 +59,50 @@ TEST(RailCrlb, LinearSensorsGiveTheKalmanCovarianceOfTheWorldsModel) {
     EXPECT_NEAR(b[k].position_sigma_m, std::sqrt(P(0, 0)), 1e-12) << "step " << k;
     EXPECT_TRUE(std::isnan(b[k].heading_sigma_rad));
   }
+}
+
+TEST(RailCrlb, GivenDecaysAndDelayedTruthGiveTheSameBits) {
+  // The trial runner hands the bound its precomputed decays exp(-dt / tau) and each sensor's
+  // delayed truth (InterpolateAt at t - delay); the bound computed from those must be the one it
+  // computes itself, bit for bit: uneven steps, delayed and undelayed sensors, curved (inverse)
+  // and linear curves, a rest interval.
+  RailModels models;
+  models.motion.gm_tau_s = 1.5;
+  models.motion.gm_sigma_mps = 0.04;
+  models.motion.q_white_m2_per_s = 2e-4;
+  for (int s = 0; s < kRailSensorCount; ++s) {
+    RailSensorModel& m = models.sensors[static_cast<std::size_t>(s)];
+    m.curve = s < 2 ? RailCurve::kPolynomial : RailCurve::kInverse;
+    m.params = s < 2 ? std::vector<double>{0.05, 1.0, 0.02 * s} : std::vector<double>{0.3, 0.1, 0.2, 0.01};
+    m.sigma0 = 0.01 * (s + 1);
+    m.sigma1 = 0.002;
+    m.outlier_rate = 0.1;
+    m.delay_s = s % 3 == 0 ? 0.0 : 0.03 * s;
+  }
+  std::vector<double> t, x, speed;
+  double time = 0.0;
+  for (int k = 0; k < 700; ++k) {  // more than two of the bound's 256-step blocks
+    t.push_back(time);
+    x.push_back(0.2 + 1.5 * std::sin(0.01 * k) * std::sin(0.01 * k));
+    speed.push_back(k >= 300 && k < 320 ? 0.0 : 0.1);
+    time += 0.05 + 0.001 * std::sin(0.7 * k);  // uneven in the last bits and beyond
+  }
+  std::vector<double> decay(t.size() - 1);
+  for (std::size_t k = 0; k + 1 < t.size(); ++k) decay[k] = std::exp(-(t[k + 1] - t[k]) / 1.5);
+  std::array<std::vector<double>, kRailSensorCount> delayed;
+  std::array<const double*, kRailSensorCount> ptr{};
+  for (std::size_t s = 0; s < kRailSensorCount; ++s) {
+    for (double tk : t) delayed[s].push_back(InterpolateAt(t, x, tk - models.sensors[s].delay_s));
+    ptr[s] = delayed[s].data();
+  }
+  const std::vector<StepBound> own = RailSimulatorBound(t, x, models, 0.3, speed);
+  const std::vector<StepBound> given = RailSimulatorBound(t, x, models, 0.3, speed, &decay, &ptr);
+  ASSERT_EQ(own.size(), given.size());
+  int differing = 0;
+  for (std::size_t k = 0; k < own.size(); ++k)
+    differing += own[k].position_sigma_m == given[k].position_sigma_m ? 0 : 1;
+  EXPECT_EQ(differing, 0);
+  EXPECT_LT(own.front().position_sigma_m, 0.3 / 10);  // the readings inform (prior sigma 0.3)
 }
 
 TrialOutcome RunRail(const char* type, const nlohmann::json& sensors, std::vector<double>* bound) {

@@ -78,7 +78,9 @@ inline void RailPredict(RailBelief* b, double speed_mps, double dt_s, const Rail
 // by 0.25 m for the (near-linear) sonar curves, whose usable range ends only where the
 // calibration data ends, and by min(0.25 m, 3 sqrt(P)) for the non-monotonic IR curves, so that
 // a belief drifting past a range end is still corrected.
-double RangeMargin(const RailBelief& b, const RailSensorModel& model);
+inline double RangeMargin(const RailBelief& b, const RailSensorModel& m) {
+  return m.curve == RailCurve::kPolynomial ? 0.25 : std::min(0.25, 3.0 * std::sqrt(b.P_m2));
+}
 
 // One scalar EKF update with reading z of `model`; offset_m = x(t) - x(t - delay). On
 // acceptance *nis = v^2 / S. Readings that are not finite or whose evaluation point is outside
@@ -87,10 +89,30 @@ double RangeMargin(const RailBelief& b, const RailSensorModel& model);
 UpdateResult RailUpdate(RailBelief* b, const RailSensorModel& model, double z, double offset_m,
                         double gate_chi2, double* nis, double var_scale = 1.0);
 // The same with the model's plausible span given (model.PlausibleSpan(), computed once per
-// sensor instead of per reading): the same result.
-UpdateResult RailUpdate(RailBelief* b, const RailSensorModel& model,
-                        const RailReadingSpan& plausible, double z, double offset_m,
-                        double gate_chi2, double* nis, double var_scale);
+// sensor instead of per reading): the same result. Inline: the EKF runs it per reading.
+inline UpdateResult RailUpdate(RailBelief* b, const RailSensorModel& model,
+                               const RailReadingSpan& plausible, double z, double offset_m,
+                               double gate_chi2, double* nis, double var_scale) {
+  const double xe = b->x_m - offset_m;
+  if (!std::isfinite(z) || !model.InRange(xe, RangeMargin(*b, model))) return UpdateResult::kOutOfRange;
+  if (!plausible.Contains(z)) return UpdateResult::kImplausible;
+  const double H = model.JacobianX(xe);
+  const double sigma = model.Sigma(xe);
+  const double S = H * b->P_m2 * H + sigma * sigma * var_scale;
+  const double v = z - model.Predict(xe);
+  const double d2 = v * v / S;
+  if (!(d2 <= gate_chi2)) return UpdateResult::kRejected;
+  const double K0 = b->P_m2 * H / S, K1 = b->P01 * H / S;
+  b->x_m += K0 * v;
+  b->e_mps += K1 * v;
+  // (I - K H) P with H = [H 0].
+  const double p00 = b->P_m2, p01 = b->P01;
+  b->P_m2 = (1.0 - K0 * H) * p00;
+  b->P01 = (1.0 - K0 * H) * p01;
+  b->P11 -= K1 * H * p01;
+  *nis = d2;
+  return UpdateResult::kAccepted;
+}
 
 // The report's BLUE fusion (ENMT482 report, Eq. 2 and Appendix 1.4): each reading is inverted
 // by one linearisation at the prior, x_i = x' + (z - h(x'))/h'(x'), var_i = sigma^2 / h'^2,
