@@ -67,10 +67,11 @@ TEST(SlurmExecutorService, SweepRunsAsOneArrayToTheLocalResultAndSurvivesAKilled
   // 2. Killed while its array runs, then restarted on the same database.
   const std::string second = Submit(client, kSweep);
   ASSERT_FALSE(second.empty());
+  // Under a loaded machine planning and sbatch can be slow: the same 120 s as the other waits.
   const nlohmann::json running = WaitForJob(client, second, [](const nlohmann::json& j) {
     return IsFinishedJson(j) || (j.contains("slurm") && !j["slurm"]["arrays"].empty());
-  });
-  ASSERT_EQ(running["status"], "running") << running.dump();
+  }, std::chrono::seconds(120));
+  ASSERT_EQ(running["status"], "running") << running.dump() << mcb::testing::Slurp(log);
   const std::string array_id = running["slurm"]["arrays"][0];
   server->Kill(SIGKILL);
   server->Wait(std::chrono::seconds(10));
