@@ -6,7 +6,7 @@
 // requests.
 import {describe, test, before, after} from 'node:test';
 import assert from 'node:assert/strict';
-import {startServer, launchChromium, example} from './support.mjs';
+import {startServer, launchChromium, example, fetchAgainOnClosed} from './support.mjs';
 import {watch, assertPlots, screenshot, assertNoSideScroll, assertKeyboardAndLabels} from './page_checks.mjs';
 
 // scenarios/jobs/demo.json: the demo sweep, a 4 x 2 grid. The page submits it cut to a few
@@ -84,7 +84,7 @@ test('a sweep submitted through the page shows its summary, timing, every plot w
 
   // The summary: one row per metric of every point, with its interval and the metric's unit.
   const result = await server.api(`/v1/jobs/${jobs.first}/result`);
-  const units = new Map((await (await fetch(`${server.url}/static/metrics.json`)).json()).map((m) => [m.name, m.unit]));
+  const units = new Map((await (await fetchAgainOnClosed(`${server.url}/static/metrics.json`)).json()).map((m) => [m.name, m.unit]));
   const rows = await page.$$eval('#summary .point', (pts) => pts.map((p) => ({
     point: Number(p.dataset.point),
     rows: [...p.querySelectorAll('tbody tr')].map((tr) => [...tr.children].map((c) => c.textContent))})));

@@ -7,7 +7,7 @@ import {execFileSync} from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
 import {startServer, launchChromium, example, requireWeb, countSceneMarks, mcbench, tempDir,
-        screenshotDir} from './support.mjs';
+        screenshotDir, fetchAgainOnClosed} from './support.mjs';
 
 const vega = requireWeb('vega');
 const vl = requireWeb('vega-lite');
@@ -106,7 +106,7 @@ describe('rendering', {concurrency: true}, () => {
     const dir = tempDir('mcb-report-');
     const resultPath = path.join(dir, 'result.json');
     const reportPath = path.join(dir, 'report.html');
-    const result = await fetch(`${server.url}/v1/jobs/${finished.grid}/result`).then((r) => r.text());
+    const result = await fetchAgainOnClosed(`${server.url}/v1/jobs/${finished.grid}/result`).then((r) => r.text());
     fs.writeFileSync(resultPath, result);
     execFileSync(mcbench, ['report', resultPath, '-o', reportPath], {stdio: ['ignore', 'ignore', 'inherit']});
     const {plots} = await server.api(`/v1/jobs/${finished.grid}/plots`);

@@ -24,6 +24,19 @@ export function example(name) {
   return JSON.parse(fs.readFileSync(path.join(sourceDir, 'scenarios', 'jobs', `${name}.json`), 'utf8'));
 }
 
+// fetch, sent once more on a new connection when a GET's kept-alive connection was closed by
+// the service (--keep-alive-timeout) while this process was busy rendering, or when the service
+// stopped sending a response this process did not read within its send deadline, as a browser
+// does. Anything else, and any other method, fails as it came.
+export async function fetchAgainOnClosed(url, init = {}) {
+  try {
+    return await fetch(url, init);
+  } catch (err) {
+    if ((init.method ?? 'GET') !== 'GET' || err.cause?.code !== 'UND_ERR_SOCKET') throw err;
+    return fetch(url, init);
+  }
+}
+
 // Starts `mcbench serve --port 0 --db <temp>/jobs.db ...extra`; resolves once it listens.
 export async function startServer(extra = []) {
   const dir = tempDir('mcb-web-');
@@ -55,18 +68,16 @@ export async function startServer(extra = []) {
       if (token) headers.Authorization = `Bearer ${token}`;
       if (body !== undefined) headers['Content-Type'] = 'application/json';
       const send = async () => {
-        const r = await fetch(url + p, {method, headers,
-                                        body: body === undefined || typeof body === 'string' ? body : JSON.stringify(body)});
+        const r = await fetchAgainOnClosed(url + p, {method, headers,
+                                                     body: body === undefined || typeof body === 'string' ? body : JSON.stringify(body)});
         return [r, await r.text()];
       };
       let res, text;
       try {
         [res, text] = await send();
       } catch (err) {
-        // A kept-alive connection the service closed (--keep-alive-timeout) while this process
-        // was busy rendering, or a response it stopped sending because this process did not read
-        // it within the service's send deadline: a GET is sent again on a new connection, as a
-        // browser does.
+        // The body's read can fail the same way as the request (the connection closed while
+        // the response was coming): a GET is sent again.
         if (method !== 'GET' || err.cause?.code !== 'UND_ERR_SOCKET') throw err;
         [res, text] = await send();
       }
