@@ -29,7 +29,7 @@ constexpr const char* kCalibrateUsage =
     "       mcbench calibrate --robot planar [--data ROOT] [--run PATH] [--beacons PATH]\n"
     "  reports the planar run's reference cleaning, camera offset and noise fit\n"
     "       mcbench calibrate --robot planar --dataset DIR --subject N [--fit-subjects A,B]\n"
-    "                         [--data ROOT]\n"
+    "                         [--odometry-response delay|first_order] [--data ROOT]\n"
     "  reports an MRCLAM robot's noise fit as its scenario's filters get it (fitted on the\n"
     "  dataset's other robots unless --fit-subjects), and the robot's own fit beside it\n";
 
@@ -54,7 +54,7 @@ int CalibrateCommand(int argc, char** argv, int first) {
                            {"motion", 0, true}, {"outlier-rule", 0, true}, {"fit", 0, true},
                            {"drift-model", 0, true}, {"robot", 0, true}, {"run", 0, true}, {"beacons", 0, true},
                            {"dataset", 0, true}, {"subject", 0, true}, {"fit-subjects", 0, true},
-                           {"help", 'h', false}},
+                           {"odometry-response", 0, true}, {"help", 'h', false}},
                           &error);
   if (!args) {
     std::fprintf(stderr, "mcbench calibrate: %s\n%s", Printable(error).c_str(), kCalibrateUsage);
@@ -71,7 +71,8 @@ int CalibrateCommand(int argc, char** argv, int first) {
                  Printable(args->Get("robot")).c_str());
     return kExitBadInput;
   }
-  for (const char* planar_only : {"dataset", "subject", "fit-subjects", "run", "beacons"})
+  for (const char* planar_only : {"dataset", "subject", "fit-subjects", "odometry-response", "run",
+                                  "beacons"})
     if (args->Has(planar_only))
       return Fail({std::string("--") + planar_only, "is a planar option; add --robot planar"});
   if (!args->positionals().empty()) {

@@ -1,5 +1,5 @@
 // `mcbench calibrate --robot planar --dataset DIR --subject N [--fit-subjects A,B,..]
-// [--data ROOT]`: the MRCLAM calibration (mrclam_noise_fit.h) as the filters of that robot's
+// [--odometry-response delay|first_order] [--data ROOT]`: the MRCLAM calibration (mrclam_noise_fit.h) as the filters of that robot's
 // scenario get it (fitted on the dataset's other robots unless --fit-subjects names some), and
 // the robot's own fit beside it for comparison (not held out, so not what the filters use).
 #include <cstdio>
@@ -93,9 +93,14 @@ int MrclamCalibrateReport(const Args& args) {
   };
   MrclamRunOptions options;  // the scenario defaults: latencies fitted
   options.odometry_delay_s = options.sighting_delay_s = -1.0;
+  const std::string response = args.Get("odometry-response", "delay");
+  if (response == "first_order") options.odometry_time_constant_s = -1.0;  // fitted with the delay
+  else if (response != "delay")
+    return Fail("--odometry-response: expected delay or first_order, got \"" + response + "\"");
   const MrclamNoiseFit held_out = CalibrateMrclam(of(fit_subjects), fit_subjects, options);
   MrclamRunOptions run_options;
   run_options.odometry_delay_s = held_out.odometry_delay_s;
+  run_options.odometry_time_constant_s = held_out.odometry_time_constant_s;
   run_options.sighting_delay_s = held_out.sighting_delay_s;
   MrclamRunStats stats;
   const PlanarRun run = BuildMrclamRun(*of({robot}).front(), run_options, &stats);

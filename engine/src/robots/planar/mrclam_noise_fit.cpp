@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "mcb/core/angle.h"
 #include "mcb/robots/planar/mrclam_run.h"
@@ -288,51 +289,78 @@ void ApplyMrclamNoiseFit(const MrclamNoiseFit& fit, double sensor_scale, double 
   motion->rate.q_w_per_rad *= motion_scale;
 }
 
-double FitMrclamOdometryDelay(const std::vector<const MrclamRecording*>& recordings) {
-  constexpr double kDt = 0.02;
-  struct Series {
-    std::vector<double> t, rate;  // Vicon heading rate on the grid
-    const MrclamRecording* rec;
-  };
-  std::vector<Series> series;
-  for (const MrclamRecording* rec : recordings) {
-    const auto& gt = rec->truth;
-    const double lo = std::max(gt.front().time_s, rec->odometry.front().time_s) + 1.0;
-    const double hi = std::min(gt.back().time_s, rec->odometry.back().time_s) - 1.0;
-    if (!(hi > lo + 10.0)) continue;
-    Series s{{}, {}, rec};
-    std::vector<double> heading;
-    std::size_t j = 0;
-    double unwrap = 0.0, last = gt.front().heading_rad;
-    std::vector<double> unwrapped(gt.size());
-    for (std::size_t i = 0; i < gt.size(); ++i) {
-      unwrap += AngleDiff(gt[i].heading_rad, last);
-      last = gt[i].heading_rad;
-      unwrapped[i] = gt.front().heading_rad + unwrap;
-    }
-    for (double t = lo; t < hi; t += kDt) {
-      while (j + 1 < gt.size() && gt[j + 1].time_s < t) ++j;
-      const double u = (t - gt[j].time_s) / std::max(gt[j + 1].time_s - gt[j].time_s, 1e-9);
-      s.t.push_back(t);
-      heading.push_back(unwrapped[j] + u * (unwrapped[j + 1] - unwrapped[j]));
-    }
-    const std::size_t n = heading.size();
-    std::vector<double> rate(n, 0.0);
-    for (std::size_t i = 1; i + 1 < n; ++i) rate[i] = (heading[i + 1] - heading[i - 1]) / (2 * kDt);
-    s.rate.assign(n, 0.0);
-    for (std::size_t i = 5; i + 5 < n; ++i) {
-      double sum = 0.0;
-      for (std::size_t k = i - 5; k < i + 5; ++k) sum += rate[k];
-      s.rate[i] = sum / 10.0;
-    }
-    series.push_back(std::move(s));
+namespace {
+
+// The Vicon heading rate of a recording on a grid of kRateDt over the span the odometry and the
+// Vicon share (1 s in from either end): central differences of the unwrapped, interpolated
+// heading, then a 0.2 s moving average (samples i-5 .. i+4; 0 within 5 samples of either end).
+constexpr double kRateDt = 0.02;
+struct ViconRateSeries {
+  std::vector<double> t, rate;
+  const MrclamRecording* rec;
+};
+
+std::optional<ViconRateSeries> ViconTurnRate(const MrclamRecording* rec) {
+  const auto& gt = rec->truth;
+  const double lo = std::max(gt.front().time_s, rec->odometry.front().time_s) + 1.0;
+  const double hi = std::min(gt.back().time_s, rec->odometry.back().time_s) - 1.0;
+  if (!(hi > lo + 10.0)) return std::nullopt;
+  ViconRateSeries s{{}, {}, rec};
+  std::vector<double> heading;
+  std::size_t j = 0;
+  double unwrap = 0.0, last = gt.front().heading_rad;
+  std::vector<double> unwrapped(gt.size());
+  for (std::size_t i = 0; i < gt.size(); ++i) {
+    unwrap += AngleDiff(gt[i].heading_rad, last);
+    last = gt[i].heading_rad;
+    unwrapped[i] = gt.front().heading_rad + unwrap;
   }
+  for (double t = lo; t < hi; t += kRateDt) {
+    while (j + 1 < gt.size() && gt[j + 1].time_s < t) ++j;
+    const double u = (t - gt[j].time_s) / std::max(gt[j + 1].time_s - gt[j].time_s, 1e-9);
+    s.t.push_back(t);
+    heading.push_back(unwrapped[j] + u * (unwrapped[j + 1] - unwrapped[j]));
+  }
+  const std::size_t n = heading.size();
+  std::vector<double> rate(n, 0.0);
+  for (std::size_t i = 1; i + 1 < n; ++i) rate[i] = (heading[i + 1] - heading[i - 1]) / (2 * kRateDt);
+  s.rate.assign(n, 0.0);
+  for (std::size_t i = 5; i + 5 < n; ++i) {
+    double sum = 0.0;
+    for (std::size_t k = i - 5; k < i + 5; ++k) sum += rate[k];
+    s.rate[i] = sum / 10.0;
+  }
+  return s;
+}
+
+// Mean square residual of rate against a * model (a by least squares), over i in [5, n - 5);
+// accumulates into *mse_sum and *count.
+void AddScaledResidual(const std::vector<double>& rate, const std::vector<double>& model,
+                       double* mse_sum, std::size_t* count) {
+  const std::size_t n = rate.size();
+  if (n < 11) return;
+  double sxy = 0.0, sxx = 0.0;
+  for (std::size_t i = 5; i + 5 < n; ++i) {
+    sxy += rate[i] * model[i];
+    sxx += model[i] * model[i];
+  }
+  const double a = sxx > 0.0 ? sxy / sxx : 1.0;
+  for (std::size_t i = 5; i + 5 < n; ++i) *mse_sum += (rate[i] - a * model[i]) * (rate[i] - a * model[i]);
+  *count += n - 10;
+}
+
+}  // namespace
+
+double FitMrclamOdometryDelay(const std::vector<const MrclamRecording*>& recordings) {
+  std::vector<ViconRateSeries> series;
+  for (const MrclamRecording* rec : recordings)
+    if (auto s = ViconTurnRate(rec)) series.push_back(std::move(*s));
   double best = 0.0, best_mse = INFINITY;
   for (int step = 0; step <= 50; ++step) {
     const double delay = 0.01 * step;
     double mse = 0.0;
     std::size_t count = 0;
-    for (const Series& s : series) {
+    for (const ViconRateSeries& s : series) {
       const auto& od = s.rec->odometry;
       std::vector<double> w(s.t.size());
       std::size_t j = 0;
@@ -354,6 +382,92 @@ double FitMrclamOdometryDelay(const std::vector<const MrclamRecording*>& recordi
       best = delay;
     }
   }
+  return best;
+}
+
+MrclamOdometryResponse FitMrclamOdometryResponse(
+    const std::vector<const MrclamRecording*>& recordings) {
+  // The model on a fine grid of half the rate grid's spacing, from kMaxDelay before the rate
+  // grid's first time, so that a delay of m fine steps is an index shift.
+  constexpr double kFine = 0.5 * kRateDt;
+  constexpr int kMaxDelaySteps = 50, kMaxTauSteps = 30;  // 0.5 s, 0.3 s
+  std::vector<ViconRateSeries> series;
+  std::vector<std::vector<double>> command;  // per series, the w in force on the fine grid
+  for (const MrclamRecording* rec : recordings) {
+    auto s = ViconTurnRate(rec);
+    if (!s) continue;
+    const auto& od = rec->odometry;
+    const std::size_t n_fine = 2 * s->t.size() + kMaxDelaySteps + 1;
+    std::vector<double> u(n_fine);
+    std::size_t j = 0;
+    for (std::size_t f = 0; f < n_fine; ++f) {
+      const double t = s->t.front() - kMaxDelaySteps * kFine + static_cast<double>(f) * kFine;
+      while (j + 1 < od.size() && od[j + 1].time_s <= t) ++j;
+      u[f] = od[j].w_radps;
+    }
+    series.push_back(std::move(*s));
+    command.push_back(std::move(u));
+  }
+  // For one time constant, each series' model (the lag's response, then the Vicon rate's moving
+  // average on the rate grid's stride) on the fine grid.
+  auto smoothed_response = [&](double tau) {
+    std::vector<std::vector<double>> out;
+    const double a = tau > 0.0 ? 1.0 - std::exp(-kFine / tau) : 1.0;
+    for (const std::vector<double>& u : command) {
+      std::vector<double> y(u.size());
+      double v = u.front();
+      for (std::size_t f = 0; f < u.size(); ++f) {
+        y[f] = v;  // the response at the sample (the command in force since the previous one)
+        v += a * (u[f] - v);
+      }
+      if (tau <= 0.0) y = u;
+      std::vector<double> m(u.size(), 0.0);
+      for (std::size_t f = 10; f + 8 < u.size(); ++f) {
+        double sum = 0.0;
+        for (std::size_t k = f - 10; k <= f + 8; k += 2) sum += y[k];
+        m[f] = sum / 10.0;
+      }
+      out.push_back(std::move(m));
+    }
+    return out;
+  };
+  auto mse_of = [&](const std::vector<std::vector<double>>& smoothed, int delay_steps) {
+    double sum = 0.0;
+    std::size_t count = 0;
+    std::vector<double> model;
+    for (std::size_t k = 0; k < series.size(); ++k) {
+      const std::size_t n = series[k].t.size();
+      model.assign(n, 0.0);
+      for (std::size_t i = 0; i < n; ++i)
+        model[i] = smoothed[k][2 * i + static_cast<std::size_t>(kMaxDelaySteps - delay_steps)];
+      AddScaledResidual(series[k].rate, model, &sum, &count);
+    }
+    return count > 0 ? sum / static_cast<double>(count) : INFINITY;
+  };
+  // Coarse grid (0.02 s in both), then the 0.01 s neighbours of its best point.
+  MrclamOdometryResponse best;
+  double best_mse = INFINITY;
+  int best_d = 0, best_t = 0;
+  auto consider = [&](int tau_steps, const std::vector<int>& delays) {
+    const auto smoothed = smoothed_response(0.01 * tau_steps);
+    for (int d : delays) {
+      if (d < 0 || d > kMaxDelaySteps) continue;
+      const double mse = mse_of(smoothed, d);
+      if (mse < best_mse) {
+        best_mse = mse;
+        best_d = d;
+        best_t = tau_steps;
+      }
+    }
+  };
+  std::vector<int> coarse;
+  for (int d = 0; d <= kMaxDelaySteps; d += 2) coarse.push_back(d);
+  for (int t = 0; t <= kMaxTauSteps; t += 2) consider(t, coarse);
+  const int cd = best_d, ct = best_t;
+  for (int t = std::max(ct - 1, 0); t <= std::min(ct + 1, kMaxTauSteps); ++t)
+    consider(t, {cd - 1, cd, cd + 1});
+  best.delay_s = 0.01 * best_d;
+  best.time_constant_s = 0.01 * best_t;
   return best;
 }
 
@@ -542,6 +656,11 @@ MrclamNoiseFit FitMrclamNoise(const std::vector<const PlanarRun*>& runs,
 
 MrclamNoiseFit CalibrateMrclam(const std::vector<const MrclamRecording*>& recordings,
                                const std::vector<int>& subjects, MrclamRunOptions options) {
+  if (options.odometry_time_constant_s < 0.0) {
+    const MrclamOdometryResponse response = FitMrclamOdometryResponse(recordings);
+    options.odometry_time_constant_s = response.time_constant_s;
+    if (options.odometry_delay_s < 0.0) options.odometry_delay_s = response.delay_s;
+  }
   if (options.odometry_delay_s < 0.0) options.odometry_delay_s = FitMrclamOdometryDelay(recordings);
   if (options.sighting_delay_s < 0.0) options.sighting_delay_s = FitMrclamSightingDelay(recordings);
   std::vector<PlanarRun> runs;
@@ -552,6 +671,7 @@ MrclamNoiseFit CalibrateMrclam(const std::vector<const MrclamRecording*>& record
   MrclamNoiseFit fit = FitMrclamNoise(ptrs, subjects, MrclamBeaconMap(*recordings.front()));
   fit.odometry_delay_s = options.odometry_delay_s;
   fit.sighting_delay_s = options.sighting_delay_s;
+  fit.odometry_time_constant_s = options.odometry_time_constant_s;
   return fit;
 }
 
@@ -563,7 +683,8 @@ std::string MrclamNoiseFit::Describe() const {
   std::snprintf(
       buf, sizeof buf,
       "fitted on robot(s) %s: %zu landmark sightings with truth, %zu odometry windows of %.1f s\n"
-      "latency: odometry leads the Vicon by %.2f s, camera lags by %.2f s\n"
+      "latency: odometry leads the Vicon by %.2f s (then a first-order lag of %.2f s), camera "
+      "lags by %.2f s\n"
       "range: bias %+.4f m, sigma %.4f m per m of range (at least 1 m), outliers beyond 3 sigma "
       "%.2f%%, 90th percentile |error| %.3f m; robot to robot: offset %.4f m, scale %.4f "
       "(about %.2f m)\n"
@@ -575,7 +696,8 @@ std::string MrclamNoiseFit::Describe() const {
       "serial correlation of the odometry's errors between %.1f s windows (the simulator's): "
       "forward %.2f exp(-dt / %.1f s), turn %.2f exp(-dt / %.1f s)\n"
       "odometry robot to robot: v_scale %.4f, w_scale %.4f, turn_per_m %.4f rad/m\n",
-      robots.c_str(), sightings, windows, odometry_window_s, odometry_delay_s, sighting_delay_s,
+      robots.c_str(), sightings, windows, odometry_window_s, odometry_delay_s,
+      odometry_time_constant_s, sighting_delay_s,
       range_bias_m, range_sigma_per_m, 100.0 * range_outlier_fraction, range_p90_abs_m,
       range_offset_spread_m, range_scale_spread, range_centre_m,
       bearing_bias_rad, bearing_sigma_rad, 100.0 * bearing_outlier_fraction,

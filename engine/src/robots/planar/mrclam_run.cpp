@@ -68,6 +68,25 @@ PlanarRun BuildMrclamRun(const MrclamRecording& rec, const MrclamRunOptions& opt
     run.steps.push_back(s);
     unix_time.push_back(row.time_s);
   }
+  // The first-order response to the commands (mrclam_run.h, odometry_time_constant_s).
+  if (const double tau = options.odometry_time_constant_s; tau > 0.0 && !run.steps.empty()) {
+    double v = run.steps.front().odom_v_mps, w = run.steps.front().odom_w_radps;
+    for (std::size_t k = 0; k < run.steps.size(); ++k) {
+      PlanarStep& s = run.steps[k];
+      const double v_cmd = s.odom_v_mps, w_cmd = s.odom_w_radps;
+      if (k + 1 == run.steps.size()) {
+        s.odom_v_mps = s.v_cmd_mps = v;
+        s.odom_w_radps = s.w_cmd_radps = w;
+        break;
+      }
+      const double h = run.steps[k + 1].time_s - s.time_s, e = std::exp(-h / tau);
+      const double mean = tau / h * (1.0 - e);  // of exp(-t / tau) over [0, h]
+      s.odom_v_mps = s.v_cmd_mps = v_cmd + (v - v_cmd) * mean;
+      s.odom_w_radps = s.w_cmd_radps = w_cmd + (w - w_cmd) * mean;
+      v = v_cmd + (v - v_cmd) * e;
+      w = w_cmd + (w - w_cmd) * e;
+    }
+  }
   // Dead reckoning from the first truth (or the origin without one) for pose consumers.
   for (std::size_t k = 0; k < run.steps.size(); ++k) {
     PlanarStep& s = run.steps[k];

@@ -25,6 +25,7 @@ struct MrclamSpec {
   double start_s = 0.0, duration_s = 1e12;
   double sensor_noise_scale = 1.0, odometry_noise_scale = 1.0;
   bool sighting_correlation = true, odometry_correlation = true;
+  bool first_order_response = false;  // odometry_response
 };
 
 // A loaded run with its map (per dataset, subject and run options; cached per job).
@@ -103,6 +104,7 @@ void TakeSightingModel(const MrclamNoiseFit& from, MrclamNoiseFit* to) {
   out.turn_per_m_spread = to->turn_per_m_spread;
   out.odometry_window_s = to->odometry_window_s;
   out.odometry_delay_s = to->odometry_delay_s;
+  out.odometry_time_constant_s = to->odometry_time_constant_s;
   *to = std::move(out);
 }
 
@@ -171,6 +173,13 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
   s.Double("truth_max_gap_s", &spec.run.truth_max_gap_s, 0.0, 60.0);
   spec.run.odometry_delay_s = -1.0;  // fitted
   s.Double("odometry_delay_s", &spec.run.odometry_delay_s, 0.0, 5.0);
+  s.Enum("odometry_response", &spec.first_order_response,
+         {{"delay", false}, {"first_order", true}});
+  spec.run.odometry_time_constant_s = -1.0;  // fitted (first_order)
+  s.Double("odometry_time_constant_s", &spec.run.odometry_time_constant_s, 0.0, 5.0);
+  if (s.Has("odometry_time_constant_s") && !spec.first_order_response)
+    s.Fail("odometry_time_constant_s",
+           "a time constant needs \"odometry_response\": \"first_order\" (the delay alone has none)");
   spec.run.sighting_delay_s = -1.0;  // fitted
   s.Double("sighting_delay_s", &spec.run.sighting_delay_s, 0.0, 5.0);
   s.Bool("keep_robot_sightings", &spec.run.keep_robot_sightings);
@@ -244,21 +253,47 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
     if (!d) return d.error();
     return **d;
   };
-  auto delay_of = [&](const std::vector<int>& subjects) {
-    return fitted_delay(subjects, spec.run.odometry_delay_s, "mrclam-delay", &FitMrclamOdometryDelay);
+  // The odometry's response (delay, time constant): the delay alone (time constant 0), or the
+  // delay and the first-order lag fitted together; a given field overrides its fitted value.
+  auto response_of = [&](const std::vector<int>& subjects) -> Expected<MrclamOdometryResponse> {
+    if (!spec.first_order_response) {
+      auto d = fitted_delay(subjects, spec.run.odometry_delay_s, "mrclam-delay", &FitMrclamOdometryDelay);
+      if (!d) return d.error();
+      return MrclamOdometryResponse{*d, 0.0};
+    }
+    MrclamOdometryResponse out{spec.run.odometry_delay_s, spec.run.odometry_time_constant_s};
+    if (out.delay_s >= 0.0 && out.time_constant_s >= 0.0) return out;
+    auto fitted = ctx.cache.GetOrBuild<MrclamOdometryResponse>(
+        "mrclam-response|" + dir_key + Join(subjects),
+        [&]() -> Expected<std::shared_ptr<const MrclamOdometryResponse>> {
+          std::vector<std::shared_ptr<const MrclamRecording>> recs;
+          std::vector<const MrclamRecording*> ptrs;
+          for (int n : subjects) {
+            auto got = record(n);
+            if (!got) return got.error();
+            recs.push_back(*got);
+            ptrs.push_back(got->get());
+          }
+          return std::make_shared<const MrclamOdometryResponse>(FitMrclamOdometryResponse(ptrs));
+        });
+    if (!fitted) return fitted.error();
+    if (out.delay_s < 0.0) out.delay_s = (*fitted)->delay_s;
+    if (out.time_constant_s < 0.0) out.time_constant_s = (*fitted)->time_constant_s;
+    return out;
   };
   auto sighting_delay_of = [&](const std::vector<int>& subjects) {
     return fitted_delay(subjects, spec.run.sighting_delay_s, "mrclam-sighting-delay", &FitMrclamSightingDelay);
   };
-  auto load = [&](int subject, double delay, double sighting_delay) {
+  auto load = [&](int subject, MrclamOdometryResponse response, double sighting_delay) {
     MrclamRunOptions options = spec.run;
-    options.odometry_delay_s = delay;
+    options.odometry_delay_s = response.delay_s;
+    options.odometry_time_constant_s = response.time_constant_s;
     options.sighting_delay_s = sighting_delay;
     return ctx.cache.GetOrBuild<LoadedRun>(
         "mrclam-run|" + dir_key + Num(options.truth_max_gap_s) + "|" +
-            (options.keep_robot_sightings ? "robots" : "landmarks") + "|" + Num(delay) + "|" +
-            Num(sighting_delay) + "|" +
-            std::to_string(subject),
+            (options.keep_robot_sightings ? "robots" : "landmarks") + "|" +
+            Num(response.delay_s) + "|" + Num(response.time_constant_s) + "|" +
+            Num(sighting_delay) + "|" + std::to_string(subject),
         [&]() -> Expected<std::shared_ptr<const LoadedRun>> {
           auto rec = record(subject);
           if (!rec) return rec.error();
@@ -269,13 +304,13 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
         });
   };
   auto fit_on = [&](const std::vector<int>& subjects) -> Expected<std::shared_ptr<const MrclamNoiseFit>> {
-    auto delay = delay_of(subjects);
+    auto delay = response_of(subjects);
     if (!delay) return delay.error();
     auto sdelay = sighting_delay_of(subjects);
     if (!sdelay) return sdelay.error();
     return ctx.cache.GetOrBuild<MrclamNoiseFit>(
-        "mrclam-fit|" + dir_key + Num(spec.run.truth_max_gap_s) + "|" + Num(*delay) + "|" +
-            Num(*sdelay) + "|" +
+        "mrclam-fit|" + dir_key + Num(spec.run.truth_max_gap_s) + "|" + Num(delay->delay_s) +
+            "|" + Num(delay->time_constant_s) + "|" + Num(*sdelay) + "|" +
             (spec.run.keep_robot_sightings ? "robots" : "landmarks") + "|" + Join(subjects),
         [&]() -> Expected<std::shared_ptr<const MrclamNoiseFit>> {
           std::vector<std::shared_ptr<const LoadedRun>> loaded;
@@ -287,7 +322,8 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
             runs.push_back(&(*l)->run);
           }
           MrclamNoiseFit f = FitMrclamNoise(runs, subjects, loaded.front()->map);
-          f.odometry_delay_s = *delay;
+          f.odometry_delay_s = delay->delay_s;
+          f.odometry_time_constant_s = delay->time_constant_s;
           f.sighting_delay_s = *sdelay;
           return std::make_shared<const MrclamNoiseFit>(std::move(f));
         });
@@ -308,7 +344,9 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
   };
   if (auto err = mix(spec.correlation_subjects, &TakeSightingCorrelation)) return *err;
   if (auto err = mix(spec.sensor_fit_subjects, &TakeSightingModel)) return *err;
-  auto own = load(spec.subject, (*fit)->odometry_delay_s, (*fit)->sighting_delay_s);
+  auto own = load(spec.subject,
+                  {(*fit)->odometry_delay_s, (*fit)->odometry_time_constant_s},
+                  (*fit)->sighting_delay_s);
   if (!own) return own.error();
   auto run = std::make_shared<const PlanarRun>(Cut((*own)->run, spec.start_s, spec.duration_s));
   if (run->steps.size() < 2) {

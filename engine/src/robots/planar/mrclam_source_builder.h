@@ -16,6 +16,10 @@
 //   truth_max_gap_s    longest Vicon gap interpolated across (default 0.5 s; mrclam_run.h)
 //   odometry_delay_s   the odometry's latency (default: fitted on fit_subjects,
 //                      FitMrclamOdometryDelay; about 0.2 s on dataset 6)
+//   odometry_response  how the base follows its commanded velocities (the odometry rows):
+//                      "delay" (default: the command itself, delayed) or "first_order" (a
+//                      delay and a first-order lag fitted together, FitMrclamOdometryResponse)
+//   odometry_time_constant_s  first_order: the lag's time constant (default: fitted)
 //   sighting_delay_s   the camera's latency (default: fitted on fit_subjects,
 //                      FitMrclamSightingDelay)
 //   keep_robot_sightings  pass sightings of other robots on (default false: left out)

@@ -204,5 +204,71 @@ TEST(MrclamOdometryDelay, FindsTheLatencyOfTurnRatesThatLeadTheTruth) {
   EXPECT_NEAR(FitMrclamOdometryDelay({&rec}), 0.0, 0.025);
 }
 
+TEST(MrclamOdometryResponse, FindsTheDelayAndTheLagOfABaseFollowingItsCommands) {
+  // Commanded turn rates that switch every 1.5 s between levels (67 Hz rows); the base (Vicon at
+  // 100 Hz) follows the command 0.08 s later through a first-order lag of 0.12 s.
+  MrclamRecording rec;
+  auto command = [](double t) {
+    const int k = static_cast<int>(std::floor(t / 1.5));
+    return 0.4 * std::sin(1.7 * k) + 0.1 * std::sin(0.9 * t);
+  };
+  constexpr double kDelay = 0.08, kTau = 0.12, kH = 0.001;
+  double heading = 0.0, w = command(0.0);
+  for (int i = 0; i <= 60000; ++i) {  // 1 ms integration, Vicon every 10 ms
+    const double t = kH * i;
+    if (i % 10 == 0) rec.truth.push_back({t, 0.0, 0.0, WrapAngle(heading)});
+    w += (1.0 - std::exp(-kH / kTau)) * (command(t - kDelay) - w);
+    heading += kH * w;
+  }
+  for (double t = 0.0; t < 60.0; t += 0.015) rec.odometry.push_back({t, 0.1, command(t)});
+  const MrclamOdometryResponse fit = FitMrclamOdometryResponse({&rec});
+  EXPECT_NEAR(fit.delay_s, kDelay, 0.015);  // grid 0.01 s, rows held for up to 15 ms
+  EXPECT_NEAR(fit.time_constant_s, kTau, 0.015);
+  // The delay alone takes the lag for more delay (the lag's mean delay is its time constant).
+  EXPECT_NEAR(FitMrclamOdometryDelay({&rec}), kDelay + kTau, 0.04);
+  // A base without a lag: time constant 0 and the delay alone.
+  rec.truth.clear();
+  heading = 0.0;
+  for (int i = 0; i <= 60000; ++i) {
+    const double t = kH * i;
+    if (i % 10 == 0) rec.truth.push_back({t, 0.0, 0.0, WrapAngle(heading)});
+    heading += kH * command(t - 0.2);
+  }
+  const MrclamOdometryResponse pure = FitMrclamOdometryResponse({&rec});
+  EXPECT_NEAR(pure.delay_s, 0.2, 0.015);
+  EXPECT_LE(pure.time_constant_s, 0.02);
+}
+
+TEST(MrclamOdometryResponse, StepVelocitiesAreTheLagsMeanSoTheMotionIsItsIntegral) {
+  // A command of 0 m/s, then 1 m/s and 0.5 rad/s from t = 1 s (rows at 67 Hz): with a time
+  // constant tau the distance driven by time T > 1 is (T - 1) - tau (1 - exp(-(T - 1) / tau)).
+  MrclamRecording rec;
+  for (int i = 0; i <= 300; ++i) rec.truth.push_back({0.01 * i, 0.0, 0.0, 0.0});
+  for (int i = 0; i < 200; ++i) {
+    const double t = 0.015 * i;
+    rec.odometry.push_back({t, t >= 1.0 ? 1.0 : 0.0, t >= 1.0 ? 0.5 : 0.0});
+  }
+  MrclamRunOptions options;
+  options.odometry_time_constant_s = 0.1;
+  const PlanarRun lagged = BuildMrclamRun(rec, options);
+  const PlanarRun commanded = BuildMrclamRun(rec, MrclamRunOptions{});
+  ASSERT_EQ(lagged.steps.size(), commanded.steps.size());
+  double d = 0.0, turn = 0.0;
+  const double t1 = rec.odometry[67].time_s;  // the first row of the new command
+  for (std::size_t k = 0; k + 1 < lagged.steps.size(); ++k) {
+    const double dt = lagged.steps[k + 1].time_s - lagged.steps[k].time_s;
+    d += lagged.steps[k].odom_v_mps * dt;
+    turn += lagged.steps[k].odom_w_radps * dt;
+    EXPECT_EQ(commanded.steps[k].odom_v_mps, rec.odometry[k].v_mps);  // no lag: the command
+    const double T = lagged.steps[k + 1].time_s - t1;
+    if (T <= 0.0) continue;
+    const double expected = T - 0.1 * (1.0 - std::exp(-T / 0.1));
+    EXPECT_NEAR(d, expected, 1e-9) << "step " << k;
+    EXPECT_NEAR(turn, 0.5 * expected, 1e-9) << "step " << k;
+    EXPECT_EQ(lagged.steps[k].v_cmd_mps, lagged.steps[k].odom_v_mps);
+  }
+  EXPECT_GT(d, 1.0);  // reached the long-run speed
+}
+
 }  // namespace
 }  // namespace mcb

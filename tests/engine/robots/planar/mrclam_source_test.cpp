@@ -79,6 +79,13 @@ TEST_F(MrclamSource, EveryBadFieldIsNamed) {
             "/scenario/source/sensor_noise_scale");  // simulated only
   EXPECT_EQ(ErrorWhere(Mrclam("recorded", 3, {{"start_s", 5000}})), "/scenario/source/start_s");
   EXPECT_EQ(ErrorWhere(Mrclam("recorded", 3, {{"run", "x.csv"}})), "/scenario/source/run");
+  EXPECT_EQ(ErrorWhere(Mrclam("recorded", 3, {{"odometry_response", "second_order"}})),
+            "/scenario/source/odometry_response");
+  EXPECT_EQ(ErrorWhere(Mrclam("recorded", 3, {{"odometry_time_constant_s", 0.1}})),
+            "/scenario/source/odometry_time_constant_s");  // needs "first_order"
+  EXPECT_EQ(ErrorWhere(Mrclam("recorded", 3, {{"odometry_response", "first_order"},
+                                               {"odometry_time_constant_s", -0.1}})),
+            "/scenario/source/odometry_time_constant_s");
   json s = Mrclam();
   s["source"].erase("subject");
   EXPECT_EQ(ErrorWhere(s), "/scenario/source/subject");
@@ -159,6 +166,39 @@ TEST_F(MrclamSource, RecordedRunCarriesVelocitiesRangeBearingAndTheFitOfTheOther
 // fit_subjects, e.g. the robot's own sightings against its own Vicon truth; the rest stays the
 // held-out fit's. Robot 4's own sightings differ from the others' (range bias +0.063 m against
 // +0.004 m, range correlation 0.97 against 0.85: README, "MRCLAM runs").
+TEST_F(MrclamSource, FirstOrderResponseIsFittedOnTheFitRobotsAndOffByDefault) {
+  // The odometry rows are commands: the base follows them with a delay and a lag (fitted on the
+  // fit robots, 1, 2, 4, 5 for robot 3), whose mean delay (delay + time constant) is about the
+  // delay alone. Off by default (README "MRCLAM runs": it does not pass the held-out test).
+  auto plain = Build(Mrclam());
+  ASSERT_TRUE(plain.ok()) << Describe(plain.error());
+  auto lagged = Build(Mrclam("recorded", 3, {{"odometry_response", "first_order"}}));
+  ASSERT_TRUE(lagged.ok()) << Describe(lagged.error());
+  const MrclamNoiseFit& a = *(*plain)->fitted_noise();
+  const MrclamNoiseFit& b = *(*lagged)->fitted_noise();
+  std::printf("  delay alone %.2f s; first order: delay %.2f s, time constant %.2f s\n",
+              a.odometry_delay_s, b.odometry_delay_s, b.odometry_time_constant_s);
+  EXPECT_EQ(a.odometry_time_constant_s, 0.0);
+  EXPECT_GT(b.odometry_time_constant_s, 0.08);
+  EXPECT_LT(b.odometry_time_constant_s, 0.18);
+  EXPECT_LT(b.odometry_delay_s, a.odometry_delay_s - 0.05);
+  EXPECT_NEAR(b.odometry_delay_s + b.odometry_time_constant_s, a.odometry_delay_s, 0.05);
+  // The run the filters get follows the fitted lag: a turn rate that varies less than the commands.
+  const auto run_a = (*plain)->Generate(1, 0), run_b = (*lagged)->Generate(1, 0);
+  ASSERT_EQ(run_a->steps.size(), run_b->steps.size());
+  double jumps_a = 0.0, jumps_b = 0.0;
+  for (std::size_t k = 1; k < run_a->steps.size(); ++k) {
+    jumps_a += std::abs(run_a->steps[k].odom_w_radps - run_a->steps[k - 1].odom_w_radps);
+    jumps_b += std::abs(run_b->steps[k].odom_w_radps - run_b->steps[k - 1].odom_w_radps);
+  }
+  EXPECT_LT(jumps_b, 0.75 * jumps_a);  // 0.60 on robot 3
+  // A given time constant is used as it is.
+  auto fixed = Build(Mrclam("recorded", 3, {{"odometry_response", "first_order"},
+                                            {"odometry_time_constant_s", 0.05}}));
+  ASSERT_TRUE(fixed.ok()) << Describe(fixed.error());
+  EXPECT_EQ((*fixed)->fitted_noise()->odometry_time_constant_s, 0.05);
+}
+
 TEST_F(MrclamSource, TheSightingModelCanComeFromOtherRobotsThanTheOdometry) {
   auto held_out = Build(Mrclam("recorded", 4));
   auto own = Build(Mrclam("recorded", 4, {{"fit_subjects", {4}}}));

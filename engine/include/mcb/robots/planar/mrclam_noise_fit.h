@@ -79,7 +79,8 @@ struct MrclamNoiseFit {
   double w_scale_spread = 0.0;
   double turn_per_m_spread = 0.0;
   double odometry_window_s = 1.0;
-  double odometry_delay_s = 0.0;  // FitMrclamOdometryDelay on the same robots
+  double odometry_delay_s = 0.0;  // FitMrclamOdometryDelay (or ...Response) on the same robots
+  double odometry_time_constant_s = 0.0;  // FitMrclamOdometryResponse; 0: a pure delay
   double sighting_delay_s = 0.0;  // FitMrclamSightingDelay on the same robots
   std::string Describe() const;   // a multi-line human-readable report (mcbench calibrate)
 };
@@ -90,6 +91,19 @@ struct MrclamNoiseFit {
 // least squares; the delay in [0, 0.5] s (0.01 s steps) with the smallest pooled mean square
 // residual.
 double FitMrclamOdometryDelay(const std::vector<const MrclamRecording*>& recordings);
+
+// The base's response to its commanded velocities (mrclam_run.h: odometry_delay_s and
+// odometry_time_constant_s): a delay and a first-order lag, fitted jointly as the delay alone
+// above, except that the model (the lag's response to the delayed w) gets the same 0.2 s moving
+// average as the Vicon rate, so that the lag is not fitted to the rate's own smoothing. Delay in
+// [0, 0.5] s, time constant in [0, 0.3] s: a 0.02 s grid in both, then the 0.01 s neighbours of
+// its best point. On dataset 6 about 0.1 s and 0.1-0.15 s, where the delay alone is 0.2 s.
+struct MrclamOdometryResponse {
+  double delay_s = 0.0;
+  double time_constant_s = 0.0;
+};
+MrclamOdometryResponse FitMrclamOdometryResponse(
+    const std::vector<const MrclamRecording*>& recordings);
 
 // The camera latency (mrclam_run.h, sighting_delay_s): the delay in [0, 0.15] s (0.01 s steps)
 // whose Vicon pose at t - delay predicts the landmark bearings best (pooled mean square of the
@@ -121,7 +135,9 @@ MrclamNoiseFit FitMrclamNoise(const std::vector<const PlanarRun*>& runs,
 
 // The whole calibration of some robots' recordings, as an MRCLAM scenario's filters get it
 // (mrclam_source_builder.h): both latencies fitted on them (unless `options` sets them, >= 0),
-// their runs built with those latencies and `options`, and FitMrclamNoise on the runs.
+// their runs built with those latencies and `options`, and FitMrclamNoise on the runs. With
+// options.odometry_time_constant_s < 0 the odometry's response (delay and lag) is fitted instead
+// of its delay (FitMrclamOdometryResponse; a given odometry_delay_s >= 0 is kept).
 // recordings: one per subject of `subjects`, of one dataset (the first one's landmark map).
 MrclamNoiseFit CalibrateMrclam(const std::vector<const MrclamRecording*>& recordings,
                                const std::vector<int>& subjects, MrclamRunOptions options);

@@ -29,6 +29,13 @@ struct MrclamRunOptions {
   // (MRCLAM's velocities lead the Vicon motion by about 0.2 s; fitted: FitMrclamOdometryDelay).
   // Steps are at the shifted times.
   double odometry_delay_s = 0.0;
+  // The base's response to the commanded velocities (MRCLAM's odometry rows are commands): with
+  // a time constant tau > 0 the velocity follows the (delayed) command as a first-order lag,
+  // dv/dt = (command - v) / tau, starting at the first command; each step's velocities are the
+  // response's mean over the step, so the step's motion is the lag's exact integral for a command
+  // held over the step (the last step keeps the response at its start). 0: the delayed command
+  // itself (a pure delay). Fitted with the delay: FitMrclamOdometryResponse.
+  double odometry_time_constant_s = 0.0;
   // The camera's latency: a measurement stamped t was taken at t - sighting_delay_s and goes to
   // the step nearest that (fitted: FitMrclamSightingDelay).
   double sighting_delay_s = 0.0;
