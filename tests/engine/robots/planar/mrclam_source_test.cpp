@@ -3,11 +3,13 @@
 // determinism across thread counts.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
 #include <nlohmann/json.hpp>
 
+#include "mcb/core/angle.h"
 #include "mcb/core/data_cache.h"
 #include "mcb/core/data_root.h"
 #include "mcb/robots/planar/mrclam_noise_fit.h"
@@ -197,6 +199,55 @@ TEST_F(MrclamSource, FirstOrderResponseIsFittedOnTheFitRobotsAndOffByDefault) {
                                             {"odometry_time_constant_s", 0.05}}));
   ASSERT_TRUE(fixed.ok()) << Describe(fixed.error());
   EXPECT_EQ((*fixed)->fitted_noise()->odometry_time_constant_s, 0.05);
+}
+
+TEST_F(MrclamSource, TheInterpolatedViconTruthIsGoodToMillimetresAcrossItsGaps) {
+  // The truth at a step inside a Vicon gap is the line between the samples around it
+  // (mrclam_run.h). Judged by leaving samples out: over stretches sampled densely (45 intervals
+  // under 0.04 s), interpolating across 0.33 s (the longest gap under truth_max_gap_s on dataset
+  // 6) from the samples either side reproduces the left-out samples to a few millimetres and
+  // hundredths of a radian. Measured on robots 1-5: position p99 3.1-4.3 mm, max 8.3 mm; heading
+  // p99 0.024-0.031 rad, max 0.060 rad; in turns faster than 0.3 rad/s no worse (p99 2.7 mm,
+  // 0.025 rad); 0.6-0.9% of steps lie in a gap of 0.05-0.5 s. So the metrics are not judged
+  // against a bad truth there.
+  const auto dir = root_->ResolveFile("utias-mrclam/dataset6/Barcodes.dat", "dataset")->parent_path();
+  std::vector<double> position_err, heading_err;
+  for (int n : {1, 2, 3, 4, 5}) {
+    auto rec = ReadMrclamRecording(dir, "utias-mrclam/dataset6", n);
+    ASSERT_TRUE(rec.ok()) << Describe(rec.error());
+    const auto& gt = rec->truth;
+    std::size_t i = 0;
+    while (i + 60 < gt.size()) {
+      bool dense = true;
+      for (std::size_t k = i; k < i + 45 && dense; ++k) dense = gt[k + 1].time_s - gt[k].time_s < 0.04;
+      if (!dense) {
+        ++i;
+        continue;
+      }
+      std::size_t j = i;
+      while (gt[j].time_s < gt[i].time_s + 0.33) ++j;
+      const std::vector<MrclamTruthRow> ends = {gt[i], gt[j]};
+      for (std::size_t k = i + 1; k < j; ++k) {
+        const auto p = InterpolateTruth(ends, gt[k].time_s, 0.5);
+        ASSERT_TRUE(p.has_value());
+        position_err.push_back(std::hypot(p->x_m - gt[k].x_m, p->y_m - gt[k].y_m));
+        heading_err.push_back(std::abs(AngleDiff(p->heading_rad, gt[k].heading_rad)));
+      }
+      i += 60;
+    }
+  }
+  ASSERT_GT(position_err.size(), 10000u);
+  auto p99 = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[static_cast<std::size_t>(0.99 * static_cast<double>(v.size() - 1))];
+  };
+  const double pos99 = p99(position_err), head99 = p99(heading_err);
+  const double pos_max = *std::max_element(position_err.begin(), position_err.end());
+  std::printf("  0.33 s interpolation: position p99 %.2f mm max %.2f mm, heading p99 %.4f rad\n",
+              1000 * pos99, 1000 * pos_max, head99);
+  EXPECT_LT(pos99, 0.006);
+  EXPECT_LT(pos_max, 0.015);
+  EXPECT_LT(head99, 0.04);
 }
 
 TEST_F(MrclamSource, TheSightingModelCanComeFromOtherRobotsThanTheOdometry) {

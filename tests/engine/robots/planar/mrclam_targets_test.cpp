@@ -104,6 +104,37 @@ TEST(MrclamTargets, StateVariantsDoNotHelpRobot4SoTheyStayOff) {
   EXPECT_GT(rmse(4, {{"type", "ekf"}, {"camera_range_state", true}}), robot4 - 0.001);
 }
 
+// The odometry as commands a base follows with a first-order lag (source field
+// odometry_response "first_order", fitted with the delay on the fit robots): by the held-out rule
+// it is chosen on robots 1-2 (PF at fitted_motion_scale 3.5, 8 trials: 0.125 m against the
+// delay's 0.131), but tested on 3-5 it costs robot 5 (PF 0.092 -> 0.103 m, EKF 0.087 -> 0.099 m)
+// and leaves robot 4's PF where it is (0.150 -> 0.149 m), so it stays off (README, "MRCLAM
+// runs"). The EKF (deterministic, one run each) shows both sides: robot 1 gains 0.018 m, robot 5
+// loses 0.012 m.
+TEST(MrclamTargets, FirstOrderResponseHelpsRobot1ButCostsRobot5SoItStaysOff) {
+  auto root = DataRoot::Find("");
+  ASSERT_TRUE(root.ok()) << Describe(root.error());
+  DataCache cache;
+  const BuildContext ctx{*root, cache};
+  auto rmse = [&](int subject, const char* response) {
+    const nlohmann::json scenario = {
+        {"robot", "planar"},
+        {"source", {{"type", "recorded"}, {"format", "mrclam"}, {"dataset", "utias-mrclam/dataset6"},
+                    {"subject", subject}, {"odometry_response", response}}}};
+    auto runner = BuildPlanarPoint(scenario, {{"type", "ekf"}}, ctx);
+    EXPECT_TRUE(runner.ok()) << (runner.ok() ? "" : Describe(runner.error()));
+    if (!runner.ok()) return 0.0;
+    const TrialOutcome o = (*runner)->Run(TrialContext{1, 0}, nullptr);
+    EXPECT_FALSE(o.error) << o.error_message;
+    EXPECT_FALSE(o.lost) << subject;
+    std::printf("  robot %d %s: EKF rmse %.4f m, nees_in95 %.3f\n", subject, response,
+                o.Get(Metric::kPositionRmse), o.Get(Metric::kNeesIn95));
+    return o.Get(Metric::kPositionRmse);
+  };
+  EXPECT_LT(rmse(1, "first_order"), rmse(1, "delay") - 0.01);
+  EXPECT_GT(rmse(5, "first_order"), rmse(5, "delay") + 0.006);
+}
+
 // Recorded and simulated side by side (issue 17): mrclam-sim drives each robot's Vicon path with
 // the noise fitted to its own recording, the sightings' serial correlation (an AR(1) per
 // landmark) and the odometry's slowly varying error included (mrclam_simulator.h), and the PF
