@@ -198,6 +198,15 @@ TEST_F(Cli, MrclamCalibrationPrintsTheHeldOutFitAndTheRobotsOwn) {
       Run("calibrate --robot planar --dataset utias-mrclam/dataset6 --subject 4 --fit-subjects 1,2");
   ASSERT_EQ(two.exit_code, 0) << two.err;
   EXPECT_NE(two.out.find("fitted on robot(s) 1,2:"), std::string::npos) << two.out;
+  EXPECT_EQ(two.out.find("first-order lag"), std::string::npos) << two.out;  // the delay alone
+  const CliResult lag = Run("calibrate --robot planar --dataset utias-mrclam/dataset6 --subject 4 "
+                            "--fit-subjects 1,2 --odometry-response first_order");
+  ASSERT_EQ(lag.exit_code, 0) << lag.err;
+  EXPECT_NE(lag.out.find("(then a first-order lag of 0.1"), std::string::npos) << lag.out;
+  const CliResult bad_lag = Run("calibrate --robot planar --dataset utias-mrclam/dataset6 "
+                                "--subject 4 --odometry-response second_order");
+  EXPECT_EQ(bad_lag.exit_code, 2);
+  EXPECT_NE(bad_lag.err.find("--odometry-response"), std::string::npos) << bad_lag.err;
   const CliResult bad = Run("calibrate --robot planar --dataset utias-mrclam/dataset6 --subject 9");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--subject"), std::string::npos) << bad.err;

@@ -679,12 +679,14 @@ std::string MrclamNoiseFit::Describe() const {
   std::string robots;
   for (int n : subjects) robots += (robots.empty() ? "" : ",") + std::to_string(n);
   const VelocityOdometryNoise& q = odometry;
+  char lag[64] = "";
+  if (odometry_time_constant_s > 0.0)
+    std::snprintf(lag, sizeof lag, " (then a first-order lag of %.2f s)", odometry_time_constant_s);
   char buf[2048];
   std::snprintf(
       buf, sizeof buf,
       "fitted on robot(s) %s: %zu landmark sightings with truth, %zu odometry windows of %.1f s\n"
-      "latency: odometry leads the Vicon by %.2f s (then a first-order lag of %.2f s), camera "
-      "lags by %.2f s\n"
+      "latency: odometry leads the Vicon by %.2f s%s, camera lags by %.2f s\n"
       "range: bias %+.4f m, sigma %.4f m per m of range (at least 1 m), outliers beyond 3 sigma "
       "%.2f%%, 90th percentile |error| %.3f m; robot to robot: offset %.4f m, scale %.4f "
       "(about %.2f m)\n"
@@ -696,8 +698,8 @@ std::string MrclamNoiseFit::Describe() const {
       "serial correlation of the odometry's errors between %.1f s windows (the simulator's): "
       "forward %.2f exp(-dt / %.1f s), turn %.2f exp(-dt / %.1f s)\n"
       "odometry robot to robot: v_scale %.4f, w_scale %.4f, turn_per_m %.4f rad/m\n",
-      robots.c_str(), sightings, windows, odometry_window_s, odometry_delay_s,
-      odometry_time_constant_s, sighting_delay_s,
+      robots.c_str(), sightings, windows, odometry_window_s, odometry_delay_s, lag,
+      sighting_delay_s,
       range_bias_m, range_sigma_per_m, 100.0 * range_outlier_fraction, range_p90_abs_m,
       range_offset_spread_m, range_scale_spread, range_centre_m,
       bearing_bias_rad, bearing_sigma_rad, 100.0 * bearing_outlier_fraction,
