@@ -304,26 +304,26 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
         });
   };
   auto fit_on = [&](const std::vector<int>& subjects) -> Expected<std::shared_ptr<const MrclamNoiseFit>> {
-    auto delay = response_of(subjects);
-    if (!delay) return delay.error();
+    auto response = response_of(subjects);
+    if (!response) return response.error();
     auto sdelay = sighting_delay_of(subjects);
     if (!sdelay) return sdelay.error();
     return ctx.cache.GetOrBuild<MrclamNoiseFit>(
-        "mrclam-fit|" + dir_key + Num(spec.run.truth_max_gap_s) + "|" + Num(delay->delay_s) +
-            "|" + Num(delay->time_constant_s) + "|" + Num(*sdelay) + "|" +
+        "mrclam-fit|" + dir_key + Num(spec.run.truth_max_gap_s) + "|" + Num(response->delay_s) +
+            "|" + Num(response->time_constant_s) + "|" + Num(*sdelay) + "|" +
             (spec.run.keep_robot_sightings ? "robots" : "landmarks") + "|" + Join(subjects),
         [&]() -> Expected<std::shared_ptr<const MrclamNoiseFit>> {
           std::vector<std::shared_ptr<const LoadedRun>> loaded;
           std::vector<const PlanarRun*> runs;
           for (int n : subjects) {
-            auto l = load(n, *delay, *sdelay);
+            auto l = load(n, *response, *sdelay);
             if (!l) return l.error();
             loaded.push_back(*l);
             runs.push_back(&(*l)->run);
           }
           MrclamNoiseFit f = FitMrclamNoise(runs, subjects, loaded.front()->map);
-          f.odometry_delay_s = delay->delay_s;
-          f.odometry_time_constant_s = delay->time_constant_s;
+          f.odometry_delay_s = response->delay_s;
+          f.odometry_time_constant_s = response->time_constant_s;
           f.sighting_delay_s = *sdelay;
           return std::make_shared<const MrclamNoiseFit>(std::move(f));
         });
