@@ -334,17 +334,28 @@ UpdateReport PlanarParticleFilter::Update(const BeaconSighting* sightings, int c
       } else if (rec.type == RecoveryType::kAugmented) {
         double w_avg = 0.0;
         constexpr Eigen::Index kMaxBlocks = 256;  // on the stack; more blocks: one pass
+        // exp(l / measured) summed by the vectorised kernel (log-likelihoods <= 0: the beacon
+        // model's always), else by libm's exp.
+        const double* loglik = sensor_scratch_.step_loglik.data();
+        auto block_sum = [&](Eigen::Index begin, Eigen::Index end) {
+          double sum = 0.0;
+          if (!simd::Dispatch(simd::SumExpScaledBaseline, simd::SumExpScaledAvx2,
+                              simd::SumExpScaledAvx512, loglik + begin, inv,
+                              static_cast<std::size_t>(end - begin), &sum))
+            sum = (sensor_scratch_.step_loglik.segment(begin, end - begin) * inv).exp().sum();
+          return sum;
+        };
         if (UsesParticleBlocks(n) && ParticleBlockCount(n) <= kMaxBlocks) {
           // In blocks, in parallel, the blocks' sums added in block order.
           double part[kMaxBlocks];
           ForEachParticleBlock(n, [&](Eigen::Index b, Eigen::Index begin, Eigen::Index end) {
-            part[b] = (sensor_scratch_.step_loglik.segment(begin, end - begin) * inv).exp().sum();
+            part[b] = block_sum(begin, end);
           });
           for (Eigen::Index b = 0; b < ParticleBlockCount(n); ++b) w_avg += part[b];
-          w_avg /= static_cast<double>(n);
         } else {
-          w_avg = (sensor_scratch_.step_loglik * inv).exp().mean();
+          w_avg = block_sum(0, n);
         }
+        w_avg /= static_cast<double>(n);
         inject_p = averages_.Update(w_avg, rec.alpha_slow, rec.alpha_fast, rec.max_injection);
       }
     }

@@ -6,7 +6,51 @@
 #include <algorithm>
 #include <cmath>
 
+#include "robots/planar/fast_math_inline.h"
+#include "robots/planar/simd_kernels.h"
+
 namespace mcb {
+
+namespace {
+
+MCB_KERNEL_INLINE bool SumExpScaledColumn(const double* l, double scale, std::size_t n,
+                                          double* sum) {
+  using fast::V4d;
+  V4d total{};
+  fast::V4m outside{};
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const V4d v = fast::Load4(l + i) * scale;
+    outside |= ~(v <= 0.0);  // NaN too
+    total += fast::ExpNonPositive4(v);
+  }
+  if (i < n) {
+    const V4d v = fast::LoadTail4(l + i, n - i, 0.0) * scale;
+    outside |= ~(v <= 0.0);  // NaN too
+    const V4d e = fast::ExpNonPositive4(v);
+    double t[4] = {0.0, 0.0, 0.0, 0.0};
+    for (std::size_t k = 0; k < n - i; ++k) t[k] = e[k];  // the padding's exp(0) left out
+    total += fast::Load4(t);
+  }
+  if (fast::Any4(outside)) return false;
+  *sum = fast::Total(total);
+  return true;
+}
+
+}  // namespace
+
+namespace simd {
+bool SumExpScaledBaseline(const double* l, double scale, std::size_t n, double* sum) {
+  return SumExpScaledColumn(l, scale, n, sum);
+}
+MCB_TARGET_AVX2 bool SumExpScaledAvx2(const double* l, double scale, std::size_t n, double* sum) {
+  return SumExpScaledColumn(l, scale, n, sum);
+}
+MCB_TARGET_AVX512 bool SumExpScaledAvx512(const double* l, double scale, std::size_t n,
+                                          double* sum) {
+  return SumExpScaledColumn(l, scale, n, sum);
+}
+}  // namespace simd
 
 double LikelihoodAverages::Update(double w_avg, double alpha_slow, double alpha_fast, double cap) {
   if (w_slow_ == 0.0 && w_fast_ == 0.0) {

@@ -65,6 +65,14 @@ double NormalizeFilterWeightsAvx512(double* lw, double* w, const double* x, cons
                                     const double* cos_h, const double* sin_h, std::size_t n,
                                     double* log_normalizer, double mean_sums[4]);
 
+// Augmented recovery's likelihood sum (PlanarParticleFilter::Update): the sum over i < n of
+// exp(scale l[i]) by fast::ExpNonPositive (0 below exp(-707)), summed in four lanes added in a
+// fixed order. Returns false, the sum unset, when some scale l[i] is not <= 0 (positive or NaN:
+// outside ExpNonPositive's domain; the caller then uses libm's exp).
+bool SumExpScaledBaseline(const double* l, double scale, std::size_t n, double* sum);
+bool SumExpScaledAvx2(const double* l, double scale, std::size_t n, double* sum);
+bool SumExpScaledAvx512(const double* l, double scale, std::size_t n, double* sum);
+
 // PlanarParticleFilter::Estimate: out = {mean x, mean y, mean heading (circular, from the
 // weighted sums of sin_h and cos_h), then the covariance xx, yy, hh, xy, xh, yh} under the
 // normalised weights w, heading deviations wrapped about the mean. mean_sums: those four sums

@@ -245,6 +245,38 @@ TEST(SimdKernels, TemperedEssIsTheNormalisationsEssBitForBit) {
   EXPECT_EQ(TemperedEss(none, zero, 0.5, &s_lw, &s_w), 6.0);  // uniform weights, as NormalizeWeights
 }
 
+// Augmented recovery's likelihood sum: every variant the same bits, within a few ulp of libm's
+// exp summed in order (the tails of 1-3 add only their own entries, -inf adds 0), and false for
+// a positive or NaN scaled entry, where the filter falls back to libm.
+TEST(SimdKernels, SumExpScaledVariantsAgreeBitForBitAndWithLibm) {
+  for (std::size_t n : {1u, 2u, 5u, 9u, 1001u}) {
+    SCOPED_TRACE(testing::Message() << "n " << n);
+    Rng rng = MakeStream(23, n, Purpose::kFilter);
+    std::vector<double> l = Uniform(rng, n, -60, 0);
+    if (n > 7) l[7] = -INFINITY;
+    const double scale = 1.0 / 3.0;
+    double ref = 0.0;
+    for (double v : l) ref += std::exp(v * scale);
+    double sum0 = -1.0;
+    ASSERT_TRUE(simd::SumExpScaledBaseline(l.data(), scale, n, &sum0));
+    EXPECT_NEAR(sum0, ref, 1e-14 * ref);
+    for (const auto& v : Variants(simd::SumExpScaledBaseline, simd::SumExpScaledAvx2,
+                                  simd::SumExpScaledAvx512)) {
+      SCOPED_TRACE(v.name);
+      double sum = -1.0;
+      ASSERT_TRUE(v.fn(l.data(), scale, n, &sum));
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(sum), std::bit_cast<std::uint64_t>(sum0));
+      for (double bad : {1e-3, static_cast<double>(NAN)}) {
+        std::vector<double> o = l;
+        o[n - 1] = bad;
+        double untouched = -1.0;
+        EXPECT_FALSE(v.fn(o.data(), scale, n, &untouched)) << bad;
+        EXPECT_EQ(untouched, -1.0);
+      }
+    }
+  }
+}
+
 struct PoseColumns {
   std::vector<double> w, x, y, h, c, s;
 };
