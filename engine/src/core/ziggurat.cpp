@@ -1,10 +1,12 @@
 // Standard normals by the ziggurat method: Doornik, "An improved ziggurat method to generate
-// normal random samples" (2005), ZIGNOR (128 blocks, separate bits for the block and the value),
-// built on Marsaglia & Tsang, "The ziggurat method for generating random variables", J. Stat.
-// Software 5(8), 2000; the tail by Marsaglia's method (ibid., Sec. 3).
+// normal random samples" (2005), ZIGNOR (separate bits for the block and the value), with the
+// 256 blocks of Marsaglia & Tsang, "The ziggurat method for generating random variables", J.
+// Stat. Software 5(8), 2000 (their r and v); the tail by Marsaglia's method (ibid., Sec. 3).
+// 256 blocks instead of ZIGNOR's 128: 98.5% of candidates fall in their block's rectangle
+// instead of 97.2%, so half as many take the sequential path (the 8th bit was unused before).
 //
 // In bulk: one candidate per 32-bit half word for a whole chunk (Rng::FillU64), accepted when it
-// falls inside its block's rectangle (~97% of candidates; a branch-free, vectorisable loop),
+// falls inside its block's rectangle (~98.5% of candidates; a branch-free, vectorisable loop),
 // then each rejected candidate is finished in index order by the sequential algorithm (wedge or
 // tail test, further candidates) from the stream that follows the chunk. Every output is thereby
 // one exact ziggurat draw, each random word is used once, and the output is a function of the
@@ -22,9 +24,9 @@
 namespace mcb {
 namespace {
 
-constexpr int kBlocks = 128;
-constexpr double kR = 3.442619855899;       // start of the tail
-constexpr double kV = 9.91256303526217e-3;  // area of each block
+constexpr int kBlocks = 256;
+constexpr double kR = 3.6541528853610088;  // start of the tail
+constexpr double kV = 4.92867323399e-3;    // area of each block
 
 struct ZigguratTables {
   std::array<double, kBlocks + 1> x;  // block i spans |value| < x[i]; x[0] = V / f(R)
@@ -61,8 +63,8 @@ const ZigguratTables& Tables() {
   return tables;
 }
 
-// A candidate from 32 random bits: the low 7 bits pick the block, the top 24 give u in [-1, 1)
-// (resolution 2^-23, far below any noise scale the filter uses); bit 7 is unused.
+// A candidate from 32 random bits: the low 8 bits pick the block, the top 24 give u in [-1, 1)
+// (resolution 2^-23, far below any noise scale the filter uses).
 MCB_KERNEL_INLINE double CandidateU(std::uint32_t bits) {
   return static_cast<double>(static_cast<std::int32_t>(bits >> 8)) * 0x1p-23 - 1.0;
 }
@@ -77,7 +79,7 @@ MCB_KERNEL_INLINE std::size_t CandidatesScalar(const std::uint64_t* words, std::
   for (std::size_t k = begin; k < n; ++k) {
     const auto bits = static_cast<std::uint32_t>(words[k / 2] >> (32 * (k % 2)));
     const double u = CandidateU(bits);
-    const std::uint32_t i = bits & 0x7F;
+    const std::uint32_t i = bits & 0xFF;
     out[k] = u * t.x[i];
     rejected[count] = static_cast<std::uint32_t>(k);  // kept only when outside (branch-free)
     count += std::abs(u) < t.ratio[i] ? 0 : 1;
@@ -119,7 +121,7 @@ int WedgeSqueeze(const ZigguratTables& t, std::uint32_t i, double ax, double y) 
 double FinishRejected(Rng& rng, const ZigguratTables& t, std::uint32_t bits) {
   for (;;) {
     const double u = CandidateU(bits);
-    const std::uint32_t i = bits & 0x7F;
+    const std::uint32_t i = bits & 0xFF;
     if (std::abs(u) < t.ratio[i]) return u * t.x[i];
     if (i == 0) return Tail(rng, u < 0.0);
     const double x = u * t.x[i];
@@ -169,8 +171,8 @@ MCB_TARGET_AVX2 std::size_t ZigguratCandidatesAvx2(const std::uint64_t* words, s
   for (; k + 4 <= n; k += 4) {  // 4 candidates = 2 words, in memory order lo, hi, lo, hi
     const std::uint64_t w0 = words[k / 2], w1 = words[k / 2 + 1];
     const __m128i bits = _mm_set_epi64x(static_cast<long long>(w1), static_cast<long long>(w0));
-    const std::size_t i0 = w0 & 0x7F, i1 = (w0 >> 32) & 0x7F, i2 = w1 & 0x7F,
-                      i3 = (w1 >> 32) & 0x7F;
+    const std::size_t i0 = w0 & 0xFF, i1 = (w0 >> 32) & 0xFF, i2 = w1 & 0xFF,
+                      i3 = (w1 >> 32) & 0xFF;
     const __m256d u =
         _mm256_sub_pd(_mm256_mul_pd(_mm256_cvtepi32_pd(_mm_srli_epi32(bits, 8)), scale), one);
     const __m256d xi = _mm256_set_pd(t.x[i3], t.x[i2], t.x[i1], t.x[i0]);
@@ -178,7 +180,7 @@ MCB_TARGET_AVX2 std::size_t ZigguratCandidatesAvx2(const std::uint64_t* words, s
     _mm256_storeu_pd(out + k, _mm256_mul_pd(u, xi));
     const auto outside = static_cast<unsigned>(
         _mm256_movemask_pd(_mm256_cmp_pd(_mm256_and_pd(u, abs_mask), ri, _CMP_LT_OQ)) ^ 0xF);
-    // Branch-free (~11% of groups reject): the rejected lanes' indices in order, as the scalar
+    // Branch-free (~6% of groups reject): the rejected lanes' indices in order, as the scalar
     // loop appends them.
     const __m128i lanes =
         _mm_load_si128(reinterpret_cast<const __m128i*>(kRejectedLanes.lane[outside]));
@@ -208,7 +210,7 @@ MCB_TARGET_AVX512 std::size_t ZigguratCandidatesAvx512(const std::uint64_t* word
     const std::uint64_t* w = words + k / 2;
     const __m256i bits = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(w));
     std::size_t i[8];
-    for (int b = 0; b < 8; ++b) i[b] = (w[b / 2] >> (32 * (b % 2))) & 0x7F;
+    for (int b = 0; b < 8; ++b) i[b] = (w[b / 2] >> (32 * (b % 2))) & 0xFF;
     const __m512d u =
         _mm512_sub_pd(_mm512_mul_pd(Int32ToDouble8(_mm256_srli_epi32(bits, 8)), scale), one);
     const __m512d xi = _mm512_set_pd(t.x[i[7]], t.x[i[6]], t.x[i[5]], t.x[i[4]], t.x[i[3]],

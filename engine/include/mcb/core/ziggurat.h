@@ -10,8 +10,8 @@
 
 namespace mcb {
 
-// Standard normals by the ziggurat method (Marsaglia & Tsang 2000, Doornik's ZIGNOR 2005
-// variant with 128 blocks), half a 64-bit word per draw on ~99% of draws (24-bit uniforms).
+// Standard normals by the ziggurat method (Marsaglia & Tsang 2000 with their 256 blocks, in
+// Doornik's ZIGNOR 2005 form), half a 64-bit word per draw on ~99% of draws (24-bit uniforms).
 void FillStandardNormal(Rng& rng, double* out, std::size_t n);
 
 // The same normals one at a time, for a loop that draws them between other work (the simulated
