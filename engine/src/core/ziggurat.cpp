@@ -21,6 +21,14 @@
 #include "core/ziggurat_kernels.h"
 #include "mcb/core/ziggurat.h"
 
+// GCC 12's AVX-512 intrinsics (the 256 -> 512-bit cast, the inserts) pass an undefined register
+// as the unused source, which -Wuninitialized and -Wmaybe-uninitialized report as "(may be) used
+// uninitialized" (GCC PR 105593, fixed in 13), as in philox_blocks.cpp.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
 namespace mcb {
 namespace {
 
@@ -31,6 +39,11 @@ constexpr double kV = 4.92867323399e-3;    // area of each block
 struct ZigguratTables {
   std::array<double, kBlocks + 1> x;  // block i spans |value| < x[i]; x[0] = V / f(R)
   std::array<double, kBlocks> ratio;  // x[i + 1] / x[i]: the rectangle of block i
+  // {x[i], ratio[i]} side by side, for the vector kernels: one 16-byte load per candidate.
+  struct alignas(16) Rectangle {
+    double x, ratio;
+  };
+  std::array<Rectangle, kBlocks> rect;
   std::array<double, kBlocks + 1> f;  // exp(-x[i]^2 / 2)
   // Wedge squeeze (the wedge of block i >= 1 lies over x[i + 1] <= |x| <= x[i]): the slopes of
   // the chord and of the tangent at x[i], and whether f is convex there (x[i + 1] >= 1), concave
@@ -47,6 +60,7 @@ struct ZigguratTables {
       fi = std::exp(-0.5 * x[i] * x[i]);
     }
     for (std::size_t i = 0; i < kBlocks; ++i) ratio[i] = x[i + 1] / x[i];
+    for (std::size_t i = 0; i < kBlocks; ++i) rect[i] = {x[i], ratio[i]};
     for (std::size_t i = 0; i <= kBlocks; ++i) f[i] = std::exp(-0.5 * x[i] * x[i]);
     for (std::size_t i = 1; i < kBlocks; ++i) {
       chord_slope[i] = (f[i] - f[i + 1]) / (x[i] - x[i + 1]);
@@ -158,9 +172,16 @@ struct RejectedLanes {
 };
 constexpr RejectedLanes kRejectedLanes;
 
+// Block i's {x, ratio} pair in one 16-byte load.
+MCB_TARGET_AVX2 inline __m128d RectanglePair(const ZigguratTables& t, std::size_t i) {
+  return _mm_load_pd(&t.rect[i].x);
+}
+
 // The same operations 4 candidates at a time, written with intrinsics because GCC 12 does not
 // vectorise the table lookups: int32 -> double conversion, exact scaling, one multiply, one
-// compare. The lookups are scalar loads (twice as fast as vgatherdpd on the dev machine's CPU).
+// compare. The lookups load each candidate's {x, ratio} pair (16 bytes; vgatherdpd was half as
+// fast as scalar loads on the dev machine's CPU) and unpack the pairs of candidates 0, 2 and
+// 1, 3 into x and ratio in candidate order: the same values as four scalar loads each.
 MCB_TARGET_AVX2 std::size_t ZigguratCandidatesAvx2(const std::uint64_t* words, std::size_t n,
                                                    double* out, std::uint32_t* rejected) {
   const ZigguratTables& t = Tables();
@@ -175,8 +196,11 @@ MCB_TARGET_AVX2 std::size_t ZigguratCandidatesAvx2(const std::uint64_t* words, s
                       i3 = (w1 >> 32) & 0xFF;
     const __m256d u =
         _mm256_sub_pd(_mm256_mul_pd(_mm256_cvtepi32_pd(_mm_srli_epi32(bits, 8)), scale), one);
-    const __m256d xi = _mm256_set_pd(t.x[i3], t.x[i2], t.x[i1], t.x[i0]);
-    const __m256d ri = _mm256_set_pd(t.ratio[i3], t.ratio[i2], t.ratio[i1], t.ratio[i0]);
+    // {x, ratio} of candidates 0 and 2 (low 128 bits first), of 1 and 3.
+    const __m256d even = _mm256_set_m128d(RectanglePair(t, i2), RectanglePair(t, i0));
+    const __m256d odd = _mm256_set_m128d(RectanglePair(t, i3), RectanglePair(t, i1));
+    const __m256d xi = _mm256_unpacklo_pd(even, odd);  // x of 0, 1, 2, 3
+    const __m256d ri = _mm256_unpackhi_pd(even, odd);  // ratio of 0, 1, 2, 3
     _mm256_storeu_pd(out + k, _mm256_mul_pd(u, xi));
     const auto outside = static_cast<unsigned>(
         _mm256_movemask_pd(_mm256_cmp_pd(_mm256_and_pd(u, abs_mask), ri, _CMP_LT_OQ)) ^ 0xF);
@@ -197,8 +221,18 @@ MCB_TARGET_AVX512 inline __m512d Int32ToDouble8(__m256i v) {
   return _mm512_maskz_cvtepi32_pd(0xFF, v);
 }
 
+// The {x, ratio} pairs of four blocks, a, b, c, d from the lowest 128 bits up.
+MCB_TARGET_AVX512 inline __m512d RectanglePairs4(const ZigguratTables& t, std::size_t a,
+                                                 std::size_t b, std::size_t c, std::size_t d) {
+  const __m256d low = _mm256_set_m128d(RectanglePair(t, b), RectanglePair(t, a));
+  const __m256d high = _mm256_set_m128d(RectanglePair(t, d), RectanglePair(t, c));
+  return _mm512_insertf64x4(_mm512_castpd256_pd512(low), high, 1);
+}
+
 // The same 8 candidates at a time (4 words, in memory order lo, hi, lo, hi, ...): one 8 x int32
-// -> 8 x double conversion, the same scaling, multiply and compare, the lookups again scalar.
+// -> 8 x double conversion, the same scaling, multiply and compare, the lookups again one {x,
+// ratio} pair per candidate, the even candidates' pairs in one vector and the odd ones' in
+// another, unpacked into x and ratio in candidate order.
 MCB_TARGET_AVX512 std::size_t ZigguratCandidatesAvx512(const std::uint64_t* words, std::size_t n,
                                                        double* out, std::uint32_t* rejected) {
   const ZigguratTables& t = Tables();
@@ -213,10 +247,10 @@ MCB_TARGET_AVX512 std::size_t ZigguratCandidatesAvx512(const std::uint64_t* word
     for (int b = 0; b < 8; ++b) i[b] = (w[b / 2] >> (32 * (b % 2))) & 0xFF;
     const __m512d u =
         _mm512_sub_pd(_mm512_mul_pd(Int32ToDouble8(_mm256_srli_epi32(bits, 8)), scale), one);
-    const __m512d xi = _mm512_set_pd(t.x[i[7]], t.x[i[6]], t.x[i[5]], t.x[i[4]], t.x[i[3]],
-                                     t.x[i[2]], t.x[i[1]], t.x[i[0]]);
-    const __m512d ri = _mm512_set_pd(t.ratio[i[7]], t.ratio[i[6]], t.ratio[i[5]], t.ratio[i[4]],
-                                     t.ratio[i[3]], t.ratio[i[2]], t.ratio[i[1]], t.ratio[i[0]]);
+    const __m512d even = RectanglePairs4(t, i[0], i[2], i[4], i[6]);
+    const __m512d odd = RectanglePairs4(t, i[1], i[3], i[5], i[7]);
+    const __m512d xi = _mm512_unpacklo_pd(even, odd);  // x of 0, 1, ..., 7
+    const __m512d ri = _mm512_unpackhi_pd(even, odd);  // ratio of 0, 1, ..., 7
     _mm512_storeu_pd(out + k, _mm512_mul_pd(u, xi));
     const auto outside =
         static_cast<unsigned>(_mm512_cmp_pd_mask(_mm512_abs_pd(u), ri, _CMP_LT_OQ)) ^ 0xFFU;
