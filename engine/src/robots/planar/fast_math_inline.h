@@ -146,4 +146,25 @@ MCB_KERNEL_INLINE V4d ExpNonPositive4(const V4d& x) {
   return in_range ? y * two_k : zero;
 }
 
+// exp(x) for x <= 0 to a relative 1e-8, for screening (TemperedEssAtLeast, resample.h): the
+// reduction of ExpNonPositive4 (the same k, r and 2^k, 0 where it gives 0: x < -707 and NaN),
+// then exp(r) by its degree-7 Taylor polynomial instead of the rational approximation: no
+// division. For |r| <= ln2 / 2 (+ rounding) the truncation error is below
+// |r|^8 / 8! e^|r| / e^-|r| < 1.1e-8 relative, the polynomial's rounding a few ulp.
+MCB_KERNEL_INLINE V4d ExpNonPositiveApprox4(const V4d& x) {
+  using V4u = std::uint64_t __attribute__((vector_size(32)));
+  constexpr double kLog2e = 1.44269504088896338700e+00;
+  constexpr double kLn2Hi = 6.93147180369123816490e-01, kLn2Lo = 1.90821492927058770002e-10;
+  const V4d zero{};
+  const V4m in_range = x >= -707.0;
+  const V4d xc = in_range ? x : zero;
+  const V4d k = RoundToInt<V4d>(xc * kLog2e);
+  const V4d r = (xc - k * kLn2Hi) - k * kLn2Lo;
+  const V4d p =
+      1.0 + r * (1.0 + r * (1.0 / 2 + r * (1.0 / 6 + r * (1.0 / 24 + r * (1.0 / 120 +
+                r * (1.0 / 720 + r * (1.0 / 5040)))))));
+  const V4d two_k = std::bit_cast<V4d>(std::bit_cast<V4u>(k + (1023.0 + 6755399441055744.0)) << 52);
+  return in_range ? p * two_k : zero;
+}
+
 }  // namespace mcb::fast

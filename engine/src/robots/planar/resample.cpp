@@ -161,6 +161,44 @@ MCB_KERNEL_INLINE double TemperedEssColumn(const double* base, const double* log
   return 1.0 / fast::Total(square);
 }
 
+// TemperedEssApprox (simd_kernels.h): the maximum as TemperedEssColumn finds it, then
+// (sum e)^2 / sum e^2 with e = ExpNonPositiveApprox4(lw - max) in one pass (the ESS is the same
+// for weights not yet divided by their sum). Each e is within 1.1e-8 of ExpNonPositive's (itself
+// within an ulp of exp), so the ratio within 4.5e-8 plus the sums' rounding.
+MCB_KERNEL_INLINE double TemperedEssApproxColumn(const double* base, const double* loglik,
+                                                 double phi, std::size_t n) {
+  using fast::V4d;
+  V4d lane_max = {-INFINITY, -INFINITY, -INFINITY, -INFINITY};
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const V4d v = fast::Load4(base + i) + phi * fast::Load4(loglik + i);
+    lane_max = v > lane_max ? v : lane_max;
+  }
+  double t[4] = {-INFINITY, -INFINITY, -INFINITY, -INFINITY};  // the tail, -inf padded
+  for (std::size_t k = i; k < n; ++k) t[k - i] = base[k] + phi * loglik[k];
+  if (i < n) {
+    const V4d v = fast::Load4(t);
+    lane_max = v > lane_max ? v : lane_max;
+  }
+  const double max_lw =
+      std::max(std::max(lane_max[0], lane_max[1]), std::max(lane_max[2], lane_max[3]));
+  if (!std::isfinite(max_lw)) return NAN;
+  V4d sum{}, square{};
+  for (i = 0; i + 4 <= n; i += 4) {
+    const V4d lw = fast::Load4(base + i) + phi * fast::Load4(loglik + i);
+    const V4d e = fast::ExpNonPositiveApprox4(lw - max_lw);
+    sum += e;
+    square += e * e;
+  }
+  if (i < n) {
+    const V4d e = fast::ExpNonPositiveApprox4(fast::Load4(t) - max_lw);  // exp(-inf) = 0
+    sum += e;
+    square += e * e;
+  }
+  const double total = fast::Total(sum);
+  return total * total / fast::Total(square);
+}
+
 MCB_KERNEL_INLINE double FilterBody(double* lw, double* w, const double* x, const double* y,
                                     const double* cos_h, const double* sin_h, std::size_t n,
                                     double* log_normalizer, double mean_sums[4]) {
@@ -212,6 +250,18 @@ MCB_TARGET_AVX2 double TemperedEssAvx2(const double* base, const double* loglik,
 MCB_TARGET_AVX512 double TemperedEssAvx512(const double* base, const double* loglik, double phi,
                                            double* e, std::size_t n) {
   return TemperedEssColumn(base, loglik, phi, e, n);
+}
+double TemperedEssApproxBaseline(const double* base, const double* loglik, double phi,
+                                 std::size_t n) {
+  return TemperedEssApproxColumn(base, loglik, phi, n);
+}
+MCB_TARGET_AVX2 double TemperedEssApproxAvx2(const double* base, const double* loglik, double phi,
+                                             std::size_t n) {
+  return TemperedEssApproxColumn(base, loglik, phi, n);
+}
+MCB_TARGET_AVX512 double TemperedEssApproxAvx512(const double* base, const double* loglik,
+                                                 double phi, std::size_t n) {
+  return TemperedEssApproxColumn(base, loglik, phi, n);
 }
 }  // namespace simd
 
@@ -325,6 +375,23 @@ double TemperedEss(const Eigen::ArrayXd& base, const Eigen::ArrayXd& loglik, dou
   return simd::Dispatch(simd::TemperedEssBaseline, simd::TemperedEssAvx2, simd::TemperedEssAvx512,
                         base.data(), loglik.data(), phi, scratch_w->data(),
                         static_cast<std::size_t>(n));
+}
+
+bool TemperedEssAtLeast(const Eigen::ArrayXd& base, const Eigen::ArrayXd& loglik, double phi,
+                        double target, Eigen::ArrayXd* scratch_lw, Eigen::ArrayXd* scratch_w) {
+  const Eigen::Index n = base.size();
+  if (n > 0 && !UsesParticleBlocks(n)) {
+    const double approx = simd::Dispatch(
+        simd::TemperedEssApproxBaseline, simd::TemperedEssApproxAvx2,
+        simd::TemperedEssApproxAvx512, base.data(), loglik.data(), phi,
+        static_cast<std::size_t>(n));
+    // The approximation lies within 1e-7 of the true ESS and TemperedEss far closer (below
+    // kParallelParticles the sums' rounding is under 1e-11), so beyond the margin the two
+    // comparisons cannot come out differently.
+    if (approx >= target * (1.0 + kTemperedEssScreen)) return true;
+    if (approx <= target * (1.0 - kTemperedEssScreen)) return false;
+  }
+  return TemperedEss(base, loglik, phi, scratch_lw, scratch_w) >= target;
 }
 
 void RenormalizeLogWeights(double log_normalizer, Eigen::ArrayXd* log_weight) {

@@ -49,6 +49,16 @@ double TemperedEssAvx2(const double* base, const double* loglik, double phi, dou
 double TemperedEssAvx512(const double* base, const double* loglik, double phi, double* e,
                          std::size_t n);
 
+// TemperedEssAtLeast (resample.h): TemperedEss's ESS for lw = base + phi loglik to within a
+// relative 1e-7, from fast::ExpNonPositiveApprox in two passes (the
+// maximum as TemperedEss finds it; the weights' sum and sum of squares in one pass); NaN when no
+// lw is finite.
+double TemperedEssApproxBaseline(const double* base, const double* loglik, double phi,
+                                 std::size_t n);
+double TemperedEssApproxAvx2(const double* base, const double* loglik, double phi, std::size_t n);
+double TemperedEssApproxAvx512(const double* base, const double* loglik, double phi,
+                               std::size_t n);
+
 // PlanarParticleFilter::Update, after the sightings: NormalizeWeights of lw into w and, in the
 // same passes, lw renormalised in place (RenormalizeLogWeights with that normaliser: the floor
 // everywhere when it is NaN) and mean_sums = {sum w x, sum w y, sum w cos_h, sum w sin_h} under

@@ -9,15 +9,16 @@ namespace mcb {
 
 double TemperingExponent(const Eigen::ArrayXd& base, const Eigen::ArrayXd& loglik, double max_phi,
                          double target_ess, Eigen::ArrayXd* scratch_lw, Eigen::ArrayXd* scratch_w) {
-  auto ess = [&](double phi) {  // NormalizeWeights(base + phi loglik)'s ESS, bit for bit
-    return TemperedEss(base, loglik, phi, scratch_lw, scratch_w);
+  // Whether NormalizeWeights(base + phi loglik)'s ESS reaches the target, as that ESS decides.
+  auto reaches = [&](double phi) {
+    return TemperedEssAtLeast(base, loglik, phi, target_ess, scratch_lw, scratch_w);
   };
-  if (ess(max_phi) >= target_ess) return max_phi;
+  if (reaches(max_phi)) return max_phi;
   // ESS(0) is the base's; ESS falls as phi grows (more of the likelihood's contrast).
   double lo = 0.0, hi = max_phi;
   for (int i = 0; i < 8; ++i) {
     const double mid = 0.5 * (lo + hi);
-    (ess(mid) >= target_ess ? lo : hi) = mid;
+    (reaches(mid) ? lo : hi) = mid;
   }
   return std::max(lo, max_phi * 0x1p-8);  // always some progress
 }

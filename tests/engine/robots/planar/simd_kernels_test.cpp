@@ -277,6 +277,51 @@ TEST(SimdKernels, SumExpScaledVariantsAgreeBitForBitAndWithLibm) {
   }
 }
 
+// The bisection's screen (TemperedEssAtLeast): the approximate ESS of every variant (the same
+// bits) within 1e-7 of TemperedEss's, on spread-out log-weights (-inf and NaN among them) and on
+// close ones; and the screened comparison equal to TemperedEss's for targets far from, near to
+// and at the ESS (within the margin the exact ESS decides, beyond it the approximation).
+TEST(SimdKernels, TemperedEssScreenDecidesAsTemperedEss) {
+  for (std::size_t n : {1u, 2u, 5u, 9u, 1001u, 4099u}) {
+    for (int spread : {0, 1}) {
+      Rng rng = MakeStream(29, 10 * n + spread, Purpose::kFilter);
+      const std::vector<double> b = spread ? TestLogWeights(n) : Uniform(rng, n, -4, 0);
+      std::vector<double> l = Uniform(rng, n, -60, 0);
+      if (n > 7) l[7] = -INFINITY;
+      const Eigen::ArrayXd base =
+          Eigen::Map<const Eigen::ArrayXd>(b.data(), static_cast<Eigen::Index>(n));
+      const Eigen::ArrayXd loglik =
+          Eigen::Map<const Eigen::ArrayXd>(l.data(), static_cast<Eigen::Index>(n));
+      for (double phi : {0.0, 0.004, 0.03, 0.3, 1.0}) {
+        SCOPED_TRACE(testing::Message() << "n " << n << " spread " << spread << " phi " << phi);
+        Eigen::ArrayXd s_lw, s_w;
+        const double exact = TemperedEss(base, loglik, phi, &s_lw, &s_w);
+        const double approx0 = simd::TemperedEssApproxBaseline(b.data(), l.data(), phi, n);
+        EXPECT_NEAR(approx0, exact, 1e-7 * exact);
+        for (const auto& v : Variants(simd::TemperedEssApproxBaseline,
+                                      simd::TemperedEssApproxAvx2,
+                                      simd::TemperedEssApproxAvx512)) {
+          SCOPED_TRACE(v.name);
+          EXPECT_EQ(std::bit_cast<std::uint64_t>(v.fn(b.data(), l.data(), phi, n)),
+                    std::bit_cast<std::uint64_t>(approx0));
+        }
+        for (double target : {0.5 * exact, exact * (1 - 2e-6), exact * (1 - 5e-7),
+                              std::nextafter(exact, 0.0), exact, std::nextafter(exact, 1e300),
+                              exact * (1 + 5e-7), exact * (1 + 2e-6), 2.0 * exact}) {
+          EXPECT_EQ(TemperedEssAtLeast(base, loglik, phi, target, &s_lw, &s_w), exact >= target)
+              << "target " << target << " ess " << exact;
+        }
+      }
+    }
+  }
+  // No finite log-weight: NaN from the kernel, and the uniform weights' ESS decides.
+  const Eigen::ArrayXd none = Eigen::ArrayXd::Constant(6, -INFINITY), zero = Eigen::ArrayXd::Zero(6);
+  EXPECT_TRUE(std::isnan(simd::TemperedEssApproxBaseline(none.data(), zero.data(), 0.5, 6)));
+  Eigen::ArrayXd s_lw, s_w;
+  EXPECT_TRUE(TemperedEssAtLeast(none, zero, 0.5, 6.0, &s_lw, &s_w));
+  EXPECT_FALSE(TemperedEssAtLeast(none, zero, 0.5, std::nextafter(6.0, 7.0), &s_lw, &s_w));
+}
+
 struct PoseColumns {
   std::vector<double> w, x, y, h, c, s;
 };

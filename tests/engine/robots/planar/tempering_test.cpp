@@ -4,6 +4,7 @@
 // it at the target and the next larger step does not.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "mcb/robots/planar/resample.h"
@@ -51,6 +52,45 @@ TEST(Tempering, ExponentIsWholeWhenTheLikelihoodIsBroad) {
   const Case c = Gaussian(2001, 20.0);
   Eigen::ArrayXd lw, w;
   EXPECT_DOUBLE_EQ(TemperingExponent(c.base, c.loglik, 1.0, 0.5 * Ess(c, 0.0), &lw, &w), 1.0);
+}
+
+// The bisection decides on the screened comparison (TemperedEssAtLeast): the exponent equals the
+// one a bisection on the exact ESS finds, bit for bit, over narrow and broad likelihoods,
+// targets and remaining exponents, and when the target is exactly the ESS at a midpoint the
+// bisection visits (there the exact ESS decides).
+TEST(Tempering, ExponentIsTheExactBisectionsBitForBit) {
+  auto reference = [](const Case& c, double max_phi, double target) {
+    if (Ess(c, max_phi) >= target) return max_phi;
+    double lo = 0.0, hi = max_phi;
+    for (int i = 0; i < 8; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (Ess(c, mid) >= target ? lo : hi) = mid;
+    }
+    return std::max(lo, max_phi * 0x1p-8);
+  };
+  Eigen::ArrayXd lw, w;
+  int cases = 0;
+  for (int n : {37, 1000, 2001}) {
+    for (double r : {0.02, 0.05, 0.2, 1.0}) {
+      const Case c = Gaussian(n, r);
+      for (double max_phi : {1.0, 0.6, 0.13}) {
+        for (double fraction : {0.3, 0.5, 0.9}) {
+          const double target = fraction * Ess(c, 0.0);
+          EXPECT_EQ(TemperingExponent(c.base, c.loglik, max_phi, target, &lw, &w),
+                    reference(c, max_phi, target))
+              << n << " " << r << " " << max_phi << " " << fraction;
+          ++cases;
+        }
+        for (double at : {0.5, 0.25, 0.375}) {  // midpoints of the first three bisection steps
+          const double target = Ess(c, at * max_phi);
+          EXPECT_EQ(TemperingExponent(c.base, c.loglik, max_phi, target, &lw, &w),
+                    reference(c, max_phi, target))
+              << n << " " << r << " " << max_phi << " at " << at;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(cases, 108);
 }
 
 }  // namespace

@@ -38,6 +38,15 @@ double NormalizeFilterWeights(double* lw, double* w, const double* x, const doub
 double TemperedEss(const Eigen::ArrayXd& base, const Eigen::ArrayXd& loglik, double phi,
                    Eigen::ArrayXd* scratch_lw, Eigen::ArrayXd* scratch_w);
 
+// TemperedEss(base, loglik, phi, .) >= target, always as that comparison decides (so the
+// bisection's exponent is unchanged, bit for bit), mostly without it: an approximate ESS (a
+// division-free exp within 1.1e-8 per weight, the ESS within 1e-7, in two passes instead of
+// three) decides when it lies further than kTemperedEssScreen (relative) from the target, ten
+// times its error bound; TemperedEss otherwise, and always from kParallelParticles on.
+inline constexpr double kTemperedEssScreen = 1e-6;
+bool TemperedEssAtLeast(const Eigen::ArrayXd& base, const Eigen::ArrayXd& loglik, double phi,
+                        double target, Eigen::ArrayXd* scratch_lw, Eigen::ArrayXd* scratch_w);
+
 // log_weight_i -= log_normalizer (from NormalizeWeights on the same log-weights), floored at
 // log(1e-300): the log of the normalised weights without a log per particle, kept bounded. A
 // NaN normaliser or log-weight gives the floor.
