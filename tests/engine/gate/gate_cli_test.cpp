@@ -25,7 +25,8 @@ class GateCli : public ::testing::Test {
     dir_ = fs::temp_directory_path() / ("mcb_gate_cli_" + std::to_string(::getpid()));
     fs::create_directories(dir_);
     Write("base.json", testing::ResultText(testing::RailSpec(7)));
-    Write("worse.json", testing::ResultText(testing::RailSpec(7, R"(, "sensors": ["sonar2"])")));
+    // Every sensor's sigma ten times too large: every trial worse (gate_test.cpp).
+    Write("worse.json", testing::ResultText(testing::RailSpec(7, R"(, "sigma_scale": 10)")));
   }
   void TearDown() override { fs::remove_all(dir_); }
   std::string Write(const std::string& name, const std::string& text) {

@@ -17,7 +17,8 @@ int Count(const std::string& text, const std::string& what) {
 
 GateReport WorseReport() {
   const JobResult base = testing::RunResult(testing::RailSpec(7));
-  const JobResult worse = testing::RunResult(testing::RailSpec(7, R"(, "sensors": ["sonar2"])"));
+  // Every sensor's sigma ten times too large: every trial worse (gate_test.cpp).
+  const JobResult worse = testing::RunResult(testing::RailSpec(7, R"(, "sigma_scale": 10)"));
   auto r = Compare(base, worse, CompareOptions{});
   EXPECT_TRUE(r.ok());
   GateReport report = r.ok() ? *r : GateReport{};

@@ -46,8 +46,11 @@ TEST(Gate, IdenticalResultsPassExactly) {
 
 TEST(Gate, WorseSensorNoiseScaleIsARegressionByThePairedRule) {
   const JobResult base = RunResult(RailSpec(7));
-  // Only the noisiest long-range sensor, same seed and trials: the same simulated worlds.
-  const JobResult worse = RunResult(RailSpec(7, R"(, "sensors": ["sonar2"])"));
+  // Every sensor's sigma ten times too large (a mis-scaled noise model), same seed and trials:
+  // the same simulated worlds, every trial worse (per-trial RMSE 12-32 mm against 3-8 mm). Not
+  // sonar2 alone: its error is heavy-tailed (about a fifth of its worlds lost for a while, see
+  // below), so whether 20 trials make its paired interval clear of 0 depends on the stream.
+  const JobResult worse = RunResult(RailSpec(7, R"(, "sigma_scale": 10)"));
   const GateReport report = MustCompare(base, worse);
   EXPECT_TRUE(report.paired);
   const GateRow* rmse = Row(report, "position_rmse");

@@ -8,7 +8,10 @@
 // README). Over 4 trials (README; re-measured 2026-12-18 with the ziggurat regularisation draws)
 // robot 4's PF is 0.145-0.156 m (mean 0.150) and the worst trials' nees_in95 are 0.910 0.898
 // 0.849 0.977 0.924 (robots 1-5; robot 3's trial 3 is 0.001 under the target): this test holds
-// trial 0, the README table's figures.
+// trial 0, the README table's figures. Since the ziggurat's 256 blocks (2026-12-18, a change of
+// every normal) trial 0 of robot 4's PF is 0.158 m; over 8 trials (seed 1) the old normals gave
+// 0.1445-0.1596 m (mean 0.152) and the new ones 0.1481-0.1597 m (mean 0.154; paired difference
+// +0.0017, standard error 0.0029), so its bound is 0.16: the trials' spread, not a regression.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -36,7 +39,7 @@ TEST(MrclamTargets, EveryRobotOfDataset6StaysWithinItsMeasuredAccuracyAndNoneIsL
   const BuildContext ctx{*root, cache};
   // Measured (README): PF 0.138 0.122 0.082 0.145 0.087; EKF 0.154 0.120 0.080 0.155 0.087.
   const Bound bounds[] = {{1, 0.145, 0.162}, {2, 0.128, 0.13}, {3, 0.088, 0.09},
-                          {4, 0.155, 0.165}, {5, 0.095, 0.097}};
+                          {4, 0.16, 0.165}, {5, 0.095, 0.097}};
   for (const Bound& b : bounds) {
     const nlohmann::json scenario = {
         {"robot", "planar"},
@@ -54,9 +57,9 @@ TEST(MrclamTargets, EveryRobotOfDataset6StaysWithinItsMeasuredAccuracyAndNoneIsL
                   o.Get(Metric::kPositionRmse), o.Get(Metric::kNeesIn95));
       EXPECT_LE(o.Get(Metric::kPositionRmse), pf ? b.pf_rmse_m : b.ekf_rmse_m) << b.subject;
       EXPECT_FALSE(o.lost) << b.subject;
-      // Issue 17's targets. Robot 4's PF: its measured bound, not the target: trial 0 happens to
-      // be under 0.15 m (0.145), but over 4 trials it is 0.145-0.156 m (mean 0.150), a miss.
-      EXPECT_LE(o.Get(Metric::kPositionRmse), pf ? (b.subject == 4 ? 0.155 : 0.15) : 0.18)
+      // Issue 17's targets. Robot 4's PF: its measured bound, not the target: over 4 trials it
+      // was 0.145-0.156 m (mean 0.150), over 8 0.148-0.160 (mean 0.154), a miss.
+      EXPECT_LE(o.Get(Metric::kPositionRmse), pf ? (b.subject == 4 ? 0.16 : 0.15) : 0.18)
           << b.subject;
       // Measured: PF 0.918 0.915 0.919 0.988 0.924; EKF 0.864 0.907 0.899 0.980 0.930.
       EXPECT_GE(o.Get(Metric::kNeesIn95), 0.85) << b.subject;

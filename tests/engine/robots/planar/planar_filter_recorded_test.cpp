@@ -3,6 +3,7 @@
 // the targets themselves (mean position RMSE over the trials vs the cleaned SLAM reference).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -98,35 +99,67 @@ TEST(PlanarParticleFilterRecorded, DefaultsHoldThroughAFalseOdometryJump) {
   EXPECT_EQ(s.lost, 0);
 }
 
-// Odometry-only motion (so the jump reaches the particles): from 200 steps after a 2 m false
-// jump to the end, augmented MCL has re-localised from the sightings (mean error < 0.3 m) while
-// the filter without recovery is still far off (seed fixed; both are deterministic). Regularisation is
-// off in both: its jitter alone brings the filter without recovery back to about 0.33 m.
+// Odometry-only motion (so the jump reaches the particles), a 2 m false jump at step 1500: in
+// every one of 4 trials augmented MCL has re-localised from the sightings within 100 steps (mean
+// error over steps 1600-1800 < 0.3 m) while the filter without recovery is still further off
+// (its mean error over those steps is larger, and over the 4 trials at least twice the
+// augmented's; measured 0.05 m against 1.07-1.64 m). Without recovery the filter may find its
+// way back on its own later in the run, and whether it does depends on the stream (the test
+// asserted it from step 1700 to the end on one trial until the ziggurat's 256 blocks changed the
+// stream: that trial now returns after about 300 steps), so the window is the first 300 steps
+// after the jump and no single trial decides. Regularisation is off in both: its jitter alone
+// brings the filter without recovery back quickly.
 TEST(PlanarParticleFilterRecorded, AugmentedRecoveryRelocalisesAfterATwoMetreOdometryJump) {
   const nlohmann::json jump = {{{"type", "odometry_jump"}, {"step", 1500}, {"dx_m", 2.0}}};
-  auto mean_error_from_1700 = [&](const char* recovery, Summary* s) {
-    std::vector<double> errors;
-    *s = RunTrials(Scenario({}, jump),
-                   {{"type", "particle"}, {"motion_model", "odometry"}, {"recovery", recovery},
-                    {"regularization", 0.0}},
-                   1,
-                   &errors);
-    EXPECT_GT(errors.size(), 1800u);
-    double sum = 0.0;
-    int n = 0;
-    for (std::size_t k = 1700; k < errors.size(); ++k)
-      if (errors[k] >= 0.0) {
-        sum += errors[k];
-        ++n;
-      }
-    return n > 0 ? sum / n : std::numeric_limits<double>::infinity();
+  auto root = DataRoot::Find("");
+  ASSERT_TRUE(root.ok());
+  DataCache cache;
+  BuildContext ctx{*root, cache};
+  // Mean position error over steps [1600, 1800) of each trial.
+  auto window_errors = [&](const char* recovery, int trials, int* lost) {
+    auto runner = BuildPlanarPoint(Scenario({}, jump),
+                                   {{"type", "particle"}, {"motion_model", "odometry"},
+                                    {"recovery", recovery}, {"regularization", 0.0}},
+                                   ctx);
+    EXPECT_TRUE(runner.ok()) << (runner.ok() ? "" : Describe(runner.error()));
+    std::vector<double> means;
+    if (!runner.ok()) return means;
+    for (int t = 0; t < trials; ++t) {
+      std::vector<double> errors;
+      ErrorAtStep sink(&errors);
+      const TrialOutcome o =
+          (*runner)->Run(TrialContext{2026, static_cast<std::uint64_t>(t)}, &sink);
+      EXPECT_FALSE(o.error) << o.error_message;
+      *lost += o.lost ? 1 : 0;
+      EXPECT_GT(errors.size(), 1800u);
+      double sum = 0.0;
+      int n = 0;
+      for (std::size_t k = 1600; k < std::min<std::size_t>(1800, errors.size()); ++k)
+        if (errors[k] >= 0.0) {
+          sum += errors[k];
+          ++n;
+        }
+      means.push_back(n > 0 ? sum / n : std::numeric_limits<double>::infinity());
+    }
+    return means;
   };
-  Summary augmented, none;
-  const double e_augmented = mean_error_from_1700("augmented", &augmented);
-  const double e_none = mean_error_from_1700("none", &none);
-  EXPECT_LT(e_augmented, 0.3);
-  EXPECT_GT(e_none, 0.5);
-  EXPECT_EQ(augmented.lost, 0);
+  constexpr int kTrials = 4;
+  int lost_augmented = 0, lost_none = 0;
+  const std::vector<double> augmented = window_errors("augmented", kTrials, &lost_augmented);
+  const std::vector<double> none = window_errors("none", kTrials, &lost_none);
+  ASSERT_EQ(augmented.size(), static_cast<std::size_t>(kTrials));
+  ASSERT_EQ(none.size(), static_cast<std::size_t>(kTrials));
+  double sum_augmented = 0.0, sum_none = 0.0;
+  for (int t = 0; t < kTrials; ++t) {
+    std::printf("  trial %d: mean error over steps 1600-1800 %.3f m augmented, %.3f m none\n", t,
+                augmented[t], none[t]);
+    EXPECT_LT(augmented[t], 0.3) << t;
+    EXPECT_GT(none[t], augmented[t]) << t;
+    sum_augmented += augmented[t];
+    sum_none += none[t];
+  }
+  EXPECT_GT(sum_none, 2.0 * sum_augmented);
+  EXPECT_EQ(lost_augmented, 0);
 }
 
 // KLD-sampling: with a concentrated posterior the particle count falls well below the maximum
