@@ -49,6 +49,16 @@ double TemperedEssAvx2(const double* base, const double* loglik, double phi, dou
 double TemperedEssAvx512(const double* base, const double* loglik, double phi, double* e,
                          std::size_t n);
 
+// TemperedEssAtLeast (resample.h): TemperedEss's ESS for lw = base + phi loglik to within a
+// relative 1e-7, from fast::ExpNonPositiveApprox in two passes (the
+// maximum as TemperedEss finds it; the weights' sum and sum of squares in one pass); NaN when no
+// lw is finite.
+double TemperedEssApproxBaseline(const double* base, const double* loglik, double phi,
+                                 std::size_t n);
+double TemperedEssApproxAvx2(const double* base, const double* loglik, double phi, std::size_t n);
+double TemperedEssApproxAvx512(const double* base, const double* loglik, double phi,
+                               std::size_t n);
+
 // PlanarParticleFilter::Update, after the sightings: NormalizeWeights of lw into w and, in the
 // same passes, lw renormalised in place (RenormalizeLogWeights with that normaliser: the floor
 // everywhere when it is NaN) and mean_sums = {sum w x, sum w y, sum w cos_h, sum w sin_h} under
@@ -64,6 +74,14 @@ double NormalizeFilterWeightsAvx2(double* lw, double* w, const double* x, const 
 double NormalizeFilterWeightsAvx512(double* lw, double* w, const double* x, const double* y,
                                     const double* cos_h, const double* sin_h, std::size_t n,
                                     double* log_normalizer, double mean_sums[4]);
+
+// Augmented recovery's likelihood sum (PlanarParticleFilter::Update): the sum over i < n of
+// exp(scale l[i]) by fast::ExpNonPositive (0 below exp(-707)), summed in four lanes added in a
+// fixed order. Returns false, the sum unset, when some scale l[i] is not <= 0 (positive or NaN:
+// outside ExpNonPositive's domain; the caller then uses libm's exp).
+bool SumExpScaledBaseline(const double* l, double scale, std::size_t n, double* sum);
+bool SumExpScaledAvx2(const double* l, double scale, std::size_t n, double* sum);
+bool SumExpScaledAvx512(const double* l, double scale, std::size_t n, double* sum);
 
 // PlanarParticleFilter::Estimate: out = {mean x, mean y, mean heading (circular, from the
 // weighted sums of sin_h and cos_h), then the covariance xx, yy, hh, xy, xh, yh} under the
