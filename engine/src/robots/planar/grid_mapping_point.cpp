@@ -20,7 +20,7 @@ BoundTable<GridMappingParams> GridMappingTable() {
                         "where the scans are placed: the simulated truth, the odometry alone, or the "
                         "per-step estimate of the filter object in \"estimator\"");
   t.Double("hit_probability", [](P& p) -> double& { return p.mapper.hit_probability; }, 0.5001, 0.9999,
-           "", "inverse sensor model: occupancy of the cell holding a beam's end point (OctoMap's 0.7)");
+           "", "inverse sensor model: occupancy of the cell half a cell behind a beam's end point (OctoMap's 0.7)");
   t.Double("miss_probability", [](P& p) -> double& { return p.mapper.miss_probability; }, 0.0001, 0.4999,
            "", "inverse sensor model: occupancy of a cell a beam passes through (OctoMap's 0.4)");
   t.Double("clamp_min", [](P& p) -> double& { return p.mapper.clamp_min; }, 0.0001, 0.4999, "",

@@ -41,20 +41,30 @@ class GridMapping : public testing::PlanFixture {
   InputError Error(const std::string& spec) { return PlanError(spec); }
 };
 
+// Noiseless beams, and beams nearly so (0.5 mm, 2 mm): before the mapper marked the cell half
+// a cell behind a reading (inverse_sensor_model.h), exactly noise-free beams gave kappa 1.0 only
+// because each ends on the side of the cell it hits, and 0.5 mm of noise gave 0.86 (half the
+// end points in the free cell in front); now 0.972, 0.967 and 0.966 (measured 2026-12-18).
 TEST_F(GridMapping, TruePosesAndNoiselessBeamsGiveKappaAbove095OverTheCoveredCells) {
   const nlohmann::json noiseless = {{"beams", 90}, {"sigma_hit_m", 0.0}, {"z_short", 0.0},
                                     {"z_max", 0.0}, {"z_rand", 0.0}};
-  const JobResult r = Run(Spec(Scenario(noiseless), {{"type", "grid-mapping"}, {"pose_source", "truth"}}, 1));
-  ASSERT_EQ(r.points.size(), 1u);
-  const TrialOutcome& o = r.points[0].outcomes.at(0);
-  ASSERT_FALSE(o.error) << o.error_message;
-  EXPECT_GT(o.Get(Metric::kMapKappa), 0.95);
-  EXPECT_GT(o.Get(Metric::kMapAccuracy), 0.97);
-  // The run covers a real part of the lab, not a handful of cells.
-  EXPECT_GT(o.Get(Metric::kMapCoverage), 0.2);
-  EXPECT_LT(o.Get(Metric::kMapNnError), 0.05);  // one cell
-  EXPECT_NEAR(o.Get(Metric::kAteRmse), 0.0, 1e-12);  // the pose source is the truth
-  EXPECT_EQ(o.Get(Metric::kPositionRmse), 0.0);
+  const nlohmann::json sweep = {{"method", "grid"},
+                                {"parameters", {{"scenario.source.laser.sigma_hit_m", {{"values", {0.0, 0.0005, 0.002}}}}}}};
+  const JobResult r = Run(Spec(Scenario(noiseless), {{"type", "grid-mapping"}, {"pose_source", "truth"}}, 1, sweep));
+  ASSERT_EQ(r.points.size(), 3u);
+  for (std::size_t i = 0; i < r.points.size(); ++i) {
+    const TrialOutcome& o = r.points[i].outcomes.at(0);
+    ASSERT_FALSE(o.error) << o.error_message;
+    EXPECT_GT(o.Get(Metric::kMapKappa), 0.95) << "point " << i;
+    EXPECT_GT(o.Get(Metric::kMapAccuracy), 0.97) << "point " << i;
+    // The run covers a real part of the lab, not a handful of cells.
+    EXPECT_GT(o.Get(Metric::kMapCoverage), 0.2);
+    EXPECT_LT(o.Get(Metric::kMapNnError), 0.05);  // one cell
+    EXPECT_NEAR(o.Get(Metric::kAteRmse), 0.0, 1e-12);  // the pose source is the truth
+    EXPECT_EQ(o.Get(Metric::kPositionRmse), 0.0);
+  }
+  // No cliff between exactly noise-free beams and nearly noise-free ones.
+  EXPECT_NEAR(r.points[1].outcomes.at(0).Get(Metric::kMapKappa), r.points[0].outcomes.at(0).Get(Metric::kMapKappa), 0.02);
 }
 
 TEST_F(GridMapping, OdometryAloneGivesAClearlyWorseMapPairedOverTrials) {

@@ -36,23 +36,35 @@ OccupancyGrid Frame() {
 
 float At(const LogOddsMap& m, int col, int row) { return m.log_odds()[static_cast<std::size_t>(row * m.width() + col)]; }
 
-TEST(LogOddsMap, ABeamFreesTheCellsBeforeItsEndAndMarksTheEndCell) {
+// A reading measures where matter begins: the cells the beam leaves before it are freed, the
+// cell half a cell behind it is marked (inverse_sensor_model.h), the cell between gets nothing.
+TEST(LogOddsMap, ABeamFreesTheCellsBeforeItsEndAndMarksTheCellHalfACellBehindIt) {
   LogOddsMap map(Frame(), LogOddsMapParams{});
-  const std::vector<double> angle = {0.0}, range = {0.9};  // from x = 0.05 to 0.95: cells 0..9
+  const std::vector<double> angle = {0.0}, range = {0.9};  // from x = 0.05 to 0.95: in cell 9
   map.Integrate({0.05, 0.55, 0.0}, range, angle, 3.0);
   const float miss = std::log(0.4F / 0.6F), hit = std::log(0.7F / 0.3F);
   for (int c = 0; c < 9; ++c) EXPECT_NEAR(At(map, c, 5), miss, 1e-6) << c;
-  EXPECT_NEAR(At(map, 9, 5), hit, 1e-6);
-  EXPECT_EQ(At(map, 10, 5), 0.0F);
+  EXPECT_EQ(At(map, 9, 5), 0.0F);  // holds the end point, the beam leaves it after the reading
+  EXPECT_NEAR(At(map, 10, 5), hit, 1e-6);  // holds x = 1.0, the half cell behind
+  EXPECT_EQ(At(map, 11, 5), 0.0F);
   EXPECT_EQ(At(map, 5, 4), 0.0F);
 }
 
-TEST(LogOddsMap, AReadingOnACellBoundaryBelongsToTheCellBehindIt) {
-  LogOddsMap map(Frame(), LogOddsMapParams{});
-  const std::vector<double> angle = {0.0}, range = {0.95};  // ends exactly at x = 1.0
-  map.Integrate({0.05, 0.55, 0.0}, range, angle, 3.0);
-  EXPECT_LT(At(map, 9, 5), 0.0F);
-  EXPECT_GT(At(map, 10, 5), 0.0F);
+// A surface on a cell side (every surface of a grid world): the readings around it, short or
+// long by up to almost half a cell, all mark the cell behind the side and never the free one in
+// front (which marking the end point's cell did for every short one).
+TEST(LogOddsMap, ReadingsAroundACellSideAllMarkTheCellBehindIt) {
+  for (const double error : {0.0, -0.0005, 0.0005, -0.02, 0.02, -0.045, 0.045}) {
+    LogOddsMap map(Frame(), LogOddsMapParams{});
+    const std::vector<double> angle = {0.0}, range = {0.95 + error};  // the side at x = 1.0
+    map.Integrate({0.05, 0.55, 0.0}, range, angle, 3.0);
+    EXPECT_LE(At(map, 9, 5), 0.0F) << error;
+    EXPECT_GT(At(map, 10, 5), 0.0F) << error;
+    EXPECT_EQ(At(map, 11, 5), 0.0F) << error;
+    if (error != 0.0) {
+      EXPECT_EQ(At(map, 9, 5) < 0.0F, error > 0.0) << error;  // freed when the beam leaves it
+    }
+  }
 }
 
 TEST(LogOddsMap, AMaxRangeReadingClearsItsLengthAndMarksNothing) {
@@ -67,7 +79,7 @@ TEST(LogOddsMap, ValuesStayInsideTheClamp) {
   LogOddsMap map(Frame(), LogOddsMapParams{});
   const std::vector<double> angle = {0.0}, range = {0.9};
   for (int i = 0; i < 100; ++i) map.Integrate({0.05, 0.55, 0.0}, range, angle, 3.0);
-  EXPECT_NEAR(At(map, 9, 5), std::log(0.971F / 0.029F), 1e-4);
+  EXPECT_NEAR(At(map, 10, 5), std::log(0.971F / 0.029F), 1e-4);
   EXPECT_NEAR(At(map, 0, 5), std::log(0.1192F / 0.8808F), 1e-4);
 }
 

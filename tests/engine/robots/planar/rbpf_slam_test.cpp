@@ -110,11 +110,10 @@ TEST(ScanMatcher, HillClimbReturnsToTheTruePoseOnAMapOfEarlierScans) {
 // short, max-range or random readings), and a filter told so (matcher sigma 5 mm, motion noise a
 // tenth of gmapping's), on the same worlds as grid-mapping from the truth and from the odometry
 // (list points). Its map's kappa must come within 0.05 of the truth's and its trajectory within
-// a few millimetres of the truth (below). Exactly noise-free beams are
-// a degenerate case, held here too: each one ends on the boundary of the first occupied cell,
-// so the truth's map is perfect (kappa 1) but any displacement, 0.5 mm of beam noise or of pose,
-// moves half the end points into the free cell in front (kappa 0.86 from the truth at 0.5 mm,
-// and flat from there to 15 mm); kappa at 5 cm cells cannot ask a SLAM estimator for that.
+// a few millimetres of the truth (below). The truth's map at 2 mm must be as good as with exactly
+// noise-free beams: since the mapper marks the cell half a cell behind a reading
+// (inverse_sensor_model.h), a beam's small error no longer moves its mark into the free cell in
+// front of the surface (before: kappa 1.0 noise-free, 0.86 at 0.5 mm, flat to 15 mm).
 TEST_F(RbpfSlamJob, PreciseOdometryAndBeamsGiveTheTruthsKappaAndTrajectory) {
   const nlohmann::json precise = {{"beams", 90}, {"sigma_hit_m", 0.002}, {"z_short", 0.0},
                                   {"z_max", 0.0}, {"z_rand", 0.0}};
@@ -146,8 +145,12 @@ TEST_F(RbpfSlamJob, PreciseOdometryAndBeamsGiveTheTruthsKappaAndTrajectory) {
   EXPECT_LT(s.Get(Metric::kAteRmse), 0.005) << "slam " << s.Get(Metric::kAteRmse);
   EXPECT_LT(s.Get(Metric::kRelationError), 0.01);
   EXPECT_GT(s.Get(Metric::kMapCoverage), 0.5);
-  EXPECT_GT(noise_free.Get(Metric::kMapKappa), 0.99);  // the degenerate case
-  EXPECT_LT(truth.Get(Metric::kMapKappa), 0.9);
+  std::printf("kappa: slam %.3f, truth %.3f, odometry %.3f, truth with noise-free beams %.3f\n",
+              s.Get(Metric::kMapKappa), truth.Get(Metric::kMapKappa), odometry.Get(Metric::kMapKappa),
+              noise_free.Get(Metric::kMapKappa));
+  EXPECT_GT(noise_free.Get(Metric::kMapKappa), 0.95);
+  EXPECT_GT(truth.Get(Metric::kMapKappa), 0.95);
+  EXPECT_NEAR(truth.Get(Metric::kMapKappa), noise_free.Get(Metric::kMapKappa), 0.02);
 }
 
 // Noisy odometry and the default noisy laser (lab-mapping's, at 90 beams), rbpf-slam at its
