@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "mcb/core/input_error.h"
 #include "mcb/core/nan.h"
@@ -24,10 +25,18 @@ Se2 Between(const Se2& a, const Se2& b) {
 
 }  // namespace
 
-double AbsoluteTrajectoryRmse(std::span<const TimedPose2> truth, std::span<const TimedPose2> estimate) {
+TimedPose2 RigidAlignment2::Apply(const TimedPose2& p) const {
+  const double c = std::cos(rotation_rad), s = std::sin(rotation_rad);
+  const double ex = p.x_m - estimate_mean_x_m, ey = p.y_m - estimate_mean_y_m;
+  return {p.time_s, c * ex - s * ey + truth_mean_x_m, s * ex + c * ey + truth_mean_y_m,
+          std::remainder(p.heading_rad + rotation_rad, 2.0 * std::numbers::pi)};
+}
+
+RigidAlignment2 AlignTrajectory(std::span<const TimedPose2> truth, std::span<const TimedPose2> estimate) {
   MCB_ASSERT(truth.size() == estimate.size(), "paths must be matched sample by sample");
   const std::size_t n = truth.size();
-  if (n < 2) return kNaN;
+  RigidAlignment2 r;
+  if (n < 2) return r;
   double mtx = 0, mty = 0, mex = 0, mey = 0;
   for (std::size_t i = 0; i < n; ++i) {
     mtx += truth[i].x_m; mty += truth[i].y_m; mex += estimate[i].x_m; mey += estimate[i].y_m;
@@ -41,11 +50,22 @@ double AbsoluteTrajectoryRmse(std::span<const TimedPose2> truth, std::span<const
     dot += ex * tx + ey * ty;
     cross += ex * ty - ey * tx;
   }
-  const double a = std::atan2(cross, dot), c = std::cos(a), s = std::sin(a);
+  r.rotation_rad = std::atan2(cross, dot);
+  r.estimate_mean_x_m = mex;
+  r.estimate_mean_y_m = mey;
+  r.truth_mean_x_m = mtx;
+  r.truth_mean_y_m = mty;
+  return r;
+}
+
+double AbsoluteTrajectoryRmse(std::span<const TimedPose2> truth, std::span<const TimedPose2> estimate) {
+  const std::size_t n = truth.size();
+  if (n < 2) return kNaN;
+  const RigidAlignment2 al = AlignTrajectory(truth, estimate);
   double sq = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double ex = estimate[i].x_m - mex, ey = estimate[i].y_m - mey;
-    const double rx = c * ex - s * ey + mtx - truth[i].x_m, ry = s * ex + c * ey + mty - truth[i].y_m;
+    const TimedPose2 e = al.Apply(estimate[i]);
+    const double rx = e.x_m - truth[i].x_m, ry = e.y_m - truth[i].y_m;
     sq += rx * rx + ry * ry;
   }
   return std::sqrt(sq / n);

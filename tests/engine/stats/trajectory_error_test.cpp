@@ -27,6 +27,26 @@ TEST(TrajectoryError, AtePlusRpeAreZeroForARigidlyMovedCopy) {
   EXPECT_NEAR(RelativePoseRmse(truth, est, 1.0), 0.0, 1e-9);
 }
 
+// The alignment itself (what the map metrics apply to a map, map_metrics.h): it maps the
+// moved copy back onto the truth, headings included.
+TEST(TrajectoryError, TheAlignmentMovesARigidlyMovedCopyBackOntoTheTruth) {
+  const auto truth = Circle(150);
+  std::vector<TimedPose2> est;
+  const double c = std::cos(-2.5), s = std::sin(-2.5);
+  for (const auto& q : truth) est.push_back({q.time_s, c * q.x_m - s * q.y_m - 4.0, s * q.x_m + c * q.y_m + 0.5, q.heading_rad - 2.5});
+  const RigidAlignment2 al = AlignTrajectory(truth, est);
+  EXPECT_NEAR(al.rotation_rad, 2.5, 1e-9);
+  for (std::size_t i = 0; i < truth.size(); i += 7) {
+    const TimedPose2 back = al.Apply(est[i]);
+    EXPECT_NEAR(back.x_m, truth[i].x_m, 1e-9) << i;
+    EXPECT_NEAR(back.y_m, truth[i].y_m, 1e-9) << i;
+    EXPECT_NEAR(std::remainder(back.heading_rad - truth[i].heading_rad, 2 * 3.141592653589793), 0.0, 1e-9) << i;
+  }
+  const RigidAlignment2 none = AlignTrajectory(std::span(truth).first(1), std::span(est).first(1));
+  EXPECT_EQ(none.rotation_rad, 0.0);  // too few samples: the identity
+  EXPECT_EQ(none.Apply(est[0]).x_m, est[0].x_m);
+}
+
 TEST(TrajectoryError, AteOfAConstantOffsetAlongXIsRemovedButAScaleErrorIsNot) {
   const auto truth = Circle(126);  // a full circle of radius 2
   std::vector<TimedPose2> est;

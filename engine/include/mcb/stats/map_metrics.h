@@ -32,6 +32,13 @@ struct MapThresholds {
   double free = 0.196;
 };
 
+// Where a mapping trial scores its built map (the filter field map_alignment). kTrajectory: after
+// the rigid motion that best aligns the poses the map was built at with the truth's at the same
+// scans (ate_rmse's alignment, trajectory_error.h; Horn 1987): a map's placement in the world is
+// fixed only by its start, so a rigid offset is not an error of the map, as it is not of the
+// trajectory. kNone: in the frame it was built in (registration error counted too).
+enum class MapAlignment { kNone, kTrajectory };
+
 MapCell ClassifyProbability(double p, const MapThresholds& t);
 
 struct MapScores {

@@ -23,6 +23,17 @@ struct TimedPose2 {
   double time_s = 0.0, x_m = 0.0, y_m = 0.0, heading_rad = 0.0;
 };
 
+// The rigid motion of ATE's alignment (Horn 1987 in 2-D): Apply(p) = R (p - estimate's mean) +
+// truth's mean, R the rotation by rotation_rad. The identity when there are fewer than 2 samples.
+struct RigidAlignment2 {
+  double rotation_rad = 0.0;
+  double estimate_mean_x_m = 0.0, estimate_mean_y_m = 0.0;
+  double truth_mean_x_m = 0.0, truth_mean_y_m = 0.0;
+  // p's position moved, its heading turned by rotation_rad.
+  TimedPose2 Apply(const TimedPose2& p) const;
+};
+
+RigidAlignment2 AlignTrajectory(std::span<const TimedPose2> truth, std::span<const TimedPose2> estimate);
 double AbsoluteTrajectoryRmse(std::span<const TimedPose2> truth, std::span<const TimedPose2> estimate);
 double RelativePoseRmse(std::span<const TimedPose2> truth, std::span<const TimedPose2> estimate,
                         double delta_s);

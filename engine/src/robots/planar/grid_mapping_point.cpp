@@ -33,6 +33,9 @@ BoundTable<GridMappingParams> GridMappingTable() {
            "built map: p below this is free (map_server's default)");
   t.Double("rpe_delta_s", [](P& p) -> double& { return p.rpe_delta_s; }, 1e-3, 1e6, "s",
            "rpe_rmse: the interval of the relative pose error (Sturm et al. 2012)");
+  t.Enum<MapAlignment>("map_alignment", [](P& p) -> MapAlignment& { return p.alignment; },
+                       {{"trajectory", MapAlignment::kTrajectory}, {"none", MapAlignment::kNone}},
+                       "where the map metrics score the built map: \"trajectory\", after the rigid motion that best aligns the poses it was built at with the truth's (ate_rmse's alignment); \"none\", in the frame it was built in");
   return t;
 }
 

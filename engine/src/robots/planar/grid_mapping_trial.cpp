@@ -69,18 +69,16 @@ class GridMappingTrialRunner final : public TrialRunner {
     }
 
     // The map: scans every 1 / rate_hz s, poses interpolated between the steps around them.
-    LogOddsMap map(laser_.world(), params_.mapper);
-    std::vector<double> ranges(laser_.beam_angles_rad().size());
     const double scan_dt_s = 1.0 / laser_.params().rate_hz;
     const double max_range_m = laser_.params().max_range_m;
     std::uint32_t scan = 0;
     std::vector<TimedPose2> truth_path, pose_path;
+    std::vector<MapScan> scans;
     truth_path.reserve(steps.size());
     pose_path.reserve(steps.size());
     for (std::size_t k = 0; k < steps.size(); ++k) {
       TakeScansUpToStep(steps, poses, k, scan_dt_s, &scan, [&](std::uint32_t j, const Pose2& truth, const Pose2& pose) {
-        laser_.Scan(truth, ctx.seed, ctx.trial, j, ranges);
-        map.Integrate(pose, ranges, laser_.beam_angles_rad(), max_range_m);
+        scans.push_back({j, truth, pose});
       });
       const PlanarStep& step = steps[k];
       if (source_->has_truth() && step.reference_valid) {
@@ -88,6 +86,15 @@ class GridMappingTrialRunner final : public TrialRunner {
         truth_path.push_back({step.time_s, t.x_m, t.y_m, t.heading_rad});
         pose_path.push_back({step.time_s, poses[k].x_m, poses[k].y_m, poses[k].heading_rad});
       }
+    }
+    if (params_.alignment == MapAlignment::kTrajectory && params_.pose_source != MapPoseSource::kTruth &&
+        source_->has_truth())
+      AlignMapScans(&scans);
+    LogOddsMap map(laser_.world(), params_.mapper);
+    std::vector<double> ranges(laser_.beam_angles_rad().size());
+    for (const MapScan& m : scans) {
+      laser_.Scan(m.truth, ctx.seed, ctx.trial, m.scan, ranges);
+      map.Integrate(m.pose, ranges, laser_.beam_angles_rad(), max_range_m);
     }
     const std::vector<double> probability = map.Probabilities();
     const MapScores s = CompareMaps(truth_cells_, probability, map.width(), map.height(),

@@ -3,7 +3,24 @@
 
 #include <cmath>
 
+#include "mcb/stats/trajectory_error.h"
+
 namespace mcb {
+
+void AlignMapScans(std::vector<MapScan>* scans) {
+  std::vector<TimedPose2> truth, pose;
+  truth.reserve(scans->size());
+  pose.reserve(scans->size());
+  for (const MapScan& m : *scans) {
+    truth.push_back({0.0, m.truth.x_m, m.truth.y_m, m.truth.heading_rad});
+    pose.push_back({0.0, m.pose.x_m, m.pose.y_m, m.pose.heading_rad});
+  }
+  const RigidAlignment2 al = AlignTrajectory(truth, pose);
+  for (std::size_t i = 0; i < scans->size(); ++i) {
+    const TimedPose2 q = al.Apply(pose[i]);
+    (*scans)[i].pose = {q.x_m, q.y_m, q.heading_rad};
+  }
+}
 
 std::vector<MapCell> TruthMapCells(const OccupancyGrid& g) {
   std::vector<MapCell> cells(static_cast<std::size_t>(g.width()) * static_cast<std::size_t>(g.height()));

@@ -44,6 +44,16 @@ void TakeScansUpToStep(const std::vector<PlanarStep>& steps, const std::vector<P
   }
 }
 
+// One scan of a mapping trial: its number, the truth and the pose it is mapped at.
+struct MapScan {
+  std::uint32_t scan = 0;
+  Pose2 truth, pose;
+};
+
+// The scans' poses moved by the rigid motion that best aligns them with the truth's (ATE's,
+// trajectory_error.h); unchanged with fewer than two scans.
+void AlignMapScans(std::vector<MapScan>* scans);
+
 // The truth grid's classes in the metrics' terms.
 std::vector<MapCell> TruthMapCells(const OccupancyGrid& truth);
 

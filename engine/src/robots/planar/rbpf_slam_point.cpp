@@ -36,6 +36,9 @@ BoundTable<RbpfSlamTrialParams> RbpfSlamTable() {
              "scan matcher: beams scored per scan (nav2's subsampling)");
   t.Double("likelihood_gain", [](P& p) -> double& { return p.slam.match.likelihood_gain; }, 1e-3, 1e3, "",
            "the scan's log-likelihood is divided by this (gmapping's ogain)");
+  t.Enum<MapAlignment>("map_alignment", [](P& p) -> MapAlignment& { return p.alignment; },
+                       {{"trajectory", MapAlignment::kTrajectory}, {"none", MapAlignment::kNone}},
+                       "where the map metrics score the built map: \"trajectory\", after the rigid motion that best aligns the best particle's path with the truth's (ate_rmse's alignment); \"none\", in the frame it was built in");
   return t;
 }
 

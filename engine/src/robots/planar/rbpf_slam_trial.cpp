@@ -8,6 +8,7 @@
 #include "mcb/core/random.h"
 #include "mcb/estimator/robot_lost_rule.h"
 #include "mcb/robots/planar/laser_simulator.h"
+#include "mcb/robots/planar/log_odds_map.h"
 #include "mcb/stats/step_record.h"
 #include "mcb/stats/trajectory_error.h"
 #include "robots/planar/mapping_trial_support.h"
@@ -60,17 +61,31 @@ class RbpfSlamTrialRunner final : public TrialRunner {
     TrialOutcome out = metrics.Finish();
 
     const RbpfSlam::Particle& best = slam.Best();
-    const std::vector<double> probability = best.map.Probabilities();
-    const GridGeometry& g = best.map.geometry();
-    SetMapMetrics(CompareMaps(truth_cells_, probability, g.width, g.height, g.resolution_m, params_.thresholds), &out);
-    if (trace != nullptr) trace->OnMap(MakeTrialMap(g, probability, params_.thresholds));
     std::vector<TimedPose2> truth_scans, slam_scans;
+    std::vector<MapScan> path_scans;
     for (const SlamPathNode& n : slam.BestPath()) {
       const Pose2& t = truth_at_scan[n.scan];
       const double time_s = n.scan * scan_dt_s;
       truth_scans.push_back({time_s, t.x_m, t.y_m, t.heading_rad});
       slam_scans.push_back({time_s, n.pose.x_m, n.pose.y_m, n.pose.heading_rad});
+      path_scans.push_back({n.scan, t, n.pose});
     }
+    const GridGeometry& g = best.map.geometry();
+    std::vector<double> probability;
+    if (params_.alignment == MapAlignment::kTrajectory && source_->has_truth()) {
+      // The particle's map is its processed scans integrated at its path's poses, in order.
+      AlignMapScans(&path_scans);
+      LogOddsMap aligned(laser_.world(), params_.slam.mapper);
+      for (const MapScan& m : path_scans) {
+        laser_.Scan(m.truth, ctx.seed, ctx.trial, m.scan, ranges);
+        aligned.Integrate(m.pose, ranges, laser_.beam_angles_rad(), lp.max_range_m);
+      }
+      probability = aligned.Probabilities();
+    } else {
+      probability = best.map.Probabilities();
+    }
+    SetMapMetrics(CompareMaps(truth_cells_, probability, g.width, g.height, g.resolution_m, params_.thresholds), &out);
+    if (trace != nullptr) trace->OnMap(MakeTrialMap(g, probability, params_.thresholds));
     auto set = [&out](Metric m, double v) { out.metrics[static_cast<std::size_t>(m)] = v; };
     set(Metric::kAteRmse, AbsoluteTrajectoryRmse(truth_path, pose_path));
     set(Metric::kRpeRmse, RelativePoseRmse(truth_path, pose_path, params_.rpe_delta_s));

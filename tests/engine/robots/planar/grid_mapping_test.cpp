@@ -67,6 +67,32 @@ TEST_F(GridMapping, TruePosesAndNoiselessBeamsGiveKappaAbove095OverTheCoveredCel
   EXPECT_NEAR(r.points[1].outcomes.at(0).Get(Metric::kMapKappa), r.points[0].outcomes.at(0).Get(Metric::kMapKappa), 0.02);
 }
 
+// map_alignment: a rigid offset of the whole trajectory is not an error of the map. Noise-free,
+// unbiased odometry with a jump at step 1 (0.3 m, 0.1 rad) is the truth's path rigidly moved:
+// mapped from it, the map scored after ate_rmse's alignment is the truth's (but for scan 0,
+// taken before the jump), and scored in its own frame ("none") it is far off.
+TEST_F(GridMapping, ARigidlyMovedTrajectoryMapsAsTheTruthAfterTheAlignment) {
+  nlohmann::json scenario = Scenario({{"beams", 90}});
+  scenario["source"]["odometry_noise_scale"] = 0.0;
+  scenario["source"]["odometry_bias"] = false;
+  scenario["events"] = {{{"type", "odometry_jump"}, {"step", 1}, {"dx_m", 0.3}, {"dheading_rad", 0.1}}};
+  const nlohmann::json odometry = {{"type", "grid-mapping"}, {"pose_source", "odometry"}};
+  const nlohmann::json sweep = {
+      {"method", "list"},
+      {"points", {nlohmann::json::object(), {{"filter.map_alignment", "none"}},
+                  {{"filter", {{"type", "grid-mapping"}, {"pose_source", "truth"}}}}}}};
+  const JobResult r = Run(Spec(scenario, odometry, 1, sweep));
+  ASSERT_EQ(r.points.size(), 3u);
+  for (const auto& p : r.points) ASSERT_FALSE(p.outcomes.at(0).error) << p.outcomes.at(0).error_message;
+  const double aligned = r.points[0].outcomes.at(0).Get(Metric::kMapKappa);
+  const double none = r.points[1].outcomes.at(0).Get(Metric::kMapKappa);
+  const double truth = r.points[2].outcomes.at(0).Get(Metric::kMapKappa);
+  std::printf("kappa: aligned %.4f, in its own frame %.4f, truth %.4f\n", aligned, none, truth);
+  EXPECT_NEAR(aligned, truth, 0.01);
+  EXPECT_LT(none, truth - 0.3);
+  EXPECT_LT(r.points[0].outcomes.at(0).Get(Metric::kAteRmse), 0.01);  // rigid but for scan 0
+}
+
 TEST_F(GridMapping, OdometryAloneGivesAClearlyWorseMapPairedOverTrials) {
   // The same worlds (common random numbers) mapped from the truth and from the odometry: every
   // trial's kappa must drop, and the mean drop must exceed 4 standard errors of the paired

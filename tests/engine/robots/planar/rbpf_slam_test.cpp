@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mcb/core/angle.h"
@@ -155,24 +156,23 @@ TEST_F(RbpfSlamJob, PreciseOdometryAndBeamsGiveTheTruthsKappaAndTrajectory) {
 
 // Noisy odometry and the default noisy laser (lab-mapping's, at 90 beams), rbpf-slam at its
 // defaults against grid-mapping from the odometry on the same worlds (common random numbers), on
-// seed 1: the held-out seed of the update-interval choice (0.5 m / 0.25 rad against gmapping's
-// 1.0 m / 0.5 rad, and gmapping's motion noise against half and double it, were chosen on seed
-// 16, 4 trials; README Mapping has both seeds' figures). No trial may diverge (ate_rmse < 0.5
-// m), the SLAM trajectory must beat the odometry's on every trial, with the mean paired
-// difference beyond the one-sided 95% t bound (2.353 standard errors at n = 4), and the map's
-// kappa must gain on average. Measured 2026-12-18 in the simulator that draws each reading from
-// the truth's step as the filters decompose it: ate_rmse 0.211 0.219 0.127 0.278 m against
-// 0.461 0.441 0.661 0.754 m (-0.37 m, standard error 0.08); kappa 0.092 0.130 0.320 0.083
-// against 0.109 0.062 -0.002 -0.005 (+0.115, standard error 0.073: not significant at 4 trials,
-// so only its sign is held; in the world before that change it was +0.31 [+0.003, +0.61]).
-TEST_F(RbpfSlamJob, NoisyOdometryTracksBetterThanTheOdometryPairedOverTrialsAndNoTrialDiverges) {
+// seed 1 (the defaults were chosen on seed 16; README Mapping has seeds 2 and 3 too). No trial
+// may diverge (ate_rmse < 0.5 m), and both the trajectory and the map must beat the odometry's:
+// ate_rmse lower on every trial, and the mean paired differences of ate_rmse and of map_kappa
+// (both maps scored after ate_rmse's rigid alignment, map_alignment "trajectory", the default)
+// beyond the one-sided 95% t bound (2.353 standard errors at n = 4). Measured 2026-12-18 (the
+// mapper marking the cell half a cell behind a reading): ate_rmse 0.260 0.157 0.290 0.134 m
+// against 0.461 0.441 0.661 0.754 m; map_kappa 0.469 0.689 0.312 0.461 against 0.089 0.169
+// 0.027 0.010 (+0.41, standard error 0.05). Scored in their own frames ("none") the gain is
+// +0.19, standard error 0.08.
+TEST_F(RbpfSlamJob, NoisyOdometryTracksAndMapsBetterThanTheOdometryPairedOverTrialsAndNoTrialDiverges) {
   const nlohmann::json sweep = {
       {"method", "list"},
       {"points", {nlohmann::json::object(), {{"filter", {{"type", "grid-mapping"}, {"pose_source", "odometry"}}}}}}};
   const int n = 4;
   const JobResult r = Run(SlamSpec(SlamScenario({{"beams", 90}}), {{"type", "rbpf-slam"}}, n, sweep, 1));
   ASSERT_EQ(r.points.size(), 2u);
-  double sum = 0, sq = 0, kappa_sum = 0;
+  std::vector<double> ate, kappa;
   for (int k = 0; k < n; ++k) {
     const TrialOutcome& s = r.points[0].outcomes.at(k);
     const TrialOutcome& o = r.points[1].outcomes.at(k);
@@ -182,13 +182,19 @@ TEST_F(RbpfSlamJob, NoisyOdometryTracksBetterThanTheOdometryPairedOverTrialsAndN
                 o.Get(Metric::kMapKappa), s.Get(Metric::kAteRmse), o.Get(Metric::kAteRmse));
     EXPECT_LT(s.Get(Metric::kAteRmse), 0.5) << "trial " << k << " diverged";
     EXPECT_LT(d, 0.0) << "trial " << k;
-    sum += d;
-    sq += d * d;
-    kappa_sum += s.Get(Metric::kMapKappa) - o.Get(Metric::kMapKappa);
+    ate.push_back(d);
+    kappa.push_back(s.Get(Metric::kMapKappa) - o.Get(Metric::kMapKappa));
   }
-  const double mean = sum / n, se = std::sqrt((sq - n * mean * mean) / (n - 1) / n);
-  EXPECT_LT(mean, -2.353 * se) << "ate_rmse gain " << mean << ", standard error " << se;
-  EXPECT_GT(kappa_sum, 0.0);
+  auto mean_and_se = [n](const std::vector<double>& d) {
+    double sum = 0, sq = 0;
+    for (double x : d) sum += x, sq += x * x;
+    const double mean = sum / n;
+    return std::pair{mean, std::sqrt((sq - n * mean * mean) / (n - 1) / n)};
+  };
+  const auto [ate_mean, ate_se] = mean_and_se(ate);
+  EXPECT_LT(ate_mean, -2.353 * ate_se) << "ate_rmse gain " << ate_mean << ", standard error " << ate_se;
+  const auto [kappa_mean, kappa_se] = mean_and_se(kappa);
+  EXPECT_GT(kappa_mean, 2.353 * kappa_se) << "map_kappa gain " << kappa_mean << ", standard error " << kappa_se;
 }
 
 TEST_F(RbpfSlamJob, ResultsAreIdenticalOnOneAndTwoThreadsAndAcrossShards) {

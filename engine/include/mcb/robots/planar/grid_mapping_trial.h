@@ -15,7 +15,10 @@
 // any filter; no covariance, so no NEES; with kEstimate, the estimator's own records and
 // per-trial metrics, NEES included); at the end the map metrics (map_*), and ate_rmse and
 // rpe_rmse of the pose source over the steps (stats/trajectory_error.h, delta rpe_delta_s).
-// The map is updated in place: a scan allocates nothing.
+// With alignment kTrajectory (the default) the map is built at the scans' poses moved by the
+// rigid motion that aligns them with the truth's (map_metrics.h), and that map is scored and
+// traced; the pose source truth is mapped as it is.
+// The map is updated in place: integrating a scan allocates nothing.
 #include <memory>
 
 #include "mcb/core/input_error.h"
@@ -33,6 +36,8 @@ struct GridMappingParams {
   LogOddsMapParams mapper;
   MapThresholds thresholds;   // for the built map (the truth map was classified by its YAML)
   double rpe_delta_s = 1.0;   // Sturm et al.'s delta, as a time
+  // Where the map is scored (map_metrics.h); the truth pose source needs no alignment.
+  MapAlignment alignment = MapAlignment::kTrajectory;
 };
 
 // Needs a source with a laser (an InputError at /scenario/source otherwise). `estimator`: the

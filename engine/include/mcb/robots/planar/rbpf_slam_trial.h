@@ -11,7 +11,9 @@
 //
 // Per step the trial reports the filter's estimate at the step's odometry (position and heading
 // metrics; no covariance, so no NEES); at the end: the map metrics (map_*) of the best
-// particle's map against the truth map, ate_rmse and rpe_rmse of the per-step estimates
+// particle's map against the truth map (with alignment kTrajectory, the default: that map
+// rebuilt from its processed scans at its path's poses moved by the rigid motion that aligns
+// the path with the truth's at those scans, map_metrics.h; kNone: the particle's map itself), ate_rmse and rpe_rmse of the per-step estimates
 // (stats/trajectory_error.h), relation_error_m of the best particle's path at its processed
 // scans against the truth there (relations within the laser's max range), resamples and
 // ess_mean over the processed scans.
@@ -29,6 +31,7 @@ struct RbpfSlamTrialParams {
   RbpfSlamParams slam;
   MapThresholds thresholds;  // for the built map (map_server's defaults)
   double rpe_delta_s = 1.0;  // Sturm et al.'s delta, as a time
+  MapAlignment alignment = MapAlignment::kTrajectory;  // where the map is scored (map_metrics.h)
 };
 
 // Needs a source with a laser (an InputError at /scenario/source otherwise).
