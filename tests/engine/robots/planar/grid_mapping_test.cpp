@@ -129,9 +129,11 @@ TEST_F(GridMapping, ResultsAreIdenticalOnOneAndTwoThreadsAndAcrossShards) {
 // difference with its 95% t interval (n = 4, t = 3.182). In this simulation the claim does NOT
 // hold: the path and the odometry increments are the same at 2x and the scan rate is fixed, so
 // the only change is half as many scans per metre; coverage falls a little (the rarely seen,
-// grazing cells drop out) and kappa over the covered cells rises (measured 2026-12-18: +0.035,
-// interval [0.032, 0.039]; with the default 360 beams and 8 trials +0.032 [0.029, 0.035], and
-// +0.054 mapping from a 300-particle filter's estimate). What makes speed hurt a real map (scan
+// grazing cells drop out) and kappa over the covered cells rises (measured 2026-12-18 with the
+// mapper marking the cell half a cell behind a reading: kappa +0.034 [0.026, 0.042], coverage
+// -0.0078 [-0.0096, -0.0060]; with the default 360 beams and 8 trials kappa +0.039 [0.036,
+// 0.041] and coverage no longer lower, +0.0005 [-0.0002, +0.0012]; +0.047 mapping from a
+// 300-particle filter's estimate). What makes speed hurt a real map (scan
 // skew while turning, slip growing with speed, scan matching) is not simulated; a test that
 // fails here means the mapper or the laser changed what speed does.
 TEST_F(GridMapping, TwiceTheSpeedLowersCoverageAndRaisesKappaPairedOverTrials) {
