@@ -1,12 +1,14 @@
 // Rao-Blackwellised particle-filter SLAM (rbpf_slam.h; Grisetti, Stachniss and Burgard 2007).
 #include "mcb/robots/planar/rbpf_slam.h"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
 #include "mcb/core/angle.h"
 #include "mcb/core/input_error.h"
+#include "mcb/robots/planar/odometry_increment.h"
 #include "mcb/robots/planar/resample.h"
 
 namespace mcb {
@@ -34,22 +36,54 @@ RbpfSlam::RbpfSlam(const GridGeometry& geometry, const RbpfSlamParams& params,
       max_range_m_(max_range_m),
       log_weight_(Eigen::ArrayXd::Zero(params.particles)),
       last_odometry_(initial_odometry),
-      rng_(rng) {
+      rng_(rng),
+      last_fed_(initial_odometry) {
   MCB_ASSERT(params_.particles >= 1, "rbpf-slam needs particles");
   particles_.reserve(static_cast<std::size_t>(params_.particles));
   const TiledLogOddsMap empty(geometry, params_.mapper);
   for (int i = 0; i < params_.particles; ++i) particles_.push_back(Particle{initial, empty, nullptr});
 }
 
+void RbpfSlam::Feed(const Pose2& odometry) {
+  if (params_.motion_noise != SlamMotionNoise::kCalibrated) return;
+  const OdometryIncrement inc = RemoveOdometryBias(DecomposeOdometry(last_fed_, odometry), params_.calibrated);
+  last_fed_ = odometry;
+  const OdometrySigmas sd = OdometryNoiseSigmas(inc, params_.calibrated);
+  const Pose2 step = RecomposeRelativeMotion(inc);
+  // The step's noise in its own (x, y, heading): Jacobian of (t cos r1, t sin r1, r1 + r2).
+  const double c1 = std::cos(inc.rot1_rad), s1 = std::sin(inc.rot1_rad);
+  Eigen::Matrix3d js;
+  js << -inc.trans_m * s1, c1, 0.0, inc.trans_m * c1, s1, 0.0, 1.0, 0.0, 1.0;
+  const Eigen::Vector3d var(sd.rot1_rad * sd.rot1_rad, sd.trans_m * sd.trans_m, sd.rot2_rad * sd.rot2_rad);
+  const Eigen::Matrix3d q = js * var.asDiagonal() * js.transpose();
+  // u (+) step: Jacobians with respect to u and to the step (in u's frame).
+  const double ch = std::cos(calibrated_u_.heading_rad), sh = std::sin(calibrated_u_.heading_rad);
+  Eigen::Matrix3d ja = Eigen::Matrix3d::Identity(), jb = Eigen::Matrix3d::Identity();
+  ja(0, 2) = -sh * step.x_m - ch * step.y_m;
+  ja(1, 2) = ch * step.x_m - sh * step.y_m;
+  jb.topLeftCorner<2, 2>() << ch, -sh, sh, ch;
+  calibrated_cov_ = ja * calibrated_cov_ * ja.transpose() + jb * q * jb.transpose();
+  calibrated_u_ = Compose(calibrated_u_, step);
+}
+
 Pose2 RbpfSlam::SampleMotion(const Pose2& from, const Pose2& u) {
+  if (params_.motion_noise == SlamMotionNoise::kCalibrated) {
+    const Eigen::Vector3d n(rng_.Normal(), rng_.Normal(), rng_.Normal());
+    const Eigen::Vector3d d = calibrated_llt_ * n;
+    return Compose(from, Pose2{u.x_m + d[0], u.y_m + d[1], WrapAngle(u.heading_rad + d[2])});
+  }
   const Eigen::Vector3d s = MotionSigmas(params_, u);
   const double nx = rng_.Normal(), ny = rng_.Normal(), nh = rng_.Normal();
   return Compose(from, Pose2{u.x_m + s[0] * nx, u.y_m + s[1] * ny, WrapAngle(u.heading_rad + s[2] * nh)});
 }
 
 double RbpfSlam::MotionLogDensity(const Pose2& from, const Pose2& u, const Pose2& to) const {
-  const Eigen::Vector3d s = MotionSigmas(params_, u);
   const Pose2 d = Between(from, to);
+  if (params_.motion_noise == SlamMotionNoise::kCalibrated) {
+    const Eigen::Vector3d e(d.x_m - u.x_m, d.y_m - u.y_m, AngleDiff(d.heading_rad, u.heading_rad));
+    return -0.5 * e.dot(calibrated_inv_ * e) - 0.5 * calibrated_log_det_ - 1.5 * std::log(2.0 * std::numbers::pi);
+  }
+  const Eigen::Vector3d s = MotionSigmas(params_, u);
   const double ex = (d.x_m - u.x_m) / s[0], ey = (d.y_m - u.y_m) / s[1];
   const double eh = AngleDiff(d.heading_rad, u.heading_rad) / s[2];
   return -0.5 * (ex * ex + ey * ey + eh * eh) - std::log(s[0] * s[1] * s[2]) -
@@ -57,10 +91,20 @@ double RbpfSlam::MotionLogDensity(const Pose2& from, const Pose2& u, const Pose2
 }
 
 bool RbpfSlam::AddScan(std::uint32_t scan, const Pose2& odometry, std::span<const double> ranges) {
-  const Pose2 u = Between(last_odometry_, odometry);
-  if (started_ && std::hypot(u.x_m, u.y_m) < params_.linear_update_m &&
-      std::abs(u.heading_rad) < params_.angular_update_rad)
+  Feed(odometry);
+  const Pose2 raw = Between(last_odometry_, odometry);
+  if (started_ && std::hypot(raw.x_m, raw.y_m) < params_.linear_update_m &&
+      std::abs(raw.heading_rad) < params_.angular_update_rad)
     return false;
+  const bool calibrated = params_.motion_noise == SlamMotionNoise::kCalibrated;
+  const Pose2 u = calibrated ? calibrated_u_ : raw;
+  if (calibrated) {
+    const Eigen::Matrix3d cov = calibrated_cov_ + kMinMotionSigma * kMinMotionSigma * Eigen::Matrix3d::Identity();
+    const Eigen::LLT<Eigen::Matrix3d> llt(cov);
+    calibrated_llt_ = llt.matrixL();
+    calibrated_inv_ = llt.solve(Eigen::Matrix3d::Identity());
+    calibrated_log_det_ = 2.0 * calibrated_llt_.diagonal().array().log().sum();
+  }
   if (started_) {
     for (std::size_t i = 0; i < particles_.size(); ++i) {
       Particle& p = particles_[i];
@@ -100,6 +144,8 @@ bool RbpfSlam::AddScan(std::uint32_t scan, const Pose2& odometry, std::span<cons
     p.path = std::make_shared<const SlamPathNode>(SlamPathNode{scan, p.pose, p.path});
   }
   last_odometry_ = odometry;
+  calibrated_u_ = Pose2{};
+  calibrated_cov_.setZero();
   started_ = true;
   ++processed_;
   return true;

@@ -1,6 +1,7 @@
 // The rbpf-slam filter type (rbpf_slam_point.h; the trials: rbpf_slam_trial.h).
 #include "robots/planar/rbpf_slam_point.h"
 
+#include "mcb/robots/planar/lab_calibrated_noise.h"
 #include "mcb/robots/planar/rbpf_slam_trial.h"
 #include "core/field_reader.h"
 #include "runner/bound_params.h"
@@ -21,6 +22,12 @@ BoundTable<RbpfSlamTrialParams> RbpfSlamTable() {
            "process a scan once the odometry has moved this far since the last one (linearUpdate)");
   t.Double("angular_update_rad", [](P& p) -> double& { return p.slam.angular_update_rad; }, 0, 10, "rad",
            "... or turned this far (angularUpdate)");
+  t.Enum<SlamMotionNoise>("motion_noise", [](P& p) -> SlamMotionNoise& { return p.slam.motion_noise; },
+                          {{"gmapping", SlamMotionNoise::kGmapping}, {"calibrated", SlamMotionNoise::kCalibrated}},
+                          "the motion model: \"gmapping\" (srr ... stt below, per increment since the last "
+                          "processed scan) or \"calibrated\" (the planar calibration's odometry model, "
+                          "the filters' and the simulator's, propagated over the steps since then; srr ... "
+                          "stt unused)");
   t.Double("srr", [](P& p) -> double& { return p.slam.srr; }, 0, 10, "",
            "motion noise: translation per translation (gmapping's)");
   t.Double("srt", [](P& p) -> double& { return p.slam.srt; }, 0, 10, "rad/m",
@@ -54,6 +61,7 @@ FilterInfo RbpfSlamFilterInfo() {
 Expected<TrialRunnerPtr> BuildRbpfSlamPoint(const nlohmann::json& scenario,
                                             const nlohmann::json& filter, const BuildContext& ctx) {
   RbpfSlamTrialParams p;
+  p.slam.calibrated = LabCalibratedOdometry();
   if (auto err = RbpfSlamTable().Read(filter, "/filter", &p)) return *err;
   auto source = BuildPlanarSource(scenario, ctx);
   if (!source) return source.error();

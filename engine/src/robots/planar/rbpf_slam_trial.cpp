@@ -47,6 +47,7 @@ class RbpfSlamTrialRunner final : public TrialRunner {
         slam.AddScan(j, odom, ranges);
       });
       const PlanarStep& step = steps[k];
+      slam.Feed(step.odom);
       const Pose2 est = slam.Estimate(step.odom);
       StepRecord r = PoseStepRecord(k, step, est, source_->has_truth() && step.reference_valid);
       r.particles = params_.slam.particles;

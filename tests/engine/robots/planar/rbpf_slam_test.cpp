@@ -15,6 +15,7 @@
 #include "mcb/robots/planar/laser_simulator.h"
 #include "mcb/robots/planar/log_odds_map.h"
 #include "mcb/robots/planar/occupancy_grid.h"
+#include "mcb/robots/planar/rbpf_slam.h"
 #include "mcb/robots/planar/scan_matcher.h"
 #include "mcb/robots/planar/tiled_log_odds_map.h"
 #include "mcb/runner/monte_carlo.h"
@@ -105,6 +106,37 @@ TEST(ScanMatcher, HillClimbReturnsToTheTruePoseOnAMapOfEarlierScans) {
   EXPECT_LT(std::hypot(found.x_m - truth.x_m, found.y_m - truth.y_m), 0.015);
   EXPECT_LT(std::abs(AngleDiff(found.heading_rad, truth.heading_rad)), 0.01);
   EXPECT_GT(best.matched, best.used / 2);
+}
+
+// motion_noise "calibrated": the planar calibration's odometry model propagated over the steps
+// fed since the last processed scan. Straight steps of d (no turn) have var(trans) = a3 d^2 and
+// var(rot1) = var(rot2) = a2 d^2 each, so after n of them var(x) = n a3 d^2, var(heading) =
+// 2 n a2 d^2 (first order), and the increment is n d / (1 + translation bias) along x.
+TEST(RbpfSlamMotion, TheCalibratedModelPropagatesTheOdometrysNoiseOverTheFedSteps) {
+  const OccupancyGrid frame(40, 40, 0.05, 0.0, 0.0, std::vector<OccupancyGrid::Cell>(1600, OccupancyGrid::Cell::kFree));
+  RbpfSlamParams p;
+  p.particles = 2;
+  p.motion_noise = SlamMotionNoise::kCalibrated;
+  p.calibrated.alpha2 = 1e-3;
+  p.calibrated.alpha3 = 4e-2;
+  p.calibrated.alpha1 = p.calibrated.alpha4 = 0.0;
+  p.calibrated.rot_floor_rad = p.calibrated.trans_floor_m = 0.0;
+  p.calibrated.translation_bias = 0.02;
+  const std::vector<double> angles = {0.0}, ranges = {0.5};
+  RbpfSlam slam(frame.geometry(), p, angles, 3.5, {0.2, 0.2, 0.0}, {0.2, 0.2, 0.0}, MakeStream(1, 0, Purpose::kFilter));
+  ASSERT_TRUE(slam.AddScan(0, {0.2, 0.2, 0.0}, ranges));  // the first scan: the increment restarts
+  const int n = 20;
+  const double d = 0.01 * 1.02;  // read; the true step is 0.01
+  for (int k = 1; k <= n; ++k) slam.Feed({0.2 + k * d, 0.2, 0.0});
+  const Eigen::Matrix3d& c = slam.calibrated_covariance();
+  EXPECT_NEAR(slam.calibrated_increment().x_m, n * 0.01, 1e-12);
+  EXPECT_NEAR(slam.calibrated_increment().heading_rad, 0.0, 1e-15);
+  EXPECT_NEAR(c(0, 0), n * 4e-2 * 0.01 * 0.01, 1e-12);
+  EXPECT_NEAR(c(2, 2), 2 * n * 1e-3 * 0.01 * 0.01, 1e-12);
+  EXPECT_GT(c(1, 1), 0.0);  // the heading's noise moves the later steps sideways
+  EXPECT_NEAR(c(0, 1), 0.0, 1e-15);
+  slam.Feed({0.2 + n * d, 0.2, 0.0});  // a repeated pose adds nothing
+  EXPECT_NEAR(slam.calibrated_covariance()(0, 0), n * 4e-2 * 0.01 * 0.01, 1e-12);
 }
 
 // The known case of a model that matches its world: noise-free odometry and 2 mm beams (no

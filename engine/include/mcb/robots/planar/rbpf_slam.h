@@ -40,6 +40,7 @@
 #include "mcb/core/random.h"
 #include "mcb/robots/planar/grid_geometry.h"
 #include "mcb/robots/planar/inverse_sensor_model.h"
+#include "mcb/robots/planar/planar_motion_model.h"
 #include "mcb/robots/planar/planar_types.h"
 #include "mcb/robots/planar/scan_matcher.h"
 #include "mcb/robots/planar/tiled_log_odds_map.h"
@@ -52,12 +53,23 @@ namespace mcb {
 // mapped worse: chosen on lab-mapping seed 16 and confirmed on seed 1, 4 trials each, against
 // half, 0.3x, 0.2x and twice the motion noise too; README Mapping has the figures). No
 // temporalUpdate (gmapping's default).
+// The motion model of the proposal's prior and of the plain draw. kGmapping: gmapping's
+// (above: sigmas linear in the increment since the last processed scan, srr ... stt). kCalibrated:
+// the planar calibration's odometry model (lab_calibrated_noise.h: the rot1-trans-rot2 alphas
+// fitted on the lab run, the filters' and the simulator's), propagated to first order over every
+// odometry step since the last processed scan (Feed), each step's scale bias taken out as the
+// filters do: the increment is the de-biased composition and the Gaussian's covariance the
+// propagated one (full 3 x 3, floored at 1 mm / 1 mrad).
+enum class SlamMotionNoise { kGmapping, kCalibrated };
+
 struct RbpfSlamParams {
   int particles = 30;
   double resample_threshold = 0.5;
   double linear_update_m = 0.5;
   double angular_update_rad = 0.25;
   double srr = 0.1, srt = 0.2, str = 0.1, stt = 0.2;
+  SlamMotionNoise motion_noise = SlamMotionNoise::kGmapping;
+  OdometryNoise calibrated;  // kCalibrated's model (the caller sets LabCalibratedOdometry())
   ScanMatchParams match;
   LogOddsMapParams mapper;
 };
@@ -85,7 +97,11 @@ class RbpfSlam {
 
   // Scan `scan` (ranges: one per beam) taken at odometry pose `odometry`. Returns whether it
   // was processed (the update rule above). Allocation: path nodes and copied tiles only.
+  // AddScan feeds its own odometry pose first.
   bool AddScan(std::uint32_t scan, const Pose2& odometry, std::span<const double> ranges);
+  // The odometry pose of a step (in time order, between scans): kCalibrated accumulates its
+  // increment and noise; kGmapping ignores it.
+  void Feed(const Pose2& odometry);
 
   // The estimate at odometry pose `odometry` (see the top).
   Pose2 Estimate(const Pose2& odometry) const;
@@ -95,6 +111,10 @@ class RbpfSlam {
   std::vector<SlamPathNode> BestPath() const;
 
   const std::vector<Particle>& particles() const { return particles_; }
+  // kCalibrated: the de-biased odometry increment fed since the last processed scan and its
+  // propagated covariance (x, y, heading in the frame of that scan's odometry pose).
+  const Pose2& calibrated_increment() const { return calibrated_u_; }
+  const Eigen::Matrix3d& calibrated_covariance() const { return calibrated_cov_; }
   std::uint64_t processed_scans() const { return processed_; }
   std::uint64_t resamples() const { return resamples_; }
   double ess_sum() const { return ess_sum_; }  // over processed scans after the first
@@ -115,6 +135,13 @@ class RbpfSlam {
   Rng rng_;
   std::uint64_t processed_ = 0, resamples_ = 0;
   double ess_sum_ = 0.0;
+  // kCalibrated: the de-biased increment since the last processed scan and its covariance.
+  Pose2 calibrated_u_;
+  Eigen::Matrix3d calibrated_cov_ = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d calibrated_llt_ = Eigen::Matrix3d::Zero();  // its Cholesky factor L
+  Eigen::Matrix3d calibrated_inv_ = Eigen::Matrix3d::Zero();
+  double calibrated_log_det_ = 0.0;
+  Pose2 last_fed_;
 };
 
 }  // namespace mcb
