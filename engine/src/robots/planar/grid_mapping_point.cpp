@@ -20,7 +20,7 @@ BoundTable<GridMappingParams> GridMappingTable() {
                         "where the scans are placed: the simulated truth, the odometry alone, or the "
                         "per-step estimate of the filter object in \"estimator\"");
   t.Double("hit_probability", [](P& p) -> double& { return p.mapper.hit_probability; }, 0.5001, 0.9999,
-           "", "inverse sensor model: occupancy of the cell holding a beam's end point (OctoMap's 0.7)");
+           "", "inverse sensor model: occupancy of the cell half a cell behind a beam's end point (OctoMap's 0.7)");
   t.Double("miss_probability", [](P& p) -> double& { return p.mapper.miss_probability; }, 0.0001, 0.4999,
            "", "inverse sensor model: occupancy of a cell a beam passes through (OctoMap's 0.4)");
   t.Double("clamp_min", [](P& p) -> double& { return p.mapper.clamp_min; }, 0.0001, 0.4999, "",
@@ -33,6 +33,9 @@ BoundTable<GridMappingParams> GridMappingTable() {
            "built map: p below this is free (map_server's default)");
   t.Double("rpe_delta_s", [](P& p) -> double& { return p.rpe_delta_s; }, 1e-3, 1e6, "s",
            "rpe_rmse: the interval of the relative pose error (Sturm et al. 2012)");
+  t.Enum<MapAlignment>("map_alignment", [](P& p) -> MapAlignment& { return p.alignment; },
+                       {{"trajectory", MapAlignment::kTrajectory}, {"none", MapAlignment::kNone}},
+                       "where the map metrics score the built map: \"trajectory\", after the rigid motion that best aligns the poses it was built at with the truth's (ate_rmse's alignment); \"none\", in the frame it was built in");
   return t;
 }
 

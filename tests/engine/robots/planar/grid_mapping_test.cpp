@@ -41,20 +41,56 @@ class GridMapping : public testing::PlanFixture {
   InputError Error(const std::string& spec) { return PlanError(spec); }
 };
 
+// Noiseless beams, and beams nearly so (0.5 mm, 2 mm): before the mapper marked the cell half
+// a cell behind a reading (inverse_sensor_model.h), exactly noise-free beams gave kappa 1.0 only
+// because each ends on the side of the cell it hits, and 0.5 mm of noise gave 0.86 (half the
+// end points in the free cell in front); now 0.972, 0.967 and 0.966 (measured 2026-12-18).
 TEST_F(GridMapping, TruePosesAndNoiselessBeamsGiveKappaAbove095OverTheCoveredCells) {
   const nlohmann::json noiseless = {{"beams", 90}, {"sigma_hit_m", 0.0}, {"z_short", 0.0},
                                     {"z_max", 0.0}, {"z_rand", 0.0}};
-  const JobResult r = Run(Spec(Scenario(noiseless), {{"type", "grid-mapping"}, {"pose_source", "truth"}}, 1));
-  ASSERT_EQ(r.points.size(), 1u);
-  const TrialOutcome& o = r.points[0].outcomes.at(0);
-  ASSERT_FALSE(o.error) << o.error_message;
-  EXPECT_GT(o.Get(Metric::kMapKappa), 0.95);
-  EXPECT_GT(o.Get(Metric::kMapAccuracy), 0.97);
-  // The run covers a real part of the lab, not a handful of cells.
-  EXPECT_GT(o.Get(Metric::kMapCoverage), 0.2);
-  EXPECT_LT(o.Get(Metric::kMapNnError), 0.05);  // one cell
-  EXPECT_NEAR(o.Get(Metric::kAteRmse), 0.0, 1e-12);  // the pose source is the truth
-  EXPECT_EQ(o.Get(Metric::kPositionRmse), 0.0);
+  const nlohmann::json sweep = {{"method", "grid"},
+                                {"parameters", {{"scenario.source.laser.sigma_hit_m", {{"values", {0.0, 0.0005, 0.002}}}}}}};
+  const JobResult r = Run(Spec(Scenario(noiseless), {{"type", "grid-mapping"}, {"pose_source", "truth"}}, 1, sweep));
+  ASSERT_EQ(r.points.size(), 3u);
+  for (std::size_t i = 0; i < r.points.size(); ++i) {
+    const TrialOutcome& o = r.points[i].outcomes.at(0);
+    ASSERT_FALSE(o.error) << o.error_message;
+    EXPECT_GT(o.Get(Metric::kMapKappa), 0.95) << "point " << i;
+    EXPECT_GT(o.Get(Metric::kMapAccuracy), 0.97) << "point " << i;
+    // The run covers a real part of the lab, not a handful of cells.
+    EXPECT_GT(o.Get(Metric::kMapCoverage), 0.2);
+    EXPECT_LT(o.Get(Metric::kMapNnError), 0.05);  // one cell
+    EXPECT_NEAR(o.Get(Metric::kAteRmse), 0.0, 1e-12);  // the pose source is the truth
+    EXPECT_EQ(o.Get(Metric::kPositionRmse), 0.0);
+  }
+  // No cliff between exactly noise-free beams and nearly noise-free ones.
+  EXPECT_NEAR(r.points[1].outcomes.at(0).Get(Metric::kMapKappa), r.points[0].outcomes.at(0).Get(Metric::kMapKappa), 0.02);
+}
+
+// map_alignment: a rigid offset of the whole trajectory is not an error of the map. Noise-free,
+// unbiased odometry with a jump at step 1 (0.3 m, 0.1 rad) is the truth's path rigidly moved:
+// mapped from it, the map scored after ate_rmse's alignment is the truth's (but for scan 0,
+// taken before the jump), and scored in its own frame ("none") it is far off.
+TEST_F(GridMapping, ARigidlyMovedTrajectoryMapsAsTheTruthAfterTheAlignment) {
+  nlohmann::json scenario = Scenario({{"beams", 90}});
+  scenario["source"]["odometry_noise_scale"] = 0.0;
+  scenario["source"]["odometry_bias"] = false;
+  scenario["events"] = {{{"type", "odometry_jump"}, {"step", 1}, {"dx_m", 0.3}, {"dheading_rad", 0.1}}};
+  const nlohmann::json odometry = {{"type", "grid-mapping"}, {"pose_source", "odometry"}};
+  const nlohmann::json sweep = {
+      {"method", "list"},
+      {"points", {nlohmann::json::object(), {{"filter.map_alignment", "none"}},
+                  {{"filter", {{"type", "grid-mapping"}, {"pose_source", "truth"}}}}}}};
+  const JobResult r = Run(Spec(scenario, odometry, 1, sweep));
+  ASSERT_EQ(r.points.size(), 3u);
+  for (const auto& p : r.points) ASSERT_FALSE(p.outcomes.at(0).error) << p.outcomes.at(0).error_message;
+  const double aligned = r.points[0].outcomes.at(0).Get(Metric::kMapKappa);
+  const double none = r.points[1].outcomes.at(0).Get(Metric::kMapKappa);
+  const double truth = r.points[2].outcomes.at(0).Get(Metric::kMapKappa);
+  std::printf("kappa: aligned %.4f, in its own frame %.4f, truth %.4f\n", aligned, none, truth);
+  EXPECT_NEAR(aligned, truth, 0.01);
+  EXPECT_LT(none, truth - 0.3);
+  EXPECT_LT(r.points[0].outcomes.at(0).Get(Metric::kAteRmse), 0.01);  // rigid but for scan 0
 }
 
 TEST_F(GridMapping, OdometryAloneGivesAClearlyWorseMapPairedOverTrials) {
@@ -93,9 +129,11 @@ TEST_F(GridMapping, ResultsAreIdenticalOnOneAndTwoThreadsAndAcrossShards) {
 // difference with its 95% t interval (n = 4, t = 3.182). In this simulation the claim does NOT
 // hold: the path and the odometry increments are the same at 2x and the scan rate is fixed, so
 // the only change is half as many scans per metre; coverage falls a little (the rarely seen,
-// grazing cells drop out) and kappa over the covered cells rises (measured 2026-12-18: +0.035,
-// interval [0.032, 0.039]; with the default 360 beams and 8 trials +0.032 [0.029, 0.035], and
-// +0.054 mapping from a 300-particle filter's estimate). What makes speed hurt a real map (scan
+// grazing cells drop out) and kappa over the covered cells rises (measured 2026-12-18 with the
+// mapper marking the cell half a cell behind a reading: kappa +0.034 [0.026, 0.042], coverage
+// -0.0078 [-0.0096, -0.0060]; with the default 360 beams and 8 trials kappa +0.039 [0.036,
+// 0.041] and coverage no longer lower, +0.0005 [-0.0002, +0.0012]; +0.047 mapping from a
+// 300-particle filter's estimate). What makes speed hurt a real map (scan
 // skew while turning, slip growing with speed, scan matching) is not simulated; a test that
 // fails here means the mapper or the laser changed what speed does.
 TEST_F(GridMapping, TwiceTheSpeedLowersCoverageAndRaisesKappaPairedOverTrials) {

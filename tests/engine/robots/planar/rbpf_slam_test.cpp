@@ -8,12 +8,14 @@
 #include <nlohmann/json.hpp>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mcb/core/angle.h"
 #include "mcb/robots/planar/laser_simulator.h"
 #include "mcb/robots/planar/log_odds_map.h"
 #include "mcb/robots/planar/occupancy_grid.h"
+#include "mcb/robots/planar/rbpf_slam.h"
 #include "mcb/robots/planar/scan_matcher.h"
 #include "mcb/robots/planar/tiled_log_odds_map.h"
 #include "mcb/runner/monte_carlo.h"
@@ -106,15 +108,45 @@ TEST(ScanMatcher, HillClimbReturnsToTheTruePoseOnAMapOfEarlierScans) {
   EXPECT_GT(best.matched, best.used / 2);
 }
 
+// motion_noise "calibrated": the planar calibration's odometry model propagated over the steps
+// fed since the last processed scan. Straight steps of d (no turn) have var(trans) = a3 d^2 and
+// var(rot1) = var(rot2) = a2 d^2 each, so after n of them var(x) = n a3 d^2, var(heading) =
+// 2 n a2 d^2 (first order), and the increment is n d / (1 + translation bias) along x.
+TEST(RbpfSlamMotion, TheCalibratedModelPropagatesTheOdometrysNoiseOverTheFedSteps) {
+  const OccupancyGrid frame(40, 40, 0.05, 0.0, 0.0, std::vector<OccupancyGrid::Cell>(1600, OccupancyGrid::Cell::kFree));
+  RbpfSlamParams p;
+  p.particles = 2;
+  p.motion_noise = SlamMotionNoise::kCalibrated;
+  p.calibrated.alpha2 = 1e-3;
+  p.calibrated.alpha3 = 4e-2;
+  p.calibrated.alpha1 = p.calibrated.alpha4 = 0.0;
+  p.calibrated.rot_floor_rad = p.calibrated.trans_floor_m = 0.0;
+  p.calibrated.translation_bias = 0.02;
+  const std::vector<double> angles = {0.0}, ranges = {0.5};
+  RbpfSlam slam(frame.geometry(), p, angles, 3.5, {0.2, 0.2, 0.0}, {0.2, 0.2, 0.0}, MakeStream(1, 0, Purpose::kFilter));
+  ASSERT_TRUE(slam.AddScan(0, {0.2, 0.2, 0.0}, ranges));  // the first scan: the increment restarts
+  const int n = 20;
+  const double d = 0.01 * 1.02;  // read; the true step is 0.01
+  for (int k = 1; k <= n; ++k) slam.Feed({0.2 + k * d, 0.2, 0.0});
+  const Eigen::Matrix3d& c = slam.calibrated_covariance();
+  EXPECT_NEAR(slam.calibrated_increment().x_m, n * 0.01, 1e-12);
+  EXPECT_NEAR(slam.calibrated_increment().heading_rad, 0.0, 1e-15);
+  EXPECT_NEAR(c(0, 0), n * 4e-2 * 0.01 * 0.01, 1e-12);
+  EXPECT_NEAR(c(2, 2), 2 * n * 1e-3 * 0.01 * 0.01, 1e-12);
+  EXPECT_GT(c(1, 1), 0.0);  // the heading's noise moves the later steps sideways
+  EXPECT_NEAR(c(0, 1), 0.0, 1e-15);
+  slam.Feed({0.2 + n * d, 0.2, 0.0});  // a repeated pose adds nothing
+  EXPECT_NEAR(slam.calibrated_covariance()(0, 0), n * 4e-2 * 0.01 * 0.01, 1e-12);
+}
+
 // The known case of a model that matches its world: noise-free odometry and 2 mm beams (no
 // short, max-range or random readings), and a filter told so (matcher sigma 5 mm, motion noise a
 // tenth of gmapping's), on the same worlds as grid-mapping from the truth and from the odometry
 // (list points). Its map's kappa must come within 0.05 of the truth's and its trajectory within
-// a few millimetres of the truth (below). Exactly noise-free beams are
-// a degenerate case, held here too: each one ends on the boundary of the first occupied cell,
-// so the truth's map is perfect (kappa 1) but any displacement, 0.5 mm of beam noise or of pose,
-// moves half the end points into the free cell in front (kappa 0.86 from the truth at 0.5 mm,
-// and flat from there to 15 mm); kappa at 5 cm cells cannot ask a SLAM estimator for that.
+// a few millimetres of the truth (below). The truth's map at 2 mm must be as good as with exactly
+// noise-free beams: since the mapper marks the cell half a cell behind a reading
+// (inverse_sensor_model.h), a beam's small error no longer moves its mark into the free cell in
+// front of the surface (before: kappa 1.0 noise-free, 0.86 at 0.5 mm, flat to 15 mm).
 TEST_F(RbpfSlamJob, PreciseOdometryAndBeamsGiveTheTruthsKappaAndTrajectory) {
   const nlohmann::json precise = {{"beams", 90}, {"sigma_hit_m", 0.002}, {"z_short", 0.0},
                                   {"z_max", 0.0}, {"z_rand", 0.0}};
@@ -146,30 +178,33 @@ TEST_F(RbpfSlamJob, PreciseOdometryAndBeamsGiveTheTruthsKappaAndTrajectory) {
   EXPECT_LT(s.Get(Metric::kAteRmse), 0.005) << "slam " << s.Get(Metric::kAteRmse);
   EXPECT_LT(s.Get(Metric::kRelationError), 0.01);
   EXPECT_GT(s.Get(Metric::kMapCoverage), 0.5);
-  EXPECT_GT(noise_free.Get(Metric::kMapKappa), 0.99);  // the degenerate case
-  EXPECT_LT(truth.Get(Metric::kMapKappa), 0.9);
+  std::printf("kappa: slam %.3f, truth %.3f, odometry %.3f, truth with noise-free beams %.3f\n",
+              s.Get(Metric::kMapKappa), truth.Get(Metric::kMapKappa), odometry.Get(Metric::kMapKappa),
+              noise_free.Get(Metric::kMapKappa));
+  EXPECT_GT(noise_free.Get(Metric::kMapKappa), 0.95);
+  EXPECT_GT(truth.Get(Metric::kMapKappa), 0.95);
+  EXPECT_NEAR(truth.Get(Metric::kMapKappa), noise_free.Get(Metric::kMapKappa), 0.02);
 }
 
 // Noisy odometry and the default noisy laser (lab-mapping's, at 90 beams), rbpf-slam at its
 // defaults against grid-mapping from the odometry on the same worlds (common random numbers), on
-// seed 1: the held-out seed of the update-interval choice (0.5 m / 0.25 rad against gmapping's
-// 1.0 m / 0.5 rad, and gmapping's motion noise against half and double it, were chosen on seed
-// 16, 4 trials; README Mapping has both seeds' figures). No trial may diverge (ate_rmse < 0.5
-// m), the SLAM trajectory must beat the odometry's on every trial, with the mean paired
-// difference beyond the one-sided 95% t bound (2.353 standard errors at n = 4), and the map's
-// kappa must gain on average. Measured 2026-12-18 in the simulator that draws each reading from
-// the truth's step as the filters decompose it: ate_rmse 0.211 0.219 0.127 0.278 m against
-// 0.461 0.441 0.661 0.754 m (-0.37 m, standard error 0.08); kappa 0.092 0.130 0.320 0.083
-// against 0.109 0.062 -0.002 -0.005 (+0.115, standard error 0.073: not significant at 4 trials,
-// so only its sign is held; in the world before that change it was +0.31 [+0.003, +0.61]).
-TEST_F(RbpfSlamJob, NoisyOdometryTracksBetterThanTheOdometryPairedOverTrialsAndNoTrialDiverges) {
+// seed 1 (the defaults were chosen on seed 16; README Mapping has seeds 2 and 3 too). No trial
+// may diverge (ate_rmse < 0.5 m), and both the trajectory and the map must beat the odometry's:
+// ate_rmse lower on every trial, and the mean paired differences of ate_rmse and of map_kappa
+// (both maps scored after ate_rmse's rigid alignment, map_alignment "trajectory", the default)
+// beyond the one-sided 95% t bound (2.353 standard errors at n = 4). Measured 2026-12-18 (the
+// mapper marking the cell half a cell behind a reading): ate_rmse 0.260 0.157 0.290 0.134 m
+// against 0.461 0.441 0.661 0.754 m; map_kappa 0.469 0.689 0.312 0.461 against 0.089 0.169
+// 0.027 0.010 (+0.41, standard error 0.05). Scored in their own frames ("none") the gain is
+// +0.19, standard error 0.08.
+TEST_F(RbpfSlamJob, NoisyOdometryTracksAndMapsBetterThanTheOdometryPairedOverTrialsAndNoTrialDiverges) {
   const nlohmann::json sweep = {
       {"method", "list"},
       {"points", {nlohmann::json::object(), {{"filter", {{"type", "grid-mapping"}, {"pose_source", "odometry"}}}}}}};
   const int n = 4;
   const JobResult r = Run(SlamSpec(SlamScenario({{"beams", 90}}), {{"type", "rbpf-slam"}}, n, sweep, 1));
   ASSERT_EQ(r.points.size(), 2u);
-  double sum = 0, sq = 0, kappa_sum = 0;
+  std::vector<double> ate, kappa;
   for (int k = 0; k < n; ++k) {
     const TrialOutcome& s = r.points[0].outcomes.at(k);
     const TrialOutcome& o = r.points[1].outcomes.at(k);
@@ -179,13 +214,19 @@ TEST_F(RbpfSlamJob, NoisyOdometryTracksBetterThanTheOdometryPairedOverTrialsAndN
                 o.Get(Metric::kMapKappa), s.Get(Metric::kAteRmse), o.Get(Metric::kAteRmse));
     EXPECT_LT(s.Get(Metric::kAteRmse), 0.5) << "trial " << k << " diverged";
     EXPECT_LT(d, 0.0) << "trial " << k;
-    sum += d;
-    sq += d * d;
-    kappa_sum += s.Get(Metric::kMapKappa) - o.Get(Metric::kMapKappa);
+    ate.push_back(d);
+    kappa.push_back(s.Get(Metric::kMapKappa) - o.Get(Metric::kMapKappa));
   }
-  const double mean = sum / n, se = std::sqrt((sq - n * mean * mean) / (n - 1) / n);
-  EXPECT_LT(mean, -2.353 * se) << "ate_rmse gain " << mean << ", standard error " << se;
-  EXPECT_GT(kappa_sum, 0.0);
+  auto mean_and_se = [n](const std::vector<double>& d) {
+    double sum = 0, sq = 0;
+    for (double x : d) sum += x, sq += x * x;
+    const double mean = sum / n;
+    return std::pair{mean, std::sqrt((sq - n * mean * mean) / (n - 1) / n)};
+  };
+  const auto [ate_mean, ate_se] = mean_and_se(ate);
+  EXPECT_LT(ate_mean, -2.353 * ate_se) << "ate_rmse gain " << ate_mean << ", standard error " << ate_se;
+  const auto [kappa_mean, kappa_se] = mean_and_se(kappa);
+  EXPECT_GT(kappa_mean, 2.353 * kappa_se) << "map_kappa gain " << kappa_mean << ", standard error " << kappa_se;
 }
 
 TEST_F(RbpfSlamJob, ResultsAreIdenticalOnOneAndTwoThreadsAndAcrossShards) {
