@@ -1,5 +1,5 @@
 // Odometry increments: Thrun, Burgard & Fox, Probabilistic Robotics (2005), 5.4 and Table 5.6,
-// with a reverse-motion flip and the two turn-in-place rules of odometry_increment.h.
+// with a reverse-motion flip and the turn-in-place rule of odometry_increment.h.
 #include "mcb/robots/planar/odometry_increment.h"
 
 #include <cmath>
@@ -38,23 +38,6 @@ Pose2 ApplyIncrement(const Pose2& pose, const OdometryIncrement& inc) {
   const double h1 = pose.heading_rad + inc.rot1_rad;
   return {pose.x_m + inc.trans_m * std::cos(h1), pose.y_m + inc.trans_m * std::sin(h1),
           WrapAngle(h1 + inc.rot2_rad)};
-}
-
-OdometryIncrement DecomposeRelativeMotion(const Pose2& d) {
-  OdometryIncrement u;
-  u.trans_m = std::hypot(d.x_m, d.y_m);
-  if (u.trans_m < kTurnInPlaceM) {  // rot1 of a near-zero step is noise: turn in place
-    u.trans_m = d.x_m;
-    u.rot2_rad = d.heading_rad;
-    return u;
-  }
-  u.rot1_rad = std::atan2(d.y_m, d.x_m);
-  if (std::abs(u.rot1_rad) > kPi / 2.0) {  // reversing
-    u.rot1_rad = WrapAngle(u.rot1_rad + kPi);
-    u.trans_m = -u.trans_m;
-  }
-  u.rot2_rad = AngleDiff(d.heading_rad, u.rot1_rad);
-  return u;
 }
 
 Pose2 RecomposeRelativeMotion(const OdometryIncrement& u) {

@@ -120,7 +120,8 @@ PlanarNoiseFit FitPlanarNoise(const PlanarRun& run, const BeaconMap& map,
     h_odom[k] = h_odom[k - 1] + AngleDiff(run.steps[k].odom.heading_rad, run.steps[k - 1].odom.heading_rad);
     h_ref[k] = h_ref[k - 1] + AngleDiff(run.steps[k].reference.heading_rad,
                                         run.steps[k - 1].reference.heading_rad);
-    const OdometryIncrement u = DecomposeRelativeMotion(Between(run.steps[k - 1].odom, run.steps[k].odom));
+    // The filters' decomposition of the reading (a short step keeps its direction).
+    const OdometryIncrement u = DecomposeOdometry(run.steps[k - 1].odom, run.steps[k].odom);
     R[k] = R[k - 1] + u.rot1_rad * u.rot1_rad + u.rot2_rad * u.rot2_rad;
     T[k] = T[k - 1] + u.trans_m * u.trans_m;
   }

@@ -44,18 +44,16 @@ std::vector<Pose2> SmoothTruthPath(const PlanarRun& run, int h) {
     for (std::size_t k = 0; k < n; ++k) out[k] = run.steps[k].reference;
     return out;
   }
-  // The odometry path under the turn-in-place rule (a step under kTurnInPlaceM keeps only its
-  // forward part and its turn), and the motion clock: the number of full steps so far.
+  // The odometry path q is the recorded odometry itself (every step keeps its direction, as the
+  // filters decompose it), and the motion clock counts the steps that drive (kDrivingStepM or
+  // more): the correction is held on shorter ones.
   std::vector<Pose2> q(n);
   std::vector<std::size_t> clock(n, 0);
   for (std::size_t k = 0; k < n; ++k) {
-    if (k == 0) {
-      q[0] = run.steps[0].odom;
-      continue;
-    }
+    q[k] = run.steps[k].odom;
+    if (k == 0) continue;
     const Pose2 d = Between(run.steps[k - 1].odom, run.steps[k].odom);
-    q[k] = Compose(q[k - 1], RecomposeRelativeMotion(DecomposeRelativeMotion(d)));
-    clock[k] = clock[k - 1] + (std::hypot(d.x_m, d.y_m) >= kTurnInPlaceM ? 1 : 0);
+    clock[k] = clock[k - 1] + (std::hypot(d.x_m, d.y_m) >= kDrivingStepM ? 1 : 0);
   }
   // Map-frame correction of each step (the reference = c_j (+) q_j), averaged over the steps
   // whose clock is within h of step k's (positions averaged, headings by circular mean).

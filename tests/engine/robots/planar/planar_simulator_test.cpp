@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "mcb/core/angle.h"
 #include "mcb/core/data_root.h"
 #include "mcb/robots/planar/beacon_map_reader.h"
 #include "mcb/robots/planar/planar_log_reader.h"
@@ -179,7 +180,7 @@ TEST(PlanarSimulator, FittedNoiseIsRecoveredFromSimulatedRuns) {
     mean.translation_bias += m.translation_bias / kRuns;
     mean.rotation_bias += m.rotation_bias / kRuns;
     for (std::size_t k = 1; k < run.steps.size(); ++k) {
-      const OdometryIncrement u = DecomposeRelativeMotion(Between(run.steps[k - 1].reference, run.steps[k].reference));
+      const OdometryIncrement u = DecomposeOdometry(run.steps[k - 1].reference, run.steps[k].reference);
       const double R = u.rot1_rad * u.rot1_rad + u.rot2_rad * u.rot2_rad, T = u.trans_m * u.trans_m;
       heading_var += (m.alpha1 * R + 2.0 * m.alpha2 * T) / kRuns;
       trans_var += (m.alpha3 * T + m.alpha4 * R) / kRuns;
@@ -213,10 +214,78 @@ TEST(PlanarSimulator, FittedNoiseIsRecoveredFromSimulatedRuns) {
   EXPECT_NEAR(detect, truth.DetectionRate(1.5), 0.05);
 }
 
+// A path of straight stretches and slow turns about an axis 0.12 m behind the odometry's point
+// (the lab robot's lever arm), so that every turning step is short (2.4-3.6 mm) and sideways:
+// rot1 and rot2 near -+pi/2, the filters' decomposition of such a step (odometry_increment.h).
+PlanarRun StraightsAndShortTurns() {
+  PlanarRun run;
+  Pose2 p{0.0, 0.0, 0.0};
+  constexpr double kLeverM = 0.12;
+  constexpr double kTurnRad[] = {0.02, -0.025, 0.03, -0.02, 0.025, -0.03};
+  for (int cycle = 0; cycle < 32; ++cycle) {
+    for (int k = 0; k < 90; ++k) {
+      if (k < 60) {
+        p = Compose(p, Pose2{0.03, 0.0, 0.0});
+      } else {
+        const double turn = kTurnRad[cycle % 6];
+        const double ax = p.x_m - kLeverM * std::cos(p.heading_rad);
+        const double ay = p.y_m - kLeverM * std::sin(p.heading_rad);
+        const double h = WrapAngle(p.heading_rad + turn);
+        p = Pose2{ax + kLeverM * std::cos(h), ay + kLeverM * std::sin(h), h};
+      }
+      PlanarStep s;
+      s.time_s = 0.1 * static_cast<double>(run.steps.size());
+      s.reference = s.odom = p;
+      s.reference_valid = true;
+      run.steps.push_back(s);
+    }
+  }
+  return run;
+}
+
+// The noise fit regresses on the same decomposition the simulator draws with and the filters
+// apply (DecomposeOdometry): on a run whose turning steps are all short and sideways, it recovers
+// the simulator's heading noise alpha1 (rot1^2 + rot2^2 near pi^2 / 2 on each of them) and alpha2
+// (the straights) separately. Under the former 5 mm turn-in-place rule the fit's regressor for
+// those steps was their turn alone (under 1e-3 rad^2) while the simulator drew alpha1 times about
+// 5 rad^2: alpha1 came out 5.0x and alpha2 4.7x too large (1.50e-4, 2.35e-2). Now (16 runs of
+// 2880 steps, seeds 21/0-15): alpha1 2.94e-5, one run's scatter 6.2e-6 (the mean's standard
+// error 5%); alpha2 4.0e-3, scatter 2.3e-3 (11%; the straights' heading noise is small beside the
+// turns'). So 20% and 40%, about 4 standard errors. The rotation bias is not held here: its
+// ratio estimate scatters by 0.015 per run under the turns' heading noise (mean -0.019 against
+// -0.01; FittedNoiseIsRecoveredFromSimulatedRuns holds it on the lab path).
+TEST(PlanarNoiseFit, RecoversTheOdometryNoiseOfShortTurningSteps) {
+  PlanarNoiseModel truth;
+  truth.alpha1 = 3e-5;
+  truth.alpha2 = 5e-3;
+  truth.alpha3 = 0.02;
+  truth.alpha4 = 1e-7;  // small: a short step's reading stays short (0.7 mm of trans noise)
+  truth.translation_bias = 0.02;
+  truth.rotation_bias = -0.01;
+  const PlanarSimulator sim(StraightsAndShortTurns(), BeaconMap{}, truth, Pose2{}, {}, 0);
+  constexpr int kFitRuns = 16;
+  double a1 = 0.0, a2 = 0.0, a1_sq = 0.0, a2_sq = 0.0, rot_bias = 0.0;
+  for (int t = 0; t < kFitRuns; ++t) {
+    Rng rng = MakeStream(21, static_cast<std::uint64_t>(t), Purpose::kWorld);
+    const PlanarNoiseModel m = FitPlanarNoise(sim.Generate(rng), BeaconMap{}, Pose2{}).model;
+    a1 += m.alpha1 / kFitRuns;
+    a2 += m.alpha2 / kFitRuns;
+    a1_sq += m.alpha1 * m.alpha1 / kFitRuns;
+    a2_sq += m.alpha2 * m.alpha2 / kFitRuns;
+    rot_bias += m.rotation_bias / kFitRuns;
+  }
+  std::printf("mean alpha1 %.4g (sd %.3g), alpha2 %.4g (sd %.3g), rotation bias %+.4f\n", a1,
+              std::sqrt(std::max(0.0, a1_sq - a1 * a1)), a2, std::sqrt(std::max(0.0, a2_sq - a2 * a2)),
+              rot_bias);
+  EXPECT_NEAR(a1, truth.alpha1, 0.2 * truth.alpha1);
+  EXPECT_NEAR(a2, truth.alpha2, 0.4 * truth.alpha2);
+}
+
 // The truth obeys the odometry model's physics (planar_simulator.h, SmoothTruthPath): where the
 // recorded wheel odometry stands still the truth does not move (the recorded run's SLAM pose
-// only jumps there, by 1-3 cm, and does not creep); a step under kTurnInPlaceM has no sideways
-// part, which the simulated odometry drops (odometry_increment.h); and the truth stays on the
+// only jumps there, by 1-3 cm, and does not creep); a step under kDrivingStepM (a turn's sideways
+// swing of the base frame) is the odometry's step exactly, its sideways part included, as the
+// filters decompose it (odometry_increment.h); and the truth stays on the
 // reference within the reference's own jitter. The previous construction (a time-window mean
 // of body-frame corrections) crept 1.7 mm per short step and strayed 83 mm RMS from the
 // reference, because its body-frame offsets swing about the odometry's position in turns.
@@ -235,17 +304,18 @@ TEST(PlanarSimulator, TruthRestsWhereTheOdometryDoesAndFollowsTheReference) {
       max_still_move = std::max(max_still_move, std::hypot(move.x_m, move.y_m) +
                                                     std::fabs(move.heading_rad));
     }
-    if (odom_trans < kTurnInPlaceM) {
+    if (odom_trans < kDrivingStepM) {
       ++short_steps;
-      max_sideways = std::max(max_sideways, std::fabs(move.y_m));
+      max_sideways = std::max(max_sideways, std::fabs(odom.y_m));
       EXPECT_NEAR(move.x_m, odom.x_m, 1e-9) << "step " << k;
+      EXPECT_NEAR(move.y_m, odom.y_m, 1e-9) << "step " << k;
       EXPECT_NEAR(move.heading_rad, odom.heading_rad, 1e-9) << "step " << k;
     }
   }
   EXPECT_GE(still, 50u);  // 56 steps of the bundled run
   EXPECT_GE(short_steps, 100u);
   EXPECT_LT(max_still_move, 1e-9);
-  EXPECT_LT(max_sideways, 1e-9);
+  EXPECT_GT(max_sideways, 2e-3);  // the short steps the truth keeps sideways do exist
   double sum_sq = 0.0;
   std::size_t valid = 0;
   for (std::size_t k = 0; k < truth.size(); ++k) {

@@ -32,10 +32,10 @@ inline BeaconSensorParams LabCalibratedSensor() {
 
 inline OdometryNoise LabCalibratedOdometry() {
   OdometryNoise o;
-  o.alpha1 = 9.70e-6;
-  o.alpha2 = 1.007e-3;
-  o.alpha3 = 2.54e-2;
-  o.alpha4 = 1.88e-5;
+  o.alpha1 = 8.46e-6;
+  o.alpha2 = 9.92e-4;
+  o.alpha3 = 2.53e-2;
+  o.alpha4 = 1.57e-5;
   o.rot_floor_rad = 0.0;
   o.trans_floor_m = 0.0;
   o.translation_bias = 0.0143;

@@ -81,7 +81,7 @@ struct PlanarNoiseFit {
 PlanarNoiseFit FitPlanarNoise(const PlanarRun& run, const BeaconMap& map, const Pose2& camera_in_base,
                               const PlanarNoiseFitOptions& options = {});
 
-// Odometry increments (rot1, trans, rot2) of the fit: DecomposeRelativeMotion
-// (robots/planar/odometry_increment.h).
+// Odometry increments (rot1, trans, rot2) of the fit: DecomposeOdometry of each reading, the
+// filters' decomposition (robots/planar/odometry_increment.h).
 
 }  // namespace mcb

@@ -40,16 +40,22 @@ void ApplyOdometryJump(const PlanarEvent& event, PlanarRun* run);
 // (about 2 cm and 0.01 rad per step) and corrects itself in jumps of 1-3 cm, even at rest, which
 // would make the odometry model's rot1 meaningless at small steps. The truth is therefore the
 // recorded odometry laid onto the reference by a smoothed map-frame correction (the map -> odom
-// transform a SLAM system publishes): truth_k = C_k (+) q_k, where q is the odometry path under
-// the turn-in-place rule of odometry_increment.h (a step under kTurnInPlaceM keeps its forward
-// part and its turn, no sideways part) and C_k the mean of c_j = ref_j (+) inverse(q_j)
-// (positions averaged, headings by circular mean) over the steps j within h full steps of k
-// (steps of kTurnInPlaceM or more). So the truth obeys the odometry model's physics: where the
-// recorded odometry stands still (or makes a short step) the correction is held and the truth
-// moves exactly as q does (at rest it does not move; the recorded run's SLAM pose does not creep
-// there either, it only jumps); the correction changes only while the robot drives, in the map
-// frame, so a turn does not swing the truth about the odometry's position. It follows the
-// reference to within the reference's jitter. h = 0 returns the reference itself.
+// transform a SLAM system publishes): truth_k = C_k (+) q_k, where q is the recorded odometry
+// path (each step with its direction, short ones too, as the filters decompose a reading:
+// odometry_increment.h) and C_k the mean of c_j = ref_j (+) inverse(q_j) (positions averaged,
+// headings by circular mean) over the steps j within h driving steps of k (steps of
+// kDrivingStepM or more). So the truth obeys the odometry model's physics: where the recorded
+// odometry stands still (or makes a short step, such as a turn's sideways swing of the base
+// frame) the correction is held and the truth moves exactly as the odometry does (at rest it does
+// not move; the recorded run's SLAM pose does not creep there either, it only jumps); the
+// correction changes only while the robot drives, in the map frame, so a turn does not swing the
+// truth about the odometry's position. It follows the reference to within the reference's
+// jitter. h = 0 returns the reference itself.
+//
+// kDrivingStepM is the smoothing window's clock, not a decomposition: a step of 5 mm or more (a
+// quarter of the lab run's 2 cm median step) drives and advances the clock; shorter steps
+// (standstill, turns in place) do not.
+inline constexpr double kDrivingStepM = 5e-3;
 std::vector<Pose2> SmoothTruthPath(const PlanarRun& run, int half_window_steps);
 
 class PlanarSimulator {
