@@ -52,9 +52,9 @@ void ApplyOdometryJump(const PlanarEvent& event, PlanarRun* run);
 // truth about the odometry's position. It follows the reference to within the reference's
 // jitter. h = 0 returns the reference itself.
 //
-// kDrivingStepM is the smoothing window's clock, not a decomposition: a step of 5 mm or more (a
-// quarter of the lab run's 2 cm median step) drives and advances the clock; shorter steps
-// (standstill, turns in place) do not.
+// kDrivingStepM is the smoothing window's clock, not a decomposition: a step of 5 mm or more
+// (about a sixth of the lab run's median step, 2.8 cm) drives and advances the clock; shorter
+// steps (standstill and turns in place: 120 of the run's 3510 steps, 56 of them at rest) do not.
 inline constexpr double kDrivingStepM = 5e-3;
 std::vector<Pose2> SmoothTruthPath(const PlanarRun& run, int half_window_steps);
 
