@@ -3,6 +3,7 @@
 // the targets themselves (mean position RMSE over the trials vs the cleaned SLAM reference).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -98,13 +99,17 @@ TEST(PlanarParticleFilterRecorded, DefaultsHoldThroughAFalseOdometryJump) {
   EXPECT_EQ(s.lost, 0);
 }
 
-// Odometry-only motion (so the jump reaches the particles): from 200 steps after a 2 m false
-// jump to the end, augmented MCL has re-localised from the sightings (mean error < 0.3 m) while
-// the filter without recovery is still far off (seed fixed; both are deterministic). Regularisation is
-// off in both: its jitter alone brings the filter without recovery back to about 0.33 m.
+// Odometry-only motion (so the jump reaches the particles): within 100 steps of a 2 m false jump
+// augmented MCL has re-localised from the sightings (mean error < 0.3 m from step 1600 on),
+// while the filter without recovery is still far off over steps 1600-1700 (> 0.5 m; seed fixed,
+// both deterministic). Regularisation is off in both: its jitter alone brings the filter without
+// recovery back to about 0.33 m. What the filter without recovery does later is chance, not
+// recovery: on this trial it wandered off again to 3 m with the previous default noise and came
+// back by step 1700 with the refitted one (traces of 12 other trials, both noises: back by step
+// 1800-1900 in most, lost in a few), so it is not held beyond step 1700.
 TEST(PlanarParticleFilterRecorded, AugmentedRecoveryRelocalisesAfterATwoMetreOdometryJump) {
   const nlohmann::json jump = {{{"type", "odometry_jump"}, {"step", 1500}, {"dx_m", 2.0}}};
-  auto mean_error_from_1700 = [&](const char* recovery, Summary* s) {
+  auto mean_error = [&](const char* recovery, std::size_t from, std::size_t to, Summary* s) {
     std::vector<double> errors;
     *s = RunTrials(Scenario({}, jump),
                    {{"type", "particle"}, {"motion_model", "odometry"}, {"recovery", recovery},
@@ -114,7 +119,7 @@ TEST(PlanarParticleFilterRecorded, AugmentedRecoveryRelocalisesAfterATwoMetreOdo
     EXPECT_GT(errors.size(), 1800u);
     double sum = 0.0;
     int n = 0;
-    for (std::size_t k = 1700; k < errors.size(); ++k)
+    for (std::size_t k = from; k < std::min(to, errors.size()); ++k)
       if (errors[k] >= 0.0) {
         sum += errors[k];
         ++n;
@@ -122,8 +127,10 @@ TEST(PlanarParticleFilterRecorded, AugmentedRecoveryRelocalisesAfterATwoMetreOdo
     return n > 0 ? sum / n : std::numeric_limits<double>::infinity();
   };
   Summary augmented, none;
-  const double e_augmented = mean_error_from_1700("augmented", &augmented);
-  const double e_none = mean_error_from_1700("none", &none);
+  const double e_augmented = mean_error("augmented", 1600, std::numeric_limits<std::size_t>::max(), &augmented);
+  const double e_none = mean_error("none", 1600, 1700, &none);
+  std::printf("  mean error: augmented %.3f m from step 1600; none %.3f m over 1600-1700\n",
+              e_augmented, e_none);
   EXPECT_LT(e_augmented, 0.3);
   EXPECT_GT(e_none, 0.5);
   EXPECT_EQ(augmented.lost, 0);
