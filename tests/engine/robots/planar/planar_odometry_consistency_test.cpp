@@ -131,7 +131,8 @@ TEST(PlanarOdometryConsistency, AFullSidewaysStepOfASlowTurnIsPredictedWithItsCo
 }
 
 // Lab-sim step 1441: 4.8 mm, almost all sideways, while turning 0.071 rad. Shorter than
-// kTurnInPlaceM, so a decomposition under the turn-in-place rule keeps only its forward 0.5 mm.
+// the 5 mm of the former turn-in-place rule, under which a decomposition kept only its forward
+// 0.5 mm (odometry_increment.h: now one decomposition everywhere).
 TEST(PlanarOdometryConsistency, AShortSidewaysStepOfASlowTurnIsPredictedWithItsCovariance) {
   ExpectOdoStepConsistent(Pose2{-0.0005, -0.0048, 0.071}, "short sideways step");
 }
