@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -16,14 +17,27 @@ namespace mcb::testing {
 
 class SlurmCluster {
  public:
+  // A start that fails is tried once more in a new directory: the script picks its ports by
+  // binding and releasing them, so a test starting beside it under `ctest -j2` can take one in
+  // between (and a loaded machine has made slurmd fail at start once). Both attempts' logs are
+  // kept in start_log(); a cluster that fails twice fails the test.
   SlurmCluster() {
-    // Short: slurmd's spool sockets (SPOOL/NODE_JOB.STEP) must fit a 108-byte Unix socket path.
-    char pattern[] = "/tmp/mcbslurm.XXXXXX";
-    if (::mkdtemp(pattern) == nullptr) return;
-    dir_ = pattern;
-    const std::string cmd = Script() + " start " + dir_.string() + " >" + (dir_ / "start.log").string() +
-                            " 2>&1";
-    started_ = std::system(cmd.c_str()) == 0;
+    for (int attempt = 0; attempt < 2 && !started_; ++attempt) {
+      if (!dir_.empty()) {
+        failed_starts_ += "--- attempt " + std::to_string(attempt) + " in " + dir_.string() + "\n" +
+                          Slurp(dir_ / "start.log");
+        std::fprintf(stderr, "Slurm cluster start failed, trying again:\n%s", failed_starts_.c_str());
+        std::filesystem::remove_all(dir_);
+        dir_.clear();
+      }
+      // Short: slurmd's spool sockets (SPOOL/NODE_JOB.STEP) must fit a 108-byte Unix socket path.
+      char pattern[] = "/tmp/mcbslurm.XXXXXX";
+      if (::mkdtemp(pattern) == nullptr) return;
+      dir_ = pattern;
+      const std::string cmd = Script() + " start " + dir_.string() + " >" +
+                              (dir_ / "start.log").string() + " 2>&1";
+      started_ = std::system(cmd.c_str()) == 0;
+    }
     if (started_) ::setenv("SLURM_CONF", (dir_ / "slurm.conf").c_str(), 1);
   }
   ~SlurmCluster() {
@@ -37,12 +51,13 @@ class SlurmCluster {
 
   bool started() const { return started_; }
   // What start printed (the daemons' last log lines when it failed).
-  std::string start_log() const { return Slurp(dir_ / "start.log"); }
+  std::string start_log() const { return failed_starts_ + Slurp(dir_ / "start.log"); }
   const std::filesystem::path& dir() const { return dir_; }
 
  private:
   static std::string Script() { return std::string(MCB_SOURCE_DIR) + "/tests/slurm/slurm_cluster.sh"; }
   std::filesystem::path dir_;
+  std::string failed_starts_;  // the logs of a failed first attempt
   bool started_ = false;
 };
 
