@@ -13,8 +13,10 @@ add_library(mcb_rail STATIC
   src/robots/rail/calib/rail_motion_fit.cpp
   src/robots/rail/calib/rail_calibration.cpp
   src/robots/rail/rail_ekf.cpp
+  src/robots/rail/rail_error_states.cpp
   src/robots/rail/rail_ekf_estimator.cpp
   src/robots/rail/rail_crlb.cpp
+  src/robots/rail/rail_crlb_correlated.cpp
   src/robots/rail/rail_trial.cpp
   src/robots/rail/rail_point.cpp
 )

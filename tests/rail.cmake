@@ -9,6 +9,7 @@ mcb_add_test(mcb_rail_tests
   engine/robots/rail/calib/rail_motion_fit_test.cpp
   engine/robots/rail/rail_ekf_test.cpp
   engine/robots/rail/rail_ekf_consistency_test.cpp
+  engine/robots/rail/rail_error_states_test.cpp
   engine/robots/rail/rail_point_test.cpp
   engine/robots/rail/rail_accuracy_test.cpp
   engine/robots/rail/rail_crlb_test.cpp

@@ -11,6 +11,7 @@
 #include "mcb/robots/rail/calib/delay.h"
 #include "mcb/robots/rail/calib/error_correlation.h"
 #include "mcb/robots/rail/rail_ekf.h"
+#include "mcb/robots/rail/rail_error_states.h"
 
 namespace mcb {
 
@@ -88,7 +89,16 @@ class RailEkfEstimator final : public RailEstimator {
     for (std::size_t i = 0; i < cfg.sensors.size(); ++i) {
       models_.push_back(&plan_->models->sensors[static_cast<int>(cfg.sensors[i])]);
       plausible_.push_back(models_.back()->PlausibleSpan());
+      state_of_[i] = -1;
+      const RailSensorModel& m = *models_.back();
+      if (cfg.sensor_error_state && m.corr_fraction > 0.0 && m.corr_length_m > 0.0) {
+        state_of_[i] = error_states_;
+        corr_c_[static_cast<std::size_t>(error_states_)] = m.corr_fraction;
+        corr_L_[static_cast<std::size_t>(error_states_)] = m.corr_length_m;
+        ++error_states_;
+      }
     }
+    if (error_states_ > 0) ab_ = AugmentRailBelief(b_, corr_c_.data(), error_states_);
   }
 
   StepStatus Step(const RailStepInput& in, Belief* out) override {
@@ -104,12 +114,27 @@ class RailEkfEstimator final : public RailEstimator {
       const double a = !noise_.velocity_state       ? 1.0
                        : in.dt_s == plan_->dt[k]    ? plan_->decay[k]
                                                     : std::exp(-in.dt_s / noise_.tau_s);
-      RailPredictDecayed(&b_, plan_->speed[k - 1], in.dt_s, a, noise_);
+      if (error_states_ > 0) {
+        // Each error state decays with the step's modelled travel (rail_error_states.h).
+        std::array<double, kRailSensorCount> r{};
+        const double d = std::abs((plan_->speed[k - 1] + (noise_.proportional ? plan_->speed[k - 1] : (cfg.velocity_state ? 1.0 : 0.0)) * ab_.mean[1]) * in.dt_s);
+        for (int j = 0; j < error_states_; ++j)
+          r[static_cast<std::size_t>(j)] = std::exp(-d / corr_L_[static_cast<std::size_t>(j)]);
+        RailPredictErrorStates(&ab_, plan_->speed[k - 1], in.dt_s, a, noise_, r.data(),
+                               corr_c_.data());
+        b_ = RailBeliefOf(ab_);
+      } else {
+        RailPredictDecayed(&b_, plan_->speed[k - 1], in.dt_s, a, noise_);
+      }
       const double du = in.v_cmd_mps - prev_v_cmd_mps_;
       if (du != 0.0) {  // the response to a command step is uncertain
         const double v = cfg.motion.step_sigma_per_mps * du;
         // ~0.5 s of it on the position; on e where e is in m/s.
         if (cfg.velocity_state && !noise_.proportional) b_.P11 += v * v; else b_.P_m2 += v * v * 0.25;
+        if (error_states_ > 0) {
+          ab_.P[0][0] = b_.P_m2;
+          ab_.P[1][1] = b_.P11;
+        }
       }
     }
     prev_v_cmd_mps_ = in.v_cmd_mps;
@@ -138,6 +163,24 @@ class RailEkfEstimator final : public RailEstimator {
         continue;
       }
       double nis = 0.0;
+      if (error_states_ > 0) {
+        const int j = state_of_[i];
+        const double c = j >= 0 ? corr_c_[static_cast<std::size_t>(j)] : 0.0;
+        const UpdateResult res =
+            RailUpdateErrorState(&ab_, m, plausible_[i], z, offset, cfg.gate_chi2, j, c, &nis);
+        if (res == UpdateResult::kAccepted) {
+          ++used;
+          gated_run_[i] = 0;
+          nis_sum += nis;
+          ++nis_dof;
+        } else if (res == UpdateResult::kRejected) {
+          ++rejected;
+          ++gated_run_[i];
+        } else if (res == UpdateResult::kImplausible) {
+          ++rejected;
+        }
+        continue;
+      }
       const double scale = cfg.sensor_correlation && std::isfinite(last_used_x_[i])
                                ? CorrelatedReadingVarianceScale(m.corr_fraction, m.corr_length_m,
                                                                 b_.x_m - last_used_x_[i])
@@ -184,7 +227,18 @@ class RailEkfEstimator final : public RailEstimator {
     // Not beyond the rail's length squared: a belief that wide is anywhere on the rail already,
     // and doubling on would overflow (a filter that lost the robot for thousands of steps).
     const double rail_m = noise_.x_max_m - noise_.x_min_m;
-    if (locked_out && b_.P_m2 < rail_m * rail_m) {
+    if (error_states_ > 0) {
+      b_ = RailBeliefOf(ab_);
+      if (locked_out && b_.P_m2 < rail_m * rail_m) {
+        // D P D with D = diag(sqrt f, sqrt f, 1, ..): [x, e] scaled by f as below, the error
+        // states kept, the whole still positive semi-definite.
+        const double f = cfg.lockout_inflation, sf = std::sqrt(f);
+        for (int i = 0; i < ab_.size; ++i)
+          for (int j = 0; j < ab_.size; ++j)
+            ab_.P[i][j] *= (i < 2 ? sf : 1.0) * (j < 2 ? sf : 1.0);
+        b_ = RailBeliefOf(ab_);
+      }
+    } else if (locked_out && b_.P_m2 < rail_m * rail_m) {
       b_.P_m2 *= cfg.lockout_inflation;
       b_.P01 *= cfg.lockout_inflation;
       b_.P11 *= cfg.lockout_inflation;
@@ -212,6 +266,11 @@ class RailEkfEstimator final : public RailEstimator {
   RailProcessNoise noise_;
   double prev_v_cmd_mps_ = 0.0;
   std::array<int, kRailSensorCount> gated_run_{};
+  // sensor_error_state: per selected sensor its error state (-1: none), and per state c and L.
+  std::array<int, kRailSensorCount> state_of_{};
+  std::array<double, kRailSensorCount> corr_c_{}, corr_L_{};
+  int error_states_ = 0;
+  RailErrorStateBelief ab_;  // [x, e, b..] when error_states_ > 0 (b_ its [x, e] block)
   // The estimate at each sensor's last used reading (sensor_correlation); NaN before the first.
   std::array<double, kRailSensorCount> last_used_x_ = [] {
     std::array<double, kRailSensorCount> a{};

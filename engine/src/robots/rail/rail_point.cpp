@@ -11,6 +11,8 @@
 //   motion_training  motion-model fit run, also used to detect sensor delays
 //                                                (default "enmt482/rail/training1.csv")
 //   motion_rows      [first, last): rows of motion_training used for the fit     (all)
+//   correlated_errors simulated: each sensor's error shares a Gauss-Markov part over position
+//                    (its fitted corr_fraction, corr_length_m; rail_trial.h)       (false)
 //   models           a models file written by `mcbench calibrate -o` (instead of fitting;
 //                    then outlier_rule/fit below do not apply; the filter's drift_model must be
 //                    the one the file was fitted with, else the point is refused)
@@ -47,6 +49,7 @@ struct FileRef {
 
 struct RailSpec {
   bool simulated = false;
+  bool correlated_errors = false;
   FileRef run, calibration{kDefaultCalibration, "/scenario/source/calibration", {}},
       motion{kDefaultMotion, "/scenario/source/motion_training", {}}, models;
   RailCalibrationOptions calib;
@@ -68,6 +71,11 @@ std::optional<InputError> ReadScenario(const nlohmann::json& j, RailSpec* spec) 
     s.String(key, &spec->run.path, true);
     spec->run.where = s.PointerOf(key);
     s.DoubleList("rows", &spec->run.rows, 2, 0, 1e9);
+    if (s.Has("correlated_errors")) {
+      s.Bool("correlated_errors", &spec->correlated_errors);
+      if (!spec->simulated)
+        s.Fail("correlated_errors", "a simulated source's option; a recorded run has its own errors");
+    }
     if (s.Has("models")) {
       s.String("models", &spec->models.path);
       spec->models.where = s.PointerOf("models");
@@ -141,6 +149,10 @@ BoundTable<RailSpec> RailEkfTable() {
   t.Bool("sensor_correlation", [](P& p) -> bool& { return p.filter.sensor_correlation; },
          "scale a reading's variance for the error it shares with the sensor's last used reading "
          "(fitted correlation over position, error_correlation.h; sequential fusion)");
+  t.Bool("sensor_error_state", [](P& p) -> bool& { return p.filter.sensor_error_state; },
+         "estimate each sensor's error shared over position (fitted c exp(-|dx|/L)) as a "
+         "Gauss-Markov state in travelled distance and subtract it (rail_error_states.h; "
+         "sequential fusion)");
   t.Int<int>("lockout_steps", [](P& p) -> int& { return p.filter.lockout_steps; }, 1, 1000000, "",
              "steps with every in-range reading gated out before P is inflated");
   t.Double("lockout_inflation", [](P& p) -> double& { return p.filter.lockout_inflation; }, 1, 1e6,
@@ -162,6 +174,14 @@ std::optional<InputError> ReadFilter(const nlohmann::json& j, RailSpec* spec) {
   r.Accept("type");
   const bool has_init_sigma = r.Has("init_sigma_m");
   RailEkfTable().ReadInto(r, spec);
+  if (!r.failed() && spec->filter.sensor_error_state) {
+    if (spec->filter.fusion != RailFusion::kSequential)
+      r.Fail("sensor_error_state", "needs \"fusion\": \"sequential\" (the BLUE fuses inverted "
+                                   "readings as independent)");
+    else if (spec->filter.sensor_correlation)
+      r.Fail("sensor_error_state", "give either \"sensor_error_state\" or "
+                                   "\"sensor_correlation\": both model the same shared error");
+  }
   if (has_init_sigma && !r.failed())
     spec->filter.init_sigma_m = spec->filter.prior_sigma_m = spec->init_sigma_m;
   return r.Finish();
@@ -269,6 +289,7 @@ Expected<TrialRunnerPtr> BuildRailPoint(const nlohmann::json& scenario,
   RailTrialSetup setup;
   setup.run = *run;
   setup.simulated = spec.simulated;
+  setup.correlated_errors = spec.correlated_errors;
   setup.filter = spec.filter;
   setup.filter.gate_chi2 = ChiSquareQuantile(spec.gate_probability, 1);
   // A models file's motion was fitted with one drift model; the built-in EKF asks for one

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "mcb/core/random.h"
@@ -126,6 +127,16 @@ void RailTrialRunner::SimulateReadings(const TrialContext& context, int sensor,
   std::array<double, kBlock> u, nz, o, sigma;
   std::array<std::uint64_t, kBlock> words;
   double last_u = 0.0, last_nz = 0.0, last_o = 0.0;
+  // correlated_errors: the shared part b (rail_trial.h) from the sensor's second stream.
+  const bool shared = setup_.correlated_errors && m.corr_fraction > 0.0 && m.corr_length_m > 0.0;
+  // (made only when drawn: a stream per sensor and trial is not free)
+  std::optional<Rng> gb;
+  if (shared)
+    gb.emplace(MakeStream(context.seed, context.trial, Purpose::kWorld,
+                          1 + static_cast<std::uint32_t>(kRailSensorCount + sensor)));
+  std::array<double, kBlock> nb;
+  const double white = shared ? std::sqrt(1.0 - m.corr_fraction) : 1.0;
+  double b = 0.0, prev_xd = 0.0;
   for (std::size_t k0 = 0; k0 < n; k0 += kBlock) {
     const std::size_t len = std::min(kBlock, n - k0);
     // The stream's order per block: the block's normals (the ziggurat's, FillStandardNormal),
@@ -152,6 +163,20 @@ void RailTrialRunner::SimulateReadings(const TrialContext& context, int sensor,
     double* out = z->data() + k0;
     m.PredictColumn(xd, out, len);
     m.SigmaColumn(xd, sigma.data(), len);
+    if (shared) {  // z = h + sigma (b + sqrt(1 - c) n)
+      FillStandardNormal(*gb, nb.data(), len);
+      for (std::size_t i = 0; i < len; ++i) {
+        const std::size_t k = k0 + i;
+        if (k == 0) {
+          b = std::sqrt(m.corr_fraction) * nb[i];
+        } else if (model_speed_[k - 1] != 0.0) {  // at rest b is held with the rest
+          const double r = std::exp(-std::abs(xd[i] - prev_xd) / m.corr_length_m);
+          b = r * b + std::sqrt(m.corr_fraction * (1.0 - r * r)) * nb[i];
+        }
+        prev_xd = xd[i];
+        nz[i] = b + white * nz[i];
+      }
+    }
     for (std::size_t i = 0; i < len; ++i) out[i] = out[i] + sigma[i] * nz[i];
     for (std::size_t i = 0; i < len; ++i)
       if (u[i] < m.outlier_rate) out[i] = m.OutlierAt(o[i]);
@@ -205,7 +230,10 @@ TrialOutcome RailTrialRunner::Run(const TrialContext& context, StepSink* trace) 
   // The bound of a simulated world (rail_crlb.h), from the prior every estimator is given;
   // computed once per trial, outside the estimator.
   std::vector<StepBound> bound;
-  if (setup_.simulated)
+  if (setup_.simulated && setup_.correlated_errors)
+    bound = RailCorrelatedWorldBound(run.time_s, sim_truth, *setup_.models, info.init_sigma_m,
+                                     model_speed_, world_decay_, delayed_ptr);
+  else if (setup_.simulated)
     bound = RailSimulatorBound(run.time_s, sim_truth, *setup_.models, info.init_sigma_m,
                                model_speed_, &world_decay_, &delayed_ptr);
   TrialMetricsBuilder metrics(setup_.lost_rule);

@@ -90,6 +90,29 @@ TEST(RailAccuracy, SensorCorrelationMakesTheWorstHeldOutSplitConsistent) {
   EXPECT_LE(correlated.Get(Metric::kPositionRmse), 0.006);
 }
 
+// The same shared error as a state of the EKF (sensor_error_state, rail_error_states.h), estimated
+// and subtracted instead of discounted: on the two splits where the independent filter is most
+// optimistic it is inside the band [0.92, 0.97] at RMSE <= 4 mm (measured: training1 with
+// the motion fitted on the calibration run 0.894 -> 0.933 at 3.38 -> 3.56 mm; the calibration run
+// with sensors and motion fitted on training1 0.908 -> 0.956 at 3.34 -> 3.31 mm; README "Rail").
+TEST(RailAccuracy, SensorErrorStateKeepsTheMostOptimisticHeldOutSplitsInBandAndAccurate) {
+  nlohmann::json worst = Recorded("enmt482/rail/training1.csv");
+  worst["source"]["motion_training"] = "enmt482/rail/calibration.csv";
+  nlohmann::json calib = Recorded("enmt482/rail/calibration.csv");
+  calib["source"]["calibration"] = "enmt482/rail/training1.csv";
+  nlohmann::json f = kRailEkf;
+  f["sensor_error_state"] = true;
+  for (const nlohmann::json& s : {worst, calib}) {
+    const TrialOutcome independent = RunPoint(s, kRailEkf).outcome;
+    const TrialOutcome state = RunPoint(s, f).outcome;
+    EXPECT_LT(independent.Get(Metric::kNeesIn95), 0.92) << s.dump();
+    EXPECT_GE(state.Get(Metric::kNeesIn95), 0.92) << s.dump();
+    EXPECT_LE(state.Get(Metric::kNeesIn95), 0.97) << s.dump();
+    EXPECT_LT(state.Get(Metric::kNeesMean), independent.Get(Metric::kNeesMean)) << s.dump();
+    EXPECT_LE(state.Get(Metric::kPositionRmse), 0.004) << s.dump();
+  }
+}
+
 TEST(RailAccuracy, DeadReckoningOnCommandsIsFarWorse) {
   nlohmann::json f = {{"type", "ekf"}, {"sensors", nlohmann::json::array()},
                       {"motion_model", "command"}, {"init_x_m", 0.1}, {"init_sigma_m", 0.01}};

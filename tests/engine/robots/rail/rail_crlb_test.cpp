@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -103,6 +104,60 @@ TEST(RailCrlb, GivenDecaysAndDelayedTruthGiveTheSameBits) {
     differing += own[k].position_sigma_m == given[k].position_sigma_m ? 0 : 1;
   EXPECT_EQ(differing, 0);
   EXPECT_LT(own.front().position_sigma_m, 0.3 / 10);  // the readings inform (prior sigma 0.3)
+}
+
+// With no sensor correlated the correlated world's bound is the plain one (to rounding: other
+// arithmetic); with correlated sensors it is wider on average (a reading repeats part of the last
+// one's error, so it adds less about the position). Not at every step: the shared part cancels in
+// the difference of two readings, which then measures the displacement (and the speed error)
+// better, and the bound of a moving robot may dip below the plain one for a while.
+TEST(RailCrlb, CorrelatedWorldBoundReducesToThePlainOneAndIsWiderWithCorrelation) {
+  RailModels models;
+  models.motion.gm_tau_s = 1.5;
+  models.motion.gm_sigma_mps = 0.04;
+  models.motion.q_white_m2_per_s = 2e-4;
+  models.motion.q_white_m2_per_m = 1e-4;
+  for (int s = 0; s < kRailSensorCount; ++s) {
+    RailSensorModel& m = models.sensors[static_cast<std::size_t>(s)];
+    m.curve = s < 2 ? RailCurve::kPolynomial : RailCurve::kInverse;
+    m.params = s < 2 ? std::vector<double>{0.05, 1.0, 0.02 * s} : std::vector<double>{0.3, 0.1, 0.2, 0.01};
+    m.sigma0 = 0.01 * (s + 1);
+    m.sigma1 = 0.002;
+    m.outlier_rate = 0.1;
+    m.delay_s = s % 3 == 0 ? 0.0 : 0.03 * s;
+  }
+  std::vector<double> t, x, speed;
+  for (int k = 0; k < 500; ++k) {
+    t.push_back(0.05 * k);
+    x.push_back(0.2 + 1.5 * std::sin(0.01 * k) * std::sin(0.01 * k));
+    speed.push_back(k >= 300 && k < 320 ? 0.0 : 0.1);
+  }
+  std::vector<double> decay(t.size() - 1, std::exp(-0.05 / 1.5));
+  std::array<std::vector<double>, kRailSensorCount> delayed;
+  std::array<const double*, kRailSensorCount> ptr{};
+  for (std::size_t s = 0; s < kRailSensorCount; ++s) {
+    for (double tk : t) delayed[s].push_back(InterpolateAt(t, x, tk - models.sensors[s].delay_s));
+    ptr[s] = delayed[s].data();
+  }
+  const std::vector<StepBound> plain = RailSimulatorBound(t, x, models, 0.3, speed, &decay, &ptr);
+  const std::vector<StepBound> none = RailCorrelatedWorldBound(t, x, models, 0.3, speed, decay, ptr);
+  ASSERT_EQ(plain.size(), none.size());
+  for (std::size_t k = 0; k < plain.size(); ++k)
+    ASSERT_NEAR(none[k].position_sigma_m, plain[k].position_sigma_m, 1e-12 * plain[k].position_sigma_m)
+        << "step " << k;
+  models.sensors[0].corr_fraction = 0.5;
+  models.sensors[0].corr_length_m = 0.05;
+  models.sensors[3].corr_fraction = 0.3;
+  models.sensors[3].corr_length_m = 0.2;
+  const std::vector<StepBound> corr = RailCorrelatedWorldBound(t, x, models, 0.3, speed, decay, ptr);
+  double sum_plain = 0.0, sum_corr = 0.0;
+  for (std::size_t k = 0; k < plain.size(); ++k) {
+    sum_plain += plain[k].position_sigma_m;
+    sum_corr += corr[k].position_sigma_m;
+  }
+  std::printf("mean bound: plain %.5f m, correlated %.5f m\n", sum_plain / plain.size(),
+              sum_corr / corr.size());
+  EXPECT_GT(sum_corr, 1.05 * sum_plain);
 }
 
 TrialOutcome RunRail(const char* type, const nlohmann::json& sensors, std::vector<double>* bound) {

@@ -245,5 +245,65 @@ TEST(RailSimulation, AtRestTheWorldAndTheEkfHoldStill) {
   EXPECT_LT(independent_in95, held_in95);
 }
 
+// correlated_errors: the world's sensors share a Gauss-Markov part of their error over position
+// (rail_trial.h), as the recorded runs show. The truth is the plain world's (its stream is
+// untouched), the bound rises (less information per reading), the filter that treats readings as
+// independent turns optimistic there as on the recorded runs, and the EKF with the error as a
+// state (sensor_error_state) is not (measured, 50 trials of the gate spec's seed: nees_in95
+// 0.912 independent, 0.944 with the state; the plain world 0.942).
+TEST(RailSimulation, CorrelatedErrorsMakeTheIndependentFilterOptimisticAndTheStateFixesIt) {
+  nlohmann::json correlated = kSimulated;
+  correlated["source"]["correlated_errors"] = true;
+  nlohmann::json state = kRailEkf;
+  state["sensor_error_state"] = true;
+  auto plain = Build(kSimulated, kRailEkf), independent = Build(correlated, kRailEkf),
+       with_state = Build(correlated, state);
+  ASSERT_TRUE(plain.ok() && independent.ok() && with_state.ok());
+  constexpr int kCorrTrials = 20;
+  double in95_i = 0.0, in95_s = 0.0, nees_i = 0.0, nees_s = 0.0;
+  int bound_higher = 0;
+  for (int t = 0; t < kCorrTrials; ++t) {
+    RestRecorder p, i;
+    const TrialOutcome op = (*plain)->Run({3, static_cast<std::uint64_t>(t)}, &p);
+    const TrialOutcome oi = (*independent)->Run({3, static_cast<std::uint64_t>(t)}, &i);
+    const TrialOutcome os = (*with_state)->Run({3, static_cast<std::uint64_t>(t)}, nullptr);
+    ASSERT_EQ(p.steps.size(), i.steps.size());
+    for (std::size_t k = 0; k < p.steps.size(); ++k)
+      ASSERT_EQ(p.steps[k].truth[0], i.steps[k].truth[0]) << "trial " << t << " step " << k;
+    bound_higher += oi.Get(Metric::kCrlbPositionRmse) > op.Get(Metric::kCrlbPositionRmse);
+    in95_i += oi.Get(Metric::kNeesIn95) / kCorrTrials;
+    in95_s += os.Get(Metric::kNeesIn95) / kCorrTrials;
+    nees_i += oi.Get(Metric::kNeesMean) / kCorrTrials;
+    nees_s += os.Get(Metric::kNeesMean) / kCorrTrials;
+  }
+  std::printf("correlated world, %d trials: nees_in95 independent %.3f, state %.3f; nees_mean "
+              "%.2f, %.2f\n", kCorrTrials, in95_i, in95_s, nees_i, nees_s);
+  EXPECT_EQ(bound_higher, kCorrTrials);
+  EXPECT_LT(in95_i, 0.925);
+  EXPECT_GE(in95_s, 0.93);
+  EXPECT_GT(nees_i, 1.3);
+  EXPECT_LT(nees_s, nees_i);
+}
+
+TEST(RailPointSpec, RefusesErrorStatesWithBlueOrSensorCorrelationAndCorrelatedErrorsOnARecordedRun) {
+  nlohmann::json f = kRailEkf;
+  f["sensor_error_state"] = true;
+  f["fusion"] = "blue";
+  auto p = Build(kRecorded, f);
+  ASSERT_FALSE(p.ok());
+  EXPECT_EQ(p.error().where, "/filter/sensor_error_state");
+  EXPECT_NE(p.error().message.find("sequential"), std::string::npos) << p.error().message;
+  f.erase("fusion");
+  f["sensor_correlation"] = true;
+  p = Build(kRecorded, f);
+  ASSERT_FALSE(p.ok());
+  EXPECT_EQ(p.error().where, "/filter/sensor_error_state");
+  nlohmann::json s = kRecorded;
+  s["source"]["correlated_errors"] = true;
+  p = Build(s, kRailEkf);
+  ASSERT_FALSE(p.ok());
+  EXPECT_EQ(p.error().where, "/scenario/source/correlated_errors");
+}
+
 }  // namespace
 }  // namespace mcb

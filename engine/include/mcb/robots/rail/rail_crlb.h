@@ -40,4 +40,15 @@ std::vector<StepBound> RailSimulatorBound(const std::vector<double>& time_s,
                                           const std::array<const double*, kRailSensorCount>*
                                               delayed_truth = nullptr);
 
+// The same bound of a world with correlated_errors (rail_trial.h): the state grows by each
+// sensor's shared error b_j (c_j > 0), a Gauss-Markov process in the sensor's true travelled
+// distance |x_d,k - x_d,k-1| (rail_error_states.h), and a reading's H gains sigma(x_d) at b_j
+// with the white part's information (1 - outlier_rate) / ((1 - c_j) sigma^2). `decay` and
+// `delayed_truth` are required here (the runner's).
+std::vector<StepBound> RailCorrelatedWorldBound(
+    const std::vector<double>& time_s, const std::vector<double>& truth_m,
+    const RailModels& models, double initial_sigma_m, const std::vector<double>& speed_mps,
+    const std::vector<double>& decay,
+    const std::array<const double*, kRailSensorCount>& delayed_truth);
+
 }  // namespace mcb

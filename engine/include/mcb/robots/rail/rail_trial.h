@@ -28,6 +28,12 @@
 // 256 at a time from the stream: substream 0 gives e_0, then w_j and e's innovation per step in
 // turn; a sensor's stream gives per block of 256 steps the block's n, then one word per step
 // whose low and high 32-bit halves are the outlier test's uniform and the outlier's quantile.
+// With correlated_errors each sensor with a fitted correlation (corr_fraction c > 0,
+// corr_length_m L) reads z = h + sigma (b_k + sqrt(1 - c) n_k), b a Gauss-Markov process in the
+// sensor's travelled distance (rail_error_states.h): b_0 = sqrt(c) m_0, b_k = r b_{k-1} +
+// sqrt(c (1 - r^2)) m_k, r = exp(-|x_d,k - x_d,k-1| / L), x_d its delayed true position, m the
+// ziggurat's normals of the sensor's own stream MakeStream(seed, k, kWorld, 1 + 6 + i) (so the
+// n draws and every other number are those of the world without it); at rest b is held.
 // The world's posterior Cramer-Rao bound (rail_crlb.h) is computed once
 // per simulated trial from its truth and the prior, and goes into every step record.
 #include <memory>
@@ -63,6 +69,9 @@ struct RailFilterConfig {
   // sensor's fitted correlation and the distance from its last used reading. Off by default:
   // the rail simulator does not draw correlated errors yet.
   bool sensor_correlation = false;
+  // The same correlation as a state per sensor that shows it (fitted c > 0): the EKF estimates
+  // the shared error and subtracts it (robots/rail/rail_error_states.h). Sequential fusion.
+  bool sensor_error_state = false;
   // Initial belief: kTruth starts at the first true position plus init_sigma_m noise (drawn from
   // MakeStream(seed, trial, kInit)), the way a tracking benchmark hands the filter its start;
   // kPrior (and runs without truth) at init_x_m with init_sigma_m.
@@ -75,6 +84,7 @@ struct RailTrialSetup {
   std::shared_ptr<const RailLog> run;       // recorded run, or the simulated run's profile
   std::shared_ptr<const RailModels> models;  // sensor models (+ the world's motion model)
   bool simulated = false;
+  bool correlated_errors = false;  // simulated: sensors' errors correlated over position (above)
   // The EKF's configuration, and the initial belief's (init, init_x_m, init_sigma_m,
   // prior_sigma_m) for every estimator.
   RailFilterConfig filter;
