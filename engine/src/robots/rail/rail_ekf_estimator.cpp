@@ -116,10 +116,12 @@ class RailEkfEstimator final : public RailEstimator {
                                                     : std::exp(-in.dt_s / noise_.tau_s);
       if (error_states_ > 0) {
         // Each error state decays with the step's modelled travel (rail_error_states.h).
-        std::array<double, kRailSensorCount> r{};
+        std::array<double, kRailSensorCount> r;
         const double d = std::abs((plan_->speed[k - 1] + (noise_.proportional ? plan_->speed[k - 1] : (cfg.velocity_state ? 1.0 : 0.0)) * ab_.mean[1]) * in.dt_s);
-        for (int j = 0; j < error_states_; ++j)
-          r[static_cast<std::size_t>(j)] = std::exp(-d / corr_L_[static_cast<std::size_t>(j)]);
+        for (int j = 0; j < error_states_; ++j) {  // sensors often share L (calibrate's grid)
+          const std::size_t u = static_cast<std::size_t>(j);
+          r[u] = j > 0 && corr_L_[u] == corr_L_[u - 1] ? r[u - 1] : std::exp(-d / corr_L_[u]);
+        }
         RailPredictErrorStates(&ab_, plan_->speed[k - 1], in.dt_s, a, noise_, r.data(),
                                corr_c_.data());
         b_ = RailBeliefOf(ab_);

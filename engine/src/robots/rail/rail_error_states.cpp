@@ -29,12 +29,18 @@ RailBelief RailBeliefOf(const RailErrorStateBelief& a) {
   return b;
 }
 
-void RailPredictErrorStates(RailErrorStateBelief* b, double speed_mps, double dt_s, double a,
+// The state's size is a template argument below so that the loops are unrolled: the same
+// arithmetic in the same order for every size (RailErrorStates tests compare with the two-state
+// filter).
+namespace {
+
+template <int kN>
+void PredictErrorStatesN(RailErrorStateBelief* b, double speed_mps, double dt_s, double a,
                             const RailProcessNoise& q, const double* r, const double* c) {
   // The [x, e] block (and the mean of x, e) exactly as the two-state filter.
   RailBelief xe = RailBeliefOf(*b);
   RailPredictDecayed(&xe, speed_mps, dt_s, a, q);
-  const int n = b->size;
+  constexpr int n = kN;
   // Rows of x and e against the error states: F_xe [P_xb; P_eb] diag(r).
   const double cv = !q.velocity_state ? 0.0 : (q.proportional ? speed_mps : 1.0);
   const double cdt = cv * dt_s, ae = q.velocity_state ? a : 1.0;
@@ -56,7 +62,8 @@ void RailPredictErrorStates(RailErrorStateBelief* b, double speed_mps, double dt
   b->P[1][1] = xe.P11;
 }
 
-UpdateResult RailUpdateErrorState(RailErrorStateBelief* b, const RailSensorModel& model,
+template <int kN>
+UpdateResult UpdateErrorStateN(RailErrorStateBelief* b, const RailSensorModel& model,
                                   const RailReadingSpan& plausible, double z, double offset_m,
                                   double gate_chi2, int j, double c, double* nis) {
   const double xe = b->mean[0] - offset_m;
@@ -64,13 +71,13 @@ UpdateResult RailUpdateErrorState(RailErrorStateBelief* b, const RailSensorModel
       model.curve == RailCurve::kPolynomial ? 0.25 : std::min(0.25, 3.0 * std::sqrt(b->P[0][0]));
   if (!std::isfinite(z) || !model.InRange(xe, margin)) return UpdateResult::kOutOfRange;
   if (!plausible.Contains(z)) return UpdateResult::kImplausible;
-  const int n = b->size;
+  constexpr int n = kN;
   const double H0 = model.JacobianX(xe);
   const double sigma = model.Sigma(xe);
   const int jb = j >= 0 ? 2 + j : -1;
   const double Hb = jb >= 0 ? sigma : 0.0;
   // P H' (H has entries at 0 and jb).
-  std::array<double, RailErrorStateBelief::kMaxStates> PHt{};
+  std::array<double, kN> PHt;  // every entry written below
   for (int i = 0; i < n; ++i) PHt[i] = b->P[i][0] * H0 + (jb >= 0 ? b->P[i][jb] * Hb : 0.0);
   const double R = sigma * sigma * (jb >= 0 ? 1.0 - c : 1.0);
   const double S = H0 * PHt[0] + (jb >= 0 ? Hb * PHt[jb] : 0.0) + R;
@@ -85,6 +92,37 @@ UpdateResult RailUpdateErrorState(RailErrorStateBelief* b, const RailSensorModel
     }
   *nis = d2;
   return UpdateResult::kAccepted;
+}
+
+}  // namespace
+
+void RailPredictErrorStates(RailErrorStateBelief* b, double speed_mps, double dt_s, double a,
+                            const RailProcessNoise& q, const double* r, const double* c) {
+  switch (b->size) {
+    case 2: return PredictErrorStatesN<2>(b, speed_mps, dt_s, a, q, r, c);
+    case 3: return PredictErrorStatesN<3>(b, speed_mps, dt_s, a, q, r, c);
+    case 4: return PredictErrorStatesN<4>(b, speed_mps, dt_s, a, q, r, c);
+    case 5: return PredictErrorStatesN<5>(b, speed_mps, dt_s, a, q, r, c);
+    case 6: return PredictErrorStatesN<6>(b, speed_mps, dt_s, a, q, r, c);
+    case 7: return PredictErrorStatesN<7>(b, speed_mps, dt_s, a, q, r, c);
+    default: return PredictErrorStatesN<RailErrorStateBelief::kMaxStates>(b, speed_mps, dt_s, a, q, r, c);
+  }
+}
+
+UpdateResult RailUpdateErrorState(RailErrorStateBelief* b, const RailSensorModel& model,
+                                  const RailReadingSpan& plausible, double z, double offset_m,
+                                  double gate_chi2, int j, double c, double* nis) {
+  switch (b->size) {
+    case 2: return UpdateErrorStateN<2>(b, model, plausible, z, offset_m, gate_chi2, j, c, nis);
+    case 3: return UpdateErrorStateN<3>(b, model, plausible, z, offset_m, gate_chi2, j, c, nis);
+    case 4: return UpdateErrorStateN<4>(b, model, plausible, z, offset_m, gate_chi2, j, c, nis);
+    case 5: return UpdateErrorStateN<5>(b, model, plausible, z, offset_m, gate_chi2, j, c, nis);
+    case 6: return UpdateErrorStateN<6>(b, model, plausible, z, offset_m, gate_chi2, j, c, nis);
+    case 7: return UpdateErrorStateN<7>(b, model, plausible, z, offset_m, gate_chi2, j, c, nis);
+    default:
+      return UpdateErrorStateN<RailErrorStateBelief::kMaxStates>(b, model, plausible, z, offset_m,
+                                                                 gate_chi2, j, c, nis);
+  }
 }
 
 }  // namespace mcb

@@ -12,7 +12,7 @@
 //                                                (default "enmt482/rail/training1.csv")
 //   motion_rows      [first, last): rows of motion_training used for the fit     (all)
 //   correlated_errors simulated: each sensor's error shares a Gauss-Markov part over position
-//                    (its fitted corr_fraction, corr_length_m; rail_trial.h)       (false)
+//                    (its fitted corr_fraction, corr_length_m; rail_trial.h)       (true)
 //   models           a models file written by `mcbench calibrate -o` (instead of fitting;
 //                    then outlier_rule/fit below do not apply; the filter's drift_model must be
 //                    the one the file was fitted with, else the point is refused)
@@ -49,7 +49,7 @@ struct FileRef {
 
 struct RailSpec {
   bool simulated = false;
-  bool correlated_errors = false;
+  bool correlated_errors = true;
   FileRef run, calibration{kDefaultCalibration, "/scenario/source/calibration", {}},
       motion{kDefaultMotion, "/scenario/source/motion_training", {}}, models;
   RailCalibrationOptions calib;
@@ -173,14 +173,23 @@ std::optional<InputError> ReadFilter(const nlohmann::json& j, RailSpec* spec) {
   FieldReader r(j, "/filter");
   r.Accept("type");
   const bool has_init_sigma = r.Has("init_sigma_m");
+  const bool has_error_state = r.Has("sensor_error_state");
   RailEkfTable().ReadInto(r, spec);
-  if (!r.failed() && spec->filter.sensor_error_state) {
-    if (spec->filter.fusion != RailFusion::kSequential)
-      r.Fail("sensor_error_state", "needs \"fusion\": \"sequential\" (the BLUE fuses inverted "
-                                   "readings as independent)");
-    else if (spec->filter.sensor_correlation)
-      r.Fail("sensor_error_state", "give either \"sensor_error_state\" or "
-                                   "\"sensor_correlation\": both model the same shared error");
+  // sensor_error_state (default on) models the shared error for sequential fusion; the BLUE and
+  // sensor_correlation treat it their own way, so there it is off unless asked for (then refused).
+  const bool alternative =
+      spec->filter.fusion != RailFusion::kSequential || spec->filter.sensor_correlation;
+  if (!r.failed() && alternative) {
+    if (!has_error_state) {
+      spec->filter.sensor_error_state = false;
+    } else if (spec->filter.sensor_error_state) {
+      if (spec->filter.fusion != RailFusion::kSequential)
+        r.Fail("sensor_error_state", "needs \"fusion\": \"sequential\" (the BLUE fuses inverted "
+                                     "readings as independent)");
+      else
+        r.Fail("sensor_error_state", "give either \"sensor_error_state\" or "
+                                     "\"sensor_correlation\": both model the same shared error");
+    }
   }
   if (has_init_sigma && !r.failed())
     spec->filter.init_sigma_m = spec->filter.prior_sigma_m = spec->init_sigma_m;
@@ -289,7 +298,7 @@ Expected<TrialRunnerPtr> BuildRailPoint(const nlohmann::json& scenario,
   RailTrialSetup setup;
   setup.run = *run;
   setup.simulated = spec.simulated;
-  setup.correlated_errors = spec.correlated_errors;
+  setup.correlated_errors = spec.simulated && spec.correlated_errors;
   setup.filter = spec.filter;
   setup.filter.gate_chi2 = ChiSquareQuantile(spec.gate_probability, 1);
   // A models file's motion was fitted with one drift model; the built-in EKF asks for one

@@ -80,7 +80,9 @@ TEST(RailAccuracy, SensorCorrelationMakesTheWorstHeldOutSplitConsistent) {
   nlohmann::json s = Recorded("enmt482/rail/training1.csv");
   s["source"]["motion_training"] = "enmt482/rail/calibration.csv";
   nlohmann::json f = kRailEkf;
+  f["sensor_error_state"] = false;
   const TrialOutcome independent = RunPoint(s, f).outcome;
+  f.erase("sensor_error_state");  // sensor_correlation turns the default error states off
   f["sensor_correlation"] = true;
   const TrialOutcome correlated = RunPoint(s, f).outcome;
   EXPECT_LT(independent.Get(Metric::kNeesIn95), 0.92);
@@ -90,7 +92,7 @@ TEST(RailAccuracy, SensorCorrelationMakesTheWorstHeldOutSplitConsistent) {
   EXPECT_LE(correlated.Get(Metric::kPositionRmse), 0.006);
 }
 
-// The same shared error as a state of the EKF (sensor_error_state, rail_error_states.h), estimated
+// The same shared error as a state of the EKF (sensor_error_state, the default; rail_error_states.h), estimated
 // and subtracted instead of discounted: on the two splits where the independent filter is most
 // optimistic it is inside the band [0.92, 0.97] at RMSE <= 4 mm (measured: training1 with
 // the motion fitted on the calibration run 0.894 -> 0.933 at 3.38 -> 3.56 mm; the calibration run
@@ -100,11 +102,11 @@ TEST(RailAccuracy, SensorErrorStateKeepsTheMostOptimisticHeldOutSplitsInBandAndA
   worst["source"]["motion_training"] = "enmt482/rail/calibration.csv";
   nlohmann::json calib = Recorded("enmt482/rail/calibration.csv");
   calib["source"]["calibration"] = "enmt482/rail/training1.csv";
-  nlohmann::json f = kRailEkf;
-  f["sensor_error_state"] = true;
+  nlohmann::json off = kRailEkf;
+  off["sensor_error_state"] = false;
   for (const nlohmann::json& s : {worst, calib}) {
-    const TrialOutcome independent = RunPoint(s, kRailEkf).outcome;
-    const TrialOutcome state = RunPoint(s, f).outcome;
+    const TrialOutcome independent = RunPoint(s, off).outcome;
+    const TrialOutcome state = RunPoint(s, kRailEkf).outcome;
     EXPECT_LT(independent.Get(Metric::kNeesIn95), 0.92) << s.dump();
     EXPECT_GE(state.Get(Metric::kNeesIn95), 0.92) << s.dump();
     EXPECT_LE(state.Get(Metric::kNeesIn95), 0.97) << s.dump();

@@ -160,11 +160,14 @@ TEST(RailCrlb, CorrelatedWorldBoundReducesToThePlainOneAndIsWiderWithCorrelation
   EXPECT_GT(sum_corr, 1.05 * sum_plain);
 }
 
+// In the world of independent sensor errors (correlated_errors false) with the filter for it, so
+// that one trial shows the efficiency order (in the correlated world the two are within noise).
 TrialOutcome RunRail(const char* type, const nlohmann::json& sensors, std::vector<double>* bound) {
-  const nlohmann::json scenario = {
+  nlohmann::json scenario = {
       {"robot", "rail"},
       {"source", {{"type", type}, {std::string(type) == "recorded" ? "run" : "profile", "enmt482/rail/training1.csv"}}}};
-  auto runner = BuildRailPoint(scenario, {{"type", "ekf"}, {"sensors", sensors}}, testing::TestBuildContext());
+  if (std::string(type) == "simulated") scenario["source"]["correlated_errors"] = false;
+  auto runner = BuildRailPoint(scenario, {{"type", "ekf"}, {"sensors", sensors}, {"sensor_error_state", false}}, testing::TestBuildContext());
   EXPECT_TRUE(runner.ok()) << (runner.ok() ? "" : Describe(runner.error()));
   if (!runner.ok()) return ErrorOutcome("not built");
   struct Sink : StepSink {

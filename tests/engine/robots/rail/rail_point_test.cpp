@@ -234,10 +234,11 @@ TEST(RailSimulation, AtRestTheWorldAndTheEkfHoldStill) {
               "%.2f, independent %.2f\n", rest, kTrials, held_in95, independent_in95, nees_held,
               nees_independent);
   EXPECT_GE(rest, static_cast<std::size_t>(kTrials) * 200);
-  // Held, a rest keeps the NEES it arrived with: consistent (measured 0.97, in95 0.937). The
+  // Held, a rest keeps the NEES it arrived with: consistent (measured 1.01, in95 0.952, in
+  // the default world of correlated sensor errors with the error states; 0.97 and 0.937 before). The
   // rests are few (about 6 per trial, so about 120 here): their mean NEES has a standard error
   // of about sqrt(2 / 120) = 0.13, hence [0.7, 1.3]. Independent, the filter is optimistic at
-  // rest (measured 1.87, in95 0.882).
+  // rest (measured 21.96, in95 0.776; 1.87 and 0.882 in the world of independent errors).
   EXPECT_GT(nees_held, 0.7);
   EXPECT_LT(nees_held, 1.3);
   EXPECT_GT(nees_independent, 1.4);
@@ -245,19 +246,21 @@ TEST(RailSimulation, AtRestTheWorldAndTheEkfHoldStill) {
   EXPECT_LT(independent_in95, held_in95);
 }
 
-// correlated_errors: the world's sensors share a Gauss-Markov part of their error over position
+// correlated_errors (the default): the world's sensors share a Gauss-Markov part of their error over position
 // (rail_trial.h), as the recorded runs show. The truth is the plain world's (its stream is
 // untouched), the bound rises (less information per reading), the filter that treats readings as
 // independent turns optimistic there as on the recorded runs, and the EKF with the error as a
-// state (sensor_error_state) is not (measured, 50 trials of the gate spec's seed: nees_in95
+// state (sensor_error_state, the default) is not (measured, 50 trials of the gate spec's seed: nees_in95
 // 0.912 independent, 0.944 with the state; the plain world 0.942).
 TEST(RailSimulation, CorrelatedErrorsMakeTheIndependentFilterOptimisticAndTheStateFixesIt) {
   nlohmann::json correlated = kSimulated;
   correlated["source"]["correlated_errors"] = true;
-  nlohmann::json state = kRailEkf;
-  state["sensor_error_state"] = true;
-  auto plain = Build(kSimulated, kRailEkf), independent = Build(correlated, kRailEkf),
-       with_state = Build(correlated, state);
+  nlohmann::json plain_world = kSimulated;
+  plain_world["source"]["correlated_errors"] = false;
+  nlohmann::json off = kRailEkf;
+  off["sensor_error_state"] = false;
+  auto plain = Build(plain_world, off), independent = Build(correlated, off),
+       with_state = Build(correlated, kRailEkf);
   ASSERT_TRUE(plain.ok() && independent.ok() && with_state.ok());
   constexpr int kCorrTrials = 20;
   double in95_i = 0.0, in95_s = 0.0, nees_i = 0.0, nees_s = 0.0;

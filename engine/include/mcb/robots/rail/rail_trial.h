@@ -71,7 +71,7 @@ struct RailFilterConfig {
   bool sensor_correlation = false;
   // The same correlation as a state per sensor that shows it (fitted c > 0): the EKF estimates
   // the shared error and subtracts it (robots/rail/rail_error_states.h). Sequential fusion.
-  bool sensor_error_state = false;
+  bool sensor_error_state = true;
   // Initial belief: kTruth starts at the first true position plus init_sigma_m noise (drawn from
   // MakeStream(seed, trial, kInit)), the way a tracking benchmark hands the filter its start;
   // kPrior (and runs without truth) at init_x_m with init_sigma_m.
@@ -84,7 +84,7 @@ struct RailTrialSetup {
   std::shared_ptr<const RailLog> run;       // recorded run, or the simulated run's profile
   std::shared_ptr<const RailModels> models;  // sensor models (+ the world's motion model)
   bool simulated = false;
-  bool correlated_errors = false;  // simulated: sensors' errors correlated over position (above)
+  bool correlated_errors = true;  // simulated: sensors' errors correlated over position (above)
   // The EKF's configuration, and the initial belief's (init, init_x_m, init_sigma_m,
   // prior_sigma_m) for every estimator.
   RailFilterConfig filter;
