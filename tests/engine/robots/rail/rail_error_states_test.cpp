@@ -15,7 +15,7 @@
 namespace mcb {
 namespace {
 
-RailSensorModel LinearSensor(double corr_fraction, double corr_length_m) {
+RailSensorModel CorrelatedLinearSensor(double corr_fraction, double corr_length_m) {
   RailSensorModel m;
   m.curve = RailCurve::kPolynomial;
   m.params = {0.05, 1.0};  // h(x) = 0.05 + x
@@ -41,7 +41,7 @@ TEST(RailErrorStates, WithoutErrorStatesTheyAreTheTwoStateFilter) {
   two.P_m2 = 1e-3;
   two.P11 = 4e-4;
   RailErrorStateBelief aug = AugmentRailBelief(two, nullptr, 0);
-  const RailSensorModel m = LinearSensor(0.0, 0.0);
+  const RailSensorModel m = CorrelatedLinearSensor(0.0, 0.0);
   const RailReadingSpan span = m.PlausibleSpan();
   for (int k = 0; k < 50; ++k) {
     const double a = std::exp(-0.05 / q.tau_s);
@@ -70,30 +70,30 @@ struct Verdicts {
 };
 
 Verdicts RunLinearWorld(int trials) {
-  constexpr double kC = 0.5, kL = 0.05, kSpeed = 0.1, kDt = 0.01, kQ = 1e-6;
-  constexpr int kSteps = 400;
-  const RailSensorModel m = LinearSensor(kC, kL);
+  constexpr double kWorldC = 0.5, kWorldL = 0.05, kWorldSpeed = 0.1, kWorldDt = 0.01, kWorldQ = 1e-6;
+  constexpr int kWorldSteps = 400;
+  const RailSensorModel m = CorrelatedLinearSensor(kWorldC, kWorldL);
   const RailReadingSpan span = m.PlausibleSpan();
   RailProcessNoise q;
-  q.q_m2_per_s = kQ;  // position only: x <- x + s dt, P <- P + q dt
+  q.q_m2_per_s = kWorldQ;  // position only: x <- x + s dt, P <- P + q dt
   Verdicts v;
   for (int t = 0; t < trials; ++t) {
     Rng g = MakeStream(11, static_cast<std::uint64_t>(t), Purpose::kWorld);
-    double x = 1.0, b = std::sqrt(kC) * g.Normal();
+    double x = 1.0, b = std::sqrt(kWorldC) * g.Normal();
     RailBelief independent;
     independent.x_m = x + 0.01 * g.Normal();
     independent.P_m2 = 1e-4;
-    const double c = kC;
+    const double c = kWorldC;
     RailErrorStateBelief state = AugmentRailBelief(independent, &c, 1);
-    for (int k = 0; k < kSteps; ++k) {
+    for (int k = 0; k < kWorldSteps; ++k) {
       if (k > 0) {
-        x += kSpeed * kDt + std::sqrt(kQ * kDt) * g.Normal();
-        const double r = std::exp(-std::abs(kSpeed * kDt) / kL);
-        b = r * b + std::sqrt(kC * (1 - r * r)) * g.Normal();
-        RailPredictDecayed(&independent, kSpeed, kDt, 1.0, q);
-        RailPredictErrorStates(&state, kSpeed, kDt, 1.0, q, &r, &c);
+        x += kWorldSpeed * kWorldDt + std::sqrt(kWorldQ * kWorldDt) * g.Normal();
+        const double r = std::exp(-std::abs(kWorldSpeed * kWorldDt) / kWorldL);
+        b = r * b + std::sqrt(kWorldC * (1 - r * r)) * g.Normal();
+        RailPredictDecayed(&independent, kWorldSpeed, kWorldDt, 1.0, q);
+        RailPredictErrorStates(&state, kWorldSpeed, kWorldDt, 1.0, q, &r, &c);
       }
-      const double z = m.Predict(x) + m.sigma0 * (b + std::sqrt(1 - kC) * g.Normal());
+      const double z = m.Predict(x) + m.sigma0 * (b + std::sqrt(1 - kWorldC) * g.Normal());
       double nis = 0.0;
       RailUpdate(&independent, m, span, z, 0.0, 1e9, &nis, 1.0);
       RailUpdateErrorState(&state, m, span, z, 0.0, 1e9, 0, c, &nis);
@@ -106,11 +106,11 @@ Verdicts RunLinearWorld(int trials) {
 }
 
 TEST(RailErrorStates, SharedErrorAsAStateIsConsistentAndIndependentReadingsAreOptimistic) {
-  constexpr int kTrials = 300;
-  const Verdicts v = RunLinearWorld(kTrials);
+  constexpr int kLinearTrials = 300;
+  const Verdicts v = RunLinearWorld(kLinearTrials);
   // Two-sided 99.9% acceptance interval of ANEES for M = 300, n = 1.
-  const double lo = ChiSquareQuantile(0.0005, kTrials) / kTrials;
-  const double hi = ChiSquareQuantile(0.9995, kTrials) / kTrials;
+  const double lo = ChiSquareQuantile(0.0005, kLinearTrials) / kLinearTrials;
+  const double hi = ChiSquareQuantile(0.9995, kLinearTrials) / kLinearTrials;
   std::printf("ANEES with the state %.3f, independent %.3f; interval [%.3f, %.3f]\n",
               v.anees_state, v.anees_independent, lo, hi);
   EXPECT_GE(v.anees_state, lo);
