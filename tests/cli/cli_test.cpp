@@ -153,6 +153,9 @@ TEST_F(Cli, RailCalibrationReportsDelaysAndLagAndWritesTheModelsFile) {
   EXPECT_NE(r.out.find("Motion model (fitted, from training1.csv)"), std::string::npos) << r.out;
   // sonar2's least-misfit delay (0.43 s) and the smaller one kept are both reported.
   EXPECT_NE(r.out.find("sonar2: least misfit at delay"), std::string::npos) << r.out;
+  // sonar1's error correlation over position (c, L), fitted on calibration.csv.
+  EXPECT_NE(r.out.find("sonar1: error correlation 0.129 exp(-|dx| / 0.155 m)"), std::string::npos)
+      << r.out;
   const auto m = nlohmann::json::parse(Slurp(models));
   EXPECT_GT(m["sensors"]["sonar2"]["delay_s"].get<double>(), 0.3);
   EXPECT_GT(m["motion"]["lag_s"].get<double>(), 0.0);

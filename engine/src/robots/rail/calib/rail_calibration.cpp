@@ -203,6 +203,14 @@ std::string RailCalibrationReport(const RailModels& models) {
                   std::string(RailSensorName(m.sensor)).c_str(), m.best_fit_delay_s, m.delay_s);
     out += buf;
   }
+  for (const RailSensorModel& m : models.sensors) {
+    if (!(m.corr_fraction > 0.0 && m.corr_length_m > 0.0)) continue;
+    std::snprintf(buf, sizeof buf,
+                  "  %s: error correlation %.3g exp(-|dx| / %.3g m) over position (the EKF's "
+                  "sensor error state and rail-sim's shared error)\n",
+                  std::string(RailSensorName(m.sensor)).c_str(), m.corr_fraction, m.corr_length_m);
+    out += buf;
+  }
   const RailMotionModel& mm = models.motion;
   const char* kind = mm.kind == RailMotionKind::kFitted ? "fitted"
                      : mm.kind == RailMotionKind::kReport ? "report" : "command";
