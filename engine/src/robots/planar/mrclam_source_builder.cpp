@@ -232,6 +232,19 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
           return std::make_shared<const MrclamRecording>(std::move(*rec));
         });
   };
+  // The given robots' recordings for a fit, as the fits take them; `held` keeps them alive.
+  auto recordings_of = [&](const std::vector<int>& subjects,
+                           std::vector<std::shared_ptr<const MrclamRecording>>* held)
+      -> Expected<std::vector<const MrclamRecording*>> {
+    std::vector<const MrclamRecording*> ptrs;
+    for (int n : subjects) {
+      auto got = record(n);
+      if (!got) return got.error();
+      held->push_back(*got);
+      ptrs.push_back(got->get());
+    }
+    return ptrs;
+  };
   // The odometry delay: given, or fitted on the fit robots.
   // A latency fitted on the given robots (cached per dataset and robot set), unless the spec
   // sets it (override >= 0).
@@ -241,14 +254,9 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
     auto d = ctx.cache.GetOrBuild<double>(
         std::string(key) + "|" + dir_key + Join(subjects), [&]() -> Expected<std::shared_ptr<const double>> {
           std::vector<std::shared_ptr<const MrclamRecording>> recs;
-          std::vector<const MrclamRecording*> ptrs;
-          for (int n : subjects) {
-            auto got = record(n);
-            if (!got) return got.error();
-            recs.push_back(*got);
-            ptrs.push_back(got->get());
-          }
-          return std::make_shared<const double>(fit(ptrs));
+          auto ptrs = recordings_of(subjects, &recs);
+          if (!ptrs) return ptrs.error();
+          return std::make_shared<const double>(fit(*ptrs));
         });
     if (!d) return d.error();
     return **d;
@@ -267,14 +275,9 @@ Expected<std::shared_ptr<const PlanarSource>> BuildMrclamSource(const nlohmann::
         "mrclam-response|" + dir_key + Join(subjects),
         [&]() -> Expected<std::shared_ptr<const MrclamOdometryResponse>> {
           std::vector<std::shared_ptr<const MrclamRecording>> recs;
-          std::vector<const MrclamRecording*> ptrs;
-          for (int n : subjects) {
-            auto got = record(n);
-            if (!got) return got.error();
-            recs.push_back(*got);
-            ptrs.push_back(got->get());
-          }
-          return std::make_shared<const MrclamOdometryResponse>(FitMrclamOdometryResponse(ptrs));
+          auto ptrs = recordings_of(subjects, &recs);
+          if (!ptrs) return ptrs.error();
+          return std::make_shared<const MrclamOdometryResponse>(FitMrclamOdometryResponse(*ptrs));
         });
     if (!fitted) return fitted.error();
     if (out.delay_s < 0.0) out.delay_s = (*fitted)->delay_s;

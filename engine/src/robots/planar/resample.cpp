@@ -116,8 +116,11 @@ MCB_KERNEL_INLINE double NormalizeColumn(const double* lw_in, double* __restrict
 // by the same operations in the same lanes (so the same bits), with lw recomputed in each pass
 // instead of stored and the scaled weights only squared and summed; e = exp(lw - max) is
 // scratch. n(base) when no lw is finite (the uniform weights' ESS, as NormalizeColumn).
-MCB_KERNEL_INLINE double TemperedEssColumn(const double* base, const double* loglik, double phi,
-                                           double* __restrict e, std::size_t n) {
+// The maximum of lw = base + phi loglik over the column, in four lanes; `tail` gets the lw of
+// the last n % 4 entries, padded with -inf (all -inf when n is a multiple of 4, which leaves the
+// maximum as it is).
+MCB_KERNEL_INLINE double TemperedMaxColumn(const double* base, const double* loglik, double phi,
+                                           std::size_t n, double tail[4]) {
   using fast::V4d;
   V4d lane_max = {-INFINITY, -INFINITY, -INFINITY, -INFINITY};
   std::size_t i = 0;
@@ -125,17 +128,22 @@ MCB_KERNEL_INLINE double TemperedEssColumn(const double* base, const double* log
     const V4d v = fast::Load4(base + i) + phi * fast::Load4(loglik + i);
     lane_max = v > lane_max ? v : lane_max;
   }
-  if (i < n) {
-    double t[4] = {-INFINITY, -INFINITY, -INFINITY, -INFINITY};
-    for (std::size_t k = i; k < n; ++k) t[k - i] = base[k] + phi * loglik[k];
-    const V4d v = fast::Load4(t);
-    lane_max = v > lane_max ? v : lane_max;
-  }
-  const double max_lw =
-      std::max(std::max(lane_max[0], lane_max[1]), std::max(lane_max[2], lane_max[3]));
+  for (int k = 0; k < 4; ++k) tail[k] = -INFINITY;
+  for (std::size_t k = i; k < n; ++k) tail[k - i] = base[k] + phi * loglik[k];
+  const V4d v = fast::Load4(tail);
+  lane_max = v > lane_max ? v : lane_max;
+  return std::max(std::max(lane_max[0], lane_max[1]), std::max(lane_max[2], lane_max[3]));
+}
+
+MCB_KERNEL_INLINE double TemperedEssColumn(const double* base, const double* loglik, double phi,
+                                           double* __restrict e, std::size_t n) {
+  using fast::V4d;
+  double unused_tail[4];
+  const double max_lw = TemperedMaxColumn(base, loglik, phi, n, unused_tail);
   if (!std::isfinite(max_lw)) return static_cast<double>(n);
   V4d sum{};
-  for (i = 0; i + 4 <= n; i += 4) {
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
     const V4d lw = fast::Load4(base + i) + phi * fast::Load4(loglik + i);
     const V4d v = fast::ExpNonPositive4(lw - max_lw);
     fast::Store4(e + i, v);
@@ -168,23 +176,12 @@ MCB_KERNEL_INLINE double TemperedEssColumn(const double* base, const double* log
 MCB_KERNEL_INLINE double TemperedEssApproxColumn(const double* base, const double* loglik,
                                                  double phi, std::size_t n) {
   using fast::V4d;
-  V4d lane_max = {-INFINITY, -INFINITY, -INFINITY, -INFINITY};
-  std::size_t i = 0;
-  for (; i + 4 <= n; i += 4) {
-    const V4d v = fast::Load4(base + i) + phi * fast::Load4(loglik + i);
-    lane_max = v > lane_max ? v : lane_max;
-  }
-  double t[4] = {-INFINITY, -INFINITY, -INFINITY, -INFINITY};  // the tail, -inf padded
-  for (std::size_t k = i; k < n; ++k) t[k - i] = base[k] + phi * loglik[k];
-  if (i < n) {
-    const V4d v = fast::Load4(t);
-    lane_max = v > lane_max ? v : lane_max;
-  }
-  const double max_lw =
-      std::max(std::max(lane_max[0], lane_max[1]), std::max(lane_max[2], lane_max[3]));
+  double t[4];  // the tail, -inf padded
+  const double max_lw = TemperedMaxColumn(base, loglik, phi, n, t);
   if (!std::isfinite(max_lw)) return NAN;
   V4d sum{}, square{};
-  for (i = 0; i + 4 <= n; i += 4) {
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
     const V4d lw = fast::Load4(base + i) + phi * fast::Load4(loglik + i);
     const V4d e = fast::ExpNonPositiveApprox4(lw - max_lw);
     sum += e;

@@ -62,11 +62,9 @@ TEST(RailCrlb, LinearSensorsGiveTheKalmanCovarianceOfTheWorldsModel) {
   }
 }
 
-TEST(RailCrlb, GivenDecaysAndDelayedTruthGiveTheSameBits) {
-  // The trial runner hands the bound its precomputed decays exp(-dt / tau) and each sensor's
-  // delayed truth (InterpolateAt at t - delay); the bound computed from those must be the one it
-  // computes itself, bit for bit: uneven steps, delayed and undelayed sensors, curved (inverse)
-  // and linear curves, a rest interval.
+// A Gauss-Markov speed and six sensors of both curve kinds (polynomial, inverse), with
+// different noises, an outlier rate and delays (some zero): the bound tests' common models.
+RailModels SixMixedSensors() {
   RailModels models;
   models.motion.gm_tau_s = 1.5;
   models.motion.gm_sigma_mps = 0.04;
@@ -80,6 +78,15 @@ TEST(RailCrlb, GivenDecaysAndDelayedTruthGiveTheSameBits) {
     m.outlier_rate = 0.1;
     m.delay_s = s % 3 == 0 ? 0.0 : 0.03 * s;
   }
+  return models;
+}
+
+TEST(RailCrlb, GivenDecaysAndDelayedTruthGiveTheSameBits) {
+  // The trial runner hands the bound its precomputed decays exp(-dt / tau) and each sensor's
+  // delayed truth (InterpolateAt at t - delay); the bound computed from those must be the one it
+  // computes itself, bit for bit: uneven steps, delayed and undelayed sensors, curved (inverse)
+  // and linear curves, a rest interval.
+  const RailModels models = SixMixedSensors();
   std::vector<double> t, x, speed;
   double time = 0.0;
   for (int k = 0; k < 700; ++k) {  // more than two of the bound's 256-step blocks
@@ -112,20 +119,8 @@ TEST(RailCrlb, GivenDecaysAndDelayedTruthGiveTheSameBits) {
 // the difference of two readings, which then measures the displacement (and the speed error)
 // better, and the bound of a moving robot may dip below the plain one for a while.
 TEST(RailCrlb, CorrelatedWorldBoundReducesToThePlainOneAndIsWiderWithCorrelation) {
-  RailModels models;
-  models.motion.gm_tau_s = 1.5;
-  models.motion.gm_sigma_mps = 0.04;
-  models.motion.q_white_m2_per_s = 2e-4;
+  RailModels models = SixMixedSensors();
   models.motion.q_white_m2_per_m = 1e-4;
-  for (int s = 0; s < kRailSensorCount; ++s) {
-    RailSensorModel& m = models.sensors[static_cast<std::size_t>(s)];
-    m.curve = s < 2 ? RailCurve::kPolynomial : RailCurve::kInverse;
-    m.params = s < 2 ? std::vector<double>{0.05, 1.0, 0.02 * s} : std::vector<double>{0.3, 0.1, 0.2, 0.01};
-    m.sigma0 = 0.01 * (s + 1);
-    m.sigma1 = 0.002;
-    m.outlier_rate = 0.1;
-    m.delay_s = s % 3 == 0 ? 0.0 : 0.03 * s;
-  }
   std::vector<double> t, x, speed;
   for (int k = 0; k < 500; ++k) {
     t.push_back(0.05 * k);
