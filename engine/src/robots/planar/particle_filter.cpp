@@ -212,7 +212,8 @@ void PlanarParticleFilter::InitGlobal(Rng& rng) {
 
 bool PlanarParticleFilter::Predict(const PlanarStep& prev, const PlanarStep& cur, Rng& rng) {
   const MotionModelParams& m = params_.motion;
-  const OdometryIncrement inc = RemoveOdometryBias(DecomposeOdometry(prev.odom, cur.odom), m.odometry);
+  const OdometryIncrement reading = DecomposeOdometry(prev.odom, cur.odom);
+  const OdometryIncrement inc = RemoveOdometryBias(reading, m.odometry);
   const double dt_s = std::max(0.0, cur.time_s - prev.time_s);
   const bool velocity_odometry = std::isfinite(prev.odom_v_mps);
   bool use_odometry = m.type == MotionModelType::kOdometry || velocity_odometry;
@@ -223,7 +224,7 @@ bool PlanarParticleFilter::Predict(const PlanarStep& prev, const PlanarStep& cur
       SampleVelocityOdometryMotion(prev.odom_v_mps, prev.odom_w_radps, dt_s, m.rate, particles_,
                                    motion_scratch_, r, block);
     } else if (use_odometry) {
-      SampleOdometryMotion(inc, m.odometry, particles_, motion_scratch_, r, block);
+      SampleOdometryMotion(reading, m.odometry, particles_, motion_scratch_, r, block);
     } else {
       SampleVelocityMotion(prev.v_cmd_mps, prev.w_cmd_radps, dt_s, m.velocity, particles_,
                            motion_scratch_, r, block);

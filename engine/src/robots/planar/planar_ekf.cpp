@@ -106,14 +106,15 @@ bool PlanarEkf::Predict(const PlanarStep& prev, const PlanarStep& cur) {
     return true;
   }
   const MotionModelParams& m = params_.motion;
-  OdometryIncrement inc = RemoveOdometryBias(DecomposeOdometry(prev.odom, cur.odom), m.odometry);
+  const OdometryIncrement reading = DecomposeOdometry(prev.odom, cur.odom);
+  OdometryIncrement inc = RemoveOdometryBias(reading, m.odometry);
   const OdometryNoise& on = m.odometry;
   bool use_odometry = m.type == MotionModelType::kOdometry ||
                       (m.type == MotionModelType::kCombined &&
                        OdometryAgreesWithCommands(inc, prev.v_cmd_mps, prev.w_cmd_radps, dt_s, m));
   double var_r1, var_t, var_r2;
   if (use_odometry) {
-    const OdometrySigmas sd = OdometryNoiseSigmas(inc, on);
+    const OdometrySigmas sd = CorrectedOdometrySigmas(reading, on);
     var_r1 = sd.rot1_rad * sd.rot1_rad;
     var_t = sd.trans_m * sd.trans_m;
     var_r2 = sd.rot2_rad * sd.rot2_rad;

@@ -131,6 +131,14 @@ OdometrySigmas OdometryNoiseSigmas(const OdometryIncrement& inc, const OdometryN
   return sd;
 }
 
+OdometrySigmas CorrectedOdometrySigmas(const OdometryIncrement& reading, const OdometryNoise& noise) {
+  OdometrySigmas sd = OdometryNoiseSigmas(reading, noise);
+  sd.rot1_rad /= 1.0 + noise.rotation_bias;
+  sd.trans_m /= 1.0 + noise.translation_bias;
+  sd.rot2_rad /= 1.0 + noise.rotation_bias;
+  return sd;
+}
+
 bool OdometryAgreesWithCommands(const OdometryIncrement& inc, double v_cmd_mps,
                                 double w_cmd_radps, double dt_s, const MotionModelParams& p) {
   const double trans_cmd = std::abs(v_cmd_mps) * dt_s;
@@ -139,17 +147,18 @@ bool OdometryAgreesWithCommands(const OdometryIncrement& inc, double v_cmd_mps,
          std::abs(WrapAngle(rot_odom - w_cmd_radps * dt_s)) <= p.gate_rot_rad;
 }
 
-void SampleOdometryMotion(const OdometryIncrement& inc, const OdometryNoise& noise,
+void SampleOdometryMotion(const OdometryIncrement& reading, const OdometryNoise& noise,
                           PlanarParticles& p, MotionScratch& s, Rng& rng) {
   s.Resize(p.size());
-  SampleOdometryMotion(inc, noise, p, s, rng, {0, p.size()});
+  SampleOdometryMotion(reading, noise, p, s, rng, {0, p.size()});
 }
 
-void SampleOdometryMotion(const OdometryIncrement& inc, const OdometryNoise& noise,
+void SampleOdometryMotion(const OdometryIncrement& reading, const OdometryNoise& noise,
                           PlanarParticles& p, MotionScratch& s, Rng& rng, ParticleRange r) {
   const auto n = static_cast<std::size_t>(r.end - r.begin);
-  // Table 5.6 lines 5-7: noise from the increment itself.
-  const OdometrySigmas sd = OdometryNoiseSigmas(inc, noise);
+  // Table 5.6 lines 5-7: noise from the reading itself, in the corrected increment's units.
+  const OdometryIncrement inc = RemoveOdometryBias(reading, noise);
+  const OdometrySigmas sd = CorrectedOdometrySigmas(reading, noise);
   FillStandardNormal(rng, s.n1.data() + r.begin, n);
   FillStandardNormal(rng, s.n2.data() + r.begin, n);
   FillStandardNormal(rng, s.n3.data() + r.begin, n);

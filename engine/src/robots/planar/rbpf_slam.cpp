@@ -46,9 +46,10 @@ RbpfSlam::RbpfSlam(const GridGeometry& geometry, const RbpfSlamParams& params,
 
 void RbpfSlam::Feed(const Pose2& odometry) {
   if (params_.motion_noise != SlamMotionNoise::kCalibrated) return;
-  const OdometryIncrement inc = RemoveOdometryBias(DecomposeOdometry(last_fed_, odometry), params_.calibrated);
+  const OdometryIncrement reading = DecomposeOdometry(last_fed_, odometry);
+  const OdometryIncrement inc = RemoveOdometryBias(reading, params_.calibrated);
   last_fed_ = odometry;
-  const OdometrySigmas sd = OdometryNoiseSigmas(inc, params_.calibrated);
+  const OdometrySigmas sd = CorrectedOdometrySigmas(reading, params_.calibrated);
   const Pose2 step = RecomposeRelativeMotion(inc);
   // The step's noise in its own (x, y, heading): Jacobian of (t cos r1, t sin r1, r1 + r2).
   const double c1 = std::cos(inc.rot1_rad), s1 = std::sin(inc.rot1_rad);

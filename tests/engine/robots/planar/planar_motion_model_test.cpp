@@ -88,6 +88,38 @@ TEST(PlanarMotionModel, OdometryNoiseSpreadsParticlesAsTheAlphasPredict) {
   EXPECT_NEAR(p.heading_rad.mean(), 0.2, 1e-3);
 }
 
+// With scale biases the alphas are the reading's (planar_noise_fit.cpp regresses the reading's
+// error on the reading's own rot^2 and trans^2): 200000 particles moved by one reading of a
+// straight 0.5 m have the corrected increment's mean (the reading / (1 + bias)) and the
+// reading's sigmas / (1 + bias), here the heading sd sqrt(2 alpha2) 0.5 / (1 + rotation_bias).
+// Sigmas taken at the corrected increment would make the heading's (1 + rotation_bias) /
+// (1 + translation_bias) = 0.82 times that; tolerance 1% (standard error 0.16%).
+TEST(PlanarMotionModel, BiasedOdometryNoiseIsTheReadingsInTheCorrectedUnits) {
+  const Eigen::Index n = 200000;
+  PlanarParticles p(n);
+  p.x_m.setZero();
+  p.y_m.setZero();
+  p.heading_rad.setZero();
+  OdometryNoise noise{0.0, 0.02, 0.03, 0.0, 0.0, 0.0};
+  noise.translation_bias = 0.10;
+  noise.rotation_bias = -0.10;
+  const OdometryIncrement reading{0.0, 0.5, 0.0};
+  MotionScratch scratch;
+  Rng rng = MakeStream(8, 0, Purpose::kFilter);
+  SampleOdometryMotion(reading, noise, p, scratch, rng);
+  const double sd_rot = std::sqrt(noise.alpha2) * 0.5 / 0.9;   // each of rot1, rot2
+  const double sd_t = std::sqrt(noise.alpha3) * 0.5 / 1.1;
+  auto sd = [](const Eigen::ArrayXd& a) {
+    return std::sqrt((a - a.mean()).square().sum() / static_cast<double>(a.size() - 1));
+  };
+  EXPECT_NEAR(sd(p.heading_rad) / (std::sqrt(2.0) * sd_rot), 1.0, 0.01);
+  EXPECT_NEAR(sd(p.x_m) / sd_t, 1.0, 0.01);
+  EXPECT_NEAR(p.x_m.mean(), 0.5 / 1.1 * std::exp(-0.5 * sd_rot * sd_rot), 1e-3);
+  const OdometrySigmas s = CorrectedOdometrySigmas(reading, noise);
+  EXPECT_NEAR(s.rot1_rad, sd_rot, 1e-15);
+  EXPECT_NEAR(s.trans_m, sd_t, 1e-15);
+}
+
 TEST(PlanarMotionModel, WrapHeadingsFoldsIntoHalfOpenInterval) {
   Eigen::ArrayXd h(8);
   h << std::numbers::pi, -std::numbers::pi, 3 * std::numbers::pi, -3 * std::numbers::pi, std::numbers::pi - 1e-12, -std::numbers::pi + 1e-12, 7.0, -7.0;

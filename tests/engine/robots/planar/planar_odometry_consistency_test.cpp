@@ -142,5 +142,60 @@ TEST(PlanarOdometryConsistency, AStraightStepWhileTurningIsPredictedWithItsCovar
   ExpectOdoStepConsistent(Pose2{0.025, -0.0015, 0.013}, "straight step while turning");
 }
 
+// The heading noise of a straight step, against the simulator's. A 5 cm straight step turns the
+// robot only by noise, all of it alpha2's (rot1 = rot2 = 0), which the fit regresses and the
+// simulator draws in the reading's units, at the reported increment (1 + bias) times the true one
+// (planar_noise_fit.cpp, planar_simulator.cpp). The variance of the simulator's heading error in
+// the true units, over M = 1e5 readings, must be what each filter predicts from the exact start
+// (a negligible P0) for that reported increment: the EKF's P and the heading variance of 2e5
+// particles, each within 2% (the empirical variance's relative standard error is sqrt(2 / M) =
+// 0.45%, the particles' 0.3%). With the lab fit's biases (translation +1.43%, rotation -0.34%),
+// noise evaluated at the bias-corrected increment instead of the reading is 3.5% too small.
+// (Each reading's own variance, taken at its noisy translation, scatters with it: sqrt(alpha3) =
+// 16%, so the mean of e^2 / P over readings is about 1 + 3 alpha3 = 1.08, not 1; the variance is
+// compared at the mean reading here.)
+TEST(PlanarOdometryConsistency, AStraightStepsHeadingNoiseIsTheSimulatorsAtTheReading) {
+  const Pose2 start{1.0, 2.0, 0.3}, step{0.05, 0.0, 0.0};
+  const BeaconMap no_beacons;
+  const PlanarSimulator sim(OdoStepPath(start, step), no_beacons, OdoStepModel(), Pose2{}, {},
+                            /*smooth_steps=*/0);
+  constexpr int kDraws = 100000;
+  double e2 = 0.0;
+  for (int d = 0; d < kDraws; ++d) {
+    Rng world = MakeStream(43, static_cast<std::uint64_t>(d), Purpose::kWorld);
+    const PlanarRun r = sim.Generate(world);
+    // The reading's turn, bias taken out, is the heading error (the true step does not turn).
+    const double turn = AngleDiff(r.steps[1].odom.heading_rad, r.steps[0].odom.heading_rad) /
+                        (1.0 + LabCalibratedOdometry().rotation_bias);
+    e2 += turn * turn / kDraws;
+  }
+  // The mean reading: the step as the odometry reports it without noise.
+  PlanarRun reported = OdoStepPath(start, step);
+  reported.steps[1].odom =
+      Compose(start, Pose2{(1.0 + LabCalibratedOdometry().translation_bias) * step.x_m, 0.0, 0.0});
+  const std::array<double, 3> s0{1e-7, 1e-7, 1e-7};
+  PlanarEkfParams ep;
+  ep.motion.type = MotionModelType::kOdometry;
+  ep.motion.odometry = LabCalibratedOdometry();
+  ep.init_sigma = s0;
+  PlanarEkf ekf(ep, no_beacons, Pose2{});
+  ekf.Init(start);
+  ekf.Predict(reported.steps[0], reported.steps[1]);
+  ParticleFilterParams pp;
+  pp.motion.type = MotionModelType::kOdometry;
+  pp.motion.odometry = LabCalibratedOdometry();
+  pp.init.sigma = s0;
+  pp.particles = 200000;
+  PlanarParticleFilter pf(pp, no_beacons, Pose2{}, MakeFreeSpace(nullptr, no_beacons, 1.0));
+  Rng filter = MakeStream(43, 0, Purpose::kFilter);
+  pf.InitAroundPose(start, filter);
+  pf.Predict(reported.steps[0], reported.steps[1], filter);
+  const double ekf_var = ekf.covariance()(2, 2), pf_var = pf.Estimate().covariance(2, 2);
+  std::printf("straight step heading variance: simulator %.4g, EKF %.4g (ratio %.4f), PF %.4g "
+              "(ratio %.4f)\n", e2, ekf_var, e2 / ekf_var, pf_var, e2 / pf_var);
+  EXPECT_NEAR(e2 / ekf_var, 1.0, 0.02);
+  EXPECT_NEAR(e2 / pf_var, 1.0, 0.02);
+}
+
 }  // namespace
 }  // namespace mcb

@@ -55,6 +55,16 @@ struct OdometrySigmas {
 };
 OdometrySigmas OdometryNoiseSigmas(const OdometryIncrement& inc, const OdometryNoise& noise);
 
+// The noise of the bias-corrected increment RemoveOdometryBias(reading), in its own (true) units:
+// OdometryNoiseSigmas at the reading itself, divided by (1 + bias) as the increment is. The
+// alphas are the reading's: the fit regresses the reading's error (reading - (1 + bias) truth)
+// on the reading's own rot^2 and trans^2 (planar_noise_fit.cpp), and the simulator draws that
+// error at the reported increment. Evaluated at the corrected increment instead, the rotation
+// noise's alpha2 part would come out ((1 + rotation_bias) / (1 + translation_bias))^2 times the
+// true variance (the lab fit: 0.965, a heading noise 3.5% too small). Equal to
+// OdometryNoiseSigmas(reading) when both biases are 0.
+OdometrySigmas CorrectedOdometrySigmas(const OdometryIncrement& reading, const OdometryNoise& noise);
+
 struct VelocityNoise {
   // Thrun Table 5.3: var(v) = a1 v^2 + a2 w^2, var(w) = a3 v^2 + a4 w^2, var(gamma) = a5 v^2 +
   // a6 w^2 (gamma: final rotation rate). Units m^2/s^2, rad^2/s^2 per (m/s)^2 or (rad/s)^2.
@@ -122,8 +132,9 @@ struct MotionScratch {
 bool OdometryAgreesWithCommands(const OdometryIncrement& inc, double v_cmd_mps,
                                 double w_cmd_radps, double dt_s, const MotionModelParams& p);
 
-// Moves every particle by `inc` with rot1/trans/rot2 noise drawn per particle.
-void SampleOdometryMotion(const OdometryIncrement& inc, const OdometryNoise& noise,
+// Moves every particle by the odometry `reading` with its bias taken out (RemoveOdometryBias),
+// with rot1/trans/rot2 noise drawn per particle (CorrectedOdometrySigmas of the reading).
+void SampleOdometryMotion(const OdometryIncrement& reading, const OdometryNoise& noise,
                           PlanarParticles& particles, MotionScratch& scratch, Rng& rng);
 
 // Moves every particle along the arc of the noisy command (v, w) for dt_s.
@@ -141,7 +152,7 @@ void SampleVelocityOdometryMotion(double v_mps, double w_radps, double dt_s,
 struct ParticleRange {
   Eigen::Index begin = 0, end = 0;
 };
-void SampleOdometryMotion(const OdometryIncrement& inc, const OdometryNoise& noise,
+void SampleOdometryMotion(const OdometryIncrement& reading, const OdometryNoise& noise,
                           PlanarParticles& particles, MotionScratch& scratch, Rng& rng,
                           ParticleRange range);
 void SampleVelocityMotion(double v_mps, double w_radps, double dt_s, const VelocityNoise& noise,
