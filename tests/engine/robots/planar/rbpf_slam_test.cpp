@@ -109,9 +109,11 @@ TEST(ScanMatcher, HillClimbReturnsToTheTruePoseOnAMapOfEarlierScans) {
 }
 
 // motion_noise "calibrated": the planar calibration's odometry model propagated over the steps
-// fed since the last processed scan. Straight steps of d (no turn) have var(trans) = a3 d^2 and
-// var(rot1) = var(rot2) = a2 d^2 each, so after n of them var(x) = n a3 d^2, var(heading) =
-// 2 n a2 d^2 (first order), and the increment is n d / (1 + translation bias) along x.
+// fed since the last processed scan. Straight readings of r (no turn) with a translation bias b
+// are true steps of d = r / (1 + b); their noise is the reading's (CorrectedOdometrySigmas:
+// var(trans) = a3 r^2 / (1 + b)^2 = a3 d^2, var(rot1) = var(rot2) = a2 r^2, no rotation bias),
+// so after n of them var(x) = n a3 d^2, var(heading) = 2 n a2 r^2 (first order), and the
+// increment is n d along x.
 TEST(RbpfSlamMotion, TheCalibratedModelPropagatesTheOdometrysNoiseOverTheFedSteps) {
   const OccupancyGrid frame(40, 40, 0.05, 0.0, 0.0, std::vector<OccupancyGrid::Cell>(1600, OccupancyGrid::Cell::kFree));
   RbpfSlamParams p;
@@ -132,7 +134,7 @@ TEST(RbpfSlamMotion, TheCalibratedModelPropagatesTheOdometrysNoiseOverTheFedStep
   EXPECT_NEAR(slam.calibrated_increment().x_m, n * 0.01, 1e-12);
   EXPECT_NEAR(slam.calibrated_increment().heading_rad, 0.0, 1e-15);
   EXPECT_NEAR(c(0, 0), n * 4e-2 * 0.01 * 0.01, 1e-12);
-  EXPECT_NEAR(c(2, 2), 2 * n * 1e-3 * 0.01 * 0.01, 1e-12);
+  EXPECT_NEAR(c(2, 2), 2 * n * 1e-3 * d * d, 1e-12);
   EXPECT_GT(c(1, 1), 0.0);  // the heading's noise moves the later steps sideways
   EXPECT_NEAR(c(0, 1), 0.0, 1e-15);
   slam.Feed({0.2 + n * d, 0.2, 0.0});  // a repeated pose adds nothing
