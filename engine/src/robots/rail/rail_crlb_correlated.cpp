@@ -20,9 +20,12 @@ namespace mcb {
 
 namespace {
 
+// Rows padded to whole pairs of entries (rail_detail::V2d, rail_error_states.h); the padding's
+// entries are never read into the first kN.
 template <int kN>
 struct alignas(64) BoundCovariance {
-  std::array<std::array<double, kN>, kN> P{};
+  static constexpr int kW = (kN + 1) / 2;
+  std::array<std::array<double, 2 * kW>, kN> P{};
 };
 
 // P <- F P F' + Q of rail_error_states.h (the [x, e] block as RailPredictDecayed with the
@@ -55,19 +58,27 @@ inline void PredictBound(BoundCovariance<kN>* cov, double speed_mps, double dt_s
 template <int kN, bool kHasState>
 inline void UpdateBound(BoundCovariance<kN>* cov, double h0, double h1, int jb, double sigma,
                         double inv_w) {
+  using rail_detail::Load2;
+  using rail_detail::Store2;
+  constexpr int kW = BoundCovariance<kN>::kW;
   auto& P = cov->P;
-  alignas(64) std::array<double, kN> PHt;
+  alignas(16) std::array<double, 2 * kW> PHt;
+  const double* r0 = P[0].data();
+  const double* r1 = P[1].data();
   if constexpr (kHasState) {
-    const auto& rb = P[static_cast<std::size_t>(jb)];
-    for (int a = 0; a < kN; ++a) PHt[a] = P[0][a] * h0 + P[1][a] * h1 + rb[a] * sigma;
+    const double* rb = P[static_cast<std::size_t>(jb)].data();
+    for (int w = 0; w < kW; ++w)
+      Store2(&PHt[2 * w], Load2(r0 + 2 * w) * h0 + Load2(r1 + 2 * w) * h1 + Load2(rb + 2 * w) * sigma);
   } else {
-    for (int a = 0; a < kN; ++a) PHt[a] = P[0][a] * h0 + P[1][a] * h1 + 0.0;
+    for (int w = 0; w < kW; ++w)
+      Store2(&PHt[2 * w], Load2(r0 + 2 * w) * h0 + Load2(r1 + 2 * w) * h1 + 0.0);
   }
   const double S = h0 * PHt[0] + h1 * PHt[1] +
                    (kHasState ? sigma * PHt[static_cast<std::size_t>(jb)] : 0.0) + inv_w;
   for (int a = 0; a < kN; ++a) {
-    const double pa = PHt[a];
-    for (int e = 0; e < kN; ++e) P[a][e] = P[a][e] - pa * PHt[e] / S;
+    const double pa = PHt[static_cast<std::size_t>(a)];
+    double* row = P[static_cast<std::size_t>(a)].data();
+    for (int w = 0; w < kW; ++w) Store2(row + 2 * w, Load2(row + 2 * w) - pa * Load2(&PHt[2 * w]) / S);
   }
 }
 

@@ -122,8 +122,7 @@ class RailEkfEstimator final : public RailEstimator {
           const std::size_t u = static_cast<std::size_t>(j);
           r[u] = j > 0 && corr_L_[u] == corr_L_[u - 1] ? r[u - 1] : std::exp(-d / corr_L_[u]);
         }
-        RailPredictErrorStates(&ab_, plan_->speed[k - 1], in.dt_s, a, noise_, r.data(),
-                               corr_c_.data());
+        PredictErrorStates(plan_->speed[k - 1], in.dt_s, a, r.data());
         b_ = RailBeliefOf(ab_);
       } else {
         RailPredictDecayed(&b_, plan_->speed[k - 1], in.dt_s, a, noise_);
@@ -168,8 +167,7 @@ class RailEkfEstimator final : public RailEstimator {
       if (error_states_ > 0) {
         const int j = state_of_[i];
         const double c = j >= 0 ? corr_c_[static_cast<std::size_t>(j)] : 0.0;
-        const UpdateResult res =
-            RailUpdateErrorState(&ab_, m, plausible_[i], z, offset, cfg.gate_chi2, j, c, &nis);
+        const UpdateResult res = UpdateErrorState(m, plausible_[i], z, offset, j, c, &nis);
         if (res == UpdateResult::kAccepted) {
           ++used;
           gated_run_[i] = 0;
@@ -261,6 +259,25 @@ class RailEkfEstimator final : public RailEstimator {
   }
 
  private:
+  // The error states' predict and update, written out (inline, unrolled) for the sizes of the
+  // defaults (one or two error states: rail_error_states.h), the generic forms otherwise.
+  void PredictErrorStates(double speed_mps, double dt_s, double a, const double* r) {
+    switch (ab_.size) {
+      case 3: return RailPredictErrorStatesN<3>(&ab_, speed_mps, dt_s, a, noise_, r, corr_c_.data());
+      case 4: return RailPredictErrorStatesN<4>(&ab_, speed_mps, dt_s, a, noise_, r, corr_c_.data());
+      default: return RailPredictErrorStates(&ab_, speed_mps, dt_s, a, noise_, r, corr_c_.data());
+    }
+  }
+  UpdateResult UpdateErrorState(const RailSensorModel& m, const RailReadingSpan& plausible,
+                                double z, double offset_m, int j, double c, double* nis) {
+    const double gate = plan_->config.gate_chi2;
+    switch (ab_.size) {
+      case 3: return RailUpdateErrorStateN<3>(&ab_, m, plausible, z, offset_m, gate, j, c, nis);
+      case 4: return RailUpdateErrorStateN<4>(&ab_, m, plausible, z, offset_m, gate, j, c, nis);
+      default: return RailUpdateErrorState(&ab_, m, plausible, z, offset_m, gate, j, c, nis);
+    }
+  }
+
   std::shared_ptr<const RailEkfPlan> plan_;
   std::vector<const RailSensorModel*> models_;  // per selected sensor
   std::vector<RailReadingSpan> plausible_;       // per selected sensor: its PlausibleSpan()
