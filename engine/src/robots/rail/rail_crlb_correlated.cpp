@@ -15,23 +15,24 @@
 #include "mcb/core/nan.h"
 #include "mcb/robots/rail/rail_crlb.h"
 #include "mcb/robots/rail/rail_error_states.h"
+#include "robots/rail/rail_error_states_n.h"
 
 namespace mcb {
 
 namespace {
 
-// Rows padded to whole pairs of entries (rail_detail::V2d, rail_error_states.h); the padding's
-// entries are never read into the first kN.
+// Rows padded to whole groups of four entries (rail_detail::V4d, rail_error_states_n.h); the
+// padding's entries are never read into the first kN.
 template <int kN>
 struct alignas(64) BoundCovariance {
-  static constexpr int kW = (kN + 1) / 2;
-  std::array<std::array<double, 2 * kW>, kN> P{};
+  static constexpr int kW = (kN + 3) / 4;
+  std::array<std::array<double, 4 * kW>, kN> P{};
 };
 
 // P <- F P F' + Q of rail_error_states.h (the [x, e] block as RailPredictDecayed with the
 // velocity state, the error states' rows scaled by r_j): the same expressions in the same order.
 template <int kN>
-inline void PredictBound(BoundCovariance<kN>* cov, double speed_mps, double dt_s, double a,
+MCB_KERNEL_INLINE void PredictBound(BoundCovariance<kN>* cov, double speed_mps, double dt_s, double a,
                          const RailProcessNoise& q, const double* r, const double* c) {
   auto& P = cov->P;
   const double cv = q.proportional ? speed_mps : 1.0;
@@ -56,34 +57,34 @@ inline void PredictBound(BoundCovariance<kN>* cov, double speed_mps, double dt_s
 
 // One reading: H = [h0, h1, 0.., sigma at jb (jb < 0: none)], P <- P - P H' H P / (H P H' + 1/w).
 template <int kN, bool kHasState>
-inline void UpdateBound(BoundCovariance<kN>* cov, double h0, double h1, int jb, double sigma,
+MCB_KERNEL_INLINE void UpdateBound(BoundCovariance<kN>* cov, double h0, double h1, int jb, double sigma,
                         double inv_w) {
-  using rail_detail::Load2;
-  using rail_detail::Store2;
+  using rail_detail::Load4;
+  using rail_detail::Store4;
   constexpr int kW = BoundCovariance<kN>::kW;
   auto& P = cov->P;
-  alignas(16) std::array<double, 2 * kW> PHt;
+  alignas(32) std::array<double, 4 * kW> PHt;
   const double* r0 = P[0].data();
   const double* r1 = P[1].data();
   if constexpr (kHasState) {
     const double* rb = P[static_cast<std::size_t>(jb)].data();
     for (int w = 0; w < kW; ++w)
-      Store2(&PHt[2 * w], Load2(r0 + 2 * w) * h0 + Load2(r1 + 2 * w) * h1 + Load2(rb + 2 * w) * sigma);
+      Store4(&PHt[4 * w], Load4(r0 + 4 * w) * h0 + Load4(r1 + 4 * w) * h1 + Load4(rb + 4 * w) * sigma);
   } else {
     for (int w = 0; w < kW; ++w)
-      Store2(&PHt[2 * w], Load2(r0 + 2 * w) * h0 + Load2(r1 + 2 * w) * h1 + 0.0);
+      Store4(&PHt[4 * w], Load4(r0 + 4 * w) * h0 + Load4(r1 + 4 * w) * h1 + 0.0);
   }
   const double S = h0 * PHt[0] + h1 * PHt[1] +
                    (kHasState ? sigma * PHt[static_cast<std::size_t>(jb)] : 0.0) + inv_w;
   for (int a = 0; a < kN; ++a) {
     const double pa = PHt[static_cast<std::size_t>(a)];
     double* row = P[static_cast<std::size_t>(a)].data();
-    for (int w = 0; w < kW; ++w) Store2(row + 2 * w, Load2(row + 2 * w) - pa * Load2(&PHt[2 * w]) / S);
+    for (int w = 0; w < kW; ++w) Store4(row + 4 * w, Load4(row + 4 * w) - pa * Load4(&PHt[4 * w]) / S);
   }
 }
 
 template <int kN>
-void CorrelatedBoundN(
+MCB_KERNEL_INLINE void CorrelatedBoundBody(
     const std::vector<double>& time_s, const std::vector<double>& truth_m,
     const RailModels& models, double initial_sigma_m, const std::vector<double>& speed_mps,
     const std::vector<double>& decay,
@@ -171,7 +172,42 @@ void CorrelatedBoundN(
   }
 }
 
+// The body compiled for baseline x86-64 and for AVX2 (four entries of a row per operation;
+// core/simd_dispatch.h: the same bits, IEEE operations only). The AVX-512 level runs the AVX2
+// variant.
+using CorrelatedBoundFn = void(const std::vector<double>&, const std::vector<double>&,
+                               const RailModels&, double, const std::vector<double>&,
+                               const std::vector<double>&,
+                               const std::array<const double*, kRailSensorCount>&,
+                               std::vector<StepBound>&);
+template <int kN>
+void CorrelatedBoundBaseline(const std::vector<double>& time_s, const std::vector<double>& truth_m,
+                             const RailModels& models, double initial_sigma_m,
+                             const std::vector<double>& speed_mps, const std::vector<double>& decay,
+                             const std::array<const double*, kRailSensorCount>& delayed_truth,
+                             std::vector<StepBound>& out) {
+  CorrelatedBoundBody<kN>(time_s, truth_m, models, initial_sigma_m, speed_mps, decay, delayed_truth, out);
+}
+template <int kN>
+MCB_TARGET_AVX2 void CorrelatedBoundAvx2(
+    const std::vector<double>& time_s, const std::vector<double>& truth_m, const RailModels& models,
+    double initial_sigma_m, const std::vector<double>& speed_mps, const std::vector<double>& decay,
+    const std::array<const double*, kRailSensorCount>& delayed_truth, std::vector<StepBound>& out) {
+  CorrelatedBoundBody<kN>(time_s, truth_m, models, initial_sigma_m, speed_mps, decay, delayed_truth, out);
+}
+template <int kN>
+void CorrelatedBoundN(const std::vector<double>& time_s, const std::vector<double>& truth_m,
+                      const RailModels& models, double initial_sigma_m,
+                      const std::vector<double>& speed_mps, const std::vector<double>& decay,
+                      const std::array<const double*, kRailSensorCount>& delayed_truth,
+                      std::vector<StepBound>& out) {
+  simd::Dispatch<CorrelatedBoundFn>(&CorrelatedBoundBaseline<kN>, &CorrelatedBoundAvx2<kN>,
+                                    &CorrelatedBoundAvx2<kN>, time_s, truth_m, models,
+                                    initial_sigma_m, speed_mps, decay, delayed_truth, out);
+}
+
 }  // namespace
+
 std::vector<StepBound> RailCorrelatedWorldBound(
     const std::vector<double>& time_s, const std::vector<double>& truth_m,
     const RailModels& models, double initial_sigma_m, const std::vector<double>& speed_mps,

@@ -12,6 +12,7 @@
 #include "mcb/robots/rail/calib/error_correlation.h"
 #include "mcb/robots/rail/rail_ekf.h"
 #include "mcb/robots/rail/rail_error_states.h"
+#include "robots/rail/rail_error_states_n.h"
 
 namespace mcb {
 
@@ -64,6 +65,31 @@ std::shared_ptr<const RailEkfPlan> MakePlan(const RailFilterConfig& config,
     }
   }
   return plan;
+}
+
+// The error states' update for the default sizes, compiled for baseline x86-64 and for AVX2
+// (four entries of a row per operation; core/simd_dispatch.h, the same bits: IEEE operations
+// only, no FMA). The AVX-512 level runs the AVX2 variant (a row of four fills one ymm vector).
+template <int kN>
+UpdateResult EkfUpdateBaseline(RailErrorStateBelief* b, const RailSensorModel& m,
+                               const RailReadingSpan& plausible, double z, double offset_m,
+                               double gate, int j, double c, double* nis) {
+  return RailUpdateErrorStateN<kN>(b, m, plausible, z, offset_m, gate, j, c, nis);
+}
+template <int kN>
+MCB_TARGET_AVX2 UpdateResult EkfUpdateAvx2(RailErrorStateBelief* b, const RailSensorModel& m,
+                                           const RailReadingSpan& plausible, double z,
+                                           double offset_m, double gate, int j, double c,
+                                           double* nis) {
+  return RailUpdateErrorStateN<kN>(b, m, plausible, z, offset_m, gate, j, c, nis);
+}
+
+template <int kN>
+UpdateResult EkfUpdateDispatched(RailErrorStateBelief* b, const RailSensorModel& m,
+                                 const RailReadingSpan& plausible, double z, double offset_m,
+                                 double gate, int j, double c, double* nis) {
+  return simd::Dispatch(&EkfUpdateBaseline<kN>, &EkfUpdateAvx2<kN>, &EkfUpdateAvx2<kN>, b, m,
+                        plausible, z, offset_m, gate, j, c, nis);
 }
 
 class RailEkfEstimator final : public RailEstimator {
@@ -272,8 +298,8 @@ class RailEkfEstimator final : public RailEstimator {
                                 double z, double offset_m, int j, double c, double* nis) {
     const double gate = plan_->config.gate_chi2;
     switch (ab_.size) {
-      case 3: return RailUpdateErrorStateN<3>(&ab_, m, plausible, z, offset_m, gate, j, c, nis);
-      case 4: return RailUpdateErrorStateN<4>(&ab_, m, plausible, z, offset_m, gate, j, c, nis);
+      case 3: return EkfUpdateDispatched<3>(&ab_, m, plausible, z, offset_m, gate, j, c, nis);
+      case 4: return EkfUpdateDispatched<4>(&ab_, m, plausible, z, offset_m, gate, j, c, nis);
       default: return RailUpdateErrorState(&ab_, m, plausible, z, offset_m, gate, j, c, nis);
     }
   }

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "robots/rail/rail_error_states_n.h"
+
 namespace mcb {
 
 RailErrorStateBelief AugmentRailBelief(const RailBelief& b, const double* c, int m) {
