@@ -67,31 +67,6 @@ std::shared_ptr<const RailEkfPlan> MakePlan(const RailFilterConfig& config,
   return plan;
 }
 
-// The error states' update for the default sizes, compiled for baseline x86-64 and for AVX2
-// (four entries of a row per operation; core/simd_dispatch.h, the same bits: IEEE operations
-// only, no FMA). The AVX-512 level runs the AVX2 variant (a row of four fills one ymm vector).
-template <int kN>
-UpdateResult EkfUpdateBaseline(RailErrorStateBelief* b, const RailSensorModel& m,
-                               const RailReadingSpan& plausible, double z, double offset_m,
-                               double gate, int j, double c, double* nis) {
-  return RailUpdateErrorStateN<kN>(b, m, plausible, z, offset_m, gate, j, c, nis);
-}
-template <int kN>
-MCB_TARGET_AVX2 UpdateResult EkfUpdateAvx2(RailErrorStateBelief* b, const RailSensorModel& m,
-                                           const RailReadingSpan& plausible, double z,
-                                           double offset_m, double gate, int j, double c,
-                                           double* nis) {
-  return RailUpdateErrorStateN<kN>(b, m, plausible, z, offset_m, gate, j, c, nis);
-}
-
-template <int kN>
-UpdateResult EkfUpdateDispatched(RailErrorStateBelief* b, const RailSensorModel& m,
-                                 const RailReadingSpan& plausible, double z, double offset_m,
-                                 double gate, int j, double c, double* nis) {
-  return simd::Dispatch(&EkfUpdateBaseline<kN>, &EkfUpdateAvx2<kN>, &EkfUpdateAvx2<kN>, b, m,
-                        plausible, z, offset_m, gate, j, c, nis);
-}
-
 class RailEkfEstimator final : public RailEstimator {
  public:
   RailEkfEstimator(std::shared_ptr<const RailEkfPlan> plan, const RailScenarioInfo& info)
@@ -127,7 +102,33 @@ class RailEkfEstimator final : public RailEstimator {
     if (error_states_ > 0) ab_ = AugmentRailBelief(b_, corr_c_.data(), error_states_);
   }
 
+  // The default sizes (one or two error states: a state of 3 or 4) take a path written out for
+  // that size (rail_error_states_n.h, inline and unrolled), compiled for baseline x86-64 and for
+  // AVX2 (a row of four entries per operation; core/simd_dispatch.h, the same bits: IEEE
+  // operations only, no FMA; the AVX-512 level runs the AVX2 variant). Other sizes, and the
+  // filter without error states, run the generic body.
   StepStatus Step(const RailStepInput& in, Belief* out) override {
+    switch (error_states_) {
+      case 1: return simd::Dispatch(&StepBaseline<3>, &StepAvx2<3>, &StepAvx2<3>, this, in, out);
+      case 2: return simd::Dispatch(&StepBaseline<4>, &StepAvx2<4>, &StepAvx2<4>, this, in, out);
+      default: return StepBody<0>(in, out);
+    }
+  }
+
+ private:
+  template <int kN>
+  static StepStatus StepBaseline(RailEkfEstimator* self, const RailStepInput& in, Belief* out) {
+    return self->StepBody<kN>(in, out);
+  }
+  template <int kN>
+  MCB_TARGET_AVX2 static StepStatus StepAvx2(RailEkfEstimator* self, const RailStepInput& in,
+                                             Belief* out) {
+    return self->StepBody<kN>(in, out);
+  }
+
+  // One step; kN > 0: the error states' size is kN (error_states_ == kN - 2), 0: any.
+  template <int kN>
+  MCB_KERNEL_INLINE StepStatus StepBody(const RailStepInput& in, Belief* out) {
     const RailFilterConfig& cfg = plan_->config;
     const std::size_t k = in.index;
     if (k >= plan_->speed.size())
@@ -148,7 +149,12 @@ class RailEkfEstimator final : public RailEstimator {
           const std::size_t u = static_cast<std::size_t>(j);
           r[u] = j > 0 && corr_L_[u] == corr_L_[u - 1] ? r[u - 1] : std::exp(-d / corr_L_[u]);
         }
-        PredictErrorStates(plan_->speed[k - 1], in.dt_s, a, r.data());
+        if constexpr (kN > 0)
+          RailPredictErrorStatesN<kN>(&ab_, plan_->speed[k - 1], in.dt_s, a, noise_, r.data(),
+                                      corr_c_.data());
+        else
+          RailPredictErrorStates(&ab_, plan_->speed[k - 1], in.dt_s, a, noise_, r.data(),
+                                 corr_c_.data());
         b_ = RailBeliefOf(ab_);
       } else {
         RailPredictDecayed(&b_, plan_->speed[k - 1], in.dt_s, a, noise_);
@@ -193,7 +199,11 @@ class RailEkfEstimator final : public RailEstimator {
       if (error_states_ > 0) {
         const int j = state_of_[i];
         const double c = j >= 0 ? corr_c_[static_cast<std::size_t>(j)] : 0.0;
-        const UpdateResult res = UpdateErrorState(m, plausible_[i], z, offset, j, c, &nis);
+        const UpdateResult res =
+            kN > 0 ? RailUpdateErrorStateN<(kN > 0 ? kN : 2)>(&ab_, m, plausible_[i], z, offset,
+                                                               cfg.gate_chi2, j, c, &nis)
+                   : RailUpdateErrorState(&ab_, m, plausible_[i], z, offset, cfg.gate_chi2, j, c,
+                                          &nis);
         if (res == UpdateResult::kAccepted) {
           ++used;
           gated_run_[i] = 0;
@@ -282,26 +292,6 @@ class RailEkfEstimator final : public RailEstimator {
       out->nis_dof = nis_dof;
     }
     return StepStatus::Ok();
-  }
-
- private:
-  // The error states' predict and update, written out (inline, unrolled) for the sizes of the
-  // defaults (one or two error states: rail_error_states.h), the generic forms otherwise.
-  void PredictErrorStates(double speed_mps, double dt_s, double a, const double* r) {
-    switch (ab_.size) {
-      case 3: return RailPredictErrorStatesN<3>(&ab_, speed_mps, dt_s, a, noise_, r, corr_c_.data());
-      case 4: return RailPredictErrorStatesN<4>(&ab_, speed_mps, dt_s, a, noise_, r, corr_c_.data());
-      default: return RailPredictErrorStates(&ab_, speed_mps, dt_s, a, noise_, r, corr_c_.data());
-    }
-  }
-  UpdateResult UpdateErrorState(const RailSensorModel& m, const RailReadingSpan& plausible,
-                                double z, double offset_m, int j, double c, double* nis) {
-    const double gate = plan_->config.gate_chi2;
-    switch (ab_.size) {
-      case 3: return EkfUpdateDispatched<3>(&ab_, m, plausible, z, offset_m, gate, j, c, nis);
-      case 4: return EkfUpdateDispatched<4>(&ab_, m, plausible, z, offset_m, gate, j, c, nis);
-      default: return RailUpdateErrorState(&ab_, m, plausible, z, offset_m, gate, j, c, nis);
-    }
   }
 
   std::shared_ptr<const RailEkfPlan> plan_;
