@@ -136,6 +136,31 @@ TEST_F(Cli, ParticleFilterResultsAreIdenticalOnEveryKernelVariant) {
   }
 }
 
+// The rail EKF's default path (one or two sensor error states) and the correlated world's bound
+// have baseline and AVX2 variants too (robots/rail/rail_error_states_n.h): the same bits, for the
+// default sensors (two error states), for one error state, and for the filter without them.
+TEST_F(Cli, RailResultsAreIdenticalOnEveryVariant) {
+  for (const char* filter : {R"({"type": "ekf"})", R"({"type": "ekf", "sensors": ["sonar1", "ir4"]})",
+                             R"({"type": "ekf", "sensor_error_state": false})"}) {
+    SCOPED_TRACE(filter);
+    const auto spec = Write("rail.json", std::string(R"({"version": 1, "scenario": "rail-sim", "trials": 3,
+        "seed": 5, "threads": 1, "filter": )") + filter + "}");
+    ASSERT_EQ(Run("run " + spec.string() + " -o " + (dir_ / "native.json").string()).exit_code, 0);
+    const auto native = nlohmann::json::parse(Slurp(dir_ / "native.json"));
+    // The bound is in the result (its efficiency), so its bits are compared too.
+    ASSERT_TRUE(native.dump().find("efficiency") != std::string::npos);
+    for (const std::string cap : {"baseline", "avx2"}) {
+      SCOPED_TRACE(cap);
+      ::setenv("MCBENCH_SIMD", cap.c_str(), 1);
+      const auto out = dir_ / (cap + ".json");
+      const CliResult b = Run("run " + spec.string() + " -o " + out.string());
+      ::unsetenv("MCBENCH_SIMD");
+      ASSERT_EQ(b.exit_code, 0) << b.err;
+      EXPECT_EQ(WithoutTiming(nlohmann::json::parse(Slurp(out))), WithoutTiming(native));
+    }
+  }
+}
+
 TEST_F(Cli, TraceWritesOneRowPerStep) {
   const auto spec = Write("spec.json", kRailSpec);
   const CliResult r = Run("trace " + spec.string() + " --trial 0 -o " + (dir_ / "trace.csv").string());

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -158,6 +160,98 @@ TEST(RailCrlb, CorrelatedWorldBoundReducesToThePlainOneAndIsWiderWithCorrelation
   std::printf("mean bound: plain %.5f m, correlated %.5f m\n", sum_plain / plain.size(),
               sum_corr / corr.size());
   EXPECT_GT(sum_corr, 1.05 * sum_plain);
+}
+
+// The correlated world's bound (written out over padded rows, with baseline and AVX2 variants)
+// against the textbook recursion on dense matrices, P <- F P F' + Q, then per reading
+// P <- P - P H' H P / (H P H' + 1/w), for two and four correlated sensors (states of 4 and 6, the
+// sizes whose rows are padded differently) along an uneven, partly resting trajectory.
+TEST(RailCrlb, CorrelatedWorldBoundIsTheDenseKalmanRecursion) {
+  RailModels models;
+  models.motion.gm_tau_s = 1.5;
+  models.motion.gm_sigma_mps = 0.04;
+  models.motion.q_white_m2_per_s = 2e-4;
+  models.motion.q_white_m2_per_m = 1e-4;
+  for (int s = 0; s < kRailSensorCount; ++s) {
+    RailSensorModel& m = models.sensors[static_cast<std::size_t>(s)];
+    m.curve = s < 2 ? RailCurve::kPolynomial : RailCurve::kInverse;
+    m.params = s < 2 ? std::vector<double>{0.05, 1.0, 0.02 * s} : std::vector<double>{0.3, 0.1, 0.2, 0.01};
+    m.sigma0 = 0.01 * (s + 1);
+    m.sigma1 = 0.002;
+    m.outlier_rate = 0.1;
+    m.delay_s = s % 3 == 0 ? 0.0 : 0.03 * s;
+  }
+  std::vector<double> t, x, speed;
+  for (int k = 0; k < 400; ++k) {
+    t.push_back(0.05 * k + 0.001 * (k % 7));
+    x.push_back(0.2 + 1.5 * std::sin(0.012 * k) * std::sin(0.012 * k));
+    speed.push_back(k >= 250 && k < 270 ? 0.0 : 0.1 + 0.05 * std::sin(0.03 * k));
+  }
+  std::vector<double> decay;
+  for (std::size_t k = 0; k + 1 < t.size(); ++k) decay.push_back(std::exp(-(t[k + 1] - t[k]) / 1.5));
+  std::array<std::vector<double>, kRailSensorCount> delayed;
+  std::array<const double*, kRailSensorCount> ptr{};
+  for (std::size_t s = 0; s < kRailSensorCount; ++s) {
+    for (double tk : t) delayed[s].push_back(InterpolateAt(t, x, tk - models.sensors[s].delay_s));
+    ptr[s] = delayed[s].data();
+  }
+  for (const std::vector<int>& correlated : {std::vector<int>{1, 4}, std::vector<int>{0, 2, 3, 5}}) {
+    SCOPED_TRACE(correlated.size());
+    RailModels mm = models;
+    std::vector<int> state_of(kRailSensorCount, -1);
+    for (std::size_t j = 0; j < correlated.size(); ++j) {
+      RailSensorModel& s = mm.sensors[static_cast<std::size_t>(correlated[j])];
+      s.corr_fraction = 0.2 + 0.1 * static_cast<double>(j);
+      s.corr_length_m = 0.05 + 0.05 * static_cast<double>(j);
+      state_of[static_cast<std::size_t>(correlated[j])] = static_cast<int>(j);
+    }
+    const std::vector<StepBound> fast = RailCorrelatedWorldBound(t, x, mm, 0.3, speed, decay, ptr);
+    const int n = 2 + static_cast<int>(correlated.size());
+    const double sigma_e = DriftSigma(mm.motion);
+    Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, n);
+    P(0, 0) = 0.3 * 0.3;
+    P(1, 1) = sigma_e * sigma_e;
+    for (std::size_t j = 0; j < correlated.size(); ++j)
+      P(2 + static_cast<int>(j), 2 + static_cast<int>(j)) = mm.sensors[static_cast<std::size_t>(correlated[j])].corr_fraction;
+    ASSERT_EQ(fast.size(), t.size());
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      if (k > 0 && speed[k - 1] == 0.0) {  // at rest: held
+        EXPECT_NEAR(fast[k].position_sigma_m, std::sqrt(P(0, 0)), 1e-10 * std::sqrt(P(0, 0)));
+        continue;
+      }
+      if (k > 0) {
+        const double dt = t[k] - t[k - 1], a = decay[k - 1], s = speed[k - 1];
+        Eigen::MatrixXd F = Eigen::MatrixXd::Identity(n, n), Q = Eigen::MatrixXd::Zero(n, n);
+        F(0, 1) = DriftScale(mm.motion, s) * dt;
+        F(1, 1) = a;
+        Q(0, 0) = (mm.motion.q_white_m2_per_s + mm.motion.q_white_m2_per_m * std::abs(s)) * dt;
+        Q(1, 1) = sigma_e * sigma_e * (1 - a * a);
+        for (std::size_t j = 0; j < correlated.size(); ++j) {
+          const RailSensorModel& sm = mm.sensors[static_cast<std::size_t>(correlated[j])];
+          const double* xd = ptr[static_cast<std::size_t>(correlated[j])];
+          const double r = std::exp(-std::abs(xd[k] - xd[k - 1]) / sm.corr_length_m);
+          const int jj = 2 + static_cast<int>(j);
+          F(jj, jj) = r;
+          Q(jj, jj) = sm.corr_fraction * (1 - r * r);
+        }
+        P = F * P * F.transpose() + Q;
+      }
+      const double cs = DriftScale(mm.motion, speed[k]);
+      for (std::size_t i = 0; i < kRailSensorCount; ++i) {
+        const RailSensorModel& sm = mm.sensors[i];
+        const double xi = ptr[i][k], sl = sm.JacobianX(xi), sig = sm.Sigma(xi);
+        const int j = state_of[i];
+        const double w = (1 - sm.outlier_rate) / (sig * sig * (j >= 0 ? 1 - sm.corr_fraction : 1.0));
+        Eigen::RowVectorXd H = Eigen::RowVectorXd::Zero(n);
+        H(0) = sl;
+        H(1) = -sm.delay_s * cs * sl;
+        if (j >= 0) H(2 + j) = sig;
+        const Eigen::VectorXd PHt = P * H.transpose();
+        P -= PHt * PHt.transpose() / ((H * PHt)(0) + 1 / w);
+      }
+      ASSERT_NEAR(fast[k].position_sigma_m, std::sqrt(P(0, 0)), 1e-10 * std::sqrt(P(0, 0))) << "step " << k;
+    }
+  }
 }
 
 // In the world of independent sensor errors (correlated_errors false) with the filter for it, so
