@@ -12,6 +12,7 @@
 #include "mcb/robots/rail/calib/error_correlation.h"
 #include "mcb/robots/rail/rail_ekf.h"
 #include "mcb/robots/rail/rail_error_states.h"
+#include "robots/rail/rail_error_states_n.h"
 
 namespace mcb {
 
@@ -101,7 +102,33 @@ class RailEkfEstimator final : public RailEstimator {
     if (error_states_ > 0) ab_ = AugmentRailBelief(b_, corr_c_.data(), error_states_);
   }
 
+  // The default sizes (one or two error states: a state of 3 or 4) take a path written out for
+  // that size (rail_error_states_n.h, inline and unrolled), compiled for baseline x86-64 and for
+  // AVX2 (a row of four entries per operation; core/simd_dispatch.h, the same bits: IEEE
+  // operations only, no FMA; the AVX-512 level runs the AVX2 variant). Other sizes, and the
+  // filter without error states, run the generic body.
   StepStatus Step(const RailStepInput& in, Belief* out) override {
+    switch (error_states_) {
+      case 1: return simd::Dispatch(&StepBaseline<3>, &StepAvx2<3>, &StepAvx2<3>, this, in, out);
+      case 2: return simd::Dispatch(&StepBaseline<4>, &StepAvx2<4>, &StepAvx2<4>, this, in, out);
+      default: return StepBody<0>(in, out);
+    }
+  }
+
+ private:
+  template <int kN>
+  static StepStatus StepBaseline(RailEkfEstimator* self, const RailStepInput& in, Belief* out) {
+    return self->StepBody<kN>(in, out);
+  }
+  template <int kN>
+  MCB_TARGET_AVX2 static StepStatus StepAvx2(RailEkfEstimator* self, const RailStepInput& in,
+                                             Belief* out) {
+    return self->StepBody<kN>(in, out);
+  }
+
+  // One step; kN > 0: the error states' size is kN (error_states_ == kN - 2), 0: any.
+  template <int kN>
+  MCB_KERNEL_INLINE StepStatus StepBody(const RailStepInput& in, Belief* out) {
     const RailFilterConfig& cfg = plan_->config;
     const std::size_t k = in.index;
     if (k >= plan_->speed.size())
@@ -122,8 +149,12 @@ class RailEkfEstimator final : public RailEstimator {
           const std::size_t u = static_cast<std::size_t>(j);
           r[u] = j > 0 && corr_L_[u] == corr_L_[u - 1] ? r[u - 1] : std::exp(-d / corr_L_[u]);
         }
-        RailPredictErrorStates(&ab_, plan_->speed[k - 1], in.dt_s, a, noise_, r.data(),
-                               corr_c_.data());
+        if constexpr (kN > 0)
+          RailPredictErrorStatesN<kN>(&ab_, plan_->speed[k - 1], in.dt_s, a, noise_, r.data(),
+                                      corr_c_.data());
+        else
+          RailPredictErrorStates(&ab_, plan_->speed[k - 1], in.dt_s, a, noise_, r.data(),
+                                 corr_c_.data());
         b_ = RailBeliefOf(ab_);
       } else {
         RailPredictDecayed(&b_, plan_->speed[k - 1], in.dt_s, a, noise_);
@@ -169,7 +200,10 @@ class RailEkfEstimator final : public RailEstimator {
         const int j = state_of_[i];
         const double c = j >= 0 ? corr_c_[static_cast<std::size_t>(j)] : 0.0;
         const UpdateResult res =
-            RailUpdateErrorState(&ab_, m, plausible_[i], z, offset, cfg.gate_chi2, j, c, &nis);
+            kN > 0 ? RailUpdateErrorStateN<(kN > 0 ? kN : 2)>(&ab_, m, plausible_[i], z, offset,
+                                                               cfg.gate_chi2, j, c, &nis)
+                   : RailUpdateErrorState(&ab_, m, plausible_[i], z, offset, cfg.gate_chi2, j, c,
+                                          &nis);
         if (res == UpdateResult::kAccepted) {
           ++used;
           gated_run_[i] = 0;
@@ -260,7 +294,6 @@ class RailEkfEstimator final : public RailEstimator {
     return StepStatus::Ok();
   }
 
- private:
   std::shared_ptr<const RailEkfPlan> plan_;
   std::vector<const RailSensorModel*> models_;  // per selected sensor
   std::vector<RailReadingSpan> plausible_;       // per selected sensor: its PlausibleSpan()

@@ -33,7 +33,15 @@ struct RailErrorStateBelief {
 // The [x, e] belief of a RailBelief plus m error states with mean 0, variance c_j, uncorrelated.
 RailErrorStateBelief AugmentRailBelief(const RailBelief& b, const double* c, int m);
 // Its [x, e] block.
-RailBelief RailBeliefOf(const RailErrorStateBelief& a);
+inline RailBelief RailBeliefOf(const RailErrorStateBelief& a) {
+  RailBelief b;
+  b.x_m = a.mean[0];
+  b.e_mps = a.mean[1];
+  b.P_m2 = a.P[0][0];
+  b.P01 = a.P[0][1];
+  b.P11 = a.P[1][1];
+  return b;
+}
 
 // The predict above; r[j] the step's decay of error state j. `a` as in RailPredictDecayed.
 void RailPredictErrorStates(RailErrorStateBelief* b, double speed_mps, double dt_s, double a,
@@ -45,5 +53,7 @@ void RailPredictErrorStates(RailErrorStateBelief* b, double speed_mps, double dt
 UpdateResult RailUpdateErrorState(RailErrorStateBelief* b, const RailSensorModel& model,
                                   const RailReadingSpan& plausible, double z, double offset_m,
                                   double gate_chi2, int j, double c, double* nis);
+// Both for a size known at compile time (the same bits): robots/rail/rail_error_states_n.h.
+
 
 }  // namespace mcb
