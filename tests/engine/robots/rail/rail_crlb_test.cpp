@@ -162,20 +162,8 @@ TEST(RailCrlb, CorrelatedWorldBoundReducesToThePlainOneAndIsWiderWithCorrelation
 // P <- P - P H' H P / (H P H' + 1/w), for two and four correlated sensors (states of 4 and 6, the
 // sizes whose rows are padded differently) along an uneven, partly resting trajectory.
 TEST(RailCrlb, CorrelatedWorldBoundIsTheDenseKalmanRecursion) {
-  RailModels models;
-  models.motion.gm_tau_s = 1.5;
-  models.motion.gm_sigma_mps = 0.04;
-  models.motion.q_white_m2_per_s = 2e-4;
+  RailModels models = SixMixedSensors();
   models.motion.q_white_m2_per_m = 1e-4;
-  for (int s = 0; s < kRailSensorCount; ++s) {
-    RailSensorModel& m = models.sensors[static_cast<std::size_t>(s)];
-    m.curve = s < 2 ? RailCurve::kPolynomial : RailCurve::kInverse;
-    m.params = s < 2 ? std::vector<double>{0.05, 1.0, 0.02 * s} : std::vector<double>{0.3, 0.1, 0.2, 0.01};
-    m.sigma0 = 0.01 * (s + 1);
-    m.sigma1 = 0.002;
-    m.outlier_rate = 0.1;
-    m.delay_s = s % 3 == 0 ? 0.0 : 0.03 * s;
-  }
   std::vector<double> t, x, speed;
   for (int k = 0; k < 400; ++k) {
     t.push_back(0.05 * k + 0.001 * (k % 7));
