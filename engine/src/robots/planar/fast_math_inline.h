@@ -10,25 +10,16 @@
 #include <numbers>
 
 #include "core/simd_dispatch.h"
-
-// V4d (below) never crosses a real function boundary: its helpers are always-inline. GCC's
-// -Wpsabi note that passing it differs between AVX and non-AVX code therefore does not apply; it
-// is reported where the helpers are expanded, so the pragma stays on for the including file.
-#pragma GCC diagnostic ignored "-Wpsabi"
+#include "core/v4d.h"  // V4d, Load4, Store4 (and the -Wpsabi pragma for V4d's helpers)
 
 namespace mcb::fast {
 
 // Four double lanes as a GCC vector: one ymm register under AVX2, two xmm under SSE2, the same
 // element-wise IEEE operations either way. A sum kept per lane (lane l takes elements l mod 4)
 // and combined by Total() in a fixed order is therefore the same bits at any vector width.
-using V4d = double __attribute__((vector_size(32)));
-
-MCB_KERNEL_INLINE V4d Load4(const double* p) {
-  V4d v;
-  __builtin_memcpy(&v, p, sizeof v);
-  return v;
-}
-MCB_KERNEL_INLINE void Store4(double* p, const V4d& v) { __builtin_memcpy(p, &v, sizeof v); }
+using v4::V4d;
+using v4::Load4;
+using v4::Store4;
 // p[0..count) (count < 4), the other lanes `fill`: the tail of a column.
 MCB_KERNEL_INLINE V4d LoadTail4(const double* p, std::size_t count, double fill) {
   double t[4] = {fill, fill, fill, fill};

@@ -8,29 +8,19 @@
 #include <cmath>
 
 #include "core/simd_dispatch.h"
+#include "core/v4d.h"  // V4d, Load4, Store4 (and the -Wpsabi pragma for V4d's helpers)
 #include "mcb/robots/rail/rail_error_states.h"
-
-// V4d (below) never crosses a real function boundary: its helpers are always-inline. GCC's
-// -Wpsabi note that passing it differs between AVX and non-AVX code therefore does not apply; it
-// is reported where the helpers are expanded, so the pragma stays on for the including file
-// (as core's fast_math_inline.h).
-#pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace mcb {
 
 namespace rail_detail {
-// Four doubles as one vector (GCC/Clang vector extension, as fast_math_inline.h): element-wise
-// IEEE operations, the same per element as the scalar ones; two SSE2 operations on baseline
-// x86-64, one AVX operation where the caller is compiled for AVX2 (the rail EKF's and bound's
-// dispatched variants: core/simd_dispatch.h). The updates below run over a row's entries four
-// at a time. Always inline, so that each variant compiles them with its own instruction set.
-using V4d = double __attribute__((vector_size(32)));
-MCB_KERNEL_INLINE V4d Load4(const double* p) {
-  V4d v;
-  __builtin_memcpy(&v, p, sizeof v);
-  return v;
-}
-MCB_KERNEL_INLINE void Store4(double* p, const V4d& v) { __builtin_memcpy(p, &v, sizeof v); }
+// Four doubles as one vector (core/v4d.h): element-wise IEEE operations, the same per element as
+// the scalar ones; two SSE2 operations on baseline x86-64, one AVX operation where the caller is
+// compiled for AVX2 (the rail EKF's and bound's dispatched variants: core/simd_dispatch.h). The
+// updates below run over a row's entries four at a time.
+using v4::V4d;
+using v4::Load4;
+using v4::Store4;
 }  // namespace rail_detail
 
 // The same predict and update for a state of kN = b->size entries known at compile time, inline:
